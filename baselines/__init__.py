@@ -1,0 +1,4 @@
+"""Baseline planners (OMPL, Hybrid A*, Laumond-style) on the shared interface.
+
+Importing this package registers them; the core finds it through the `starplanner.planners` entry point.
+"""

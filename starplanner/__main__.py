@@ -1,0 +1,3 @@
+from starplanner.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,207 @@
+"""The one collision model every planner and the validator share.
+
+The footprint is the `length x width` rectangle centred on the tracking point. A pose is valid when the
+footprint lies inside the workspace bounds and does not overlap any obstacle's interior (touching is
+allowed; a margin of `contact_tolerance` absorbs floating-point noise at exact contacts).
+
+Paths are checked by sweeping, not by spot checks: between consecutive samples the region the body can
+cover is enclosed in the convex hull of the two footprints, each grown by the largest sagitta any body
+point's circular motion can have over that interval. For a line the hull of the two end footprints is the
+swept area exactly, so a line is one hull however long; arcs are split so that the sagitta stays below
+`sweep_tolerance`. Nothing between samples is missed; the check is conservative by at most that tolerance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.strtree import STRtree
+
+from starplanner.path import Path, Primitive
+from starplanner.scene import Pose, Scene, Vehicle
+
+
+def footprint_corners(vehicle: Vehicle, poses: np.ndarray, grow: float | np.ndarray = 0.0) -> np.ndarray:
+    """Corners (N, 4, 2) of the footprints at poses (N, >=3), each side pushed out by `grow`."""
+    poses = np.atleast_2d(np.asarray(poses, dtype=float))
+    grow = np.broadcast_to(np.asarray(grow, dtype=float), (len(poses),))
+    hl = 0.5 * vehicle.length + grow
+    hw = 0.5 * vehicle.width + grow
+    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    local = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)  # CCW
+    lx = local[None, :, 0] * hl[:, None]
+    ly = local[None, :, 1] * hw[:, None]
+    x = poses[:, 0:1] + lx * c[:, None] - ly * s[:, None]
+    y = poses[:, 1:2] + lx * s[:, None] + ly * c[:, None]
+    return np.stack([x, y], axis=-1)
+
+
+def footprint(vehicle: Vehicle, pose: Pose) -> shapely.Polygon:
+    corners = footprint_corners(vehicle, np.array([[pose.x, pose.y, pose.theta]]))[0]
+    return shapely.Polygon(corners)
+
+
+@dataclass(frozen=True)
+class Collision:
+    """Where a path first collides: arc-length position along the path, the pose, and with what."""
+
+    s: float
+    pose: Pose
+    what: str
+
+
+class CollisionChecker:
+    """Vectorised footprint checks against one scene's obstacles and bounds."""
+
+    def __init__(self, scene: Scene, sweep_tolerance: float | None = None):
+        self.scene = scene
+        self.vehicle = scene.vehicle
+        size = min(scene.vehicle.length, scene.vehicle.width)
+        # Relative to the scene, so millimetre and kilometre scenes behave alike.
+        self.contact_tolerance = 1e-9 * max(scene.extent, size)
+        self.sweep_tolerance = sweep_tolerance if sweep_tolerance is not None else 1e-3 * size
+        self.obstacles = list(scene.obstacles)
+        self.tree = STRtree(self.obstacles) if self.obstacles else None
+        for o in self.obstacles:
+            shapely.prepare(o)
+
+    # -- poses ----------------------------------------------------------------------------------------
+
+    def _outside_bounds(self, corners: np.ndarray) -> np.ndarray:
+        xmin, ymin, xmax, ymax = self.scene.bounds
+        tol = self.contact_tolerance
+        x, y = corners[..., 0], corners[..., 1]
+        return ((x < xmin - tol) | (x > xmax + tol) | (y < ymin - tol) | (y > ymax + tol)).any(axis=-1)
+
+    def _hits(self, geoms: np.ndarray) -> np.ndarray:
+        """Index of the first obstacle each geometry overlaps, or -1."""
+        hit = np.full(len(geoms), -1, dtype=np.int64)
+        if self.tree is None or len(geoms) == 0:
+            return hit
+        pairs = self.tree.query(geoms, predicate="intersects")
+        if pairs.shape[1]:
+            # lowest obstacle index per geometry, so messages are stable
+            order = np.lexsort((pairs[1], pairs[0]))
+            g, o = pairs[0][order], pairs[1][order]
+            first = np.unique(g, return_index=True)[1]
+            hit[g[first]] = o[first]
+        return hit
+
+    def poses_valid(self, poses: np.ndarray) -> np.ndarray:
+        """Boolean validity of each pose (N, >=3)."""
+        poses = np.atleast_2d(np.asarray(poses, dtype=float))
+        corners = footprint_corners(self.vehicle, poses, -self.contact_tolerance)
+        ok = ~self._outside_bounds(corners)
+        idx = np.flatnonzero(ok)
+        if len(idx):
+            ok[idx] = self._hits(shapely.polygons(corners[idx])) < 0
+        return ok
+
+    def pose_valid(self, pose: Pose) -> bool:
+        return bool(self.poses_valid(np.array([[pose.x, pose.y, pose.theta]]))[0])
+
+    def pose_problem(self, pose: Pose) -> str | None:
+        """Why a pose is invalid, in words, or None."""
+        p = np.array([[pose.x, pose.y, pose.theta]])
+        corners = footprint_corners(self.vehicle, p, -self.contact_tolerance)
+        if self._outside_bounds(corners)[0]:
+            return "footprint leaves the bounds"
+        hit = self._hits(shapely.polygons(corners))[0]
+        if hit >= 0:
+            return f"footprint collides with obstacle {hit}"
+        return None
+
+    # -- paths ----------------------------------------------------------------------------------------
+
+    def _sweep_samples(self, prim: Primitive) -> tuple[np.ndarray, float]:
+        """Sample distances along a primitive and the growth that makes consecutive hulls cover the sweep."""
+        if not prim.is_arc or prim.length == 0:
+            return np.array([0.0, prim.length]), 0.0
+        r_far = 1.0 / abs(prim.curvature) + self.vehicle.circumradius  # farthest body point from the centre
+        # sagitta of a chord subtending dphi on radius r_far: r_far * (1 - cos(dphi / 2)) <= tol
+        dphi = 2.0 * math.acos(max(-1.0, 1.0 - self.sweep_tolerance / r_far))
+        total = abs(prim.heading_change)
+        n = max(1, math.ceil(total / dphi))
+        sag = r_far * (1.0 - math.cos(total / n / 2.0))
+        return np.linspace(0.0, prim.length, n + 1), sag
+
+    def sweep_hulls(self, path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Hull polygons covering the body's sweep, with the arc length and pose at the start of each."""
+        hull_corners, s_at, poses_at = [], [], []
+        s0 = 0.0
+        for prim in path.primitives:
+            t, grow = self._sweep_samples(prim)
+            poses = prim.pose_at(t)
+            c = footprint_corners(self.vehicle, poses, grow - self.contact_tolerance)
+            pair = np.concatenate([c[:-1], c[1:]], axis=1)  # (n, 8, 2)
+            hull_corners.append(pair)
+            s_at.append(s0 + t[:-1])
+            poses_at.append(poses[:-1])
+            s0 += prim.length
+        if not hull_corners:
+            return np.zeros((0, 8, 2)), np.zeros(0), np.zeros((0, 3))
+        return np.concatenate(hull_corners), np.concatenate(s_at), np.concatenate(poses_at)
+
+    def _hull_hits(self, corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        out = self._outside_bounds(corners)
+        hit = self._hits(shapely.convex_hull(shapely.multipoints(corners)))
+        return out, hit
+
+    def first_collision(self, path: Path) -> Collision | None:
+        """The first place along the path where the swept body overlaps an obstacle or leaves the bounds.
+
+        Hulls are coarse on lines (one per line); the first colliding one is split until the place is known
+        to within the sweep tolerance, so the reported arc length is where the body first touches."""
+        corners, s_at, poses_at = self.sweep_hulls(path)
+        if len(corners) == 0:
+            return None
+        out, hit = self._hull_hits(corners)
+        bad = np.flatnonzero(out | (hit >= 0))
+        if len(bad) == 0:
+            return None
+        i = int(bad[0])
+        # locate within hull i: find the primitive and the interval it covers
+        s_lo = float(s_at[i])
+        s_hi = float(s_at[i + 1]) if i + 1 < len(s_at) else path.length
+        what = "the bounds" if out[i] else f"obstacle {int(hit[i])}"
+        s0 = 0.0
+        for prim in path.primitives:
+            if s0 + prim.length >= s_hi - 1e-12 and s0 <= s_lo + 1e-12:
+                lo, hi = s_lo - s0, s_hi - s0
+                _, grow = self._sweep_samples(prim)
+                while hi - lo > self.sweep_tolerance:
+                    t = np.linspace(lo, hi, 17)
+                    c = footprint_corners(self.vehicle, prim.pose_at(t), grow - self.contact_tolerance)
+                    o2, h2 = self._hull_hits(np.concatenate([c[:-1], c[1:]], axis=1))
+                    sub = np.flatnonzero(o2 | (h2 >= 0))
+                    if len(sub) == 0:
+                        break  # only the coarse hull touched: report its start
+                    j = int(sub[0])
+                    lo, hi = t[j], t[j + 1]
+                    what = "the bounds" if o2[j] else f"obstacle {int(h2[j])}"
+                x, y, th = prim.pose_at(lo)
+                return Collision(s0 + float(lo), Pose(float(x), float(y), float(th)), what)
+            s0 += prim.length
+        x, y, th = poses_at[i]
+        return Collision(s_lo, Pose(float(x), float(y), float(th)), what)
+
+    def path_free(self, path: Path) -> bool:
+        return self.first_collision(path) is None
+
+    # -- clearance ------------------------------------------------------------------------------------
+
+    def clearances(self, poses: np.ndarray) -> np.ndarray:
+        """Distance from each footprint to the nearest obstacle or bounds side (0 when touching/overlapping)."""
+        poses = np.atleast_2d(np.asarray(poses, dtype=float))
+        corners = footprint_corners(self.vehicle, poses)
+        xmin, ymin, xmax, ymax = self.scene.bounds
+        x, y = corners[..., 0], corners[..., 1]
+        to_bounds = np.minimum.reduce([x.min(1) - xmin, xmax - x.max(1), y.min(1) - ymin, ymax - y.max(1)])
+        if self.tree is None:
+            return np.maximum(to_bounds, 0.0)
+        polys = shapely.polygons(corners)
+        _, dist = self.tree.query_nearest(polys, return_distance=True, all_matches=False)
+        return np.maximum(np.minimum(to_bounds, dist), 0.0)

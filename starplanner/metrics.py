@@ -1,0 +1,129 @@
+"""One metrics module: every planner's path is scored here, never by the planner itself.
+
+`evaluate(path, scene)` returns `Metrics`, including the single `valid` verdict: collision-free (swept body,
+see collision.py), curvature <= 1/R, heading continuous along the path (exact primitives are continuous
+within themselves; the junctions are checked), and start and goal reached within 1 cm and 0.5 degrees
+(scaled to the scene for very small scenes).
+
+Bench-MR's smoothness measures, defined on exact primitives rather than on sampled points:
+- normalised curvature: sum over pieces of |curvature| * length (= total absolute turning, radians);
+- AOL (angle over length): total absolute heading change divided by path length.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from starplanner.collision import CollisionChecker
+from starplanner.path import Path
+from starplanner.scene import Scene
+
+POSITION_TOLERANCE = 0.01  # m: start and goal reached within 1 cm
+HEADING_TOLERANCE = math.radians(0.5)
+CURVATURE_RTOL = 1e-6
+JUNCTION_HEADING_TOLERANCE = 1e-6  # rad: heading continuity between consecutive primitives
+
+
+@dataclass(frozen=True)
+class Metrics:
+    length: float
+    cusps: int
+    max_curvature: float
+    normalized_curvature: float
+    aol: float
+    min_clearance: float
+    mean_clearance: float
+    collision_free: bool
+    first_collision_s: float | None
+    first_collision_what: str | None
+    start_position_error: float
+    start_heading_error: float
+    goal_position_error: float
+    goal_heading_error: float
+    max_junction_gap: float
+    max_junction_heading_gap: float
+    valid: bool
+    problems: tuple[str, ...] = field(default_factory=tuple)
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["problems"] = list(self.problems)
+        return d
+
+
+def position_tolerance(scene: Scene) -> float:
+    """1 cm, but never more than a thousandth of the vehicle (scenes drawn in millimetres or smaller)."""
+    return min(POSITION_TOLERANCE, 1e-3 * min(scene.vehicle.length, scene.vehicle.width))
+
+
+def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
+             with_clearance: bool = True) -> Metrics:
+    """Score `path` in `scene` with the shared collision model."""
+    problems: list[str] = []
+    if not path:
+        return Metrics(0.0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, False, None, None, math.inf, math.pi, math.inf,
+                       math.pi, 0.0, 0.0, False, ("empty path",))
+    checker = CollisionChecker(scene)
+    length = path.length
+    max_k = path.max_curvature
+    turning = path.total_turning
+    kmax = scene.vehicle.max_curvature
+    if max_k > kmax * (1 + CURVATURE_RTOL):
+        problems.append(f"curvature {max_k:.6g} exceeds 1/R = {kmax:.6g}")
+    if not scene.vehicle.can_reverse and path.cusps + sum(p.direction < 0 for p in path.moving()):
+        problems.append("the vehicle cannot reverse but the path does")
+
+    junctions = path.junction_errors()
+    gap = max((g for _, g, _ in junctions), default=0.0)
+    hgap = max((h for _, _, h in junctions), default=0.0)
+    pos_tol = position_tolerance(scene)
+    if gap > pos_tol * 1e-2:
+        problems.append(f"path is not continuous: gap {gap:.3g} at a junction")
+    if hgap > JUNCTION_HEADING_TOLERANCE:
+        problems.append(f"heading jumps by {math.degrees(hgap):.4g} deg at a junction")
+
+    s_err = path.start.distance(scene.start)
+    s_herr = path.start.heading_error(scene.start)
+    g_err = path.end.distance(scene.goal)
+    g_herr = path.end.heading_error(scene.goal)
+    if s_err > pos_tol or s_herr > HEADING_TOLERANCE:
+        problems.append(f"does not start at the start (off by {s_err:.3g} m, {math.degrees(s_herr):.3g} deg)")
+    if g_err > pos_tol or g_herr > HEADING_TOLERANCE:
+        problems.append(f"does not reach the goal (off by {g_err:.3g} m, {math.degrees(g_herr):.3g} deg)")
+
+    hit = checker.first_collision(path)
+    if hit is not None:
+        problems.append(f"collides with {hit.what} at s = {hit.s:.3f} m")
+
+    step = clearance_step or max(1e-3 * scene.extent, 0.25 * min(scene.vehicle.length, scene.vehicle.width))
+    samples = path.sample(step) if with_clearance else np.zeros((0, 4))
+    clear = checker.clearances(samples[:, :3]) if len(samples) else np.full(1, np.nan)
+    return Metrics(
+        length=length,
+        cusps=path.cusps,
+        max_curvature=max_k,
+        normalized_curvature=turning,
+        aol=turning / length if length > 0 else 0.0,
+        min_clearance=float(clear.min()),
+        mean_clearance=float(clear.mean()),
+        collision_free=hit is None,
+        first_collision_s=None if hit is None else hit.s,
+        first_collision_what=None if hit is None else hit.what,
+        start_position_error=s_err,
+        start_heading_error=s_herr,
+        goal_position_error=g_err,
+        goal_heading_error=g_herr,
+        max_junction_gap=gap,
+        max_junction_heading_gap=hgap,
+        valid=not problems,
+        problems=tuple(problems),
+    )
+
+
+def validate(path: Path, scene: Scene) -> tuple[bool, tuple[str, ...]]:
+    """The shared `valid` verdict with its reasons."""
+    m = evaluate(path, scene, with_clearance=False)
+    return m.valid, m.problems

@@ -1,0 +1,239 @@
+"""Paths as sequences of exact primitives: straight lines and circular arcs.
+
+A primitive starts at a pose, runs for `length` (>= 0, distance travelled) with signed steering
+`curvature` (+ turns left when driving forward, 0 for a line) in `direction` +1 (forward) or -1 (reverse).
+Along it, with t in [0, length] and s = direction:
+
+    theta(t) = theta0 + s * curvature * t
+    x(t), y(t) move with velocity s * (cos theta, sin theta)
+
+so an arc's centre is at start + (1/curvature) * (-sin theta0, cos theta0), whichever the direction.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from starplanner.scene import Pose, wrap_angle
+
+_EPS_CURV = 1e-12
+
+
+@dataclass(frozen=True)
+class Primitive:
+    """One exact piece of a path: a line (curvature 0) or an arc."""
+
+    start: Pose
+    length: float
+    curvature: float = 0.0
+    direction: int = 1
+
+    def __post_init__(self) -> None:
+        if not (self.length >= 0 and math.isfinite(self.length)):
+            raise ValueError(f"primitive length must be finite and >= 0, got {self.length}")
+        if self.direction not in (1, -1):
+            raise ValueError(f"direction must be +1 or -1, got {self.direction}")
+        if not math.isfinite(self.curvature):
+            raise ValueError("curvature must be finite")
+
+    @property
+    def is_arc(self) -> bool:
+        return abs(self.curvature) > _EPS_CURV
+
+    @property
+    def heading_change(self) -> float:
+        """Signed change of heading over the primitive."""
+        return self.direction * self.curvature * self.length
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        if not self.is_arc:
+            raise ValueError("a line has no centre")
+        r = 1.0 / self.curvature
+        return (self.start.x - r * math.sin(self.start.theta), self.start.y + r * math.cos(self.start.theta))
+
+    def pose_at(self, t: np.ndarray | float) -> np.ndarray:
+        """Poses (x, y, theta) at distances t along the primitive; theta is not wrapped (continuous)."""
+        t = np.asarray(t, dtype=float)
+        x0, y0, th0 = self.start.x, self.start.y, self.start.theta
+        s = self.direction
+        if self.is_arc:
+            k = self.curvature
+            th = th0 + s * k * t
+            x = x0 + (np.sin(th) - math.sin(th0)) / k
+            y = y0 - (np.cos(th) - math.cos(th0)) / k
+        else:
+            th = np.full_like(t, th0)
+            x = x0 + s * t * math.cos(th0)
+            y = y0 + s * t * math.sin(th0)
+        return np.stack([x, y, th], axis=-1)
+
+    @property
+    def end(self) -> Pose:
+        x, y, th = self.pose_at(self.length)
+        return Pose(float(x), float(y), wrap_angle(float(th)))
+
+    def reversed(self) -> Primitive:
+        """The same trace driven backwards in time: from this end to this start."""
+        return Primitive(self.end, self.length, self.curvature, -self.direction)
+
+
+def line(start: Pose, length: float, direction: int = 1) -> Primitive:
+    return Primitive(start, float(length), 0.0, direction)
+
+
+def arc(start: Pose, length: float, curvature: float, direction: int = 1) -> Primitive:
+    return Primitive(start, float(length), float(curvature), direction)
+
+
+@dataclass(frozen=True)
+class Path:
+    """A sequence of primitives, each starting where the previous one ends."""
+
+    primitives: tuple[Primitive, ...]
+
+    def __init__(self, primitives: Iterable[Primitive]):
+        object.__setattr__(self, "primitives", tuple(p for p in primitives))
+
+    def __len__(self) -> int:
+        return len(self.primitives)
+
+    def __bool__(self) -> bool:
+        return bool(self.primitives)
+
+    def __add__(self, other: Path) -> Path:
+        return Path(self.primitives + other.primitives)
+
+    @property
+    def length(self) -> float:
+        return float(sum(p.length for p in self.primitives))
+
+    @property
+    def start(self) -> Pose:
+        return self.primitives[0].start
+
+    @property
+    def end(self) -> Pose:
+        return self.primitives[-1].end
+
+    def moving(self) -> list[Primitive]:
+        """The primitives that actually move (zero-length ones carry no direction)."""
+        return [p for p in self.primitives if p.length > 0]
+
+    @property
+    def cusps(self) -> int:
+        """Number of changes of driving direction."""
+        dirs = [p.direction for p in self.moving()]
+        return sum(1 for a, b in zip(dirs, dirs[1:], strict=False) if a != b)
+
+    @property
+    def max_curvature(self) -> float:
+        moving = self.moving()
+        return max((abs(p.curvature) for p in moving), default=0.0)
+
+    @property
+    def total_turning(self) -> float:
+        """Integral of |heading rate| over the path (radians)."""
+        return float(sum(abs(p.heading_change) for p in self.primitives))
+
+    def junction_errors(self) -> list[tuple[int, float, float]]:
+        """For each junction i (end of primitive i, start of i+1): (i, position gap, heading gap)."""
+        out = []
+        for i, (a, b) in enumerate(zip(self.primitives, self.primitives[1:], strict=False)):
+            e = a.end
+            out.append((i, e.distance(b.start), e.heading_error(b.start)))
+        return out
+
+    def sample(self, step: float) -> np.ndarray:
+        """Poses (x, y, theta, direction) at most `step` apart along the path, including every primitive's
+        start and end. At a cusp the pose appears twice, once with each direction, so it is never lost."""
+        if step <= 0:
+            raise ValueError("step must be > 0")
+        rows: list[np.ndarray] = []
+        last_dir = None
+        for p in self.primitives:
+            n = max(1, math.ceil(p.length / step))
+            t = np.linspace(0.0, p.length, n + 1)
+            if last_dir == p.direction:
+                t = t[1:]  # same pose as the previous primitive's end
+            poses = p.pose_at(t)
+            rows.append(np.column_stack([poses, np.full(len(t), p.direction)]))
+            last_dir = p.direction
+        if not rows:
+            return np.zeros((0, 4))
+        out = np.vstack(rows)
+        out[:, 2] = (out[:, 2] + math.pi) % (2 * math.pi) - math.pi
+        return out
+
+    def to_dict(self) -> list[dict]:
+        return [
+            {"x": p.start.x, "y": p.start.y, "theta": p.start.theta, "length": p.length,
+             "curvature": p.curvature, "direction": p.direction}
+            for p in self.primitives
+        ]
+
+    @classmethod
+    def from_dict(cls, rows: Sequence[dict]) -> Path:
+        return cls(
+            Primitive(Pose(r["x"], r["y"], r["theta"]), r["length"], r["curvature"], int(r["direction"]))
+            for r in rows
+        )
+
+    @classmethod
+    def from_poses(cls, poses: np.ndarray | Sequence[Sequence[float]]) -> Path:
+        """A path through a dense list of poses (x, y, theta[, direction]), as sampling planners return.
+
+        Between consecutive poses the piece is the arc (or line) that leaves the first pose tangentially and
+        passes through the second point, so positions are exact and the first heading of each piece is the
+        given one. Driving direction is taken from the fourth column if present, else inferred from motion
+        against heading. Where the given headings are not those of such arcs the path shows heading jumps at
+        the junctions, which the validator reports: a dense path is only as good as its samples.
+        """
+        a = np.asarray(poses, dtype=float)
+        if a.ndim != 2 or a.shape[1] not in (3, 4) or len(a) < 1:
+            raise ValueError("poses must be an (N, 3) or (N, 4) array")
+        prims = []
+        for i in range(len(a) - 1):
+            x0, y0, th0 = a[i, :3]
+            dx, dy = a[i + 1, 0] - x0, a[i + 1, 1] - y0
+            chord = math.hypot(dx, dy)
+            if chord == 0:
+                continue
+            if a.shape[1] == 4:
+                s = 1 if a[i + 1, 3] >= 0 else -1
+            else:
+                s = 1 if dx * math.cos(th0) + dy * math.sin(th0) >= 0 else -1
+            # Angle of the chord against the direction of motion s*heading.
+            mx, my = s * math.cos(th0), s * math.sin(th0)
+            lateral = mx * dy - my * dx
+            along = mx * dx + my * dy
+            half = math.atan2(lateral, along)  # half the change of the motion direction
+            if abs(half) < 1e-12:
+                prims.append(line(Pose(x0, y0, th0), chord, s))
+                continue
+            turn = 2.0 * half
+            length = chord * turn / (2.0 * math.sin(half))
+            # motion direction rotates by `turn`; heading rotates the same way: turn = s*k*length
+            prims.append(arc(Pose(x0, y0, th0), length, turn / (s * length), s))
+        if not prims:
+            x, y, th = a[0, :3]
+            prims.append(line(Pose(x, y, th), 0.0))
+        return cls(prims)
+
+
+def transform_for_goal(path: Path) -> Path:
+    """Turn a maneuver planned *from* the goal with reversed heading into the one that *ends* at the goal.
+
+    Time reversal flips each primitive's direction; flipping the heading by pi flips direction and curvature
+    back. Together: order reversed, same trace, same direction, opposite curvature, heading + pi.
+    Used for the goal, which the paper treats as the start problem run backwards (section 3.3).
+    """
+    out = []
+    for p in reversed(path.primitives):
+        e = p.end
+        out.append(Primitive(Pose(e.x, e.y, wrap_angle(e.theta + math.pi)), p.length, -p.curvature, p.direction))
+    return Path(out)

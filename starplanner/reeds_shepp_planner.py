@@ -1,0 +1,43 @@
+"""`reeds-shepp`: the exact obstacle-free Reeds-Shepp shortest path, accepted only when it is collision-free.
+
+It is the lower bound that comparisons quote, and the simplest planner that exercises the interface end to end.
+"""
+
+from __future__ import annotations
+
+from starplanner import reeds_shepp
+from starplanner.collision import CollisionChecker
+from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.scene import Scene
+
+
+def ompl_distance(scene: Scene) -> float:
+    """The same distance from OMPL's ReedsSheppStateSpace, kept in the artefacts as a cross-check."""
+    from ompl import base as ob
+
+    space = ob.ReedsSheppStateSpace(scene.vehicle.turning_radius)
+    a, b = space.allocState(), space.allocState()
+    for st, pose in ((a, scene.start), (b, scene.goal)):
+        st.setX(pose.x)
+        st.setY(pose.y)
+        st.setYaw(pose.theta)
+    # No freeState: the bindings own the states, and freeing them by hand double-frees at exit.
+    return float(space.distance(a, b))
+
+
+@register("reeds-shepp")
+class ReedsSheppPlanner(Planner):
+    name = "reeds-shepp"
+    description = "Exact obstacle-free Reeds-Shepp shortest path; solved only if it is collision-free"
+
+    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
+        if not scene.vehicle.can_reverse:
+            return failed("the vehicle cannot reverse; Reeds-Shepp paths need reversing")
+        word = reeds_shepp.shortest_word(scene.start, scene.goal, scene.vehicle.turning_radius)
+        path = word.to_path(scene.start, scene.vehicle.turning_radius)
+        artefacts = {"word": word.types, "segment_lengths": word.lengths, "ompl_distance": ompl_distance(scene)}
+        hit = CollisionChecker(scene).first_collision(path)
+        if hit is not None:
+            return failed(f"the Reeds-Shepp path collides with {hit.what} at s = {hit.s:.3f} m",
+                          path=path, artefacts=artefacts)
+        return solved(path, artefacts=artefacts)
