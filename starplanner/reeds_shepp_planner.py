@@ -38,6 +38,7 @@ class ReedsSheppPlanner(Planner):
         artefacts = {"word": word.types, "segment_lengths": word.lengths, "ompl_distance": ompl_distance(scene)}
         hit = CollisionChecker(scene).first_collision(path)
         if hit is not None:
+            artefacts["rejected_path"] = path
             return failed(f"the Reeds-Shepp path collides with {hit.what} at s = {hit.s:.3f} m",
-                          path=path, artefacts=artefacts)
+                          artefacts=artefacts)
         return solved(path, artefacts=artefacts)

@@ -16,7 +16,6 @@ from typing import Any
 import numpy as np
 import shapely
 from shapely.geometry import Polygon
-from shapely.geometry.polygon import orient
 
 
 class SceneError(ValueError):
@@ -111,14 +110,20 @@ def make_polygon(vertices: Any, where: str = "polygon") -> Polygon:
         raise SceneError(f"{where}: a polygon needs at least 3 vertices, got {len(coords)}")
     poly = Polygon(coords)
     scale = max(1.0, max(abs(c) for xy in coords for c in xy))
-    if poly.area <= 1e-12 * scale * scale:
+    if poly.convex_hull.area <= 1e-12 * scale * scale:
         raise SceneError(f"{where}: polygon has zero area")
     if not poly.is_valid:
         reason = shapely.is_valid_reason(poly)
-        if "Self-intersection" in reason or "Ring Self-intersection" in reason:
+        if "Self-intersection" in reason:
             raise SceneError(f"{where}: self-intersecting polygon ({reason})")
         raise SceneError(f"{where}: invalid polygon ({reason})")
-    return orient(poly, sign=1.0)
+    if poly.area <= 1e-12 * scale * scale:
+        raise SceneError(f"{where}: polygon has zero area")
+    if not poly.exterior.is_ccw:
+        # counter-clockwise, keeping the first vertex where the file put it (vertex numbering, fig. A1)
+        coords = [coords[0]] + coords[:0:-1]
+        poly = Polygon(coords)
+    return poly
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,31 @@
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from starplanner.scene import Pose, Scene, Vehicle, scene_from_dict
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = {
+    "name": "example",
+    "bounds": [0, 0, 25, 20],
+    "obstacles": [[[5, 5], [9, 5], [9, 9], [5, 9]], [[14, 2], [18, 3], [16, 8]]],
+    "vehicle": {"length": 1.0, "width": 0.6, "turning_radius": 1.0},
+    "start": [1, 1, 0],
+    "goal": [23, 18, 0],
+}
+
+
+@pytest.fixture
+def example_dict():
+    return json.loads(json.dumps(EXAMPLE))
+
+
+@pytest.fixture
+def example_scene():
+    return scene_from_dict(json.loads(json.dumps(EXAMPLE)))
+
+
+def empty_scene(start=(2, 2, 0), goal=(10, 6, math.pi / 2), bounds=(0, 0, 20, 20), R=1.0, obstacles=()):
+    return Scene("empty", bounds, tuple(obstacles), Vehicle(1.0, 0.6, R), Pose(*start), Pose(*goal))

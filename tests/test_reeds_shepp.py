@@ -1,0 +1,67 @@
+import math
+
+import numpy as np
+import pytest
+import shapely
+from conftest import empty_scene
+
+from starplanner import get_planner, planners
+from starplanner.reeds_shepp import shortest_path, words
+from starplanner.reeds_shepp_planner import ompl_distance
+from starplanner.scene import Pose
+
+
+def _ompl(a, b, R):
+    from ompl import base as ob
+
+    sp = ob.ReedsSheppStateSpace(R)
+    s1, s2 = sp.allocState(), sp.allocState()
+    for st, p in ((s1, a), (s2, b)):
+        st.setX(p.x)
+        st.setY(p.y)
+        st.setYaw(p.theta)
+    return sp.distance(s1, s2)
+
+
+def test_lengths_equal_ompl_on_random_queries():
+    rng = np.random.default_rng(3)
+    for _ in range(400):
+        R = rng.uniform(0.3, 3)
+        a = Pose(*rng.uniform(-4, 4, 2), rng.uniform(-math.pi, math.pi))
+        b = Pose(*rng.uniform(-4, 4, 2), rng.uniform(-math.pi, math.pi))
+        p = shortest_path(a, b, R)
+        assert p.length == pytest.approx(_ompl(a, b, R), rel=1e-9, abs=1e-9)
+        assert p.end.distance(b) < 1e-7 and p.end.heading_error(b) < 1e-7
+        assert p.max_curvature <= 1 / R + 1e-12
+
+
+def test_hand_cases():
+    # straight ahead; straight behind; a half circle to the left
+    assert shortest_path(Pose(0, 0, 0), Pose(3, 0, 0), 1).length == pytest.approx(3)
+    back = shortest_path(Pose(0, 0, 0), Pose(-2, 0, 0), 1)
+    assert back.length == pytest.approx(2) and back.primitives[0].direction == -1
+    assert shortest_path(Pose(0, 0, 0), Pose(0, 2, math.pi), 1).length == pytest.approx(math.pi)
+
+
+def test_every_word_reaches_the_goal():
+    a, b = Pose(0, 0, 0), Pose(0.3, 0.2, 2.5)
+    ws = words(a, b, 1.0)
+    assert len(ws) >= 2
+    for w in ws:
+        assert w.to_path(a, 1.0).end.distance(b) < 1e-7
+
+
+def test_planner_solves_an_empty_scene_with_ompls_length():
+    assert "reeds-shepp" in planners()
+    s = empty_scene(start=(3, 3, 0.4), goal=(12, 9, -2.0))
+    r = get_planner("reeds-shepp").plan(s)
+    assert r.solved and r.planning_time > 0
+    assert r.path.length == pytest.approx(ompl_distance(s), rel=1e-9)
+
+
+def test_planner_fails_cleanly_when_blocked():
+    s = empty_scene(start=(3, 10, 0), goal=(15, 10, 0), obstacles=[shapely.box(8, 5, 10, 15)])
+    r = get_planner("reeds-shepp").plan(s)
+    assert r.status == "failed" and r.path is None
+    assert "collides with obstacle 0" in r.reason
+    assert r.artefacts["rejected_path"].length == pytest.approx(12.0)
