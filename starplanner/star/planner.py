@@ -1,1 +1,447 @@
-"""Placeholder until the star pipeline lands."""
+"""The paper's planner, section 3, as one pipeline: offset -> visibility -> PA -> PS -> headings -> PC.
+
+Read `plan_pipeline` top to bottom: it is the paper's sequence, and every stage's output is kept in
+`StarArtefacts` so figures and tests can show it.
+
+Where the paper is silent and something must still be sound:
+- PS that does not fit (fillets overlapping on a short segment, or an arc clipping another obstacle): the
+  next shortest PA is tried (Yen's k shortest paths), up to `k_paths`.
+- Joining the headings: each end is a turning circle (an R-geodesic, left or right) or the point itself
+  (aligned, or the Star maneuver there). All combinations are built; geodesics are preferred to Star
+  maneuvers (the paper's order), then the shortest that is clear wins.
+- No maneuver fits at the start or goal (d_min too small, or the point inside an offset polygon): the
+  paper's centring move, a straight run along the current heading, then the pipeline again from there.
+- Clearance: the planner holds every piece to the paper's model, the tracking point at least d from every
+  obstacle and inside the workspace shrunk by d (which keeps the rectangle inside the disk of radius d), and
+  the result is then checked by the shared validator before it is returned.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+
+from starplanner.collision import CollisionChecker
+from starplanner.path import Path, Primitive, line, transform_for_goal
+from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.scene import Pose, Scene, wrap_angle
+from starplanner.star.fillet import FilletError, Smoothed, fillet_corner, heading, signed_turn, smooth
+from starplanner.star.offset import OffsetEnvironment, offset_environment
+from starplanner.star.orientation import (
+    StarParameters,
+    arc_to,
+    d_min_at,
+    star_maneuver,
+    star_parameters,
+    tangent,
+    turning_centre,
+)
+from starplanner.star.shortest import ShortestPath, dijkstra, k_shortest, taha
+from starplanner.star.visibility import CornerGraph, VisibilityGraph, connect, corner_graph
+
+
+@dataclass(frozen=True)
+class EndManeuver:
+    """How one end meets its heading: `aligned`, `geodesic-left`, `geodesic-right` or `star`."""
+
+    kind: str
+    path: Path
+    star: StarParameters | None = None
+    centring: float = 0.0  # length of the centring move made first (signed: + forward)
+
+
+@dataclass
+class StarArtefacts:
+    env: OffsetEnvironment | None = None
+    graph: VisibilityGraph | None = None
+    pa: ShortestPath | None = None
+    pa_points: np.ndarray | None = None
+    ps: Smoothed | None = None
+    pc: Path | None = None
+    start: EndManeuver | None = None
+    goal: EndManeuver | None = None
+    pa_tried: int = 0
+    notes: list[str] = field(default_factory=list)
+    timings: dict[str, float] = field(default_factory=dict)
+
+
+class _Reject(Exception):
+    pass
+
+
+# -- clearance under the paper's model ----------------------------------------------------------------
+
+
+class DiskClearance:
+    """Tracking point at least d from every obstacle and inside the bounds shrunk by d."""
+
+    def __init__(self, scene: Scene, d: float):
+        self.d = d
+        self.union = shapely.union_all(list(scene.obstacles)) if scene.obstacles else None
+        if self.union is not None:
+            shapely.prepare(self.union)
+        xmin, ymin, xmax, ymax = scene.bounds
+        self.box = (xmin + d, ymin + d, xmax - d, ymax - d)
+        self.tol = 1e-9 * max(scene.extent, 1.0)
+        self.sag = 1e-4 * scene.vehicle.turning_radius
+
+    def _points(self, prim: Primitive) -> np.ndarray:
+        if not prim.is_arc:
+            return prim.pose_at(np.array([0.0, prim.length]))[:, :2]
+        # chord sagitta r (1 - cos(dphi / 2)) <= sag
+        r = 1.0 / abs(prim.curvature)
+        dphi = 2.0 * math.acos(max(-1.0, 1.0 - self.sag / r))
+        n = max(2, math.ceil(abs(prim.heading_change) / dphi) + 1)
+        return prim.pose_at(np.linspace(0.0, prim.length, n))[:, :2]
+
+    def first_violation(self, prims) -> int | None:
+        pts = [self._points(p) for p in prims if p.length > 0]
+        if not pts:
+            return None
+        idx = [i for i, p in enumerate(prims) if p.length > 0]
+        x0, y0, x1, y1 = self.box
+        t = self.tol
+        for k, xy in zip(idx, pts, strict=True):
+            if (xy[:, 0] < x0 - t).any() or (xy[:, 0] > x1 + t).any() or (xy[:, 1] < y0 - t).any() \
+                    or (xy[:, 1] > y1 + t).any():
+                return k
+        if self.union is None:
+            return None
+        lines = shapely.linestrings(pts) if len({len(p) for p in pts}) == 1 else \
+            np.array([shapely.LineString(p) for p in pts], dtype=object)
+        dist = shapely.distance(lines, self.union)
+        margin = self.d - self.tol - self.sag
+        bad = np.flatnonzero(dist < margin)
+        return idx[int(bad[0])] if len(bad) else None
+
+
+# -- joining the ends ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Anchor:
+    kind: str  # "point" or "circle"
+    centre: np.ndarray
+    radius: float
+    sense: int
+
+
+def _anchors(pose: Pose, R: float) -> list[tuple[str, _Anchor]]:
+    p = np.array([pose.x, pose.y])
+    return [
+        ("point", _Anchor("point", p, 0.0, 1)),
+        ("geodesic-left", _Anchor("circle", turning_centre(pose, 1, R), R, 1)),
+        ("geodesic-right", _Anchor("circle", turning_centre(pose, -1, R), R, -1)),
+    ]
+
+
+class _Assembler:
+    """Builds PC from the PS vertices for one choice of start and goal anchors."""
+
+    def __init__(self, scene: Scene, env: OffsetEnvironment, rule: str, max_arcs: int):
+        self.scene, self.env, self.rule, self.max_arcs = scene, env, rule, max_arcs
+        self.R = scene.vehicle.turning_radius
+
+    def _star_or_aligned(self, pose: Pose, line_heading: float, at_goal: bool):
+        """Maneuver at a point end so that the vehicle leaves (or, at the goal, arrives) along the line."""
+        if at_goal:
+            theta_i, theta_path = wrap_angle(pose.theta + math.pi), wrap_angle(line_heading + math.pi)
+        else:
+            theta_i, theta_path = pose.theta, line_heading
+        if abs(wrap_angle(theta_path - theta_i)) < 1e-9:
+            return EndManeuver("aligned", Path([line(pose, 0.0)])), 0.0
+        if not self.scene.vehicle.can_reverse:
+            raise _Reject("the Star maneuver needs reversing and the vehicle cannot reverse")
+        P = (pose.x, pose.y)
+        params = star_parameters(theta_i, theta_path, d_min_at(P, self.env), self.R, self.rule)
+        if not math.isfinite(params.arcs) or params.arcs > self.max_arcs:
+            raise _Reject(f"no room for a Star maneuver at ({pose.x:.3g}, {pose.y:.3g}): d_min = "
+                          f"{params.d_min:.3g} m would need {params.arcs} arcs")
+        path = star_maneuver(P, params)
+        if at_goal:
+            path = transform_for_goal(path)
+        return EndManeuver("star", path, params), params.r_min
+
+    def build(self, pts: list[np.ndarray], start_choice, goal_choice) -> tuple[Path, EndManeuver, EndManeuver]:
+        R = self.R
+        s_name, sa = start_choice
+        g_name, ga = goal_choice
+        anchors = [sa] + [_Anchor("point", p, 0.0, 1) for p in pts[1:-1]] + [ga]
+        lines = []
+        for a, b in zip(anchors, anchors[1:], strict=False):
+            tl = tangent(a.centre, a.radius, a.sense, b.centre, b.radius, b.sense)
+            if tl is None:
+                raise _Reject("no tangent line between consecutive anchors")
+            lines.append(tl)
+        start, goal = self.scene.start, self.scene.goal
+        # start end
+        if sa.kind == "circle":
+            sm = EndManeuver(s_name, Path([arc_to(start, sa.sense, R, lines[0][0])]))
+            res_s = 0.0
+        else:
+            sm, res_s = self._star_or_aligned(start, heading(lines[0][2]), at_goal=False)
+        # goal end
+        if ga.kind == "circle":
+            T2, u = lines[-1][1], lines[-1][2]
+            gm = EndManeuver(g_name, Path([arc_to(Pose(float(T2[0]), float(T2[1]), heading(u)), ga.sense, R,
+                                                  np.array([goal.x, goal.y]))]))
+            res_g = 0.0
+        else:
+            gm, res_g = self._star_or_aligned(goal, heading(lines[-1][2]), at_goal=True)
+        # corners at the PS vertices, recomputed for the lines actually used
+        corners = []
+        for k in range(1, len(anchors) - 1):
+            u_in, u_out = lines[k - 1][2], lines[k][2]
+            if abs(signed_turn(u_in, u_out)) > math.pi - 1e-9:
+                raise _Reject("the path reverses at a vertex")
+            corners.append(fillet_corner(anchors[k].centre, u_in, u_out, R))
+        prims: list[Primitive] = list(sm.path.primitives)
+        for k, (T1, T2, u, L) in enumerate(lines):
+            lead = res_s if k == 0 else corners[k - 1].tangent_length
+            tail = res_g if k == len(lines) - 1 else corners[k].tangent_length
+            run = L - lead - tail
+            if run < -1e-9 * max(1.0, L):
+                raise _Reject(f"maneuvers and fillets do not fit on line {k} ({lead + tail:.3g} m on {L:.3g} m)")
+            p0 = T1 + lead * u
+            prims.append(line(Pose(float(p0[0]), float(p0[1]), heading(u)), max(run, 0.0)))
+            if k < len(corners) and corners[k].arc.length > 0:
+                prims.append(corners[k].arc)
+        prims += list(gm.path.primitives)
+        return Path([p for p in prims if p.length > 0] or prims[:1]), sm, gm
+
+
+# -- the pipeline -------------------------------------------------------------------------------------
+
+
+def _shortest_paths(graph: VisibilityGraph, search: str, k: int) -> list[ShortestPath]:
+    adj = graph.adjacency()
+    if search == "taha":
+        first = taha(graph.matrix())
+        rest = [p for p in k_shortest(adj, graph.start, graph.goal, k) if p.nodes != first.nodes]
+        return ([first] if first.found else []) + rest[: k - 1]
+    if search == "dijkstra":
+        if k <= 1:
+            p = dijkstra(adj, graph.start, graph.goal)
+            return [p] if p.found else []
+        return k_shortest(adj, graph.start, graph.goal, k)
+    raise ValueError(f"unknown search {search!r} (dijkstra or taha)")
+
+
+def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8,
+                  max_arcs: int = 16, centring: bool = True, reduced: bool = True,
+                  deadline: float | None = None) -> tuple[Path | None, StarArtefacts, str | None]:
+    """Section 3 end to end. Returns (PC or None, artefacts, reason when no path)."""
+    art = StarArtefacts()
+    t = time.perf_counter()
+    env = offset_environment(scene)  # stage 1, eqs. 1-5
+    art.env = env
+    art.timings["offset"] = time.perf_counter() - t
+    t = time.perf_counter()
+    cg = corner_graph(env, reduced)  # stage 2 (corners; terminals joined per query)
+    art.timings["graph"] = time.perf_counter() - t
+    clearance = DiskClearance(scene, env.d)
+    checker = CollisionChecker(scene)
+    assembler = _Assembler(scene, env, rule, max_arcs)
+
+    path, reason = _plan_from(scene, scene.start, scene.goal, cg, env, clearance, checker, assembler,
+                              search, k_paths, art, record=True, deadline=deadline)
+    if path is not None or not centring:
+        return path, art, reason
+
+    # The paper's last resort: a straight move along the current heading to where there is more room.
+    t = time.perf_counter()
+    best = None
+    for moves in _centring_moves(scene, checker, env):
+        if deadline is not None and time.perf_counter() > deadline:
+            break
+        (s_pre, s_pose), (g_post, g_pose) = moves
+        sub = StarArtefacts()
+        p, _ = _plan_from(scene, s_pose, g_pose, cg, env, clearance, checker, assembler, search, k_paths, sub,
+                          record=True, deadline=deadline, pre=s_pre, post=g_post)
+        if p is not None and (best is None or p.length < best[0].length):
+            best = (p, sub, s_pre, g_post)
+    art.timings["centring"] = time.perf_counter() - t
+    if best is None:
+        return None, art, reason
+    p, sub, s_pre, g_post = best
+    sub.timings = {**art.timings, **sub.timings}
+    sub.env = env
+    sub.notes.append("centring move made before the maneuver")
+    for end, mv in (("start", s_pre), ("goal", g_post)):
+        if mv is not None:
+            m = getattr(sub, end)
+            setattr(sub, end, EndManeuver(m.kind, m.path, m.star, mv.length * mv.direction))
+    return p, sub, None
+
+
+def _centring_moves(scene: Scene, checker: CollisionChecker, env: OffsetEnvironment):
+    """Candidate straight moves at the start and/or goal along the current heading, nearest first."""
+    R = scene.vehicle.turning_radius
+    dists = [0.5 * R * i for i in range(1, 9)]
+
+    def moves(pose: Pose, at_goal: bool):
+        out = [(None, pose)]
+        for dist in dists:
+            for s in (1, -1):
+                if s < 0 and not scene.vehicle.can_reverse:
+                    continue
+                if at_goal:
+                    # arrive at the goal by the straight move: it starts `dist` before the goal
+                    x = pose.x - s * dist * math.cos(pose.theta)
+                    y = pose.y - s * dist * math.sin(pose.theta)
+                    mv = line(Pose(x, y, pose.theta), dist, s)
+                    new = Pose(x, y, pose.theta)
+                else:
+                    mv = line(pose, dist, s)
+                    new = mv.end
+                if not checker.pose_valid(new) or not checker.path_free(Path([mv])):
+                    continue
+                if d_min_at((new.x, new.y), env) <= 0:
+                    continue
+                out.append((mv, new))
+        return out
+
+    starts = moves(scene.start, False)
+    goals = moves(scene.goal, True)
+    combos = [(a, b) for a in starts for b in goals if a[0] is not None or b[0] is not None]
+    combos.sort(key=lambda c: (c[0][0].length if c[0][0] else 0) + (c[1][0].length if c[1][0] else 0))
+    return combos[:40]
+
+
+def _plan_from(scene, start: Pose, goal: Pose, cg: CornerGraph, env, clearance, checker, assembler,
+               search, k_paths, art: StarArtefacts, record: bool, deadline, pre=None, post=None):
+    t = time.perf_counter()
+    graph = connect(cg, (start.x, start.y), (goal.x, goal.y))
+    art.graph = graph
+    art.timings["graph"] = art.timings.get("graph", 0.0) + time.perf_counter() - t
+    t = time.perf_counter()
+    candidates = _shortest_paths(graph, search, k_paths)  # stage 3: PA
+    art.timings["search"] = time.perf_counter() - t
+    if not candidates:
+        why = "no collision-free straight-line path between start and goal among the offset polygons"
+        for label, p in (("start", start), ("goal", goal)):
+            if d_min_at((p.x, p.y), env) <= 0:
+                why = f"the {label} lies inside an offset polygon (closer than z to an obstacle)"
+        return None, why
+    sub_scene = scene if (pre is None and post is None) else _moved(scene, start, goal)
+    asm = assembler if sub_scene is scene else _Assembler(sub_scene, env, assembler.rule, assembler.max_arcs)
+    reason = None
+    t_fillet = t_orient = 0.0
+    for n, pa in enumerate(candidates):
+        if deadline is not None and time.perf_counter() > deadline:
+            reason = "time limit reached"
+            break
+        art.pa_tried = n + 1
+        pts = graph.nodes[list(pa.nodes)]
+        t0 = time.perf_counter()
+        try:
+            ps = smooth(pts, scene.vehicle.turning_radius)  # stage 4: PS
+        except FilletError as exc:
+            reason = f"PS: {exc}"
+            t_fillet += time.perf_counter() - t0
+            continue
+        if clearance.first_violation(ps.primitives) is not None:
+            reason = "PS: a fillet arc comes closer than d to an obstacle"
+            t_fillet += time.perf_counter() - t0
+            continue
+        t_fillet += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        pc, sm, gm, why = _join_headings(sub_scene, asm, ps, clearance, checker, pre, post)  # stage 5
+        t_orient += time.perf_counter() - t0
+        if pc is None:
+            reason = why
+            continue
+        if record:
+            art.pa, art.pa_points, art.ps, art.pc, art.start, art.goal = pa, pts, ps, pc, sm, gm
+        art.timings["fillet"] = t_fillet
+        art.timings["orientation"] = t_orient
+        return pc, None
+    art.timings["fillet"] = t_fillet
+    art.timings["orientation"] = t_orient
+    return None, reason
+
+
+def _moved(scene: Scene, start: Pose, goal: Pose) -> Scene:
+    """The same scene with the maneuver points moved (validation of the new poses was done by the caller)."""
+    s = object.__new__(Scene)
+    for f in ("name", "bounds", "obstacles", "vehicle", "note"):
+        object.__setattr__(s, f, getattr(scene, f))
+    object.__setattr__(s, "start", start)
+    object.__setattr__(s, "goal", goal)
+    object.__setattr__(s, "_cache", {})
+    return s
+
+
+def _join_headings(scene, asm: _Assembler, ps: Smoothed, clearance: DiskClearance, checker: CollisionChecker,
+                   pre, post):
+    """Stage 5 and 6: try every start x goal anchor, geodesics before Star, shortest first; PC or a reason."""
+    pts = [np.asarray(p) for p in ps.points]
+    R = scene.vehicle.turning_radius
+    built = []
+    reason = None
+    for sc in _anchors(scene.start, R):
+        for gc in _anchors(scene.goal, R):
+            try:
+                pc, sm, gm = asm.build(pts, sc, gc)
+            except _Reject as exc:
+                reason = str(exc)
+                continue
+            stars = (sm.kind == "star") + (gm.kind == "star")
+            built.append((stars, pc.length, pc, sm, gm))
+    built.sort(key=lambda b: (b[0], b[1]))
+    for _, _, pc, sm, gm in built:
+        full = Path(([pre] if pre is not None else []) + list(pc.primitives) + ([post] if post is not None else []))
+        if clearance.first_violation(pc.primitives) is not None:
+            reason = f"the {sm.kind} / {gm.kind} connection comes closer than d to an obstacle"
+            continue
+        if not checker.path_free(full):
+            reason = f"the {sm.kind} / {gm.kind} connection collides"
+            continue
+        return full, sm, gm, None
+    return None, None, None, reason or "no way to meet the start and goal headings"
+
+
+@register("star")
+class StarPlanner(Planner):
+    """The paper's planner (section 3) with the provably optimal search and the minimal Star rule."""
+
+    name = "star"
+    description = "Paper's planner: offset, visibility PA (Dijkstra), fillets, R-geodesics / minimal Star rule"
+
+    def __init__(self, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8, max_arcs: int = 16,
+                 centring: bool = True, reduced: bool = True):
+        if rule not in ("minimal", "paper"):
+            raise ValueError(f"rule must be 'minimal' or 'paper', got {rule!r}")
+        if search not in ("dijkstra", "taha"):
+            raise ValueError(f"search must be 'dijkstra' or 'taha', got {search!r}")
+        self.rule, self.search, self.k_paths, self.max_arcs = rule, search, int(k_paths), int(max_arcs)
+        self.centring, self.reduced = bool(centring), bool(reduced)
+
+    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
+        deadline = time.perf_counter() + time_limit if time_limit else None
+        path, art, reason = plan_pipeline(scene, rule=self.rule, search=self.search, k_paths=self.k_paths,
+                                          max_arcs=self.max_arcs, centring=self.centring, reduced=self.reduced,
+                                          deadline=deadline)
+        artefacts = {"star": art}
+        stats = {"pa_tried": art.pa_tried, **{f"time_{k}": v for k, v in art.timings.items()}}
+        if path is None:
+            if deadline is not None and time.perf_counter() > deadline:
+                return PlanResult("timeout", reason=reason or "time limit reached", artefacts=artefacts,
+                                  stats=stats)
+            return failed(reason or "no path", artefacts=artefacts, stats=stats)
+        return solved(path, artefacts=artefacts, stats=stats)
+
+
+@register("star-paper")
+class StarPaperPlanner(StarPlanner):
+    """The paper as printed: Taha's label-correcting search and the 2^n-arc Star rule."""
+
+    name = "star-paper"
+    description = "Paper's planner as printed: Taha's algorithm (appendix I) and the 2^n-arc Star rule (eqs. 7-8)"
+
+    def __init__(self, rule: str = "paper", search: str = "taha", **kw):
+        super().__init__(rule=rule, search=search, **kw)

@@ -1,0 +1,141 @@
+"""Stage 3 (appendix I (b)): the preliminary shortest path PA through the visibility graph.
+
+`taha` is the paper's label-correcting algorithm exactly as printed: labels [u_i, j] (eqs. A5-A6), a forward
+pass u_i = min_{j<i} (u_j + d_ij) over nodes in index order (eq. A3), and, whenever u_i < u_{i-1}, a backward
+correction u_h = min(u_h, min_{i>=l>h} (u_l + d_hl)) for h = i-1, i-2, ... (eq. A4) that stops at the first
+label that does not change. That early stop is a heuristic: the tests keep graphs on which it returns a
+longer path than the optimum. `early_stop=False` runs the backward pass to node 2 every time; it is still
+one sweep, so it too can miss, and `repeat=True` iterates the whole recursion to a fixed point (Bellman-Ford
+style), which is exact.
+
+`dijkstra` is the provably optimal search the planner uses by default; `k_shortest` (Yen) gives the next
+shortest PAs when a PA cannot be smoothed.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ShortestPath:
+    nodes: tuple[int, ...]  # node indices from source to target ((): unreachable)
+    length: float
+    labels: tuple[tuple[float, int], ...] = ()  # Taha's [u_i, predecessor] (0-based; -1 for the source)
+
+    @property
+    def found(self) -> bool:
+        return bool(self.nodes)
+
+
+def _trace(pred: list[int], target: int, source: int) -> tuple[int, ...]:
+    out = [target]
+    seen = {target}
+    while out[-1] != source:
+        p = pred[out[-1]]
+        if p < 0 or p in seen:
+            return ()
+        out.append(p)
+        seen.add(p)
+    return tuple(reversed(out))
+
+
+def taha(M: np.ndarray, early_stop: bool = True, repeat: bool = False) -> ShortestPath:
+    """Appendix I's algorithm on the distance matrix M (eq. A2); node 0 is the start, node K-1 the target."""
+    M = np.asarray(M, dtype=float)
+    K = len(M)
+    u = np.full(K, math.inf)
+    pred = [-1] * K
+    u[0] = 0.0
+
+    def sweep() -> bool:
+        changed = False
+        for i in range(1, K):
+            cand = u[:i] + M[i, :i]  # eq. A3
+            j = int(np.argmin(cand))
+            if cand[j] < u[i]:
+                u[i], pred[i] = cand[j], j
+                changed = True
+            if i >= 2 and u[i] < u[i - 1]:  # the paper's trigger for the backward correction
+                for h in range(i - 1, 0, -1):  # eq. A4, h = i-1, ..., 2 in the paper's 1-based numbering
+                    ls = np.arange(h + 1, i + 1)
+                    c = u[ls] + M[h, ls]
+                    k = int(np.argmin(c))
+                    if c[k] < u[h]:
+                        u[h], pred[h] = c[k], int(ls[k])
+                        changed = True
+                    elif early_stop:
+                        break  # "when arriving at a point that doesn't change ... the inverse loop is finished"
+        return changed
+
+    sweep()
+    if repeat:
+        for _ in range(K * K):
+            if not sweep():
+                break
+    nodes = _trace(pred, K - 1, 0) if math.isfinite(u[K - 1]) else ()
+    return ShortestPath(nodes, float(u[K - 1]), tuple((float(a), b) for a, b in zip(u, pred, strict=True)))
+
+
+def dijkstra(adj: list[list[tuple[int, float]]], source: int, target: int,
+             banned_nodes: frozenset[int] = frozenset(), banned_edges: frozenset[tuple[int, int]] = frozenset()
+             ) -> ShortestPath:
+    """Dijkstra's algorithm on an adjacency list; banned nodes/edges support Yen's k-shortest paths."""
+    dist = [math.inf] * len(adj)
+    pred = [-1] * len(adj)
+    dist[source] = 0.0
+    heap = [(0.0, source)]
+    while heap:
+        d, v = heapq.heappop(heap)
+        if d > dist[v]:
+            continue
+        if v == target:
+            break
+        for w, c in adj[v]:
+            if w in banned_nodes or (v, w) in banned_edges:
+                continue
+            nd = d + c
+            if nd < dist[w]:
+                dist[w], pred[w] = nd, v
+                heapq.heappush(heap, (nd, w))
+    if not math.isfinite(dist[target]):
+        return ShortestPath((), math.inf)
+    return ShortestPath(_trace(pred, target, source), dist[target])
+
+
+def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: int) -> list[ShortestPath]:
+    """Yen's algorithm: up to k loopless paths in order of length."""
+    first = dijkstra(adj, source, target)
+    if not first.found:
+        return []
+    weight = {(v, w): c for v in range(len(adj)) for w, c in adj[v]}
+    found = [first]
+    candidates: list[tuple[float, tuple[int, ...]]] = []
+    seen = {first.nodes}
+    while len(found) < k:
+        last = found[-1].nodes
+        for i in range(len(last) - 1):
+            spur, root = last[i], last[: i + 1]
+            banned_edges = set()
+            for p in found:
+                if p.nodes[: i + 1] == root and len(p.nodes) > i + 1:
+                    banned_edges.add((p.nodes[i], p.nodes[i + 1]))
+                    banned_edges.add((p.nodes[i + 1], p.nodes[i]))
+            sp = dijkstra(adj, spur, target, frozenset(root[:-1]), frozenset(banned_edges))
+            if not sp.found:
+                continue
+            nodes = root[:-1] + sp.nodes
+            if nodes in seen:
+                continue
+            seen.add(nodes)
+            length = sum(weight[(a, b)] for a, b in zip(nodes, nodes[1:], strict=False))
+            heapq.heappush(candidates, (length, nodes))
+        if not candidates:
+            break
+        length, nodes = heapq.heappop(candidates)
+        found.append(ShortestPath(nodes, length))
+    return found

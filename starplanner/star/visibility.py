@@ -1,0 +1,163 @@
+"""Stage 2 (section 3.2, appendix I (a)): the visibility graph among the offset polygons.
+
+Nodes are the corners of the free region (the shrunk workspace minus the merged offset polygons), plus the
+start and the goal. Two nodes are joined when the closed segment between them lies in the closed free
+region: touching a vertex or running along an edge is allowed, crossing an interior is not. Blocked pairs
+have the paper's "very high unreal distance": infinity in `matrix()` (eq. A2).
+
+The *reduced* graph keeps only what a shortest path can use: corners where the free region is non-convex
+(obstacle corners sticking into it), and between two such corners only bitangent segments (the line
+leaves both corners without entering their polygon). It gives the same shortest paths with far fewer
+edges; the tests check that against the full graph.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from starplanner.star.offset import OffsetEnvironment
+
+
+@dataclass(frozen=True)
+class Corners:
+    """Corners of the free region: coordinates, ring neighbours, and whether a path can bend there."""
+
+    xy: np.ndarray  # (n, 2)
+    prev: np.ndarray  # (n, 2) previous vertex on the same ring
+    next: np.ndarray  # (n, 2)
+    bendable: np.ndarray  # (n,) bool: reflex for the free region = convex corner of an obstacle
+
+
+def free_corners(free) -> Corners:
+    xs, ps, ns, bs = [], [], [], []
+    for poly in getattr(free, "geoms", [free]):
+        if poly.is_empty:
+            continue
+        poly = shapely.geometry.polygon.orient(poly, 1.0)  # exterior CCW, holes CW: free side on the left
+        for ring in [poly.exterior, *poly.interiors]:
+            xy = np.asarray(ring.coords)[:-1]
+            if len(xy) < 3:
+                continue
+            prev = np.roll(xy, 1, axis=0)
+            nxt = np.roll(xy, -1, axis=0)
+            e1 = xy - prev
+            e2 = nxt - xy
+            cross = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+            xs.append(xy)
+            ps.append(prev)
+            ns.append(nxt)
+            bs.append(cross < 0)  # a right turn with the free side on the left: the free region is reflex
+    if not xs:
+        z = np.zeros((0, 2))
+        return Corners(z, z, z, np.zeros(0, bool))
+    return Corners(np.vstack(xs), np.vstack(ps), np.vstack(ns), np.concatenate(bs))
+
+
+def _tangent_at(u: np.ndarray, prev: np.ndarray, nxt: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Whether the line u->v leaves corner u without entering its polygon locally (both ring neighbours on
+    one side of the line, or on it)."""
+    d = v - u
+    c1 = d[..., 0] * (prev - u)[..., 1] - d[..., 1] * (prev - u)[..., 0]
+    c2 = d[..., 0] * (nxt - u)[..., 1] - d[..., 1] * (nxt - u)[..., 0]
+    scale = np.maximum(np.abs(d).sum(-1), 1e-300)
+    tol = 1e-12 * scale * scale
+    return c1 * c2 >= -tol
+
+
+@dataclass(frozen=True)
+class VisibilityGraph:
+    """Nodes 0 = start, 1..n = corners, n+1 = goal (the paper's numbering, appendix I); undirected edges."""
+
+    nodes: np.ndarray  # (K, 2)
+    edges: np.ndarray  # (E, 2) int, i < j
+    weights: np.ndarray  # (E,)
+    reduced: bool
+
+    @property
+    def start(self) -> int:
+        return 0
+
+    @property
+    def goal(self) -> int:
+        return len(self.nodes) - 1
+
+    def matrix(self) -> np.ndarray:
+        """The distance matrix M of eq. A2, infinity where the segment is blocked."""
+        K = len(self.nodes)
+        M = np.full((K, K), np.inf)
+        np.fill_diagonal(M, 0.0)
+        M[self.edges[:, 0], self.edges[:, 1]] = self.weights
+        M[self.edges[:, 1], self.edges[:, 0]] = self.weights
+        return M
+
+    def adjacency(self) -> list[list[tuple[int, float]]]:
+        adj: list[list[tuple[int, float]]] = [[] for _ in range(len(self.nodes))]
+        for (i, j), w in zip(self.edges.tolist(), self.weights.tolist(), strict=True):
+            adj[i].append((j, w))
+            adj[j].append((i, w))
+        return adj
+
+
+def visible_pairs(free, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """For segments a[k] -> b[k], whether each lies in the closed free region."""
+    if len(a) == 0:
+        return np.zeros(0, bool)
+    segs = shapely.linestrings(np.stack([a, b], axis=1))
+    return shapely.covered_by(segs, free)
+
+
+@dataclass(frozen=True)
+class CornerGraph:
+    """Visibility among the free region's corners alone; terminals are joined per query by `connect`."""
+
+    free: object
+    xy: np.ndarray
+    prev: np.ndarray
+    next: np.ndarray
+    edges: np.ndarray  # (E, 2) indices into xy
+    reduced: bool
+
+
+def corner_graph(env: OffsetEnvironment, reduced: bool = True) -> CornerGraph:
+    free = env.free
+    shapely.prepare(free)
+    c = free_corners(free)
+    keep = c.bendable if reduced else np.ones(len(c.xy), bool)
+    xy, prev, nxt = c.xy[keep], c.prev[keep], c.next[keep]
+    i, j = np.triu_indices(len(xy), k=1)
+    if reduced and len(i):
+        cand = _tangent_at(xy[i], prev[i], nxt[i], xy[j]) & _tangent_at(xy[j], prev[j], nxt[j], xy[i])
+        i, j = i[cand], j[cand]
+    ok = visible_pairs(free, xy[i], xy[j])
+    return CornerGraph(free, xy, prev, nxt, np.stack([i[ok], j[ok]], axis=1), reduced)
+
+
+def connect(cg: CornerGraph, start_xy, goal_xy) -> VisibilityGraph:
+    """The visibility graph with the start (node 0) and goal (node K-1) joined to the corners."""
+    s = np.asarray(start_xy, float)
+    g = np.asarray(goal_xy, float)
+    n = len(cg.xy)
+    nodes = np.vstack([s[None], cg.xy, g[None]])
+    # terminal -> corner candidates must be tangent at the corner (reduced graph); terminal -> terminal too
+    ti = np.concatenate([np.zeros(n, int), np.full(n, n + 1), [0]])
+    tj = np.concatenate([np.arange(1, n + 1), np.arange(1, n + 1), [n + 1]])
+    cand = np.ones(len(ti), bool)
+    if cg.reduced and n:
+        corner = tj[:-1] - 1
+        cand[:-1] = _tangent_at(cg.xy[corner], cg.prev[corner], cg.next[corner], nodes[ti[:-1]])
+    ti, tj = ti[cand], tj[cand]
+    ok = visible_pairs(cg.free, nodes[ti], nodes[tj])
+    a = np.minimum(ti[ok], tj[ok])
+    b = np.maximum(ti[ok], tj[ok])
+    edges = np.vstack([cg.edges + 1, np.stack([a, b], axis=1)]) if len(cg.edges) else np.stack([a, b], axis=1)
+    edges = edges.astype(int).reshape(-1, 2)
+    w = np.hypot(*(nodes[edges[:, 1]] - nodes[edges[:, 0]]).T) if len(edges) else np.zeros(0)
+    return VisibilityGraph(nodes, edges, w, cg.reduced)
+
+
+def visibility_graph(env: OffsetEnvironment, start_xy, goal_xy, reduced: bool = True) -> VisibilityGraph:
+    """The (reduced) visibility graph of the free region with the start and goal points."""
+    return connect(corner_graph(env, reduced), start_xy, goal_xy)
