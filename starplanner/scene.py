@@ -99,6 +99,8 @@ def _finite_numbers(values: Any, where: str, count: int | None = None) -> list[f
 def make_polygon(vertices: Any, where: str = "polygon") -> Polygon:
     """A valid, counter-clockwise shapely polygon from a vertex list (either orientation accepted)."""
     if isinstance(vertices, Polygon):
+        if len(vertices.interiors):
+            raise SceneError(f"{where}: polygons with holes are not supported; give the ring as separate polygons")
         coords = list(vertices.exterior.coords)[:-1]
     else:
         if isinstance(vertices, (str, bytes, dict)) or not isinstance(vertices, Iterable):
@@ -326,4 +328,16 @@ def save_scene(scene: Scene, path: str | FilePath) -> None:
 
         path.write_text(yaml.safe_dump(d, sort_keys=False))
     else:
-        path.write_text(json.dumps(d, indent=2) + "\n")
+        path.write_text(_compact_json(d))
+
+
+def _compact_json(d: dict[str, Any]) -> str:
+    """One key a line, one polygon a line: scene files stay readable and diffable."""
+    lines = []
+    for key, value in d.items():
+        if key == "obstacles" and value:
+            inner = ",\n    ".join(json.dumps(p) for p in value)
+            lines.append(f'  "{key}": [\n    {inner}\n  ]')
+        else:
+            lines.append(f"  {json.dumps(key)}: {json.dumps(value)}")
+    return "{\n" + ",\n".join(lines) + "\n}\n"

@@ -12,6 +12,10 @@ so the offset used is max(z, d) (paper-reading note, section 1).
 
 Offsets use mitred joins that keep every vertex (shapely's mitre limit is raised above 1/sin(alpha) so no
 vertex is bevelled); overlapping offset polygons are merged, and the workspace is shrunk by d.
+
+Beyond the paper: a vertex of half-angle alpha puts its offset vertex z / sin(alpha) away, so a sliver
+(alpha of a degree or two) grows a spike tens of z long that can cut a map in two. `mitre_limit` clips
+such spikes square at mitre_limit * z from the vertex, which keeps every offset point at least z away.
 """
 
 from __future__ import annotations
@@ -80,22 +84,27 @@ class OffsetEnvironment:
         return shapely.union_all(list(self.merged)) if self.merged else Polygon()
 
 
-def offset_polygon(poly: Polygon, R: float, d: float, index: int = 0) -> OffsetPolygon:
+def offset_polygon(poly: Polygon, R: float, d: float, index: int = 0,
+                   mitre_limit: float | None = None) -> OffsetPolygon:
+    """Offset one polygon by max(z, d). `mitre_limit=None` keeps every vertex (the paper); a number clips
+    mitres longer than mitre_limit * z square, at that distance from the vertex (never closer than z)."""
     alpha = sharpest_half_angle(poly)
     z5 = offset_distance(R, d, alpha)
     z = max(z5, d)
-    # mitre length / offset distance is 1/sin(half interior angle); allow every vertex of this polygon
-    limit = 1.0 / max(math.sin(alpha), 1e-9) * 1.001 + 1.0
+    # mitre length / offset distance is 1/sin(half interior angle): above that every vertex is kept
+    limit = 1.0 / max(math.sin(alpha), 1e-9) * 1.001 + 1.0 if mitre_limit is None else float(mitre_limit)
     grown = poly.buffer(z, join_style="mitre", mitre_limit=limit)
     grown = shapely.simplify(grown, 0.0)  # drop collinear points the buffer may leave
     return OffsetPolygon(index, poly, alpha, z5, z, grown)
 
 
-def offset_environment(scene: Scene) -> OffsetEnvironment:
-    """Stage 1 for a whole scene."""
+def offset_environment(scene: Scene, mitre_limit: float | None = None) -> OffsetEnvironment:
+    """Stage 1 for a whole scene. See `offset_polygon` for `mitre_limit`."""
+    if mitre_limit is not None and not mitre_limit >= 1.0:
+        raise ValueError("mitre_limit must be >= 1 (or None to keep every vertex)")
     R = scene.vehicle.turning_radius
     d = scene.vehicle.circumradius
-    polys = tuple(offset_polygon(p, R, d, i) for i, p in enumerate(scene.obstacles))
+    polys = tuple(offset_polygon(p, R, d, i, mitre_limit) for i, p in enumerate(scene.obstacles))
     xmin, ymin, xmax, ymax = scene.bounds
     if xmax - xmin <= 2 * d or ymax - ymin <= 2 * d:
         workspace = Polygon()

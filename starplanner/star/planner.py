@@ -65,6 +65,7 @@ class StarArtefacts:
     start: EndManeuver | None = None
     goal: EndManeuver | None = None
     pa_tried: int = 0
+    taha_gap: float = 0.0  # star-paper only: Taha's PA length minus the true shortest (inf: none found)
     notes: list[str] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
 
@@ -200,7 +201,7 @@ class _Assembler:
                 raise _Reject("the path reverses at a vertex")
             corners.append(fillet_corner(anchors[k].centre, u_in, u_out, R))
         prims: list[Primitive] = list(sm.path.primitives)
-        for k, (T1, T2, u, L) in enumerate(lines):
+        for k, (T1, _T2, u, L) in enumerate(lines):
             lead = res_s if k == 0 else corners[k - 1].tangent_length
             tail = res_g if k == len(lines) - 1 else corners[k].tangent_length
             run = L - lead - tail
@@ -233,11 +234,11 @@ def _shortest_paths(graph: VisibilityGraph, search: str, k: int) -> list[Shortes
 
 def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8,
                   max_arcs: int = 16, centring: bool = True, reduced: bool = True,
-                  deadline: float | None = None) -> tuple[Path | None, StarArtefacts, str | None]:
+                  mitre_limit: float | None = None, deadline: float | None = None) -> tuple[Path | None, StarArtefacts, str | None]:
     """Section 3 end to end. Returns (PC or None, artefacts, reason when no path)."""
     art = StarArtefacts()
     t = time.perf_counter()
-    env = offset_environment(scene)  # stage 1, eqs. 1-5
+    env = offset_environment(scene, mitre_limit)  # stage 1, eqs. 1-5
     art.env = env
     art.timings["offset"] = time.perf_counter() - t
     t = time.perf_counter()
@@ -321,6 +322,12 @@ def _plan_from(scene, start: Pose, goal: Pose, cg: CornerGraph, env, clearance, 
     t = time.perf_counter()
     candidates = _shortest_paths(graph, search, k_paths)  # stage 3: PA
     art.timings["search"] = time.perf_counter() - t
+    if search == "taha":
+        best = dijkstra(graph.adjacency(), graph.start, graph.goal)
+        art.taha_gap = (candidates[0].length if candidates else math.inf) - best.length if best.found else 0.0
+        if art.taha_gap > 1e-9:
+            art.notes.append(f"Taha's algorithm (as printed) gave a PA {art.taha_gap:.4g} m longer than the "
+                             "shortest; the next candidates come from Yen's k shortest paths")
     if not candidates:
         why = "no collision-free straight-line path between start and goal among the offset polygons"
         for label, p in (("start", start), ("goal", goal)):
@@ -329,11 +336,11 @@ def _plan_from(scene, start: Pose, goal: Pose, cg: CornerGraph, env, clearance, 
         return None, why
     sub_scene = scene if (pre is None and post is None) else _moved(scene, start, goal)
     asm = assembler if sub_scene is scene else _Assembler(sub_scene, env, assembler.rule, assembler.max_arcs)
-    reason = None
+    reasons: list[str] = []
     t_fillet = t_orient = 0.0
     for n, pa in enumerate(candidates):
         if deadline is not None and time.perf_counter() > deadline:
-            reason = "time limit reached"
+            reasons.append("time limit reached")
             break
         art.pa_tried = n + 1
         pts = graph.nodes[list(pa.nodes)]
@@ -341,11 +348,11 @@ def _plan_from(scene, start: Pose, goal: Pose, cg: CornerGraph, env, clearance, 
         try:
             ps = smooth(pts, scene.vehicle.turning_radius)  # stage 4: PS
         except FilletError as exc:
-            reason = f"PS: {exc}"
+            reasons.append(f"PS: {exc}")
             t_fillet += time.perf_counter() - t0
             continue
         if clearance.first_violation(ps.primitives) is not None:
-            reason = "PS: a fillet arc comes closer than d to an obstacle"
+            reasons.append("PS: a fillet arc comes closer than d to an obstacle")
             t_fillet += time.perf_counter() - t0
             continue
         t_fillet += time.perf_counter() - t0
@@ -353,7 +360,7 @@ def _plan_from(scene, start: Pose, goal: Pose, cg: CornerGraph, env, clearance, 
         pc, sm, gm, why = _join_headings(sub_scene, asm, ps, clearance, checker, pre, post)  # stage 5
         t_orient += time.perf_counter() - t0
         if pc is None:
-            reason = why
+            reasons.append(why)
             continue
         if record:
             art.pa, art.pa_points, art.ps, art.pc, art.start, art.goal = pa, pts, ps, pc, sm, gm
@@ -362,7 +369,9 @@ def _plan_from(scene, start: Pose, goal: Pose, cg: CornerGraph, env, clearance, 
         return pc, None
     art.timings["fillet"] = t_fillet
     art.timings["orientation"] = t_orient
-    return None, reason
+    # the shortest PA's reason is the informative one; say how many others were tried
+    more = f" ({len(reasons) - 1} longer PAs also failed)" if len(reasons) > 1 else ""
+    return None, (reasons[0] + more) if reasons else "no PA candidate"
 
 
 def _moved(scene: Scene, start: Pose, goal: Pose) -> Scene:
@@ -382,13 +391,13 @@ def _join_headings(scene, asm: _Assembler, ps: Smoothed, clearance: DiskClearanc
     pts = [np.asarray(p) for p in ps.points]
     R = scene.vehicle.turning_radius
     built = []
-    reason = None
+    rejected: dict[str, None] = {}  # distinct reasons, in order
     for sc in _anchors(scene.start, R):
         for gc in _anchors(scene.goal, R):
             try:
                 pc, sm, gm = asm.build(pts, sc, gc)
             except _Reject as exc:
-                reason = str(exc)
+                rejected[str(exc)] = None
                 continue
             stars = (sm.kind == "star") + (gm.kind == "star")
             built.append((stars, pc.length, pc, sm, gm))
@@ -396,36 +405,44 @@ def _join_headings(scene, asm: _Assembler, ps: Smoothed, clearance: DiskClearanc
     for _, _, pc, sm, gm in built:
         full = Path(([pre] if pre is not None else []) + list(pc.primitives) + ([post] if post is not None else []))
         if clearance.first_violation(pc.primitives) is not None:
-            reason = f"the {sm.kind} / {gm.kind} connection comes closer than d to an obstacle"
+            rejected[f"the {sm.kind} / {gm.kind} connection comes closer than d to an obstacle"] = None
             continue
         if not checker.path_free(full):
-            reason = f"the {sm.kind} / {gm.kind} connection collides"
+            rejected[f"the {sm.kind} / {gm.kind} connection collides"] = None
             continue
         return full, sm, gm, None
-    return None, None, None, reason or "no way to meet the start and goal headings"
+    # say the most telling reasons first: a vehicle that cannot reverse, then no room for a Star maneuver
+    order = sorted(rejected, key=lambda r: (0 if "reverse" in r else 1 if "Star" in r else 2))
+    return None, None, None, "; ".join(order[:3]) or "no way to meet the start and goal headings"
 
 
 @register("star")
 class StarPlanner(Planner):
-    """The paper's planner (section 3) with the provably optimal search and the minimal Star rule."""
+    """The paper's planner (section 3) with the provably optimal search and the minimal Star rule.
+
+    `mitre_limit` (default 2) clips the offset spikes of very sharp vertices (see offset.py); None keeps
+    every vertex as the paper does."""
 
     name = "star"
     description = "Paper's planner: offset, visibility PA (Dijkstra), fillets, R-geodesics / minimal Star rule"
 
     def __init__(self, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8, max_arcs: int = 16,
-                 centring: bool = True, reduced: bool = True):
+                 centring: bool = True, reduced: bool = True, mitre_limit: float | None = 2.0):
         if rule not in ("minimal", "paper"):
             raise ValueError(f"rule must be 'minimal' or 'paper', got {rule!r}")
         if search not in ("dijkstra", "taha"):
             raise ValueError(f"search must be 'dijkstra' or 'taha', got {search!r}")
         self.rule, self.search, self.k_paths, self.max_arcs = rule, search, int(k_paths), int(max_arcs)
         self.centring, self.reduced = bool(centring), bool(reduced)
+        if mitre_limit is not None and not mitre_limit >= 1.0:
+            raise ValueError("mitre_limit must be >= 1 or None")
+        self.mitre_limit = mitre_limit
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
         deadline = time.perf_counter() + time_limit if time_limit else None
         path, art, reason = plan_pipeline(scene, rule=self.rule, search=self.search, k_paths=self.k_paths,
                                           max_arcs=self.max_arcs, centring=self.centring, reduced=self.reduced,
-                                          deadline=deadline)
+                                          mitre_limit=self.mitre_limit, deadline=deadline)
         artefacts = {"star": art}
         stats = {"pa_tried": art.pa_tried, **{f"time_{k}": v for k, v in art.timings.items()}}
         if path is None:
@@ -443,5 +460,5 @@ class StarPaperPlanner(StarPlanner):
     name = "star-paper"
     description = "Paper's planner as printed: Taha's algorithm (appendix I) and the 2^n-arc Star rule (eqs. 7-8)"
 
-    def __init__(self, rule: str = "paper", search: str = "taha", **kw):
-        super().__init__(rule=rule, search=search, **kw)
+    def __init__(self, rule: str = "paper", search: str = "taha", mitre_limit: float | None = None, **kw):
+        super().__init__(rule=rule, search=search, mitre_limit=mitre_limit, **kw)

@@ -3,10 +3,9 @@
 `taha` is the paper's label-correcting algorithm exactly as printed: labels [u_i, j] (eqs. A5-A6), a forward
 pass u_i = min_{j<i} (u_j + d_ij) over nodes in index order (eq. A3), and, whenever u_i < u_{i-1}, a backward
 correction u_h = min(u_h, min_{i>=l>h} (u_l + d_hl)) for h = i-1, i-2, ... (eq. A4) that stops at the first
-label that does not change. That early stop is a heuristic: the tests keep graphs on which it returns a
-longer path than the optimum. `early_stop=False` runs the backward pass to node 2 every time; it is still
-one sweep, so it too can miss, and `repeat=True` iterates the whole recursion to a fixed point (Bellman-Ford
-style), which is exact.
+label that does not change. That early stop is a heuristic: the tests keep a 5-node graph on which it finds
+no path at all although one exists, and random graphs on which it returns a longer one. Variants
+`full-backward` (no early stop; still one sweep, still inexact) and `exact` are there to compare.
 
 `dijkstra` is the provably optimal search the planner uses by default; `k_shortest` (Yen) gives the next
 shortest PAs when a PA cannot be smoothed.
@@ -44,8 +43,17 @@ def _trace(pred: list[int], target: int, source: int) -> tuple[int, ...]:
     return tuple(reversed(out))
 
 
-def taha(M: np.ndarray, early_stop: bool = True, repeat: bool = False) -> ShortestPath:
-    """Appendix I's algorithm on the distance matrix M (eq. A2); node 0 is the start, node K-1 the target."""
+TAHA_VARIANTS = ("paper", "full-backward", "exact")
+
+
+def taha(M: np.ndarray, variant: str = "paper") -> ShortestPath:
+    """Appendix I's algorithm on the distance matrix M (eq. A2); node 0 is the start, node K-1 the target.
+
+    variant `paper`: as printed (trigger u_i < u_{i-1}, backward pass stops at the first unchanged label);
+    `full-backward`: same trigger, backward pass always down to node 2; `exact`: backward pass after every
+    node, sweeps repeated until no label changes (a Gauss-Seidel Bellman-Ford, exact on every graph)."""
+    if variant not in TAHA_VARIANTS:
+        raise ValueError(f"unknown Taha variant {variant!r}; one of {', '.join(TAHA_VARIANTS)}")
     M = np.asarray(M, dtype=float)
     K = len(M)
     u = np.full(K, math.inf)
@@ -60,21 +68,23 @@ def taha(M: np.ndarray, early_stop: bool = True, repeat: bool = False) -> Shorte
             if cand[j] < u[i]:
                 u[i], pred[i] = cand[j], j
                 changed = True
-            if i >= 2 and u[i] < u[i - 1]:  # the paper's trigger for the backward correction
-                for h in range(i - 1, 0, -1):  # eq. A4, h = i-1, ..., 2 in the paper's 1-based numbering
-                    ls = np.arange(h + 1, i + 1)
-                    c = u[ls] + M[h, ls]
-                    k = int(np.argmin(c))
-                    if c[k] < u[h]:
-                        u[h], pred[h] = c[k], int(ls[k])
-                        changed = True
-                    elif early_stop:
-                        break  # "when arriving at a point that doesn't change ... the inverse loop is finished"
+            triggered = variant == "exact" or (i >= 2 and u[i] < u[i - 1])  # the paper's trigger
+            if not triggered:
+                continue
+            for h in range(i - 1, 0, -1):  # eq. A4, h = i-1, ..., 2 in the paper's 1-based numbering
+                ls = np.arange(h + 1, i + 1)
+                c = u[ls] + M[h, ls]
+                k = int(np.argmin(c))
+                if c[k] < u[h]:
+                    u[h], pred[h] = c[k], int(ls[k])
+                    changed = True
+                elif variant == "paper":
+                    break  # "when arriving at a point that doesn't change ... the inverse loop is finished"
         return changed
 
     sweep()
-    if repeat:
-        for _ in range(K * K):
+    if variant == "exact":
+        for _ in range(K + 1):
             if not sweep():
                 break
     nodes = _trace(pred, K - 1, 0) if math.isfinite(u[K - 1]) else ()
