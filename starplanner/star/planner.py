@@ -234,7 +234,8 @@ def _shortest_paths(graph: VisibilityGraph, search: str, k: int) -> list[Shortes
 
 def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8,
                   max_arcs: int = 16, centring: bool = True, reduced: bool = True,
-                  mitre_limit: float | None = None, deadline: float | None = None) -> tuple[Path | None, StarArtefacts, str | None]:
+                  mitre_limit: float | None = None, deadline: float | None = None
+                  ) -> tuple[Path | None, StarArtefacts, str | None]:
     """Section 3 end to end. Returns (PC or None, artefacts, reason when no path)."""
     art = StarArtefacts()
     t = time.perf_counter()
