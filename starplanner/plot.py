@@ -39,13 +39,13 @@ def draw_pose(ax, pose: Pose, color: str, label: str | None = None, scale: float
                     fontsize=9, zorder=6)
 
 
-def draw_scene(ax, scene: Scene, *, show_poses: bool = True) -> None:
+def draw_scene(ax, scene: Scene, *, show_poses: bool = True, label_obstacles: bool = True) -> None:
     xmin, ymin, xmax, ymax = scene.bounds
     ax.plot([xmin, xmax, xmax, xmin, xmin], [ymin, ymin, ymax, ymax, ymin], color="k", lw=1.2)
     for i, o in enumerate(scene.obstacles):
         draw_polygon(ax, o, facecolor="#7a7a7a", edgecolor="#333333", linewidth=1.0, zorder=2)
         c = o.representative_point()
-        if len(scene.obstacles) <= 30:
+        if label_obstacles and len(scene.obstacles) <= 30:
             ax.annotate(str(i), (c.x, c.y), color="white", fontsize=7, ha="center", va="center", zorder=3)
     if show_poses:
         scale = 1.2 * scene.vehicle.length

@@ -161,3 +161,29 @@ def connect(cg: CornerGraph, start_xy, goal_xy) -> VisibilityGraph:
 def visibility_graph(env: OffsetEnvironment, start_xy, goal_xy, reduced: bool = True) -> VisibilityGraph:
     """The (reduced) visibility graph of the free region with the start and goal points."""
     return connect(corner_graph(env, reduced), start_xy, goal_xy)
+
+
+def paper_graph(env: OffsetEnvironment, start_xy, goal_xy) -> tuple[VisibilityGraph, list[int]]:
+    """The full graph in appendix I's numbering: start, then each polygon's offset vertices clockwise from
+    the one that grew out of the polygon's first vertex, then the goal; every visible pair is an edge.
+    Returns the graph and, per node, the obstacle it belongs to (-1 for start and goal)."""
+    nodes = [np.asarray(start_xy, float)]
+    owner = [-1]
+    for op in env.polygons:
+        src = np.asarray(op.source.exterior.coords)[:-1]
+        cw_src = np.vstack([src[:1], src[:0:-1]])  # the scene stores CCW keeping the first vertex
+        off = np.asarray(shapely.geometry.polygon.orient(op.polygon, -1.0).exterior.coords)[:-1]  # clockwise
+        first = int(np.argmin(np.hypot(*(off - cw_src[0]).T)))
+        off = np.roll(off, -first, axis=0)
+        nodes.extend(off)
+        owner.extend([op.index] * len(off))
+    nodes.append(np.asarray(goal_xy, float))
+    owner.append(-1)
+    nodes = np.vstack(nodes)
+    i, j = np.triu_indices(len(nodes), k=1)
+    free = env.free
+    shapely.prepare(free)
+    ok = visible_pairs(free, nodes[i], nodes[j])
+    i, j = i[ok], j[ok]
+    w = np.hypot(*(nodes[j] - nodes[i]).T)
+    return VisibilityGraph(nodes, np.stack([i, j], axis=1), w, reduced=False), owner

@@ -1,0 +1,302 @@
+"""The paper's figures and tables, each a function from a config to files it writes.
+
+Every function returns a `Report`: the files written and the key numbers, which the runner prints.
+Every path drawn has passed the shared validator (planners' `plan` guarantees it; `_solve` re-checks).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path as FilePath
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Arc as MplArc  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+from starplanner import get_planner, load_scene  # noqa: E402
+from starplanner.metrics import evaluate  # noqa: E402
+from starplanner.path import Path  # noqa: E402
+from starplanner.plot import FORWARD_COLOR, REVERSE_COLOR, draw_path, draw_polygon, draw_scene  # noqa: E402
+from starplanner.star.offset import offset_environment  # noqa: E402
+from starplanner.star.orientation import star_parameters  # noqa: E402
+from starplanner.star.shortest import dijkstra, taha  # noqa: E402
+from starplanner.star.visibility import paper_graph  # noqa: E402
+
+OFFSET_STYLE = {"facecolor": "#f4a23a22", "edgecolor": "#e08a00", "linewidth": 1.3, "zorder": 1}
+
+
+@dataclass
+class Report:
+    files: list[FilePath] = field(default_factory=list)
+    numbers: dict[str, Any] = field(default_factory=dict)
+
+
+def _save(fig, out: FilePath, stem: str, report: Report) -> None:
+    for ext in ("png", "pdf"):
+        f = out / f"{stem}.{ext}"
+        # no creation date in the files, so a rerun reproduces the committed figures byte for byte
+        meta = {"CreationDate": None} if ext == "pdf" else {}
+        fig.savefig(f, dpi=150, bbox_inches="tight", metadata=meta)
+        report.files.append(f)
+    plt.close(fig)
+
+
+def markdown_table(df: pd.DataFrame, floatfmt: str = ".6g") -> str:
+    def cell(v):
+        if isinstance(v, float):
+            return "" if math.isnan(v) else format(v, floatfmt)
+        return "" if v is None else str(v)
+
+    head = "| " + " | ".join(map(str, df.columns)) + " |"
+    rule = "| " + " | ".join("---" for _ in df.columns) + " |"
+    rows = ["| " + " | ".join(cell(v) for v in row) + " |" for row in df.itertuples(index=False)]
+    return "\n".join([head, rule, *rows]) + "\n"
+
+
+def _write_table(df: pd.DataFrame, out: FilePath, stem: str, report: Report, notes: list[str] = ()) -> None:
+    csv = out / f"{stem}.csv"
+    df.to_csv(csv, index=False)
+    md = out / f"{stem}.md"
+    text = markdown_table(df)
+    if notes:
+        text += "\n" + "\n".join(f"- {n}" for n in notes) + "\n"
+    md.write_text(text)
+    report.files += [csv, md]
+
+
+def _plan(scene, spec: dict):
+    planner = get_planner(spec["name"], **spec.get("params", {}))
+    result = planner.plan(scene)
+    if not result.solved:
+        raise RuntimeError(f"{spec['name']} did not solve {scene.name}: {result.reason}")
+    m = evaluate(result.path, scene)
+    assert m.valid, m.problems  # plan() already validated; a figure must never show an invalid path
+    return result
+
+
+def _legend(ax, extra=()):
+    handles = [Line2D([], [], color=FORWARD_COLOR, lw=2, label="forward"),
+               Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="reverse"),
+               Line2D([], [], color="k", marker="D", ls="", label="cusp"), *extra]
+    ax.legend(handles=handles, loc="best", fontsize=8, framealpha=0.9)
+
+
+# -- fig. 3: offsets ----------------------------------------------------------------------------------
+
+def offsets(cfg: dict, out: FilePath) -> Report:
+    """Fig. 3: the environment with each polygon's offset (eqs. 1-5) and its z."""
+    rep = Report()
+    scene = load_scene(cfg["scene_path"])
+    env = offset_environment(scene, cfg.get("mitre_limit"))
+    fig, ax = plt.subplots(figsize=(9, 7.5))
+    draw_scene(ax, scene, show_poses=False, label_obstacles=False)
+    rows = []
+    for op in env.polygons:
+        draw_polygon(ax, op.polygon, **OFFSET_STYLE)
+        c = op.source.centroid
+        ax.annotate(f"z = {op.z:.3f} m\n2α = {math.degrees(2 * op.alpha):.1f}°", (c.x, c.y - 0.2),
+                    ha="center", va="top", fontsize=8, color="#7a4a00", zorder=7,
+                    bbox={"boxstyle": "round", "fc": "white", "ec": "#e08a00", "alpha": 0.85})
+        rows.append({"polygon": op.index + 1, "vertices": len(op.source.exterior.coords) - 1,
+                     "sharpest_vertex_deg": math.degrees(2 * op.alpha), "alpha_deg": math.degrees(op.alpha),
+                     "z_eq5_m": op.z_eq5, "z_used_m": op.z})
+    ax.set_title(f"Fig. 3: offset polygons (R = {env.R:g} m, d = {env.d:.4f} m)")
+    ax.legend(handles=[Line2D([], [], color="#e08a00", lw=1.5, label="offset polygon (eq. 5)")], loc="upper left")
+    _save(fig, out, cfg["name"], rep)
+    _write_table(pd.DataFrame(rows), out, f"{cfg['name']}_offsets", rep,
+                 [f"d = sqrt(L^2 + W^2) / 2 = {env.d:.6f} m (eq. 1); z = R - R sin(alpha) + d sin(alpha) (eq. 5);"
+                  " z_used = max(z, d)."])
+    rep.numbers.update({f"z[{r['polygon']}]": round(r["z_used_m"], 4) for r in rows})
+    return rep
+
+
+# -- fig. 4 and A2: PA and Taha's labels -----------------------------------------------------------
+
+def preliminary_path(cfg: dict, out: FilePath) -> Report:
+    """Fig. 4 (PA) and, with `labels: true`, fig. A2: appendix I's numbering and Taha's label table."""
+    rep = Report()
+    scene = load_scene(cfg["scene_path"])
+    env = offset_environment(scene, cfg.get("mitre_limit"))
+    g, owner = paper_graph(env, (scene.start.x, scene.start.y), (scene.goal.x, scene.goal.y))
+    M = g.matrix()
+    t = taha(M, "paper")
+    best = dijkstra(g.adjacency(), g.start, g.goal)
+    fig, ax = plt.subplots(figsize=(9, 7.5))
+    draw_scene(ax, scene, show_poses=not cfg.get("labels"), label_obstacles=False)
+    for op in env.polygons:
+        draw_polygon(ax, op.polygon, **OFFSET_STYLE)
+    for i, j in g.edges:
+        if cfg.get("labels"):
+            ax.plot(*g.nodes[[i, j]].T, color="#bbbbbb", lw=0.4, zorder=1)
+    pa = g.nodes[list(t.nodes)]
+    ax.plot(pa[:, 0], pa[:, 1], "-o", color="#111111", lw=2, ms=4, zorder=6, label="PA (Taha's algorithm)")
+    if cfg.get("labels"):
+        for k, (x, y) in enumerate(g.nodes):
+            ax.annotate(str(k + 1), (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7, zorder=8,
+                        color="#003c8f" if owner[k] >= 0 else "#8e2ab3")
+        ax.set_title(f"Fig. A2: shortest path between S (1) and T ({len(g.nodes)}); K = {len(g.nodes)} points")
+    else:
+        ax.set_title(f"Fig. 4: preliminary shortest path PA, length {t.length:.3f} m")
+    ax.legend(loc="upper left", fontsize=8)
+    _save(fig, out, cfg["name"], rep)
+    rep.numbers.update({"K": len(g.nodes), "PA length (Taha)": round(t.length, 4),
+                        "PA length (Dijkstra)": round(best.length, 4),
+                        "PA nodes": "-".join(str(n + 1) for n in t.nodes)})
+    if cfg.get("labels"):
+        exact = taha(M, "exact").labels
+        rows = []
+        for k, ((u, j), (ue, _)) in enumerate(zip(t.labels, exact, strict=True)):
+            rows.append({"point": k + 1, "polygon": owner[k] + 1 if owner[k] >= 0 else "S" if k == 0 else "T",
+                         "x": g.nodes[k, 0], "y": g.nodes[k, 1], "u_i": u, "predecessor": j + 1,
+                         "label": f"[{u:.4f}, {j + 1}]", "shortest_u_i": ue,
+                         "paper_label_is_shortest": bool(abs(u - ue) < 1e-9)})
+        _write_table(pd.DataFrame(rows), out, f"{cfg['name']}_labels", rep, [
+            "Labels [u_i, j] (eqs. A5-A6) from Taha's algorithm exactly as appendix I prints it (forward pass eq. A3,"
+            " backward correction eq. A4 stopping at the first unchanged label); numbering as fig. A1: start = 1, "
+            "each offset polygon's vertices clockwise, target = K. Predecessor 0 marks the start ([0, 0]).",
+            "shortest_u_i is the true shortest distance (the same recursion iterated to a fixed point); where "
+            "paper_label_is_shortest is false the early stop left a label too long.",
+        ])
+        rep.numbers["labels equal to shortest"] = f"{sum(r['paper_label_is_shortest'] for r in rows)}/{len(rows)}"
+    return rep
+
+
+# -- fig. 9 and 11: the pipeline's stages ------------------------------------------------------------
+
+def pipeline(cfg: dict, out: FilePath) -> Report:
+    """Fig. 9 / fig. 11: offset polygons, PA, PS and the complete path PC."""
+    rep = Report()
+    scene = load_scene(cfg["scene_path"])
+    result = _plan(scene, cfg["planner"])
+    art = result.artefacts["star"]
+    fig, ax = plt.subplots(figsize=(9, 7.5))
+    draw_scene(ax, scene, label_obstacles=False)
+    for poly in art.env.merged:
+        draw_polygon(ax, poly, **OFFSET_STYLE)
+    pa = art.pa_points
+    ax.plot(pa[:, 0], pa[:, 1], ":", color="#555555", lw=1.5, zorder=3, alpha=cfg.get("pa_alpha", 0.9))
+    if cfg.get("show_ps", True):
+        draw_path(ax, Path(art.ps.primitives), color_fwd="#2a9d3a", lw=1.0, zorder=3, alpha=0.8)
+    draw_path(ax, result.path, scene, footprints=cfg.get("footprints", 0))
+    extra = [Line2D([], [], color="#555555", ls=":", label="PA"), Line2D([], [], color="#e08a00", label="offsets")]
+    if cfg.get("show_ps", True):
+        extra.append(Line2D([], [], color="#2a9d3a", lw=1, label="PS"))
+    _legend(ax, extra)
+    m = evaluate(result.path, scene)
+    ax.set_title(cfg.get("title", scene.name) + f"\nPC: {m.length:.3f} m, {m.cusps} cusps; "
+                 f"start: {art.start.kind}, goal: {art.goal.kind}")
+    _save(fig, out, cfg["name"], rep)
+    theta_path = math.degrees(math.atan2(*(pa[1] - pa[0])[::-1]))
+    rep.numbers.update({"PA length": round(art.pa.length, 4), "PC length": round(m.length, 4), "cusps": m.cusps,
+                        "theta_path (PS leaves start) deg": round(theta_path, 4), "start": art.start.kind,
+                        "goal": art.goal.kind, "valid": m.valid})
+    rows = [{"stage": "PA", "length_m": art.pa.length, "pieces": len(pa) - 1},
+            {"stage": "PS", "length_m": Path(art.ps.primitives).length, "pieces": len(art.ps.primitives)},
+            {"stage": "PC", "length_m": m.length, "pieces": len(result.path.primitives)}]
+    _write_table(pd.DataFrame(rows), out, f"{cfg['name']}_stages", rep)
+    return rep
+
+
+# -- fig. 10: the Star maneuver ----------------------------------------------------------------------
+
+def _draw_star(ax, scene, result, title):
+    art = result.artefacts["star"]
+    st = art.start.star
+    P = np.array([scene.start.x, scene.start.y])
+    for poly in art.env.merged:
+        draw_polygon(ax, poly, **OFFSET_STYLE)
+    draw_scene(ax, scene, show_poses=False, label_obstacles=False)
+    n_prims = 1 + st.arcs
+    draw_path(ax, Path(result.path.primitives[:n_prims + 2]), scene, step=0.002, lw=2.2)
+    ax.add_patch(Circle(P, st.d_min, fill=False, ls="--", color="#777777", lw=1))
+    ax.add_patch(Circle(P, st.r_min, fill=False, ls="-.", color="#b5179e", lw=1))
+    u = np.array([math.cos(st.theta_path), math.sin(st.theta_path)])
+    ax.annotate("", xy=P + 0.95 * u, xytext=P, zorder=2,
+                arrowprops={"arrowstyle": "->", "color": "#444", "lw": 1.0, "ls": ":"})
+    ax.text(*(P + 0.8 * u + [0.04, 0.0]), f"θ_path = {math.degrees(st.theta_path):.3f}°", fontsize=8)
+    ui = np.array([math.cos(st.theta_i), math.sin(st.theta_i)])
+    ax.annotate("", xy=P + 0.3 * ui, xytext=P, zorder=2, arrowprops={"arrowstyle": "->", "color": "#2a9d3a", "lw": 1})
+    ax.text(*(P + 0.55 * ui + [0.04, 0.0]), f"θ_i = {math.degrees(st.theta_i):.0f}°", fontsize=8, color="#2a9d3a")
+    a0, a1 = sorted((math.degrees(st.theta_i), math.degrees(st.theta_i) + st.sense * math.degrees(st.beta)))
+    ax.add_patch(MplArc(P, 0.5, 0.5, theta1=a0, theta2=a1, color="#444", lw=0.8, zorder=2))
+    mid = math.radians(0.5 * (a0 + a1))
+    ax.text(P[0] + 0.29 * math.cos(mid), P[1] + 0.29 * math.sin(mid), "β", fontsize=9, color="#444")
+    ax.text(P[0] - 0.95, P[1] + 0.92,
+            f"β = {math.degrees(st.beta):.3f}°\nα = {math.degrees(st.alpha):.3f}°\n"
+            f"α_min = {math.degrees(st.alpha_min):.3f}°\nd_min = {st.d_min:.3f} m\n"
+            f"r_min = {st.r_min:.3f} m\narcs = {st.arcs}" + (f", n = {st.n}" if st.n is not None else ""),
+            fontsize=8, va="top", bbox={"fc": "white", "ec": "#999", "alpha": 0.9})
+    ax.set_xlim(P[0] - 1.0, P[0] + 1.0)
+    ax.set_ylim(P[1] - 1.0, P[1] + 1.0)
+    ax.set_title(title, fontsize=10)
+    _legend(ax, [Line2D([], [], color="#777777", ls="--", label="d_min circle"),
+                 Line2D([], [], color="#b5179e", ls="-.", label="r_min circle")])
+
+
+def star_detail(cfg: dict, out: FilePath) -> Report:
+    """Fig. 10: the start maneuver of fig. 9 enlarged, paper rule beside minimal rule, and the parameter table."""
+    rep = Report()
+    scene = load_scene(cfg["scene_path"])
+    results = {label: _plan(scene, spec) for label, spec in cfg["planners"].items()}
+    fig, axes = plt.subplots(1, len(results), figsize=(6.2 * len(results), 6.4))
+    for ax, (label, r) in zip(np.atleast_1d(axes), results.items(), strict=True):
+        st = r.artefacts["star"].start.star
+        _draw_star(ax, scene, r, f"{label} rule: {st.arcs} arcs, {st.cusps} cusps")
+    fig.suptitle("Fig. 10: initial orientation maneuver (Star method) of fig. 9", fontsize=12)
+    _save(fig, out, cfg["name"], rep)
+
+    printed = cfg["paper"]
+    deg = math.radians
+    theta_i, theta_path = deg(printed["theta_i"]), deg(printed["theta_path"])
+    quantities = ["theta_path", "theta_i", "beta", "alpha_i", "d_min", "R", "alpha_min", "n", "alpha", "r_min",
+                  "arcs", "cusps", "maneuver_length"]
+    cols = {"quantity": quantities, "unit": ["deg", "deg", "deg", "deg", "m", "m", "deg", "", "deg", "m", "", "",
+                                             "m"],
+            "paper (printed)": [printed.get(q) for q in quantities]}
+    for label, r in results.items():
+        st = r.artefacts["star"].start.star
+        rule = st.rule
+        eq = star_parameters(theta_i, theta_path, printed["d_min"], printed["R"], rule)
+        man = Path(r.path.primitives[: 1 + st.arcs])
+        for src, p, length in (("eqs. 6-9 on printed inputs", eq, None), ("measured on our scene", st, man.length)):
+            cols[f"{label}: {src}"] = [
+                math.degrees(p.theta_path), math.degrees(p.theta_i), math.degrees(p.beta), math.degrees(p.alpha_i),
+                p.d_min, p.R, math.degrees(p.alpha_min), p.n, math.degrees(p.alpha), p.r_min, p.arcs, p.cusps,
+                length,
+            ]
+        rep.numbers[f"{label}: arcs"] = st.arcs
+        rep.numbers[f"{label}: alpha deg"] = round(math.degrees(st.alpha), 3)
+        rep.numbers[f"{label}: r_min m"] = round(st.r_min, 4)
+        rep.numbers[f"{label}: n"] = st.n
+    df = pd.DataFrame(cols)
+    for c in df.columns[2:]:
+        df[c] = df[c].astype(object)
+    paper_alpha = deg(printed["alpha"])
+    notes = [
+        "Printed: the values in the paper's text for fig. 10. eqs. 6-9: alpha_min = 2 atan(R / d_min); n = "
+        "log2(beta / (pi - alpha_min)) rounded up; alpha = alpha_i + (2^n - 1)/2^n beta; r_min = R / tan(alpha / 2);"
+        " the minimal rule uses k = ceil(beta / (pi - alpha_min)) arcs of beta / k each (alpha = pi - beta / k).",
+        f"The paper prints alpha = {printed['alpha']} deg and r_min = {printed['r_min']} m, but its own eq. 7 on its "
+        f"own inputs gives alpha = {math.degrees(deg(printed['alpha_i']) + 0.75 * deg(printed['beta'])):.3f} deg and "
+        f"eq. 9 then r_min = {1 / math.tan((deg(printed['alpha_i']) + 0.75 * deg(printed['beta'])) / 2):.3f} m. "
+        f"{printed['alpha']} deg would give r_min = {printed['R'] / math.tan(paper_alpha / 2):.3f} m, and "
+        "0.39 m would need alpha of about 137.4 deg: the printed pair is consistent with neither the equations nor "
+        "each other. This table reports both and does not fit the scene to the printed values.",
+        "Measured: the planner's own parameters on the reconstructed fig. 9 scene (experiments/scenes/fig9.json), "
+        "built so that theta_path = 109.544 deg and d_min = 0.82 m; cusps count the one after the initial straight "
+        "move and those between arcs; maneuver_length is the straight move plus the arcs.",
+        "The paper calls n the number of arc pairs; under its rule the maneuver has 2^n arcs (4 for n = 2).",
+    ]
+    _write_table(df, out, f"{cfg['name']}_parameters", rep, notes)
+    return rep
+
+
+KINDS = {"offsets": offsets, "preliminary_path": preliminary_path, "pipeline": pipeline, "star_detail": star_detail}

@@ -1,0 +1,75 @@
+"""The reproduction runner: each experiment's files and the numbers in its tables."""
+
+import math
+
+import pandas as pd
+import pytest
+
+from experiments.run import FIGURES, main
+
+
+@pytest.fixture(scope="module")
+def out(tmp_path_factory):
+    d = tmp_path_factory.mktemp("figs")
+    assert main(["all", "--out", str(d)]) == 0
+    return d
+
+
+@pytest.mark.parametrize("name", FIGURES)
+def test_every_figure_is_written_and_non_empty(out, name):
+    for ext in ("png", "pdf"):
+        assert (out / f"{name}.{ext}").stat().st_size > 5000
+
+
+def test_fig10_parameters_table(out):
+    df = pd.read_csv(out / "fig10_parameters.csv").set_index("quantity")
+    eq = df["paper: eqs. 6-9 on printed inputs"].astype(float)
+    assert eq["n"] == 2 and eq["arcs"] == 4
+    assert eq["alpha"] == pytest.approx(139.886, abs=1e-3)
+    assert eq["r_min"] == pytest.approx(0.365, abs=1e-3)
+    assert eq["alpha_min"] == pytest.approx(101.296, abs=1e-3)
+    measured = df["paper: measured on our scene"].astype(float)
+    assert measured["theta_path"] == pytest.approx(109.544, abs=1e-3)
+    assert measured["d_min"] == pytest.approx(0.82, abs=1e-6)
+    assert measured["alpha"] == pytest.approx(139.886, abs=1e-3)
+    printed = df["paper (printed)"].astype(float)
+    assert printed["alpha"] == 138.75 and printed["r_min"] == 0.39  # shown as printed, not fitted
+    assert df["minimal: measured on our scene"].astype(float)["arcs"] == 3
+    notes = (out / "fig10_parameters.md").read_text()
+    assert "138.75" in notes and "139.886" in notes
+
+
+def test_figA2_labels_table(out):
+    df = pd.read_csv(out / "figA2_labels.csv")
+    assert len(df) == 25 and df["point"].tolist() == list(range(1, 26))
+    assert df.loc[0, "u_i"] == 0 and df.loc[0, "predecessor"] == 0
+    finite = df[df["u_i"].apply(math.isfinite)]
+    by_point = df.set_index("point")
+    for _, row in finite.iloc[1:].iterrows():  # eq. A6: u_i = u_j + d_ij
+        j = by_point.loc[row["predecessor"]]
+        assert row["u_i"] == pytest.approx(j["u_i"] + math.hypot(row["x"] - j["x"], row["y"] - j["y"]))
+
+
+def test_fig3_z_table(out):
+    df = pd.read_csv(out / "fig3_offsets.csv")
+    assert len(df) == 3 and df["vertices"].sum() == 23
+    R, d = 1.0, 0.5 * math.hypot(1.0, 0.6)
+    for _, r in df.iterrows():
+        a = math.radians(r["alpha_deg"])
+        assert r["z_eq5_m"] == pytest.approx(R - R * math.sin(a) + d * math.sin(a))
+
+
+def test_fig9_stages(out):
+    df = pd.read_csv(out / "fig9_stages.csv").set_index("stage")
+    assert df.loc["PC", "length_m"] > df.loc["PS", "length_m"] > 0
+
+
+def test_unknown_name_lists_valid_ones_and_exits_2(capsys):
+    assert main(["nope"]) == 2
+    err = capsys.readouterr().err
+    assert "fig10" in err and "list" in err
+
+
+def test_list(capsys):
+    assert main(["list"]) == 0
+    assert "fig10" in capsys.readouterr().out
