@@ -2,3 +2,5 @@
 
 Importing this package registers them; the core finds it through the `starplanner.planners` entry point.
 """
+
+from baselines import ompl_planners  # noqa: F401

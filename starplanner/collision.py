@@ -90,18 +90,18 @@ class CollisionChecker:
             hit[g[first]] = o[first]
         return hit
 
-    def poses_valid(self, poses: np.ndarray) -> np.ndarray:
-        """Boolean validity of each pose (N, >=3)."""
+    def poses_valid(self, poses: np.ndarray, grow: float = 0.0) -> np.ndarray:
+        """Boolean validity of each pose (N, >=3); `grow` pushes each side of the footprint out (a margin)."""
         poses = np.atleast_2d(np.asarray(poses, dtype=float))
-        corners = footprint_corners(self.vehicle, poses, -self.contact_tolerance)
+        corners = footprint_corners(self.vehicle, poses, grow - self.contact_tolerance)
         ok = ~self._outside_bounds(corners)
         idx = np.flatnonzero(ok)
         if len(idx):
             ok[idx] = self._hits(shapely.polygons(corners[idx])) < 0
         return ok
 
-    def pose_valid(self, pose: Pose) -> bool:
-        return bool(self.poses_valid(np.array([[pose.x, pose.y, pose.theta]]))[0])
+    def pose_valid(self, pose: Pose, grow: float = 0.0) -> bool:
+        return bool(self.poses_valid(np.array([[pose.x, pose.y, pose.theta]]), grow)[0])
 
     def pose_problem(self, pose: Pose) -> str | None:
         """Why a pose is invalid, in words, or None."""

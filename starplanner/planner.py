@@ -74,8 +74,11 @@ class Planner:
             else:
                 ok, problems = validate(result.path, scene)
                 if not ok:
-                    result = replace(result, status=FAILED,
-                                     reason="rejected by the shared validator: " + "; ".join(problems))
+                    # the path is kept for diagnosis, never as the result's path
+                    result = replace(result, status=FAILED, path=None,
+                                     reason="rejected by the shared validator: " + "; ".join(problems),
+                                     artefacts={**result.artefacts, "rejected_path": result.path},
+                                     stats={**result.stats, "validator_rejected": True})
         elif not result.reason:
             result = replace(result, reason="no reason given")
         return replace(result, planning_time=elapsed, planner=self.name)

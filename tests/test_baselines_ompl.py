@@ -1,0 +1,94 @@
+"""OMPL planners behind the shared interface: valid paths, clear failures, determinism where OMPL gives it."""
+
+import math
+
+import pytest
+import shapely
+from conftest import ROOT, empty_scene
+
+from baselines.ompl_planners import PLANNERS
+from starplanner import get_planner, load_scene, planners
+from starplanner.metrics import evaluate
+from starplanner.scene import Pose, Scene, Vehicle
+
+EXAMPLE = ROOT / "examples" / "example.json"
+
+
+def test_every_planner_is_registered_on_both_spaces():
+    names = set(planners())
+    for key in PLANNERS:
+        assert f"ompl-{key}-rs" in names and f"ompl-{key}-dubins" in names
+
+
+@pytest.mark.parametrize("name", ["ompl-rrtstar-rs", "ompl-rrtconnect-rs", "ompl-bitstar-rs", "ompl-rrtstar-dubins",
+                                  "ompl-aorrtc-rs"])
+def test_representative_planners_solve_the_example_with_valid_paths(name):
+    s = load_scene(EXAMPLE)
+    r = get_planner(name, time_limit=1.5).plan(s, seed=3)
+    assert r.solved, r.reason
+    m = evaluate(r.path, s)
+    assert m.valid and m.goal_position_error < 1e-6
+    assert r.path.length >= math.dist((1, 1), (23, 18)) - 1e-9
+
+
+def test_convergence_is_recorded_and_never_worsens():
+    r = get_planner("ompl-rrtstar-rs", time_limit=1.0, slices=10).plan(load_scene(EXAMPLE), seed=1)
+    costs = [c for _, c in r.artefacts["convergence"]]
+    assert len(costs) >= 3 and all(b <= a + 1e-9 for a, b in zip(costs, costs[1:], strict=False))
+    assert r.path.length == pytest.approx(costs[-1], rel=1e-6)  # our exact primitives = OMPL's own length
+
+
+def test_same_seed_same_path_for_a_first_solution_planner():
+    s = load_scene(EXAMPLE)
+    a = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=11)
+    b = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=11)
+    c = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=12)
+    assert a.path == b.path and a.path != c.path
+
+
+def test_goal_heading_pi_is_normalised_before_ompl_sees_it():
+    s = empty_scene(start=(3, 10, 0), goal=(15, 10, math.pi))
+    r = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=1)
+    assert r.solved, r.reason
+
+
+def test_unreachable_goal_is_a_timeout_with_a_reason():
+    ring = (shapely.box(12, 7, 18, 8), shapely.box(12, 12, 18, 13), shapely.box(12, 7, 13, 13),
+            shapely.box(17, 7, 18, 13))
+    s = Scene("enclosed", (0, 0, 20, 20), ring, Vehicle(1.0, 0.6, 1.0), Pose(2, 2, 0), Pose(15, 10, 0))
+    r = get_planner("ompl-rrtconnect-rs", time_limit=0.3).plan(s, seed=1)
+    assert r.status in ("timeout", "failed") and r.reason and r.path is None
+
+
+def test_reeds_shepp_space_refuses_a_forward_only_vehicle():
+    s = Scene("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False), Pose(2, 2, 0), Pose(15, 10, 0))
+    r = get_planner("ompl-rrtconnect-rs").plan(s)
+    assert r.status == "failed" and "cannot reverse" in r.reason
+    d = get_planner("ompl-rrt-dubins", time_limit=2).plan(s, seed=1)
+    assert d.solved and all(p.direction == 1 for p in d.path.primitives)
+
+
+def test_bad_parameters_are_refused():
+    with pytest.raises(ValueError):
+        get_planner("ompl-rrtstar-rs", resolution=-1)
+    with pytest.raises(ValueError):
+        get_planner("ompl-rrtstar-rs", time_limit=0)
+
+
+def test_simplify_reports_raw_and_simplified_lengths():
+    r = get_planner("ompl-rrtconnect-rs", time_limit=1, simplify=True).plan(load_scene(EXAMPLE), seed=2)
+    assert r.solved
+    assert r.stats["simplified_length"] <= r.stats["raw_length"] + 1e-9
+    assert r.artefacts["raw_path"].length == pytest.approx(r.stats["raw_length"])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", [f"ompl-{k}-{s}" for k in PLANNERS for s in ("rs", "dubins")])
+def test_all_planners_never_report_an_invalid_path(name):
+    s = load_scene(EXAMPLE)
+    r = get_planner(name, time_limit=2.0).plan(s, seed=5)
+    assert r.status in ("solved", "failed", "timeout")
+    if r.solved:
+        assert evaluate(r.path, s).valid
+    else:
+        assert r.reason and r.path is None
