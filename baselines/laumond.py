@@ -1,0 +1,117 @@
+"""`laumond`: holonomic path, then Reeds-Shepp subdivision (Laumond, Jacobs, Taix, Murray 1994).
+
+The competitor the paper cites. Take a collision-free holonomic path (here the star pipeline's PA, so the
+two planners start from the same geometric path), and replace it by Reeds-Shepp shortest paths between
+configurations on it: try the whole stretch; where the RS path collides, split the stretch at its middle
+(heading along the holonomic path there) and recurse. Then shortcut: from each kept configuration jump to
+the farthest later one that a collision-free RS path reaches. It isolates what the paper's fillets and
+Star maneuvers buy over a generic steering-function approach on the same PA.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from starplanner import reeds_shepp
+from starplanner.collision import CollisionChecker
+from starplanner.path import Path, Primitive
+from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.scene import Pose, Scene
+from starplanner.star.offset import offset_environment
+from starplanner.star.shortest import dijkstra
+from starplanner.star.visibility import visibility_graph
+
+
+class _Holonomic:
+    """A polyline parametrised by arc length, with the heading of the segment at each point."""
+
+    def __init__(self, pts: np.ndarray):
+        self.pts = pts
+        seg = np.diff(pts, axis=0)
+        self.lens = np.hypot(seg[:, 0], seg[:, 1])
+        self.cum = np.concatenate([[0.0], np.cumsum(self.lens)])
+        self.heads = np.arctan2(seg[:, 1], seg[:, 0])
+
+    @property
+    def length(self) -> float:
+        return float(self.cum[-1])
+
+    def config(self, s: float) -> Pose:
+        k = int(np.clip(np.searchsorted(self.cum, s, side="right") - 1, 0, len(self.lens) - 1))
+        t = (s - self.cum[k]) / self.lens[k] if self.lens[k] > 0 else 0.0
+        p = self.pts[k] + t * (self.pts[k + 1] - self.pts[k])
+        return Pose(float(p[0]), float(p[1]), float(self.heads[k]))
+
+
+@register("laumond")
+class LaumondPlanner(Planner):
+    name = "laumond"
+    description = "Laumond et al. 1994: the star pipeline's PA subdivided into collision-free Reeds-Shepp paths"
+
+    def __init__(self, max_depth: int = 10, shortcut: bool = True, mitre_limit: float | None = 2.0):
+        if max_depth < 1:
+            raise ValueError("max_depth must be >= 1")
+        self.max_depth, self.shortcut, self.mitre_limit = int(max_depth), bool(shortcut), mitre_limit
+
+    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
+        deadline = time.perf_counter() + time_limit if time_limit else None
+        if not scene.vehicle.can_reverse:
+            return failed("Reeds-Shepp steering needs reversing and the vehicle cannot reverse")
+        R = scene.vehicle.turning_radius
+        env = offset_environment(scene, self.mitre_limit)
+        g = visibility_graph(env, (scene.start.x, scene.start.y), (scene.goal.x, scene.goal.y))
+        sp = dijkstra(g.adjacency(), g.start, g.goal)
+        if not sp.found:
+            return failed("no holonomic path (PA) between start and goal among the offset polygons")
+        hol = _Holonomic(g.nodes[list(sp.nodes)])
+        checker = CollisionChecker(scene)
+        cache: dict[tuple, Path | None] = {}
+
+        def steer(a: Pose, b: Pose) -> Path | None:
+            k = (a.x, a.y, a.theta, b.x, b.y, b.theta)
+            if k not in cache:
+                p = reeds_shepp.shortest_path(a, b, R)
+                cache[k] = p if checker.first_collision(p) is None else None
+            return cache[k]
+
+        # configurations: the start, points of the holonomic path, the goal
+        configs: list[tuple[float, Pose]] = []
+
+        def subdivide(sa: float, a: Pose, sb: float, b: Pose, depth: int) -> bool:
+            if deadline is not None and time.perf_counter() > deadline:
+                return False
+            if steer(a, b) is not None:
+                configs.append((sb, b))
+                return True
+            if depth == 0:
+                return False
+            sm = 0.5 * (sa + sb)
+            m = hol.config(sm)
+            return subdivide(sa, a, sm, m, depth - 1) and subdivide(sm, m, sb, b, depth - 1)
+
+        configs.append((0.0, scene.start))
+        if not subdivide(0.0, scene.start, hol.length, scene.goal, self.max_depth):
+            if deadline is not None and time.perf_counter() > deadline:
+                return PlanResult("timeout", reason="time limit reached during subdivision")
+            return failed(f"Reeds-Shepp subdivision of PA did not converge within depth {self.max_depth}")
+        poses = [p for _, p in configs]
+        subdivided = len(poses) - 1
+        if self.shortcut:
+            kept, i = [poses[0]], 0
+            while i < len(poses) - 1:
+                j = len(poses) - 1
+                while j > i + 1 and steer(poses[i], poses[j]) is None:
+                    j -= 1
+                kept.append(poses[j])
+                i = j
+            poses = kept
+        prims: list[Primitive] = []
+        for a, b in zip(poses, poses[1:], strict=False):
+            prims += [p for p in steer(a, b).primitives if p.length > 0]
+        path = Path(prims or [Primitive(scene.start, 0.0)])
+        return solved(path, stats={"pieces_subdivided": subdivided, "pieces_after_shortcut": len(poses) - 1},
+                      artefacts={"pa": hol.pts, "configurations": poses})
+
+

@@ -1,0 +1,74 @@
+"""Hybrid A* and the Laumond-style planner on the shared interface."""
+
+import math
+
+import pytest
+import shapely
+from conftest import ROOT, empty_scene
+
+from experiments.scenes.generators import random_scene
+from starplanner import get_planner, load_scene
+from starplanner.cli import main
+from starplanner.metrics import evaluate
+from starplanner.reeds_shepp import distance as rs_distance
+from starplanner.scene import Pose, Scene, Vehicle
+
+
+@pytest.mark.parametrize("name", ["hybrid-astar", "laumond"])
+def test_example_scenes_solved_with_valid_paths(name):
+    for f in ("examples/example.json", "experiments/scenes/three_polygons.json", "experiments/scenes/fig9.json"):
+        s = load_scene(ROOT / f)
+        r = get_planner(name).plan(s, time_limit=10)
+        assert r.solved, (f, r.reason)
+        m = evaluate(r.path, s)
+        assert m.valid and m.goal_position_error < 1e-6
+        assert m.length >= rs_distance(s.start, s.goal, s.vehicle.turning_radius) - 1e-9  # RS is a lower bound
+
+
+@pytest.mark.parametrize("name", ["hybrid-astar", "laumond"])
+def test_deterministic(name):
+    s = random_scene(3)
+    assert get_planner(name).plan(s).path == get_planner(name).plan(s).path
+
+
+def test_hybrid_astar_in_an_empty_scene_is_the_reeds_shepp_path():
+    s = empty_scene(start=(3, 3, 0.3), goal=(14, 9, 2.0))
+    r = get_planner("hybrid-astar").plan(s)
+    assert r.solved and r.path.length == pytest.approx(rs_distance(s.start, s.goal, 1.0))
+
+
+def test_hybrid_astar_searches_around_a_wall():
+    s = empty_scene(start=(3, 10, 0), goal=(17, 10, 0), obstacles=[shapely.box(9, 3, 11, 17)])
+    r = get_planner("hybrid-astar").plan(s)
+    assert r.solved and r.stats["expansions"] > 1
+    assert evaluate(r.path, s).valid
+
+
+def test_hybrid_astar_reports_an_unreachable_goal():
+    ring = (shapely.box(12, 7, 18, 8), shapely.box(12, 12, 18, 13), shapely.box(12, 7, 13, 13),
+            shapely.box(17, 7, 18, 13))
+    s = Scene("enclosed", (0, 0, 20, 20), ring, Vehicle(1.0, 0.6, 1.0), Pose(2, 2, 0), Pose(15, 10, 0))
+    r = get_planner("hybrid-astar", xy_resolution=0.5).plan(s, time_limit=20)
+    assert r.status == "failed" and "unreachable" in r.reason  # found without exhausting the search
+
+
+def test_hybrid_astar_forward_only_uses_dubins_and_never_reverses():
+    s = Scene("fwd", (0, 0, 20, 20), (shapely.box(9, 3, 11, 17),), Vehicle(1.0, 0.6, 1.0, can_reverse=False),
+              Pose(3, 10, 0), Pose(17, 10, math.pi))
+    r = get_planner("hybrid-astar").plan(s)
+    assert r.solved and all(p.direction == 1 for p in r.path.primitives)
+
+
+def test_laumond_keeps_fewer_pieces_after_shortcut():
+    s = load_scene(ROOT / "experiments" / "scenes" / "three_polygons.json")
+    r = get_planner("laumond").plan(s)
+    assert r.stats["pieces_after_shortcut"] <= r.stats["pieces_subdivided"]
+
+
+def test_planners_command_lists_every_planner_with_a_description(capsys):
+    assert main(["planners"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    names = [ln.split()[0] for ln in lines]
+    for n in ("star", "star-paper", "reeds-shepp", "hybrid-astar", "laumond", "ompl-rrtstar-rs", "ompl-bitstar-dubins"):
+        assert n in names
+    assert all(len(ln.split(None, 1)) == 2 for ln in lines)
