@@ -31,20 +31,32 @@ from starplanner.planner import Planner, PlanResult, failed, register, solved
 from starplanner.scene import Pose, Scene, wrap_angle
 
 
-def holonomic_heuristic(scene: Scene, resolution: float, clearance: float) -> tuple[np.ndarray, tuple]:
-    """Dijkstra distances from the goal over an 8-connected grid (metres; inf where blocked or unreachable)."""
+def holonomic_heuristic(scene: Scene, resolution: float, clearance: float | None) -> tuple[np.ndarray, tuple]:
+    """Dijkstra distances from the goal over an 8-connected grid (metres; inf where blocked or unreachable).
+
+    With a clearance, a cell is free when its centre keeps that distance from obstacles and bounds (the
+    heuristic). With `clearance=None`, a cell is blocked only when obstacles cover it entirely: an
+    over-approximation of the free space, so "unreachable" on that grid means unreachable for the vehicle."""
     xmin, ymin, xmax, ymax = scene.bounds
     nx = max(1, math.ceil((xmax - xmin) / resolution))
     ny = max(1, math.ceil((ymax - ymin) / resolution))
     xs = xmin + (np.arange(nx) + 0.5) * resolution
     ys = ymin + (np.arange(ny) + 0.5) * resolution
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    free = (gx - xmin >= clearance) & (xmax - gx >= clearance) & (gy - ymin >= clearance) & (ymax - gy >= clearance)
-    if scene.obstacles:
-        union = shapely.union_all(list(scene.obstacles))
-        shapely.prepare(union)
-        pts = shapely.points(gx.ravel(), gy.ravel())
-        free &= (shapely.distance(pts, union) >= max(clearance, 1e-12)).reshape(nx, ny)  # inside: blocked
+    union = shapely.union_all(list(scene.obstacles)) if scene.obstacles else None
+    if clearance is None:
+        free = np.ones((nx, ny), bool)
+        if union is not None:
+            h = 0.5 * resolution
+            cells = shapely.box(gx.ravel() - h, gy.ravel() - h, gx.ravel() + h, gy.ravel() + h)
+            free = ~shapely.covered_by(cells, union).reshape(nx, ny)
+    else:
+        free = (gx - xmin >= clearance) & (xmax - gx >= clearance) & (gy - ymin >= clearance) & \
+            (ymax - gy >= clearance)
+        if union is not None:
+            shapely.prepare(union)
+            pts = shapely.points(gx.ravel(), gy.ravel())
+            free &= (shapely.distance(pts, union) >= max(clearance, 1e-12)).reshape(nx, ny)
     dist = np.full((nx, ny), np.inf)
     gi = min(nx - 1, max(0, int((scene.goal.x - xmin) / resolution)))
     gj = min(ny - 1, max(0, int((scene.goal.y - ymin) / resolution)))
@@ -89,7 +101,7 @@ class HybridAStar(Planner):
         t_end = time.perf_counter() + (time_limit or self.time_limit)
         v = scene.vehicle
         R = v.turning_radius
-        res = self.xy_resolution or min(0.5 * R, 0.5 * max(v.length, v.width))  # defaults scaled to R
+        res = self.xy_resolution or min(0.5 * R, 0.5 * min(v.length, v.width))  # defaults scaled to R, body
         step = self.step or 1.5 * res * math.sqrt(2)  # long enough to leave the cell
         switch = self.switch_penalty if self.switch_penalty is not None else 2.0 * R
         checker = CollisionChecker(scene)
@@ -101,9 +113,9 @@ class HybridAStar(Planner):
         si = min(gnx - 1, max(0, int((scene.start.x - gx0) / gres)))
         sj = min(gny - 1, max(0, int((scene.start.y - gy0) / gres)))
         if not math.isfinite(h2d[si, sj]):
-            # the inner-radius grid may close a passage only the discretisation narrows: retry with zero
-            # clearance; if even a point cannot get through, no path exists and the search need not prove it
-            h2d, _ = holonomic_heuristic(scene, res, 0.0)
+            # the inner-radius grid may close a passage only the discretisation narrows: fall back to the
+            # grid that over-approximates free space; if even that has no route, no path exists
+            h2d, _ = holonomic_heuristic(scene, res, None)
             if not math.isfinite(h2d[si, sj]):
                 return failed("the goal is unreachable: no 2-D route from the start even for a point")
         rs_dist = _ompl_distance(R, v.can_reverse)

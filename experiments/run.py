@@ -26,8 +26,12 @@ class ConfigError(Exception):
     pass
 
 
+STUDIES = {"compare": "Comparative study: every planner on the scene suites (tables, plots, Planner Arena db)"}
+
+
 def available() -> dict[str, Path]:
-    return {p.stem: p for p in sorted(CONFIGS.glob("*.yaml"))}
+    """The figure experiments (study configs such as compare.yaml are run by their own command)."""
+    return {p.stem: p for p in sorted(CONFIGS.glob("*.yaml")) if p.stem not in STUDIES}
 
 
 def load_config(name: str) -> dict:
@@ -59,7 +63,7 @@ def load_config(name: str) -> dict:
 
 
 def _valid_names() -> list[str]:
-    return [*available(), "all", "list"]
+    return [*available(), *STUDIES, "all", "list"]
 
 
 def run_one(name: str, out: Path) -> None:
@@ -81,9 +85,54 @@ def run_one(name: str, out: Path) -> None:
         print(f"    wrote {shown}")
 
 
+def compare_main(argv: list[str]) -> int:
+    p = argparse.ArgumentParser(prog="python -m experiments.run compare", description=STUDIES["compare"])
+    p.add_argument("--config", type=Path, default=CONFIGS / "compare.yaml")
+    p.add_argument("--quick", action="store_true", help="the config's short form (a few planners, 1 s budgets)")
+    p.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPU count)")
+    p.add_argument("--executor", choices=("local", "dask"), default="local")
+    p.add_argument("--scheduler", default=None, help="Dask scheduler address (default: start a LocalCluster)")
+    p.add_argument("--out", type=Path, default=None, help="output folder (default paper_figures/compare/)")
+    p.add_argument("--resume", action="store_true", help="skip runs already in the results table")
+    p.add_argument("--no-progress", action="store_true")
+    try:
+        args = p.parse_args(argv)
+    except SystemExit as exc:
+        return 2 if exc.code else 0
+    from experiments.study import expand, load_study_config, run_study
+
+    try:
+        cfg = load_study_config(args.config, quick=args.quick)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if args.workers is not None and args.workers < 1:
+        print("error: --workers must be >= 1", file=sys.stderr)
+        return 2
+    out = args.out or (DEFAULT_OUT / ("compare-quick" if args.quick else "compare"))
+    t0 = time.perf_counter()
+    specs = expand(cfg)
+    print(f"{cfg.name}: {len(specs)} runs ({len(cfg.planners)} planners, {len({s.scene for s in specs})} scenes, "
+          f"seeds {cfg.seeds}, budgets {cfg.budgets} s) -> {out}")
+    df = run_study(cfg, out, workers=args.workers, executor=args.executor, scheduler=args.scheduler,
+                   resume=args.resume, progress=not args.no_progress)
+    from experiments.report import report
+
+    scenes = {s.scene: s.scene_dict for s in specs}
+    summ, files = report(df, scenes, out)
+    print(f"{len(df)} runs in {time.perf_counter() - t0:.0f} s; solved {int((df['status'] == 'solved').sum())}")
+    cols = ["suite", "planner", "success_%", "time_median_s", "length_ratio_median", "cusps_median"]
+    print(summ[cols].to_string(index=False, float_format=lambda v: f"{v:.3g}"))
+    print(f"wrote {out / 'results.parquet'} and {len(files)} tables, plots and planner_arena.db")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] == "compare":
+        return compare_main(argv[1:])
     p = argparse.ArgumentParser(prog="python -m experiments.run", description=__doc__.splitlines()[0])
-    p.add_argument("name", help="experiment name, `all` or `list`")
+    p.add_argument("name", help="experiment name, `compare`, `all` or `list`")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default paper_figures/)")
     try:
         args = p.parse_args(argv)
@@ -93,6 +142,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.name == "list":
             for name in available():
                 print(f"{name:10s} {load_config(name)['description']}")
+            for name, desc in STUDIES.items():
+                print(f"{name:10s} {desc}")
             print(f"{'all':10s} every figure above: {', '.join(FIGURES)}")
             return 0
         names = [n for n in FIGURES if n in available()] if args.name == "all" else [args.name]

@@ -1,0 +1,24 @@
+name: compare
+description: "Every planner on every scene suite: paper's planner against OMPL, Hybrid A* and Laumond-style"
+planners:
+  - {name: star}
+  - {name: star-paper}
+  - {name: hybrid-astar}
+  - {name: laumond}
+  - {name: reeds-shepp}
+  - {name: ompl-rrtstar-rs}
+  - {name: ompl-informedrrtstar-rs}
+  - {name: ompl-bitstar-rs}
+  - {name: ompl-rrtconnect-rs}
+  - {name: ompl-rrtstar-dubins}
+suites: [paper, random-sparse, random-medium, random-dense, nonconvex, narrow, parking, bugtrap, warehouse]
+scenes_per_suite: {paper: 2, random-sparse: 3, random-medium: 3, random-dense: 3, nonconvex: 3, narrow: 6,
+                   parking: 4, bugtrap: 2, warehouse: 4}
+seeds: [0, 1, 2]
+budgets: [2.0]
+quick:
+  planners: [{name: star}, {name: hybrid-astar}, {name: ompl-rrtconnect-rs}, {name: ompl-rrtstar-rs}]
+  suites: [paper, narrow]
+  scenes_per_suite: {paper: 2, narrow: 1}
+  seeds: [0, 1]
+  budgets: [1.0]

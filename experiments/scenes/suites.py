@@ -1,0 +1,134 @@
+"""Scene suites for the comparative studies: seeded generators and the paper's scene files.
+
+`suite(name, n)` returns up to n scenes. Every scene is a valid `Scene` (start and goal footprints free).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+import shapely
+
+from experiments.scenes.generators import random_scene
+from starplanner.scene import Pose, Scene, SceneError, Vehicle, load_scene
+
+HERE = Path(__file__).resolve().parent
+SMALL = Vehicle(1.0, 0.6, 1.0)  # the paper-sized test vehicle
+CAR = Vehicle(4.2, 1.8, 4.5)  # a passenger car: 4.2 x 1.8 m, 4.5 m minimum turning radius
+
+
+def paper(n: int) -> list[Scene]:
+    return [load_scene(HERE / "fig9.json"), load_scene(HERE / "three_polygons.json")][:n]
+
+
+def _random(n: int, n_obstacles: int, nonconvex: float, tag: str, base: int) -> list[Scene]:
+    out, seed = [], base
+    while len(out) < n and seed < base + 50 * n + 50:
+        try:
+            s = random_scene(seed, n_obstacles=n_obstacles, nonconvex=nonconvex)
+            out.append(s.replace(name=f"{tag}-{seed - base}"))
+        except SceneError:
+            pass
+        seed += 1
+    return out
+
+
+def random_sparse(n: int) -> list[Scene]:
+    return _random(n, 4, 0.0, "sparse", 1000)
+
+
+def random_medium(n: int) -> list[Scene]:
+    return _random(n, 8, 0.0, "medium", 2000)
+
+
+def random_dense(n: int) -> list[Scene]:
+    return _random(n, 14, 0.0, "dense", 3000)
+
+
+def nonconvex(n: int) -> list[Scene]:
+    return _random(n, 5, 1.0, "nonconvex", 4000)
+
+
+def narrow(n: int) -> list[Scene]:
+    """A wall across a 30 x 12 m room with one gap, from wide down to just above the vehicle's width."""
+    widths = [3.0, 2.0, 1.4, 1.0, 0.8, 0.7]
+    out = []
+    for w in widths[:n] if n < len(widths) else widths:
+        lo, hi = 6.0 - w / 2, 6.0 + w / 2
+        obstacles = (shapely.box(14.5, 0, 15.5, lo), shapely.box(14.5, hi, 15.5, 12))
+        out.append(Scene(f"narrow-{w:g}m", (0, 0, 30, 12), obstacles, SMALL, Pose(3, 6, 0), Pose(27, 6, 0),
+                         note=f"gap {w:g} m wide for a vehicle {SMALL.width:g} m wide"))
+    return out[:n]
+
+
+def _parked(x: float, y: float, heading: float) -> shapely.Polygon:
+    """A parked car's outline (4.4 x 1.9 m) centred at (x, y)."""
+    b = shapely.box(-2.2, -0.95, 2.2, 0.95)
+    return shapely.affinity.translate(shapely.affinity.rotate(b, heading, origin=(0, 0)), x, y)
+
+
+def parking(n: int) -> list[Scene]:
+    """Perpendicular bays off a lane and parallel slots along a curb; goals face against the approach."""
+    out = []
+    # perpendicular: bays 3 m wide and 5.5 m deep above a 7 m lane; one bay free
+    bays = [_parked(3.0 * i + 1.5, 17.25, 90) for i in range(10) if i != 5]
+    wall = shapely.box(0, 20, 30, 21)
+    for label, th in (("in", 90.0), ("out", -90.0)):  # nose in (drive forward in) or nose out (reverse in)
+        out.append(Scene(f"perpendicular-{label}", (0, 0, 30, 21), tuple(bays) + (wall,), CAR,
+                         Pose(4.0, 8.0, 0.0), Pose(16.5, 17.25, math.radians(th)),
+                         note="free bay between parked cars; 'out' faces the lane, so the car must reverse in"))
+    # parallel: a curb at y = 0..1, parked cars with an 11.2 m slot between them, lane above
+    curb = shapely.box(0, 0, 40, 1.0)
+    cars = (_parked(6.0, 2.1, 0), _parked(21.6, 2.1, 0), _parked(27.7, 2.1, 0))
+    for label, th in (("forward", 0.0), ("reversed", 180.0)):
+        out.append(Scene(f"parallel-{label}", (0, 0, 40, 14), (curb, *cars), CAR, Pose(3.0, 8.5, 0.0),
+                         Pose(13.8, 2.45, math.radians(th)),
+                         note="11.2 m slot along a curb; 'reversed' faces against the approach"))
+    return out[:n]
+
+
+def bugtrap(n: int) -> list[Scene]:
+    """A U-shaped trap: the start is inside, facing its closed end; the goal is behind it."""
+    u = shapely.Polygon([(8, 4), (20, 4), (20, 16), (8, 16), (8, 14.5), (18.5, 14.5), (18.5, 5.5), (8, 5.5)])
+    scenes = [
+        Scene("bugtrap", (0, 0, 28, 20), (u,), SMALL, Pose(14, 10, 0), Pose(24, 10, 0),
+              note="start inside the trap facing its closed end"),
+        Scene("bugtrap-reversed", (0, 0, 28, 20), (u,), SMALL, Pose(14, 10, math.pi), Pose(24, 10, math.pi),
+              note="start facing the opening, goal facing back towards the trap"),
+    ]
+    return scenes[:n]
+
+
+def warehouse(n: int) -> list[Scene]:
+    """Rows of shelves with 2.4 m aisles; start and goal in different aisles."""
+    shelves = []
+    for row in range(4):
+        y0 = 3.0 + row * 4.0
+        for col in range(3):
+            x0 = 4.0 + col * 9.0
+            shelves.append(shapely.box(x0, y0, x0 + 7.0, y0 + 1.6))
+    shelves = tuple(shelves)
+    # aisles run along y = 1.5 (below the first row), 5.8, 9.8, 13.8 and 18.3; cross aisles at x = 12 and 21
+    queries = [((2.0, 1.5, 0.0), (30.5, 9.8, math.pi)), ((6.0, 5.8, 0.0), (17.0, 13.8, math.pi)),
+               ((33.0, 9.0, math.pi / 2), (8.0, 9.8, math.pi)), ((16.5, 18.3, math.pi), (25.0, 5.8, 0.0))]
+    out = [Scene(f"warehouse-{k}", (0, 0, 36, 20), shelves, SMALL, Pose(*a), Pose(*b), note="aisle to aisle")
+           for k, (a, b) in enumerate(queries)]
+    return out[:n]
+
+
+SUITES: dict[str, Callable[[int], list[Scene]]] = {
+    "paper": paper, "random-sparse": random_sparse, "random-medium": random_medium, "random-dense": random_dense,
+    "nonconvex": nonconvex, "narrow": narrow, "parking": parking, "bugtrap": bugtrap, "warehouse": warehouse,
+}
+
+
+def suite(name: str, n: int) -> list[Scene]:
+    if name == "bench-mr":
+        from experiments.scenes.benchmr import bench_mr_scenes
+
+        return bench_mr_scenes()[: n if n > 0 else None]
+    if name not in SUITES:
+        raise KeyError(f"unknown suite {name!r}; known: {', '.join(SUITES)}")
+    return SUITES[name](n)

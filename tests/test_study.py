@@ -1,0 +1,92 @@
+"""Comparative studies: isolation, resume, executors, outputs."""
+
+import sqlite3
+
+import pandas as pd
+import pytest
+
+from experiments.run import main
+from experiments.study import StudyConfig, expand, run_study, to_frame, write_atomic
+
+DETERMINISTIC_COLS = ["run_id", "planner", "scene", "seed", "budget", "status", "length", "cusps", "valid", "path"]
+
+
+def _cfg(planners, suites=("paper",), per=1, seeds=(0,), budgets=(0.5,), plugins=()):
+    return StudyConfig("t", [{"name": p} for p in planners], list(suites), per, list(seeds), list(budgets),
+                       plugins=list(plugins))
+
+
+def test_faults_are_recorded_and_the_study_finishes(tmp_path):
+    cfg = _cfg(["fault-segfault", "fault-hang", "fault-raise", "fault-invalid", "star"], plugins=["experiments.faults"])
+    df = run_study(cfg, tmp_path, workers=2, progress=False, grace=1.0).set_index("planner")
+    assert df.loc["fault-segfault", "status"] == "failed" and "signal 11" in df.loc["fault-segfault", "reason"]
+    assert df.loc["fault-hang", "status"] == "timeout" and "hung" in df.loc["fault-hang", "reason"]
+    assert df.loc["fault-raise", "status"] == "failed" and "planner bug" in df.loc["fault-raise", "reason"]
+    assert df.loc["fault-invalid", "status"] == "failed" and df.loc["fault-invalid", "validator_rejected"]
+    assert df.loc["star", "status"] == "solved" and df.loc["star", "valid"]
+
+
+def test_resume_skips_done_runs_and_keeps_results(tmp_path):
+    cfg = _cfg(["star", "hybrid-astar"], suites=("paper", "narrow"), per=1)
+    first = run_study(cfg, tmp_path, workers=2, progress=False)
+    # an interrupted study: only some rows were written
+    write_atomic(first.iloc[:2].reset_index(drop=True), tmp_path / "results.parquet")
+    again = run_study(cfg, tmp_path, workers=2, progress=False, resume=True)
+    assert len(again) == len(first) == len(expand(cfg))
+    pd.testing.assert_frame_equal(again[DETERMINISTIC_COLS], first[DETERMINISTIC_COLS])
+
+
+def test_results_table_reads_back_unchanged(tmp_path):
+    df = run_study(_cfg(["star", "reeds-shepp"]), tmp_path, workers=1, progress=False)
+    back = pd.read_parquet(tmp_path / "results.parquet")
+    pd.testing.assert_frame_equal(back, df)
+    pd.testing.assert_frame_equal(to_frame(back.to_dict("records")), df)
+
+
+def test_dask_local_cluster_gives_the_same_table_as_the_local_executor(tmp_path):
+    pytest.importorskip("dask.distributed")
+    cfg = _cfg(["star", "hybrid-astar", "ompl-rrtconnect-rs"], suites=("paper",), per=2, seeds=(0, 1))
+    local = run_study(cfg, tmp_path / "local", workers=2, progress=False)
+    dask = run_study(cfg, tmp_path / "dask", workers=2, executor="dask", progress=False)
+    pd.testing.assert_frame_equal(local[DETERMINISTIC_COLS], dask[DETERMINISTIC_COLS])
+
+
+def test_quick_study_writes_tables_plots_and_planner_arena_db(tmp_path, capsys):
+    out = tmp_path / "q"
+    assert main(["compare", "--quick", "--out", str(out), "--no-progress"]) == 0
+    df = pd.read_parquet(out / "results.parquet")
+    assert set(df["planner"]) == {"star", "hybrid-astar", "ompl-rrtconnect-rs", "ompl-rrtstar-rs"}
+    for f in ("summary.md", "summary.csv", "summary.tex", "box_planning_time.png", "box_length_ratio.png"):
+        assert (out / f).stat().st_size > 100
+    assert list(out.glob("paths_*.png")) and list(out.glob("convergence_*.png"))
+    summ = pd.read_csv(out / "summary.csv")
+    assert (summ["length_ratio_median"].dropna() >= 1 - 1e-9).all()  # never below the lower bound
+    con = sqlite3.connect(out / "planner_arena.db")
+    tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+    assert {"experiments", "plannerConfigs", "runs", "progress", "enums"} <= tables
+    cols = {r[1] for r in con.execute("PRAGMA table_info(runs)")}
+    assert {"id", "experimentid", "plannerid", "time", "solved", "status", "solution_length"} <= cols
+    assert con.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == len(df)
+    assert con.execute("SELECT COUNT(*) FROM progress").fetchone()[0] > 0
+    assert {r[1] for r in con.execute("PRAGMA table_info(experiments)")} >= {"name", "timelimit", "runcount"}
+
+
+def test_bad_config_exits_2(tmp_path, capsys):
+    bad = tmp_path / "c.yaml"
+    bad.write_text("planners: [{name: nope}]\nsuites: [paper]\nseeds: [0]\nbudgets: [1]\n")
+    assert main(["compare", "--config", str(bad)]) == 2
+    assert "unknown planner" in capsys.readouterr().err
+
+
+def test_subprocess_isolation_used_by_daemonic_workers():
+    from experiments.study import _via_subprocess
+
+    spec = expand(_cfg(["star"], plugins=["experiments.faults"]))[0].as_dict()
+    msg, code, hung = _via_subprocess(spec, 60)
+    assert msg[0] == "ok" and msg[1]["status"] == "solved" and code == 0 and not hung
+    crash = {**spec, "planner": "fault-segfault"}
+    msg, code, hung = _via_subprocess(crash, 60)
+    assert msg is None and code == -11 and not hung
+    hang = {**spec, "planner": "fault-hang", "budget": 0.2}
+    msg, code, hung = _via_subprocess(hang, 2)
+    assert msg is None and hung
