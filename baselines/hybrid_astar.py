@@ -2,7 +2,8 @@
 
 A* over (x, y, heading) cells whose nodes keep continuous states. Each expansion applies motion primitives:
 arcs at the minimum radius R (left, right) and a straight piece, forward and (for a car that can reverse)
-reverse, each `step` long. Costs are length, times `reverse_penalty` in reverse, plus `switch_penalty` at
+reverse, each `step` long (or a half or a quarter of it where the full length collides). Costs are length,
+times `reverse_penalty` in reverse, plus `switch_penalty` at
 every change of direction, `steer_penalty` per metre of turning and `steer_change_penalty` when the
 steering changes. The heuristic is the maximum of the obstacle-free Reeds-Shepp (or Dubins) distance, the
 "non-holonomic without obstacles" heuristic, and the holonomic-with-obstacles heuristic: a 2-D Dijkstra
@@ -130,13 +131,15 @@ class HybridAStar(Planner):
             b = int(round(wrap_angle(th) / (2 * math.pi) * self.heading_bins)) % self.heading_bins
             return (int(math.floor((x - gx0) / res)), int(math.floor((y - gy0) / res)), b)
 
-        # samples along a primitive, and the footprint growth that covers the sweep between them
+        # samples along a primitive, and the footprint growth that covers the sweep between them; each motion
+        # comes in three lengths, the shorter ones tried only where the full one collides (tight spots)
         n_samples = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
         spacing = step / (n_samples - 1)
         grow = 0.5 * spacing * (1 + v.circumradius / R) + checker.sweep_tolerance + checker.contact_tolerance
-        local = [(d, k, Primitive(Pose(0, 0, 0), step, k, d)) for d in directions for k in steers]
-        local_samples = [p.pose_at(np.linspace(0, step, n_samples)) for _, _, p in local]
-
+        lengths = (step, 0.5 * step, 0.25 * step)
+        local = [(d, k, L) for d in directions for k in steers for L in lengths]
+        local_samples = [Primitive(Pose(0, 0, 0), L, k, d).pose_at(np.linspace(0, L, n_samples))
+                         for d, k, L in local]
         # nodes: (x, y, theta, g, parent, primitive, direction, curvature)
         s = scene.start
         nodes = [(s.x, s.y, s.theta, 0.0, -1, None, 0, 0.0)]
@@ -173,13 +176,20 @@ class HybridAStar(Planner):
                 wx = x + c * smp[:, 0] - s_ * smp[:, 1]
                 wy = y + s_ * smp[:, 0] + c * smp[:, 1]
                 world.append(np.column_stack([wx, wy, th + smp[:, 2]]))
-            ok = checker.poses_valid(np.vstack(world), grow).reshape(len(local), n_samples).all(axis=1)
-            for (d, k, _), smp, free in zip(local, world, ok, strict=True):
-                if not free:
+            if checker.poses_valid(np.array([[x, y, th]]), grow)[0]:
+                ok = checker.poses_valid(np.vstack(world), grow).reshape(len(local), n_samples).all(axis=1)
+            else:
+                # a tight node (closer than the margin to an obstacle, e.g. a start in a bay): exact sweeps
+                ok = [checker.first_collision(Path([Primitive(Pose(x, y, th), L, k, d)])) is None
+                      for d, k, L in local]
+            taken = set()
+            for (d, k, L), smp, free in zip(local, world, ok, strict=True):
+                if not free or (d, k) in taken:
                     continue
+                taken.add((d, k))  # the longest free length of each motion
                 nx_, ny_, nth = smp[-1]
-                cost = step * (self.reverse_penalty if d < 0 else 1.0)
-                cost += self.steer_penalty * step * abs(k) * R
+                cost = L * (self.reverse_penalty if d < 0 else 1.0)
+                cost += self.steer_penalty * L * abs(k) * R
                 if d0 and d != d0:
                     cost += switch
                 if d0 and k != k0:
@@ -189,7 +199,7 @@ class HybridAStar(Planner):
                 if nk in closed or ng >= best_g.get(nk, math.inf):
                     continue
                 best_g[nk] = ng
-                prim = Primitive(Pose(x, y, th), step, k, d)
+                prim = Primitive(Pose(x, y, th), L, k, d)
                 nodes.append((float(nx_), float(ny_), float(nth), ng, idx, prim, d, k))
                 heapq.heappush(heap, (ng + h(nx_, ny_, nth), counter, len(nodes) - 1))
                 counter += 1

@@ -65,7 +65,8 @@ class StudyConfig:
     seeds: list[int]
     budgets: list[float]
     metrics: list[str] = field(default_factory=lambda: list(METRIC_COLUMNS))
-    budget_overrides: dict[str, float] = field(default_factory=dict)  # planner name pattern -> budget
+    # per suite, planner-name substring -> budget (first match wins), e.g. {bench-mr: {"-rs": 15, "-dubins": 45}}
+    suite_budgets: dict[str, dict[str, float]] = field(default_factory=dict)
     plugins: list[str] = field(default_factory=list)
 
 
@@ -86,7 +87,7 @@ def load_study_config(path: Path, quick: bool = False) -> StudyConfig:
         d = {**d, **d["quick"]}
     d.pop("quick", None)
     known = {"name", "description", "planners", "suites", "scenes_per_suite", "seeds", "budgets", "metrics",
-             "budget_overrides", "plugins"}
+             "suite_budgets", "plugins"}
     unknown = set(d) - known
     if unknown:
         raise ValueError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}")
@@ -117,7 +118,9 @@ def load_study_config(path: Path, quick: bool = False) -> StudyConfig:
     per = {str(k): int(v) for k, v in per.items()} if isinstance(per, dict) else int(per)
     return StudyConfig(d.get("name", Path(path).stem), planners, list(d["suites"]), per,
                        [int(s) for s in d["seeds"]], [float(b) for b in d["budgets"]],
-                       list(d.get("metrics", METRIC_COLUMNS)), dict(d.get("budget_overrides") or {}),
+                       list(d.get("metrics", METRIC_COLUMNS)),
+                       {str(k): {str(a): float(b) for a, b in v.items()}
+                        for k, v in (d.get("suite_budgets") or {}).items()},
                        list(d.get("plugins") or []))
 
 
@@ -133,8 +136,9 @@ def expand(cfg: StudyConfig) -> list[RunSpec]:
             sd = scene.to_dict()
             for p in cfg.planners:
                 seeds = cfg.seeds[:1] if p["name"] in DETERMINISTIC else cfg.seeds
+                overrides = cfg.suite_budgets.get(suite_name, {})
                 for budget in cfg.budgets:
-                    b = next((v for k, v in cfg.budget_overrides.items() if k in p["name"]), budget)
+                    b = next((v for k, v in overrides.items() if k in p["name"]), budget)
                     for seed in seeds:
                         specs.append(RunSpec(p["name"], dict(p.get("params", {})), suite_name, scene.name, sd,
                                              seed, float(b), tuple(cfg.plugins)))

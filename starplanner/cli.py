@@ -137,6 +137,27 @@ def cmd_show(args) -> int:
     return 0
 
 
+def cmd_import_svg(args) -> int:
+    from starplanner.scene import Vehicle, save_scene
+    from starplanner.svgimport import _parse_pose, scene_from_svg, vehicle_from_svg
+
+    if args.vehicle_svg:
+        vehicle = vehicle_from_svg(args.vehicle_svg, args.turning_radius)
+    else:
+        try:
+            length, width, radius = (float(v) for v in args.vehicle.split(","))
+        except ValueError:
+            raise UsageError(f"--vehicle: expected LENGTH,WIDTH,TURNING_RADIUS, got {args.vehicle!r}") from None
+        vehicle = Vehicle(length, width, radius)
+    scene = scene_from_svg(args.svg, vehicle, start=_parse_pose(args.start, "--start"),
+                           goal=_parse_pose(args.goal, "--goal"), benchmr=args.benchmr,
+                           convex_hull=args.convex_hull, margin=args.margin, name=args.name,
+                           note=f"imported from {args.svg}")
+    save_scene(scene, args.out)
+    print(f"{len(scene.obstacles)} obstacles, bounds {list(scene.bounds)} -> {args.out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="starplanner", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -157,6 +178,20 @@ def build_parser() -> argparse.ArgumentParser:
     pc.add_argument("scene")
     pc.add_argument("path")
     pc.set_defaults(func=cmd_check)
+
+    pi = sub.add_parser("import-svg", help="make a scene file from an SVG drawing of obstacles")
+    pi.add_argument("svg")
+    pi.add_argument("--out", required=True)
+    pi.add_argument("--vehicle", default="1.0,0.6,1.0", metavar="L,W,R", help="length,width,turning radius (m)")
+    pi.add_argument("--vehicle-svg", default=None, help="take length and width from this drawing's bounding box")
+    pi.add_argument("--turning-radius", type=float, default=4.0, help="with --vehicle-svg (default 4.0)")
+    pi.add_argument("--start", default=None, metavar="X,Y,DEG")
+    pi.add_argument("--goal", default=None, metavar="X,Y,DEG")
+    pi.add_argument("--benchmr", action="store_true", help="Bench-MR's convention: y flipped")
+    pi.add_argument("--convex-hull", action="store_true", help="replace each polygon by its convex hull (Bench-MR)")
+    pi.add_argument("--margin", type=float, default=0.0, help="grow the obstacles' bounding box by this (m)")
+    pi.add_argument("--name", default=None)
+    pi.set_defaults(func=cmd_import_svg)
 
     ps = sub.add_parser("show", help="draw a scene (and a path)")
     ps.add_argument("scene")

@@ -11,14 +11,18 @@ planners:
   - {name: ompl-bitstar-rs}
   - {name: ompl-rrtconnect-rs}
   - {name: ompl-rrtstar-dubins}
-suites: [paper, random-sparse, random-medium, random-dense, nonconvex, narrow, parking, bugtrap, warehouse]
+suites: [paper, random-sparse, random-medium, random-dense, nonconvex, narrow, parking, bugtrap, warehouse,
+         bench-mr]
 scenes_per_suite: {paper: 2, random-sparse: 3, random-medium: 3, random-dense: 3, nonconvex: 3, narrow: 6,
-                   parking: 4, bugtrap: 2, warehouse: 4}
+                   parking: 4, bugtrap: 2, warehouse: 4, bench-mr: 4}   # bench-mr: q0 of each of its 4 maps
 seeds: [0, 1, 2]
 budgets: [2.0]
+suite_budgets:   # Bench-MR's own time limits on its worlds (15 s Reeds-Shepp, 45 s Dubins planners)
+  bench-mr: {"-dubins": 45, "-rs": 15, "": 15}
 quick:
   planners: [{name: star}, {name: hybrid-astar}, {name: ompl-rrtconnect-rs}, {name: ompl-rrtstar-rs}]
-  suites: [paper, narrow]
-  scenes_per_suite: {paper: 2, narrow: 1}
+  suites: [paper, narrow, bench-mr]
+  scenes_per_suite: {paper: 2, narrow: 1, bench-mr: 1}
   seeds: [0, 1]
   budgets: [1.0]
+  suite_budgets: {bench-mr: {"": 1.0}}
