@@ -95,8 +95,12 @@ class OMPLPlanner(Planner):
             return failed("Reeds-Shepp paths reverse and the vehicle cannot reverse; use the dubins space")
         budget = float(time_limit or self.time_limit)
         R = v.turning_radius
+        if scene.start.distance(scene.goal) == 0 and scene.start.heading_error(scene.goal) == 0:
+            # OMPL does not notice a start that is already the goal and wanders off: answer it here
+            return solved(Path([Primitive(scene.start, 0.0)]), stats={"trivial": True})
         if seed is not None:
-            ou.RNG.setSeed(int(seed) & 0xFFFFFFFF or 1)  # before any OMPL object draws random numbers
+            # before any OMPL object draws random numbers; OMPL ignores a zero seed, so seed s is s + 1
+            ou.RNG.setSeed(int(seed) % 0xFFFFFFFF + 1)
         symmetric = self.space == "dubins" and (self.optimal or self.planner in BIDIRECTIONAL)
         space = ob.ReedsSheppStateSpace(R) if self.space == "rs" else ob.DubinsStateSpace(R, symmetric)
         bounds = ob.RealVectorBounds(2)

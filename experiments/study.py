@@ -311,22 +311,28 @@ def write_atomic(df: pd.DataFrame, path: Path) -> None:
 
 
 class Progress:
-    """A one-line progress bar on stderr: done/total, failures, ETA."""
+    """A one-line progress bar on stderr: done/total, not solved, and an ETA that weighs the runs still to
+    come by their time budgets (the long-budget runs would otherwise make the estimate far too short)."""
 
-    def __init__(self, total: int, enabled: bool = True):
-        self.total, self.done, self.failed, self.t0 = total, 0, 0, time.perf_counter()
-        self.enabled = enabled and total > 0
+    def __init__(self, budgets: list[float], enabled: bool = True):
+        self.total, self.done, self.failed, self.t0 = len(budgets), 0, 0, time.perf_counter()
+        self.left = float(sum(budgets)) + 0.05 * len(budgets)
+        self.spent = 0.0
+        self.enabled = enabled and self.total > 0
 
-    def update(self, ok: bool) -> None:
+    def update(self, ok: bool, budget: float) -> None:
         self.done += 1
         self.failed += not ok
+        w = budget + 0.05
+        self.left -= w
+        self.spent += w
         if not self.enabled:
             return
         el = time.perf_counter() - self.t0
-        eta = el / self.done * (self.total - self.done)
-        w = 30
-        fill = int(w * self.done / self.total)
-        sys.stderr.write(f"\r[{'#' * fill}{'.' * (w - fill)}] {self.done}/{self.total} runs, {self.failed} not "
+        eta = el / self.spent * max(self.left, 0.0) if self.spent else 0.0
+        bar = 30
+        fill = int(bar * self.done / self.total)
+        sys.stderr.write(f"\r[{'#' * fill}{'.' * (bar - fill)}] {self.done}/{self.total} runs, {self.failed} not "
                          f"solved, {el:5.0f} s elapsed, ETA {eta:5.0f} s ")
         sys.stderr.flush()
         if self.done == self.total:
@@ -348,13 +354,13 @@ def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, execut
         specs = [s for s in specs if s.run_id not in have]
     elif results_path.exists():
         results_path.unlink()
-    bar = Progress(len(specs), progress)
+    bar = Progress([sp.budget for sp in specs], progress)
     workers = workers or os.cpu_count() or 1
 
     def record(spec: RunSpec, out_: dict) -> None:
         rows.append(_row(spec, out_, cfg.name))
         write_atomic(to_frame(rows), results_path)
-        bar.update(out_.get("status") == "solved")
+        bar.update(out_.get("status") == "solved", spec.budget)
 
     if executor == "local":
         from concurrent.futures import ThreadPoolExecutor, as_completed

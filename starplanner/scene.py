@@ -111,15 +111,16 @@ def make_polygon(vertices: Any, where: str = "polygon") -> Polygon:
     if len(coords) < 3:
         raise SceneError(f"{where}: a polygon needs at least 3 vertices, got {len(coords)}")
     poly = Polygon(coords)
-    scale = max(1.0, max(abs(c) for xy in coords for c in xy))
-    if poly.convex_hull.area <= 1e-12 * scale * scale:
+    # "zero" relative to the polygon's own size, so millimetre polygons far from the origin are not zero
+    size2 = max(poly.length, 1e-300) ** 2
+    if poly.convex_hull.area <= 1e-12 * size2:
         raise SceneError(f"{where}: polygon has zero area")
     if not poly.is_valid:
         reason = shapely.is_valid_reason(poly)
         if "Self-intersection" in reason:
             raise SceneError(f"{where}: self-intersecting polygon ({reason})")
         raise SceneError(f"{where}: invalid polygon ({reason})")
-    if poly.area <= 1e-12 * scale * scale:
+    if poly.area <= 1e-12 * size2:
         raise SceneError(f"{where}: polygon has zero area")
     if not poly.exterior.is_ccw:
         # counter-clockwise, keeping the first vertex where the file put it (vertex numbering, fig. A1)

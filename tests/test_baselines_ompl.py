@@ -46,6 +46,13 @@ def test_same_seed_same_path_for_a_first_solution_planner():
     assert a.path == b.path and a.path != c.path
 
 
+def test_seeds_zero_and_one_are_different_runs():
+    s = load_scene(EXAMPLE)
+    a = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=0)
+    b = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=1)
+    assert a.path != b.path
+
+
 def test_goal_heading_pi_is_normalised_before_ompl_sees_it():
     s = empty_scene(start=(3, 10, 0), goal=(15, 10, math.pi))
     r = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=1)

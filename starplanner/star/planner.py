@@ -248,6 +248,8 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
     clearance = DiskClearance(scene, env.d)
     checker = CollisionChecker(scene)
     assembler = _Assembler(scene, env, rule, max_arcs)
+    if scene.start.distance(scene.goal) <= 1e-9 * max(1.0, scene.extent):
+        return _in_place(scene, env, assembler, checker, art)
 
     path, reason = _plan_from(scene, scene.start, scene.goal, cg, env, clearance, checker, assembler,
                               search, k_paths, art, record=True, deadline=deadline)
@@ -278,6 +280,23 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
             m = getattr(sub, end)
             setattr(sub, end, EndManeuver(m.kind, m.path, m.star, mv.length * mv.direction))
     return p, sub, None
+
+
+def _in_place(scene: Scene, env: OffsetEnvironment, assembler: _Assembler, checker: CollisionChecker,
+              art: StarArtefacts) -> tuple[Path | None, StarArtefacts, str | None]:
+    """Start and goal at the same point: nothing to do, or a Star maneuver on the spot (PA is a point)."""
+    if scene.start.heading_error(scene.goal) <= 1e-12:
+        art.start = art.goal = EndManeuver("aligned", Path([line(scene.start, 0.0)]))
+        art.pc = Path([line(scene.start, 0.0)])
+        return art.pc, art, None
+    try:
+        man, _ = assembler._star_or_aligned(scene.start, scene.goal.theta, at_goal=False)
+    except _Reject as exc:
+        return None, art, f"start and goal coincide and the heading cannot be changed there: {exc}"
+    if not checker.path_free(man.path):
+        return None, art, "start and goal coincide and the Star maneuver there collides"
+    art.start, art.goal, art.pc = man, EndManeuver("aligned", Path([line(scene.goal, 0.0)])), man.path
+    return man.path, art, None
 
 
 def _centring_moves(scene: Scene, checker: CollisionChecker, env: OffsetEnvironment):
@@ -401,9 +420,10 @@ def _join_headings(scene, asm: _Assembler, ps: Smoothed, clearance: DiskClearanc
                 rejected[str(exc)] = None
                 continue
             stars = (sm.kind == "star") + (gm.kind == "star")
-            built.append((stars, pc.length, pc, sm, gm))
-    built.sort(key=lambda b: (b[0], b[1]))
-    for _, _, pc, sm, gm in built:
+            plain = (sm.kind != "aligned") + (gm.kind != "aligned")  # on equal length, no maneuver wins
+            built.append((stars, round(pc.length, 9), plain, pc, sm, gm))
+    built.sort(key=lambda b: b[:3])
+    for *_, pc, sm, gm in built:
         full = Path(([pre] if pre is not None else []) + list(pc.primitives) + ([post] if post is not None else []))
         if clearance.first_violation(pc.primitives) is not None:
             rejected[f"the {sm.kind} / {gm.kind} connection comes closer than d to an obstacle"] = None

@@ -1,0 +1,273 @@
+"""Reliability: bad input, degenerate geometry and generated scenes never give a wrong path or a crash."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import shapely
+from conftest import EXAMPLE, ROOT
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from starplanner import get_planner, planners
+from starplanner.cli import main
+from starplanner.metrics import evaluate
+from starplanner.scene import Pose, Scene, SceneError, Vehicle, load_scene, scene_from_dict
+
+DETERMINISTIC = ["star", "star-paper", "hybrid-astar", "laumond", "reeds-shepp"]
+FAST_OMPL = ["ompl-rrtconnect-rs", "ompl-rrtstar-rs", "ompl-bitstar-rs", "ompl-rrt-dubins", "ompl-kpiece1-rs",
+             "ompl-prm-rs", "ompl-aorrtc-dubins"]
+
+
+def _check(result, scene):
+    """The one property: solved with a valid path, or not solved with a reason and no path."""
+    assert result.status in ("solved", "failed", "timeout")
+    if result.solved:
+        m = evaluate(result.path, scene)
+        assert m.valid, m.problems
+    else:
+        assert result.reason and result.path is None
+
+
+# -- generated scenes ----------------------------------------------------------------------------------
+
+@st.composite
+def scenes(draw):
+    size = draw(st.sampled_from([12.0, 20.0, 30.0]))
+    n = draw(st.integers(0, 6))
+    obstacles = []
+    for _ in range(n):
+        kind = draw(st.sampled_from(["convex", "L", "box-at-wall"]))
+        cx = draw(st.floats(0.1 * size, 0.9 * size))
+        cy = draw(st.floats(0.1 * size, 0.9 * size))
+        r = draw(st.floats(0.03 * size, 0.15 * size))
+        if kind == "convex":
+            k = draw(st.integers(3, 7))
+            ang = sorted(draw(st.lists(st.floats(0, 2 * math.pi), min_size=k, max_size=k)))
+            pts = [(cx + r * math.cos(a), cy + r * math.sin(a)) for a in ang]
+            poly = shapely.Polygon(pts).convex_hull
+        elif kind == "L":
+            w = 0.35 * r
+            poly = shapely.Polygon([(cx, cy), (cx + r, cy), (cx + r, cy + w), (cx + w, cy + w), (cx + w, cy + r),
+                                    (cx, cy + r)])
+        else:  # touching the bounds
+            poly = shapely.box(0.0, cy - r / 2, r, cy + r / 2)
+        if isinstance(poly, shapely.Polygon) and poly.is_valid and poly.area > 1e-3:
+            obstacles.append(poly)
+    if draw(st.booleans()) and len(obstacles) >= 1:  # a touching neighbour
+        b = obstacles[0].bounds
+        obstacles.append(shapely.box(b[2], b[1], b[2] + 0.1 * size, b[3]))
+    veh = Vehicle(1.0, 0.6, draw(st.sampled_from([0.5, 1.0, 2.0])))
+    start = Pose(draw(st.floats(1, size - 1)), draw(st.floats(1, size - 1)), draw(st.floats(-math.pi, math.pi)))
+    goal = Pose(draw(st.floats(1, size - 1)), draw(st.floats(1, size - 1)), draw(st.floats(-math.pi, math.pi)))
+    try:
+        return Scene("generated", (0, 0, size, size), tuple(obstacles), veh, start, goal)
+    except SceneError:
+        assume(False)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(scene=scenes(), name=st.sampled_from(DETERMINISTIC))
+def test_deterministic_planners_on_generated_scenes(scene, name):
+    _check(get_planner(name).plan(scene, time_limit=5), scene)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(scene=scenes(), name=st.sampled_from(FAST_OMPL), seed=st.integers(0, 1000))
+def test_ompl_planners_on_generated_scenes(scene, name, seed):
+    _check(get_planner(name, time_limit=0.2).plan(scene, seed=seed), scene)
+
+
+@pytest.mark.slow
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(scene=scenes(), data=st.data())
+def test_every_registered_planner_on_generated_scenes(scene, data):
+    name = data.draw(st.sampled_from([p for p in planners() if not p.startswith("fault-")]))
+    kw = {"time_limit": 0.2} if name.startswith("ompl-") else {}
+    _check(get_planner(name, **kw).plan(scene, time_limit=3, seed=1), scene)
+
+
+# -- degenerate cases ----------------------------------------------------------------------------------
+
+SMALL = Vehicle(1.0, 0.6, 1.0)
+
+
+def _scene(obstacles=(), start=(3, 3, 0), goal=(15, 12, 0), bounds=(0, 0, 20, 20), vehicle=SMALL):
+    return Scene("degenerate", bounds, tuple(obstacles), vehicle, Pose(*start), Pose(*goal))
+
+
+@pytest.mark.parametrize("name", DETERMINISTIC + ["ompl-rrtconnect-rs"])
+def test_start_equal_to_goal(name):
+    s = _scene(start=(5, 5, 0.3), goal=(5, 5, 0.3))
+    r = get_planner(name).plan(s, seed=1, time_limit=2)
+    _check(r, s)
+    if r.solved:
+        assert r.path.length == pytest.approx(0.0, abs=1e-9)
+
+
+def test_start_heading_already_on_ps_needs_no_maneuver():
+    th = math.atan2(9, 12)  # the straight line from the start to the goal, and both headings along it
+    s = _scene(start=(3, 3, th), goal=(15, 12, th))
+    r = get_planner("star").plan(s)
+    assert r.solved and r.artefacts["star"].start.kind == "aligned" and r.artefacts["star"].goal.kind == "aligned"
+    assert r.path.cusps == 0 and r.path.length == pytest.approx(15.0)
+
+
+@pytest.mark.parametrize("rule", ["paper", "minimal"])
+def test_beta_exactly_pi(rule):
+    # boxed in so that no geodesic fits: the Star maneuver must turn through exactly pi
+    box = [shapely.box(0, 0, 20, 3.9), shapely.box(0, 6.1, 20, 20), shapely.box(0, 0, 1.0, 20)]
+    s = Scene("beta-pi", (0, 0, 30, 20), tuple(box), Vehicle(1.0, 0.6, 1.0), Pose(3.5, 5.0, math.pi),
+              Pose(26, 5.0, 0.0))
+    r = get_planner("star", rule=rule).plan(s)
+    _check(r, s)
+    if r.solved and r.artefacts["star"].start.star is not None:
+        assert r.artefacts["star"].start.star.beta == pytest.approx(math.pi)
+
+
+def test_repeated_and_collinear_vertices():
+    poly = shapely.Polygon([(8, 8), (8, 8), (10, 8), (12, 8), (12, 12), (10, 12), (8, 12)])
+    s = _scene(obstacles=[poly])
+    for name in DETERMINISTIC:
+        _check(get_planner(name).plan(s), s)
+
+
+def test_path_grazing_a_vertex():
+    # two squares touching at a corner, the straight line from start to goal passes exactly through it
+    a, b = shapely.box(6, 2, 9, 9), shapely.box(9, 9, 12, 16)
+    s = _scene(obstacles=[a, b], start=(2, 16, 0), goal=(18, 2, 0))
+    for name in DETERMINISTIC:
+        _check(get_planner(name).plan(s), s)
+
+
+def test_start_and_goal_on_an_offset_boundary():
+    from starplanner.star.offset import offset_polygon
+
+    sq = shapely.box(8, 8, 12, 12)
+    z = offset_polygon(sq, 1.0, Vehicle(1.0, 0.6, 1.0).circumradius).z
+    s = _scene(obstacles=[sq], start=(8 - z, 10, math.pi / 2), goal=(12 + z, 10, -math.pi / 2))
+    for name in DETERMINISTIC:
+        _check(get_planner(name).plan(s), s)
+
+
+def test_enclosed_goal_is_a_failure_for_every_deterministic_planner():
+    ring = (shapely.box(12, 7, 18, 8), shapely.box(12, 12, 18, 13), shapely.box(12, 7, 13, 13),
+            shapely.box(17, 7, 18, 13))
+    s = _scene(obstacles=ring, goal=(15, 10, 0))
+    for name in DETERMINISTIC:
+        r = get_planner(name).plan(s, time_limit=5)
+        assert not r.solved and r.reason
+
+
+def test_room_smaller_than_any_star_maneuver():
+    # a 1.4 m wide dead end: the body fits, but no maneuver of R = 1 can turn it round
+    walls = (shapely.box(0, 0, 12, 4.3), shapely.box(0, 5.7, 12, 20), shapely.box(0, 0, 1.0, 20))
+    s = Scene("dead-end", (0, 0, 20, 20), walls, Vehicle(1.0, 0.6, 1.0), Pose(3, 5, math.pi), Pose(17, 10, 0))
+    for name in ("star", "star-paper"):
+        r = get_planner(name).plan(s)
+        _check(r, s)
+
+
+@pytest.mark.parametrize("shift,scale", [(1e6, 1.0), (0.0, 1e-3), (-5e5, 1e-3)])
+def test_far_from_the_origin_and_millimetre_scenes(shift, scale):
+    base = load_scene(ROOT / "examples" / "example.json")
+
+    def tf(p):
+        return shapely.affinity.translate(shapely.affinity.scale(p, scale, scale, origin=(0, 0)), shift, shift)
+
+    v = base.vehicle
+    s = Scene("moved", tuple(np.array(base.bounds) * scale + shift), tuple(tf(o) for o in base.obstacles),
+              Vehicle(v.length * scale, v.width * scale, v.turning_radius * scale),
+              Pose(base.start.x * scale + shift, base.start.y * scale + shift, 0.0),
+              Pose(base.goal.x * scale + shift, base.goal.y * scale + shift, 0.0))
+    ref = get_planner("star").plan(base)
+    r = get_planner("star").plan(s)
+    assert r.solved, r.reason
+    assert evaluate(r.path, s).valid
+    assert r.path.length == pytest.approx(ref.path.length * scale, rel=1e-6)
+    h = get_planner("hybrid-astar").plan(s)
+    _check(h, s)
+
+
+# -- scene file fuzzing --------------------------------------------------------------------------------
+
+json_values = st.recursive(
+    st.none() | st.booleans() | st.integers(-10**6, 10**6) | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=5),
+    lambda children: st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=4), children, max_size=3),
+    max_leaves=12,
+)
+
+
+def _paths(d, prefix=()):
+    yield prefix
+    if isinstance(d, dict):
+        for k, v in d.items():
+            yield from _paths(v, prefix + (k,))
+    elif isinstance(d, list):
+        for i, v in enumerate(d):
+            yield from _paths(v, prefix + (i,))
+
+
+@settings(max_examples=150, deadline=None)
+@given(data=st.data())
+def test_mutated_scene_files_give_the_documented_error(data):
+    d = json.loads(json.dumps(EXAMPLE))
+    paths = [p for p in _paths(d) if p]
+    for _ in range(data.draw(st.integers(1, 3))):
+        path = data.draw(st.sampled_from(paths))
+        parent = d
+        try:
+            for k in path[:-1]:
+                parent = parent[k]
+            op = data.draw(st.sampled_from(["replace", "delete", "nan", "huge"]))
+            if op == "replace":
+                parent[path[-1]] = data.draw(json_values)
+            elif op == "delete":
+                del parent[path[-1]]
+            elif op == "nan":
+                parent[path[-1]] = float("nan")
+            else:
+                parent[path[-1]] = [[0.5, 0.5]] * 2000
+        except (KeyError, IndexError, TypeError):
+            continue
+    try:
+        scene_from_dict(d)
+    except SceneError as exc:
+        assert str(exc)
+
+
+@pytest.mark.parametrize("text", ["", "[]", "null", '{"name": 3}', '{"bounds": "x"}', "{" * 10000,
+                                  json.dumps({**EXAMPLE, "obstacles": [[[0, 0]] * 100000]})])
+def test_cli_exits_2_on_broken_files(tmp_path, capsys, text):
+    f = tmp_path / "s.json"
+    f.write_text(text)
+    assert main(["plan", str(f), "--out", str(tmp_path / "p.json")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error:") and "Traceback" not in err
+
+
+# -- determinism -----------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", DETERMINISTIC)
+def test_deterministic_planners_give_the_same_path_bit_for_bit(name):
+    from experiments.scenes.generators import random_scene
+
+    for seed in (2, 9):
+        s = random_scene(seed)
+        a, b = get_planner(name).plan(s), get_planner(name).plan(s)
+        assert a.status == b.status
+        if a.solved:
+            assert a.path.to_dict() == b.path.to_dict()
+
+
+# -- limits ------------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name,limit", [("star", 0.3), ("hybrid-astar", 0.5), ("ompl-rrtstar-rs", 0.5)])
+def test_time_limit_is_respected_within_ten_percent(name, limit):
+    from experiments.scenes.suites import suite
+
+    s = suite("random-dense", 1)[0]
+    r = get_planner(name).plan(s, time_limit=limit, seed=1)
+    assert r.planning_time <= 1.1 * limit + 0.05  # the last term: validating the path after the budget
