@@ -238,3 +238,21 @@ def test_star_maneuver_geometry(rule, theta_i, theta_path, d_min):
     assert len(turns) == p.arcs and all(t == pytest.approx(turns[0]) for t in turns)
     if rule == "paper":
         assert p.arcs == 2 ** p.n
+
+
+def test_lazy_astar_equals_dijkstra_on_the_full_graph():
+    from experiments.perf import random_polygon_map
+    from starplanner.star.shortest import lazy_visibility_astar
+    from starplanner.star.visibility import Corners, free_corners
+
+    for n, seed in ((60, 0), (200, 1), (400, 2)):
+        b, polys, s, g = random_polygon_map(n, seed)
+        free = shapely.box(*b).difference(shapely.union_all(polys))
+        env = type("Env", (), {"free": free})()
+        full = visibility_graph(env, s, g, reduced=False)
+        ref = dijkstra(full.adjacency(), full.start, full.goal).length
+        c = free_corners(free)
+        k = c.bendable
+        lazy, _, stats = lazy_visibility_astar(free, Corners(c.xy[k], c.prev[k], c.next[k], k[k]), s, g)
+        assert lazy.length == pytest.approx(ref, rel=1e-12)
+        assert stats["visibility_checks"] < len(full.edges)  # far fewer segments checked than the graph has

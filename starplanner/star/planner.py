@@ -40,8 +40,8 @@ from starplanner.star.orientation import (
     tangent,
     turning_centre,
 )
-from starplanner.star.shortest import ShortestPath, dijkstra, k_shortest, taha
-from starplanner.star.visibility import CornerGraph, VisibilityGraph, connect, corner_graph
+from starplanner.star.shortest import ShortestPath, dijkstra, k_shortest, lazy_visibility_astar, taha
+from starplanner.star.visibility import Corners, VisibilityGraph, connect, corner_graph, free_corners
 
 
 @dataclass(frozen=True)
@@ -66,6 +66,7 @@ class StarArtefacts:
     goal: EndManeuver | None = None
     pa_tried: int = 0
     taha_gap: float = 0.0  # star-paper only: Taha's PA length minus the true shortest (inf: none found)
+    stats_lazy: dict = field(default_factory=dict)  # lazy A*: pops, visibility checks
     notes: list[str] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
 
@@ -218,18 +219,65 @@ class _Assembler:
 # -- the pipeline -------------------------------------------------------------------------------------
 
 
-def _shortest_paths(graph: VisibilityGraph, search: str, k: int) -> list[ShortestPath]:
+class _LazyCorners:
+    """The free region's corners; the corner-to-corner visibility graph is built on first use only."""
+
+    def __init__(self, env: OffsetEnvironment, reduced: bool):
+        self.env, self.reduced = env, reduced
+        c = free_corners(env.free)
+        keep = c.bendable
+        self.corners = Corners(c.xy[keep], c.prev[keep], c.next[keep], c.bendable[keep])
+        self._graph = None
+        self.build_time = 0.0
+
+    @property
+    def graph(self):
+        if self._graph is None:
+            t = time.perf_counter()
+            self._graph = corner_graph(self.env, self.reduced)
+            self.build_time = time.perf_counter() - t
+        return self._graph
+
+
+def _pa_candidates(cg: _LazyCorners, start: Pose, goal: Pose, search: str, k: int, art: StarArtefacts):
+    """PA candidates, shortest first (stage 3). Dijkstra's optimum comes from lazy A* without building the
+    graph; the graph is built only if a longer candidate is needed (Yen) or for Taha's algorithm."""
+    s, g = (start.x, start.y), (goal.x, goal.y)
+    if search not in ("dijkstra", "taha"):
+        raise ValueError(f"unknown search {search!r} (dijkstra or taha)")
+    first_nodes = None
+    if search == "dijkstra" and cg.reduced:
+        t = time.perf_counter()
+        sp, nodes, stats = lazy_visibility_astar(cg.env.free, cg.corners, s, g)
+        art.timings["search"] = art.timings.get("search", 0.0) + time.perf_counter() - t
+        art.stats_lazy = stats
+        if not sp.found:
+            return
+        art.graph = None
+        first_nodes = sp.nodes
+        yield sp, nodes
+        if k <= 1:
+            return
+    t = time.perf_counter()
+    graph = connect(cg.graph, s, g)
+    art.graph = graph
+    art.timings["graph"] = art.timings.get("graph", 0.0) + time.perf_counter() - t
+    t = time.perf_counter()
     adj = graph.adjacency()
     if search == "taha":
         first = taha(graph.matrix())
+        best = dijkstra(adj, graph.start, graph.goal)
+        art.taha_gap = (first.length if first.found else math.inf) - best.length if best.found else 0.0
+        if art.taha_gap > 1e-9:
+            art.notes.append(f"Taha's algorithm (as printed) gave a PA {art.taha_gap:.4g} m longer than the "
+                             "shortest; the next candidates come from Yen's k shortest paths")
         rest = [p for p in k_shortest(adj, graph.start, graph.goal, k) if p.nodes != first.nodes]
-        return ([first] if first.found else []) + rest[: k - 1]
-    if search == "dijkstra":
-        if k <= 1:
-            p = dijkstra(adj, graph.start, graph.goal)
-            return [p] if p.found else []
-        return k_shortest(adj, graph.start, graph.goal, k)
-    raise ValueError(f"unknown search {search!r} (dijkstra or taha)")
+        cands = ([first] if first.found else []) + rest[: k - 1]
+    else:
+        cands = [p for p in k_shortest(adj, graph.start, graph.goal, k) if p.nodes != first_nodes]
+    art.timings["search"] = art.timings.get("search", 0.0) + time.perf_counter() - t
+    for p in cands:
+        yield p, graph.nodes
 
 
 def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8,
@@ -242,9 +290,7 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
     env = offset_environment(scene, mitre_limit)  # stage 1, eqs. 1-5
     art.env = env
     art.timings["offset"] = time.perf_counter() - t
-    t = time.perf_counter()
-    cg = corner_graph(env, reduced)  # stage 2 (corners; terminals joined per query)
-    art.timings["graph"] = time.perf_counter() - t
+    cg = _LazyCorners(env, reduced)  # stage 2: corners now, their full graph only if it is needed
     clearance = DiskClearance(scene, env.d)
     checker = CollisionChecker(scene)
     assembler = _Assembler(scene, env, rule, max_arcs)
@@ -333,37 +379,19 @@ def _centring_moves(scene: Scene, checker: CollisionChecker, env: OffsetEnvironm
     return combos[:40]
 
 
-def _plan_from(scene, start: Pose, goal: Pose, cg: CornerGraph, env, clearance, checker, assembler,
+def _plan_from(scene, start: Pose, goal: Pose, cg: _LazyCorners, env, clearance, checker, assembler,
                search, k_paths, art: StarArtefacts, record: bool, deadline, pre=None, post=None):
-    t = time.perf_counter()
-    graph = connect(cg, (start.x, start.y), (goal.x, goal.y))
-    art.graph = graph
-    art.timings["graph"] = art.timings.get("graph", 0.0) + time.perf_counter() - t
-    t = time.perf_counter()
-    candidates = _shortest_paths(graph, search, k_paths)  # stage 3: PA
-    art.timings["search"] = time.perf_counter() - t
-    if search == "taha":
-        best = dijkstra(graph.adjacency(), graph.start, graph.goal)
-        art.taha_gap = (candidates[0].length if candidates else math.inf) - best.length if best.found else 0.0
-        if art.taha_gap > 1e-9:
-            art.notes.append(f"Taha's algorithm (as printed) gave a PA {art.taha_gap:.4g} m longer than the "
-                             "shortest; the next candidates come from Yen's k shortest paths")
-    if not candidates:
-        why = "no collision-free straight-line path between start and goal among the offset polygons"
-        for label, p in (("start", start), ("goal", goal)):
-            if d_min_at((p.x, p.y), env) <= 0:
-                why = f"the {label} lies inside an offset polygon (closer than z to an obstacle)"
-        return None, why
     sub_scene = scene if (pre is None and post is None) else _moved(scene, start, goal)
     asm = assembler if sub_scene is scene else _Assembler(sub_scene, env, assembler.rule, assembler.max_arcs)
     reasons: list[str] = []
     t_fillet = t_orient = 0.0
-    for n, pa in enumerate(candidates):
+    n = -1
+    for n, (pa, nodes) in enumerate(_pa_candidates(cg, start, goal, search, k_paths, art)):
         if deadline is not None and time.perf_counter() > deadline:
             reasons.append("time limit reached")
             break
         art.pa_tried = n + 1
-        pts = graph.nodes[list(pa.nodes)]
+        pts = nodes[list(pa.nodes)]
         t0 = time.perf_counter()
         try:
             ps = smooth(pts, scene.vehicle.turning_radius)  # stage 4: PS
@@ -389,6 +417,12 @@ def _plan_from(scene, start: Pose, goal: Pose, cg: CornerGraph, env, clearance, 
         return pc, None
     art.timings["fillet"] = t_fillet
     art.timings["orientation"] = t_orient
+    if n < 0:
+        why = "no collision-free straight-line path between start and goal among the offset polygons"
+        for label, p in (("start", start), ("goal", goal)):
+            if d_min_at((p.x, p.y), env) <= 0:
+                why = f"the {label} lies inside an offset polygon (closer than z to an obstacle)"
+        return None, why
     # the shortest PA's reason is the informative one; say how many others were tried
     more = f" ({len(reasons) - 1} longer PAs also failed)" if len(reasons) > 1 else ""
     return None, (reasons[0] + more) if reasons else "no PA candidate"

@@ -149,3 +149,65 @@ def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: 
         length, nodes = heapq.heappop(candidates)
         found.append(ShortestPath(nodes, length))
     return found
+
+
+def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = None
+                          ) -> tuple[ShortestPath, np.ndarray, dict]:
+    """A* over the reduced visibility graph without building it: exact, for maps too large for all pairs.
+
+    From each settled node, every corner that passes the bitangent test (vectorised) is pushed with its
+    straight-line cost, a lower bound of the edge's true cost (equal if the segment is free, infinite if not);
+    the segment is checked against the free region only when that entry is popped. Settled nodes are popped
+    in order of g + h with h the Euclidean distance to the goal (consistent), so the first time the goal is
+    popped its cost is optimal, and only the edges cheaper than the optimum are ever checked.
+    Returns the path (node indices: 0 start, 1..n corners, n+1 goal), the node coordinates, and counters."""
+    import shapely
+
+    from starplanner.star.visibility import _tangent_at, visible_pairs
+
+    xy = np.asarray(corners.xy, float)
+    prev, nxt = np.asarray(corners.prev, float), np.asarray(corners.next, float)
+    n = len(xy)
+    s, g = np.asarray(start, float), np.asarray(goal, float)
+    nodes = np.vstack([s[None], xy, g[None]])
+    K = n + 2
+    h = np.hypot(*(nodes - g).T)
+    shapely.prepare(free)
+    best = np.full(K, math.inf)
+    pred = np.full(K, -1)
+    settled = np.zeros(K, bool)
+    heap: list[tuple[float, float, int, int]] = [(h[0], 0.0, 0, -1)]
+    checks = pops = 0
+    while heap:
+        f, gu, v, u = heapq.heappop(heap)
+        pops += 1
+        if settled[v]:
+            continue
+        if u >= 0:
+            checks += 1
+            if not visible_pairs(free, nodes[u][None], nodes[v][None])[0]:
+                continue
+        settled[v] = True
+        best[v], pred[v] = gu, u
+        if v == K - 1:
+            break
+        if max_pops is not None and pops > max_pops:
+            break
+        # candidates: unsettled corners tangent at their end (and at v if v is a corner), plus the goal
+        cand = np.flatnonzero(~settled[1:-1]) + 1
+        if len(cand):
+            c = cand - 1
+            ok = _tangent_at(xy[c], prev[c], nxt[c], np.broadcast_to(nodes[v], (len(c), 2)))
+            if 1 <= v <= n:
+                ok &= _tangent_at(np.broadcast_to(nodes[v], (len(c), 2)), np.broadcast_to(prev[v - 1], (len(c), 2)),
+                                  np.broadcast_to(nxt[v - 1], (len(c), 2)), xy[c])
+            cand = cand[ok]
+        targets = np.append(cand, K - 1) if not settled[K - 1] else cand
+        d = np.hypot(*(nodes[targets] - nodes[v]).T)
+        for w, dw, fw in zip(targets.tolist(), (gu + d).tolist(), (gu + d + h[targets]).tolist(), strict=True):
+            if dw < best[w]:
+                heapq.heappush(heap, (fw, dw, w, v))
+    stats = {"pops": pops, "visibility_checks": checks, "settled": int(settled.sum()), "nodes": K}
+    if not settled[K - 1]:
+        return ShortestPath((), math.inf), nodes, stats
+    return ShortestPath(_trace(pred.tolist(), K - 1, 0), float(best[K - 1])), nodes, stats
