@@ -120,8 +120,7 @@ class OMPLPlanner(Planner):
         slack = checker.sweep_tolerance + checker.contact_tolerance
         grow = 0.5 * res * (1 + v.circumradius / R) + slack if self.margin == "auto" else float(self.margin)
 
-        ends = [(scene.start.x, scene.start.y), (scene.goal.x, scene.goal.y)]
-        near = (2 * res) ** 2
+        ends = [(scene.start.x, scene.start.y, scene.start.theta), (scene.goal.x, scene.goal.y, scene.goal.theta)]
 
         def valid(state) -> bool:
             x, y, yaw = state.getX(), state.getY(), state.getYaw()
@@ -130,8 +129,9 @@ class OMPLPlanner(Planner):
             p = Pose(x, y, yaw)
             if pose_valid(p, grow):
                 return True
-            # the start and goal themselves may sit closer than the margin to an obstacle: there, exact
-            return any((x - ex) ** 2 + (y - ey) ** 2 < near for ex, ey in ends) and pose_valid(p)
+            # the start and goal states themselves may sit closer than the margin to an obstacle: they alone
+            # are checked exactly (a wider exemption let motions near the goal graze obstacles unseen)
+            return any(abs(x - ex) + abs(y - ey) + abs(yaw - et) < 1e-9 for ex, ey, et in ends) and pose_valid(p)
 
         ss.setStateValidityChecker(valid)
         si = ss.getSpaceInformation()

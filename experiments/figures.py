@@ -299,4 +299,35 @@ def star_detail(cfg: dict, out: FilePath) -> Report:
     return rep
 
 
-KINDS = {"offsets": offsets, "preliminary_path": preliminary_path, "pipeline": pipeline, "star_detail": star_detail}
+def side_by_side(cfg: dict, out: FilePath) -> Report:
+    """One scene, several planners, one panel each (their paths validated by the shared checker)."""
+    rep = Report()
+    scene = load_scene(cfg["scene_path"])
+    specs = cfg["planners"]
+    fig, axes = plt.subplots(1, len(specs), figsize=(7.5 * len(specs), 6.5))
+    rows = []
+    for ax, (label, spec) in zip(np.atleast_1d(axes), specs.items(), strict=True):
+        planner = get_planner(spec["name"], **spec.get("params", {}))
+        r = planner.plan(scene, time_limit=spec.get("time_limit"), seed=spec.get("seed"))
+        draw_scene(ax, scene, label_obstacles=False)
+        if r.solved:
+            m = evaluate(r.path, scene)
+            assert m.valid, m.problems
+            draw_path(ax, r.path, scene, footprints=cfg.get("footprints", 10))
+            title = f"{label}: {m.length:.2f} m, {m.cusps} cusps, {r.planning_time:.2f} s"
+            rows.append({"planner": label, "status": r.status, "length_m": m.length, "cusps": m.cusps,
+                         "time_s": r.planning_time, "min_clearance_m": m.min_clearance})
+        else:
+            title = f"{label}: {r.status} ({r.reason[:60]})"
+            rows.append({"planner": label, "status": r.status})
+        ax.set_title(title, fontsize=10)
+        _legend(ax)
+        rep.numbers[label] = title.split(": ", 1)[1]
+    fig.suptitle(cfg.get("title", scene.name), fontsize=12)
+    _save(fig, out, cfg["name"], rep)
+    _write_table(pd.DataFrame(rows), out, f"{cfg['name']}_table", rep)
+    return rep
+
+
+KINDS = {"side_by_side": side_by_side, "offsets": offsets, "preliminary_path": preliminary_path,
+         "pipeline": pipeline, "star_detail": star_detail}

@@ -1,10 +1,11 @@
 """Performance studies (`python -m experiments.run perf [--quick]`): each number is measured in one run against
 a peer on the same inputs, with the machine and library versions recorded.
 
-1. Shortest-path stage (obstacle polygons -> PA): ours (reduced visibility graph + Dijkstra) against
-   extremitypathfinder (optional: `pip install --no-deps extremitypathfinder`; its numpy<2 pin conflicts with
-   pandas 3, and it runs under numpy 2) and against a brute-force all-pairs visibility check, on seeded random
-   maps; build and query time, peak memory, path length agreement.
+1. Shortest-path stage (obstacle polygons -> PA): ours (lazy A* on the reduced visibility graph, what the
+   planner uses; and the full reduced graph + Dijkstra) against extremitypathfinder (optional:
+   `pip install --no-deps extremitypathfinder numba llvmlite scipy`; its numpy<2 pin conflicts with pandas 3,
+   and it runs under numpy 2 with numba, as it is meant to be run; its JIT is warmed up before timing) and a
+   brute-force all-pairs visibility check, on seeded random maps; build and query time, peak memory, lengths.
 2. The star planner end to end on the comparison suites: median and p95 planning time, split by stage.
 3. Time to equal quality: how long RRT*, Informed RRT*, BIT* and Hybrid A* need to reach a path as short as
    the star planner's.
@@ -60,6 +61,26 @@ class _Env:
 
 
 def ours(bounds, polys, start, goal):
+    """What the star planner does: the free region's bendable corners, then lazy A* (no graph is built)."""
+    from starplanner.star.shortest import lazy_visibility_astar
+    from starplanner.star.visibility import Corners, SegmentTester, free_corners
+
+    t0 = time.perf_counter()
+    box = shapely.box(*bounds)
+    union = shapely.union_all(polys)
+    free = box.difference(union)
+    c = free_corners(free)
+    k = c.bendable
+    corners = Corners(c.xy[k], c.prev[k], c.next[k], k[k])
+    tester = SegmentTester(free, box)
+    t1 = time.perf_counter()
+    sp, _, stats = lazy_visibility_astar(free, corners, start, goal, tester=tester)
+    t2 = time.perf_counter()
+    return {"build_s": t1 - t0, "query_s": t2 - t1, "length": sp.length, "edges": stats["visibility_checks"]}
+
+
+def ours_full_graph(bounds, polys, start, goal):
+    """The reduced visibility graph built in full (what Yen's alternatives need), then Dijkstra."""
     from starplanner.star.shortest import dijkstra
     from starplanner.star.visibility import connect, corner_graph
 
@@ -100,19 +121,26 @@ def peer(bounds, polys, start, goal):
 
 
 def _measure(fn, *args) -> dict:
-    tracemalloc.start()
+    """Time one call as it is, then peak Python-side memory in a second call under tracemalloc (which slows
+    Python code, so it must not be in the timing). Numba's own allocations are not seen by tracemalloc."""
     out = fn(*args)
+    tracemalloc.start()
+    fn(*args)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     out["peak_mb"] = peak / 2**20
     return out
 
 
-def shortest_path_stage(sizes, seeds=(0,), brute_max: int = 800) -> pd.DataFrame:
+def shortest_path_stage(sizes, seeds=(0,), brute_max: int = 800, full_max: int = 2000, peer_max: int = 1000
+                        ) -> pd.DataFrame:
+    """Every method on the same maps. The slower methods are run only up to the sizes they finish in minutes
+    (`*_max` vertices); the tables say where a method was not run."""
     try:
         import extremitypathfinder  # noqa: F401
 
         have_peer = True
+        peer(*random_polygon_map(40, 99))  # compile its numba functions before anything is timed
     except ImportError:
         have_peer = False
     rows = []
@@ -120,16 +148,19 @@ def shortest_path_stage(sizes, seeds=(0,), brute_max: int = 800) -> pd.DataFrame
         for seed in seeds:
             m = random_polygon_map(n, seed)
             nv = sum(len(p.exterior.coords) - 1 for p in m[1])
-            entries = [("ours", ours)]
-            if have_peer:
+            entries = [("ours (lazy A*)", ours)]
+            if nv <= full_max:
+                entries.append(("ours (full graph)", ours_full_graph))
+            if have_peer and nv <= peer_max:
                 entries.append(("extremitypathfinder", peer))
             if nv <= brute_max:
                 entries.append(("brute force", brute_force))
             res = {name: _measure(fn, *m) for name, fn in entries}
+            ref = res["ours (lazy A*)"]["length"]
             for name, r in res.items():
                 rows.append({"vertices": nv, "seed": seed, "method": name, **r,
                              "total_s": r["build_s"] + r["query_s"],
-                             "length_rel_diff": abs(r["length"] - res["ours"]["length"]) / res["ours"]["length"]})
+                             "length_rel_diff": abs(r["length"] - ref) / ref})
     return pd.DataFrame(rows)
 
 
@@ -261,13 +292,13 @@ def machine() -> dict:
     info = {"python": platform.python_version(), "machine": platform.machine(), "processor": platform.processor(),
             "cpus": __import__("os").cpu_count(), "numpy": np.__version__, "shapely": sh.__version__,
             "pandas": pd.__version__, "matplotlib": matplotlib.__version__, "starplanner": starplanner.__version__}
-    try:
-        import importlib.metadata as md
+    import importlib.metadata as md
 
-        info["ompl"] = md.version("ompl")
-        info["extremitypathfinder"] = md.version("extremitypathfinder")
-    except Exception:
-        info.setdefault("extremitypathfinder", "not installed")
+    for pkg in ("ompl", "extremitypathfinder", "numba"):
+        try:
+            info[pkg] = md.version(pkg)
+        except md.PackageNotFoundError:
+            info[pkg] = "not installed"
     return info
 
 
@@ -298,7 +329,7 @@ def run_perf(out: Path, quick: bool = False) -> list[Path]:
     files.append(out / "ompl_checker_share.csv")
     tq = time_to_quality(scenes=("three-polygons",) if quick else ("three-polygons", "medium-0", "dense-0",
                                                                    "warehouse-1"),
-                         budget=1.0 if quick else 60.0, seeds=(0,) if quick else (0, 1, 2))
+                         budget=1.0 if quick else 20.0, seeds=(0,) if quick else (0, 1))
     tq.to_csv(out / "time_to_quality.csv", index=False)
     (out / "time_to_quality.md").write_text(markdown_table(tq.round(4), ".4g"))
     files += [out / "time_to_quality.csv", out / "time_to_quality.md"]
@@ -314,17 +345,18 @@ def _ratio(sp: pd.DataFrame, n_target: int, other: str) -> float:
     if other not in piv:
         return math.nan
     row = piv.iloc[(np.abs(piv.index - n_target)).argmin()]
-    return float(row[other] / row["ours"])
+    return float(row[other] / row["ours (lazy A*)"])
 
 
 def _summary(sp, st, slope, ct, share, tq) -> dict:
-    ours = sp[sp["method"] == "ours"]
+    ours = sp[sp["method"] == "ours (lazy A*)"]
     big = ours[ours["vertices"] == ours["vertices"].max()]
     paper = st[st["suite"] == "paper"]
     rand = st[st["suite"].str.startswith("random")]
     return {
         "speedup_vs_extremitypathfinder_at_400": _ratio(sp, 400, "extremitypathfinder"),
         "speedup_vs_brute_force_at_400": _ratio(sp, 400, "brute force"),
+        "speedup_vs_own_full_graph_at_1000": _ratio(sp, 1000, "ours (full graph)"),
         "largest_map_vertices": int(big["vertices"].max()), "largest_map_total_s": float(big["total_s"].median()),
         "largest_map_peak_mb": float(big["peak_mb"].max()),
         "max_length_rel_diff": float(sp["length_rel_diff"].max()),

@@ -54,6 +54,21 @@ def summary(df: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def headline(df: pd.DataFrame) -> pd.DataFrame:
+    """All suites pooled, one row per planner: the table the README quotes."""
+    rows = []
+    for planner, g in df.groupby("planner", sort=True):
+        solved = g[g["status"] == "solved"]
+        claimed = len(solved) + int(g["validator_rejected"].sum())
+        rows.append({"planner": planner, "runs": len(g), "success_%": 100.0 * len(solved) / len(g),
+                     "valid_%_of_solved": 100.0 * len(solved) / claimed if claimed else math.nan,
+                     "time_median_s": float(g["planning_time"].median()),
+                     "length_ratio_median": float(solved["length_ratio"].median()) if len(solved) else math.nan,
+                     "cusps_median": float(solved["cusps"].astype(float).median()) if len(solved) else math.nan,
+                     "suites_all_solved": int(sum((gg["status"] == "solved").all() for _, gg in g.groupby("suite")))})
+    return pd.DataFrame(rows).sort_values("success_%", ascending=False, kind="stable")
+
+
 def latex_table(df: pd.DataFrame, caption: str) -> str:
     def cell(v):
         if isinstance(v, float):
@@ -228,6 +243,10 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int
     df = add_lower_bounds(df, scenes)
     summ = summary(df)
     files = write_tables(summ, out)
+    head = headline(df)
+    head.to_csv(out / "headline.csv", index=False)
+    (out / "headline.md").write_text(markdown_table(head, ".3g"))
+    files += [out / "headline.csv", out / "headline.md"]
     files += plot_overlays(df, scenes, out, max_scenes)
     files += plot_boxes(df, out)
     files += plot_convergence(df, out)

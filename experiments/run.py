@@ -17,7 +17,7 @@ HERE = Path(__file__).resolve().parent
 CONFIGS = HERE / "configs"
 ROOT = HERE.parent
 DEFAULT_OUT = ROOT / "paper_figures"
-FIGURES = ("fig3", "fig4", "figA2", "fig9", "fig10", "fig11")
+FIGURES = ("fig3", "fig4", "figA2", "fig9", "fig10", "fig11")  # `all`; other configs run by name
 _KEYS = {"name", "description", "kind", "scene", "planner", "planners", "paper", "labels", "mitre_limit", "title",
          "footprints", "show_ps", "pa_alpha"}
 
@@ -26,7 +26,8 @@ class ConfigError(Exception):
     pass
 
 
-STUDIES = {"compare": "Comparative study: every planner on the scene suites (tables, plots, Planner Arena db)"}
+STUDIES = {"compare": "Comparative study: every planner on the scene suites (tables, plots, Planner Arena db)",
+           "perf": "Performance: shortest-path stage vs peers, star stages, time to equal quality, checker"}
 
 
 def available() -> dict[str, Path]:
@@ -127,10 +128,35 @@ def compare_main(argv: list[str]) -> int:
     return 0
 
 
+def perf_main(argv: list[str]) -> int:
+    p = argparse.ArgumentParser(prog="python -m experiments.run perf", description=STUDIES["perf"])
+    p.add_argument("--quick", action="store_true", help="small sizes and short budgets (a few minutes)")
+    p.add_argument("--out", type=Path, default=None, help="output folder (default paper_figures/perf/)")
+    try:
+        args = p.parse_args(argv)
+    except SystemExit as exc:
+        return 2 if exc.code else 0
+    import json
+
+    from experiments.perf import run_perf
+
+    out = args.out or (DEFAULT_OUT / ("perf-quick" if args.quick else "perf"))
+    t0 = time.perf_counter()
+    files = run_perf(out, quick=args.quick)
+    summary = json.loads((out / "perf_summary.json").read_text())
+    for k, v in summary.items():
+        if k != "machine":
+            print(f"    {k}: {v}")
+    print(f"perf: {len(files)} files in {out} ({time.perf_counter() - t0:.0f} s)")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv and argv[0] == "compare":
         return compare_main(argv[1:])
+    if argv and argv[0] == "perf":
+        return perf_main(argv[1:])
     p = argparse.ArgumentParser(prog="python -m experiments.run", description=__doc__.splitlines()[0])
     p.add_argument("name", help="experiment name, `compare`, `all` or `list`")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default paper_figures/)")

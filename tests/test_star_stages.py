@@ -12,7 +12,7 @@ from starplanner.star.fillet import FilletError, fillet_corner, smooth
 from starplanner.star.offset import offset_environment, offset_polygon, sharpest_half_angle
 from starplanner.star.orientation import star_maneuver, star_parameters, tangent
 from starplanner.star.shortest import dijkstra, k_shortest, taha
-from starplanner.star.visibility import visibility_graph
+from starplanner.star.visibility import SegmentTester, visibility_graph
 
 R, D = 1.0, Vehicle(1.0, 0.6, 1.0).circumradius  # d = 0.5831
 
@@ -253,6 +253,25 @@ def test_lazy_astar_equals_dijkstra_on_the_full_graph():
         ref = dijkstra(full.adjacency(), full.start, full.goal).length
         c = free_corners(free)
         k = c.bendable
-        lazy, _, stats = lazy_visibility_astar(free, Corners(c.xy[k], c.prev[k], c.next[k], k[k]), s, g)
+        corners = Corners(c.xy[k], c.prev[k], c.next[k], k[k])
+        lazy, _, stats = lazy_visibility_astar(free, corners, s, g)
         assert lazy.length == pytest.approx(ref, rel=1e-12)
         assert stats["visibility_checks"] < len(full.edges)  # far fewer segments checked than the graph has
+        tester = SegmentTester(free, shapely.box(*b))
+        fast, _, _ = lazy_visibility_astar(free, corners, s, g, tester=tester)
+        assert fast.length == pytest.approx(ref, rel=1e-12)
+
+
+def test_segment_tester_agrees_with_covered_by():
+    from experiments.perf import random_polygon_map
+    from starplanner.star.visibility import SegmentTester, free_corners, visible_pairs
+
+    b, polys, s, g = random_polygon_map(120, 4)
+    free = shapely.box(*b).difference(shapely.union_all(polys))
+    tester = SegmentTester(free, shapely.box(*b))
+    xy = free_corners(free).xy
+    rng = np.random.default_rng(0)
+    i, j = rng.integers(0, len(xy), 3000), rng.integers(0, len(xy), 3000)
+    a = np.vstack([xy[i], xy[:50]])
+    c = np.vstack([xy[j], np.roll(xy[:50], 1, axis=0)])  # includes polygon edges: along the boundary
+    assert (tester.free(a, c) == visible_pairs(free, a, c)).all()

@@ -41,7 +41,14 @@ from starplanner.star.orientation import (
     turning_centre,
 )
 from starplanner.star.shortest import ShortestPath, dijkstra, k_shortest, lazy_visibility_astar, taha
-from starplanner.star.visibility import Corners, VisibilityGraph, connect, corner_graph, free_corners
+from starplanner.star.visibility import (
+    Corners,
+    SegmentTester,
+    VisibilityGraph,
+    connect,
+    corner_graph,
+    free_corners,
+)
 
 
 @dataclass(frozen=True)
@@ -229,6 +236,7 @@ class _LazyCorners:
         self.corners = Corners(c.xy[keep], c.prev[keep], c.next[keep], c.bendable[keep])
         self._graph = None
         self.build_time = 0.0
+        self.tester = SegmentTester(env.free, env.workspace) if not env.workspace.is_empty else None
 
     @property
     def graph(self):
@@ -248,7 +256,7 @@ def _pa_candidates(cg: _LazyCorners, start: Pose, goal: Pose, search: str, k: in
     first_nodes = None
     if search == "dijkstra" and cg.reduced:
         t = time.perf_counter()
-        sp, nodes, stats = lazy_visibility_astar(cg.env.free, cg.corners, s, g)
+        sp, nodes, stats = lazy_visibility_astar(cg.env.free, cg.corners, s, g, tester=cg.tester)
         art.timings["search"] = art.timings.get("search", 0.0) + time.perf_counter() - t
         art.stats_lazy = stats
         if not sp.found:

@@ -151,7 +151,7 @@ def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: 
     return found
 
 
-def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = None
+def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = None, tester=None
                           ) -> tuple[ShortestPath, np.ndarray, dict]:
     """A* over the reduced visibility graph without building it: exact, for maps too large for all pairs.
 
@@ -160,6 +160,8 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
     the segment is checked against the free region only when that entry is popped. Settled nodes are popped
     in order of g + h with h the Euclidean distance to the goal (consistent), so the first time the goal is
     popped its cost is optimal, and only the edges cheaper than the optimum are ever checked.
+    `tester` (a visibility.SegmentTester) makes each check cheap on large maps; without it, the segment is
+    tested against the free region itself.
     Returns the path (node indices: 0 start, 1..n corners, n+1 goal), the node coordinates, and counters."""
     import shapely
 
@@ -185,7 +187,9 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
             continue
         if u >= 0:
             checks += 1
-            if not visible_pairs(free, nodes[u][None], nodes[v][None])[0]:
+            seen = tester.free(nodes[u], nodes[v])[0] if tester is not None else \
+                visible_pairs(free, nodes[u][None], nodes[v][None])[0]
+            if not seen:
                 continue
         settled[v] = True
         best[v], pred[v] = gu, u

@@ -187,3 +187,52 @@ def paper_graph(env: OffsetEnvironment, start_xy, goal_xy) -> tuple[VisibilityGr
     i, j = i[ok], j[ok]
     w = np.hypot(*(nodes[j] - nodes[i]).T)
     return VisibilityGraph(nodes, np.stack([i, j], axis=1), w, reduced=False), owner
+
+
+class SegmentTester:
+    """Exact segment-in-free-region test for large maps.
+
+    The obstacles are taken as the free region's own complement in the workspace, so both share their
+    coordinates to the last bit. A segment lies in the closed free region iff it lies in the (convex)
+    workspace and its interior meets no obstacle's interior (DE-9IM `T********` against each obstacle piece
+    whose box it crosses, found with an STRtree). It answers as `visible_pairs` does (the tests check that),
+    at the cost of a few small predicates instead of one against the whole free region."""
+
+    def __init__(self, free, workspace):
+        self.workspace = workspace
+        self._free = free
+        rest = workspace.difference(free)
+        self.obstacles = np.asarray([g for g in getattr(rest, "geoms", [rest])
+                                     if g.geom_type == "Polygon" and not g.is_empty], dtype=object)
+        self.tree = shapely.STRtree(self.obstacles) if len(self.obstacles) else None
+        shapely.prepare(workspace)
+        for o in self.obstacles:
+            shapely.prepare(o)
+
+    def free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        a, b = np.atleast_2d(a), np.atleast_2d(b)
+        segs = shapely.linestrings(np.stack([a, b], axis=1))
+        ok = shapely.covered_by(segs, self.workspace)
+        if self.tree is None or not ok.any():
+            return ok
+        idx = np.flatnonzero(ok)
+        point = np.all(a[idx] == b[idx], axis=1)  # a zero-length segment is its point
+        if point.any():
+            pts = shapely.points(a[idx[point]])
+            inside = self.tree.query(pts, predicate="within")
+            blocked = np.zeros(len(pts), bool)
+            if inside.shape[1]:
+                blocked[np.unique(inside[0][shapely.contains_properly(self.obstacles[inside[1]],
+                                                                     pts[inside[0]])])] = True
+            ok[idx[point][blocked]] = False
+            idx = idx[~point]
+        pairs = self.tree.query(segs[idx], predicate="intersects")
+        if pairs.shape[1]:
+            hit = shapely.relate_pattern(segs[idx][pairs[0]], self.obstacles[pairs[1]], "T********")
+            ok[idx[np.unique(pairs[0][hit])]] = False
+        # along the workspace's own edge an obstacle may border it from inside: there the segment is on the
+        # obstacle's boundary yet outside the free region; those few go to the exact test against the region
+        edge = idx[ok[idx] & shapely.relate_pattern(segs[idx], self.workspace, "*1*******")]
+        if len(edge):
+            ok[edge] = shapely.covered_by(segs[edge], self._free)
+        return ok
