@@ -6,7 +6,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-fast lint clean
+.PHONY: demo test test-fast lint perf compare clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -25,6 +25,15 @@ test-fast: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
+
+# The performance study with its peer. extremitypathfinder pins numpy<2 (which pandas 3 cannot use) but runs
+# under numpy 2 with numba, so it is installed without its dependencies.
+perf: $(STAMP)
+	$(BIN)/python -m pip install --quiet --no-deps extremitypathfinder numba llvmlite scipy
+	$(BIN)/python -m experiments.run perf
+
+compare: $(STAMP)
+	$(BIN)/python -m experiments.run compare
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -119,7 +119,7 @@ class HybridAStar(Planner):
             h2d, _ = holonomic_heuristic(scene, res, None)
             if not math.isfinite(h2d[si, sj]):
                 return failed("the goal is unreachable: no 2-D route from the start even for a point")
-        rs_dist = _ompl_distance(R, v.can_reverse)
+        rs_dist = reeds_shepp.ompl_distance(R, reverse=v.can_reverse)
         gpose = (goal.x, goal.y, goal.theta)
 
         def h(x, y, th):
@@ -221,23 +221,3 @@ class HybridAStar(Planner):
         else:
             tail = dubins.shortest_word(pose, goal, R).to_path(pose, R)
         return tail if checker.first_collision(tail) is None else None
-
-
-def _ompl_distance(R: float, can_reverse: bool):
-    """OMPL's exact Reeds-Shepp / Dubins distance (about 2 us a call) as the obstacle-free heuristic."""
-    from ompl import base as ob
-
-    space = ob.ReedsSheppStateSpace(R) if can_reverse else ob.DubinsStateSpace(R, False)
-    a, b = space.allocState(), space.allocState()
-
-    def dist(p, q) -> float:
-        a.setX(p[0])
-        a.setY(p[1])
-        a.setYaw(p[2])
-        b.setX(q[0])
-        b.setY(q[1])
-        b.setYaw(q[2])
-        return space.distance(a, b)
-
-    dist.space = space  # keep the space alive as long as its states
-    return dist

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from starplanner.reeds_shepp import Word
+from starplanner.reeds_shepp import Word, verified
 from starplanner.scene import Pose, wrap_angle
 
 _TWO_PI = 2 * math.pi
@@ -61,17 +61,9 @@ def words(start: Pose, goal: Pose, radius: float) -> list[Word]:
     d = math.hypot(dx, dy) / radius
     phi = math.atan2(dy, dx)
     a, b = _m(start.theta - phi), _m(goal.theta - phi)
-    tol = 1e-7 * max(radius, math.hypot(dx, dy))
     if d < 1e-6 and abs(wrap_angle(goal.theta - start.theta)) < 1e-6:
         return [Word("LSL", (0.0, d, 0.0))]  # as OMPL: states equal up to rounding are joined straight
-    out = []
-    for types, lengths in _candidates(d, a, b):
-        w = Word(types, tuple(float(v) for v in lengths))
-        end = w.to_path(start, radius).end
-        if end.distance(goal) <= tol and end.heading_error(goal) <= 1e-7:
-            out.append(w)
-    out.sort(key=lambda w: w.length)
-    return out
+    return verified(_candidates(d, a, b), start, goal, radius)
 
 
 def shortest_word(start: Pose, goal: Pose, radius: float) -> Word:

@@ -212,18 +212,44 @@ def _relative(start: Pose, goal: Pose, radius: float) -> tuple[float, float, flo
     return (c * dx + s * dy) / radius, (-s * dx + c * dy) / radius, wrap_angle(goal.theta - start.theta)
 
 
-def words(start: Pose, goal: Pose, radius: float) -> list[Word]:
-    """All Reeds-Shepp candidate words from start to goal that verifiably reach it, shortest first."""
-    x, y, phi = _relative(start, goal, radius)
-    out = []
+def verified(candidates, start: Pose, goal: Pose, radius: float) -> list[Word]:
+    """The candidate words (types, lengths) that, integrated from start, really reach the goal; shortest first.
+    Shared by the Reeds-Shepp and Dubins word sets: a wrong formula can cost optimality, never correctness."""
     tol = 1e-7 * max(radius, math.hypot(goal.x - start.x, goal.y - start.y))
-    for types, lengths in _candidates(x, y, phi):
+    out = []
+    for types, lengths in candidates:
         w = Word(types, tuple(float(v) for v in lengths))
         end = w.to_path(start, radius).end
         if end.distance(goal) <= tol and end.heading_error(goal) <= 1e-7:
             out.append(w)
     out.sort(key=lambda w: w.length)
     return out
+
+
+def words(start: Pose, goal: Pose, radius: float) -> list[Word]:
+    """All Reeds-Shepp candidate words from start to goal that verifiably reach it, shortest first."""
+    return verified(_candidates(*_relative(start, goal, radius)), start, goal, radius)
+
+
+def ompl_distance(radius: float, reverse: bool = True, symmetric: bool = False):
+    """OMPL's exact Reeds-Shepp (or Dubins, `reverse=False`) distance as a function of two (x, y, theta)
+    tuples, about 2 us a call: the cross-check of these words and Hybrid A*'s obstacle-free heuristic."""
+    from ompl import base as ob
+
+    space = ob.ReedsSheppStateSpace(radius) if reverse else ob.DubinsStateSpace(radius, symmetric)
+    a, b = space.allocState(), space.allocState()  # owned by the bindings: never freeState them
+
+    def dist(p, q) -> float:
+        a.setX(p[0])
+        a.setY(p[1])
+        a.setYaw(p[2])
+        b.setX(q[0])
+        b.setY(q[1])
+        b.setYaw(q[2])
+        return space.distance(a, b)
+
+    dist.space = space  # keep the space alive as long as its states
+    return dist
 
 
 def shortest_word(start: Pose, goal: Pose, radius: float) -> Word:

@@ -13,16 +13,8 @@ from starplanner.scene import Scene
 
 def ompl_distance(scene: Scene) -> float:
     """The same distance from OMPL's ReedsSheppStateSpace, kept in the artefacts as a cross-check."""
-    from ompl import base as ob
-
-    space = ob.ReedsSheppStateSpace(scene.vehicle.turning_radius)
-    a, b = space.allocState(), space.allocState()
-    for st, pose in ((a, scene.start), (b, scene.goal)):
-        st.setX(pose.x)
-        st.setY(pose.y)
-        st.setYaw(pose.theta)
-    # No freeState: the bindings own the states, and freeing them by hand double-frees at exit.
-    return float(space.distance(a, b))
+    s, g = scene.start, scene.goal
+    return float(reeds_shepp.ompl_distance(scene.vehicle.turning_radius)((s.x, s.y, s.theta), (g.x, g.y, g.theta)))
 
 
 @register("reeds-shepp")

@@ -4,19 +4,12 @@ import numpy as np
 import pytest
 
 from starplanner import dubins
+from starplanner.reeds_shepp import ompl_distance
 from starplanner.scene import Pose
 
 
 def _ompl(a, b, R):
-    from ompl import base as ob
-
-    sp = ob.DubinsStateSpace(R, False)
-    s1, s2 = sp.allocState(), sp.allocState()
-    for st, p in ((s1, a), (s2, b)):
-        st.setX(p.x)
-        st.setY(p.y)
-        st.setYaw(p.theta)
-    return sp.distance(s1, s2)
+    return ompl_distance(R, reverse=False)((a.x, a.y, a.theta), (b.x, b.y, b.theta))
 
 
 def test_lengths_equal_ompl_on_random_queries():

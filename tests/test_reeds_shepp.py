@@ -6,21 +6,13 @@ import shapely
 from conftest import empty_scene
 
 from starplanner import get_planner, planners
-from starplanner.reeds_shepp import shortest_path, words
-from starplanner.reeds_shepp_planner import ompl_distance
+from starplanner.reeds_shepp import ompl_distance, shortest_path, words
+from starplanner.reeds_shepp_planner import ompl_distance as scene_ompl_distance
 from starplanner.scene import Pose
 
 
 def _ompl(a, b, R):
-    from ompl import base as ob
-
-    sp = ob.ReedsSheppStateSpace(R)
-    s1, s2 = sp.allocState(), sp.allocState()
-    for st, p in ((s1, a), (s2, b)):
-        st.setX(p.x)
-        st.setY(p.y)
-        st.setYaw(p.theta)
-    return sp.distance(s1, s2)
+    return ompl_distance(R, reverse=True)((a.x, a.y, a.theta), (b.x, b.y, b.theta))
 
 
 def test_lengths_equal_ompl_on_random_queries():
@@ -56,7 +48,7 @@ def test_planner_solves_an_empty_scene_with_ompls_length():
     s = empty_scene(start=(3, 3, 0.4), goal=(12, 9, -2.0))
     r = get_planner("reeds-shepp").plan(s)
     assert r.solved and r.planning_time > 0
-    assert r.path.length == pytest.approx(ompl_distance(s), rel=1e-9)
+    assert r.path.length == pytest.approx(scene_ompl_distance(s), rel=1e-9)
 
 
 def test_planner_fails_cleanly_when_blocked():
