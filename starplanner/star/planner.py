@@ -235,15 +235,12 @@ class _LazyCorners:
         keep = c.bendable
         self.corners = Corners(c.xy[keep], c.prev[keep], c.next[keep], c.bendable[keep])
         self._graph = None
-        self.build_time = 0.0
         self.tester = SegmentTester(env.free, env.workspace) if not env.workspace.is_empty else None
 
     @property
     def graph(self):
         if self._graph is None:
-            t = time.perf_counter()
             self._graph = corner_graph(self.env, self.reduced)
-            self.build_time = time.perf_counter() - t
         return self._graph
 
 
@@ -306,7 +303,7 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
         return _in_place(scene, env, assembler, checker, art)
 
     path, reason = _plan_from(scene, scene.start, scene.goal, cg, env, clearance, checker, assembler,
-                              search, k_paths, art, record=True, deadline=deadline)
+                              search, k_paths, art, deadline=deadline)
     if path is not None or not centring:
         return path, art, reason
 
@@ -319,7 +316,7 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
         (s_pre, s_pose), (g_post, g_pose) = moves
         sub = StarArtefacts()
         p, _ = _plan_from(scene, s_pose, g_pose, cg, env, clearance, checker, assembler, search, k_paths, sub,
-                          record=True, deadline=deadline, pre=s_pre, post=g_post)
+                          deadline=deadline, pre=s_pre, post=g_post)
         if p is not None and (best is None or p.length < best[0].length):
             best = (p, sub, s_pre, g_post)
     art.timings["centring"] = time.perf_counter() - t
@@ -388,7 +385,7 @@ def _centring_moves(scene: Scene, checker: CollisionChecker, env: OffsetEnvironm
 
 
 def _plan_from(scene, start: Pose, goal: Pose, cg: _LazyCorners, env, clearance, checker, assembler,
-               search, k_paths, art: StarArtefacts, record: bool, deadline, pre=None, post=None):
+               search, k_paths, art: StarArtefacts, deadline, pre=None, post=None):
     sub_scene = scene if (pre is None and post is None) else _moved(scene, start, goal)
     asm = assembler if sub_scene is scene else _Assembler(sub_scene, env, assembler.rule, assembler.max_arcs)
     reasons: list[str] = []
@@ -418,8 +415,7 @@ def _plan_from(scene, start: Pose, goal: Pose, cg: _LazyCorners, env, clearance,
         if pc is None:
             reasons.append(why)
             continue
-        if record:
-            art.pa, art.pa_points, art.ps, art.pc, art.start, art.goal = pa, pts, ps, pc, sm, gm
+        art.pa, art.pa_points, art.ps, art.pc, art.start, art.goal = pa, pts, ps, pc, sm, gm
         art.timings["fillet"] = t_fillet
         art.timings["orientation"] = t_orient
         return pc, None
