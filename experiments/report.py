@@ -110,8 +110,9 @@ def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scen
             xy = path.sample(max(path.length / 300, 1e-3))
             ax.plot(xy[:, 0], xy[:, 1], color=colors[planner], lw=1.6, alpha=0.85,
                     label=f"{planner} ({path.length:.1f} m, {path.cusps} cusps)")
-        ax.legend(fontsize=6, loc="best")
-        ax.set_title(name)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=6, loc="best")
+        ax.set_title(name if len(g) else f"{name}: no planner solved it")
         f = out / f"paths_{name}.png"
         fig.savefig(f, dpi=110, bbox_inches="tight")
         plt.close(fig)

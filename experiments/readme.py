@@ -1,0 +1,66 @@
+"""`python -m experiments.readme`: copy the study and perf results into the README's marked sections, so the
+numbers the README quotes are the ones in paper_figures/ (run after `compare` and `perf`)."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+FIG = ROOT / "paper_figures"
+
+
+def _fill(text: str, tag: str, body: str) -> str:
+    pattern = re.compile(rf"(<!-- {tag} -->\n).*?(<!-- /{tag} -->)", re.S)
+    if not pattern.search(text):
+        raise SystemExit(f"README has no <!-- {tag} --> section")
+    return pattern.sub(lambda m: m.group(1) + body.rstrip() + "\n" + m.group(2), text)
+
+
+def perf_lines(p: dict) -> str:
+    def f(v, spec=".3g"):
+        return "n/a" if v is None or v != v else format(v, spec)
+
+    q = p["time_to_star_length_median_s"]
+    reach = p["reached_star_length_fraction"]
+    return "\n".join([
+        "- Shortest-path stage (polygons -> PA, build plus one query): "
+        f"**{f(p['speedup_vs_extremitypathfinder_at_400'])}x** faster than extremitypathfinder "
+        f"{p['machine'].get('extremitypathfinder')} (with numba) at 400 vertices,"
+        f" {f(p['speedup_vs_brute_force_at_400'])}x faster than brute-force all-pairs visibility, and "
+        f"{f(p.get('speedup_vs_own_full_graph_at_1000'))}x faster than building our own full reduced graph at 1000;"
+        f" identical path lengths (largest relative difference {f(p['max_length_rel_diff'])}). Largest map:"
+        f" {p['largest_map_vertices']} vertices in {f(p['largest_map_total_s'])} s, peak {f(p['largest_map_peak_mb'])}"
+        " MB (Python-side).",
+        f"- Star planner end to end: median {f(p['star_paper_scenes_median_ms'])} ms on the paper's scenes, "
+        f"{f(p['star_random_scenes_median_ms'])} ms on the random suites; time grows as vertices^"
+        f"{f(p['star_time_vs_vertices_exponent'], '.2f')} (fitted; `star_vs_vertices.png`), split by stage in"
+        " `star_stages.md`.",
+        f"- Footprint checker: {f(p['checker_vectorised_poses_per_s'], ',.0f')} poses/s vectorised, "
+        f"{f(p['checker_single_poses_per_s'], ',.0f')} poses/s one at a time (how OMPL calls it); OMPL's planners"
+        f" spend a median {f(100 * p['ompl_checker_share_median'], '.0f')}% of their time in it.",
+        "- Time to reach the star planner's path length (median over scenes and seeds; fraction that reached it):"
+        + "".join(f" {k}: {f(v)} s ({f(100 * reach[k], '.0f')}%);" for k, v in q.items() if k != "star"),
+    ])
+
+
+def main() -> int:
+    readme = ROOT / "README.md"
+    text = readme.read_text()
+    head = FIG / "compare" / "headline.md"
+    if head.exists():
+        text = _fill(text, "headline", head.read_text())
+    bm = FIG / "compare" / "summary_bench-mr.md"
+    if bm.exists():
+        text = _fill(text, "benchmr", bm.read_text())
+    perf = FIG / "perf" / "perf_summary.json"
+    if perf.exists():
+        text = _fill(text, "perf", perf_lines(json.loads(perf.read_text())))
+    readme.write_text(text)
+    print(f"updated {readme}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
