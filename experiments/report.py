@@ -94,6 +94,12 @@ def write_tables(summ: pd.DataFrame, out: Path) -> list[Path]:
     return files
 
 
+def _save_png(fig, path: Path, files: list[Path]) -> None:
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    files.append(path)
+
+
 def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int = 40) -> list[Path]:
     """All planners' paths drawn over each scene (first seed, largest budget)."""
     files = []
@@ -113,10 +119,7 @@ def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scen
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6, loc="best")
         ax.set_title(name if len(g) else f"{name}: no planner solved it")
-        f = out / f"paths_{name}.png"
-        fig.savefig(f, dpi=110, bbox_inches="tight")
-        plt.close(fig)
-        files.append(f)
+        _save_png(fig, out / f"paths_{name}.png", files)
     return files
 
 
@@ -136,10 +139,7 @@ def plot_boxes(df: pd.DataFrame, out: Path) -> list[Path]:
             ax.set_yscale("log")
         ax.set_title(f"{label}, solved runs, all suites")
         ax.grid(alpha=0.3)
-        f = out / f"box_{col}.png"
-        fig.savefig(f, dpi=110, bbox_inches="tight")
-        plt.close(fig)
-        files.append(f)
+        _save_png(fig, out / f"box_{col}.png", files)
     return files
 
 
@@ -166,10 +166,7 @@ def plot_convergence(df: pd.DataFrame, out: Path, max_scenes: int = 12) -> list[
         ax.set_ylabel("best path length (m)")
         ax.set_title(f"anytime convergence: {name}")
         ax.legend(fontsize=6)
-        f = out / f"convergence_{name}.png"
-        fig.savefig(f, dpi=110, bbox_inches="tight")
-        plt.close(fig)
-        files.append(f)
+        _save_png(fig, out / f"convergence_{name}.png", files)
     return files
 
 
