@@ -92,10 +92,17 @@ def test_simplify_reports_raw_and_simplified_lengths():
 @pytest.mark.slow
 @pytest.mark.parametrize("name", [f"ompl-{k}-{s}" for k in PLANNERS for s in ("rs", "dubins")])
 def test_all_planners_never_report_an_invalid_path(name):
+    # isolated, as studies run them: SORRT* on Dubins can loop forever inside OMPL (OrderedInfSampler)
+    import json
+
+    from experiments.study import run_isolated
+    from starplanner.path import Path
+
     s = load_scene(EXAMPLE)
-    r = get_planner(name, time_limit=2.0).plan(s, seed=5)
-    assert r.status in ("solved", "failed", "timeout")
-    if r.solved:
-        assert evaluate(r.path, s).valid
+    row = run_isolated({"planner": name, "params": {}, "scene_dict": s.to_dict(), "seed": 5, "budget": 2.0,
+                        "grace": 5.0})
+    assert row["status"] in ("solved", "failed", "timeout")
+    if row["status"] == "solved":
+        assert evaluate(Path.from_dict(json.loads(row["path"])), s).valid
     else:
-        assert r.reason and r.path is None
+        assert row["reason"]

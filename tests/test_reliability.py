@@ -84,8 +84,19 @@ def test_ompl_planners_on_generated_scenes(scene, name, seed):
 @given(scene=scenes(), data=st.data())
 def test_every_registered_planner_on_generated_scenes(scene, data):
     name = data.draw(st.sampled_from([p for p in planners() if not p.startswith("fault-")]))
-    kw = {"time_limit": 0.2} if name.startswith("ompl-") else {}
-    _check(get_planner(name, **kw).plan(scene, time_limit=3, seed=1), scene)
+    if not name.startswith("ompl-"):
+        _check(get_planner(name).plan(scene, time_limit=3, seed=1), scene)
+        return
+    # OMPL planners run isolated, as in studies: some never return from solve() (SORRT* on Dubins loops in
+    # OMPL's OrderedInfSampler), which no in-process code can interrupt; isolated, that is a recorded timeout
+    from experiments.study import run_isolated
+    from starplanner.path import Path
+
+    row = run_isolated({"planner": name, "params": {}, "scene_dict": scene.to_dict(), "seed": 1, "budget": 0.3,
+                        "grace": 5.0})
+    assert row["status"] in ("solved", "failed", "timeout") and (row["status"] == "solved" or row["reason"])
+    if row["status"] == "solved":
+        assert evaluate(Path.from_dict(json.loads(row["path"])), scene).valid
 
 
 # -- degenerate cases ----------------------------------------------------------------------------------
