@@ -282,3 +282,18 @@ def test_time_limit_is_respected_within_ten_percent(name, limit):
     s = suite("random-dense", 1)[0]
     r = get_planner(name).plan(s, time_limit=limit, seed=1)
     assert r.planning_time <= 1.1 * limit + 0.05  # the last term: validating the path after the budget
+
+
+@pytest.mark.slow
+def test_ten_thousand_vertex_scene_plans_within_memory():
+    import resource
+
+    from experiments.perf import random_polygon_map
+
+    b, polys, s, g = random_polygon_map(10_000, 3)
+    assert sum(len(p.exterior.coords) - 1 for p in polys) >= 9_000
+    scene = Scene("big", b, tuple(polys), SMALL, Pose(*s, 0.0), Pose(*g, 0.0))
+    r = get_planner("star").plan(scene, time_limit=60)
+    _check(r, scene)
+    assert r.solved
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss < 1024 * 1024  # KiB: under 1 GiB resident
