@@ -105,7 +105,7 @@ class HybridAStar(Planner):
         res = self.xy_resolution or min(0.5 * R, 0.5 * min(v.length, v.width))  # defaults scaled to R, body
         step = self.step or 1.5 * res * math.sqrt(2)  # long enough to leave the cell
         switch = self.switch_penalty if self.switch_penalty is not None else 2.0 * R
-        checker = CollisionChecker(scene)
+        checker = CollisionChecker.of(scene)
         goal = scene.goal
         directions = (1, -1) if v.can_reverse else (1,)
         steers = (1.0 / R, 0.0, -1.0 / R)

@@ -66,7 +66,7 @@ class LaumondPlanner(Planner):
         if not sp.found:
             return failed("no holonomic path (PA) between start and goal among the offset polygons")
         hol = _Holonomic(g.nodes[list(sp.nodes)])
-        checker = CollisionChecker(scene)
+        checker = CollisionChecker.of(scene)
         cache: dict[tuple, Path | None] = {}
 
         def steer(a: Pose, b: Pose) -> Path | None:

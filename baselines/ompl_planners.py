@@ -111,7 +111,7 @@ class OMPLPlanner(Planner):
         bounds.setHigh(1, ymax)
         space.setBounds(bounds)
         ss = og.SimpleSetup(space)
-        checker = CollisionChecker(scene)
+        checker = CollisionChecker.of(scene)
         pose_valid = checker.pose_valid
         res = self.resolution or 0.1 * min(v.length, v.width)
         # Motions are checked at states `res` apart; between two, no body point moves more than

@@ -56,6 +56,12 @@ class Collision:
 class CollisionChecker:
     """Vectorised footprint checks against one scene's obstacles and bounds."""
 
+    @classmethod
+    def of(cls, scene: Scene) -> CollisionChecker:
+        """The scene's checker with default tolerances, built once per scene and shared by the scene's own
+        validation, the planners and the validator (each would otherwise build the same STRtree again)."""
+        return scene.cached("collision_checker", lambda: cls(scene))
+
     def __init__(self, scene: Scene, sweep_tolerance: float | None = None):
         self.scene = scene
         self.vehicle = scene.vehicle

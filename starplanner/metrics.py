@@ -66,7 +66,7 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
     if not path:
         return Metrics(0.0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, False, None, None, math.inf, math.pi, math.inf,
                        math.pi, 0.0, 0.0, False, ("empty path",))
-    checker = CollisionChecker(scene)
+    checker = CollisionChecker.of(scene)
     length = path.length
     max_k = path.max_curvature
     turning = path.total_turning

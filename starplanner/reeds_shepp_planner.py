@@ -28,7 +28,7 @@ class ReedsSheppPlanner(Planner):
         word = reeds_shepp.shortest_word(scene.start, scene.goal, scene.vehicle.turning_radius)
         path = word.to_path(scene.start, scene.vehicle.turning_radius)
         artefacts = {"word": word.types, "segment_lengths": word.lengths, "ompl_distance": ompl_distance(scene)}
-        hit = CollisionChecker(scene).first_collision(path)
+        hit = CollisionChecker.of(scene).first_collision(path)
         if hit is not None:
             artefacts["rejected_path"] = path
             return failed(f"the Reeds-Shepp path collides with {hit.what} at s = {hit.s:.3f} m",

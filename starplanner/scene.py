@@ -162,7 +162,7 @@ class Scene:
             object.__setattr__(self, label, Pose(pose.x, pose.y, wrap_angle(pose.theta)))
         from starplanner.collision import CollisionChecker  # collision builds on the scene types
 
-        checker = CollisionChecker(self)
+        checker = CollisionChecker.of(self)
         for label in ("start", "goal"):
             pose = getattr(self, label)
             if not (b[0] <= pose.x <= b[2] and b[1] <= pose.y <= b[3]):
@@ -198,10 +198,21 @@ class Scene:
         return shapely.box(*self.bounds)
 
     def cached(self, key: str, factory):
-        """Per-scene memo for derived geometry (STRtrees, unions); scenes are immutable so this is safe."""
+        """Per-scene memo for derived geometry (the collision checker's STRtree); scenes are immutable."""
         if key not in self._cache:
             self._cache[key] = factory()
         return self._cache[key]
+
+    @classmethod
+    def unchecked(cls, bounds, obstacles, vehicle: Vehicle, start: Pose | None = None, goal: Pose | None = None,
+                  name: str = "unchecked", note: str = "") -> Scene:
+        """A scene built without validation, for callers that checked what they pass themselves (probing a
+        map for free poses before the start and goal exist, or moving the start along a checked move)."""
+        s = object.__new__(cls)
+        for k, v in (("name", name), ("bounds", tuple(bounds)), ("obstacles", tuple(obstacles)),
+                     ("vehicle", vehicle), ("start", start), ("goal", goal), ("note", note), ("_cache", {})):
+            object.__setattr__(s, k, v)
+        return s
 
     def replace(self, **changes: Any) -> Scene:
         fields = {

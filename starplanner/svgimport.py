@@ -140,12 +140,7 @@ def scene_from_svg(path: str | FilePath, vehicle: Vehicle, *, start: Pose | None
         bounds = (x0 - margin, y0 - margin, x1 + margin, y1 + margin)
     name = name or FilePath(path).stem
     if start is None or goal is None:
-        probe = Scene.__new__(Scene)
-        object.__setattr__(probe, "bounds", tuple(bounds))
-        object.__setattr__(probe, "obstacles", tuple(obstacles))
-        object.__setattr__(probe, "vehicle", vehicle)
-        object.__setattr__(probe, "_cache", {})
-        checker = CollisionChecker(probe)
+        checker = CollisionChecker.of(Scene.unchecked(bounds, obstacles, vehicle))
         start = start or _first_free(checker, bounds, "low")
         goal = goal or _first_free(checker, bounds, "high")
         note = (note + " " if note else "") + "Start/goal not given: the free poses nearest two corners were used."

@@ -38,10 +38,7 @@ TURNING_RADIUS = 4.0
 
 
 def _probe(bounds, obstacles, vehicle) -> CollisionChecker:
-    s = Scene.__new__(Scene)
-    for k, v in (("bounds", tuple(bounds)), ("obstacles", tuple(obstacles)), ("vehicle", vehicle), ("_cache", {})):
-        object.__setattr__(s, k, v)
-    return CollisionChecker(s)
+    return CollisionChecker.of(Scene.unchecked(bounds, obstacles, vehicle))
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:

@@ -297,7 +297,7 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
     art.timings["offset"] = time.perf_counter() - t
     cg = _LazyCorners(env, reduced)  # stage 2: corners now, their full graph only if it is needed
     clearance = DiskClearance(scene, env.d)
-    checker = CollisionChecker(scene)
+    checker = CollisionChecker.of(scene)
     assembler = _Assembler(scene, env, rule, max_arcs)
     if scene.start.distance(scene.goal) <= 1e-9 * max(1.0, scene.extent):
         return _in_place(scene, env, assembler, checker, art)
@@ -434,13 +434,7 @@ def _plan_from(scene, start: Pose, goal: Pose, cg: _LazyCorners, env, clearance,
 
 def _moved(scene: Scene, start: Pose, goal: Pose) -> Scene:
     """The same scene with the maneuver points moved (validation of the new poses was done by the caller)."""
-    s = object.__new__(Scene)
-    for f in ("name", "bounds", "obstacles", "vehicle", "note"):
-        object.__setattr__(s, f, getattr(scene, f))
-    object.__setattr__(s, "start", start)
-    object.__setattr__(s, "goal", goal)
-    object.__setattr__(s, "_cache", {})
-    return s
+    return Scene.unchecked(scene.bounds, scene.obstacles, scene.vehicle, start, goal, scene.name, scene.note)
 
 
 def _join_headings(scene, asm: _Assembler, ps: Smoothed, clearance: DiskClearance, checker: CollisionChecker,
