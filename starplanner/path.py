@@ -237,3 +237,20 @@ def transform_for_goal(path: Path) -> Path:
         e = p.end
         out.append(Primitive(Pose(e.x, e.y, wrap_angle(e.theta + math.pi)), p.length, -p.curvature, p.direction))
     return Path(out)
+
+
+def flipped(p: Primitive) -> Primitive:
+    """The same trace driven with the body turned round: heading + pi, direction and curvature negated.
+
+    Velocity s (cos theta, sin theta) and heading rate s k are both unchanged, so the tracking point moves
+    exactly as before; a forward leg becomes the same leg driven in reverse, and vice versa."""
+    s = p.start
+    return Primitive(Pose(s.x, s.y, wrap_angle(s.theta + math.pi)), p.length, -p.curvature, -p.direction)
+
+
+def flipped_path(path: Path) -> Path:
+    return Path(flipped(p) for p in path.primitives)
+
+
+def flipped_pose(pose: Pose) -> Pose:
+    return Pose(pose.x, pose.y, wrap_angle(pose.theta + math.pi))

@@ -118,9 +118,51 @@ def warehouse(n: int) -> list[Scene]:
     return out[:n]
 
 
+def _bay(width: float, depth: float) -> tuple[shapely.Polygon, ...]:
+    """A 20 m lane (y 0..6) with one bay `width` wide and `depth` deep opening off it at x = 10."""
+    top = 6.0 + depth
+    return (shapely.box(0, 6, 10 - width / 2, top + 1), shapely.box(10 + width / 2, 6, 20, top + 1),
+            shapely.box(10 - width / 2, top, 10 + width / 2, top + 1))
+
+
+def _dead_end(width: float, bend: bool) -> tuple[shapely.Polygon, ...]:
+    """A corridor `width` wide leaving a 20 x 6 m yard upwards at x = 4 and ending 4.5 m up, or (bend)
+    turning right after 3 m and ending at x = 9."""
+    lo, hi = 4.0 - width / 2, 4.0 + width / 2
+    if not bend:
+        return (shapely.box(0, 6, lo, 12), shapely.box(hi, 6, 20, 12), shapely.box(lo, 10.5, hi, 12))
+    corridor = shapely.union_all([shapely.box(lo, 5.9, hi, 9.0 + width / 2),
+                                  shapely.box(lo, 9.0 - width / 2, 9.0, 9.0 + width / 2)])
+    return (shapely.box(0, 6, 20, 14).difference(corridor),)
+
+
+def reverse(n: int) -> list[Scene]:
+    """Ends facing against PS, where driving a leg of PS in reverse pays: goals facing out of a bay (the
+    vehicle must arrive reversing), starts facing the closed end of a corridor, and both at once."""
+    out = []
+    for w in (1.6, 2.2, 3.0):
+        for depth in (2.5, 4.0):
+            out.append(Scene(f"bay-out-{w:g}x{depth:g}", (0, 0, 20, 7 + depth), _bay(w, depth), SMALL,
+                             Pose(2, 3, 0), Pose(10, 6 + depth - 0.9, -math.pi / 2),
+                             note=f"bay {w:g} m wide, {depth:g} m deep; the goal faces out of it"))
+    for w in (1.6, 2.2, 3.0):
+        out.append(Scene(f"dead-end-{w:g}", (0, 0, 20, 12), _dead_end(w, False), SMALL, Pose(4, 9.6, math.pi / 2),
+                         Pose(16, 3, 0), note=f"corridor {w:g} m wide; the start faces its closed end"))
+    for w in (1.6, 2.2):
+        out.append(Scene(f"dead-end-bend-{w:g}", (0, 0, 20, 14), _dead_end(w, True), SMALL, Pose(8.1, 9, 0),
+                         Pose(16, 3, 0), note=f"corridor {w:g} m wide turning right; the start faces its end"))
+    walls = (shapely.box(0, 6, 2.9, 12), shapely.box(5.1, 6, 11.7, 12), shapely.box(13.9, 6, 20, 12),
+             shapely.box(2.9, 10.5, 5.1, 12), shapely.box(11.7, 10.5, 13.9, 12))  # two 2.2 m pockets
+    out.append(Scene("dead-end-to-bay", (0, 0, 20, 12), walls, SMALL, Pose(4, 9.6, math.pi / 2),
+                     Pose(12.8, 9.6, -math.pi / 2),
+                     note="start facing a corridor's closed end, goal facing out of a bay: both ends against PS"))
+    return out[:n]
+
+
 SUITES: dict[str, Callable[[int], list[Scene]]] = {
     "paper": paper, "random-sparse": random_sparse, "random-medium": random_medium, "random-dense": random_dense,
     "nonconvex": nonconvex, "narrow": narrow, "parking": parking, "bugtrap": bugtrap, "warehouse": warehouse,
+    "reverse": reverse,
 }
 
 

@@ -25,7 +25,7 @@ k = ceil(beta / (pi - alpha_min)), which is never more than 2^n.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import shapely
@@ -157,6 +157,20 @@ def star_parameters(theta_i: float, theta_path: float, d_min: float, R: float, r
                           sense)
 
 
+def _fillet_arcs(P: np.ndarray, a: np.ndarray, params: StarParameters, first_direction: int) -> list[Primitive]:
+    """The k arcs of a Star-type maneuver about P: each the fillet of a corner at P (interior angle alpha),
+    entered moving along `a` towards P, turning the motion by beta / k, alternately forward and reverse."""
+    k, R = params.arcs, params.R
+    delta = params.beta / k
+    c, s = math.cos(params.sense * delta), math.sin(params.sense * delta)
+    prims, d = [], first_direction
+    for _ in range(k):
+        b = np.array([c * a[0] - s * a[1], s * a[0] + c * a[1]])
+        prims.append(fillet_corner(P, a, b, R, direction=d).arc)
+        a, d = -b, -d  # a cusp: the next arc moves back towards P
+    return prims
+
+
 def star_maneuver(P, params: StarParameters) -> Path:
     """The maneuver of `params` about the point P, from heading theta_i to theta_path (see module doc)."""
     P = np.asarray(P, float)
@@ -165,17 +179,40 @@ def star_maneuver(P, params: StarParameters) -> Path:
         return Path([line(Pose(float(P[0]), float(P[1]), params.theta_i), 0.0)])
     if not math.isfinite(k):
         raise ValueError("no Star maneuver fits: d_min is zero")
-    r, R = params.r_min, params.R
-    delta = params.beta / k
     s0 = 1 if k % 2 == 0 else -1  # so that the last arc is driven forward
     m0 = s0 * direction(params.theta_i)
-    prims = [line(Pose(float(P[0]), float(P[1]), params.theta_i), r, s0)]
-    a = -m0  # the first arc moves back towards P
-    c, s = math.cos(params.sense * delta), math.sin(params.sense * delta)
-    for j in range(1, k + 1):
-        s_j = 1 if (k - j) % 2 == 0 else -1
-        b = np.array([c * a[0] - s * a[1], s * a[0] + c * a[1]])
-        corner = fillet_corner(P, a, b, R, direction=s_j)
-        prims.append(corner.arc)
-        a = -b
-    return Path(prims)
+    prims = [line(Pose(float(P[0]), float(P[1]), params.theta_i), params.r_min, s0)]
+    return Path(prims + _fillet_arcs(P, -m0, params, -s0))  # the first arc moves back towards P
+
+
+# -- beyond the paper: reversing the driving direction at a point of PS -------------------------------------
+
+
+def reversal_parameters(h_in: float, h_out: float, d_min: float, R: float, rule: str = "minimal"
+                        ) -> StarParameters:
+    """Eqs. 6-9 for a reversal at a point Q of PS: arrive moving along h_in driving forward, leave moving
+    along h_out driving in reverse (body heading h_out + pi). Not in the paper.
+
+    The body turns by beta = |h_out + pi - h_in| (pi where PS runs straight through Q), made by an even
+    number k of arcs so that the first is driven forward and the last in reverse: k - 1 cusps, no straight
+    moves, and every arc the fillet of a corner at Q, so the whole reversal stays within r_min of Q
+    exactly as a Star maneuver does. `minimal`: the fewest even k that fit; `paper`: k = 2^n, n >= 1.
+    Where PS runs straight on, k = 2 (one cusp, r_min = R) needs d_min >= R: the familiar three-point turn
+    without its middle straight."""
+    p = star_parameters(h_in, h_out + math.pi, d_min, R, rule)
+    if p.arcs in (0, math.inf) or p.arcs % 2 == 0:
+        return p
+    k = p.arcs + 1  # only the paper rule's n = 0 (one arc) or an odd minimal count gets here
+    alpha = math.pi - p.beta / k
+    return replace(p, arcs=k, n=(1 if rule == "paper" else None), alpha=alpha, r_min=R / math.tan(alpha / 2.0))
+
+
+def reversal_maneuver(Q, params: StarParameters) -> Path:
+    """The reversal of `params` at Q, arriving forward r_min before Q along theta_i, leaving in reverse
+    r_min beyond Q along theta_path + pi (the direction of motion). Zero arcs: a plain cusp at Q."""
+    Q = np.asarray(Q, float)
+    if params.arcs == 0:
+        return Path([line(Pose(float(Q[0]), float(Q[1]), params.theta_i), 0.0)])
+    if not math.isfinite(params.arcs):
+        raise ValueError("no reversal fits: d_min is zero")
+    return Path(_fillet_arcs(Q, direction(params.theta_i), params, 1))

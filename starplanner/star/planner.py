@@ -20,13 +20,13 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import shapely
 
 from starplanner.collision import CollisionChecker
-from starplanner.path import Path, Primitive, line, transform_for_goal
+from starplanner.path import Path, Primitive, flipped, flipped_path, flipped_pose, line, transform_for_goal
 from starplanner.planner import Planner, PlanResult, failed, register, solved
 from starplanner.scene import Pose, Scene, wrap_angle
 from starplanner.star.fillet import FilletError, Smoothed, fillet_corner, heading, signed_turn, smooth
@@ -35,6 +35,8 @@ from starplanner.star.orientation import (
     StarParameters,
     arc_to,
     d_min_at,
+    reversal_maneuver,
+    reversal_parameters,
     star_maneuver,
     star_parameters,
     tangent,
@@ -59,6 +61,36 @@ class EndManeuver:
     path: Path
     star: StarParameters | None = None
     centring: float = 0.0  # length of the centring move made first (signed: + forward)
+    direction: int = 1  # how PS is driven at this end: +1 forward (the paper), -1 in reverse (option)
+
+
+@dataclass(frozen=True)
+class Legs:
+    """Which way PS is driven (beyond the paper). `before` up to the reversal point Q, `after` from it;
+    without Q one direction throughout. Q is inserted into PS after vertex `segment` (it lies on the
+    segment from that vertex to the next)."""
+
+    before: int = 1
+    after: int = 1
+    q: tuple[float, float] | None = None
+    segment: int = -1
+
+    @property
+    def label(self) -> str:
+        word = {1: "forward", -1: "reverse"}
+        return word[self.before] if self.q is None else f"{word[self.before]}-then-{word[self.after]}"
+
+
+FORWARD = Legs()
+
+
+@dataclass(frozen=True)
+class Reversal:
+    """The reversal made at Q (eqs. 6-9 applied to a turn of the body by about pi; `reversal_parameters`)."""
+
+    point: tuple[float, float]
+    params: StarParameters
+    path: Path
 
 
 @dataclass
@@ -71,6 +103,8 @@ class StarArtefacts:
     pc: Path | None = None
     start: EndManeuver | None = None
     goal: EndManeuver | None = None
+    legs: Legs = FORWARD
+    reversal: Reversal | None = None
     pa_tried: int = 0
     taha_gap: float = 0.0  # star-paper only: Taha's PA length minus the true shortest (inf: none found)
     stats_lazy: dict = field(default_factory=dict)  # lazy A*: pops, visibility checks
@@ -149,10 +183,10 @@ def _anchors(pose: Pose, R: float) -> list[tuple[str, _Anchor]]:
 
 
 class _Assembler:
-    """Builds PC from the PS vertices for one choice of start and goal anchors."""
+    """Builds PC from the PS vertices for one choice of start and goal anchors and one way of driving PS."""
 
-    def __init__(self, scene: Scene, env: OffsetEnvironment, rule: str, max_arcs: int):
-        self.scene, self.env, self.rule, self.max_arcs = scene, env, rule, max_arcs
+    def __init__(self, scene: Scene, env: OffsetEnvironment, rule: str, max_arcs: int, reverse: bool = False):
+        self.scene, self.env, self.rule, self.max_arcs, self.reverse = scene, env, rule, max_arcs, reverse
         self.R = scene.vehicle.turning_radius
 
     def _star_or_aligned(self, pose: Pose, line_heading: float, at_goal: bool):
@@ -175,10 +209,28 @@ class _Assembler:
             path = transform_for_goal(path)
         return EndManeuver("star", path, params), params.r_min
 
-    def build(self, pts: list[np.ndarray], start_choice, goal_choice) -> tuple[Path, EndManeuver, EndManeuver]:
+    def _reversal(self, Q: np.ndarray, u_in: np.ndarray, u_out: np.ndarray) -> tuple[float, Reversal]:
+        params = reversal_parameters(heading(u_in), heading(u_out), d_min_at(Q, self.env), self.R, self.rule)
+        if not math.isfinite(params.arcs) or params.arcs > self.max_arcs:
+            raise _Reject(f"no room for a reversal at ({Q[0]:.3g}, {Q[1]:.3g})")
+        pt = (float(Q[0]), float(Q[1]))
+        return params.r_min, Reversal(pt, params, reversal_maneuver(Q, params))
+
+    def build(self, pts: list[np.ndarray], start_choice, goal_choice, legs: Legs = FORWARD):
+        """PC for one choice of anchors. Returns (PC, start maneuver, goal maneuver, reversal or None).
+
+        It is built in the frame of motion: forward primitives along the direction of travel, from the end
+        poses turned round where that end's leg is driven in reverse (`_join_headings` makes the anchors from
+        those poses); the reversed pieces are then flipped (same trace, heading + pi, direction -1), and the
+        reversal at Q joins the two legs. With `FORWARD` this is the paper's construction."""
         R = self.R
         s_name, sa = start_choice
         g_name, ga = goal_choice
+        pts = list(pts)
+        at = None  # index of Q among the anchors
+        if legs.q is not None:
+            at = legs.segment + 1
+            pts.insert(at, np.asarray(legs.q, float))
         anchors = [sa] + [_Anchor("point", p, 0.0, 1) for p in pts[1:-1]] + [ga]
         lines = []
         for a, b in zip(anchors, anchors[1:], strict=False):
@@ -186,7 +238,8 @@ class _Assembler:
             if tl is None:
                 raise _Reject("no tangent line between consecutive anchors")
             lines.append(tl)
-        start, goal = self.scene.start, self.scene.goal
+        start = self.scene.start if legs.before > 0 else flipped_pose(self.scene.start)
+        goal = self.scene.goal if legs.after > 0 else flipped_pose(self.scene.goal)
         # start end
         if sa.kind == "circle":
             sm = EndManeuver(s_name, Path([arc_to(start, sa.sense, R, lines[0][0])]))
@@ -201,26 +254,43 @@ class _Assembler:
             res_g = 0.0
         else:
             gm, res_g = self._star_or_aligned(goal, heading(lines[-1][2]), at_goal=True)
-        # corners at the PS vertices, recomputed for the lines actually used
-        corners = []
+        # corners at the PS vertices, recomputed for the lines actually used; the reversal at Q
+        corners: list[tuple[float, list[Primitive]]] = []  # (tangent length on each side, primitives)
+        reversal = None
         for k in range(1, len(anchors) - 1):
             u_in, u_out = lines[k - 1][2], lines[k][2]
+            if k == at:
+                t, reversal = self._reversal(anchors[k].centre, u_in, u_out)
+                corners.append((t, list(reversal.path.primitives)))
+                continue
             if abs(signed_turn(u_in, u_out)) > math.pi - 1e-9:
                 raise _Reject("the path reverses at a vertex")
-            corners.append(fillet_corner(anchors[k].centre, u_in, u_out, R))
-        prims: list[Primitive] = list(sm.path.primitives)
+            c = fillet_corner(anchors[k].centre, u_in, u_out, R)
+            corners.append((c.tangent_length, [c.arc] if c.arc.length > 0 else []))
+
+        def drive(j: int) -> int:  # the leg arriving at anchor j, and the corner there (Q's arrives `before`)
+            return legs.before if at is None or j <= at else legs.after
+
+        pieces: list[tuple[list[Primitive], int]] = [(list(sm.path.primitives), legs.before)]
         for k, (T1, _T2, u, L) in enumerate(lines):
-            lead = res_s if k == 0 else corners[k - 1].tangent_length
-            tail = res_g if k == len(lines) - 1 else corners[k].tangent_length
+            lead = res_s if k == 0 else corners[k - 1][0]
+            tail = res_g if k == len(lines) - 1 else corners[k][0]
             run = L - lead - tail
             if run < -1e-9 * max(1.0, L):
                 raise _Reject(f"maneuvers and fillets do not fit on line {k} ({lead + tail:.3g} m on {L:.3g} m)")
             p0 = T1 + lead * u
-            prims.append(line(Pose(float(p0[0]), float(p0[1]), heading(u)), max(run, 0.0)))
-            if k < len(corners) and corners[k].arc.length > 0:
-                prims.append(corners[k].arc)
-        prims += list(gm.path.primitives)
-        return Path([p for p in prims if p.length > 0] or prims[:1]), sm, gm
+            pieces.append(([line(Pose(float(p0[0]), float(p0[1]), heading(u)), max(run, 0.0))], drive(k + 1)))
+            if k < len(corners):
+                pieces.append((corners[k][1], drive(k + 1)))
+        pieces.append((list(gm.path.primitives), legs.after))
+        prims = [p if d > 0 else flipped(p) for group, d in pieces for p in group]
+        if legs.before < 0:
+            sm = replace(sm, path=flipped_path(sm.path), direction=-1)
+        if legs.after < 0:
+            gm = replace(gm, path=flipped_path(gm.path), direction=-1)
+        if reversal is not None and legs.before < 0:
+            reversal = replace(reversal, path=flipped_path(reversal.path))
+        return Path([p for p in prims if p.length > 0] or prims[:1]), sm, gm, reversal
 
 
 # -- the pipeline -------------------------------------------------------------------------------------
@@ -287,9 +357,11 @@ def _pa_candidates(cg: _LazyCorners, start: Pose, goal: Pose, search: str, k: in
 
 def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8,
                   max_arcs: int = 16, centring: bool = True, reduced: bool = True,
-                  mitre_limit: float | None = None, deadline: float | None = None
+                  mitre_limit: float | None = None, deadline: float | None = None, reverse: bool = False
                   ) -> tuple[Path | None, StarArtefacts, str | None]:
-    """Section 3 end to end. Returns (PC or None, artefacts, reason when no path)."""
+    """Section 3 end to end. Returns (PC or None, artefacts, reason when no path).
+
+    `reverse` (beyond the paper): also consider driving a leg of PS in reverse (`_leg_options`)."""
     art = StarArtefacts()
     t = time.perf_counter()
     env = offset_environment(scene, mitre_limit)  # stage 1, eqs. 1-5
@@ -298,7 +370,7 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
     cg = _LazyCorners(env, reduced)  # stage 2: corners now, their full graph only if it is needed
     clearance = DiskClearance(scene, env.d)
     checker = CollisionChecker.of(scene)
-    assembler = _Assembler(scene, env, rule, max_arcs)
+    assembler = _Assembler(scene, env, rule, max_arcs, reverse)
     if scene.start.distance(scene.goal) <= 1e-9 * max(1.0, scene.extent):
         return _in_place(scene, env, assembler, checker, art)
 
@@ -329,7 +401,7 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
     for end, mv in (("start", s_pre), ("goal", g_post)):
         if mv is not None:
             m = getattr(sub, end)
-            setattr(sub, end, EndManeuver(m.kind, m.path, m.star, mv.length * mv.direction))
+            setattr(sub, end, replace(m, centring=mv.length * mv.direction))
     return p, sub, None
 
 
@@ -387,7 +459,8 @@ def _centring_moves(scene: Scene, checker: CollisionChecker, env: OffsetEnvironm
 def _plan_from(scene, start: Pose, goal: Pose, cg: _LazyCorners, env, clearance, checker, assembler,
                search, k_paths, art: StarArtefacts, deadline, pre=None, post=None):
     sub_scene = scene if (pre is None and post is None) else _moved(scene, start, goal)
-    asm = assembler if sub_scene is scene else _Assembler(sub_scene, env, assembler.rule, assembler.max_arcs)
+    asm = assembler if sub_scene is scene else _Assembler(sub_scene, env, assembler.rule, assembler.max_arcs,
+                                                          assembler.reverse)
     reasons: list[str] = []
     t_fillet = t_orient = 0.0
     n = -1
@@ -410,12 +483,13 @@ def _plan_from(scene, start: Pose, goal: Pose, cg: _LazyCorners, env, clearance,
             continue
         t_fillet += time.perf_counter() - t0
         t0 = time.perf_counter()
-        pc, sm, gm, why = _join_headings(sub_scene, asm, ps, clearance, checker, pre, post)  # stage 5
+        pc, sm, gm, legs, rev, why = _join_headings(sub_scene, asm, ps, clearance, checker, pre, post)  # stage 5
         t_orient += time.perf_counter() - t0
         if pc is None:
             reasons.append(why)
             continue
         art.pa, art.pa_points, art.ps, art.pc, art.start, art.goal = pa, pts, ps, pc, sm, gm
+        art.legs, art.reversal = legs, rev
         art.timings["fillet"] = t_fillet
         art.timings["orientation"] = t_orient
         return pc, None
@@ -439,34 +513,115 @@ def _moved(scene: Scene, start: Pose, goal: Pose) -> Scene:
 
 def _join_headings(scene, asm: _Assembler, ps: Smoothed, clearance: DiskClearance, checker: CollisionChecker,
                    pre, post):
-    """Stage 5 and 6: try every start x goal anchor, geodesics before Star, shortest first; PC or a reason."""
+    """Stages 5 and 6: try every start x goal anchor (and, with the reverse option, every way of driving PS);
+    the best that is clear is PC. Ranking: the paper's order, geodesics before Star maneuvers, then length;
+    with the reverse option, fewest cusps, then length, then the distance driven in reverse.
+    Returns (PC, start maneuver, goal maneuver, legs, reversal, reason)."""
     pts = [np.asarray(p) for p in ps.points]
     R = scene.vehicle.turning_radius
     built = []
     rejected: dict[str, None] = {}  # distinct reasons, in order
-    for sc in _anchors(scene.start, R):
-        for gc in _anchors(scene.goal, R):
-            try:
-                pc, sm, gm = asm.build(pts, sc, gc)
-            except _Reject as exc:
-                rejected[str(exc)] = None
-                continue
-            stars = (sm.kind == "star") + (gm.kind == "star")
-            plain = (sm.kind != "aligned") + (gm.kind != "aligned")  # on equal length, no maneuver wins
-            built.append((stars, round(pc.length, 9), plain, pc, sm, gm))
-    built.sort(key=lambda b: b[:3])
-    for *_, pc, sm, gm in built:
-        full = Path(([pre] if pre is not None else []) + list(pc.primitives) + ([post] if post is not None else []))
+    for legs in _leg_options(scene, asm, ps):
+        s_pose = scene.start if legs.before > 0 else flipped_pose(scene.start)
+        g_pose = scene.goal if legs.after > 0 else flipped_pose(scene.goal)
+        for sc in _anchors(s_pose, R):
+            for gc in _anchors(g_pose, R):
+                try:
+                    pc, sm, gm, rev = asm.build(pts, sc, gc, legs)
+                except _Reject as exc:
+                    rejected[str(exc)] = None
+                    continue
+                full = Path(([pre] if pre is not None else []) + list(pc.primitives)
+                            + ([post] if post is not None else []))
+                if asm.reverse:
+                    back = sum(p.length for p in full.primitives if p.direction < 0)
+                    key = (full.cusps, round(pc.length, 9), round(back, 9))
+                else:
+                    stars = (sm.kind == "star") + (gm.kind == "star")
+                    plain = (sm.kind != "aligned") + (gm.kind != "aligned")  # on equal length, no maneuver wins
+                    key = (stars, round(pc.length, 9), plain)
+                built.append((key, len(built), pc, full, sm, gm, legs, rev))
+    built.sort(key=lambda b: b[:2])
+    for _, _, pc, full, sm, gm, legs, rev in built:
+        what = f"{sm.kind} / {gm.kind}" + ("" if legs == FORWARD else f" ({legs.label})")
         if clearance.first_violation(pc.primitives) is not None:
-            rejected[f"the {sm.kind} / {gm.kind} connection comes closer than d to an obstacle"] = None
+            rejected[f"the {what} connection comes closer than d to an obstacle"] = None
             continue
         if not checker.path_free(full):
-            rejected[f"the {sm.kind} / {gm.kind} connection collides"] = None
+            rejected[f"the {what} connection collides"] = None
             continue
-        return full, sm, gm, None
+        return full, sm, gm, legs, rev, None
     # say the most telling reasons first: a vehicle that cannot reverse, then no room for a Star maneuver
-    order = sorted(rejected, key=lambda r: (0 if "reverse" in r else 1 if "Star" in r else 2))
-    return None, None, None, "; ".join(order[:3]) or "no way to meet the start and goal headings"
+    order = sorted(rejected, key=lambda r: (0 if "cannot reverse" in r else 1 if "Star" in r else 2))
+    return None, None, None, FORWARD, None, "; ".join(order[:3]) or "no way to meet the start and goal headings"
+
+
+# -- beyond the paper: driving a leg of PS in reverse ----------------------------------------------------
+
+
+def _leg_options(scene: Scene, asm: _Assembler, ps: Smoothed):
+    """FORWARD (the paper), and with the reverse option the ways of driving PS that can pay off: where an
+    end's heading faces against PS (more than 90 degrees off), that end's leg is driven in reverse, with one
+    reversal at a point of PS chosen by `reversal_points`; where both ends face against PS, all of it is."""
+    yield FORWARD
+    if not asm.reverse or not scene.vehicle.can_reverse:
+        return
+    pts = np.asarray(ps.points, float)
+    first, last = heading(pts[1] - pts[0]), heading(pts[-1] - pts[-2])
+    start_against = abs(wrap_angle(scene.start.theta - first)) > math.pi / 2
+    goal_against = abs(wrap_angle(scene.goal.theta - last)) > math.pi / 2
+    if start_against and goal_against:
+        yield Legs(-1, -1)
+    elif goal_against:
+        for q, seg in reversal_points(ps, asm.env, asm.R, asm.rule, asm.max_arcs, reversed_end="goal"):
+            yield Legs(1, -1, q, seg)
+    elif start_against:
+        for q, seg in reversal_points(ps, asm.env, asm.R, asm.rule, asm.max_arcs, reversed_end="start"):
+            yield Legs(-1, 1, q, seg)
+
+
+def d_min_many(xy: np.ndarray, env: OffsetEnvironment) -> np.ndarray:
+    """`d_min_at` for many points at once: the distance to the free region's boundary, 0 outside it."""
+    pts = shapely.points(np.asarray(xy, float).reshape(-1, 2))
+    if env.free.is_empty:
+        return np.zeros(len(pts))
+    d = shapely.distance(pts, env.free.boundary)
+    return np.where(shapely.covers(env.free, pts), d, 0.0)
+
+
+def reversal_points(ps: Smoothed, env: OffsetEnvironment, R: float, rule: str, max_arcs: int,
+                    reversed_end: str, count: int = 4) -> list[tuple[tuple[float, float], int]]:
+    """Where along PS to reverse: points on its straight runs, sampled every R/4, ranked by the arcs the
+    reversal needs there (room: d_min, and the run on either side), then by the distance left to drive in
+    reverse. Up to `count` points at least R apart along PS; each with the PA segment it lies on."""
+    rows = []  # (arcs, reversed distance, s along PS, point, segment)
+    total = sum(p.length for p in ps.primitives)
+    s0, seg = 0.0, 0
+    for p in ps.primitives:
+        if not p.is_arc:
+            L = p.length
+            n = math.ceil(L / (0.25 * R))
+            t = (np.arange(n) + 0.5) * (L / n) if n > 0 else np.zeros(0)
+            if len(t):
+                xy = p.pose_at(t)[:, :2]
+                room = np.minimum(d_min_many(xy, env), np.minimum(t, L - t))
+                for ti, (x, y), r in zip(t, xy, room, strict=True):
+                    arcs = reversal_parameters(0.0, 0.0, float(r), R, rule).arcs if r > 0 else math.inf
+                    if math.isfinite(arcs) and arcs <= max_arcs:
+                        s = s0 + float(ti)
+                        back = total - s if reversed_end == "goal" else s
+                        rows.append((arcs, back, s, (float(x), float(y)), seg))
+            seg += 1
+        s0 += p.length
+    rows.sort(key=lambda r: r[:2])
+    out, taken = [], []
+    for _arcs, _back, s, q, sg in rows:
+        if all(abs(s - o) >= R for o in taken):
+            out.append((q, sg))
+            taken.append(s)
+            if len(out) == count:
+                break
+    return out
 
 
 @register("star")
@@ -474,13 +629,17 @@ class StarPlanner(Planner):
     """The paper's planner (section 3) with the provably optimal search and the minimal Star rule.
 
     `mitre_limit` (default 2) clips the offset spikes of very sharp vertices (see offset.py); None keeps
-    every vertex as the paper does."""
+    every vertex as the paper does. `reverse` (beyond the paper, off by default): where the start or goal
+    heading faces against PS, drive that leg of PS in reverse with one reversal placed where there is room
+    along PS (`reversal_points`), instead of turning round on the spot in a tight end; candidates are then
+    ranked by cusps, then length (see `_join_headings`)."""
 
     name = "star"
     description = "Paper's planner: offset, visibility PA (Dijkstra), fillets, R-geodesics / minimal Star rule"
 
     def __init__(self, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8, max_arcs: int = 16,
-                 centring: bool = True, reduced: bool = True, mitre_limit: float | None = 2.0):
+                 centring: bool = True, reduced: bool = True, mitre_limit: float | None = 2.0,
+                 reverse: bool = False):
         if rule not in ("minimal", "paper"):
             raise ValueError(f"rule must be 'minimal' or 'paper', got {rule!r}")
         if search not in ("dijkstra", "taha"):
@@ -490,14 +649,15 @@ class StarPlanner(Planner):
         if mitre_limit is not None and not mitre_limit >= 1.0:
             raise ValueError("mitre_limit must be >= 1 or None")
         self.mitre_limit = mitre_limit
+        self.reverse = bool(reverse)
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
         deadline = time.perf_counter() + time_limit if time_limit else None
         path, art, reason = plan_pipeline(scene, rule=self.rule, search=self.search, k_paths=self.k_paths,
                                           max_arcs=self.max_arcs, centring=self.centring, reduced=self.reduced,
-                                          mitre_limit=self.mitre_limit, deadline=deadline)
+                                          mitre_limit=self.mitre_limit, deadline=deadline, reverse=self.reverse)
         artefacts = {"star": art}
-        stats = {"pa_tried": art.pa_tried, **{f"time_{k}": v for k, v in art.timings.items()}}
+        stats = {"pa_tried": art.pa_tried, "legs": art.legs.label, **{f"time_{k}": v for k, v in art.timings.items()}}
         if path is None:
             if deadline is not None and time.perf_counter() > deadline:
                 return PlanResult("timeout", reason=reason or "time limit reached", artefacts=artefacts,
@@ -515,3 +675,14 @@ class StarPaperPlanner(StarPlanner):
 
     def __init__(self, rule: str = "paper", search: str = "taha", mitre_limit: float | None = None, **kw):
         super().__init__(rule=rule, search=search, mitre_limit=mitre_limit, **kw)
+
+
+@register("star-reverse")
+class StarReversePlanner(StarPlanner):
+    """`star` with the reverse option on: legs of PS driven in reverse where an end faces against PS."""
+
+    name = "star-reverse"
+    description = "star, plus legs of PS driven in reverse with one reversal where there is room (beyond the paper)"
+
+    def __init__(self, reverse: bool = True, **kw):
+        super().__init__(reverse=reverse, **kw)
