@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from starplanner.path import Path, Primitive, arc, line, transform_for_goal
+from starplanner.path import Path, Primitive, arc, flipped_path, line, transform_for_goal
 from starplanner.scene import Pose
 
 
@@ -80,3 +80,17 @@ def test_primitive_rejects_bad_values():
         Primitive(Pose(0, 0, 0), -1.0)
     with pytest.raises(ValueError):
         Primitive(Pose(0, 0, 0), 1.0, 0.0, 0)
+
+
+def test_flipped_path_keeps_the_trace_and_turns_the_body_round():
+    m = Path([line(Pose(1, 2, 0.4), 1.5)])
+    m = Path([*m.primitives, arc(m.end, 2.0, 0.5, -1)])
+    m = Path([*m.primitives, arc(m.end, 1.0, -1.0)])
+    f = flipped_path(m)
+    a, b = m.sample(0.05), f.sample(0.05)
+    assert b[:, :2] == pytest.approx(a[:, :2], abs=1e-12)  # the tracking point moves exactly as before
+    assert np.cos(b[:, 2] - a[:, 2]) == pytest.approx(-np.ones(len(a)))  # heading + pi everywhere
+    assert [p.direction for p in f.primitives] == [-p.direction for p in m.primitives]
+    assert f.length == pytest.approx(m.length) and f.cusps == m.cusps
+    assert max(h for _, _, h in f.junction_errors()) < 1e-12
+    assert flipped_path(f).sample(0.05) == pytest.approx(a, abs=1e-12)  # flipping twice gives the path back

@@ -106,7 +106,7 @@ def test_deterministic():
     assert a.path == b.path
 
 
-@pytest.mark.parametrize("name", ["star", "star-paper"])
+@pytest.mark.parametrize("name", ["star", "star-paper", "star-reverse"])
 def test_random_scenes_every_solved_path_is_valid(name):
     solved = 0
     for seed in range(40):
@@ -118,11 +118,83 @@ def test_random_scenes_every_solved_path_is_valid(name):
 
 @pytest.mark.slow
 def test_two_hundred_random_scenes_report():
-    stats = {"star": 0, "star-paper": 0}
+    stats = {"star": 0, "star-paper": 0, "star-reverse": 0}
+    cusps = {"star": 0, "star-reverse": 0}
     for seed in range(200):
         s = random_scene(seed)
+        res = {}
         for name in stats:
-            r = get_planner(name).plan(s)
+            r = res[name] = get_planner(name).plan(s)
             assert r.solved or "validator" not in (r.reason or "")
             stats[name] += r.solved
+        assert res["star-reverse"].solved or not res["star"].solved  # the option only adds candidates
+        if res["star"].solved:
+            for name in cusps:
+                cusps[name] += res[name].path.cusps
     assert stats["star"] >= 190
+    assert cusps["star-reverse"] < cusps["star"]  # the paper's Star maneuvers cost cusps the option saves
+
+
+# -- beyond the paper: legs of PS driven in reverse ------------------------------------------------------
+
+def _reverse_scene(name):
+    from experiments.scenes.suites import reverse
+
+    return next(s for s in reverse(50) if s.name == name)
+
+
+@pytest.mark.parametrize("name", ["bay-out-2.2x2.5", "bay-out-3x4", "bay-out-1.6x4"])
+def test_goal_facing_out_of_its_bay_is_reached_reversing_after_one_reversal(name):
+    s = _reverse_scene(name)
+    paper, rev = get_planner("star").plan(s), get_planner("star-reverse").plan(s)
+    assert paper.solved and rev.solved, (paper.reason, rev.reason)
+    art = rev.artefacts["star"]
+    assert art.legs.label == "forward-then-reverse" and art.goal.direction == -1
+    # the paper turns round at the goal: a Star maneuver of beta = pi in d_min < R, eight or more cusps
+    assert paper.artefacts["star"].goal.kind == "star" and paper.path.cusps >= 8
+    # the option: one reversal where there is room, two arcs of radius R turning the body by beta (pi less
+    # the small bend the start's R-geodesic puts at Q): r_min = R tan(beta / 4) <= d_min; one cusp
+    q = art.reversal.params
+    assert q.arcs == 2 and abs(math.degrees(q.beta) - 180) < 2
+    assert q.r_min == pytest.approx(math.tan(q.beta / 4)) and q.r_min <= q.d_min
+    assert rev.path.cusps == 1 and rev.path.length < paper.path.length
+    dirs = [p.direction for p in rev.path.moving()]
+    assert dirs == sorted(dirs, reverse=True)  # forward up to the reversal, reverse from it to the goal
+    assert evaluate(rev.path, s).valid
+
+
+def test_start_facing_a_dead_end_reverses_out_where_the_paper_has_no_room():
+    s = _reverse_scene("dead-end-1.6")
+    paper, rev = get_planner("star").plan(s), get_planner("star-reverse").plan(s)
+    assert not paper.solved and "no room for a Star maneuver" in paper.reason
+    assert rev.solved, rev.reason
+    art = rev.artefacts["star"]
+    assert art.legs.label == "reverse-then-forward" and art.start.direction == -1
+    assert rev.path.moving()[0].direction == -1 and rev.path.cusps == art.reversal.params.arcs - 1 == 1
+    assert evaluate(rev.path, s).valid
+
+
+def test_both_ends_against_ps_drive_all_of_it_in_reverse():
+    # hand-solvable: both headings face back along the straight PA, so PC is the 16 m line driven in reverse
+    s = empty_scene(start=(2, 10, math.pi), goal=(18, 10, math.pi))
+    r = get_planner("star-reverse").plan(s)
+    assert r.solved and r.path.length == pytest.approx(16.0) and r.path.cusps == 0
+    assert all(p.direction == -1 for p in r.path.moving()) and r.artefacts["star"].legs.label == "reverse"
+    paper = get_planner("star").plan(s)
+    # the paper turns round at both ends: two R-geodesic U-turns (pi R each) around a 16 m line
+    assert paper.solved and paper.path.cusps == 0 and paper.path.length == pytest.approx(16 + 2 * math.pi)
+
+
+def test_reverse_option_does_nothing_for_a_forward_only_vehicle():
+    s = Scene("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False), Pose(3.5, 4.8, math.pi / 2),
+              Pose(15, 10, 0))
+    a, b = get_planner("star").plan(s), get_planner("star-reverse").plan(s)
+    assert a.solved and b.solved and a.path == b.path
+    assert all(p.direction == 1 for p in b.path.primitives)
+
+
+def test_reverse_option_only_adds_candidates_on_random_scenes():
+    for seed in range(30):
+        s = random_scene(seed)
+        a, b = get_planner("star").plan(s), get_planner("star-reverse").plan(s)
+        assert b.solved or not a.solved, (seed, b.reason)

@@ -6,11 +6,21 @@ import numpy as np
 import pytest
 import shapely
 from conftest import empty_scene
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from starplanner.scene import Vehicle
 from starplanner.star.fillet import FilletError, fillet_corner, smooth
 from starplanner.star.offset import offset_environment, offset_polygon, sharpest_half_angle
-from starplanner.star.orientation import star_maneuver, star_parameters, tangent
+from starplanner.star.orientation import (
+    d_min_at,
+    reversal_maneuver,
+    reversal_parameters,
+    star_maneuver,
+    star_parameters,
+    tangent,
+)
+from starplanner.star.planner import d_min_many
 from starplanner.star.shortest import dijkstra, k_shortest, taha
 from starplanner.star.visibility import SegmentTester, visibility_graph
 
@@ -238,6 +248,58 @@ def test_star_maneuver_geometry(rule, theta_i, theta_path, d_min):
     assert len(turns) == p.arcs and all(t == pytest.approx(turns[0]) for t in turns)
     if rule == "paper":
         assert p.arcs == 2 ** p.n
+
+
+@pytest.mark.parametrize("rule,d_min,arcs,r_min", [
+    # straight through Q the body turns by pi: alpha_min = 2 atan(R / d_min), k even with pi / k <= pi - alpha_min
+    ("minimal", 1.0, 2, 1.0),                        # alpha_min = 90 deg: two quarter arcs, r_min = R tan(45 deg)
+    ("minimal", 5.0, 2, 1.0),                        # more room never takes fewer than two arcs
+    ("minimal", 0.5, 4, math.tan(math.pi / 8)),       # alpha_min = 126.87 deg, pi / 53.13 deg = 3.39 -> 4
+    ("paper", 0.5, 4, math.tan(math.pi / 8)),         # n = ceil(log2 3.39) = 2
+    ("minimal", 0.3, 6, math.tan(math.pi / 12)),      # alpha_min = 146.60 deg, 5.39 -> 6 (the odd count rounds up)
+    ("paper", 0.3, 8, math.tan(math.pi / 16)),        # n = ceil(log2 5.39) = 3
+])
+def test_reversal_parameters_straight_through(rule, d_min, arcs, r_min):
+    p = reversal_parameters(0.3, 0.3, d_min, 1.0, rule)
+    assert math.degrees(p.beta) == pytest.approx(180.0)
+    assert p.arcs == arcs and p.r_min == pytest.approx(r_min) and p.r_min <= d_min + 1e-12
+    assert p.n == (int(math.log2(arcs)) if rule == "paper" else None)
+
+
+@given(h_in=st.floats(-math.pi, math.pi), bend=st.floats(-1.2, 1.2), d_min=st.floats(0.15, 3.0),
+       rule=st.sampled_from(["minimal", "paper"]))
+@settings(max_examples=60, deadline=None)
+def test_reversal_maneuver_geometry(h_in, bend, d_min, rule):
+    """Arrive forward r_min before Q, leave in reverse r_min beyond Q along h_out, inside r_min of Q."""
+    h_out = h_in + bend
+    p = reversal_parameters(h_in, h_out, d_min, 1.0, rule)
+    assume(p.arcs <= 16)
+    Q = np.array([2.0, -1.0])
+    path = reversal_maneuver(Q, p)
+    u_in, u_out = (np.array([math.cos(h), math.sin(h)]) for h in (h_in, h_out))
+    a, e = path.start, path.end
+    assert np.array([a.x, a.y]) == pytest.approx(Q - p.r_min * u_in, abs=1e-9)
+    assert np.array([e.x, e.y]) == pytest.approx(Q + p.r_min * u_out, abs=1e-9)
+    assert a.heading_error(type(a)(0, 0, h_in)) < 1e-9  # arrives driving forward along h_in
+    assert e.heading_error(type(e)(0, 0, h_out + math.pi)) < 1e-9  # leaves reversing along h_out
+    dirs = [q.direction for q in path.moving()]
+    assert dirs[0] == 1 and dirs[-1] == -1 and path.cusps == p.arcs - 1 and p.arcs % 2 == 0
+    s = path.sample(0.01)
+    assert np.hypot(*(s[:, :2] - Q).T).max() <= p.r_min + 1e-9 <= d_min + 1e-9
+    assert max(h for _, _, h in path.junction_errors()) < 1e-12
+    assert path.max_curvature == pytest.approx(1.0)
+
+
+def test_d_min_many_equals_d_min_at():
+    s = empty_scene(obstacles=[shapely.box(5, 5, 9, 9), shapely.Polygon([(12, 3), (17, 4), (14, 9)]),
+                               shapely.box(10, 12, 11, 18)])
+    env = offset_environment(s)
+    rng = np.random.default_rng(3)
+    xy = rng.uniform(-1, 21, size=(400, 2))
+    got = d_min_many(xy, env)
+    want = np.array([d_min_at(p, env) for p in xy])
+    assert got == pytest.approx(want, abs=1e-12)
+    assert (want == 0).sum() > 20 and (want > 0).sum() > 200  # both cases exercised
 
 
 def test_lazy_astar_equals_dijkstra_on_the_full_graph():
