@@ -7,6 +7,7 @@ Every path drawn has passed the shared validator (planners' `plan` guarantees it
 from __future__ import annotations
 
 import math
+import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path as FilePath
 from typing import Any
@@ -329,5 +330,127 @@ def side_by_side(cfg: dict, out: FilePath) -> Report:
     return rep
 
 
+# -- beyond the paper: legs of PS driven in reverse ------------------------------------------------------
+
+EXPERIMENTS = FilePath(__file__).resolve().parent
+
+
+def _group_scenes(name: str, n: int):
+    if name == "random":  # the 200 random scenes of the planner's tests and issue 3's report
+        from experiments.scenes.generators import random_scene
+
+        return [random_scene(seed) for seed in range(n)]
+    from experiments.scenes.suites import suite
+
+    return suite(name, n)
+
+
+def _draw_reverse_panel(ax, scene, result, title):
+    art = result.artefacts["star"]
+    if art.env is not None:
+        for poly in art.env.merged:
+            draw_polygon(ax, poly, **OFFSET_STYLE)
+    draw_scene(ax, scene, label_obstacles=False)
+    if result.solved:
+        draw_path(ax, result.path, scene, footprints=14)
+        if art.reversal is not None:
+            q, prm = art.reversal.point, art.reversal.params
+            ax.plot(*q, marker="*", ms=12, color="#b5179e", zorder=7, ls="")
+            ax.add_patch(Circle(q, prm.r_min, fill=False, ls="-.", color="#b5179e", lw=1, zorder=6))
+            ax.add_patch(Circle(q, prm.d_min, fill=False, ls="--", color="#777777", lw=0.8, zorder=6))
+    ax.set_title(title, fontsize=9)
+
+
+def reverse_legs(cfg: dict, out: FilePath) -> Report:
+    """The reverse-leg option (beyond the paper) against the paper's planner: example panels, a table per
+    scene group and one per scene of the `reverse` suite. Every solved path passed the shared validator."""
+    rep = Report()
+    (la, spec_a), (lb, spec_b) = cfg["planners"].items()
+    planners = {la: get_planner(spec_a["name"], **spec_a.get("params", {})),
+                lb: get_planner(spec_b["name"], **spec_b.get("params", {}))}
+
+    def run(scene):
+        res = {label: p.plan(scene) for label, p in planners.items()}
+        for r in res.values():
+            if r.solved:
+                m = evaluate(r.path, scene)
+                assert m.valid, m.problems
+        return res
+
+    examples = [load_scene(EXPERIMENTS / p) for p in cfg["examples"]]
+    fig, axes = plt.subplots(2, len(examples), figsize=(6.0 * len(examples), 7.4), squeeze=False)
+    for j, scene in enumerate(examples):
+        for i, (label, r) in enumerate(run(scene).items()):
+            if r.solved:
+                legs = r.artefacts["star"].legs.label
+                title = f"{scene.name}, {label}: {r.path.length:.2f} m, {r.path.cusps} cusps ({legs})"
+            else:
+                title = f"{scene.name}, {label}: {r.status}\n" + textwrap.fill(r.reason, 70, max_lines=2)
+            _draw_reverse_panel(axes[i, j], scene, r, title)
+    _legend(axes[0, 0], [Line2D([], [], color="#b5179e", marker="*", ls="", label="reversal point Q"),
+                         Line2D([], [], color="#b5179e", ls="-.", label="r_min circle"),
+                         Line2D([], [], color="#777777", ls="--", label="d_min circle")])
+    fig.suptitle("Beyond the paper: driving a leg of PS in reverse (bottom) against turning round on the spot "
+                 "with the Star maneuver (top)", fontsize=11)
+    fig.tight_layout()
+    _save(fig, out, cfg["name"], rep)
+
+    group_rows, scene_rows = [], []
+    for group, n in cfg["groups"].items():
+        runs = [(s, run(s)) for s in _group_scenes(group, n)]
+        both = [(s, r) for s, r in runs if r[la].solved and r[lb].solved]
+        legs: dict[str, int] = {}
+        for _, r in runs:
+            if r[lb].solved:
+                key = r[lb].artefacts["star"].legs.label
+                legs[key] = legs.get(key, 0) + 1
+        row = {"group": group, "scenes": len(runs)}
+        for label in (la, lb):
+            row[f"{label}: solved"] = sum(r[label].solved for _, r in runs)
+        for label in (la, lb):
+            row[f"{label}: cusps (mean, both solved)"] = float(np.mean([r[label].path.cusps for _, r in both])) \
+                if both else math.nan
+        row["length ratio (median, both solved)"] = float(np.median(
+            [r[lb].path.length / r[la].path.length for _, r in both])) if both else math.nan
+        row["paths changed"] = sum(r[la].path != r[lb].path for _, r in both)
+        row[f"{lb}: legs used"] = ", ".join(f"{k} {v}" for k, v in sorted(legs.items()))
+        for label in (la, lb):
+            row[f"{label}: median ms"] = float(np.median([r[label].planning_time for _, r in runs])) * 1e3
+        group_rows.append(row)
+        rep.numbers[f"{group}: solved"] = f"{row[f'{la}: solved']} / {row[f'{lb}: solved']} of {len(runs)}"
+        rep.numbers[f"{group}: cusps (mean)"] = (f"{row[f'{la}: cusps (mean, both solved)']:.2f} / "
+                                                 f"{row[f'{lb}: cusps (mean, both solved)']:.2f}")
+        if group == "reverse":
+            for s, r in runs:
+                row = {"scene": s.name}
+                for label in (la, lb):
+                    res = r[label]
+                    row[f"{label}: status"] = res.status
+                    row[f"{label}: length_m"] = res.path.length if res.solved else math.nan
+                    row[f"{label}: cusps"] = res.path.cusps if res.solved else None
+                    row[f"{label}: reason"] = res.reason if not res.solved else ""
+                art = r[lb].artefacts["star"]
+                row[f"{lb}: legs"] = art.legs.label if r[lb].solved else ""
+                row[f"{lb}: reversal arcs"] = art.reversal.params.arcs if art.reversal is not None else None
+                scene_rows.append(row)
+    notes = [
+        f"{la}: the paper's planner (minimal Star rule): PS is always driven forward, and a start or goal heading "
+        "that faces against PS is met by an R-geodesic or, without room, by turning round on the spot with the "
+        "Star maneuver (eqs. 6-9), or not at all.",
+        f"{lb}: the same planner with reverse=True (not in the paper): an end whose heading faces against PS "
+        "(more than 90 deg off) has its leg of PS driven in reverse, with one reversal at a point Q of PS where "
+        "d_min allows the fewest arcs (two arcs, one cusp, where d_min >= R); with both ends against PS, all of "
+        "PS is driven in reverse. Candidates are ranked by cusps, then length, then distance reversed.",
+        "The option only adds candidates, so it solves every scene the paper's planner solves. Cusps and the "
+        "length ratio are over the scenes both solve; 'paths changed' counts those where the option chose another "
+        "path. Times are measured in this run, on this machine, and vary between runs.",
+        "Goals inside an offset polygon (parallel parking, Bench-MR bays) stay out of reach of both: the paper's "
+        "clearance model keeps the tracking point d from every obstacle, and no choice of direction changes that.",
+    ]
+    _write_table(pd.DataFrame(group_rows), out, f"{cfg['name']}_groups", rep, notes)
+    _write_table(pd.DataFrame(scene_rows), out, f"{cfg['name']}_scenes", rep)
+    return rep
+
+
 KINDS = {"side_by_side": side_by_side, "offsets": offsets, "preliminary_path": preliminary_path,
-         "pipeline": pipeline, "star_detail": star_detail}
+         "pipeline": pipeline, "star_detail": star_detail, "reverse_legs": reverse_legs}

@@ -73,3 +73,31 @@ def test_unknown_name_lists_valid_ones_and_exits_2(capsys):
 def test_list(capsys):
     assert main(["list"]) == 0
     assert "fig10" in capsys.readouterr().out
+
+
+def test_reverse_leg_report_compares_the_option_with_the_paper(tmp_path):
+    from experiments.figures import reverse_legs
+    from experiments.run import load_config
+
+    cfg = load_config("reverse")
+    cfg["groups"] = {"reverse": 12, "random": 12}
+    reverse_legs(cfg, tmp_path)
+    assert (tmp_path / "reverse.png").stat().st_size > 5000
+    g = pd.read_csv(tmp_path / "reverse_groups.csv").set_index("group")
+    paper, option = "star (paper)", "star-reverse"
+    assert (g[f"{option}: solved"] >= g[f"{paper}: solved"]).all()  # the option only adds candidates
+    rev = g.loc["reverse"]
+    assert rev[f"{option}: solved"] == 12 and rev[f"{paper}: solved"] == 10  # two dead ends too narrow to turn in
+    assert rev[f"{option}: cusps (mean, both solved)"] <= 1 < rev[f"{paper}: cusps (mean, both solved)"]
+    sc = pd.read_csv(tmp_path / "reverse_scenes.csv").set_index("scene")
+    assert "no room for a Star maneuver" in sc.loc["dead-end-1.6", f"{paper}: reason"]
+    assert sc.loc["dead-end-to-bay", f"{option}: legs"] == "reverse"
+
+
+def test_reverse_suite_files_match_the_generator():
+    from experiments.run import HERE
+    from experiments.scenes.suites import reverse
+    from starplanner import load_scene
+
+    for s in reverse(50):
+        assert load_scene(HERE / "scenes" / "reverse" / f"{s.name}.json") == s
