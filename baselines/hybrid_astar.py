@@ -80,6 +80,7 @@ def holonomic_heuristic(scene: Scene, resolution: float, clearance: float | None
 @register("hybrid-astar")
 class HybridAStar(Planner):
     name = "hybrid-astar"
+    deterministic = True
     description = "Hybrid A* (Dolgov et al. 2008): lattice of arcs at R, RS + 2-D heuristics, analytic RS expansion"
 
     def __init__(self, xy_resolution: float | None = None, heading_bins: int = 72, step: float | None = None,

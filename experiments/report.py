@@ -100,7 +100,7 @@ def _save_png(fig, path: Path, files: list[Path]) -> None:
     files.append(path)
 
 
-def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int = 40) -> list[Path]:
+def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int = 60) -> list[Path]:
     """All planners' paths drawn over each scene (first seed, largest budget)."""
     files = []
     planners = sorted(df["planner"].unique())
@@ -237,7 +237,7 @@ def _num(v):
     return None if v is None or (isinstance(v, float) and math.isnan(v)) or pd.isna(v) else float(v)
 
 
-def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int = 40) -> tuple[pd.DataFrame, list]:
+def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int = 60) -> tuple[pd.DataFrame, list]:
     df = add_lower_bounds(df, scenes)
     summ = summary(df)
     files = write_tables(summ, out)

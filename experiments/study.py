@@ -27,7 +27,6 @@ from typing import Any
 
 import pandas as pd
 
-DETERMINISTIC = {"star", "star-paper", "hybrid-astar", "laumond", "reeds-shepp"}
 METRIC_COLUMNS = ["length", "cusps", "max_curvature", "normalized_curvature", "aol", "min_clearance",
                   "mean_clearance", "collision_free", "start_position_error", "goal_position_error",
                   "goal_heading_error", "valid"]
@@ -127,6 +126,7 @@ def load_study_config(path: Path, quick: bool = False) -> StudyConfig:
 def expand(cfg: StudyConfig) -> list[RunSpec]:
     """Every run of the study. Deterministic planners run once per scene and budget (the first seed)."""
     from experiments.scenes.suites import suite
+    from starplanner.planner import is_deterministic
 
     specs = []
     for suite_name in cfg.suites:
@@ -135,7 +135,7 @@ def expand(cfg: StudyConfig) -> list[RunSpec]:
         for scene in suite(suite_name, n):
             sd = scene.to_dict()
             for p in cfg.planners:
-                seeds = cfg.seeds[:1] if p["name"] in DETERMINISTIC else cfg.seeds
+                seeds = cfg.seeds[:1] if is_deterministic(p["name"]) else cfg.seeds
                 overrides = cfg.suite_budgets.get(suite_name, {})
                 for budget in cfg.budgets:
                     b = next((v for k, v in overrides.items() if k in p["name"]), budget)
@@ -349,6 +349,15 @@ def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, execut
     rows: list[dict] = []
     if resume and results_path.exists():
         old = pd.read_parquet(results_path)
+        wanted = {s.run_id for s in specs}
+        stale = old[~old["run_id"].isin(wanted)]
+        if len(stale):  # runs the config no longer asks for: kept aside, so the table matches the config
+            aside = out / "results-stale.parquet"
+            if aside.exists():
+                stale = pd.concat([pd.read_parquet(aside), stale], ignore_index=True)
+            write_atomic(stale, aside)
+            print(f"{len(stale)} results of runs no longer in the config moved to {aside}", file=sys.stderr)
+            old = old[old["run_id"].isin(wanted)]
         rows = old.to_dict("records")
         have = set(old["run_id"])
         specs = [s for s in specs if s.run_id not in have]

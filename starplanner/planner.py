@@ -44,10 +44,14 @@ def failed(reason: str, **kw: Any) -> PlanResult:
 
 
 class Planner:
-    """Base class of every planner. Set `name` and `description`; implement `_solve`."""
+    """Base class of every planner. Set `name` and `description`; implement `_solve`.
+
+    `deterministic`: the same scene gives the same result whatever the seed (studies then run it once per
+    scene, and the tests hold it to that bit for bit)."""
 
     name: ClassVar[str] = ""
     description: ClassVar[str] = ""
+    deterministic: ClassVar[bool] = False
 
     def params(self) -> dict[str, Any]:
         return dict(vars(self))
@@ -128,6 +132,12 @@ def planners() -> list[str]:
 def describe_planners() -> dict[str, str]:
     _load_plugins()
     return {n: _REGISTRY[n][1] for n in sorted(_REGISTRY)}
+
+
+def is_deterministic(name: str) -> bool:
+    """Whether the planner registered as `name` ignores its seed (False for unknown names and factories)."""
+    _load_plugins()
+    return bool(getattr(_REGISTRY.get(name, (None,))[0], "deterministic", False))
 
 
 def get_planner(name: str, **params: Any) -> Planner:

@@ -13,9 +13,10 @@ from hypothesis import strategies as st
 from starplanner import get_planner, planners
 from starplanner.cli import main
 from starplanner.metrics import evaluate
+from starplanner.planner import is_deterministic
 from starplanner.scene import Pose, Scene, SceneError, Vehicle, load_scene, scene_from_dict
 
-DETERMINISTIC = ["star", "star-paper", "hybrid-astar", "laumond", "reeds-shepp"]
+DETERMINISTIC = [n for n in planners() if is_deterministic(n)]  # each held to its claim below
 FAST_OMPL = ["ompl-rrtconnect-rs", "ompl-rrtstar-rs", "ompl-bitstar-rs", "ompl-rrt-dubins", "ompl-kpiece1-rs",
              "ompl-prm-rs", "ompl-aorrtc-dubins"]
 
@@ -267,7 +268,7 @@ def test_deterministic_planners_give_the_same_path_bit_for_bit(name):
 
     for seed in (2, 9):
         s = random_scene(seed)
-        a, b = get_planner(name).plan(s), get_planner(name).plan(s)
+        a, b = get_planner(name).plan(s, seed=1), get_planner(name).plan(s, seed=7)  # and the seed is ignored
         assert a.status == b.status
         if a.solved:
             assert a.path.to_dict() == b.path.to_dict()

@@ -36,6 +36,20 @@ def test_resume_skips_done_runs_and_keeps_results(tmp_path):
     pd.testing.assert_frame_equal(again[DETERMINISTIC_COLS], first[DETERMINISTIC_COLS])
 
 
+def test_resume_sets_aside_runs_the_config_no_longer_asks_for(tmp_path):
+    run_study(_cfg(["star", "reeds-shepp"]), tmp_path, workers=1, progress=False)
+    again = run_study(_cfg(["star"]), tmp_path, workers=1, progress=False, resume=True)
+    assert set(again["planner"]) == {"star"}  # the table matches the config ...
+    aside = pd.read_parquet(tmp_path / "results-stale.parquet")
+    assert set(aside["planner"]) == {"reeds-shepp"}  # ... and nothing is lost
+
+
+def test_deterministic_planners_run_once_per_scene_and_budget():
+    specs = expand(_cfg(["star", "star-reverse", "ompl-rrtconnect-rs"], seeds=(0, 1, 2)))
+    count = {n: sum(s.planner == n for s in specs) for n in ("star", "star-reverse", "ompl-rrtconnect-rs")}
+    assert count == {"star": 1, "star-reverse": 1, "ompl-rrtconnect-rs": 3}
+
+
 def test_results_table_reads_back_unchanged(tmp_path):
     df = run_study(_cfg(["star", "reeds-shepp"]), tmp_path, workers=1, progress=False)
     back = pd.read_parquet(tmp_path / "results.parquet")

@@ -199,7 +199,7 @@ def reversal_parameters(h_in: float, h_out: float, d_min: float, R: float, rule:
     exactly as a Star maneuver does. `minimal`: the fewest even k that fit; `paper`: k = 2^n, n >= 1.
     Where PS runs straight on, k = 2 (one cusp, r_min = R) needs d_min >= R: the familiar three-point turn
     without its middle straight."""
-    p = star_parameters(h_in, h_out + math.pi, d_min, R, rule)
+    p = star_parameters(h_in, wrap_angle(h_out + math.pi), d_min, R, rule)
     if p.arcs in (0, math.inf) or p.arcs % 2 == 0:
         return p
     k = p.arcs + 1  # only the paper rule's n = 0 (one arc) or an odd minimal count gets here

@@ -11,6 +11,9 @@ Where the paper is silent and something must still be sound:
   maneuvers (the paper's order), then the shortest that is clear wins.
 - No maneuver fits at the start or goal (d_min too small, or the point inside an offset polygon): the
   paper's centring move, a straight run along the current heading, then the pipeline again from there.
+- Beyond the paper, off by default (`reverse=True`, the planner `star-reverse`): an end whose heading faces
+  against PS has its leg of PS driven in reverse, joined to the rest by one reversal at a point of PS with
+  room (`_leg_options`, `reversal_points`, `orientation.reversal_parameters`).
 - Clearance: the planner holds every piece to the paper's model, the tracking point at least d from every
   obstacle and inside the workspace shrunk by d (which keeps the rectangle inside the disk of radius d), and
   the result is then checked by the shared validator before it is returned.
@@ -55,7 +58,10 @@ from starplanner.star.visibility import (
 
 @dataclass(frozen=True)
 class EndManeuver:
-    """How one end meets its heading: `aligned`, `geodesic-left`, `geodesic-right` or `star`."""
+    """How one end meets its heading: `aligned`, `geodesic-left`, `geodesic-right` or `star`.
+
+    Where that end's leg is driven in reverse (direction -1), `kind` and `star` describe the maneuver built
+    for the turned-round pose (heading + pi), and `path` is the maneuver as driven."""
 
     kind: str
     path: Path
@@ -635,6 +641,7 @@ class StarPlanner(Planner):
     ranked by cusps, then length (see `_join_headings`)."""
 
     name = "star"
+    deterministic = True
     description = "Paper's planner: offset, visibility PA (Dijkstra), fillets, R-geodesics / minimal Star rule"
 
     def __init__(self, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8, max_arcs: int = 16,
