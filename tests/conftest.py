@@ -1,10 +1,17 @@
 import json
 import math
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from starplanner.scene import Pose, Scene, Vehicle, scene_from_dict
+
+# CI runs the same examples every time (HYPOTHESIS_PROFILE=ci), so a red build is reproducible; a local run
+# draws new ones and keeps searching.
+settings.register_profile("ci", derandomize=True, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = {

@@ -285,7 +285,8 @@ def test_reversal_maneuver_geometry(h_in, bend, d_min, rule):
     dirs = [q.direction for q in path.moving()]
     assert dirs[0] == 1 and dirs[-1] == -1 and path.cusps == p.arcs - 1 and p.arcs % 2 == 0
     s = path.sample(0.01)
-    assert np.hypot(*(s[:, :2] - Q).T).max() <= p.r_min + 1e-9 <= d_min + 1e-9
+    assert np.hypot(*(s[:, :2] - Q).T).max() <= p.r_min + 1e-9
+    assert p.r_min <= d_min * (1 + 1e-12)  # eq. 9's r_min fits in d_min (to rounding: tan(pi/4) is not 1)
     assert max(h for _, _, h in path.junction_errors()) < 1e-12
     assert path.max_curvature == pytest.approx(1.0)
 
