@@ -11,7 +11,7 @@ import sys
 import time
 from pathlib import Path
 
-import yaml
+from starplanner.files import read_mapping
 
 HERE = Path(__file__).resolve().parent
 CONFIGS = HERE / "configs"
@@ -42,12 +42,7 @@ def load_config(name: str) -> dict:
     if name not in configs:
         raise ConfigError(f"unknown experiment {name!r}; valid names: {', '.join(_valid_names())}")
     path = configs[name]
-    try:
-        cfg = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: malformed YAML ({exc})") from None
-    if not isinstance(cfg, dict):
-        raise ConfigError(f"{path}: expected a mapping")
+    cfg = read_mapping(path, ConfigError)
     unknown = set(cfg) - _KEYS
     if unknown:
         raise ConfigError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}")

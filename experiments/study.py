@@ -70,16 +70,9 @@ class StudyConfig:
 
 
 def load_study_config(path: Path, quick: bool = False) -> StudyConfig:
-    import yaml
+    from starplanner.files import read_mapping
 
-    try:
-        d = yaml.safe_load(Path(path).read_text())
-    except OSError as exc:
-        raise ValueError(f"{path}: cannot read ({exc.strerror or exc})") from None
-    except yaml.YAMLError as exc:
-        raise ValueError(f"{path}: malformed YAML ({exc})") from None
-    if not isinstance(d, dict):
-        raise ValueError(f"{path}: expected a mapping")
+    d = read_mapping(path, ValueError)
     if quick:
         if "quick" not in d:
             raise ValueError(f"{path}: no 'quick' section")

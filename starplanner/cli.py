@@ -13,6 +13,7 @@ import math
 import sys
 from pathlib import Path as FilePath
 
+from starplanner.files import read_mapping
 from starplanner.scene import SceneError, load_scene
 
 
@@ -47,14 +48,7 @@ def load_path_file(path: str):
     """A path from a `plan` output file: exact primitives when present, else the sampled poses."""
     from starplanner.path import Path
 
-    try:
-        data = json.loads(FilePath(path).read_text())
-    except OSError as exc:
-        raise UsageError(f"{path}: cannot read ({exc.strerror or exc})") from None
-    except json.JSONDecodeError as exc:
-        raise UsageError(f"{path}: not valid JSON ({exc})") from None
-    if not isinstance(data, dict):
-        raise UsageError(f"{path}: expected a JSON object")
+    data = read_mapping(path, UsageError)
     try:
         if data.get("primitives"):
             return Path.from_dict(data["primitives"])

@@ -17,6 +17,8 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from starplanner.files import is_yaml, read_data
+
 
 class SceneError(ValueError):
     """Any problem with a scene or its file. The message names the problem and where it is."""
@@ -314,28 +316,13 @@ def scene_from_dict(d: Any, source: str = "scene") -> Scene:
 
 def load_scene(path: str | FilePath) -> Scene:
     """Load a scene from a .json, .yaml or .yml file."""
-    path = FilePath(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise SceneError(f"{path}: cannot read ({exc.strerror or exc})") from None
-    try:
-        if path.suffix.lower() in (".yaml", ".yml"):
-            import yaml
-
-            data = yaml.safe_load(text)
-        else:
-            data = json.loads(text)
-    except Exception as exc:  # both parsers raise several types; the message is what matters
-        raise SceneError(f"{path}: not valid {'YAML' if path.suffix.lower() in ('.yaml', '.yml') else 'JSON'}"
-                         f" ({exc})") from None
-    return scene_from_dict(data, source=str(path))
+    return scene_from_dict(read_data(path, SceneError), source=str(path))
 
 
 def save_scene(scene: Scene, path: str | FilePath) -> None:
     path = FilePath(path)
     d = scene.to_dict()
-    if path.suffix.lower() in (".yaml", ".yml"):
+    if is_yaml(path):
         import yaml
 
         path.write_text(yaml.safe_dump(d, sort_keys=False))
