@@ -14,13 +14,13 @@ from starplanner.star.fillet import FilletError, fillet_corner, smooth
 from starplanner.star.offset import offset_environment, offset_polygon, sharpest_half_angle
 from starplanner.star.orientation import (
     d_min_at,
+    d_min_many,
     reversal_maneuver,
     reversal_parameters,
     star_maneuver,
     star_parameters,
     tangent,
 )
-from starplanner.star.planner import d_min_many
 from starplanner.star.shortest import dijkstra, k_shortest, taha
 from starplanner.star.visibility import SegmentTester, visibility_graph
 
@@ -291,15 +291,25 @@ def test_reversal_maneuver_geometry(h_in, bend, d_min, rule):
     assert path.max_curvature == pytest.approx(1.0)
 
 
-def test_d_min_many_equals_d_min_at():
+def _d_min_by_definition(p, env) -> float:
+    """The note's d_min written out: distance to the nearest offset polygon or shrunk workspace side."""
+    p = shapely.Point(*p)
+    if not env.workspace.covers(p) or any(poly.covers(p) for poly in env.merged):
+        return 0.0
+    rings = [env.workspace.exterior] + [r for poly in env.merged for r in (poly.exterior, *poly.interiors)]
+    return min(r.distance(p) for r in rings)
+
+
+def test_d_min_equals_its_definition():
     s = empty_scene(obstacles=[shapely.box(5, 5, 9, 9), shapely.Polygon([(12, 3), (17, 4), (14, 9)]),
                                shapely.box(10, 12, 11, 18)])
     env = offset_environment(s)
     rng = np.random.default_rng(3)
     xy = rng.uniform(-1, 21, size=(400, 2))
     got = d_min_many(xy, env)
-    want = np.array([d_min_at(p, env) for p in xy])
+    want = np.array([_d_min_by_definition(p, env) for p in xy])
     assert got == pytest.approx(want, abs=1e-12)
+    assert [d_min_at(p, env) for p in xy[:50]] == pytest.approx(want[:50], abs=1e-12)
     assert (want == 0).sum() > 20 and (want > 0).sum() > 200  # both cases exercised
 
 

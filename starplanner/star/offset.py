@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import shapely
@@ -78,6 +79,11 @@ class OffsetEnvironment:
     merged: tuple[Polygon, ...]  # the offset polygons after merging overlaps (C-obstacles)
     workspace: Polygon  # bounds shrunk by d
     free: Polygon | MultiPolygon  # workspace minus merged: where the tracking point may be
+
+    @cached_property
+    def free_boundary(self):
+        """The free region's boundary, where d_min is measured (built once: every d_min query needs it)."""
+        return self.free.boundary
 
     @property
     def obstacles_union(self):

@@ -88,19 +88,19 @@ def arc_to(pose: Pose, sense: int, R: float, target: np.ndarray) -> Primitive:
 # -- the Star maneuver ----------------------------------------------------------------------------------
 
 
+def d_min_many(xy, env) -> np.ndarray:
+    """d_min for many points: the distance from the tracking point to the nearest offset polygon or shrunk
+    workspace side (note, 5). The free region is the shrunk workspace less the offset polygons, so inside it
+    that is the distance to its boundary; outside it (in an offset polygon, or beyond the workspace) 0."""
+    pts = shapely.points(np.asarray(xy, float).reshape(-1, 2))
+    if env.free.is_empty:
+        return np.zeros(len(pts))
+    return np.where(shapely.covers(env.free, pts), shapely.distance(pts, env.free_boundary), 0.0)
+
+
 def d_min_at(point, env) -> float:
-    """Distance from the tracking point to the nearest offset polygon or shrunk workspace side (note, 5)."""
-    p = shapely.Point(float(point[0]), float(point[1]))
-    if env.workspace.is_empty or not env.workspace.covers(p):
-        return 0.0
-    d = env.workspace.exterior.distance(p)
-    for poly in env.merged:
-        if poly.covers(p):
-            return 0.0
-        d = min(d, poly.exterior.distance(p))
-        for hole in poly.interiors:
-            d = min(d, hole.distance(p))
-    return float(d)
+    """d_min at one point (`d_min_many`)."""
+    return float(d_min_many(point, env)[0])
 
 
 @dataclass(frozen=True)

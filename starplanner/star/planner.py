@@ -38,6 +38,7 @@ from starplanner.star.orientation import (
     StarParameters,
     arc_to,
     d_min_at,
+    d_min_many,
     reversal_maneuver,
     reversal_parameters,
     star_maneuver,
@@ -584,15 +585,6 @@ def _leg_options(scene: Scene, asm: _Assembler, ps: Smoothed):
     elif start_against:
         for q, seg in reversal_points(ps, asm.env, asm.R, asm.rule, asm.max_arcs, reversed_end="start"):
             yield Legs(-1, 1, q, seg)
-
-
-def d_min_many(xy: np.ndarray, env: OffsetEnvironment) -> np.ndarray:
-    """`d_min_at` for many points at once: the distance to the free region's boundary, 0 outside it."""
-    pts = shapely.points(np.asarray(xy, float).reshape(-1, 2))
-    if env.free.is_empty:
-        return np.zeros(len(pts))
-    d = shapely.distance(pts, env.free.boundary)
-    return np.where(shapely.covers(env.free, pts), d, 0.0)
 
 
 def reversal_points(ps: Smoothed, env: OffsetEnvironment, R: float, rule: str, max_arcs: int,
