@@ -36,3 +36,22 @@ def example_scene():
 
 def empty_scene(start=(2, 2, 0), goal=(10, 6, math.pi / 2), bounds=(0, 0, 20, 20), R=1.0, obstacles=()):
     return Scene("empty", bounds, tuple(obstacles), Vehicle(1.0, 0.6, R), Pose(*start), Pose(*goal))
+
+
+def random_queries(seed: int, n: int):
+    """n seeded (R, start, goal) queries for the cross-checks against OMPL: R in [0.3, 3], poses in [-4, 4]^2."""
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
+        R = rng.uniform(0.3, 3)
+        a = Pose(*rng.uniform(-4, 4, 2), rng.uniform(-math.pi, math.pi))
+        b = Pose(*rng.uniform(-4, 4, 2), rng.uniform(-math.pi, math.pi))
+        yield R, a, b
+
+
+def ompl_length(a: Pose, b: Pose, R: float, reverse: bool) -> float:
+    """OMPL's Reeds-Shepp (reverse) or Dubins distance between two poses."""
+    from starplanner.reeds_shepp import ompl_distance
+
+    return ompl_distance(R, reverse=reverse)((a.x, a.y, a.theta), (b.x, b.y, b.theta))

@@ -1,23 +1,18 @@
 import math
 
-import numpy as np
 import pytest
+from conftest import ompl_length, random_queries
 
 from starplanner import dubins
-from starplanner.reeds_shepp import ompl_distance
 from starplanner.scene import Pose
 
 
 def _ompl(a, b, R):
-    return ompl_distance(R, reverse=False)((a.x, a.y, a.theta), (b.x, b.y, b.theta))
+    return ompl_length(a, b, R, reverse=False)
 
 
 def test_lengths_equal_ompl_on_random_queries():
-    rng = np.random.default_rng(4)
-    for _ in range(400):
-        R = rng.uniform(0.3, 3)
-        a = Pose(*rng.uniform(-4, 4, 2), rng.uniform(-math.pi, math.pi))
-        b = Pose(*rng.uniform(-4, 4, 2), rng.uniform(-math.pi, math.pi))
+    for R, a, b in random_queries(4, 400):
         w = dubins.shortest_word(a, b, R)
         assert w.length * R == pytest.approx(_ompl(a, b, R), rel=1e-9)
         p = w.to_path(a, R)

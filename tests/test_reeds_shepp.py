@@ -1,26 +1,21 @@
 import math
 
-import numpy as np
 import pytest
 import shapely
-from conftest import empty_scene
+from conftest import empty_scene, ompl_length, random_queries
 
 from starplanner import get_planner, planners
-from starplanner.reeds_shepp import ompl_distance, shortest_path, words
+from starplanner.reeds_shepp import shortest_path, words
 from starplanner.reeds_shepp_planner import ompl_distance as scene_ompl_distance
 from starplanner.scene import Pose
 
 
 def _ompl(a, b, R):
-    return ompl_distance(R, reverse=True)((a.x, a.y, a.theta), (b.x, b.y, b.theta))
+    return ompl_length(a, b, R, reverse=True)
 
 
 def test_lengths_equal_ompl_on_random_queries():
-    rng = np.random.default_rng(3)
-    for _ in range(400):
-        R = rng.uniform(0.3, 3)
-        a = Pose(*rng.uniform(-4, 4, 2), rng.uniform(-math.pi, math.pi))
-        b = Pose(*rng.uniform(-4, 4, 2), rng.uniform(-math.pi, math.pi))
+    for R, a, b in random_queries(3, 400):
         p = shortest_path(a, b, R)
         assert p.length == pytest.approx(_ompl(a, b, R), rel=1e-9, abs=1e-9)
         assert p.end.distance(b) < 1e-7 and p.end.heading_error(b) < 1e-7
