@@ -369,19 +369,16 @@ def reverse_legs(cfg: dict, out: FilePath) -> Report:
     planners = {la: get_planner(spec_a["name"], **spec_a.get("params", {})),
                 lb: get_planner(spec_b["name"], **spec_b.get("params", {}))}
 
-    def run(scene):
-        res = {label: p.plan(scene) for label, p in planners.items()}
-        for r in res.values():
-            if r.solved:
-                m = evaluate(r.path, scene)
-                assert m.valid, m.problems
-        return res
+    def run(scene):  # plan() has validated every solved path
+        return {label: p.plan(scene) for label, p in planners.items()}
 
     examples = [load_scene(EXPERIMENTS / p) for p in cfg["examples"]]
     fig, axes = plt.subplots(2, len(examples), figsize=(6.0 * len(examples), 7.4), squeeze=False)
     for j, scene in enumerate(examples):
         for i, (label, r) in enumerate(run(scene).items()):
             if r.solved:
+                m = evaluate(r.path, scene)
+                assert m.valid, m.problems  # as every figure here: a drawn path is checked once more
                 legs = r.artefacts["star"].legs.label
                 title = f"{scene.name}, {label}: {r.path.length:.2f} m, {r.path.cusps} cusps ({legs})"
             else:
