@@ -196,6 +196,10 @@ class _Assembler:
         self.scene, self.env, self.rule, self.max_arcs, self.reverse = scene, env, rule, max_arcs, reverse
         self.R = scene.vehicle.turning_radius
 
+    def for_scene(self, scene: Scene) -> _Assembler:
+        """The same settings on another scene (the centring moves' moved start and goal)."""
+        return _Assembler(scene, self.env, self.rule, self.max_arcs, self.reverse)
+
     def _star_or_aligned(self, pose: Pose, line_heading: float, at_goal: bool):
         """Maneuver at a point end so that the vehicle leaves (or, at the goal, arrives) along the line."""
         if at_goal:
@@ -466,8 +470,7 @@ def _centring_moves(scene: Scene, checker: CollisionChecker, env: OffsetEnvironm
 def _plan_from(scene, start: Pose, goal: Pose, cg: _LazyCorners, env, clearance, checker, assembler,
                search, k_paths, art: StarArtefacts, deadline, pre=None, post=None):
     sub_scene = scene if (pre is None and post is None) else _moved(scene, start, goal)
-    asm = assembler if sub_scene is scene else _Assembler(sub_scene, env, assembler.rule, assembler.max_arcs,
-                                                          assembler.reverse)
+    asm = assembler if sub_scene is scene else assembler.for_scene(sub_scene)
     reasons: list[str] = []
     t_fillet = t_orient = 0.0
     n = -1
