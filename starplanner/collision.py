@@ -20,8 +20,8 @@ import numpy as np
 import shapely
 from shapely.strtree import STRtree
 
+from starplanner.geometry import Pose, Vehicle
 from starplanner.path import Path, Primitive
-from starplanner.scene import Pose, Scene, Vehicle
 
 
 def footprint_corners(vehicle: Vehicle, poses: np.ndarray, grow: float | np.ndarray = 0.0) -> np.ndarray:
@@ -54,22 +54,22 @@ class Collision:
 
 
 class CollisionChecker:
-    """Vectorised footprint checks against one scene's obstacles and bounds."""
+    """Vectorised footprint checks against one world's obstacles and bounds."""
 
     @classmethod
-    def of(cls, scene: Scene) -> CollisionChecker:
-        """The scene's checker with default tolerances, built once per scene and shared by the scene's own
-        validation, the planners and the validator (each would otherwise build the same STRtree again)."""
-        return scene.cached("collision_checker", lambda: cls(scene))
+    def of(cls, world) -> CollisionChecker:
+        """The checker of a `World` (or of a `Scene`'s world), built once and shared."""
+        return world.checker
 
-    def __init__(self, scene: Scene, sweep_tolerance: float | None = None):
-        self.scene = scene
-        self.vehicle = scene.vehicle
-        size = min(scene.vehicle.length, scene.vehicle.width)
+    def __init__(self, world, sweep_tolerance: float | None = None):
+        """`world`: anything with `bounds`, `obstacles`, `vehicle` and `extent` (a World or a Scene)."""
+        self.world = world
+        self.vehicle = world.vehicle
+        size = min(world.vehicle.length, world.vehicle.width)
         # Relative to the scene, so millimetre and kilometre scenes behave alike.
-        self.contact_tolerance = 1e-9 * max(scene.extent, size)
+        self.contact_tolerance = 1e-9 * max(world.extent, size)
         self.sweep_tolerance = sweep_tolerance if sweep_tolerance is not None else 1e-3 * size
-        self.obstacles = list(scene.obstacles)
+        self.obstacles = list(world.obstacles)
         self.tree = STRtree(self.obstacles) if self.obstacles else None
         for o in self.obstacles:
             shapely.prepare(o)
@@ -77,7 +77,7 @@ class CollisionChecker:
     # -- poses ----------------------------------------------------------------------------------------
 
     def _outside_bounds(self, corners: np.ndarray) -> np.ndarray:
-        xmin, ymin, xmax, ymax = self.scene.bounds
+        xmin, ymin, xmax, ymax = self.world.bounds
         tol = self.contact_tolerance
         x, y = corners[..., 0], corners[..., 1]
         return ((x < xmin - tol) | (x > xmax + tol) | (y < ymin - tol) | (y > ymax + tol)).any(axis=-1)
@@ -203,7 +203,7 @@ class CollisionChecker:
         """Distance from each footprint to the nearest obstacle or bounds side (0 when touching/overlapping)."""
         poses = np.atleast_2d(np.asarray(poses, dtype=float))
         corners = footprint_corners(self.vehicle, poses)
-        xmin, ymin, xmax, ymax = self.scene.bounds
+        xmin, ymin, xmax, ymax = self.world.bounds
         x, y = corners[..., 0], corners[..., 1]
         to_bounds = np.minimum.reduce([x.min(1) - xmin, xmax - x.max(1), y.min(1) - ymin, ymax - y.max(1)])
         if self.tree is None:

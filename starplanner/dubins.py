@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import math
 
+from starplanner.geometry import Pose, wrap_angle
 from starplanner.reeds_shepp import Word, verified
-from starplanner.scene import Pose, wrap_angle
 
 _TWO_PI = 2 * math.pi
 

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from starplanner.scene import Pose, wrap_angle
+from starplanner.geometry import Pose, wrap_angle
 
 _EPS_CURV = 1e-12
 

@@ -14,8 +14,8 @@ import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+from starplanner.geometry import Pose, wrap_angle
 from starplanner.path import Path, Primitive
-from starplanner.scene import Pose, wrap_angle
 
 _TOL = 1e-10
 _HALF_PI = 0.5 * math.pi

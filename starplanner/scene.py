@@ -1,4 +1,4 @@
-"""Scene model: poses, the vehicle, polygonal obstacles; loading, saving and validating scene files.
+"""Scenes (queries: a world plus start and goal poses); loading, saving and validating scene files.
 
 Angles are radians everywhere in code. Scene files (JSON or YAML, same keys) give headings in degrees:
 that conversion happens here, at the file edge, and nowhere else.
@@ -6,135 +6,30 @@ that conversion happens here, at the file edge, and nowhere else.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
-from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path as FilePath
 from typing import Any
 
-import numpy as np
-import shapely
 from shapely.geometry import Polygon
 
+from starplanner.collision import CollisionChecker
 from starplanner.files import is_yaml, read_data
+from starplanner.geometry import Pose, SceneError, Vehicle, finite_numbers, make_polygon, wrap_angle
+from starplanner.world import World
 
-
-class SceneError(ValueError):
-    """Any problem with a scene or its file. The message names the problem and where it is."""
-
-
-def wrap_angle(theta: float) -> float:
-    """Angle in [-pi, pi)."""
-    return (theta + math.pi) % (2.0 * math.pi) - math.pi
+__all__ = ["Pose", "Scene", "SceneError", "Vehicle", "World", "load_scene", "make_polygon", "save_scene",
+           "scene_from_dict", "wrap_angle"]
 
 
 @dataclass(frozen=True)
-class Pose:
-    """A planar pose of the tracking point; `theta` in radians."""
-
-    x: float
-    y: float
-    theta: float
-
-    @property
-    def xy(self) -> np.ndarray:
-        return np.array([self.x, self.y])
-
-    def distance(self, other: Pose) -> float:
-        return math.hypot(self.x - other.x, self.y - other.y)
-
-    def heading_error(self, other: Pose) -> float:
-        """Absolute smallest angle between the two headings."""
-        return abs(wrap_angle(self.theta - other.theta))
-
-
-@dataclass(frozen=True)
-class Vehicle:
-    """A car-like vehicle: a `length x width` rectangle centred on the tracking point, minimum turning
-    radius `turning_radius` (the paper's R), and whether it may reverse (Reeds-Shepp car) or not (Dubins)."""
-
-    length: float
-    width: float
-    turning_radius: float
-    can_reverse: bool = True
-
-    def __post_init__(self) -> None:
-        for name in ("length", "width", "turning_radius"):
-            value = getattr(self, name)
-            if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
-                raise SceneError(f"vehicle.{name} must be a finite number, got {value!r}")
-            if value <= 0:
-                raise SceneError(f"vehicle.{name} must be > 0, got {value!r}")
-
-    @property
-    def circumradius(self) -> float:
-        """Eq. 1: d = sqrt(L^2 + W^2) / 2, the radius of the circle about the tracking point holding the body."""
-        return 0.5 * math.hypot(self.length, self.width)
-
-    @property
-    def inner_radius(self) -> float:
-        """Radius of the largest circle about the tracking point inside the body."""
-        return 0.5 * min(self.length, self.width)
-
-    @property
-    def max_curvature(self) -> float:
-        return 1.0 / self.turning_radius
-
-
-def _finite_numbers(values: Any, where: str, count: int | None = None) -> list[float]:
-    if isinstance(values, (str, bytes, dict)) or not isinstance(values, Iterable):
-        raise SceneError(f"{where}: expected a list of numbers, got {type(values).__name__}")
-    values = list(values)
-    if count is not None and len(values) != count:
-        raise SceneError(f"{where}: expected {count} numbers, got {len(values)}")
-    out = []
-    for i, v in enumerate(values):
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-            raise SceneError(f"{where}[{i}]: expected a number, got {type(v).__name__}")
-        if not math.isfinite(float(v)):
-            raise SceneError(f"{where}[{i}]: non-finite number {v!r}")
-        out.append(float(v))
-    return out
-
-
-def make_polygon(vertices: Any, where: str = "polygon") -> Polygon:
-    """A valid, counter-clockwise shapely polygon from a vertex list (either orientation accepted)."""
-    if isinstance(vertices, Polygon):
-        if len(vertices.interiors):
-            raise SceneError(f"{where}: polygons with holes are not supported; give the ring as separate polygons")
-        coords = list(vertices.exterior.coords)[:-1]
-    else:
-        if isinstance(vertices, (str, bytes, dict)) or not isinstance(vertices, Iterable):
-            raise SceneError(f"{where}: expected a list of [x, y] vertices, got {type(vertices).__name__}")
-        coords = [tuple(_finite_numbers(v, f"{where}[{i}]", 2)) for i, v in enumerate(vertices)]
-    if len(coords) >= 2 and coords[0] == coords[-1]:
-        coords = coords[:-1]  # an explicitly closed ring
-    if len(coords) < 3:
-        raise SceneError(f"{where}: a polygon needs at least 3 vertices, got {len(coords)}")
-    poly = Polygon(coords)
-    # "zero" relative to the polygon's own size, so millimetre polygons far from the origin are not zero
-    size2 = max(poly.length, 1e-300) ** 2
-    if poly.convex_hull.area <= 1e-12 * size2:
-        raise SceneError(f"{where}: polygon has zero area")
-    if not poly.is_valid:
-        reason = shapely.is_valid_reason(poly)
-        if "Self-intersection" in reason:
-            raise SceneError(f"{where}: self-intersecting polygon ({reason})")
-        raise SceneError(f"{where}: invalid polygon ({reason})")
-    if poly.area <= 1e-12 * size2:
-        raise SceneError(f"{where}: polygon has zero area")
-    if not poly.exterior.is_ccw:
-        # counter-clockwise, keeping the first vertex where the file put it (vertex numbering, fig. A1)
-        coords = [coords[0]] + coords[:0:-1]
-        poly = Polygon(coords)
-    return poly
-
-
-@dataclass(frozen=True, eq=False)
 class Scene:
-    """A planning problem: workspace `bounds` (xmin, ymin, xmax, ymax), polygonal `obstacles`, a vehicle, and
-    start and goal poses. Constructing a Scene validates it (SceneError on any problem)."""
+    """A query: a `world` (workspace `bounds` (xmin, ymin, xmax, ymax), polygonal `obstacles`, a vehicle) and
+    start and goal poses. Constructing a Scene validates it (SceneError on any problem): the world's part by
+    `World`, the poses here. `Scene.of(world, start, goal)` reuses a world (and its collision checker)."""
 
     name: str
     bounds: tuple[float, float, float, float]
@@ -143,113 +38,94 @@ class Scene:
     start: Pose
     goal: Pose
     note: str = ""
-    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+    world: World = field(default=None, repr=False, compare=False, kw_only=True)  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
             raise SceneError("name: must be a non-empty string")
-        b = tuple(_finite_numbers(self.bounds, "bounds", 4))
-        if not (b[2] > b[0] and b[3] > b[1]):
-            raise SceneError(f"bounds: need xmin < xmax and ymin < ymax, got {list(b)}")
-        object.__setattr__(self, "bounds", b)
-        obstacles = tuple(make_polygon(p, f"obstacles[{i}]") for i, p in enumerate(self.obstacles))
-        object.__setattr__(self, "obstacles", obstacles)
-        if not isinstance(self.vehicle, Vehicle):
-            raise SceneError("vehicle: expected a Vehicle")
+        if not isinstance(self.note, str):
+            raise SceneError("note: expected a string")
+        world = self.world
+        if not isinstance(world, World) or (world.bounds, world.obstacles, world.vehicle) != (
+                self.bounds, self.obstacles, self.vehicle):
+            world = World(self.bounds, self.obstacles, self.vehicle)
+        object.__setattr__(self, "world", world)
+        object.__setattr__(self, "bounds", world.bounds)
+        object.__setattr__(self, "obstacles", world.obstacles)
         for label in ("start", "goal"):
             pose = getattr(self, label)
             if not isinstance(pose, Pose):
                 raise SceneError(f"{label}: expected a Pose")
-            _finite_numbers([pose.x, pose.y, pose.theta], label, 3)
+            finite_numbers([pose.x, pose.y, pose.theta], label, 3)
             object.__setattr__(self, label, Pose(pose.x, pose.y, wrap_angle(pose.theta)))
-        from starplanner.collision import CollisionChecker  # collision builds on the scene types
-
-        checker = CollisionChecker.of(self)
         for label in ("start", "goal"):
-            pose = getattr(self, label)
-            if not (b[0] <= pose.x <= b[2] and b[1] <= pose.y <= b[3]):
-                raise SceneError(f"{label}: ({pose.x:g}, {pose.y:g}) is outside the bounds {list(b)}")
-            problem = checker.pose_problem(pose)
+            problem = world.pose_problem(getattr(self, label))
             if problem:
                 raise SceneError(f"{label}: {problem}")
 
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Scene):
-            return NotImplemented
-        return (
-            self.name == other.name
-            and self.bounds == other.bounds
-            and self.vehicle == other.vehicle
-            and self.start == other.start
-            and self.goal == other.goal
-            and self.note == other.note
-            and len(self.obstacles) == len(other.obstacles)
-            and all(a.equals_exact(b, 0.0) for a, b in zip(self.obstacles, other.obstacles, strict=True))
-        )
+    @classmethod
+    def of(cls, world: World, start: Pose, goal: Pose, name: str = "query", note: str = "") -> Scene:
+        """The query `start` -> `goal` in `world` (validated; the world's checker is shared, not rebuilt)."""
+        return cls(name, world.bounds, world.obstacles, world.vehicle, start, goal, note, world=world)
 
-    def __hash__(self) -> int:
-        return hash((self.name, self.bounds, self.vehicle, self.start, self.goal))
+    @property
+    def checker(self) -> CollisionChecker:
+        return self.world.checker
 
     @property
     def extent(self) -> float:
-        """The workspace's larger side: the length scale that relative tolerances use."""
-        return max(self.bounds[2] - self.bounds[0], self.bounds[3] - self.bounds[1])
+        """The workspace's larger side."""
+        return self.world.extent
 
     @property
     def bounds_polygon(self) -> Polygon:
-        return shapely.box(*self.bounds)
-
-    def cached(self, key: str, factory):
-        """Per-scene memo for derived geometry (the collision checker's STRtree); scenes are immutable."""
-        if key not in self._cache:
-            self._cache[key] = factory()
-        return self._cache[key]
+        return self.world.bounds_polygon
 
     @classmethod
-    def unchecked(cls, bounds, obstacles, vehicle: Vehicle, start: Pose | None = None, goal: Pose | None = None,
-                  name: str = "unchecked", note: str = "") -> Scene:
-        """A scene built without validation, for callers that checked what they pass themselves (probing a
-        map for free poses before the start and goal exist, or moving the start along a checked move)."""
+    def unchecked(cls, bounds, obstacles, vehicle: Vehicle, start: Pose, goal: Pose, name: str = "unchecked",
+                  note: str = "") -> Scene:
+        """Deprecated: the world is validated as always, the poses are not (for a caller that moved them along
+        a move it checked itself). Probe a map with a `World` instead."""
         s = object.__new__(cls)
-        for k, v in (("name", name), ("bounds", tuple(bounds)), ("obstacles", tuple(obstacles)),
-                     ("vehicle", vehicle), ("start", start), ("goal", goal), ("note", note), ("_cache", {})):
-            object.__setattr__(s, k, v)
+        world = World(bounds, obstacles, vehicle)
+        values = {"name": name, "bounds": world.bounds, "obstacles": world.obstacles, "vehicle": vehicle,
+                  "start": start, "goal": goal, "note": note, "world": world}
+        for f in fields(cls):
+            object.__setattr__(s, f.name, values[f.name])
         return s
 
     def replace(self, **changes: Any) -> Scene:
-        fields = {
-            "name": self.name, "bounds": self.bounds, "obstacles": self.obstacles, "vehicle": self.vehicle,
-            "start": self.start, "goal": self.goal, "note": self.note,
-        }
-        fields.update(changes)
-        return Scene(**fields)
+        """A validated copy with `changes` (the world is reused when they leave it alone)."""
+        return dataclasses.replace(self, **changes)
 
     # -- file form ------------------------------------------------------------------------------------
 
     def to_dict(self) -> dict[str, Any]:
-        d: dict[str, Any] = {
-            "name": self.name,
-            "bounds": list(self.bounds),
-            "obstacles": [[list(c) for c in p.exterior.coords[:-1]] for p in self.obstacles],
-            "vehicle": {
-                "length": self.vehicle.length,
-                "width": self.vehicle.width,
-                "turning_radius": self.vehicle.turning_radius,
-            },
-            "start": _pose_to_file(self.start),
-            "goal": _pose_to_file(self.goal),
-        }
-        if not self.vehicle.can_reverse:
-            d["vehicle"]["can_reverse"] = False
-        if self.note:
-            d["note"] = self.note
+        d: dict[str, Any] = {}
+        for f in _FIELDS:
+            value = getattr(self, f.name)
+            if f.default is MISSING or value != f.default:
+                d[f.name] = _to_file(value)
         return d
 
 
-_REQUIRED = ("name", "bounds", "obstacles", "vehicle", "start", "goal")
-_OPTIONAL = ("note",)
-_VEHICLE_REQUIRED = ("length", "width", "turning_radius")
-_VEHICLE_OPTIONAL = ("can_reverse",)
+_FIELDS = tuple(f for f in fields(Scene) if f.compare)  # the scene's own fields (the world is derived)
+_REQUIRED = tuple(f.name for f in _FIELDS if f.default is MISSING)
+_OPTIONAL = tuple(f.name for f in _FIELDS if f.default is not MISSING)
+_VEHICLE_REQUIRED = tuple(f.name for f in fields(Vehicle) if f.default is MISSING)
+_VEHICLE_OPTIONAL = tuple(f.name for f in fields(Vehicle) if f.default is not MISSING)
+
+
+def _to_file(value: Any) -> Any:
+    """The file form of one field's value (headings in degrees)."""
+    if isinstance(value, Pose):
+        return _pose_to_file(value)
+    if isinstance(value, Vehicle):
+        return {f.name: getattr(value, f.name) for f in fields(Vehicle)
+                if f.default is MISSING or getattr(value, f.name) != f.default}
+    if isinstance(value, tuple):
+        return [[list(c) for c in v.exterior.coords[:-1]] if isinstance(v, Polygon) else v for v in value]
+    return value
 
 
 def _pose_to_file(p: Pose) -> list[float]:
@@ -266,7 +142,7 @@ def _pose_to_file(p: Pose) -> list[float]:
 
 
 def _pose_from_file(value: Any, where: str) -> Pose:
-    x, y, deg = _finite_numbers(value, where, 3)
+    x, y, deg = finite_numbers(value, where, 3)
     return Pose(x, y, wrap_angle(math.radians(deg)))
 
 
@@ -282,36 +158,15 @@ def _check_keys(d: Any, required: Sequence[str], optional: Sequence[str], where:
 
 
 def scene_from_dict(d: Any, source: str = "scene") -> Scene:
-    """Build and validate a Scene from the file form (headings in degrees)."""
+    """Build and validate a Scene from the file form (headings in degrees); the values are checked by `Scene`,
+    `World` and `Vehicle`, the keys here."""
     _check_keys(d, _REQUIRED, _OPTIONAL, source)
     v = d["vehicle"]
     _check_keys(v, _VEHICLE_REQUIRED, _VEHICLE_OPTIONAL, "vehicle")
-    for key in _VEHICLE_REQUIRED:
-        val = v[key]
-        if isinstance(val, bool) or not isinstance(val, (int, float)):
-            raise SceneError(f"vehicle.{key} must be a number, got {type(val).__name__}")
-    can_reverse = v.get("can_reverse", True)
-    if not isinstance(can_reverse, bool):
-        raise SceneError("vehicle.can_reverse must be true or false")
-    vehicle = Vehicle(float(v["length"]), float(v["width"]), float(v["turning_radius"]), can_reverse)
-    obstacles = d["obstacles"]
-    if isinstance(obstacles, (str, bytes, dict)) or not isinstance(obstacles, list):
-        raise SceneError("obstacles: expected a list of polygons")
-    note = d.get("note", "")
-    if not isinstance(note, str):
-        raise SceneError("note: expected a string")
-    name = d["name"]
-    if not isinstance(name, str):
-        raise SceneError("name: must be a string")
-    return Scene(
-        name=name,
-        bounds=tuple(_finite_numbers(d["bounds"], "bounds", 4)),
-        obstacles=tuple(make_polygon(p, f"obstacles[{i}]") for i, p in enumerate(obstacles)),
-        vehicle=vehicle,
-        start=_pose_from_file(d["start"], "start"),
-        goal=_pose_from_file(d["goal"], "goal"),
-        note=note,
-    )
+    numbers = {k: float(x) for k, x in v.items() if type(x) is int}  # file integers are lengths like any other
+    values = {**d, "vehicle": Vehicle(**{**v, **numbers}), "start": _pose_from_file(d["start"], "start"),
+              "goal": _pose_from_file(d["goal"], "goal")}
+    return Scene(**values)
 
 
 def load_scene(path: str | FilePath) -> Scene:

@@ -17,8 +17,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from starplanner.collision import CollisionChecker
-from starplanner.scene import Pose, Scene, SceneError, Vehicle, make_polygon
+from starplanner.scene import Pose, Scene, SceneError, Vehicle, World, make_polygon
 
 _CURVE_POINTS = 8  # points per curved segment when flattening
 
@@ -109,9 +108,9 @@ def _parse_pose(text: str | None, where: str) -> Pose | None:
     return Pose(x, y, math.radians(deg))
 
 
-def _first_free(checker: CollisionChecker, bounds, corner: str) -> Pose:
+def _first_free(world: World, corner: str) -> Pose:
     """A free pose nearest the given corner of the bounds (used when no start or goal is given)."""
-    xmin, ymin, xmax, ymax = bounds
+    xmin, ymin, xmax, ymax = world.bounds
     xs = np.linspace(xmin, xmax, 60)
     ys = np.linspace(ymin, ymax, 60)
     gx, gy = np.meshgrid(xs, ys)
@@ -120,7 +119,7 @@ def _first_free(checker: CollisionChecker, bounds, corner: str) -> Pose:
     cand = np.column_stack([gx.ravel()[order], gy.ravel()[order], np.zeros(order.size)])
     for th in (0.0, math.pi / 2):
         cand[:, 2] = th
-        ok = np.flatnonzero(checker.poses_valid(cand))
+        ok = np.flatnonzero(world.checker.poses_valid(cand))
         if len(ok):
             x, y, t = cand[ok[0]]
             return Pose(float(x), float(y), float(t))
@@ -140,8 +139,8 @@ def scene_from_svg(path: str | FilePath, vehicle: Vehicle, *, start: Pose | None
         bounds = (x0 - margin, y0 - margin, x1 + margin, y1 + margin)
     name = name or FilePath(path).stem
     if start is None or goal is None:
-        checker = CollisionChecker.of(Scene.unchecked(bounds, obstacles, vehicle))
-        start = start or _first_free(checker, bounds, "low")
-        goal = goal or _first_free(checker, bounds, "high")
+        world = World(tuple(bounds), tuple(obstacles), vehicle)
+        start = start or _first_free(world, "low")
+        goal = goal or _first_free(world, "high")
         note = (note + " " if note else "") + "Start/goal not given: the free poses nearest two corners were used."
     return Scene(name, tuple(bounds), tuple(obstacles), vehicle, start, goal, note=note)

@@ -28,7 +28,7 @@ import numpy as np
 import shapely
 
 from starplanner.collision import CollisionChecker
-from starplanner.scene import Pose, Scene, SceneError, load_scene, save_scene
+from starplanner.scene import Pose, Scene, SceneError, World, load_scene, save_scene
 from starplanner.svgimport import obstacles_from_svg, vehicle_from_svg
 
 HERE = Path(__file__).resolve().parent / "bench-mr"
@@ -38,7 +38,7 @@ TURNING_RADIUS = 4.0
 
 
 def _probe(bounds, obstacles, vehicle) -> CollisionChecker:
-    return CollisionChecker.of(Scene.unchecked(bounds, obstacles, vehicle))
+    return World(tuple(bounds), tuple(obstacles), vehicle).checker
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:

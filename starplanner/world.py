@@ -1,0 +1,63 @@
+"""The world a vehicle plans in: workspace bounds, polygonal obstacles, the vehicle, and its collision checker.
+
+A `World` is what a map is before anyone asks a question of it: probing it for free poses needs no start or
+goal. A query (`starplanner.scene.Scene`) is a world plus a start and a goal pose. Constructing a World
+validates it (SceneError on any problem); its checker is built once, when first asked for, and shared.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from functools import cached_property
+
+import shapely
+from shapely.geometry import Polygon
+
+from starplanner.collision import CollisionChecker
+from starplanner.geometry import Pose, SceneError, Vehicle, finite_numbers, make_polygon
+
+
+@dataclass(frozen=True)
+class World:
+    """Workspace `bounds` (xmin, ymin, xmax, ymax), polygonal `obstacles` (made valid and counter-clockwise)
+    and the `vehicle`."""
+
+    bounds: tuple[float, float, float, float]
+    obstacles: tuple[Polygon, ...]
+    vehicle: Vehicle
+
+    def __post_init__(self) -> None:
+        b = tuple(finite_numbers(self.bounds, "bounds", 4))
+        if not (b[2] > b[0] and b[3] > b[1]):
+            raise SceneError(f"bounds: need xmin < xmax and ymin < ymax, got {list(b)}")
+        object.__setattr__(self, "bounds", b)
+        if isinstance(self.obstacles, (str, bytes, dict)) or not isinstance(self.obstacles, Iterable):
+            raise SceneError("obstacles: expected a list of polygons")
+        obstacles = tuple(make_polygon(p, f"obstacles[{i}]") for i, p in enumerate(self.obstacles))
+        object.__setattr__(self, "obstacles", obstacles)
+        if not isinstance(self.vehicle, Vehicle):
+            raise SceneError("vehicle: expected a Vehicle")
+
+    @property
+    def extent(self) -> float:
+        """The workspace's larger side."""
+        return max(self.bounds[2] - self.bounds[0], self.bounds[3] - self.bounds[1])
+
+    @property
+    def bounds_polygon(self) -> Polygon:
+        return shapely.box(*self.bounds)
+
+    @cached_property
+    def checker(self) -> CollisionChecker:
+        """The collision checker with default tolerances, built once and shared by the scene's validation,
+        the planners and the validator (each would otherwise build the same STRtree again)."""
+        return CollisionChecker(self)
+
+    def pose_problem(self, pose: Pose) -> str | None:
+        """Why the vehicle cannot stand at `pose`, in words (the tracking point outside the bounds, the footprint
+        leaving them or overlapping an obstacle), or None."""
+        b = self.bounds
+        if not (b[0] <= pose.x <= b[2] and b[1] <= pose.y <= b[3]):
+            return f"({pose.x:g}, {pose.y:g}) is outside the bounds {list(b)}"
+        return self.checker.pose_problem(pose)
