@@ -17,7 +17,7 @@ import numpy as np
 from starplanner import reeds_shepp
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path, Primitive
-from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, solved
 from starplanner.scene import Pose, Scene
 from starplanner.star.offset import offset_environment
 from starplanner.star.shortest import dijkstra
@@ -95,7 +95,7 @@ class LaumondPlanner(Planner):
         configs.append((0.0, scene.start))
         if not subdivide(0.0, scene.start, hol.length, scene.goal, self.max_depth):
             if deadline is not None and time.perf_counter() > deadline:
-                return PlanResult("timeout", reason="time limit reached during subdivision")
+                return PlanResult(TIMEOUT, reason="time limit reached during subdivision")
             return failed(f"Reeds-Shepp subdivision of PA did not converge within depth {self.max_depth}")
         poses = [p for _, p in configs]
         subdivided = len(poses) - 1

@@ -27,6 +27,7 @@ import pandas as pd
 import shapely
 
 from experiments.figures import markdown_table
+from starplanner.planner import SOLVED
 
 
 def random_polygon_map(n_vertices: int, seed: int = 0, verts_per_polygon: int = 8):
@@ -319,7 +320,7 @@ def run_perf(out: Path, quick: bool = False) -> list[Path]:
     (out / "star_stages.md").write_text(markdown_table(agg.round(3), ".4g"))
     files += [out / "star_stages.csv", out / "star_stages.md"]
     rt = random_scene_timings(n_vertices=(23, 60) if quick else (23, 60, 120, 240, 480), n=3 if quick else 8)
-    ok = rt[rt["status"] == "solved"]
+    ok = rt[rt["status"] == SOLVED]
     slope = float(np.polyfit(np.log(ok["vertices"]), np.log(ok["ms"]), 1)[0]) if len(ok) > 2 else math.nan
     rt.to_csv(out / "star_vs_vertices.csv", index=False)
     files.append(out / "star_vs_vertices.csv")
@@ -394,7 +395,7 @@ def _plots(sp: pd.DataFrame, rt: pd.DataFrame, out: Path) -> list[Path]:
     plt.close(fig)
     files.append(f)
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    ok = rt[rt["status"] == "solved"]
+    ok = rt[rt["status"] == SOLVED]
     ax.loglog(ok["vertices"], ok["ms"], "o", alpha=0.6)
     ax.set_xlabel("obstacle vertices")
     ax.set_ylabel("star planner time (ms)")

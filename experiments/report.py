@@ -18,6 +18,7 @@ import pandas as pd  # noqa: E402
 from experiments.figures import markdown_table  # noqa: E402
 from experiments.study import lower_bound  # noqa: E402
 from starplanner.path import Path as SPath  # noqa: E402
+from starplanner.planner import SOLVED, Status  # noqa: E402
 from starplanner.plot import draw_scene  # noqa: E402
 from starplanner.scene import scene_from_dict  # noqa: E402
 
@@ -38,7 +39,7 @@ def add_lower_bounds(df: pd.DataFrame, scenes: dict[str, dict]) -> pd.DataFrame:
 def summary(df: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for (suite, planner), g in df.groupby(["suite", "planner"], sort=True):
-        solved = g[g["status"] == "solved"]
+        solved = g[g["status"] == SOLVED]
         claimed = len(solved) + int(g["validator_rejected"].sum())  # what planners reported as solved
         rows.append({
             "suite": suite, "planner": planner, "runs": len(g),
@@ -58,14 +59,14 @@ def headline(df: pd.DataFrame) -> pd.DataFrame:
     """All suites pooled, one row per planner: the table the README quotes."""
     rows = []
     for planner, g in df.groupby("planner", sort=True):
-        solved = g[g["status"] == "solved"]
+        solved = g[g["status"] == SOLVED]
         claimed = len(solved) + int(g["validator_rejected"].sum())
         rows.append({"planner": planner, "runs": len(g), "success_%": 100.0 * len(solved) / len(g),
                      "valid_%_of_solved": 100.0 * len(solved) / claimed if claimed else math.nan,
                      "time_median_s": float(g["planning_time"].median()),
                      "length_ratio_median": float(solved["length_ratio"].median()) if len(solved) else math.nan,
                      "cusps_median": float(solved["cusps"].astype(float).median()) if len(solved) else math.nan,
-                     "suites_all_solved": int(sum((gg["status"] == "solved").all() for _, gg in g.groupby("suite")))})
+                     "suites_all_solved": int(sum((gg["status"] == SOLVED).all() for _, gg in g.groupby("suite")))})
     return pd.DataFrame(rows).sort_values("success_%", ascending=False, kind="stable")
 
 
@@ -105,7 +106,7 @@ def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scen
     files = []
     planners = sorted(df["planner"].unique())
     colors = dict(zip(planners, plt.cm.tab20(np.linspace(0, 1, max(len(planners), 2))), strict=False))
-    sub = df[(df["status"] == "solved")]
+    sub = df[(df["status"] == SOLVED)]
     for name in list(scenes)[:max_scenes]:
         scene = scene_from_dict(scenes[name])
         fig, ax = plt.subplots(figsize=(8, 6.5))
@@ -129,7 +130,7 @@ def plot_boxes(df: pd.DataFrame, out: Path) -> list[Path]:
     kinds = (("planning_time", "planning time (s)", True), ("length_ratio", "length / lower bound", False),
              ("cusps", "cusps", False))
     for col, label, log in kinds:
-        data = [df[(df["planner"] == p) & (df["status"] == "solved")][col].astype(float).dropna().to_numpy()
+        data = [df[(df["planner"] == p) & (df["status"] == SOLVED)][col].astype(float).dropna().to_numpy()
                 for p in planners]
         fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(planners)), 4.5))
         ax.boxplot([d if len(d) else [np.nan] for d in data], showfliers=True)
@@ -156,7 +157,7 @@ def plot_convergence(df: pd.DataFrame, out: Path, max_scenes: int = 12) -> list[
             t, c = zip(*samples, strict=True)
             ax.step(t, c, where="post", lw=1, alpha=0.7, label=planner if seed == g["seed"].min() else None)
         for planner, marker in (("star", "*"), ("star-paper", "P"), ("hybrid-astar", "X")):
-            s = df[(df["scene"] == name) & (df["planner"] == planner) & (df["status"] == "solved")]
+            s = df[(df["scene"] == name) & (df["planner"] == planner) & (df["status"] == SOLVED)]
             if len(s):
                 ax.plot(s["planning_time"], s["length"], marker, ms=12, ls="", label=planner)
         lb = df[df["scene"] == name]["lower_bound"].iloc[0]
@@ -193,7 +194,7 @@ def export_planner_arena(df: pd.DataFrame, path: Path) -> Path:
         CREATE TABLE progress (runid INTEGER, time REAL, best_cost REAL, PRIMARY KEY (runid, time),
             FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);
     """)
-    statuses = ["solved", "failed", "timeout"]
+    statuses = [s.value for s in Status]
     c.executemany("INSERT INTO enums VALUES (?,?,?)", [("status", i, s) for i, s in enumerate(statuses)])
     planner_ids = {}
     for (planner, params), _ in df.groupby(["planner", "params"], sort=True):
@@ -210,7 +211,7 @@ def export_planner_arena(df: pd.DataFrame, path: Path) -> Path:
                    ",".join(map(str, sorted(set(g["seed"])))), json.dumps({"suite": g["suite"].iloc[0]})))
         exp = c.lastrowid
         for r in g.itertuples(index=False):
-            ok = r.status == "solved"
+            ok = r.status == SOLVED
             segs = len(json.loads(r.path)) if ok and isinstance(r.path, str) else None
             c.execute("INSERT INTO runs (experimentid, plannerid, time, solved, status, approximate_solution,"
                       " correct_solution, solution_length, solution_clearance, solution_segments, cusps,"

@@ -27,9 +27,33 @@ from typing import Any
 
 import pandas as pd
 
-METRIC_COLUMNS = ["length", "cusps", "max_curvature", "normalized_curvature", "aol", "min_clearance",
-                  "mean_clearance", "collision_free", "start_position_error", "goal_position_error",
-                  "goal_heading_error", "valid"]
+from starplanner.planner import FAILED, SOLVED, TIMEOUT
+
+# The results table, defined once: each column and its dtype, in table order. A run's spec fills the first
+# group; its outcome the rest (the shared metrics and the path only when it solved).
+SPEC_DTYPES = {"study": "string", "run_id": "string", "planner": "string", "params": "string", "suite": "string",
+               "scene": "string", "seed": "int64", "budget": "float64"}
+METRIC_DTYPES = {"length": "float64", "cusps": "Int64", "max_curvature": "float64",
+                 "normalized_curvature": "float64", "aol": "float64", "min_clearance": "float64",
+                 "mean_clearance": "float64", "collision_free": "boolean", "start_position_error": "float64",
+                 "goal_position_error": "float64", "goal_heading_error": "float64", "valid": "boolean"}
+OUTCOME_DTYPES = {"status": "string", "reason": "string", "planning_time": "float64", "wall_time": "float64",
+                  "validator_rejected": "bool", **METRIC_DTYPES, "path": "string", "convergence": "string"}
+DTYPES = {**SPEC_DTYPES, **OUTCOME_DTYPES}
+COLUMNS = list(DTYPES)
+METRIC_COLUMNS = list(METRIC_DTYPES)
+
+
+def outcome(status: str, reason: str | None, planning_time: float, wall_time: float, **values: Any) -> dict:
+    """One run's outcome: every outcome column, None where the run gave nothing."""
+    unknown = set(values) - set(OUTCOME_DTYPES)
+    if unknown:
+        raise KeyError(f"not results columns: {', '.join(sorted(unknown))}")
+    row = dict.fromkeys(OUTCOME_DTYPES)
+    row.update(status=status, reason=reason, planning_time=planning_time, wall_time=wall_time,
+               validator_rejected=False)
+    row.update(values)
+    return row
 
 
 @dataclass(frozen=True)
@@ -178,15 +202,14 @@ def execute(spec: dict) -> dict:
     t0 = time.perf_counter()
     result = planner.plan(scene, time_limit=spec["budget"], seed=spec["seed"])
     wall = time.perf_counter() - t0
-    row: dict[str, Any] = {"status": result.status, "reason": result.reason, "planning_time": result.planning_time,
-                           "wall_time": wall, "validator_rejected": bool(result.stats.get("validator_rejected"))}
+    values: dict[str, Any] = {"validator_rejected": bool(result.stats.get("validator_rejected"))}
     if result.solved:
         m = evaluate(result.path, scene).as_dict()
-        row.update({k: m[k] for k in METRIC_COLUMNS})
-        row["path"] = json.dumps(result.path.to_dict())
+        values.update({k: m[k] for k in METRIC_COLUMNS})
+        values["path"] = json.dumps(result.path.to_dict())
     conv = result.artefacts.get("convergence")
-    row["convergence"] = json.dumps(conv) if conv else None
-    return row
+    values["convergence"] = json.dumps(conv) if conv else None
+    return outcome(result.status, result.reason, result.planning_time, wall, **values)
 
 
 def _child(spec: dict, conn) -> None:
@@ -223,17 +246,15 @@ def run_isolated(spec: dict) -> dict:
     wall = time.perf_counter() - t0
     if msg is None:
         if hung:
-            why, status = f"hung: killed after {limit:.0f} s (budget {spec['budget']:g} s)", "timeout"
+            why, status = f"hung: killed after {limit:.0f} s (budget {spec['budget']:g} s)", TIMEOUT
         elif exitcode is not None and exitcode < 0:
-            why, status = f"crashed: killed by signal {-exitcode}", "failed"
+            why, status = f"crashed: killed by signal {-exitcode}", FAILED
         else:
-            why, status = f"crashed: exit code {exitcode}", "failed"
-        return {"status": status, "reason": why, "planning_time": wall, "wall_time": wall,
-                "validator_rejected": False, "convergence": None}
+            why, status = f"crashed: exit code {exitcode}", FAILED
+        return outcome(status, why, wall, wall)
     kind, payload = msg
     if kind == "error":
-        return {"status": "failed", "reason": "raised: " + payload.strip().splitlines()[-1], "planning_time": wall,
-                "wall_time": wall, "validator_rejected": False, "convergence": None}
+        return outcome(FAILED, "raised: " + payload.strip().splitlines()[-1], wall, wall)
     return payload
 
 
@@ -272,24 +293,9 @@ def _via_subprocess(spec: dict, limit: float):
 
 
 def _row(spec: RunSpec, out: dict, study: str) -> dict:
-    row = {"study": study, "run_id": spec.run_id, "planner": spec.planner,
-           "params": json.dumps(spec.params, sort_keys=True), "suite": spec.suite, "scene": spec.scene,
-           "seed": spec.seed, "budget": spec.budget}
-    for k in ["status", "reason", "planning_time", "wall_time", "validator_rejected", *METRIC_COLUMNS, "path",
-              "convergence"]:
-        row[k] = out.get(k)
-    return row
-
-
-COLUMNS = ["study", "run_id", "planner", "params", "suite", "scene", "seed", "budget", "status", "reason",
-           "planning_time", "wall_time", "validator_rejected", *METRIC_COLUMNS, "path", "convergence"]
-DTYPES = {"study": "string", "run_id": "string", "planner": "string", "params": "string", "suite": "string",
-          "scene": "string", "seed": "int64", "budget": "float64", "status": "string", "reason": "string",
-          "planning_time": "float64", "wall_time": "float64", "validator_rejected": "bool", "length": "float64",
-          "cusps": "Int64", "max_curvature": "float64", "normalized_curvature": "float64", "aol": "float64",
-          "min_clearance": "float64", "mean_clearance": "float64", "collision_free": "boolean",
-          "start_position_error": "float64", "goal_position_error": "float64", "goal_heading_error": "float64",
-          "valid": "boolean", "path": "string", "convergence": "string"}
+    row = dict(zip(SPEC_DTYPES, (study, spec.run_id, spec.planner, json.dumps(spec.params, sort_keys=True),
+                                 spec.suite, spec.scene, spec.seed, spec.budget), strict=True))
+    return {**row, **{k: out.get(k) for k in OUTCOME_DTYPES}}
 
 
 def to_frame(rows: list[dict]) -> pd.DataFrame:
@@ -362,7 +368,7 @@ def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, execut
     def record(spec: RunSpec, out_: dict) -> None:
         rows.append(_row(spec, out_, cfg.name))
         write_atomic(to_frame(rows), results_path)
-        bar.update(out_.get("status") == "solved", spec.budget)
+        bar.update(out_.get("status") == SOLVED, spec.budget)
 
     if executor == "local":
         from concurrent.futures import ThreadPoolExecutor, as_completed

@@ -6,12 +6,12 @@ Star planner (`starplanner.star`).
 
 from starplanner.metrics import Metrics, evaluate, validate
 from starplanner.path import Path, Primitive, arc, line
-from starplanner.planner import FAILED, SOLVED, TIMEOUT, Planner, PlanResult, get_planner, planners, register
-from starplanner.scene import Pose, Scene, SceneError, Vehicle, load_scene, save_scene, scene_from_dict
+from starplanner.planner import FAILED, SOLVED, TIMEOUT, Planner, PlanResult, Status, get_planner, planners, register
+from starplanner.scene import Pose, Scene, SceneError, Vehicle, World, load_scene, save_scene, scene_from_dict
 
 __all__ = [
     "FAILED", "SOLVED", "TIMEOUT", "Metrics", "Path", "PlanResult", "Planner", "Pose", "Primitive", "Scene",
-    "SceneError", "Vehicle", "arc", "evaluate", "get_planner", "line", "load_scene", "planners", "register",
-    "save_scene", "scene_from_dict", "validate",
+    "SceneError", "Status", "Vehicle", "World", "arc", "evaluate", "get_planner", "line", "load_scene", "planners",
+    "register", "save_scene", "scene_from_dict", "validate",
 ]
 __version__ = "0.1.0"

@@ -11,18 +11,28 @@ import importlib.metadata
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from enum import StrEnum
 from typing import Any, ClassVar
 
 from starplanner.metrics import validate
 from starplanner.path import Path
 from starplanner.scene import Scene
 
-SOLVED, FAILED, TIMEOUT = "solved", "failed", "timeout"
+
+class Status(StrEnum):
+    """How a run ended. A `str` enum: `Status.SOLVED == "solved"`, and it is written to tables as its value."""
+
+    SOLVED = "solved"
+    FAILED = "failed"
+    TIMEOUT = "timeout"
+
+
+SOLVED, FAILED, TIMEOUT = Status.SOLVED, Status.FAILED, Status.TIMEOUT
 
 
 @dataclass(frozen=True)
 class PlanResult:
-    status: str
+    status: Status
     path: Path | None = None
     reason: str | None = None
     planning_time: float = 0.0
@@ -70,8 +80,9 @@ class Planner:
         t0 = time.perf_counter()
         result = self._solve(scene, time_limit, seed)
         elapsed = time.perf_counter() - t0
-        if result.status not in (SOLVED, FAILED, TIMEOUT):
+        if result.status not in Status.__members__.values():
             raise ValueError(f"{self.name}: unknown status {result.status!r}")
+        result = replace(result, status=Status(result.status))
         if result.status == SOLVED:
             if result.path is None:
                 result = replace(result, status=FAILED, reason="planner reported success without a path")
