@@ -56,11 +56,6 @@ def random_polygon_map(n_vertices: int, seed: int = 0, verts_per_polygon: int = 
     return bounds, polys, (0.01 * side, 0.01 * side), (0.99 * side, 0.99 * side)
 
 
-class _Env:
-    def __init__(self, free):
-        self.free = free
-
-
 def ours(bounds, polys, start, goal):
     """What the star planner does: the free region's bendable corners, then lazy A* (no graph is built)."""
     from starplanner.star.shortest import lazy_visibility_astar
@@ -87,7 +82,7 @@ def ours_full_graph(bounds, polys, start, goal):
 
     t0 = time.perf_counter()
     free = shapely.box(*bounds).difference(shapely.union_all(polys))
-    cg = corner_graph(_Env(free), reduced=True)
+    cg = corner_graph(free, reduced=True)
     t1 = time.perf_counter()
     g = connect(cg, start, goal)
     sp = dijkstra(g.adjacency(), g.start, g.goal)
@@ -97,11 +92,11 @@ def ours_full_graph(bounds, polys, start, goal):
 
 def brute_force(bounds, polys, start, goal):
     from starplanner.star.shortest import dijkstra
-    from starplanner.star.visibility import visibility_graph
+    from starplanner.star.visibility import connect, corner_graph
 
     t0 = time.perf_counter()
     free = shapely.box(*bounds).difference(shapely.union_all(polys))
-    g = visibility_graph(_Env(free), start, goal, reduced=False)
+    g = connect(corner_graph(free, reduced=False), start, goal)
     sp = dijkstra(g.adjacency(), g.start, g.goal)
     return {"build_s": time.perf_counter() - t0, "query_s": 0.0, "length": sp.length, "edges": len(g.edges)}
 

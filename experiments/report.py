@@ -16,7 +16,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from experiments.figures import markdown_table  # noqa: E402
-from experiments.study import lower_bound  # noqa: E402
+from starplanner.metrics import lower_bound  # noqa: E402
 from starplanner.path import Path as SPath  # noqa: E402
 from starplanner.planner import SOLVED, Status  # noqa: E402
 from starplanner.plot import draw_scene  # noqa: E402

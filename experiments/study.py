@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 import multiprocessing as mp
 import os
 import sys
@@ -160,31 +159,6 @@ def expand(cfg: StudyConfig) -> list[RunSpec]:
                         specs.append(RunSpec(p["name"], dict(p.get("params", {})), suite_name, scene.name, sd,
                                              seed, float(b), tuple(cfg.plugins)))
     return specs
-
-
-def lower_bound(scene) -> tuple[float, float, float]:
-    """(bound, Reeds-Shepp distance, Euclidean shortest path among obstacles inflated by the inner radius).
-
-    The inflation uses shapely's round buffer, whose polygon is inscribed in the true rounded shape, so the
-    shortest path around it is never longer than the true one: still a lower bound."""
-    import shapely
-
-    from starplanner import dubins, reeds_shepp
-    from starplanner.star.shortest import dijkstra
-    from starplanner.star.visibility import connect, corner_graph
-
-    v = scene.vehicle
-    rs = (reeds_shepp.distance if v.can_reverse else dubins.distance)(scene.start, scene.goal, v.turning_radius)
-    r = v.inner_radius
-    xmin, ymin, xmax, ymax = scene.bounds
-    box = shapely.box(xmin + r, ymin + r, xmax - r, ymax - r)
-    grown = shapely.union_all([o.buffer(r, quad_segs=4) for o in scene.obstacles]) if scene.obstacles else None
-    free = box.difference(grown) if grown is not None else box
-    env = type("Env", (), {"free": free})()
-    g = connect(corner_graph(env, True), (scene.start.x, scene.start.y), (scene.goal.x, scene.goal.y))
-    sp = dijkstra(g.adjacency(), g.start, g.goal)
-    euclid = sp.length if sp.found else math.hypot(scene.goal.x - scene.start.x, scene.goal.y - scene.start.y)
-    return max(rs, euclid), rs, euclid
 
 
 def execute(spec: dict) -> dict:

@@ -321,7 +321,7 @@ class _LazyCorners:
     @property
     def graph(self):
         if self._graph is None:
-            self._graph = corner_graph(self.env, self.reduced)
+            self._graph = corner_graph(self.env.free, self.reduced)
         return self._graph
 
 

@@ -121,8 +121,8 @@ class CornerGraph:
     reduced: bool
 
 
-def corner_graph(env: OffsetEnvironment, reduced: bool = True) -> CornerGraph:
-    free = env.free
+def corner_graph(free, reduced: bool = True) -> CornerGraph:
+    """The corners of the free region (the bendable ones if `reduced`) and the visible pairs among them."""
     shapely.prepare(free)
     c = free_corners(free)
     keep = c.bendable if reduced else np.ones(len(c.xy), bool)
@@ -160,7 +160,7 @@ def connect(cg: CornerGraph, start_xy, goal_xy) -> VisibilityGraph:
 
 def visibility_graph(env: OffsetEnvironment, start_xy, goal_xy, reduced: bool = True) -> VisibilityGraph:
     """The (reduced) visibility graph of the free region with the start and goal points."""
-    return connect(corner_graph(env, reduced), start_xy, goal_xy)
+    return connect(corner_graph(env.free, reduced), start_xy, goal_xy)
 
 
 def paper_graph(env: OffsetEnvironment, start_xy, goal_xy) -> tuple[VisibilityGraph, list[int]]:
