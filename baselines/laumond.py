@@ -47,7 +47,6 @@ class _Holonomic:
 
 @register("laumond")
 class LaumondPlanner(Planner):
-    name = "laumond"
     deterministic = True
     description = "Laumond et al. 1994: the star pipeline's PA subdivided into collision-free Reeds-Shepp paths"
 

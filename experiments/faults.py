@@ -11,8 +11,6 @@ from starplanner.planner import Planner, PlanResult, register, solved
 
 @register("fault-segfault", description="test only: crashes the interpreter")
 class Segfault(Planner):
-    name = "fault-segfault"
-
     def _solve(self, scene, time_limit, seed) -> PlanResult:
         ctypes.string_at(0)  # reads address 0: SIGSEGV
         raise AssertionError("unreachable")
@@ -20,8 +18,6 @@ class Segfault(Planner):
 
 @register("fault-hang", description="test only: ignores its time limit")
 class Hang(Planner):
-    name = "fault-hang"
-
     def _solve(self, scene, time_limit, seed) -> PlanResult:
         while True:
             time.sleep(0.05)
@@ -29,15 +25,11 @@ class Hang(Planner):
 
 @register("fault-raise", description="test only: raises")
 class Raise(Planner):
-    name = "fault-raise"
-
     def _solve(self, scene, time_limit, seed) -> PlanResult:
         raise RuntimeError("planner bug")
 
 
 @register("fault-invalid", description="test only: claims success with a colliding path")
 class Invalid(Planner):
-    name = "fault-invalid"
-
     def _solve(self, scene, time_limit, seed) -> PlanResult:
         return solved(Path([line(scene.start, 1000.0)]))

@@ -7,6 +7,7 @@ solved with the shared validator, so no planner can return a colliding or kinked
 
 from __future__ import annotations
 
+import functools
 import importlib.metadata
 import time
 from collections.abc import Callable
@@ -54,14 +55,17 @@ def failed(reason: str, **kw: Any) -> PlanResult:
 
 
 class Planner:
-    """Base class of every planner. Set `name` and `description`; implement `_solve`.
+    """Base class of every planner. Register it with `@register("name")` (which gives it its `name`) and set
+    `description`; implement `_solve`.
 
     `deterministic`: the same scene gives the same result whatever the seed (studies then run it once per
-    scene, and the tests hold it to that bit for bit)."""
+    scene, and the tests hold it to that bit for bit). `default_time_limit`: the limit `_solve` is given when
+    the caller of `plan` gives none (None: no limit)."""
 
     name: ClassVar[str] = ""
     description: ClassVar[str] = ""
     deterministic: ClassVar[bool] = False
+    default_time_limit: ClassVar[float | None] = None
 
     def params(self) -> dict[str, Any]:
         return dict(vars(self))
@@ -71,10 +75,14 @@ class Planner:
         return f"{type(self).__name__}({args})"
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
+        """Plan in `scene` within `time_limit` seconds (the effective limit: the caller's or the default)."""
         raise NotImplementedError
 
     def plan(self, scene: Scene, *, time_limit: float | None = None, seed: int | None = None) -> PlanResult:
-        """Plan in `scene`. The returned result is timed here and a `solved` path has passed `validate`."""
+        """Plan in `scene` within `time_limit` (default: the class's `default_time_limit`). The returned result
+        is timed here and a `solved` path has passed `validate`."""
+        if time_limit is None:
+            time_limit = self.default_time_limit
         if time_limit is not None and not time_limit > 0:
             raise ValueError("time_limit must be > 0")
         t0 = time.perf_counter()
@@ -105,12 +113,35 @@ _REGISTRY: dict[str, tuple[Callable[..., Planner], str]] = {}
 _PLUGINS_LOADED = False
 
 
-def register(name: str, factory: Callable[..., Planner] | None = None, description: str | None = None):
-    """Register a planner class (or factory) under `name`; usable as a class decorator."""
+def _origin(f: Any) -> tuple:
+    """What a registered factory is, independent of the import that made it (a module imported again, or
+    under a second name, makes new objects for the same planner)."""
+    if isinstance(f, functools.partial):
+        return (_origin(f.func), f.args, tuple(sorted(f.keywords.items())))
+    return (getattr(f, "__module__", None), getattr(f, "__qualname__", repr(f)))
+
+
+def register(name: str | None = None, factory: Callable[..., Planner] | None = None,
+             description: str | None = None):
+    """Register a planner class (or factory) under `name`; usable as a class decorator, `@register("name")`,
+    which gives the class its `name` (or `@register()`, which takes the class's own `name`). A name is
+    registered once: registering another planner under it raises ValueError."""
 
     def deco(f):
+        key = name
+        if isinstance(f, type):
+            own = f.__dict__.get("name")
+            if key is None:
+                key = own
+            elif own and own != key:
+                raise ValueError(f"{f.__qualname__} is named {own!r} and registered as {key!r}: give one name")
+            f.name = key
+        if not key:
+            raise ValueError(f"{f!r}: no name to register it under")
+        if key in _REGISTRY and _origin(_REGISTRY[key][0]) != _origin(f):
+            raise ValueError(f"planner name {key!r} is registered twice ({_REGISTRY[key][0]!r} and {f!r})")
         desc = description if description is not None else getattr(f, "description", "")
-        _REGISTRY[name] = (f, desc)
+        _REGISTRY[key] = (f, desc)
         return f
 
     return deco(factory) if factory is not None else deco

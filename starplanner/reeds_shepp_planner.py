@@ -19,7 +19,6 @@ def ompl_distance(scene: Scene) -> float:
 
 @register("reeds-shepp")
 class ReedsSheppPlanner(Planner):
-    name = "reeds-shepp"
     deterministic = True
     description = "Exact obstacle-free Reeds-Shepp shortest path; solved only if it is collision-free"
 

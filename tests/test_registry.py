@@ -1,0 +1,56 @@
+"""The planner registry: one name per planner, no silent overwrites, one time-limit channel."""
+
+import pytest
+
+from starplanner import planner as registry
+from starplanner.path import Path, line
+from starplanner.planner import Planner, PlanResult, register, solved
+
+
+@pytest.fixture
+def clean_registry(monkeypatch):
+    monkeypatch.setattr(registry, "_REGISTRY", dict(registry._REGISTRY))
+
+
+class _Straight(Planner):
+    """A line from the start towards the goal; these tests look only at the names and limits it is given."""
+
+    seen: list = []
+
+    def _solve(self, scene, time_limit, seed) -> PlanResult:
+        type(self).seen.append(time_limit)
+        s, g = scene.start, scene.goal
+        return solved(Path([line(s, s.distance(g))]))
+
+
+def test_the_decorator_gives_the_class_its_name(clean_registry):
+    cls = register("t-straight")(type("T", (_Straight,), {}))
+    assert cls.name == "t-straight"
+    assert registry.get_planner("t-straight").name == "t-straight"
+
+
+def test_a_name_is_registered_once(clean_registry):
+    register("t-once")(type("A", (_Straight,), {}))
+    with pytest.raises(ValueError, match="registered twice"):
+        register("t-once")(type("B", (_Straight,), {}))
+    with pytest.raises(ValueError, match="give one name"):
+        register("t-other")(type("C", (_Straight,), {"name": "t-c"}))
+
+
+def test_importing_a_module_again_registers_the_same_planner_again():
+    import importlib
+
+    import starplanner.reeds_shepp_planner as module
+
+    importlib.reload(module)
+    assert registry.get_planner("reeds-shepp").name == "reeds-shepp"
+
+
+def test_solve_always_receives_the_effective_time_limit(clean_registry, example_scene):
+    cls = register("t-limit")(type("L", (_Straight,), {"default_time_limit": 7.0, "seen": []}))
+    p = cls()
+    p.plan(example_scene)
+    p.plan(example_scene, time_limit=2.5)
+    assert cls.seen == [7.0, 2.5]
+    with pytest.raises(ValueError, match="time_limit"):
+        p.plan(example_scene, time_limit=0)
