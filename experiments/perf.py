@@ -220,9 +220,9 @@ def checker_throughput(n=20000):
 
 def ompl_checker_share(budget=1.0):
     """Fraction of an OMPL solve spent inside the shared validity checker (wrapped with a timer)."""
-    from baselines import ompl_planners
     from experiments.scenes.suites import suite
     from starplanner import get_planner
+    from starplanner.baselines import ompl_planners
     from starplanner.collision import CollisionChecker
 
     rows = []

@@ -202,7 +202,7 @@ def _context():
     global _CTX
     if _CTX is None:
         _CTX = mp.get_context("forkserver")
-        _CTX.set_forkserver_preload(["starplanner", "baselines", "experiments.study"])
+        _CTX.set_forkserver_preload(["starplanner", "starplanner.baselines", "experiments.study"])
     return _CTX
 
 

@@ -148,7 +148,7 @@ def register(name: str | None = None, factory: Callable[..., Planner] | None = N
 
 
 def _load_plugins() -> None:
-    """Import the core planners and every `starplanner.planners` entry point (e.g. `baselines`) once."""
+    """Import the core planners and every `starplanner.planners` entry point (e.g. `starplanner.baselines`) once."""
     global _PLUGINS_LOADED
     if _PLUGINS_LOADED:
         return

@@ -6,8 +6,8 @@ import pytest
 import shapely
 from conftest import ROOT, empty_scene
 
-from baselines.ompl_planners import PLANNERS
 from starplanner import get_planner, load_scene, planners
+from starplanner.baselines.ompl_planners import PLANNERS
 from starplanner.metrics import evaluate
 from starplanner.scene import Pose, Scene, Vehicle
 
