@@ -12,24 +12,21 @@ from dataclasses import dataclass, field
 from pathlib import Path as FilePath
 from typing import Any
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.lines import Line2D
+from matplotlib.patches import Arc as MplArc
+from matplotlib.patches import Circle
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Arc as MplArc  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
-
-from starplanner import get_planner, load_scene  # noqa: E402
-from starplanner.metrics import evaluate  # noqa: E402
-from starplanner.path import Path  # noqa: E402
-from starplanner.plot import FORWARD_COLOR, REVERSE_COLOR, draw_path, draw_polygon, draw_scene  # noqa: E402
-from starplanner.star.offset import offset_environment  # noqa: E402
-from starplanner.star.orientation import star_parameters  # noqa: E402
-from starplanner.star.shortest import dijkstra, taha  # noqa: E402
-from starplanner.star.visibility import paper_graph  # noqa: E402
+from starplanner import get_planner, load_scene
+from starplanner.metrics import evaluate
+from starplanner.path import Path
+from starplanner.plot import FORWARD_COLOR, REVERSE_COLOR, draw_path, draw_polygon, draw_scene
+from starplanner.star.offset import offset_environment
+from starplanner.star.orientation import star_parameters
+from starplanner.star.shortest import dijkstra, taha
+from starplanner.star.visibility import paper_graph
 
 OFFSET_STYLE = {"facecolor": "#f4a23a22", "edgecolor": "#e08a00", "linewidth": 1.3, "zorder": 1}
 

@@ -370,9 +370,6 @@ def _summary(sp, st, slope, ct, share, tq) -> dict:
 
 
 def _plots(sp: pd.DataFrame, rt: pd.DataFrame, out: Path) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     files = []

@@ -8,19 +8,16 @@ import platform
 import sqlite3
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from experiments.figures import markdown_table  # noqa: E402
-from starplanner.metrics import lower_bound  # noqa: E402
-from starplanner.path import Path as SPath  # noqa: E402
-from starplanner.planner import SOLVED, Status  # noqa: E402
-from starplanner.plot import draw_scene  # noqa: E402
-from starplanner.scene import scene_from_dict  # noqa: E402
+from experiments.figures import markdown_table
+from starplanner.metrics import lower_bound
+from starplanner.path import Path as SPath
+from starplanner.planner import SOLVED, Status
+from starplanner.plot import draw_scene
+from starplanner.scene import scene_from_dict
 
 
 def _iqr(x: pd.Series) -> float:

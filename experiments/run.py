@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+from starplanner.cli import headless
 from starplanner.files import read_mapping
 
 HERE = Path(__file__).resolve().parent
@@ -147,6 +148,7 @@ def perf_main(argv: list[str]) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    headless()
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv and argv[0] == "compare":
         return compare_main(argv[1:])

@@ -26,6 +26,7 @@ from typing import Any
 
 import pandas as pd
 
+from starplanner.cli import headless
 from starplanner.planner import FAILED, SOLVED, TIMEOUT
 
 # The results table, defined once: each column and its dtype, in table order. A run's spec fills the first
@@ -187,6 +188,7 @@ def execute(spec: dict) -> dict:
 
 
 def _child(spec: dict, conn) -> None:
+    headless()
     try:
         conn.send(("ok", execute(spec)))
     except Exception:  # the parent records it; the study goes on
@@ -384,6 +386,7 @@ def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, execut
 
 
 if __name__ == "__main__":  # one isolated run: spec as JSON on stdin, ("ok"|"error", payload) on stdout
+    headless()
     _spec = json.loads(sys.stdin.read())
     try:
         _out = ("ok", execute(_spec))

@@ -195,7 +195,15 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def headless() -> None:
+    """Draw to files, never to a window: the entry points call this, no module does at import."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
 def main(argv: list[str] | None = None) -> int:
+    headless()
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

@@ -1,20 +1,17 @@
-"""Drawing scenes, stage artefacts and paths with matplotlib (headless)."""
+"""Drawing scenes, stage artefacts and paths with matplotlib (the entry points choose the headless backend)."""
 
 from __future__ import annotations
 
 import math
 from pathlib import Path as FilePath
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Polygon as MplPolygon
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Polygon as MplPolygon  # noqa: E402
-
-from starplanner.collision import footprint_corners  # noqa: E402
-from starplanner.path import Path  # noqa: E402
-from starplanner.scene import Pose, Scene  # noqa: E402
+from starplanner.collision import footprint_corners
+from starplanner.path import Path
+from starplanner.scene import Pose, Scene
 
 FORWARD_COLOR = "#1f5fbf"
 REVERSE_COLOR = "#d2452f"

@@ -3,6 +3,7 @@ import math
 import os
 from pathlib import Path
 
+import matplotlib
 import pytest
 from hypothesis import settings
 
@@ -10,6 +11,7 @@ from starplanner.scene import Pose, Scene, Vehicle, scene_from_dict
 
 # CI runs the same examples every time (HYPOTHESIS_PROFILE=ci), so a red build is reproducible; a local run
 # draws new ones and keeps searching.
+matplotlib.use("Agg")  # the tests draw to files, as the entry points do
 settings.register_profile("ci", derandomize=True, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
