@@ -19,6 +19,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Arc as MplArc
 from matplotlib.patches import Circle
 
+from experiments.reporting import save_figure, write_table
 from starplanner import get_planner, load_scene
 from starplanner.metrics import evaluate
 from starplanner.path import Path
@@ -38,36 +39,11 @@ class Report:
 
 
 def _save(fig, out: FilePath, stem: str, report: Report) -> None:
-    for ext in ("png", "pdf"):
-        f = out / f"{stem}.{ext}"
-        # no creation date in the files, so a rerun reproduces the committed figures byte for byte
-        meta = {"CreationDate": None} if ext == "pdf" else {}
-        fig.savefig(f, dpi=150, bbox_inches="tight", metadata=meta)
-        report.files.append(f)
-    plt.close(fig)
-
-
-def markdown_table(df: pd.DataFrame, floatfmt: str = ".6g") -> str:
-    def cell(v):
-        if isinstance(v, float):
-            return "" if math.isnan(v) else format(v, floatfmt)
-        return "" if v is None else str(v)
-
-    head = "| " + " | ".join(map(str, df.columns)) + " |"
-    rule = "| " + " | ".join("---" for _ in df.columns) + " |"
-    rows = ["| " + " | ".join(cell(v) for v in row) + " |" for row in df.itertuples(index=False)]
-    return "\n".join([head, rule, *rows]) + "\n"
+    report.files += save_figure(fig, out, stem, ("png", "pdf"), dpi=150)
 
 
 def _write_table(df: pd.DataFrame, out: FilePath, stem: str, report: Report, notes: list[str] = ()) -> None:
-    csv = out / f"{stem}.csv"
-    df.to_csv(csv, index=False)
-    md = out / f"{stem}.md"
-    text = markdown_table(df)
-    if notes:
-        text += "\n" + "\n".join(f"- {n}" for n in notes) + "\n"
-    md.write_text(text)
-    report.files += [csv, md]
+    report.files += write_table(df, out, stem, notes)
 
 
 def _plan(scene, spec: dict):

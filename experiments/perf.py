@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 import shapely
 
-from experiments.figures import markdown_table
+from experiments.reporting import markdown_table, save_figure
 from starplanner.planner import SOLVED
 
 
@@ -382,10 +382,7 @@ def _plots(sp: pd.DataFrame, rt: pd.DataFrame, out: Path) -> list[Path]:
     ax.set_title("shortest path stage")
     ax.grid(alpha=0.3, which="both")
     ax.legend()
-    f = out / "shortest_path_stage.png"
-    fig.savefig(f, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    files.append(f)
+    files += save_figure(fig, out, "shortest_path_stage", dpi=120)
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     ok = rt[rt["status"] == SOLVED]
     ax.loglog(ok["vertices"], ok["ms"], "o", alpha=0.6)
@@ -393,8 +390,5 @@ def _plots(sp: pd.DataFrame, rt: pd.DataFrame, out: Path) -> list[Path]:
     ax.set_ylabel("star planner time (ms)")
     ax.set_title("star planner: time against map size")
     ax.grid(alpha=0.3, which="both")
-    f = out / "star_vs_vertices.png"
-    fig.savefig(f, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    files.append(f)
+    files += save_figure(fig, out, "star_vs_vertices", dpi=120)
     return files

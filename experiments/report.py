@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from experiments.figures import markdown_table
+from experiments.reporting import markdown_table, save_figure, write_table
 from starplanner.metrics import lower_bound
 from starplanner.path import Path as SPath
 from starplanner.planner import SOLVED, Status
@@ -80,11 +80,9 @@ def latex_table(df: pd.DataFrame, caption: str) -> str:
 
 
 def write_tables(summ: pd.DataFrame, out: Path) -> list[Path]:
-    files = []
-    summ.to_csv(out / "summary.csv", index=False)
-    (out / "summary.md").write_text(markdown_table(summ, ".4g"))
+    files = write_table(summ, out, "summary", floatfmt=".4g")
     (out / "summary.tex").write_text(latex_table(summ, "Planner comparison by scene suite"))
-    files += [out / "summary.csv", out / "summary.md", out / "summary.tex"]
+    files.append(out / "summary.tex")
     for suite, g in summ.groupby("suite"):
         p = out / f"summary_{suite}.md"
         p.write_text(markdown_table(g.drop(columns="suite"), ".4g"))
@@ -93,9 +91,7 @@ def write_tables(summ: pd.DataFrame, out: Path) -> list[Path]:
 
 
 def _save_png(fig, path: Path, files: list[Path]) -> None:
-    fig.savefig(path, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    files.append(path)
+    files += save_figure(fig, path.parent, path.stem, dpi=110)
 
 
 def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int = 60) -> list[Path]:
@@ -240,9 +236,7 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int
     summ = summary(df)
     files = write_tables(summ, out)
     head = headline(df)
-    head.to_csv(out / "headline.csv", index=False)
-    (out / "headline.md").write_text(markdown_table(head, ".3g"))
-    files += [out / "headline.csv", out / "headline.md"]
+    files += write_table(head, out, "headline", floatfmt=".3g")
     files += plot_overlays(df, scenes, out, max_scenes)
     files += plot_boxes(df, out)
     files += plot_convergence(df, out)
