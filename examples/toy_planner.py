@@ -1,0 +1,34 @@
+"""A complete planner: straight ahead when the goal lies on the start heading, else the shortest Reeds-Shepp
+(or, for a car that cannot reverse, Dubins) curve; solved only if the swept body stays clear of everything."""
+
+from __future__ import annotations
+
+import math
+
+from starplanner import dubins, reeds_shepp
+from starplanner.path import Path, line
+from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.scene import Scene
+
+
+@register("toy-straight-or-rs")
+class StraightOrReedsShepp(Planner):
+    description = "Example planner: a straight line if the goal lies ahead on the start heading, else one curve"
+    deterministic = True  # the seed changes nothing: a study runs it once per scene
+
+    def __init__(self, heading_tolerance: float = 1e-9):  # radians; constructor arguments are its parameters
+        self.heading_tolerance = float(heading_tolerance)
+
+    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
+        s, g, r = scene.start, scene.goal, scene.vehicle.turning_radius
+        bearing = math.atan2(g.y - s.y, g.x - s.x)
+        if max(s.heading_error(g), abs(math.remainder(bearing - s.theta, 2 * math.pi))) <= self.heading_tolerance:
+            path = Path([line(s, s.distance(g))])
+        elif scene.vehicle.can_reverse:
+            path = reeds_shepp.shortest_path(s, g, r)
+        else:
+            path = dubins.shortest_word(s, g, r).to_path(s, r)
+        hit = scene.checker.first_collision(path)
+        if hit is not None:  # a reason a person can act on; the path is kept for a look
+            return failed(f"the path meets {hit.what} at s = {hit.s:.2f} m", artefacts={"rejected_path": path})
+        return solved(path)  # Planner.plan validates it once more before anyone sees it
