@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 
 from experiments.reporting import markdown_table, save_figure, write_table
-from starplanner.metrics import lower_bound
+from starplanner.lower_bound import lower_bound
 from starplanner.path import Path as SPath
 from starplanner.planner import SOLVED, Status
 from starplanner.plot import draw_scene
