@@ -88,9 +88,10 @@ class Planner:
         t0 = time.perf_counter()
         result = self._solve(scene, time_limit, seed)
         elapsed = time.perf_counter() - t0
-        if result.status not in Status.__members__.values():
-            raise ValueError(f"{self.name}: unknown status {result.status!r}")
-        result = replace(result, status=Status(result.status))
+        try:
+            result = replace(result, status=Status(result.status))  # a planner may still return the literal
+        except ValueError:
+            raise ValueError(f"{self.name}: unknown status {result.status!r}") from None
         if result.status == SOLVED:
             if result.path is None:
                 result = replace(result, status=FAILED, reason="planner reported success without a path")

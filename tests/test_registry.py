@@ -9,6 +9,7 @@ from starplanner.planner import Planner, PlanResult, register, solved
 
 @pytest.fixture
 def clean_registry(monkeypatch):
+    registry._load_plugins()  # first, so that what these tests register is all that is thrown away
     monkeypatch.setattr(registry, "_REGISTRY", dict(registry._REGISTRY))
 
 
