@@ -19,7 +19,15 @@ ROOT = HERE.parent
 DEFAULT_OUT = ROOT / "paper_figures"
 FIGURES = ("fig3", "fig4", "figA2", "fig9", "fig10", "fig11")  # `all`; other configs run by name
 _KEYS = {"name", "description", "kind", "scene", "planner", "planners", "paper", "labels", "mitre_limit", "title",
-         "footprints", "show_ps", "pa_alpha", "examples", "groups"}
+         "footprints", "show_ps", "pa_alpha", "examples", "groups", "scenes", "figA3", "ns"}
+
+
+def _kinds() -> dict:
+    """Every experiment kind: the figures' and the appendices' (experiments/appendix.py)."""
+    from experiments.appendix import KINDS as APPENDIX
+    from experiments.figures import KINDS
+
+    return {**KINDS, **APPENDIX}
 
 
 class ConfigError(Exception):
@@ -36,8 +44,9 @@ def available() -> dict[str, Path]:
 
 
 def load_config(name: str) -> dict:
-    from experiments.figures import KINDS
+    from experiments.appendix import NO_SCENE
 
+    KINDS = _kinds()
     configs = available()
     if name not in configs:
         raise ConfigError(f"unknown experiment {name!r}; valid names: {', '.join(_valid_names())}")
@@ -47,14 +56,15 @@ def load_config(name: str) -> dict:
     if unknown:
         raise ConfigError(f"{path}: unknown key(s) {', '.join(sorted(unknown))}")
     for key in ("name", "description", "kind", "scene"):
-        if key not in cfg:
+        if key not in cfg and not (key == "scene" and cfg.get("kind") in NO_SCENE):
             raise ConfigError(f"{path}: missing key {key!r}")
     if cfg["kind"] not in KINDS:
         raise ConfigError(f"{path}: kind must be one of {', '.join(KINDS)}")
-    scene = (HERE / cfg["scene"]).resolve()
-    if not scene.exists():
-        raise ConfigError(f"{path}: scene file {cfg['scene']} not found")
-    cfg["scene_path"] = scene
+    if "scene" in cfg:
+        scene = (HERE / cfg["scene"]).resolve()
+        if not scene.exists():
+            raise ConfigError(f"{path}: scene file {cfg['scene']} not found")
+        cfg["scene_path"] = scene
     return cfg
 
 
@@ -63,8 +73,7 @@ def _valid_names() -> list[str]:
 
 
 def run_one(name: str, out: Path) -> None:
-    from experiments.figures import KINDS
-
+    KINDS = _kinds()
     cfg = load_config(name)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
