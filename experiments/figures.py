@@ -243,14 +243,30 @@ def _draw_star(ax, scene, result, title):
 
 
 def star_detail(cfg: dict, out: FilePath) -> Report:
-    """Fig. 10: the start maneuver of fig. 9 enlarged, paper rule beside minimal rule, and the parameter table."""
+    """Fig. 10: the start maneuver of fig. 9 enlarged, paper rule beside minimal rule, and the parameter table.
+
+    d_min two ways: as the paper defines it (to the nearest obstacle or the real workspace limit,
+    `orientation.d_min_paper`) and as the planner measures it (to the offset polygons and the workspace shrunk by
+    d, so that the body stays clear); the table gives the n each one yields under eqs. 6-9."""
+    from starplanner.star.orientation import d_min_paper
+
     rep = Report()
     scene = load_scene(cfg["scene_path"])
     results = {label: _plan(scene, spec) for label, spec in cfg["planners"].items()}
+    P = (scene.start.x, scene.start.y)
+    dm_paper = d_min_paper(P, scene)
     fig, axes = plt.subplots(1, len(results), figsize=(6.2 * len(results), 6.4))
     for ax, (label, r) in zip(np.atleast_1d(axes), results.items(), strict=True):
         st = r.artefacts["star"].start.star
         _draw_star(ax, scene, r, f"{label} rule: {st.arcs} arcs, {st.cusps} cusps")
+        ax.add_patch(Circle(P, dm_paper, fill=False, ls=":", color="#1d3557", lw=1.2))
+        handles = ax.get_legend().legend_handles
+        for h in handles:
+            if h.get_label() == "d_min circle":
+                h.set_label(f"planner's d_min = {st.d_min:.3f} m")
+        ax.legend(handles=[*handles, Line2D([], [], color="#1d3557", ls=":",
+                                            label=f"paper's d_min = {dm_paper:.3f} m")],
+                  loc="best", fontsize=8, framealpha=0.9)
     fig.suptitle("Fig. 10: initial orientation maneuver (Star method) of fig. 9", fontsize=12)
     _save(fig, out, cfg["name"], rep)
 
@@ -262,37 +278,52 @@ def star_detail(cfg: dict, out: FilePath) -> Report:
     cols = {"quantity": quantities, "unit": ["deg", "deg", "deg", "deg", "m", "m", "deg", "", "deg", "m", "", "",
                                              "m"],
             "paper (printed)": [printed.get(q) for q in quantities]}
+
+    def column(p, length=None):
+        return [math.degrees(p.theta_path), math.degrees(p.theta_i), math.degrees(p.beta), math.degrees(p.alpha_i),
+                p.d_min, p.R, math.degrees(p.alpha_min), p.n, math.degrees(p.alpha), p.r_min, p.arcs, p.cusps, length]
+
+    on_printed = {}
     for label, r in results.items():
         st = r.artefacts["star"].start.star
         rule = st.rule
-        eq = star_parameters(theta_i, theta_path, printed["d_min"], printed["R"], rule)
-        man = Path(r.path.primitives[: 1 + st.arcs])
-        for src, p, length in (("eqs. 6-9 on printed inputs", eq, None), ("measured on our scene", st, man.length)):
-            cols[f"{label}: {src}"] = [
-                math.degrees(p.theta_path), math.degrees(p.theta_i), math.degrees(p.beta), math.degrees(p.alpha_i),
-                p.d_min, p.R, math.degrees(p.alpha_min), p.n, math.degrees(p.alpha), p.r_min, p.arcs, p.cusps,
-                length,
-            ]
+        on_printed[label] = eq = star_parameters(theta_i, theta_path, printed["d_min"], printed["R"], rule)
+        cols[f"{label}: eqs. 6-9 on printed inputs"] = column(eq)
+        ours = star_parameters(st.theta_i, st.theta_path, dm_paper, st.R, rule)
+        cols[f"{label}: eqs. 6-9, paper's d_min on our scene"] = column(ours)
+        cols[f"{label}: measured on our scene"] = column(st, Path(r.path.primitives[: 1 + st.arcs]).length)
         rep.numbers[f"{label}: arcs"] = st.arcs
         rep.numbers[f"{label}: alpha deg"] = round(math.degrees(st.alpha), 3)
         rep.numbers[f"{label}: r_min m"] = round(st.r_min, 4)
         rep.numbers[f"{label}: n"] = st.n
+        rep.numbers[f"{label}: d_min paper / planner m"] = f"{dm_paper:.4f} / {st.d_min:.4f}"
+        if rule == "paper":
+            rep.numbers["n under the paper's d_min / the planner's"] = f"{ours.n} / {st.n}"
     df = pd.DataFrame(cols)
     for c in df.columns[2:]:
         df[c] = df[c].astype(object)
+    eq = on_printed.get("paper", next(iter(on_printed.values())))
+    R = printed["R"]
     paper_alpha = deg(printed["alpha"])
     notes = [
-        "Printed: the values in the paper's text for fig. 10. eqs. 6-9: alpha_min = 2 atan(R / d_min); n = "
-        "log2(beta / (pi - alpha_min)) rounded up; alpha = alpha_i + (2^n - 1)/2^n beta; r_min = R / tan(alpha / 2);"
-        " the minimal rule uses k = ceil(beta / (pi - alpha_min)) arcs of beta / k each (alpha = pi - beta / k).",
+        "Printed: the values in the paper's text for fig. 10. eqs. 6-9 (orientation.star_parameters): alpha_min = "
+        "2 atan(R / d_min); n = log2(beta / (pi - alpha_min)) rounded up; alpha = alpha_i + (2^n - 1)/2^n beta; "
+        "r_min = R / tan(alpha / 2); the minimal rule uses k = ceil(beta / (pi - alpha_min)) arcs of beta / k each "
+        "(alpha = pi - beta / k). alpha_i = pi - beta: the paper calls it the complement of beta; it is the "
+        "supplement.",
         f"The paper prints alpha = {printed['alpha']} deg and r_min = {printed['r_min']} m, but its own eq. 7 on its "
-        f"own inputs gives alpha = {math.degrees(deg(printed['alpha_i']) + 0.75 * deg(printed['beta'])):.3f} deg and "
-        f"eq. 9 then r_min = {1 / math.tan((deg(printed['alpha_i']) + 0.75 * deg(printed['beta'])) / 2):.3f} m. "
-        f"{printed['alpha']} deg would give r_min = {printed['R'] / math.tan(paper_alpha / 2):.3f} m, and "
-        "0.39 m would need alpha of about 137.4 deg: the printed pair is consistent with neither the equations nor "
-        "each other. This table reports both and does not fit the scene to the printed values.",
-        "Measured: the planner's own parameters on the reconstructed fig. 9 scene (experiments/scenes/fig9.json), "
-        "built so that theta_path = 109.544 deg and d_min = 0.82 m; cusps count the one after the initial straight "
+        f"own inputs gives alpha = {math.degrees(eq.alpha):.3f} deg (n = {eq.n}) and eq. 9 then r_min = "
+        f"{eq.r_min:.3f} m. {printed['alpha']} deg would give r_min = {R / math.tan(paper_alpha / 2):.3f} m, and "
+        f"{printed['r_min']} m would need alpha of about {math.degrees(2 * math.atan(R / printed['r_min'])):.1f} deg: "
+        "the printed pair is consistent with neither the equations nor each other. This table reports both and "
+        "does not fit the scene to the printed values.",
+        f"d_min two ways on our scene (experiments/scenes/fig9.json): as the paper defines it, the distance from the "
+        f"tracking point to the nearest obstacle or the physical workspace limit, {dm_paper:.4f} m "
+        "(orientation.d_min_paper; the 'paper's d_min' columns, and the dotted circle in the figure); and as the "
+        "planner measures it, to the offset polygons and the workspace shrunk by d, so that the whole body stays "
+        "clear (the 'measured' columns, and the dashed circle). Each column's n is what eqs. 6-9 give on its d_min.",
+        "Measured: the planner's own parameters on the reconstructed scene, built so that theta_path = 109.544 deg "
+        "and the paper's d_min = 0.82 m (experiments/fig9_scene.py); cusps count the one after the initial straight "
         "move and those between arcs; maneuver_length is the straight move plus the arcs.",
         "The paper calls n the number of arc pairs; under its rule the maneuver has 2^n arcs (4 for n = 2).",
     ]

@@ -30,11 +30,14 @@ def test_fig10_parameters_table(out):
     assert eq["alpha_min"] == pytest.approx(101.296, abs=1e-3)
     measured = df["paper: measured on our scene"].astype(float)
     assert measured["theta_path"] == pytest.approx(109.544, abs=1e-3)
-    assert measured["d_min"] == pytest.approx(0.82, abs=1e-6)
+    paper_dmin = df["paper: eqs. 6-9, paper's d_min on our scene"].astype(float)
+    assert paper_dmin["d_min"] == pytest.approx(0.82, abs=1e-6) and paper_dmin["n"] == 2  # the paper's d_min
+    assert measured["d_min"] == pytest.approx(0.82 - 0.5 * math.hypot(0.6, 0.4), abs=1e-6)  # to the shrunk wall
+    assert measured["n"] == 2
     assert measured["alpha"] == pytest.approx(139.886, abs=1e-3)
     printed = df["paper (printed)"].astype(float)
     assert printed["alpha"] == 138.75 and printed["r_min"] == 0.39  # shown as printed, not fitted
-    assert df["minimal: measured on our scene"].astype(float)["arcs"] == 3
+    assert df["minimal: eqs. 6-9, paper's d_min on our scene"].astype(float)["arcs"] == 3
     notes = (out / "fig10_parameters.md").read_text()
     assert "138.75" in notes and "139.886" in notes
 

@@ -101,3 +101,45 @@ def test_taha_report_counts_add_up():
     solvable = int(np.isfinite(df["shortest_m"]).sum())
     assert (s["exact"] + s["longer"] + s["none found"] == solvable).all()
     assert s.loc["Dijkstra", "exact"] == solvable  # Dijkstra against the Bellman-Ford reference
+
+
+def test_d_min_paper_measures_to_the_real_obstacles_and_walls():
+    import shapely
+
+    from starplanner.scene import Pose, Scene, Vehicle
+    from starplanner.star.orientation import d_min_paper
+
+    s = Scene("t", (0, 0, 10, 10), (shapely.box(6, 4, 8, 6),), Vehicle(0.6, 0.4, 1.0), Pose(3, 5, 0), Pose(9, 9, 0))
+    assert d_min_paper((3, 5), s) == pytest.approx(3.0)  # the wall x = 0 and the box x = 6 are both 3 away
+    assert d_min_paper((5, 5), s) == pytest.approx(1.0)  # the box
+    assert d_min_paper((5, 0.5), s) == pytest.approx(0.5)  # the wall
+    assert d_min_paper((7, 5), s) == 0.0 and d_min_paper((11, 5), s) == 0.0
+
+
+def test_fig9_scene_is_what_its_documented_search_finds():
+    from experiments import fig9_scene
+    from starplanner import get_planner, load_scene
+    from starplanner.star.orientation import d_min_paper
+
+    stored = load_scene(fig9_scene.PATH)
+    cx = fig9_scene.search(3.5, 3.75)
+    np.testing.assert_allclose(np.asarray(stored.obstacles[0].exterior.coords),
+                               np.asarray(fig9_scene.scene(cx).obstacles[0].exterior.coords), atol=1e-6)
+    assert stored.bounds == fig9_scene.BOUNDS and stored.note == fig9_scene.NOTE
+    assert fig9_scene.acceptable(stored)  # offset inside the workspace, Star at the start, geodesic at the goal
+    assert fig9_scene.theta_path_deg(stored) == pytest.approx(109.544, abs=1e-4)
+    st = get_planner("star-paper").plan(stored).artefacts["star"].start.star
+    dp = d_min_paper((2, 2), stored)
+    assert dp == pytest.approx(0.82, abs=1e-9)
+    assert star_parameters(st.theta_i, st.theta_path, dp, 1.0).n == 2  # n = 2 under the paper's own d_min
+
+
+@pytest.mark.slow
+def test_fig9_search_keeps_the_stored_combination():
+    from experiments import fig9_scene
+
+    try:
+        combo, cx = fig9_scene.choose()
+    finally:
+        fig9_scene.W, fig9_scene.H, fig9_scene.ROT, fig9_scene.CY = fig9_scene.CHOSEN
+    assert combo == fig9_scene.CHOSEN and cx == pytest.approx(3.596778, abs=1e-6)

@@ -12,6 +12,7 @@ from starplanner import get_planner, load_scene
 from starplanner.cli import main
 from starplanner.metrics import evaluate
 from starplanner.scene import Pose, Scene, Vehicle
+from starplanner.star.orientation import d_min_paper, star_parameters
 
 FIG9 = ROOT / "experiments" / "scenes" / "fig9.json"
 
@@ -31,21 +32,24 @@ def test_fig9_star_paper_reproduces_eqs_6_to_9():
     st = art.start.star
     assert art.start.kind == "star"
     assert math.degrees(st.theta_path) == pytest.approx(109.544, abs=1e-3)  # PS leaves at 109.544 deg
-    assert st.d_min == pytest.approx(0.82, abs=1e-6)
+    assert d_min_paper((2, 2), s) == pytest.approx(0.82, abs=1e-6)  # the paper's d_min, to the real wall
+    assert st.d_min == pytest.approx(0.82 - s.vehicle.circumradius, abs=1e-6)  # the planner's, to the wall shrunk by d
     assert st.n == 2 and st.arcs == 4
     assert math.degrees(st.alpha) == pytest.approx(139.886, abs=1e-3)
     assert st.r_min == pytest.approx(0.365, abs=1e-3)
     assert evaluate(r.path, s).valid
 
 
-def test_fig9_minimal_rule_on_the_same_ps_uses_three_arcs():
+def test_fig9_minimal_rule_on_the_same_ps():
     s = load_scene(FIG9)
     r = get_planner("star", rule="minimal", mitre_limit=None).plan(s)
     assert r.solved, r.reason
     st = r.artefacts["star"].start.star
-    assert st.arcs == 3 and st.n is None
+    assert st.arcs == math.ceil(st.beta / (math.pi - st.alpha_min)) == 4 and st.n is None
     assert math.degrees(st.theta_path) == pytest.approx(109.544, abs=1e-3)
-    assert r.path.cusps < get_planner("star-paper").plan(s).path.cusps
+    assert r.path.cusps <= get_planner("star-paper").plan(s).path.cusps
+    # under the paper's d_min (0.82 m) the minimal rule needs three arcs where the paper's needs four
+    assert star_parameters(st.theta_i, st.theta_path, d_min_paper((2, 2), s), 1.0, "minimal").arcs == 3
 
 
 def test_r_geodesic_is_used_where_there_is_room():

@@ -216,3 +216,21 @@ def reversal_maneuver(Q, params: StarParameters) -> Path:
     if not math.isfinite(params.arcs):
         raise ValueError("no reversal fits: d_min is zero")
     return Path(_fillet_arcs(Q, direction(params.theta_i), params, 1))
+
+
+# -- d_min as the paper prints it --------------------------------------------------------------------------
+
+
+def d_min_paper(point, scene) -> float:
+    """d_min as section 3.3.2 defines it: "the smallest distance between the tracking point of the mobile and
+    either the nearest obstacle or the physical limits of the work space", measured to the original obstacles
+    and the real workspace bounds (no offset, no shrinking by d). The planner's own `d_min_at` measures to the
+    offset polygons and the workspace shrunk by d, so that the body, not only the tracking point, stays clear;
+    the two differ by about d to z. 0 outside the workspace or inside an obstacle."""
+    p = shapely.Point(float(point[0]), float(point[1]))
+    x0, y0, x1, y1 = scene.bounds
+    if not (x0 <= p.x <= x1 and y0 <= p.y <= y1):
+        return 0.0
+    walls = min(p.x - x0, x1 - p.x, p.y - y0, y1 - p.y)
+    obstacles = [float(shapely.distance(p, o)) for o in scene.obstacles]  # 0 inside an obstacle
+    return min([walls, *obstacles])
