@@ -87,7 +87,7 @@ def test_reverse_leg_report_compares_the_option_with_the_paper(tmp_path):
     reverse_legs(cfg, tmp_path)
     assert (tmp_path / "reverse.png").stat().st_size > 5000
     g = pd.read_csv(tmp_path / "reverse_groups.csv").set_index("group")
-    paper, option = "star (paper)", "star-reverse"
+    paper, option = "star", "star-reverse"
     assert (g[f"{option}: solved"] >= g[f"{paper}: solved"]).all()  # the option only adds candidates
     rev = g.loc["reverse"]
     assert rev[f"{option}: solved"] == 12 and rev[f"{paper}: solved"] == 10  # two dead ends too narrow to turn in

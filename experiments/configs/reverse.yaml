@@ -5,7 +5,7 @@ scene: scenes/reverse/bay-out-2.2x4.json
 examples: [scenes/reverse/bay-out-2.2x4.json, scenes/reverse/dead-end-bend-1.6.json,
            scenes/reverse/dead-end-to-bay.json]
 planners:
-  "star (paper)": {name: star}
+  "star": {name: star}   # the project's planner (minimal Star rule), not the paper as printed (star-paper)
   "star-reverse": {name: star-reverse}
 # scene groups for the table: suites of experiments/scenes/suites.py; `random` is random_scene(seed) for
 # seeds 0..n-1, the 200 random scenes of issue 3's report (random start and goal headings)
