@@ -1,5 +1,5 @@
 name: figA2
-description: "Fig. A2 and Tables I-II: appendix I's node numbering (K = 25) and Taha's labels [u_i, j]"
+description: "Fig. A2: appendix I's node numbering (K = 25) and Taha's final labels [u_i, j] on the three-polygon scene (Tables I-II: run `tables`)"
 kind: preliminary_path
 scene: scenes/three_polygons.json
 mitre_limit: null
