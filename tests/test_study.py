@@ -27,7 +27,8 @@ def test_faults_are_recorded_and_the_study_finishes(tmp_path):
 
 
 def test_resume_skips_done_runs_and_keeps_results(tmp_path):
-    cfg = _cfg(["star", "hybrid-astar"], suites=("paper", "narrow"), per=1)
+    # a budget no run gets near (Hybrid A* needs about 0.2 s on fig. 9), so the statuses cannot depend on load
+    cfg = _cfg(["star", "hybrid-astar"], suites=("paper", "narrow"), per=1, budgets=(5.0,))
     first = run_study(cfg, tmp_path, workers=2, progress=False)
     # an interrupted study: only some rows were written
     write_atomic(first.iloc[:2].reset_index(drop=True), tmp_path / "results.parquet")
