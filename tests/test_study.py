@@ -60,7 +60,8 @@ def test_results_table_reads_back_unchanged(tmp_path):
 
 def test_dask_local_cluster_gives_the_same_table_as_the_local_executor(tmp_path):
     pytest.importorskip("dask.distributed")
-    cfg = _cfg(["star", "hybrid-astar", "ompl-rrtconnect-rs"], suites=("paper",), per=2, seeds=(0, 1))
+    cfg = _cfg(["star", "hybrid-astar", "ompl-rrtconnect-rs"], suites=("paper",), per=2, seeds=(0, 1),
+               budgets=(5.0,))  # no run nears it (see the resume test), so the statuses cannot depend on load
     local = run_study(cfg, tmp_path / "local", workers=2, progress=False)
     dask = run_study(cfg, tmp_path / "dask", workers=2, executor="dask", progress=False)
     pd.testing.assert_frame_equal(local[DETERMINISTIC_COLS], dask[DETERMINISTIC_COLS])
