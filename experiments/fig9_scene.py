@@ -11,7 +11,7 @@ paper's d_min (`orientation.d_min_paper`, to the real wall) is the printed 0.82 
 `choose` walks the grid GRID of (W, H, ROT, CY) in order; for each, cx is bracketed on a 0.25 m grid and found
 by bisection so that PA, through star-paper's offset polygon, leaves the start at theta_path = 109.544 deg; the
 first combination that meets `acceptable` (offset polygon inside the workspace, star-paper solves with the Star
-method at the start and an R-geodesic at the goal, as in fig. 9, and eq. 8 gives n = 2 under the
+method at the start, on that PA, and an R-geodesic at the goal, as in fig. 9, and eq. 8 gives n = 2 under the
 paper's d_min) is kept. Nothing else was adjusted. Two earlier grids had no acceptable combination: (W in 2.6,
 3.0; ROT in -30 ... -45; CY in 3.0 ... 3.4), where the rectangle left no room for the goal's R-geodesic or its
 offset crossed the lower wall, and (W in 3.0, 3.6; ROT in -15 ... -25; CY in 2.6 ... 3.0), where the offset
@@ -62,10 +62,19 @@ def scene(cx: float) -> Scene:
 
 
 def theta_path_deg(s: Scene) -> float:
-    """The heading of PA's first segment under star-paper (its offsets, its search)."""
-    art = get_planner("star-paper").plan(s).artefacts["star"]
-    pa = art.pa_points
-    return math.degrees(math.atan2(pa[1, 1] - pa[0, 1], pa[1, 0] - pa[0, 0]))
+    """The heading of PA's first segment: the shortest path from start to goal through the visibility graph of
+    the paper's offset polygons (eq. 5, every mitre vertex kept), in appendix I's numbering (stages only, so the
+    scene does not depend on how a planner chooses among equal paths or falls back)."""
+    from starplanner.star.offset import offset_environment
+    from starplanner.star.shortest import dijkstra
+    from starplanner.star.visibility import paper_graph
+
+    g, _ = paper_graph(offset_environment(s, None), (s.start.x, s.start.y), (s.goal.x, s.goal.y))
+    pa = dijkstra(g.adjacency(), g.start, g.goal)
+    if not pa.found:
+        raise ValueError("no PA")
+    a, b = g.nodes[pa.nodes[0]], g.nodes[pa.nodes[1]]
+    return math.degrees(math.atan2(b[1] - a[1], b[0] - a[0]))
 
 
 def search(lo: float = 3.5, hi: float = 3.75, tol_deg: float = 1e-7, decimals: int = 6) -> float:
@@ -94,6 +103,8 @@ def acceptable(s: Scene) -> bool:
     r = get_planner("star-paper").plan(s)
     art = r.artefacts["star"] if r.solved else None
     if art is None or art.start.kind != "star" or not art.goal.kind.startswith("geodesic"):
+        return False
+    if abs(math.degrees(art.start.star.theta_path) - TARGET_DEG) > 1e-4:  # the planner kept that PA
         return False
     return star_parameters(START.theta, math.radians(TARGET_DEG), d_min_paper((START.x, START.y), s), 1.0).n == 2
 

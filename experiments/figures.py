@@ -253,7 +253,9 @@ def star_detail(cfg: dict, out: FilePath) -> Report:
     rep = Report()
     scene = load_scene(cfg["scene_path"])
     results = {label: _plan(scene, spec) for label, spec in cfg["planners"].items()}
-    P = (scene.start.x, scene.start.y)
+    first = next(iter(results.values())).artefacts["star"].start  # where the maneuver is made (after a centring
+    move = first.centring  # move, if the planner made one)
+    P = (scene.start.x + move * math.cos(scene.start.theta), scene.start.y + move * math.sin(scene.start.theta))
     dm_paper = d_min_paper(P, scene)
     fig, axes = plt.subplots(1, len(results), figsize=(6.2 * len(results), 6.4))
     for ax, (label, r) in zip(np.atleast_1d(axes), results.items(), strict=True):
