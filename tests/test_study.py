@@ -27,7 +27,8 @@ def test_faults_are_recorded_and_the_study_finishes(tmp_path):
 
 
 def test_resume_skips_done_runs_and_keeps_results(tmp_path):
-    cfg = _cfg(["star", "hybrid-astar"], suites=("paper", "narrow"), per=1)
+    # a budget no run gets near (Hybrid A* needs about 0.2 s on fig. 9), so the statuses cannot depend on load
+    cfg = _cfg(["star", "hybrid-astar"], suites=("paper", "narrow"), per=1, budgets=(5.0,))
     first = run_study(cfg, tmp_path, workers=2, progress=False)
     # an interrupted study: only some rows were written
     write_atomic(first.iloc[:2].reset_index(drop=True), tmp_path / "results.parquet")
@@ -59,7 +60,8 @@ def test_results_table_reads_back_unchanged(tmp_path):
 
 def test_dask_local_cluster_gives_the_same_table_as_the_local_executor(tmp_path):
     pytest.importorskip("dask.distributed")
-    cfg = _cfg(["star", "hybrid-astar", "ompl-rrtconnect-rs"], suites=("paper",), per=2, seeds=(0, 1))
+    cfg = _cfg(["star", "hybrid-astar", "ompl-rrtconnect-rs"], suites=("paper",), per=2, seeds=(0, 1),
+               budgets=(5.0,))  # no run nears it (see the resume test), so the statuses cannot depend on load
     local = run_study(cfg, tmp_path / "local", workers=2, progress=False)
     dask = run_study(cfg, tmp_path / "dask", workers=2, executor="dask", progress=False)
     pd.testing.assert_frame_equal(local[DETERMINISTIC_COLS], dask[DETERMINISTIC_COLS])
