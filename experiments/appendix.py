@@ -215,7 +215,7 @@ def label_table(step: TahaStep, paper: dict[int, tuple[str, int]]) -> pd.DataFra
 def _write_labels(df: pd.DataFrame, out: FilePath, stem: str, rep: Report, notes: list[str]) -> None:
     csv = out / f"{stem}.csv"
     df.drop(columns="u_m").to_csv(csv, index=False)
-    from experiments.figures import markdown_table
+    from experiments.reporting import markdown_table
 
     md = out / f"{stem}.md"
     md.write_text(markdown_table(df) + "\n" + "\n".join(f"- {n}" for n in notes) + "\n")
