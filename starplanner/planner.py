@@ -113,6 +113,7 @@ def _load_plugins() -> None:
     _PLUGINS_LOADED = True
     import starplanner.reeds_shepp_planner  # noqa: F401
     import starplanner.star.planner  # noqa: F401
+    import starplanner.star.plus  # noqa: F401
 
     for ep in importlib.metadata.entry_points(group="starplanner.planners"):
         try:

@@ -1,0 +1,188 @@
+"""A small bounded lattice search, the last resort of `star-plus` (beyond the paper).
+
+Where even the smallest offsets give no guide (a goal deep in a bay the disc model cannot enter, a map the
+offsets cut in two), this finds one with the exact footprint: A* over (x, y, heading) cells whose nodes keep
+continuous poses (the idea of Dolgov et al.'s Hybrid A*, written here in small steps):
+
+1. `grid_distances`: a 2-D Dijkstra from the goal over grid cells that keep the body's inner radius from
+   obstacles, an admissible-in-practice estimate of the distance around them;
+2. `_motions`: arcs at the turning radius R left and right and a straight piece, `step` long, forward and
+   (for a vehicle that can reverse) reverse;
+3. `_expand`: every motion's samples checked at once with the footprint grown by the largest displacement
+   between samples (so nothing between them is missed);
+4. `_analytic`: every few expansions the exact Reeds-Shepp (Dubins) path to the goal, kept when the shared
+   sweep finds it free, so the goal is reached exactly.
+
+Cost is length plus `cusp_cost` per change of direction: the same ranking as the rest of `star-plus`, no
+penalty for reversing as such. Bounded by `max_expansions` and a deadline; the path it returns is then
+shortened by `shortcut` and judged, like every other, by the shared sweep and the validator.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from starplanner.collision import CollisionChecker
+from starplanner.path import Path, Primitive
+from starplanner.scene import Pose, Scene, wrap_angle
+from starplanner.star.steer import Steer
+
+
+@dataclass(frozen=True)
+class LatticeOptions:
+    cusp_cost: float  # metres per change of direction
+    max_expansions: int = 20_000
+    deadline: float | None = None
+    heading_bins: int = 72
+    analytic_every: int = 4
+
+
+@dataclass(frozen=True)
+class Grid:
+    x0: float
+    y0: float
+    res: float
+    dist: np.ndarray  # metres to the goal around obstacles; inf where blocked or unreachable
+
+    def at(self, x: float, y: float) -> float:
+        i = min(self.dist.shape[0] - 1, max(0, int((x - self.x0) / self.res)))
+        j = min(self.dist.shape[1] - 1, max(0, int((y - self.y0) / self.res)))
+        return float(self.dist[i, j])
+
+
+def grid_distances(scene: Scene, res: float, clearance: float) -> Grid:
+    """Step 1: Dijkstra distances from the goal over an 8-connected grid of cells whose centre keeps
+    `clearance` from every obstacle and the bounds (the goal's own cell is always free)."""
+    xmin, ymin, xmax, ymax = scene.bounds
+    nx, ny = max(1, math.ceil((xmax - xmin) / res)), max(1, math.ceil((ymax - ymin) / res))
+    gx, gy = np.meshgrid(xmin + (np.arange(nx) + 0.5) * res, ymin + (np.arange(ny) + 0.5) * res, indexing="ij")
+    free = (gx - xmin >= clearance) & (xmax - gx >= clearance) & (gy - ymin >= clearance) & (ymax - gy >= clearance)
+    if scene.obstacles:
+        union = shapely.union_all(list(scene.obstacles))
+        free &= (shapely.distance(shapely.points(gx.ravel(), gy.ravel()), union) >= clearance).reshape(nx, ny)
+    grid = Grid(xmin, ymin, res, np.full((nx, ny), np.inf))
+    gi = min(nx - 1, max(0, int((scene.goal.x - xmin) / res)))
+    gj = min(ny - 1, max(0, int((scene.goal.y - ymin) / res)))
+    free[gi, gj] = True
+    grid.dist[gi, gj] = 0.0
+    heap = [(0.0, gi, gj)]
+    steps = [(a, b, res * math.hypot(a, b)) for a in (-1, 0, 1) for b in (-1, 0, 1) if a or b]
+    while heap:
+        d, i, j = heapq.heappop(heap)
+        if d > grid.dist[i, j]:
+            continue
+        for a, b, c in steps:
+            u, v = i + a, j + b
+            if 0 <= u < nx and 0 <= v < ny and free[u, v] and d + c < grid.dist[u, v]:
+                grid.dist[u, v] = d + c
+                heapq.heappush(heap, (d + c, u, v))
+    return grid
+
+
+def _motions(R: float, step: float, can_reverse: bool, n_samples: int):
+    """Step 2: (direction, curvature, samples in the frame of the pose they leave)."""
+    out = []
+    for d in ((1, -1) if can_reverse else (1,)):
+        for k in (1.0 / R, 0.0, -1.0 / R):
+            prim = Primitive(Pose(0.0, 0.0, 0.0), step, k, d)
+            out.append((d, k, prim.pose_at(np.linspace(0.0, step, n_samples))))
+    return out
+
+
+def lattice_search(scene: Scene, checker: CollisionChecker, steer: Steer, opts: LatticeOptions
+                   ) -> tuple[Path | None, dict]:
+    """A path from the scene's start to its goal, or None (with the reason in the stats)."""
+    v = scene.vehicle
+    R = v.turning_radius
+    res = min(0.5 * R, 0.5 * min(v.length, v.width))
+    step = 1.5 * res * math.sqrt(2.0)
+    grid = grid_distances(scene, res, v.inner_radius)
+    s, goal = scene.start, scene.goal
+    n_samples = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
+    spacing = step / (n_samples - 1)
+    grow = 0.5 * spacing * (1.0 + v.circumradius / R) + checker.sweep_tolerance + checker.contact_tolerance
+    motions = _motions(R, step, v.can_reverse, n_samples)
+    bins = opts.heading_bins
+
+    def key(x, y, th):
+        return (math.floor((x - grid.x0) / res), math.floor((y - grid.y0) / res),
+                int(round(wrap_angle(th) / (2 * math.pi) * bins)) % bins)
+
+    def h(pose: Pose) -> float:
+        g2 = grid.at(pose.x, pose.y)
+        return max(steer.length(pose, goal), g2 if math.isfinite(g2) else 0.0)
+
+    # nodes: (pose, cost, parent, primitive, direction)
+    nodes: list[tuple[Pose, float, int, Primitive | None, int]] = [(s, 0.0, -1, None, 0)]
+    best = {key(s.x, s.y, s.theta): 0.0}
+    heap = [(h(s), 0)]
+    closed: set = set()
+    stats = {"expansions": 0}
+    while heap:
+        if opts.deadline is not None and time.perf_counter() > opts.deadline:
+            stats["reason"] = "lattice search: time budget spent"
+            return None, stats
+        if stats["expansions"] >= opts.max_expansions:
+            stats["reason"] = f"lattice search: no path within {opts.max_expansions} expansions"
+            return None, stats
+        _, idx = heapq.heappop(heap)
+        pose, g, _, _, d0 = nodes[idx]
+        k = key(pose.x, pose.y, pose.theta)
+        if k in closed:
+            continue
+        closed.add(k)
+        stats["expansions"] += 1
+        if stats["expansions"] % opts.analytic_every == 1 or steer.length(pose, goal) < 3 * R:
+            tail = _analytic(pose, goal, steer, checker)
+            if tail is not None:
+                prims = _chain(nodes, idx) + list(tail.primitives)
+                return Path([p for p in prims if p.length > 0] or prims[:1]), stats
+        for child in _expand(pose, motions, step, checker, grow):
+            d, kappa, end = child
+            ng = g + step + (opts.cusp_cost if d0 and d != d0 else 0.0)
+            ck = key(end.x, end.y, end.theta)
+            if ck in closed or ng >= best.get(ck, math.inf):
+                continue
+            best[ck] = ng
+            nodes.append((end, ng, idx, Primitive(pose, step, kappa, d), d))
+            heapq.heappush(heap, (ng + h(end), len(nodes) - 1))
+    stats["reason"] = "lattice search: the reachable lattice was exhausted"
+    return None, stats
+
+
+def _expand(pose: Pose, motions, step: float, checker: CollisionChecker, grow: float):
+    """Step 3: the motions whose grown samples are all free, with their end poses."""
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    world = []
+    for _, _, smp in motions:
+        world.append(np.column_stack([pose.x + c * smp[:, 0] - s * smp[:, 1], pose.y + s * smp[:, 0] + c * smp[:, 1],
+                                      pose.theta + smp[:, 2]]))
+    m = len(world[0])
+    if checker.poses_valid(np.array([[pose.x, pose.y, pose.theta]]), grow)[0]:
+        ok = checker.poses_valid(np.vstack(world), grow).reshape(len(motions), m).all(axis=1)
+    else:  # a node closer than the margin to an obstacle (a start in a bay): exact sweeps
+        ok = [checker.first_collision(Path([Primitive(pose, step, k, d)])) is None for d, k, _ in motions]
+    for (d, k, _), w, free in zip(motions, world, ok, strict=True):
+        if free:
+            x, y, th = w[-1]
+            yield d, k, Pose(float(x), float(y), float(th))
+
+
+def _analytic(pose: Pose, goal: Pose, steer: Steer, checker: CollisionChecker) -> Path | None:
+    """Step 4: the exact connection to the goal, if the shared sweep finds it free."""
+    tail = steer.path(pose, goal)
+    return tail if checker.first_collision(tail) is None else None
+
+
+def _chain(nodes, idx: int) -> list[Primitive]:
+    prims = []
+    while idx > 0:
+        prims.append(nodes[idx][3])
+        idx = nodes[idx][2]
+    return prims[::-1]

@@ -1,0 +1,266 @@
+"""Shortening a guide path by exact local connections (`star-plus`, beyond the paper).
+
+A guide (the paper's PC, or a path found with smaller offsets or by the lattice search) is sampled into poses
+every `step` along it plus every primitive's ends. The poses are the nodes of a DAG in the guide's order;
+an edge i -> j (i < j) is either the guide's own piece between them or the shortest Reeds-Shepp (Dubins)
+connection, kept only where the shared footprint sweep finds it free. The result is the cheapest chain,
+cost = length + cusp_cost * (number of cusps): dynamic programming in the guide's order, where each node's
+cost is final when it is reached, so every node needs only its best free incoming edge.
+
+That best edge is found lazily, cheapest first: candidates are ranked by the Euclidean lower bound, then by
+the exact Reeds-Shepp length (OMPL, microseconds), then by the exact cost of the built word (this project's
+words, cusps included); only the first one that is still the cheapest is swept, and the search stops at the
+first free one. `max_checks` sweeps per node bound the work (then the guide's own piece is taken, if free).
+With n nodes that is at most n * max_checks sweeps and words, and n^2 / 2 OMPL distances.
+
+Each node keeps one best label (cost and arriving direction), so a cusp made at a node is charged to the
+edge that leaves it; that keeps the DP exact for length and approximate for cusps (a label that arrives
+in the other direction at a slightly higher cost is not kept).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from starplanner.collision import CollisionChecker
+from starplanner.path import Path, Primitive
+from starplanner.scene import Pose
+from starplanner.star.steer import Steer, cusps_between, first_direction, last_direction
+
+
+@dataclass(frozen=True)
+class GuideNode:
+    s: float  # arc length along the guide
+    pose: Pose
+
+
+@dataclass
+class ShortcutStats:
+    nodes: int = 0
+    distances: int = 0  # exact OMPL lengths computed
+    words: int = 0  # exact words built
+    sweeps: int = 0  # collision sweeps run
+    out_of_budget: bool = False
+
+
+@dataclass(frozen=True)
+class ShortcutOptions:
+    step: float  # spacing of the guide's nodes (metres)
+    cusp_cost: float  # metres per cusp
+    max_checks: int = 3  # words built (and at most as many sweeps) per node
+    max_nodes: int = 60  # the spacing grows on long guides so that there are at most this many nodes
+    deadline: float | None = None  # perf_counter time after which only guide pieces are taken
+
+
+def sample_guide(guide: Path, step: float, max_nodes: int) -> list[GuideNode]:
+    """Poses along the guide every `step` (coarser on long guides) and at every primitive's ends."""
+    total = guide.length
+    step = max(step, total / max(1, max_nodes - 1))
+    out: list[GuideNode] = []
+    s0 = 0.0
+    for p in guide.primitives:
+        n = max(1, math.ceil(p.length / step - 1e-9))
+        ts = np.linspace(0.0, p.length, n + 1)
+        poses = p.pose_at(ts)
+        for t, (x, y, th) in zip(ts, poses, strict=True):
+            node = GuideNode(s0 + float(t), Pose(float(x), float(y), float(th)))
+            if out and abs(out[-1].s - node.s) < 1e-12 and out[-1].pose.distance(node.pose) < 1e-12 \
+                    and out[-1].pose.heading_error(node.pose) < 1e-12:
+                continue
+            out.append(node)
+        s0 += p.length
+    return out
+
+
+def sub_path(guide: Path, s_lo: float, s_hi: float) -> list[Primitive]:
+    """The guide's primitives between arc lengths s_lo and s_hi, cut exactly."""
+    out, s0 = [], 0.0
+    for p in guide.primitives:
+        a, b = max(s_lo - s0, 0.0), min(s_hi - s0, p.length)
+        if b > a + 1e-12:
+            x, y, th = p.pose_at(a)
+            out.append(Primitive(Pose(float(x), float(y), float(th)), float(b - a), p.curvature, p.direction))
+        s0 += p.length
+        if s0 >= s_hi:
+            break
+    return out
+
+
+def _cost(prims: list[Primitive], arriving: int, cusp_cost: float) -> float:
+    length = sum(p.length for p in prims)
+    d0 = first_direction(prims)
+    cusps = cusps_between(prims) + (1 if arriving and d0 and d0 != arriving else 0)
+    return length + cusp_cost * cusps
+
+
+def guide_pieces(guide: Path, nodes: list[GuideNode]) -> list[list[Primitive]]:
+    """The guide's primitives between consecutive nodes (piece k runs from node k to node k + 1), cut exactly
+    in one pass along the guide."""
+    out: list[list[Primitive]] = [[] for _ in range(max(0, len(nodes) - 1))]
+    cuts = [nd.s for nd in nodes]
+    k, s0 = 0, 0.0
+    for p in guide.primitives:
+        while k < len(out) and cuts[k] < s0 + p.length - 1e-12:
+            a, b = max(cuts[k] - s0, 0.0), min(cuts[k + 1] - s0, p.length)
+            if b > a + 1e-12:
+                x, y, th = p.pose_at(a)
+                out[k].append(Primitive(Pose(float(x), float(y), float(th)), float(b - a), p.curvature,
+                                        p.direction))
+            if cuts[k + 1] <= s0 + p.length + 1e-12:
+                k += 1
+            else:
+                break
+        s0 += p.length
+    return out
+
+
+def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, steer: Steer,
+             opts: ShortcutOptions, guide_free: bool) -> tuple[Path | None, ShortcutStats]:
+    """The cheapest chain of free guide pieces and exact connections from start to goal (see the module).
+
+    `guide_free`: the guide is known to pass the shared sweep (its pieces need no check). The guide must run
+    from `start` to `goal` (its first and last nodes are replaced by them exactly). None when no chain is free.
+    """
+    stats = ShortcutStats()
+    nodes = sample_guide(guide, opts.step, opts.max_nodes)
+    if len(nodes) < 2:
+        nodes = [GuideNode(0.0, start), GuideNode(guide.length, goal)]
+    nodes[0] = GuideNode(nodes[0].s, start)
+    nodes[-1] = GuideNode(nodes[-1].s, goal)
+    pieces = guide_pieces(guide, nodes)
+    k_max = (1.0 + 1e-9) / steer.radius  # a guide planned for a smaller radius gives no pieces we may drive
+    usable = [all(abs(p.curvature) <= k_max for p in piece) for piece in pieces]
+    n = len(nodes)
+    stats.nodes = n
+    xy = np.array([[nd.pose.x, nd.pose.y] for nd in nodes])
+    cost = np.full(n, np.inf)
+    arrive = [0] * n
+    back: list[tuple[int, list[Primitive]] | None] = [None] * n
+    cost[0] = 0.0
+    sample_step = 0.5 * min(checker.vehicle.length, checker.vehicle.width)
+    gain = 1e-4 * checker.vehicle.turning_radius  # smaller gains are not worth a word and a sweep
+    chords = _ChordTest(checker)
+    for j in range(1, n):
+        over = opts.deadline is not None and time.perf_counter() > opts.deadline
+        stats.out_of_budget |= over
+        # the guide's own piece from j - 1 (a zero-length link where the guide has the same pose twice)
+        via_guide = math.inf
+        piece = pieces[j - 1]
+        if math.isfinite(cost[j - 1]) and usable[j - 1]:
+            via_guide = cost[j - 1] + _cost(piece, arrive[j - 1], opts.cusp_cost)
+        bound = via_guide
+        taken = False
+        if not over:
+            ranked = _ranked_connections(j, nodes, xy, cost, steer, bound, opts.max_checks, stats, gain, chords)
+            words = []
+            for _exact, i in ranked:
+                stats.words += 1
+                w = list(steer.path(nodes[i].pose, nodes[j].pose).primitives)
+                c = cost[i] + _cost(w, arrive[i], opts.cusp_cost)
+                if c < bound - gain:
+                    words.append((c, i, w))
+            words.sort(key=lambda t: (t[0], t[1]))
+            for c, i, w in _prefiltered(words, checker, sample_step):
+                if _free(checker, w, stats):
+                    _take(j, i, w, c, cost, arrive, back)
+                    taken = True
+                    break
+        if not taken and math.isfinite(via_guide) and (not piece or guide_free or _free(checker, piece, stats)):
+            _take(j, j - 1, piece, via_guide, cost, arrive, back)
+    if not math.isfinite(cost[-1]):
+        return None, stats
+    chain: list[list[Primitive]] = []
+    j = n - 1
+    while j > 0:
+        i, prims = back[j]
+        chain.append(prims)
+        j = i
+    prims = [p for piece in reversed(chain) for p in piece if p.length > 0]
+    return Path(prims or [Primitive(start, 0.0)]), stats
+
+
+def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, stats: ShortcutStats,
+                        gain: float, chords: _ChordTest):
+    """The m predecessors i < j with the lowest cost[i] + exact length below `bound`: in order of the
+    Euclidean lower bound, stopping once that bound passes the m-th best exact value. A connection must beat
+    `bound` by at least `gain` (a guide that is already shortest there is not rebuilt)."""
+    ok = np.flatnonzero(np.isfinite(cost[:j]))
+    if len(ok) > 1:
+        ok = ok[chords.clear(xy[ok], xy[j])]
+    if len(ok) == 0:
+        return []
+    lb = cost[ok] + np.hypot(*(xy[ok] - xy[j]).T)
+    order = np.argsort(lb, kind="stable")
+    best: list[tuple[float, int]] = []
+    for o in order.tolist():
+        b = float(lb[o])
+        limit = min(bound, best[-1][0]) if len(best) >= m else bound - gain
+        if b >= limit:
+            break
+        i = int(ok[o])
+        stats.distances += 1
+        e = float(cost[i]) + steer.length(nodes[i].pose, nodes[j].pose)
+        if e < limit:
+            best.append((e, i))
+            best.sort()
+            del best[m:]
+    return best
+
+
+class _ChordTest:
+    """A ranking heuristic, never a verdict: a connection whose chord (tracking point, start to end) passes
+    within the body's inner radius of an obstacle or the bounds almost always collides, so it is not even
+    built. The node's immediate predecessor is always kept (the guide's own piece never depends on this)."""
+
+    def __init__(self, checker: CollisionChecker):
+        v = checker.vehicle
+        self.r = 0.5 * min(v.length, v.width)
+        self.bounds = checker.scene.bounds
+        obs = list(checker.scene.obstacles)
+        self.union = shapely.union_all(obs) if obs else None
+        if self.union is not None:
+            shapely.prepare(self.union)
+
+    def clear(self, starts: np.ndarray, end: np.ndarray) -> np.ndarray:
+        keep = np.ones(len(starts), bool)
+        if self.union is None:
+            return keep
+        segs = shapely.linestrings(np.stack([starts, np.broadcast_to(end, starts.shape)], axis=1))
+        keep = shapely.distance(segs, self.union) >= self.r
+        keep[-1] = True
+        return keep
+
+
+def _prefiltered(words, checker: CollisionChecker, step: float):
+    """The candidates whose sampled poses are all valid (one vectorised call for all of them), in order.
+    A necessary condition only: each survivor is still swept before it is taken."""
+    if not words:
+        return []
+    samples = [Path(w).sample(step)[:, :3] if w else np.zeros((0, 3)) for _, _, w in words]
+    sizes = [len(s) for s in samples]
+    if sum(sizes) == 0:
+        return words
+    valid = checker.poses_valid(np.vstack([s for s in samples if len(s)]))
+    out, k = [], 0
+    for wd, size in zip(words, sizes, strict=True):
+        if valid[k:k + size].all():
+            out.append(wd)
+        k += size
+    return out
+
+
+def _free(checker: CollisionChecker, prims: list[Primitive], stats: ShortcutStats) -> bool:
+    stats.sweeps += 1
+    return checker.first_collision(Path(prims)) is None
+
+
+def _take(j, i, prims, key, cost, arrive, back) -> None:
+    cost[j] = key
+    back[j] = (i, prims)
+    d = last_direction(prims)
+    arrive[j] = d if d else arrive[i]
