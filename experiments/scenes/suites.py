@@ -159,10 +159,35 @@ def reverse(n: int) -> list[Scene]:
     return out[:n]
 
 
+def tight(n: int) -> list[Scene]:
+    """Scenes a new user tried on `star` (issue 16), built to the issue's description (it prints no
+    coordinates): a perpendicular bay 0.84 m wide for the 1.0 x 0.6 m body (R = 1) entered from the lane, a
+    parallel slot 2.2 m long along a curb, two open scenes whose obstacle-free Reeds-Shepp path is free, and
+    `dense-0` of the study."""
+    out = []
+    bay = _bay(0.84, 1.5)  # lane y 0..6, bay x 9.58..10.42, y 6..7.5
+    out.append(Scene("bay-0.84", (0, 0, 20, 8.5), bay, SMALL, Pose(7.5, 3.0, 0.0), Pose(10.0, 6.9, math.pi / 2),
+                     note="perpendicular bay 0.84 m wide, 1.5 m deep, for a 0.6 m wide body; nose in"))
+    out.append(Scene("bay-0.84-out", (0, 0, 20, 8.5), bay, SMALL, Pose(7.5, 3.0, 0.0),
+                     Pose(10.0, 6.9, -math.pi / 2),
+                     note="the same bay, the goal facing the lane: the body must reverse in"))
+    curb = shapely.box(0, 0, 20, 0.3)
+    parked = (shapely.box(6.0, 0.35, 8.0, 1.0), shapely.box(10.2, 0.35, 12.2, 1.0))  # a 2.2 m slot between them
+    out.append(Scene("parallel-2.2", (0, 0, 20, 6), (curb, *parked), SMALL, Pose(2.0, 2.5, 0.0),
+                     Pose(9.1, 0.7, 0.0), note="parallel slot 2.2 m long, 0.7 m deep, for a 1.0 x 0.6 m body"))
+    rocks = (shapely.box(5, 7, 7, 9), shapely.box(14, 7.5, 16, 9.5), shapely.box(9, 0, 11, 0.8))
+    out.append(Scene("open-0", (0, 0, 20, 10), rocks, SMALL, Pose(2, 2, 0), Pose(17, 4, 0.5),
+                     note="obstacles off the way: the obstacle-free Reeds-Shepp path is free"))
+    out.append(Scene("open-1", (0, 0, 20, 10), rocks, SMALL, Pose(3, 4, math.pi / 2), Pose(12, 4, -math.pi / 2),
+                     note="obstacles off the way: the obstacle-free Reeds-Shepp path is free"))
+    out.extend(random_dense(1))
+    return out[:n]
+
+
 SUITES: dict[str, Callable[[int], list[Scene]]] = {
     "paper": paper, "random-sparse": random_sparse, "random-medium": random_medium, "random-dense": random_dense,
     "nonconvex": nonconvex, "narrow": narrow, "parking": parking, "bugtrap": bugtrap, "warehouse": warehouse,
-    "reverse": reverse,
+    "reverse": reverse, "tight": tight,
 }
 
 

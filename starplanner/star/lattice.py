@@ -7,7 +7,7 @@ continuous poses (the idea of Dolgov et al.'s Hybrid A*, written here in small s
 1. `grid_distances`: a 2-D Dijkstra from the goal over grid cells that keep the body's inner radius from
    obstacles, an admissible-in-practice estimate of the distance around them;
 2. `_motions`: arcs at the turning radius R left and right and a straight piece, `step` long, forward and
-   (for a vehicle that can reverse) reverse;
+   (for a vehicle that can reverse) reverse, each also at a half and a quarter of that length;
 3. `_expand`: every motion's samples checked at once with the footprint grown by the largest displacement
    between samples (so nothing between them is missed);
 4. `_analytic`: every few expansions the exact Reeds-Shepp (Dubins) path to the goal, kept when the shared
@@ -86,12 +86,15 @@ def grid_distances(scene: Scene, res: float, clearance: float) -> Grid:
 
 
 def _motions(R: float, step: float, can_reverse: bool, n_samples: int):
-    """Step 2: (direction, curvature, samples in the frame of the pose they leave)."""
+    """Step 2: (direction, curvature, length, samples in the frame of the pose they leave). Each motion comes
+    in three lengths, step, step / 2 and step / 4; the shorter ones count only where the longer collide (in a
+    bay the full step often cannot be driven at all)."""
     out = []
     for d in ((1, -1) if can_reverse else (1,)):
         for k in (1.0 / R, 0.0, -1.0 / R):
-            prim = Primitive(Pose(0.0, 0.0, 0.0), step, k, d)
-            out.append((d, k, prim.pose_at(np.linspace(0.0, step, n_samples))))
+            for length in (step, 0.5 * step, 0.25 * step):
+                prim = Primitive(Pose(0.0, 0.0, 0.0), length, k, d)
+                out.append((d, k, length, prim.pose_at(np.linspace(0.0, length, n_samples))))
     return out
 
 
@@ -143,35 +146,36 @@ def lattice_search(scene: Scene, checker: CollisionChecker, steer: Steer, opts: 
             if tail is not None:
                 prims = _chain(nodes, idx) + list(tail.primitives)
                 return Path([p for p in prims if p.length > 0] or prims[:1]), stats
-        for child in _expand(pose, motions, step, checker, grow):
-            d, kappa, end = child
-            ng = g + step + (opts.cusp_cost if d0 and d != d0 else 0.0)
+        for d, kappa, length, end in _expand(pose, motions, checker, grow):
+            ng = g + length + (opts.cusp_cost if d0 and d != d0 else 0.0)
             ck = key(end.x, end.y, end.theta)
             if ck in closed or ng >= best.get(ck, math.inf):
                 continue
             best[ck] = ng
-            nodes.append((end, ng, idx, Primitive(pose, step, kappa, d), d))
+            nodes.append((end, ng, idx, Primitive(pose, length, kappa, d), d))
             heapq.heappush(heap, (ng + h(end), len(nodes) - 1))
     stats["reason"] = "lattice search: the reachable lattice was exhausted"
     return None, stats
 
 
-def _expand(pose: Pose, motions, step: float, checker: CollisionChecker, grow: float):
-    """Step 3: the motions whose grown samples are all free, with their end poses."""
+def _expand(pose: Pose, motions, checker: CollisionChecker, grow: float):
+    """Step 3: for each motion the longest of its lengths whose grown samples are all free, with its end."""
     c, s = math.cos(pose.theta), math.sin(pose.theta)
     world = []
-    for _, _, smp in motions:
+    for *_, smp in motions:
         world.append(np.column_stack([pose.x + c * smp[:, 0] - s * smp[:, 1], pose.y + s * smp[:, 0] + c * smp[:, 1],
                                       pose.theta + smp[:, 2]]))
     m = len(world[0])
     if checker.poses_valid(np.array([[pose.x, pose.y, pose.theta]]), grow)[0]:
         ok = checker.poses_valid(np.vstack(world), grow).reshape(len(motions), m).all(axis=1)
     else:  # a node closer than the margin to an obstacle (a start in a bay): exact sweeps
-        ok = [checker.first_collision(Path([Primitive(pose, step, k, d)])) is None for d, k, _ in motions]
-    for (d, k, _), w, free in zip(motions, world, ok, strict=True):
-        if free:
+        ok = [checker.first_collision(Path([Primitive(pose, length, k, d)])) is None for d, k, length, _ in motions]
+    done = set()
+    for (d, k, length, _), w, free in zip(motions, world, ok, strict=True):
+        if free and (d, k) not in done:
+            done.add((d, k))
             x, y, th = w[-1]
-            yield d, k, Pose(float(x), float(y), float(th))
+            yield d, k, length, Pose(float(x), float(y), float(th))
 
 
 def _analytic(pose: Pose, goal: Pose, steer: Steer, checker: CollisionChecker) -> Path | None:
