@@ -1,0 +1,146 @@
+"""`star-plus`: direct connection, shortening, footprint-exact phases, cusps, determinism, validation."""
+
+import json
+import math
+
+import pytest
+import shapely
+from conftest import empty_scene
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from experiments.scenes.generators import random_scene
+from experiments.scenes.suites import narrow, tight
+from starplanner import dubins, get_planner, reeds_shepp
+from starplanner.collision import CollisionChecker
+from starplanner.path import Path, arc, line
+from starplanner.scene import Pose, Scene, SceneError, Vehicle
+from starplanner.star.shortcut import ShortcutOptions, shortcut
+from starplanner.star.steer import Steer
+
+
+def _bytes(result) -> str:
+    return json.dumps(result.path.to_dict() if result.path else None)
+
+
+def test_empty_scene_gives_exactly_the_reeds_shepp_shortest_path():
+    s = empty_scene(start=(2, 2, 0.3), goal=(9, 5, 2.0))
+    r = get_planner("star-plus").plan(s)
+    assert r.solved and r.stats["source"] == "direct"
+    rs = reeds_shepp.shortest_path(s.start, s.goal, 1.0)
+    assert r.path.primitives == rs.primitives
+
+
+def test_a_vehicle_that_cannot_reverse_gets_the_dubins_path():
+    v = Vehicle(1.0, 0.6, 1.0, can_reverse=False)
+    s = Scene("dubins", (0, 0, 20, 20), (), v, Pose(3, 3, 0), Pose(9, 4, math.pi))
+    r = get_planner("star-plus").plan(s)
+    assert r.solved and r.path.cusps == 0
+    assert r.path.length == pytest.approx(dubins.distance(s.start, s.goal, 1.0), abs=1e-9)
+
+
+def test_straight_corridor_no_longer_than_star():
+    # a corridor 2.4 m wide with a wall across the direct line: both must go round, star-plus never longer
+    walls = (shapely.box(0, 0, 30, 1), shapely.box(0, 3.4, 30, 4.4), shapely.box(14, 1, 15, 2.4))
+    s = Scene("corridor", (0, 0, 30, 4.4), walls, Vehicle(1.0, 0.6, 1.0), Pose(2, 2.2, 0), Pose(28, 2.2, 0))
+    star = get_planner("star").plan(s)
+    plus = get_planner("star-plus").plan(s)
+    assert plus.solved
+    if star.solved:
+        assert plus.path.length <= star.path.length + 1e-9
+
+
+def test_narrow_gaps_star_cannot_enter_are_solved():
+    # every gap of the narrow suite leaves at least 5 cm each side of the 0.6 m body; star solves 2 of 6
+    for s in narrow(6):
+        r = get_planner("star-plus").plan(s)
+        assert r.solved, (s.name, r.reason)
+
+
+@pytest.mark.parametrize("name,max_cusps", [("bay-0.84", 1), ("parallel-2.2", 2)])
+def test_bay_and_parallel_slot_solved_with_few_cusps(name, max_cusps):
+    s = next(sc for sc in tight(10) if sc.name == name)
+    r = get_planner("star-plus").plan(s)
+    assert r.solved, r.reason
+    assert r.path.cusps <= max_cusps
+    # no shorter than the obstacle-free Reeds-Shepp distance, the lower bound
+    assert r.path.length >= reeds_shepp.distance(s.start, s.goal, s.vehicle.turning_radius) - 1e-9
+
+
+def test_parallel_slot_star_refuses_is_solved():
+    s = next(sc for sc in tight(10) if sc.name == "parallel-2.2")
+    assert not get_planner("star").plan(s).solved  # the goal lies inside an offset polygon
+    assert get_planner("star-plus").plan(s).solved
+
+
+def test_deterministic_byte_for_byte():
+    s = random_scene(7, n_obstacles=10)
+    a = get_planner("star-plus").plan(s, seed=1)
+    b = get_planner("star-plus").plan(s, seed=2)
+    assert a.status == b.status and _bytes(a) == _bytes(b)
+
+
+def test_cusp_cost_trades_length_for_cusps():
+    s = next(sc for sc in tight(10) if sc.name == "bay-0.84-out")
+    cheap = get_planner("star-plus", cusp_cost=0.0).plan(s)
+    dear = get_planner("star-plus", cusp_cost=10.0).plan(s)
+    assert cheap.solved and dear.solved
+    assert dear.path.cusps <= cheap.path.cusps
+
+
+def test_shortcut_replaces_a_detour_by_the_exact_connection():
+    # a guide that wiggles in an empty room: the DAG's edge from start to goal is the Reeds-Shepp path
+    s = empty_scene(start=(2, 5, 0), goal=(12, 5, 0))
+    R = 1.0
+    p0 = Pose(2, 5, 0)
+    a1 = arc(p0, R * math.pi / 4, 1 / R)
+    a2 = arc(a1.end, R * math.pi / 4, -1 / R)
+    a3 = arc(a2.end, R * math.pi / 4, -1 / R)
+    a4 = arc(a3.end, R * math.pi / 4, 1 / R)
+    end = a4.end
+    guide = Path([a1, a2, a3, a4, line(end, 12 - end.x)])
+    assert guide.end.distance(s.goal) < 1e-9
+    path, stats = shortcut(guide, s.start, s.goal, CollisionChecker.of(s), Steer(R),
+                           ShortcutOptions(step=0.5, cusp_cost=1.0), guide_free=True)
+    assert path.length == pytest.approx(10.0, abs=1e-9) and path.cusps == 0
+    assert stats.sweeps >= 1
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(-10, 10), st.floats(-10, 10), st.floats(-math.pi, math.pi), st.floats(-math.pi, math.pi),
+       st.booleans())
+def test_steer_words_match_the_modules_shortest(x, y, th0, th1, rev):
+    a, b = Pose(0.0, 0.0, th0), Pose(x, y, th1)
+    p = Steer(1.3, rev).path(a, b)
+    ref = reeds_shepp.shortest_path(a, b, 1.3) if rev else dubins.shortest_word(a, b, 1.3).to_path(a, 1.3)
+    assert p.length == pytest.approx(ref.length, abs=1e-9)
+    assert p.end.distance(b) < 1e-6
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 10_000), st.integers(3, 10))
+def test_never_invalid_on_random_scenes(seed, n):
+    try:
+        s = random_scene(seed, n_obstacles=n)
+    except SceneError:
+        return
+    r = get_planner("star-plus").plan(s)
+    assert not r.stats.get("validator_rejected"), r.reason
+    assert r.status in ("solved", "failed", "timeout")
+
+
+@pytest.mark.parametrize("kw,name", [({"cusp_cost": -1}, "cusp_cost"), ({"step": 0}, "step"),
+                                     ({"max_checks": 0}, "max_checks"), ({"k_paths": 1.5}, "k_paths"),
+                                     ({"margin": float("nan")}, "margin"), ({"phase_budget": 0}, "phase_budget"),
+                                     ({"lattice": "yes"}, "lattice"), ({"lattice_expansions": 0}, "lattice_expansions"),
+                                     ({"cusp_cost": True}, "cusp_cost")])
+def test_bad_parameters_name_themselves(kw, name):
+    with pytest.raises(ValueError, match=name):
+        get_planner("star-plus", **kw)
+
+
+def test_time_limit_is_honoured():
+    s = next(sc for sc in tight(10) if sc.name == "parallel-2.2")
+    r = get_planner("star-plus").plan(s, time_limit=1e-4)
+    assert r.status in ("timeout", "solved")  # the direct check may finish first; never a late search
+    assert get_planner("star-plus").deterministic and get_planner("star-plus").default_time_limit == 10.0
