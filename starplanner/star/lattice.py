@@ -14,7 +14,9 @@ continuous poses (the idea of Dolgov et al.'s Hybrid A*, written here in small s
    sweep finds it free, so the goal is reached exactly.
 
 Cost is length plus `cusp_cost` per change of direction: the same ranking as the rest of `star-plus`, no
-penalty for reversing as such. Bounded by `max_expansions` and a deadline; the path it returns is then
+penalty for reversing as such. The heuristic is weighted (`heuristic_weight`, default 2: weighted A*, whose
+paths cost at most twice the lattice optimum) because the path is only a guide: finding one fast matters more
+than its length, which the shortening recovers. Bounded by `max_expansions` and a deadline; the path it returns is then
 shortened by `shortcut` and judged, like every other, by the shared sweep and the validator.
 """
 
@@ -40,7 +42,8 @@ class LatticeOptions:
     max_expansions: int = 20_000
     deadline: float | None = None
     heading_bins: int = 72
-    analytic_every: int = 4
+    analytic_every: int = 8
+    heuristic_weight: float = 2.0  # weighted A*: a guide found fast; `shortcut` then takes the detours out
 
 
 @dataclass(frozen=True)
@@ -119,7 +122,7 @@ def lattice_search(scene: Scene, checker: CollisionChecker, steer: Steer, opts: 
 
     def h(pose: Pose) -> float:
         g2 = grid.at(pose.x, pose.y)
-        return max(steer.length(pose, goal), g2 if math.isfinite(g2) else 0.0)
+        return opts.heuristic_weight * max(steer.length(pose, goal), g2 if math.isfinite(g2) else 0.0)
 
     # nodes: (pose, cost, parent, primitive, direction)
     nodes: list[tuple[Pose, float, int, Primitive | None, int]] = [(s, 0.0, -1, None, 0)]
