@@ -27,7 +27,8 @@ class ConfigError(Exception):
 
 
 STUDIES = {"compare": "Comparative study: every planner on the scene suites (tables, plots, Planner Arena db)",
-           "perf": "Performance: shortest-path stage vs peers, star stages, time to equal quality, checker"}
+           "perf": "Performance: shortest-path stage vs peers, star stages, time to equal quality, checker",
+           "plus": "Beyond the paper: star-plus against star, star-reverse and Hybrid A* (figure, table per suite)"}
 
 
 def available() -> dict[str, Path]:
@@ -146,8 +147,34 @@ def perf_main(argv: list[str]) -> int:
     return 0
 
 
+def plus_main(argv: list[str]) -> int:
+    p = argparse.ArgumentParser(prog="python -m experiments.run plus", description=STUDIES["plus"])
+    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default paper_figures/)")
+    p.add_argument("--random", type=int, default=0, metavar="N",
+                   help="instead: the off-line check of star-plus on N random scenes (validity, determinism)")
+    try:
+        args = p.parse_args(argv)
+    except SystemExit as exc:
+        return 2 if exc.code else 0
+    if args.random < 0:
+        print("error: --random must be >= 0", file=sys.stderr)
+        return 2
+    from experiments.plus_study import random_check, run_plus
+
+    t0 = time.perf_counter()
+    rep = random_check(args.random, args.out) if args.random else run_plus(args.out)
+    for k, v in rep.numbers.items():
+        print(f"    {k}: {v}")
+    for f in rep.files:
+        print(f"    wrote {f}")
+    print(f"plus: {time.perf_counter() - t0:.0f} s")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] == "plus":
+        return plus_main(argv[1:])
     if argv and argv[0] == "compare":
         return compare_main(argv[1:])
     if argv and argv[0] == "perf":

@@ -4,6 +4,7 @@ planners:
   - {name: star}
   - {name: star-paper}
   - {name: star-reverse}   # beyond the paper: legs of PS driven in reverse
+  - {name: star-plus}      # beyond the paper: exact shortening, footprint-exact offsets, lattice (issue 16)
   - {name: hybrid-astar}
   - {name: laumond}
   - {name: reeds-shepp}
@@ -13,9 +14,9 @@ planners:
   - {name: ompl-rrtconnect-rs}
   - {name: ompl-rrtstar-dubins}
 suites: [paper, random-sparse, random-medium, random-dense, nonconvex, narrow, parking, bugtrap, warehouse,
-         bench-mr, reverse]
+         bench-mr, reverse, tight]
 scenes_per_suite: {paper: 2, random-sparse: 3, random-medium: 3, random-dense: 3, nonconvex: 3, narrow: 6,
-                   parking: 4, bugtrap: 2, warehouse: 4, bench-mr: 4, reverse: 12}   # bench-mr: q0 of each of its 4 maps
+                   parking: 4, bugtrap: 2, warehouse: 4, bench-mr: 4, reverse: 12, tight: 6}   # bench-mr: q0 of each of its 4 maps
 seeds: [0, 1, 2]
 budgets: [2.0]
 suite_budgets:   # Bench-MR's own time limits on its worlds (15 s Reeds-Shepp, 45 s Dubins planners)
