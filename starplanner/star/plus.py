@@ -40,9 +40,29 @@ from starplanner.path import Path
 from starplanner.planner import Planner, PlanResult, failed, register, solved
 from starplanner.scene import Scene, Vehicle
 from starplanner.star.lattice import LatticeOptions, lattice_search
+from starplanner.star.offset import offset_environment
 from starplanner.star.planner import plan_pipeline
 from starplanner.star.shortcut import ShortcutOptions, shortcut
+from starplanner.star.shortest import lazy_visibility_astar
 from starplanner.star.steer import Steer
+from starplanner.star.visibility import Corners, SegmentTester, free_corners
+
+
+def route_length(scene: Scene, mitre_limit: float = 2.0) -> float:
+    """Stages 1-3 only: the length of the shortest straight-line path PA among the scene's offset polygons
+    (inf when there is none, or the start or goal lies inside one). A path that follows the route those
+    offsets leave can be no shorter than this, so a guide level whose PA is already longer than the best path
+    found is not worth its pipeline and shortening."""
+    env = offset_environment(scene, mitre_limit)
+    if env.free.is_empty:
+        return math.inf
+    c = free_corners(env.free)
+    keep = c.bendable
+    corners = Corners(c.xy[keep], c.prev[keep], c.next[keep], c.bendable[keep])
+    tester = SegmentTester(env.free, env.workspace) if not env.workspace.is_empty else None
+    s, g = scene.start, scene.goal
+    sp, _, _ = lazy_visibility_astar(env.free, corners, (s.x, s.y), (g.x, g.y), tester=tester)
+    return sp.length if sp.found else math.inf
 
 
 @dataclass(frozen=True)
@@ -94,7 +114,7 @@ class StarPlusPlanner(Planner):
 
     def __init__(self, cusp_cost: float = 1.0, step: float = 1.0, max_checks: int = 3, k_paths: int = 3,
                  margin: float = 0.05, phase_budget: float = 0.3, lattice: bool = True,
-                 lattice_expansions: int = 20_000):
+                 lattice_expansions: int = 20_000, refine: bool = True):
         self.cusp_cost = _number("cusp_cost", cusp_cost, 0.0, strict=False)
         self.step = _number("step", step, 0.0)
         self.max_checks = _integer("max_checks", max_checks, 1)
@@ -105,6 +125,9 @@ class StarPlusPlanner(Planner):
             raise ValueError(f"lattice must be true or false, got {lattice!r}")
         self.lattice = lattice
         self.lattice_expansions = _integer("lattice_expansions", lattice_expansions, 1)
+        if not isinstance(refine, bool):
+            raise ValueError(f"refine must be true or false, got {refine!r}")
+        self.refine = refine
 
     # -- phases -------------------------------------------------------------------------------------------
 
@@ -156,6 +179,11 @@ class StarPlusPlanner(Planner):
             if n == 2 and cands:
                 break  # the smallest offsets only where nothing else gave a path
             t_phase = time.perf_counter()
+            if n == 1 and cands:
+                best_cost = min(c.cost for c in cands)
+                if route_length(self._guide_scene(scene, level)) >= best_cost - 1e-9 * R:
+                    stats["phases"].append(f"{level.label} (skipped: its PA is no shorter)")
+                    continue
             deadline = min(t_end, t_phase + self.phase_budget)
             guide, art, why = plan_pipeline(self._guide_scene(scene, level), reverse=v.can_reverse and n == 0,
                                             k_paths=self.k_paths, centring=False, mitre_limit=2.0,
@@ -202,6 +230,16 @@ class StarPlusPlanner(Planner):
                 return PlanResult("timeout", reason="time limit reached: " + reason, stats=stats, artefacts=artefacts)
             return failed(reason, stats=stats, artefacts=artefacts)
         best = min(cands, key=lambda c: (round(c.cost, 9), c.source))
+        if self.refine and best.source != "direct" and time.perf_counter() < t_end:
+            # 6. one more pass over the winner, with nodes twice as dense: its pieces are known free
+            o = ShortcutOptions(0.5 * opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
+                                min(t_end, time.perf_counter() + self.phase_budget))
+            again, st = shortcut(best.path, scene.start, scene.goal, checker, steer, o, guide_free=True)
+            stats["shortcut_refine"] = vars(st)
+            if again is not None:
+                c = Candidate(again.length + cusp_m * again.cusps, best.source, again)
+                if c.cost < best.cost - 1e-9 * R:
+                    best = c
         stats["source"] = best.source
         artefacts["star-plus"] = {"source": best.source, "candidates": [(c.source, c.cost) for c in cands]}
         return solved(best.path, stats=stats, artefacts=artefacts)
