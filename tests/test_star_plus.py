@@ -131,9 +131,10 @@ def test_never_invalid_on_random_scenes(seed, n):
 
 @pytest.mark.parametrize("kw,name", [({"cusp_cost": -1}, "cusp_cost"), ({"step": 0}, "step"),
                                      ({"max_checks": 0}, "max_checks"), ({"k_paths": 1.5}, "k_paths"),
-                                     ({"margin": float("nan")}, "margin"), ({"phase_budget": 0}, "phase_budget"),
+                                     ({"margin": float("nan")}, "margin"), ({"refine_step": 0}, "refine_step"),
                                      ({"lattice": "yes"}, "lattice"), ({"lattice_expansions": 0}, "lattice_expansions"),
-                                     ({"cusp_cost": True}, "cusp_cost")])
+                                     ({"cusp_cost": True}, "cusp_cost"), ({"route_gain": -1}, "route_gain"),
+                                     ({"refine": 1}, "refine"), ({"reverse_legs": None}, "reverse_legs")])
 def test_bad_parameters_name_themselves(kw, name):
     with pytest.raises(ValueError, match=name):
         get_planner("star-plus", **kw)

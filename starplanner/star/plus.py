@@ -9,23 +9,34 @@ with exact local connections, the shared footprint sweep judging every piece. In
    Its offsets treat the car as a disc of radius d (eq. 1) and add R (1 - sin alpha) for the fillets (eq. 5),
    so they close gaps narrower than 2z that the rectangle fits through and swallow goals closer than z to an
    obstacle. The pipeline is therefore also run, as a guide only, for a disc of half the body's width plus
-   `margin` (same R), and, where still nothing is found, with R / 8 too (offsets of about the half width).
-   Those guides are planned for a body that is not ours, so nothing of them is trusted: they only supply poses.
-3. **Shortening** (`shortcut`): the guide's poses (every `step` * R and every primitive's ends) are the nodes of
-   a DAG whose edges are the guide's own pieces and exact Reeds-Shepp / Dubins connections, each kept only
-   where the shared sweep finds it free; the cheapest chain from start to goal is the candidate.
+   `margin` (same R), where its PA (stages 1-3 only, `route_length`) is shorter than the paper's by at least
+   `route_gain` * R (a different, shorter route, e.g. through a gap) or the paper's offsets gave nothing; and,
+   where still nothing is found, with R / 8 too (offsets of about the half width). Those guides are planned for
+   a body that is not ours, so nothing of them is trusted unchecked: they supply poses, and their pieces only
+   where the shared sweep passes them and their curvature is at most 1/R.
+3. **Shortening** (`shortcut`): the poses of the guide with the shortest PA (every `step` * R and every
+   primitive's ends) are the nodes of a DAG whose edges are the guide's own pieces and exact Reeds-Shepp /
+   Dubins connections, each kept only where the shared sweep finds it free; the cheapest chain from start to
+   goal is the candidate (the next guide is shortened only where that gives no chain). The winner is then
+   shortened once more (`refine`, nodes every `refine_step` * R along it: they fall elsewhere than the first
+   pass's, so new connections appear).
 4. **Lattice** (`lattice_search`): where no guide gives a free chain, a bounded search over arcs at R and
-   straight pieces with the exact footprint, then shortened the same way.
+   straight pieces with the exact footprint (weighted A*), then shortened the same way.
 5. **Ranking.** Candidates are ranked by length + `cusp_cost` * R per cusp. The default 1.0 (one turning
    radius per cusp) is what a cusp costs a real car in time (stop, change gear, start: a car at walking pace
    covers about R meanwhile); it makes the planner give up a cusp for less than R of extra length, never for
    more, so its paths stay within a few per cent of the shortest on open maps while avoiding gratuitous
-   direction changes of the bare Reeds-Shepp optimum.
+   direction changes of the bare Reeds-Shepp optimum. (The direct path of step 1 is returned as it is: it is
+   the shortest, whatever its cusps.)
 
-Bounds (the tail `star` has): at most `k_paths` (default 3) PA candidates per pipeline run and centring moves
-only on the first run, each pipeline run capped at `phase_budget` seconds (default 0.3), the DAG at `max_checks`
-words and sweeps per node and at most 60 nodes, the lattice at `lattice_expansions` expansions; and the whole call at
-`time_limit` (default `default_time_limit` = 10 s), after which it reports a timeout.
+Bounds (the tail `star` has, from Yen's alternatives and 40 centring replans): every bound is a count, so the
+result does not depend on the machine's speed. At most three pipeline runs, each with at most `k_paths`
+(default 3) PA candidates and no centring moves; at most three DAG passes of at most 60 nodes with at most
+`max_checks` (default 3) words and sweeps per node, so at most 180 sweeps and words and 1,800 OMPL distances a
+pass; the lattice at most `lattice_expansions` (default 20,000) expansions. The only clock is `time_limit`
+(default `default_time_limit` = 10 s) for the whole call: past it no new phase starts and the lattice stops; the
+best path found by then is returned (it has passed the same checks), or a timeout. Only a call that reaches its
+time limit can depend on the machine's speed.
 """
 
 from __future__ import annotations
@@ -73,6 +84,14 @@ class Candidate:
 
 
 @dataclass(frozen=True)
+class Guide:
+    label: str
+    path: Path
+    free: bool  # planned for the real footprint (the paper's offsets): known to pass the sweep
+    pa_length: float
+
+
+@dataclass(frozen=True)
 class GuideLevel:
     """One way of running the pipeline: the disc radius d and turning radius used for its offsets."""
 
@@ -103,8 +122,10 @@ class StarPlusPlanner(Planner):
     Parameters: `cusp_cost` (in turning radii per cusp, >= 0), `step` (node spacing along a guide, in turning
     radii, > 0), `max_checks` (sweeps per DAG node, >= 1), `k_paths` (PA candidates per pipeline run, >= 1),
     `margin` (added to the half width for the smaller offsets, as a fraction of the width, >= 0),
-    `phase_budget` (seconds per pipeline run, > 0), `lattice` (use the lattice search last),
-    `lattice_expansions` (>= 1)."""
+    `lattice` (use the lattice search last), `lattice_expansions` (>= 1), `refine` (a second DAG pass over the
+    winner), `refine_step` (its node spacing in turning radii, > 0), `route_gain` (how much shorter, in turning
+    radii, the half-width PA must be for its guide to be planned, >= 0), `reverse_legs` (the paper's pipeline
+    with star-reverse's reverse legs)."""
 
     name = "star-plus"
     deterministic = True
@@ -113,14 +134,14 @@ class StarPlusPlanner(Planner):
                    "bounded lattice search (beyond the paper)")
 
     def __init__(self, cusp_cost: float = 1.0, step: float = 1.0, max_checks: int = 3, k_paths: int = 3,
-                 margin: float = 0.05, phase_budget: float = 0.3, lattice: bool = True,
-                 lattice_expansions: int = 20_000, refine: bool = True):
+                 margin: float = 0.05, lattice: bool = True,
+                 lattice_expansions: int = 20_000, refine: bool = True,
+                 refine_step: float = 1.0, route_gain: float = 0.5, reverse_legs: bool = True):
         self.cusp_cost = _number("cusp_cost", cusp_cost, 0.0, strict=False)
         self.step = _number("step", step, 0.0)
         self.max_checks = _integer("max_checks", max_checks, 1)
         self.k_paths = _integer("k_paths", k_paths, 1)
         self.margin = _number("margin", margin, 0.0, strict=False)
-        self.phase_budget = _number("phase_budget", phase_budget, 0.0)
         if not isinstance(lattice, bool):
             raise ValueError(f"lattice must be true or false, got {lattice!r}")
         self.lattice = lattice
@@ -128,6 +149,11 @@ class StarPlusPlanner(Planner):
         if not isinstance(refine, bool):
             raise ValueError(f"refine must be true or false, got {refine!r}")
         self.refine = refine
+        self.refine_step = _number("refine_step", refine_step, 0.0)
+        self.route_gain = _number("route_gain", route_gain, 0.0, strict=False)
+        if not isinstance(reverse_legs, bool):
+            raise ValueError(f"reverse_legs must be true or false, got {reverse_legs!r}")
+        self.reverse_legs = reverse_legs
 
     # -- phases -------------------------------------------------------------------------------------------
 
@@ -144,6 +170,54 @@ class StarPlusPlanner(Planner):
         side = math.sqrt(2.0) * level.d  # a square whose circumradius is d: the offsets of a disc of radius d
         fake = Vehicle(side, side, v.turning_radius * level.radius_scale, v.can_reverse)
         return Scene.unchecked(scene.bounds, scene.obstacles, fake, scene.start, scene.goal, scene.name, scene.note)
+
+    def _guides(self, scene, levels, checker, cands, add, t_end, stats, artefacts, reasons) -> list[Guide]:
+        """Run the pipeline for each level (skipping one whose PA is no shorter than a path already found)."""
+        out: list[Guide] = []
+        R = scene.vehicle.turning_radius
+        for level in levels:
+            if time.perf_counter() > t_end:
+                break
+            t_phase = time.perf_counter()
+            g_scene = self._guide_scene(scene, level)
+            if out and route_length(g_scene) >= min(g.pa_length for g in out) - self.route_gain * R:
+                stats["phases"].append(f"{level.label} (skipped: its PA is not shorter by route_gain * R)")
+                continue
+            paper = level.d is None
+            guide, art, why = plan_pipeline(g_scene, reverse=scene.vehicle.can_reverse and paper and self.reverse_legs,
+                                            k_paths=self.k_paths, centring=False, mitre_limit=2.0,
+                                            deadline=t_end)
+            stats["phases"].append(level.label)
+            stats[f"time_pipeline_{level.label}"] = time.perf_counter() - t_phase
+            if paper:
+                artefacts["star"] = art
+            if guide is None:
+                reasons.append(f"{level.label}: {why}")
+                continue
+            if paper:
+                add(guide, "pc-unshortened")  # checked by the pipeline against the real footprint
+            pa = art.pa.length if art.pa is not None and art.pa.found else guide.length
+            out.append(Guide(level.label, guide, paper, pa))
+        return out
+
+    def _shorten(self, scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons) -> None:
+        """Shorten the guide whose PA is the shortest (its route is the most promising); the next only where
+        that one gives no free chain."""
+        for g in sorted(guides, key=lambda g: (g.pa_length, g.label)):
+            if time.perf_counter() > t_end:
+                break
+            if any(c.source != "pc-unshortened" for c in cands):
+                break  # one shortened guide is enough: the one whose route is the shortest
+            t_phase = time.perf_counter()
+            free = g.free or checker.first_collision(g.path) is None
+            o = ShortcutOptions(opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
+                                t_end)
+            short, st = shortcut(g.path, scene.start, scene.goal, checker, steer, o, guide_free=free)
+            stats[f"shortcut_{g.label}"] = vars(st)
+            stats[f"time_shortcut_{g.label}"] = time.perf_counter() - t_phase
+            if short is None:
+                reasons.append(f"{g.label}: no free chain of exact connections along the guide")
+            add(short, g.label)
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
         t_start = time.perf_counter()
@@ -173,38 +247,12 @@ class StarPlusPlanner(Planner):
                 cands.append(Candidate(path.length + cusp_m * path.cusps, source, path))
 
         # 2-3. guides from the pipeline, shortened
-        for n, level in enumerate(self._levels(v)):
-            if time.perf_counter() > t_end:
-                break
-            if n == 2 and cands:
-                break  # the smallest offsets only where nothing else gave a path
-            t_phase = time.perf_counter()
-            if n == 1 and cands:
-                best_cost = min(c.cost for c in cands)
-                if route_length(self._guide_scene(scene, level)) >= best_cost - 1e-9 * R:
-                    stats["phases"].append(f"{level.label} (skipped: its PA is no shorter)")
-                    continue
-            deadline = min(t_end, t_phase + self.phase_budget)
-            guide, art, why = plan_pipeline(self._guide_scene(scene, level), reverse=v.can_reverse and n == 0,
-                                            k_paths=self.k_paths, centring=False, mitre_limit=2.0,
-                                            deadline=deadline)
-            stats["phases"].append(level.label)
-            if n == 0:
-                artefacts["star"] = art
-            if guide is None:
-                reasons.append(f"{level.label}: {why}")
-                continue
-            free = n == 0 or checker.first_collision(guide) is None
-            if n == 0:
-                add(guide, "pc-unshortened")
-            o = ShortcutOptions(opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
-                                min(t_end, time.perf_counter() + self.phase_budget))
-            short, st = shortcut(guide, scene.start, scene.goal, checker, steer, o, guide_free=free)
-            stats[f"shortcut_{level.label}"] = vars(st)
-            stats[f"time_{level.label}"] = time.perf_counter() - t_phase
-            if short is None:
-                reasons.append(f"{level.label}: no free chain of exact connections along the guide")
-            add(short, level.label)
+        levels = self._levels(v)
+        guides = self._guides(scene, levels[:2], checker, cands, add, t_end, stats, artefacts, reasons)
+        self._shorten(scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons)
+        if not cands and time.perf_counter() < t_end:  # the smallest offsets only where nothing else worked
+            guides = self._guides(scene, levels[2:], checker, cands, add, t_end, stats, artefacts, reasons)
+            self._shorten(scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons)
 
         # 4. lattice search
         if not cands and self.lattice and time.perf_counter() < t_end:
@@ -217,7 +265,7 @@ class StarPlusPlanner(Planner):
             else:
                 free = checker.first_collision(guide) is None
                 o = ShortcutOptions(opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
-                                    min(t_end, time.perf_counter() + self.phase_budget))
+                                    t_end)
                 short, st = shortcut(guide, scene.start, scene.goal, checker, steer, o, guide_free=free)
                 stats["shortcut_lattice"] = vars(st)
                 add(short if short is not None else (guide if free else None), "lattice")
@@ -232,8 +280,8 @@ class StarPlusPlanner(Planner):
         best = min(cands, key=lambda c: (round(c.cost, 9), c.source))
         if self.refine and best.source != "direct" and time.perf_counter() < t_end:
             # 6. one more pass over the winner, with nodes twice as dense: its pieces are known free
-            o = ShortcutOptions(0.5 * opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
-                                min(t_end, time.perf_counter() + self.phase_budget))
+            o = ShortcutOptions(self.refine_step * R, opts.cusp_cost, opts.max_checks, opts.max_nodes,
+                                t_end)
             again, st = shortcut(best.path, scene.start, scene.goal, checker, steer, o, guide_free=True)
             stats["shortcut_refine"] = vars(st)
             if again is not None:

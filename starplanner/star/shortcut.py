@@ -54,7 +54,7 @@ class ShortcutOptions:
     cusp_cost: float  # metres per cusp
     max_checks: int = 3  # words built (and at most as many sweeps) per node
     max_nodes: int = 60  # the spacing grows on long guides so that there are at most this many nodes
-    deadline: float | None = None  # perf_counter time after which only guide pieces are taken
+    deadline: float | None = None  # perf_counter time (the call's time limit) after which only guide pieces count
 
 
 def sample_guide(guide: Path, step: float, max_nodes: int) -> list[GuideNode]:
@@ -190,11 +190,14 @@ def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, 
     Euclidean lower bound, stopping once that bound passes the m-th best exact value. A connection must beat
     `bound` by at least `gain` (a guide that is already shortest there is not rebuilt)."""
     ok = np.flatnonzero(np.isfinite(cost[:j]))
+    lb = cost[ok] + np.hypot(*(xy[ok] - xy[j]).T)
+    near = lb < bound - gain  # only these can beat the guide
+    ok, lb = ok[near], lb[near]
     if len(ok) > 1:
-        ok = ok[chords.clear(xy[ok], xy[j])]
+        clear = chords.clear(xy[ok], xy[j], keep_last=bool(ok[-1] == j - 1))
+        ok, lb = ok[clear], lb[clear]
     if len(ok) == 0:
         return []
-    lb = cost[ok] + np.hypot(*(xy[ok] - xy[j]).T)
     order = np.argsort(lb, kind="stable")
     best: list[tuple[float, int]] = []
     for o in order.tolist():
@@ -226,13 +229,13 @@ class _ChordTest:
         if self.union is not None:
             shapely.prepare(self.union)
 
-    def clear(self, starts: np.ndarray, end: np.ndarray) -> np.ndarray:
+    def clear(self, starts: np.ndarray, end: np.ndarray, keep_last: bool) -> np.ndarray:
         keep = np.ones(len(starts), bool)
         if self.union is None:
             return keep
         segs = shapely.linestrings(np.stack([starts, np.broadcast_to(end, starts.shape)], axis=1))
         keep = shapely.distance(segs, self.union) >= self.r
-        keep[-1] = True
+        keep[-1] |= keep_last
         return keep
 
 

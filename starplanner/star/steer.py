@@ -37,6 +37,19 @@ def word_end(start: Pose, types: str, lengths, radius: float) -> tuple[float, fl
     return x, y, th
 
 
+def word_path(start: Pose, word: Word, radius: float) -> Path:
+    """`word.to_path(start, radius)` with each segment's start pose in closed form (`word_end`)."""
+    prims, pose = [], start
+    for kind, v in zip(word.types, word.lengths, strict=True):
+        if abs(v) < 1e-14:
+            continue
+        k = 1.0 / radius if kind == "L" else -1.0 / radius if kind == "R" else 0.0
+        prims.append(Primitive(pose, abs(v) * radius, k, 1 if v > 0 else -1))
+        x, y, th = word_end(pose, kind, (v,), radius)
+        pose = Pose(x, y, wrap_angle(th))
+    return Path(prims or [Primitive(start, 0.0)])
+
+
 def _relative(a: Pose, b: Pose, radius: float) -> tuple[float, float, float]:
     dx, dy = b.x - a.x, b.y - a.y
     c, s = math.cos(a.theta), math.sin(a.theta)
@@ -92,7 +105,7 @@ class Steer:
         w = shortest_word(a, b, self.radius, self.reverse)
         if w is None:  # cannot happen for a correct word set: fall back to the modules' own search
             w = (reeds_shepp if self.reverse else dubins).shortest_word(a, b, self.radius)
-        return w.to_path(a, self.radius)
+        return word_path(a, w, self.radius)
 
 
 def cusps_between(prims) -> int:
