@@ -31,8 +31,8 @@ with exact local connections, the shared footprint sweep judging every piece. In
 
 Bounds (the tail `star` has, from Yen's alternatives and 40 centring replans): every bound is a count, so the
 result does not depend on the machine's speed. At most three pipeline runs, each with at most `k_paths`
-(default 3) PA candidates and no centring moves; at most three DAG passes of at most 60 nodes with at most
-`max_checks` (default 3) words and sweeps per node, so at most 180 sweeps and words and 1,800 OMPL distances a
+(default 3) PA candidates and no centring moves; at most five DAG passes of at most 60 nodes with at most
+`max_checks` (default 2) words and sweeps per node, so at most 120 sweeps and words and 1,800 OMPL distances a
 pass; the lattice at most `lattice_expansions` (default 20,000) expansions. The only clock is `time_limit`
 (default `default_time_limit` = 10 s) for the whole call: past it no new phase starts and the lattice stops; the
 best path found by then is returned (it has passed the same checks), or a timeout. Only a call that reaches its
@@ -120,7 +120,7 @@ class StarPlusPlanner(Planner):
     where its disc offsets are too cautious (see the module docstring for the phases and bounds).
 
     Parameters: `cusp_cost` (in turning radii per cusp, >= 0), `step` (node spacing along a guide, in turning
-    radii, > 0), `max_checks` (sweeps per DAG node, >= 1), `k_paths` (PA candidates per pipeline run, >= 1),
+    radii, > 0), `max_checks` (words and sweeps per DAG node, >= 1), `k_paths` (PA candidates per pipeline run, >= 1),
     `margin` (added to the half width for the smaller offsets, as a fraction of the width, >= 0),
     `lattice` (use the lattice search last), `lattice_expansions` (>= 1), `refine` (a second DAG pass over the
     winner), `refine_step` (its node spacing in turning radii, > 0), `route_gain` (how much shorter, in turning
@@ -133,7 +133,7 @@ class StarPlusPlanner(Planner):
     description = ("star's pipeline as a guide + exact Reeds-Shepp shortening, footprint-exact offsets and a "
                    "bounded lattice search (beyond the paper)")
 
-    def __init__(self, cusp_cost: float = 1.0, step: float = 1.0, max_checks: int = 3, k_paths: int = 3,
+    def __init__(self, cusp_cost: float = 1.0, step: float = 1.0, max_checks: int = 2, k_paths: int = 3,
                  margin: float = 0.05, lattice: bool = True,
                  lattice_expansions: int = 20_000, refine: bool = True,
                  refine_step: float = 1.0, route_gain: float = 0.5, reverse_legs: bool = True):
