@@ -145,3 +145,24 @@ def test_time_limit_is_honoured():
     r = get_planner("star-plus").plan(s, time_limit=1e-4)
     assert r.status in ("timeout", "solved")  # the direct check may finish first; never a late search
     assert get_planner("star-plus").deterministic and get_planner("star-plus").default_time_limit == 10.0
+
+
+def test_route_length_is_the_straight_line_in_the_open_and_inf_inside_an_offset():
+    from starplanner.star.plus import route_length
+
+    s = empty_scene(start=(2, 2, 0), goal=(10, 8, 1.0))
+    assert route_length(s) == pytest.approx(10.0, abs=1e-9)  # a 6-8-10 triangle
+    slot = next(sc for sc in tight(10) if sc.name == "parallel-2.2")
+    assert route_length(slot) == math.inf  # the paper's offsets swallow the goal in its slot
+
+
+def test_lattice_search_alone_reaches_the_slot_exactly_and_free():
+    from starplanner.star.lattice import LatticeOptions, lattice_search
+
+    s = next(sc for sc in tight(10) if sc.name == "parallel-2.2")
+    checker = CollisionChecker.of(s)
+    path, stats = lattice_search(s, checker, Steer(1.0), LatticeOptions(cusp_cost=1.0))
+    assert path is not None, stats
+    assert path.end.distance(s.goal) < 1e-6 and path.end.heading_error(s.goal) < 1e-6
+    assert checker.first_collision(path) is None
+    assert path.max_curvature <= 1.0 + 1e-9
