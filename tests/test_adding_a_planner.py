@@ -32,6 +32,6 @@ def test_a_quick_study_runs_it_isolated_and_scores_it_like_reeds_shepp(tmp_path)
     # off the straight case the toy is the Reeds-Shepp curve: same verdict and, where solved, the same length
     assert (toy_rows["status"] == rs_rows["status"]).all()
     solved = toy_rows[toy_rows["status"] == "solved"]
-    assert len(solved) and len(solved) < len(toy_rows)  # narrow-3m is one straight line through its gap; the bug trap is not
+    assert len(solved) and len(solved) < len(toy_rows)  # narrow-3m: one line through the gap; the trap: not
     for scene, row in solved.iterrows():
         assert row["valid"] and math.isclose(row["length"], rs_rows.loc[scene, "length"], rel_tol=1e-12)

@@ -1,0 +1,293 @@
+"""`star-plus` (beyond the paper): the paper's pipeline as a guide, made short and footprint-exact.
+
+The reproduction (`star-paper`, `star`, `star-reverse`) is unchanged; `star-plus` composes its public stages
+with exact local connections, the shared footprint sweep judging every piece. In order:
+
+1. **Direct.** The obstacle-free shortest Reeds-Shepp path (Dubins if the vehicle cannot reverse); when the
+   sweep finds it free it is optimal and is returned at once.
+2. **Guides.** The paper's pipeline (`plan_pipeline`, with reverse legs where the vehicle can reverse) gives PC.
+   Its offsets treat the car as a disc of radius d (eq. 1) and add R (1 - sin alpha) for the fillets (eq. 5),
+   so they close gaps narrower than 2z that the rectangle fits through and swallow goals closer than z to an
+   obstacle. The pipeline is therefore also run, as a guide only, for a disc of half the body's width plus
+   `margin` (same R), where its PA (stages 1-3 only, `route_length`) is shorter than the paper's by at least
+   `route_gain` * R (a different, shorter route, e.g. through a gap) or the paper's offsets gave nothing; and,
+   where still nothing is found, with R / 8 too (offsets of about the half width). Those guides are planned for
+   a body that is not ours, so nothing of them is trusted unchecked: they supply poses, and their pieces only
+   where the shared sweep passes them and their curvature is at most 1/R.
+3. **Shortening** (`shortcut`): the poses of the guide with the shortest PA (every `step` * R and every
+   primitive's ends) are the nodes of a DAG whose edges are the guide's own pieces and exact Reeds-Shepp /
+   Dubins connections, each kept only where the shared sweep finds it free; the cheapest chain from start to
+   goal is the candidate (the next guide is shortened only where that gives no chain). The winner is then
+   shortened once more (`refine`, nodes every `refine_step` * R along it: they fall elsewhere than the first
+   pass's, so new connections appear).
+4. **Lattice** (`lattice_search`): where no guide gives a free chain, a bounded search over arcs at R and
+   straight pieces with the exact footprint (weighted A*), then shortened the same way.
+5. **Ranking.** Candidates are ranked by length + `cusp_cost` * R per cusp. The default 1.0 (one turning
+   radius per cusp) is what a cusp costs a real car in time (stop, change gear, start: a car at walking pace
+   covers about R meanwhile); it makes the planner give up a cusp for less than R of extra length, never for
+   more, so its paths stay within a few per cent of the shortest on open maps while avoiding gratuitous
+   direction changes of the bare Reeds-Shepp optimum. (The direct path of step 1 is returned as it is: it is
+   the shortest, whatever its cusps.)
+
+Bounds (the tail `star` has, from Yen's alternatives and 40 centring replans): every bound is a count, so the
+result does not depend on the machine's speed. At most three pipeline runs, each with at most `k_paths`
+(default 3) PA candidates and no centring moves; at most five DAG passes of at most 60 nodes with at most
+`max_checks` (default 2) words and sweeps per node, so at most 120 sweeps and words and 1,800 OMPL distances a
+pass; the lattice at most `lattice_expansions` (default 20,000) expansions. The only clock is `time_limit`
+(default `default_time_limit` = 10 s) for the whole call: past it no new phase starts and the lattice stops; the
+best path found by then is returned (it has passed the same checks), or a timeout. Only a call that reaches its
+time limit can depend on the machine's speed.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import ClassVar
+
+from starplanner.collision import CollisionChecker
+from starplanner.path import Path
+from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.scene import Scene, Vehicle
+from starplanner.star.lattice import LatticeOptions, lattice_search
+from starplanner.star.offset import offset_environment
+from starplanner.star.planner import plan_pipeline
+from starplanner.star.shortcut import ShortcutOptions, shortcut
+from starplanner.star.shortest import lazy_visibility_astar
+from starplanner.star.steer import Steer
+from starplanner.star.visibility import Corners, SegmentTester, free_corners
+
+
+def route_length(scene: Scene, mitre_limit: float = 2.0) -> float:
+    """Stages 1-3 only: the length of the shortest straight-line path PA among the scene's offset polygons
+    (inf when there is none, or the start or goal lies inside one). A path that follows the route those
+    offsets leave can be no shorter than this, so a guide level whose PA is already longer than the best path
+    found is not worth its pipeline and shortening."""
+    env = offset_environment(scene, mitre_limit)
+    if env.free.is_empty:
+        return math.inf
+    c = free_corners(env.free)
+    keep = c.bendable
+    corners = Corners(c.xy[keep], c.prev[keep], c.next[keep], c.bendable[keep])
+    tester = SegmentTester(env.free, env.workspace) if not env.workspace.is_empty else None
+    s, g = scene.start, scene.goal
+    sp, _, _ = lazy_visibility_astar(env.free, corners, (s.x, s.y), (g.x, g.y), tester=tester)
+    return sp.length if sp.found else math.inf
+
+
+@dataclass(frozen=True)
+class Candidate:
+    cost: float  # length + cusp cost
+    source: str  # which phase produced it: direct, pc, pc-halfwidth, pc-halfwidth-small-R, lattice
+    path: Path
+
+
+@dataclass(frozen=True)
+class Guide:
+    label: str
+    path: Path
+    free: bool  # planned for the real footprint (the paper's offsets): known to pass the sweep
+    pa_length: float
+
+
+@dataclass(frozen=True)
+class GuideLevel:
+    """One way of running the pipeline: the disc radius d and turning radius used for its offsets."""
+
+    label: str
+    d: float | None  # None: the vehicle's own circumradius (the paper)
+    radius_scale: float = 1.0
+
+
+def _number(name: str, value, lo: float, strict: bool = True) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number, got {value!r}")
+    if (strict and not value > lo) or (not strict and not value >= lo):
+        raise ValueError(f"{name} must be {'>' if strict else '>='} {lo}, got {value!r}")
+    return float(value)
+
+
+def _integer(name: str, value, lo: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < lo:
+        raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
+    return int(value)
+
+
+@register("star-plus")
+class StarPlusPlanner(Planner):
+    """The paper's pipeline as a guide, shortened by exact Reeds-Shepp connections and made footprint-exact
+    where its disc offsets are too cautious (see the module docstring for the phases and bounds).
+
+    Parameters: `cusp_cost` (in turning radii per cusp, >= 0), `step` (node spacing along a guide, in turning
+    radii, > 0), `max_checks` (words and sweeps per DAG node, >= 1), `k_paths` (PA candidates per pipeline run, >= 1),
+    `margin` (added to the half width for the smaller offsets, as a fraction of the width, >= 0),
+    `lattice` (use the lattice search last), `lattice_expansions` (>= 1), `refine` (a second DAG pass over the
+    winner), `refine_step` (its node spacing in turning radii, > 0), `route_gain` (how much shorter, in turning
+    radii, the half-width PA must be for its guide to be planned, >= 0), `reverse_legs` (the paper's pipeline
+    with star-reverse's reverse legs)."""
+
+    name = "star-plus"
+    deterministic = True
+    default_time_limit: ClassVar[float] = 10.0
+    description = ("star's pipeline as a guide + exact Reeds-Shepp shortening, footprint-exact offsets and a "
+                   "bounded lattice search (beyond the paper)")
+
+    def __init__(self, cusp_cost: float = 1.0, step: float = 1.0, max_checks: int = 2, k_paths: int = 3,
+                 margin: float = 0.05, lattice: bool = True,
+                 lattice_expansions: int = 20_000, refine: bool = True,
+                 refine_step: float = 1.0, route_gain: float = 0.5, reverse_legs: bool = True):
+        self.cusp_cost = _number("cusp_cost", cusp_cost, 0.0, strict=False)
+        self.step = _number("step", step, 0.0)
+        self.max_checks = _integer("max_checks", max_checks, 1)
+        self.k_paths = _integer("k_paths", k_paths, 1)
+        self.margin = _number("margin", margin, 0.0, strict=False)
+        if not isinstance(lattice, bool):
+            raise ValueError(f"lattice must be true or false, got {lattice!r}")
+        self.lattice = lattice
+        self.lattice_expansions = _integer("lattice_expansions", lattice_expansions, 1)
+        if not isinstance(refine, bool):
+            raise ValueError(f"refine must be true or false, got {refine!r}")
+        self.refine = refine
+        self.refine_step = _number("refine_step", refine_step, 0.0)
+        self.route_gain = _number("route_gain", route_gain, 0.0, strict=False)
+        if not isinstance(reverse_legs, bool):
+            raise ValueError(f"reverse_legs must be true or false, got {reverse_legs!r}")
+        self.reverse_legs = reverse_legs
+
+    # -- phases -------------------------------------------------------------------------------------------
+
+    def _levels(self, vehicle: Vehicle) -> list[GuideLevel]:
+        half = 0.5 * vehicle.width * (1.0 + 2.0 * self.margin)
+        return [GuideLevel("pc", None), GuideLevel("pc-halfwidth", half),
+                GuideLevel("pc-halfwidth-small-R", half, 0.125)]
+
+    @staticmethod
+    def _guide_scene(scene: Scene, level: GuideLevel) -> Scene:
+        if level.d is None:
+            return scene
+        v = scene.vehicle
+        side = math.sqrt(2.0) * level.d  # a square whose circumradius is d: the offsets of a disc of radius d
+        fake = Vehicle(side, side, v.turning_radius * level.radius_scale, v.can_reverse)
+        return Scene.unchecked(scene.bounds, scene.obstacles, fake, scene.start, scene.goal, scene.name, scene.note)
+
+    def _guides(self, scene, levels, checker, cands, add, t_end, stats, artefacts, reasons) -> list[Guide]:
+        """Run the pipeline for each level (skipping one whose PA is no shorter than a path already found)."""
+        out: list[Guide] = []
+        R = scene.vehicle.turning_radius
+        for level in levels:
+            if time.perf_counter() > t_end:
+                break
+            t_phase = time.perf_counter()
+            g_scene = self._guide_scene(scene, level)
+            if out and route_length(g_scene) >= min(g.pa_length for g in out) - self.route_gain * R:
+                stats["phases"].append(f"{level.label} (skipped: its PA is not shorter by route_gain * R)")
+                continue
+            paper = level.d is None
+            guide, art, why = plan_pipeline(g_scene, reverse=scene.vehicle.can_reverse and paper and self.reverse_legs,
+                                            k_paths=self.k_paths, centring=False, mitre_limit=2.0,
+                                            deadline=t_end)
+            stats["phases"].append(level.label)
+            stats[f"time_pipeline_{level.label}"] = time.perf_counter() - t_phase
+            if paper:
+                artefacts["star"] = art
+            if guide is None:
+                reasons.append(f"{level.label}: {why}")
+                continue
+            if paper:
+                add(guide, "pc-unshortened")  # checked by the pipeline against the real footprint
+            pa = art.pa.length if art.pa is not None and art.pa.found else guide.length
+            out.append(Guide(level.label, guide, paper, pa))
+        return out
+
+    def _shorten(self, scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons) -> None:
+        """Shorten the guide whose PA is the shortest (its route is the most promising); the next only where
+        that one gives no free chain."""
+        for g in sorted(guides, key=lambda g: (g.pa_length, g.label)):
+            if time.perf_counter() > t_end:
+                break
+            if any(c.source != "pc-unshortened" for c in cands):
+                break  # one shortened guide is enough: the one whose route is the shortest
+            t_phase = time.perf_counter()
+            free = g.free or checker.first_collision(g.path) is None
+            o = ShortcutOptions(opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
+                                t_end)
+            short, st = shortcut(g.path, scene.start, scene.goal, checker, steer, o, guide_free=free)
+            stats[f"shortcut_{g.label}"] = vars(st)
+            stats[f"time_shortcut_{g.label}"] = time.perf_counter() - t_phase
+            if short is None:
+                reasons.append(f"{g.label}: no free chain of exact connections along the guide")
+            add(short, g.label)
+
+    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
+        t_start = time.perf_counter()
+        t_end = t_start + (time_limit or self.default_time_limit)
+        v = scene.vehicle
+        R = v.turning_radius
+        cusp_m = self.cusp_cost * R
+        checker = CollisionChecker.of(scene)
+        steer = Steer(R, v.can_reverse)
+        stats: dict = {"phases": []}
+        reasons: list[str] = []
+
+        # 1. direct connection
+        direct = steer.path(scene.start, scene.goal)
+        if checker.first_collision(direct) is None:
+            stats["phases"].append("direct")
+            return solved(direct, stats={**stats, "source": "direct"}, artefacts={"star-plus": {"source": "direct"}})
+        reasons.append("the obstacle-free Reeds-Shepp path collides" if v.can_reverse
+                       else "the obstacle-free Dubins path collides")
+
+        cands: list[Candidate] = []
+        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks)
+        artefacts: dict = {}
+
+        def add(path: Path | None, source: str) -> None:
+            if path is not None:
+                cands.append(Candidate(path.length + cusp_m * path.cusps, source, path))
+
+        # 2-3. guides from the pipeline, shortened
+        levels = self._levels(v)
+        guides = self._guides(scene, levels[:2], checker, cands, add, t_end, stats, artefacts, reasons)
+        self._shorten(scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons)
+        if not cands and time.perf_counter() < t_end:  # the smallest offsets only where nothing else worked
+            guides = self._guides(scene, levels[2:], checker, cands, add, t_end, stats, artefacts, reasons)
+            self._shorten(scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons)
+
+        # 4. lattice search
+        if not cands and self.lattice and time.perf_counter() < t_end:
+            stats["phases"].append("lattice")
+            lo = LatticeOptions(cusp_cost=cusp_m, max_expansions=self.lattice_expansions, deadline=t_end)
+            guide, lst = lattice_search(scene, checker, steer, lo)
+            stats["lattice"] = lst
+            if guide is None:
+                reasons.append(lst.get("reason", "lattice search failed"))
+            else:
+                free = checker.first_collision(guide) is None
+                o = ShortcutOptions(opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
+                                    t_end)
+                short, st = shortcut(guide, scene.start, scene.goal, checker, steer, o, guide_free=free)
+                stats["shortcut_lattice"] = vars(st)
+                add(short if short is not None else (guide if free else None), "lattice")
+
+        stats["words"] = steer.words_built
+        if not cands:
+            status_timeout = time.perf_counter() > t_end
+            reason = "; ".join(reasons)
+            if status_timeout:
+                return PlanResult("timeout", reason="time limit reached: " + reason, stats=stats, artefacts=artefacts)
+            return failed(reason, stats=stats, artefacts=artefacts)
+        best = min(cands, key=lambda c: (round(c.cost, 9), c.source))
+        if self.refine and best.source != "direct" and time.perf_counter() < t_end:
+            # 6. one more pass over the winner, with nodes twice as dense: its pieces are known free
+            o = ShortcutOptions(self.refine_step * R, opts.cusp_cost, opts.max_checks, opts.max_nodes,
+                                t_end)
+            again, st = shortcut(best.path, scene.start, scene.goal, checker, steer, o, guide_free=True)
+            stats["shortcut_refine"] = vars(st)
+            if again is not None:
+                c = Candidate(again.length + cusp_m * again.cusps, best.source, again)
+                if c.cost < best.cost - 1e-9 * R:
+                    best = c
+        stats["source"] = best.source
+        artefacts["star-plus"] = {"source": best.source, "candidates": [(c.source, c.cost) for c in cands]}
+        return solved(best.path, stats=stats, artefacts=artefacts)
