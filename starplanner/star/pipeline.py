@@ -1,0 +1,224 @@
+"""The paper's planner, section 3, as one pipeline: offset -> visibility -> PA -> PS -> headings -> PC.
+
+Read `plan_pipeline` top to bottom: it is the paper's sequence, and every stage's output is kept in
+`StarArtefacts` so figures and tests can show it. The pieces live by concern: `candidates` (PA candidates,
+PC ranking), `assemble` (PC from PS and the end maneuvers), `reverse` (legs driven in reverse, beyond the
+paper), `centring` (the centring move), `clearance` (the paper's clearance model), `failure` (reasons).
+
+Where the paper is silent and something must still be sound:
+- PS that does not fit (fillets overlapping on a short segment, or an arc clipping another obstacle): the
+  next shortest PA is tried (Yen's k shortest paths), up to `k_paths`.
+- Joining the headings: each end is a turning circle (an R-geodesic, left or right) or the point itself
+  (aligned, or the Star maneuver there). All combinations are built; geodesics are preferred to Star
+  maneuvers (the paper's order), then the shortest that is clear wins.
+- No maneuver fits at the start or goal (d_min too small, or the point inside an offset polygon): the
+  paper's centring move, a straight run along the current heading, then the pipeline again from there.
+- Beyond the paper, off by default (`reverse=True`, the planner `star-reverse`): an end whose heading faces
+  against PS has its leg of PS driven in reverse, joined to the rest by one reversal at a point of PS with
+  room (`reverse.leg_options`, `reverse.reversal_points`, `orientation.reversal_parameters`).
+- Clearance: the planner holds every piece to the paper's model, the tracking point at least d from every
+  obstacle and inside the workspace shrunk by d (which keeps the rectangle inside the disk of radius d), and
+  the result is then checked by the shared validator before it is returned.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from starplanner.collision import CollisionChecker
+from starplanner.path import Path, Primitive, line
+from starplanner.scene import Pose, Scene
+from starplanner.star.assemble import Assembler, EndManeuver, Joined, Reversal, join_headings
+from starplanner.star.candidates import CornerSource, PACandidate, PASearch
+from starplanner.star.centring import fixed_step_moves
+from starplanner.star.clearance import DiskClearance
+from starplanner.star.context import Query, Setup
+from starplanner.star.failure import Failure, FailureKind, Reject
+from starplanner.star.fillet import FilletError, Smoothed, smooth
+from starplanner.star.offset import OffsetEnvironment, offset_environment
+from starplanner.star.orientation import d_min_at
+from starplanner.star.reverse import FORWARD, Legs
+from starplanner.star.shortest import ShortestPath
+from starplanner.star.visibility import VisibilityGraph
+
+
+@dataclass
+class StarArtefacts:
+    env: OffsetEnvironment | None = None
+    graph: VisibilityGraph | None = None
+    pa: ShortestPath | None = None
+    pa_points: np.ndarray | None = None
+    ps: Smoothed | None = None
+    pc: Path | None = None
+    start: EndManeuver | None = None
+    goal: EndManeuver | None = None
+    legs: Legs = FORWARD
+    reversal: Reversal | None = None
+    pa_tried: int = 0
+    taha_gap: float = 0.0  # star-paper only: Taha's PA length minus the true shortest (inf: none found)
+    stats_lazy: dict = field(default_factory=dict)  # lazy A*: pops, visibility checks
+    notes: list[str] = field(default_factory=list)
+    timings: dict[str, float] = field(default_factory=dict)
+    failure: Failure | None = None  # why no path, as a value (None when solved)
+
+
+@dataclass
+class Attempt:
+    """One run of stages 3-6 from one start and goal (`_plan_from`): the solution or why not, and what the
+    PA search found on the way."""
+
+    search: PASearch
+    pa_tried: int = 0
+    timings: dict[str, float] = field(default_factory=dict)
+    pa: PACandidate | None = None
+    ps: Smoothed | None = None
+    joined: Joined | None = None
+    failure: Failure | None = None
+
+    @property
+    def path(self) -> Path | None:
+        return self.joined.path if self.joined is not None else None
+
+    def artefacts(self, env: OffsetEnvironment, timings: dict[str, float]) -> StarArtefacts:
+        s = self.search
+        art = StarArtefacts(env=env, graph=s.graph, pa_tried=self.pa_tried, taha_gap=s.taha_gap,
+                            stats_lazy=s.stats_lazy, notes=list(s.notes),
+                            timings={**timings, **s.timings, **self.timings}, failure=self.failure)
+        if self.joined is not None:
+            j = self.joined
+            art.pa, art.pa_points, art.ps, art.pc = self.pa.path, self.pa.points, self.ps, j.path
+            art.start, art.goal, art.legs, art.reversal = j.start, j.goal, j.legs, j.reversal
+        return art
+
+
+def _try(ctx: Setup, q: Query, cand: PACandidate, att: Attempt) -> tuple[Smoothed, Joined] | Failure:
+    """Stages 4-6 for one PA candidate: PS, then the headings joined."""
+    t0 = time.perf_counter()
+    try:
+        ps = smooth(cand.points, ctx.scene.vehicle.turning_radius)  # stage 4: PS
+    except FilletError as exc:
+        return Failure(FailureKind.PS_FILLET, f"PS: {exc}")
+    finally:
+        att.timings["fillet"] += time.perf_counter() - t0
+    t0 = time.perf_counter()
+    if ctx.clearance.first_violation(ps.primitives) is not None:
+        att.timings["fillet"] += time.perf_counter() - t0
+        return Failure(FailureKind.PS_CLEARANCE, "PS: a fillet arc comes closer than d to an obstacle")
+    att.timings["fillet"] += time.perf_counter() - t0
+    t0 = time.perf_counter()
+    joined = join_headings(ctx, q, ps)  # stages 5 and 6
+    att.timings["orientation"] += time.perf_counter() - t0
+    return joined if isinstance(joined, Failure) else (ps, joined)
+
+
+def _plan_from(ctx: Setup, q: Query) -> Attempt:
+    """Stages 3-6 from the query's start and goal: PA candidates, shortest first, until one gives a PC."""
+    start, goal = q.scene.start, q.scene.goal
+    search = PASearch(ctx.corners, (start.x, start.y), (goal.x, goal.y), ctx.search, ctx.k_paths, ctx.deadline)
+    att = Attempt(search, timings={"fillet": 0.0, "orientation": 0.0})
+    reasons: list[Failure] = []
+    for batch in (search.first, search.rest):  # the longer candidates only if the first ones fail
+        for cand in batch():
+            if ctx.expired():
+                reasons.append(Failure(FailureKind.TIME_LIMIT, "time limit reached"))
+                break
+            att.pa_tried += 1
+            got = _try(ctx, q, cand, att)
+            if isinstance(got, Failure):
+                reasons.append(got)
+                continue
+            att.pa, (att.ps, att.joined) = cand, got
+            return att
+        if reasons and reasons[-1].kind is FailureKind.TIME_LIMIT:
+            break
+    if att.pa_tried == 0 and not reasons:
+        failure = Failure(FailureKind.NO_PA,
+                          "no collision-free straight-line path between start and goal among the offset polygons")
+        for label, p in (("start", start), ("goal", goal)):
+            if d_min_at((p.x, p.y), ctx.env) <= 0:
+                failure = Failure(FailureKind.END_IN_OFFSET,
+                                  f"the {label} lies inside an offset polygon (closer than z to an obstacle)")
+        att.failure = failure
+        return att
+    # the shortest PA's reason is the informative one; say how many others were tried
+    more = f" ({len(reasons) - 1} longer PAs also failed)" if len(reasons) > 1 else ""
+    att.failure = Failure(reasons[0].kind, reasons[0].message + more) if reasons else \
+        Failure(FailureKind.NO_CANDIDATE, "no PA candidate")
+    return att
+
+
+def _in_place(ctx: Setup, art: StarArtefacts) -> tuple[Path | None, StarArtefacts, str | None]:
+    """Start and goal at the same point: nothing to do, or a Star maneuver on the spot (PA is a point)."""
+    scene = ctx.scene
+    if scene.start.heading_error(scene.goal) <= 1e-12:
+        art.start = art.goal = EndManeuver("aligned", Path([line(scene.start, 0.0)]))
+        art.pc = Path([line(scene.start, 0.0)])
+        return art.pc, art, None
+    try:
+        man, _ = ctx.assembler.star_or_aligned(scene.start, scene.goal.theta, at_goal=False)
+    except Reject as exc:
+        art.failure = Failure(FailureKind.IN_PLACE,
+                              f"start and goal coincide and the heading cannot be changed there: {exc}")
+        return None, art, art.failure.message
+    if not ctx.checker.path_free(man.path):
+        art.failure = Failure(FailureKind.IN_PLACE, "start and goal coincide and the Star maneuver there collides")
+        return None, art, art.failure.message
+    art.start, art.goal, art.pc = man, EndManeuver("aligned", Path([line(scene.goal, 0.0)])), man.path
+    return man.path, art, None
+
+
+def _moved(scene: Scene, start: Pose, goal: Pose) -> Scene:
+    """The same scene with the maneuver points moved (validation of the new poses was done by the caller)."""
+    return Scene.unchecked(scene.bounds, scene.obstacles, scene.vehicle, start, goal, scene.name, scene.note)
+
+
+def _query(ctx: Setup, start: Pose, goal: Pose, pre: Primitive | None, post: Primitive | None) -> Query:
+    scene = _moved(ctx.scene, start, goal)
+    return Query(scene, ctx.assembler.for_scene(scene), pre, post)
+
+
+def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8,
+                  max_arcs: int = 16, centring: bool = True, reduced: bool = True,
+                  mitre_limit: float | None = None, deadline: float | None = None, reverse: bool = False
+                  ) -> tuple[Path | None, StarArtefacts, str | None]:
+    """Section 3 end to end. Returns (PC or None, artefacts, reason when no path).
+
+    `reverse` (beyond the paper): also consider driving a leg of PS in reverse (`reverse.leg_options`)."""
+    timings: dict[str, float] = {}
+    t = time.perf_counter()
+    env = offset_environment(scene, mitre_limit)  # stage 1, eqs. 1-5
+    timings["offset"] = time.perf_counter() - t
+    ctx = Setup(scene, env, CornerSource(env, reduced),  # stage 2: corners now, their graph only if needed
+                DiskClearance(scene, env.d), CollisionChecker.of(scene), Assembler(scene, env, rule, max_arcs, reverse),
+                search, k_paths, deadline)
+    if scene.start.distance(scene.goal) <= 1e-9 * max(1.0, scene.extent):
+        return _in_place(ctx, StarArtefacts(env=env, timings=timings))
+
+    first = _plan_from(ctx, Query(scene, ctx.assembler))
+    art = first.artefacts(env, timings)
+    if first.path is not None or not centring:
+        return first.path, art, None if first.failure is None else first.failure.message
+
+    # The paper's last resort: a straight move along the current heading to where there is more room.
+    t = time.perf_counter()
+    best: tuple[Attempt, Primitive | None, Primitive | None] | None = None
+    for (s_pre, s_pose), (g_post, g_pose) in fixed_step_moves(scene, ctx.checker, env):
+        if ctx.expired():
+            break
+        sub = _plan_from(ctx, _query(ctx, s_pose, g_pose, s_pre, g_post))
+        if sub.path is not None and (best is None or sub.path.length < best[0].path.length):
+            best = (sub, s_pre, g_post)
+    art.timings["centring"] = time.perf_counter() - t
+    if best is None:
+        return None, art, first.failure.message
+    sub, s_pre, g_post = best
+    out = sub.artefacts(env, {})
+    out.timings = {**art.timings, **out.timings}
+    out.notes.append("centring move made before the maneuver")
+    for end, mv in (("start", s_pre), ("goal", g_post)):
+        if mv is not None:
+            setattr(out, end, replace(getattr(out, end), centring=mv.length * mv.direction))
+    return out.pc, out, None
