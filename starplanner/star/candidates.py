@@ -3,7 +3,8 @@
 PA: the shortest straight-line path first, then (where PS does not fit: fillets overlapping on a short
 segment, or an arc clipping another obstacle) the next shortest by Yen's k shortest paths, up to `k_paths`.
 `dijkstra` (the planner `star`): the optimum from lazy A* over the reduced visibility graph without building
-it; the graph is built only if a longer candidate is needed. `taha` (`star-paper`): Taha's algorithm.
+it; the graph is built only if a longer candidate is needed. `taha` (`star-paper`): Taha's algorithm as
+printed on appendix I's matrix, checked against the exact search (`PASearch`, `PASource`).
 
 PC: `Candidate` carries its ranking key (`rank_key`); `assemble.join_headings` tries them in that order.
 """
@@ -13,14 +14,23 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from enum import Enum
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from starplanner.path import Path
 from starplanner.star.offset import OffsetEnvironment
-from starplanner.star.shortest import ShortestPath, dijkstra, k_shortest, lazy_visibility_astar, taha
-from starplanner.star.visibility import Corners, SegmentTester, VisibilityGraph, connect, corner_graph, free_corners
+from starplanner.star.shortest import ShortestPath, dijkstra, k_shortest, lazy_visibility_astar, taha, unreal_distance
+from starplanner.star.visibility import (
+    Corners,
+    SegmentTester,
+    VisibilityGraph,
+    connect,
+    corner_graph,
+    free_corners,
+    paper_graph,
+)
 
 if TYPE_CHECKING:
     from starplanner.star.assemble import EndManeuver, Reversal
@@ -53,11 +63,40 @@ class PACandidate:
     points: np.ndarray
 
 
+class PASource(Enum):
+    """Where the PA came from. `star` (search `dijkstra`): always `exact`. `star-paper` (search `taha`):
+    `taha` where Taha's algorithm as printed found the shortest path; otherwise the exact search took over,
+    and the artefacts say so: `taha-longer-than-shortest` (Taha's path was longer) or
+    `exact-after-taha-failed` (Taha found no path although one exists)."""
+
+    EXACT = "exact"
+    TAHA = "taha"
+    TAHA_LONGER = "taha-longer-than-shortest"
+    TAHA_FAILED = "exact-after-taha-failed"
+
+
+#: appendix I's matrix is K x K over every offset vertex: beyond this many nodes `star-paper` refuses
+#: (one visibility test per pair: 2000 nodes are 2 million segments) rather than run out of time or memory
+MAX_PAPER_NODES = 2000
+
+
+class TooLarge(Exception):
+    pass
+
+
 @dataclass
 class PASearch:
     """PA candidates for one start and goal, shortest first, and what the search found out on the way
     (kept here, copied into the artefacts by the pipeline). Ask for `first()`, then `rest()` only if the
-    first ones cannot be used: the longer candidates need the full graph."""
+    first ones cannot be used: the longer candidates need the corner graph.
+
+    `dijkstra`: lazy A* over the reduced visibility graph gives the optimum without building it (with
+    `reduced=False`, Dijkstra on the full graph). `taha`: Taha's algorithm as printed on M of eq. A2 in
+    appendix I's numbering (start = 1, each offset polygon's vertices clockwise polygon by polygon,
+    target = K; `visibility.paper_graph`), blocked pairs at the "very high unreal distance"
+    (`shortest.unreal_distance`), checked against the exact search: where Taha finds no path or a longer
+    one, the exact one is PA and `source` says so. `tol` (m) decides "longer"; the pipeline sets it from
+    the vehicle (1e-9 R). The longer candidates (Yen) come from the reduced visibility graph either way."""
 
     corners: CornerSource
     start: tuple[float, float]
@@ -65,12 +104,15 @@ class PASearch:
     search: str
     k: int
     deadline: float | None = None
+    tol: float = 1e-9
     graph: VisibilityGraph | None = None
+    paper_graph: VisibilityGraph | None = None
     stats_lazy: dict = field(default_factory=dict)
     taha_gap: float = 0.0
+    source: PASource | None = None
     notes: list[str] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
-    _first: tuple[int, ...] | None = None
+    _first: list[PACandidate] = field(default_factory=list)
 
     def __post_init__(self):
         if self.search not in ("dijkstra", "taha"):
@@ -79,51 +121,81 @@ class PASearch:
     def _time(self, key: str, t0: float) -> None:
         self.timings[key] = self.timings.get(key, 0.0) + time.perf_counter() - t0
 
-    @property
-    def lazy(self) -> bool:
-        return self.search == "dijkstra" and self.corners.reduced
-
     def first(self) -> list[PACandidate]:
-        """The first candidates: lazy A*'s optimum (no graph built), or, where the graph is needed anyway,
-        every candidate."""
-        if not self.lazy:
-            return self._from_graph()
+        """The shortest PA (by the chosen search), or none. Raises `TooLarge` where appendix I's matrix
+        would exceed `MAX_PAPER_NODES`."""
+        best = self._exact()
+        if self.search == "dijkstra":
+            self.source = PASource.EXACT if best is not None else None
+            self._first = [best] if best is not None else []
+            return list(self._first)
+        t = time.perf_counter()
+        env = self.corners.env
+        K = 2 + sum(len(op.polygon.exterior.coords) - 1 for op in env.polygons)
+        if K > MAX_PAPER_NODES:
+            raise TooLarge(f"appendix I's matrix would be {K} x {K} (more than {MAX_PAPER_NODES} nodes): "
+                           "too large for Taha's algorithm as printed; the planner star searches such maps")
+        g, _owner = paper_graph(env, self.start, self.goal)
+        self.paper_graph = g
+        self._time("graph", t)
+        t = time.perf_counter()
+        M, unreal = unreal_distance(g.matrix())
+        found = taha(M, "paper", unreal)
+        self._time("search", t)
+        exact_len = best.path.length if best is not None else math.inf
+        self.taha_gap = (found.length if found.found else math.inf) - exact_len if best is not None else 0.0
+        if found.found and (best is None or found.length <= exact_len + self.tol):
+            self.source = PASource.TAHA
+            self._first = [PACandidate(found, g.nodes[list(found.nodes)])]
+        elif best is not None:
+            self.source = PASource.TAHA_LONGER if found.found else PASource.TAHA_FAILED
+            what = (f"a PA {self.taha_gap:.4g} m longer than the shortest" if found.found
+                    else "no PA although one exists")
+            self.notes.append(f"Taha's algorithm (as printed, appendix I's numbering) gave {what}; "
+                              "the exact shortest path is used")
+            self._first = [best]
+        return list(self._first)
+
+    def _exact(self) -> PACandidate | None:
+        """The exact shortest PA: lazy A* without building the graph, or Dijkstra on the full graph."""
+        if not self.corners.reduced:
+            graph = self._graph()
+            t = time.perf_counter()
+            sp = dijkstra(graph.adjacency(), graph.start, graph.goal)
+            self._time("search", t)
+            return PACandidate(sp, graph.nodes[list(sp.nodes)]) if sp.found else None
         t = time.perf_counter()
         sp, nodes, stats = lazy_visibility_astar(self.corners.env.free, self.corners.corners, self.start, self.goal,
                                                  tester=self.corners.tester)
         self._time("search", t)
         self.stats_lazy = stats
-        if not sp.found:
-            return []
-        self._first = sp.nodes
-        return [PACandidate(sp, nodes[list(sp.nodes)])]
+        return PACandidate(sp, nodes[list(sp.nodes)]) if sp.found else None
+
+    def _graph(self) -> VisibilityGraph:
+        if self.graph is None:
+            t = time.perf_counter()
+            self.graph = connect(self.corners.graph, self.start, self.goal)
+            self._time("graph", t)
+        return self.graph
 
     def rest(self) -> list[PACandidate]:
-        """The longer candidates after `first()` (Yen), if there are any to ask for."""
-        if not self.lazy or self._first is None or self.k <= 1:
+        """The longer candidates after `first()` (Yen's k shortest paths), without the first ones."""
+        if not self._first or self.k <= 1:
             return []
-        return self._from_graph()
-
-    def _from_graph(self) -> list[PACandidate]:
+        graph = self._graph()
         t = time.perf_counter()
-        graph = connect(self.corners.graph, self.start, self.goal)
-        self.graph = graph
-        self._time("graph", t)
-        t = time.perf_counter()
-        adj = graph.adjacency()
-        if self.search == "taha":
-            first = taha(graph.matrix())
-            best = dijkstra(adj, graph.start, graph.goal)
-            self.taha_gap = (first.length if first.found else math.inf) - best.length if best.found else 0.0
-            if self.taha_gap > 1e-9:
-                self.notes.append(f"Taha's algorithm (as printed) gave a PA {self.taha_gap:.4g} m longer than the "
-                                  "shortest; the next candidates come from Yen's k shortest paths")
-            rest = [p for p in k_shortest(adj, graph.start, graph.goal, self.k) if p.nodes != first.nodes]
-            cands = ([first] if first.found else []) + rest[: self.k - 1]
-        else:
-            cands = [p for p in k_shortest(adj, graph.start, graph.goal, self.k) if p.nodes != self._first]
+        paths = k_shortest(graph.adjacency(), graph.start, graph.goal, self.k, self.deadline)
         self._time("search", t)
-        return [PACandidate(p, graph.nodes[list(p.nodes)]) for p in cands]
+        out = []
+        for p in paths:
+            pts = graph.nodes[list(p.nodes)]
+            if not any(_same(pts, c.points, self.tol) for c in self._first):
+                out.append(PACandidate(p, pts))
+        return out[: self.k - len(self._first)]
+
+
+def _same(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
+    return a.shape == b.shape and bool(np.all(np.abs(a - b) <= tol))
 
 
 # -- PC candidates -----------------------------------------------------------------------------------------

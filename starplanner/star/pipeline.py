@@ -12,7 +12,9 @@ Where the paper is silent and something must still be sound:
   (aligned, or the Star maneuver there). All combinations are built; geodesics are preferred to Star
   maneuvers (the paper's order), then the shortest that is clear wins.
 - No maneuver fits at the start or goal (d_min too small, or the point inside an offset polygon): the
-  paper's centring move, a straight run along the current heading, then the pipeline again from there.
+  paper's centring move, a straight run along the current heading, then the pipeline again from there
+  (centring.py: `star-paper` moves to the point of that line with the largest d_min, as the paper says;
+  `star` and `star-reverse` try fixed steps of R/2 up to 4 R and keep the shortest PC).
 - Beyond the paper, off by default (`reverse=True`, the planner `star-reverse`): an end whose heading faces
   against PS has its leg of PS driven in reverse, joined to the rest by one reversal at a point of PS with
   room (`reverse.leg_options`, `reverse.reversal_points`, `orientation.reversal_parameters`).
@@ -32,8 +34,8 @@ from starplanner.collision import CollisionChecker
 from starplanner.path import Path, Primitive, line
 from starplanner.scene import Pose, Scene
 from starplanner.star.assemble import Assembler, EndManeuver, Joined, Reversal, join_headings
-from starplanner.star.candidates import CornerSource, PACandidate, PASearch
-from starplanner.star.centring import fixed_step_moves
+from starplanner.star.candidates import CornerSource, PACandidate, PASearch, PASource, TooLarge
+from starplanner.star.centring import fixed_step_moves, paper_moves
 from starplanner.star.clearance import DiskClearance
 from starplanner.star.context import Query, Setup
 from starplanner.star.failure import Failure, FailureKind, Reject
@@ -43,6 +45,8 @@ from starplanner.star.orientation import d_min_at
 from starplanner.star.reverse import FORWARD, Legs
 from starplanner.star.shortest import ShortestPath
 from starplanner.star.visibility import VisibilityGraph
+
+CENTRING_RULES = {"steps": fixed_step_moves, "paper": paper_moves}
 
 
 @dataclass
@@ -63,6 +67,8 @@ class StarArtefacts:
     notes: list[str] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
     failure: Failure | None = None  # why no path, as a value (None when solved)
+    pa_source: PASource | None = None  # where PA came from: exact, or Taha as printed (or the exact after it)
+    paper_graph: VisibilityGraph | None = None  # star-paper: the graph of appendix I's matrix M (eq. A2)
 
 
 @dataclass
@@ -85,7 +91,8 @@ class Attempt:
     def artefacts(self, env: OffsetEnvironment, timings: dict[str, float]) -> StarArtefacts:
         s = self.search
         art = StarArtefacts(env=env, graph=s.graph, pa_tried=self.pa_tried, taha_gap=s.taha_gap,
-                            stats_lazy=s.stats_lazy, notes=list(s.notes),
+                            stats_lazy=s.stats_lazy, notes=list(s.notes), pa_source=s.source,
+                            paper_graph=s.paper_graph,
                             timings={**timings, **s.timings, **self.timings}, failure=self.failure)
         if self.joined is not None:
             j = self.joined
@@ -117,11 +124,17 @@ def _try(ctx: Setup, q: Query, cand: PACandidate, att: Attempt) -> tuple[Smoothe
 def _plan_from(ctx: Setup, q: Query) -> Attempt:
     """Stages 3-6 from the query's start and goal: PA candidates, shortest first, until one gives a PC."""
     start, goal = q.scene.start, q.scene.goal
-    search = PASearch(ctx.corners, (start.x, start.y), (goal.x, goal.y), ctx.search, ctx.k_paths, ctx.deadline)
+    search = PASearch(ctx.corners, (start.x, start.y), (goal.x, goal.y), ctx.search, ctx.k_paths, ctx.deadline,
+                      tol=1e-9 * ctx.scene.vehicle.turning_radius)
     att = Attempt(search, timings={"fillet": 0.0, "orientation": 0.0})
     reasons: list[Failure] = []
     for batch in (search.first, search.rest):  # the longer candidates only if the first ones fail
-        for cand in batch():
+        try:
+            cands = batch()
+        except TooLarge as exc:
+            att.failure = Failure(FailureKind.TOO_LARGE, str(exc))
+            return att
+        for cand in cands:
             if ctx.expired():
                 reasons.append(Failure(FailureKind.TIME_LIMIT, "time limit reached"))
                 break
@@ -151,18 +164,25 @@ def _plan_from(ctx: Setup, q: Query) -> Attempt:
 
 
 def _in_place(ctx: Setup, art: StarArtefacts) -> tuple[Path | None, StarArtefacts, str | None]:
-    """Start and goal at the same point: nothing to do, or a Star maneuver on the spot (PA is a point)."""
+    """Start and goal at the same point P (PA is a point): nothing to do, or the Star maneuver on the spot.
+
+    The Star maneuver (eqs. 6-9) from the start heading to the goal heading ends r_min from P on the ray at
+    the goal heading, driving forward along it; a straight move of r_min in reverse brings the vehicle back
+    to P at the goal heading (one cusp more). The whole maneuver stays within r_min <= d_min of P."""
     scene = ctx.scene
     if scene.start.heading_error(scene.goal) <= 1e-12:
         art.start = art.goal = EndManeuver("aligned", Path([line(scene.start, 0.0)]))
         art.pc = Path([line(scene.start, 0.0)])
         return art.pc, art, None
     try:
-        man, _ = ctx.assembler.star_or_aligned(scene.start, scene.goal.theta, at_goal=False)
+        man, r_min = ctx.assembler.star_or_aligned(scene.start, scene.goal.theta, at_goal=False)
     except Reject as exc:
         art.failure = Failure(FailureKind.IN_PLACE,
                               f"start and goal coincide and the heading cannot be changed there: {exc}")
         return None, art, art.failure.message
+    end = man.path.end
+    back = line(Pose(end.x, end.y, scene.goal.theta), r_min, -1)  # straight back to P at the goal heading
+    man = replace(man, path=Path(list(man.path.primitives) + [back]))
     if not ctx.checker.path_free(man.path):
         art.failure = Failure(FailureKind.IN_PLACE, "start and goal coincide and the Star maneuver there collides")
         return None, art, art.failure.message
@@ -182,11 +202,14 @@ def _query(ctx: Setup, start: Pose, goal: Pose, pre: Primitive | None, post: Pri
 
 def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8,
                   max_arcs: int = 16, centring: bool = True, reduced: bool = True,
-                  mitre_limit: float | None = None, deadline: float | None = None, reverse: bool = False
-                  ) -> tuple[Path | None, StarArtefacts, str | None]:
+                  mitre_limit: float | None = None, deadline: float | None = None, reverse: bool = False,
+                  centring_rule: str = "steps") -> tuple[Path | None, StarArtefacts, str | None]:
     """Section 3 end to end. Returns (PC or None, artefacts, reason when no path).
 
-    `reverse` (beyond the paper): also consider driving a leg of PS in reverse (`reverse.leg_options`)."""
+    `reverse` (beyond the paper): also consider driving a leg of PS in reverse (`reverse.leg_options`).
+    `centring_rule`: `paper` (the move to the largest d_min on the heading's line) or `steps` (see centring.py)."""
+    if centring_rule not in CENTRING_RULES:
+        raise ValueError(f"unknown centring rule {centring_rule!r} ({' or '.join(CENTRING_RULES)})")
     timings: dict[str, float] = {}
     t = time.perf_counter()
     env = offset_environment(scene, mitre_limit)  # stage 1, eqs. 1-5
@@ -194,7 +217,7 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
     ctx = Setup(scene, env, CornerSource(env, reduced),  # stage 2: corners now, their graph only if needed
                 DiskClearance(scene, env.d), CollisionChecker.of(scene), Assembler(scene, env, rule, max_arcs, reverse),
                 search, k_paths, deadline)
-    if scene.start.distance(scene.goal) <= 1e-9 * max(1.0, scene.extent):
+    if scene.start.distance(scene.goal) <= 1e-9 * scene.vehicle.turning_radius:  # one point: turn there
         return _in_place(ctx, StarArtefacts(env=env, timings=timings))
 
     first = _plan_from(ctx, Query(scene, ctx.assembler))
@@ -205,7 +228,7 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
     # The paper's last resort: a straight move along the current heading to where there is more room.
     t = time.perf_counter()
     best: tuple[Attempt, Primitive | None, Primitive | None] | None = None
-    for (s_pre, s_pose), (g_post, g_pose) in fixed_step_moves(scene, ctx.checker, env):
+    for (s_pre, s_pose), (g_post, g_pose) in CENTRING_RULES[centring_rule](scene, ctx.checker, env):
         if ctx.expired():
             break
         sub = _plan_from(ctx, _query(ctx, s_pose, g_pose, s_pre, g_post))

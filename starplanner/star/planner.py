@@ -12,7 +12,7 @@ from starplanner.planner import Planner, PlanResult, failed, register, solved
 from starplanner.scene import Scene
 from starplanner.star.assemble import Assembler, EndManeuver, Reversal  # noqa: F401  (re-exported)
 from starplanner.star.clearance import DiskClearance  # noqa: F401  (re-exported)
-from starplanner.star.pipeline import StarArtefacts, plan_pipeline
+from starplanner.star.pipeline import CENTRING_RULES, StarArtefacts, plan_pipeline
 from starplanner.star.reverse import FORWARD, Legs, reversal_points  # noqa: F401  (re-exported)
 
 _Assembler = Assembler  # the name it had before the split
@@ -30,7 +30,8 @@ class StarPlanner(Planner):
     heading faces against PS, drive that leg of PS in reverse with one reversal placed where there is room
     along PS (`reversal_points`), instead of turning round on the spot in a tight end; candidates are then
     ranked by cusps, then length (see `assemble.join_headings`). `max_arcs` caps the arcs of one Star
-    maneuver or reversal (an end that would need more is refused as "no room")."""
+    maneuver or reversal (an end that would need more is refused as "no room"). `centring_rule`: `steps`
+    (fixed steps, the default here) or `paper` (the move to the largest d_min; centring.py)."""
 
     name = "star"
     deterministic = True
@@ -38,7 +39,7 @@ class StarPlanner(Planner):
 
     def __init__(self, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8, max_arcs: int = 16,
                  centring: bool = True, reduced: bool = True, mitre_limit: float | None = 2.0,
-                 reverse: bool = False):
+                 reverse: bool = False, centring_rule: str = "steps"):
         if rule not in ("minimal", "paper"):
             raise ValueError(f"rule must be 'minimal' or 'paper', got {rule!r}")
         if search not in ("dijkstra", "taha"):
@@ -49,14 +50,20 @@ class StarPlanner(Planner):
             raise ValueError("mitre_limit must be >= 1 or None")
         self.mitre_limit = mitre_limit
         self.reverse = bool(reverse)
+        if centring_rule not in CENTRING_RULES:
+            raise ValueError(f"centring_rule must be one of {', '.join(CENTRING_RULES)}, got {centring_rule!r}")
+        self.centring_rule = centring_rule
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
         deadline = time.perf_counter() + time_limit if time_limit else None
         path, art, reason = plan_pipeline(scene, rule=self.rule, search=self.search, k_paths=self.k_paths,
                                           max_arcs=self.max_arcs, centring=self.centring, reduced=self.reduced,
-                                          mitre_limit=self.mitre_limit, deadline=deadline, reverse=self.reverse)
+                                          mitre_limit=self.mitre_limit, deadline=deadline, reverse=self.reverse,
+                                          centring_rule=self.centring_rule)
         artefacts = {"star": art}
-        stats = {"pa_tried": art.pa_tried, "legs": art.legs.label, **{f"time_{k}": v for k, v in art.timings.items()}}
+        stats = {"pa_tried": art.pa_tried, "legs": art.legs.label,
+                 "pa_source": art.pa_source.value if art.pa_source is not None else None,
+                 **{f"time_{k}": v for k, v in art.timings.items()}}
         if path is None:
             if deadline is not None and time.perf_counter() > deadline:
                 return PlanResult("timeout", reason=reason or "time limit reached", artefacts=artefacts,
@@ -67,13 +74,16 @@ class StarPlanner(Planner):
 
 @register("star-paper")
 class StarPaperPlanner(StarPlanner):
-    """The paper as printed: Taha's label-correcting search and the 2^n-arc Star rule."""
+    """The paper as printed: Taha's algorithm on appendix I's matrix (checked against the exact search; the
+    artefacts' `pa_source` and the stats say which gave PA), the 2^n-arc Star rule (eqs. 7-8), and the
+    centring move to the largest d_min on the heading's line."""
 
     name = "star-paper"
     description = "Paper's planner as printed: Taha's algorithm (appendix I) and the 2^n-arc Star rule (eqs. 7-8)"
 
-    def __init__(self, rule: str = "paper", search: str = "taha", mitre_limit: float | None = None, **kw):
-        super().__init__(rule=rule, search=search, mitre_limit=mitre_limit, **kw)
+    def __init__(self, rule: str = "paper", search: str = "taha", mitre_limit: float | None = None,
+                 centring_rule: str = "paper", **kw):
+        super().__init__(rule=rule, search=search, mitre_limit=mitre_limit, centring_rule=centring_rule, **kw)
 
 
 @register("star-reverse")

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import heapq
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,12 +47,29 @@ def _trace(pred: list[int], target: int, source: int) -> tuple[int, ...]:
 TAHA_VARIANTS = ("paper", "full-backward", "exact")
 
 
-def taha(M: np.ndarray, variant: str = "paper") -> ShortestPath:
+def unreal_distance(M: np.ndarray) -> tuple[np.ndarray, float]:
+    """Eq. A2 as printed: where "the union between two points [is] not possible ... a very high unreal
+    distance is assigned". Returns M with every blocked pair (infinite entry off the diagonal) set to
+    U = 2 K max d_ij, and U. A simple path has at most K - 1 steps, so any path with one unreal step is
+    longer than every path of real ones; Taha's u_K >= U then means that no path was found."""
+    M = np.array(M, dtype=float)
+    K = len(M)
+    real = M[np.isfinite(M)]
+    dmax = float(real.max()) if len(real) else 0.0
+    U = 2.0 * K * dmax if dmax > 0 else 1.0
+    M[~np.isfinite(M)] = U
+    return M, U
+
+
+def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf) -> ShortestPath:
     """Appendix I's algorithm on the distance matrix M (eq. A2); node 0 is the start, node K-1 the target.
 
     variant `paper`: as printed (trigger u_i < u_{i-1}, backward pass stops at the first unchanged label);
     `full-backward`: same trigger, backward pass always down to node 2; `exact`: backward pass after every
-    node, sweeps repeated until no label changes (a Gauss-Seidel Bellman-Ford, exact on every graph)."""
+    node, sweeps repeated until no label changes (a Gauss-Seidel Bellman-Ford, exact on every graph).
+    `unreal`: the "very high unreal distance" M holds for blocked pairs (`unreal_distance`); a target label
+    at or above it is no path. With infinity for blocked pairs (the default) the passes run the same way
+    except that no label is ever set through a blocked pair."""
     if variant not in TAHA_VARIANTS:
         raise ValueError(f"unknown Taha variant {variant!r}; one of {', '.join(TAHA_VARIANTS)}")
     M = np.asarray(M, dtype=float)
@@ -87,8 +105,10 @@ def taha(M: np.ndarray, variant: str = "paper") -> ShortestPath:
         for _ in range(K + 1):
             if not sweep():
                 break
-    nodes = _trace(pred, K - 1, 0) if math.isfinite(u[K - 1]) else ()
-    return ShortestPath(nodes, float(u[K - 1]), tuple((float(a), b) for a, b in zip(u, pred, strict=True)))
+    reached = math.isfinite(u[K - 1]) and u[K - 1] < unreal
+    nodes = _trace(pred, K - 1, 0) if reached else ()
+    labels = tuple((float(a), b) for a, b in zip(u, pred, strict=True))
+    return ShortestPath(nodes, float(u[K - 1]) if reached else math.inf, labels)
 
 
 def dijkstra(adj: list[list[tuple[int, float]]], source: int, target: int,
@@ -117,8 +137,10 @@ def dijkstra(adj: list[list[tuple[int, float]]], source: int, target: int,
     return ShortestPath(_trace(pred, target, source), dist[target])
 
 
-def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: int) -> list[ShortestPath]:
-    """Yen's algorithm: up to k loopless paths in order of length."""
+def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: int,
+               deadline: float | None = None) -> list[ShortestPath]:
+    """Yen's algorithm: up to k loopless paths in order of length. Past `deadline` (time.perf_counter) it
+    returns the paths found so far."""
     first = dijkstra(adj, source, target)
     if not first.found:
         return []
@@ -129,6 +151,8 @@ def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: 
     while len(found) < k:
         last = found[-1].nodes
         for i in range(len(last) - 1):
+            if deadline is not None and time.perf_counter() > deadline:
+                return found
             spur, root = last[i], last[: i + 1]
             banned_edges = set()
             for p in found:
