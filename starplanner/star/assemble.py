@@ -190,7 +190,7 @@ class Assembler:
             lead = res_s if k == 0 else corners[k - 1][0]
             tail = res_g if k == len(lines) - 1 else corners[k][0]
             run = L - lead - tail
-            if run < -1e-9 * max(1.0, L):
+            if run < -1e-9 * max(R, L):  # float rounding of the line's own length, never the scene's
                 raise Reject(FailureKind.DOES_NOT_FIT,
                              f"maneuvers and fillets do not fit on line {k} ({lead + tail:.3g} m on {L:.3g} m)")
             p0 = T1 + lead * u

@@ -166,7 +166,7 @@ class PASearch:
             return PACandidate(sp, graph.nodes[list(sp.nodes)]) if sp.found else None
         t = time.perf_counter()
         sp, nodes, stats = lazy_visibility_astar(self.corners.env.free, self.corners.corners, self.start, self.goal,
-                                                 tester=self.corners.tester)
+                                                 tester=self.corners.tester, deadline=self.deadline)
         self._time("search", t)
         self.stats_lazy = stats
         return PACandidate(sp, nodes[list(sp.nodes)]) if sp.found else None

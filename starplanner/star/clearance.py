@@ -23,7 +23,9 @@ class DiskClearance:
             shapely.prepare(self.union)
         xmin, ymin, xmax, ymax = scene.bounds
         self.box = (xmin + d, ymin + d, xmax - d, ymax - d)
-        self.tol = 1e-9 * max(scene.extent, 1.0)
+        # contact tolerance: a tiny fraction of the vehicle, never of the scene (a 1e-9 x extent tolerance
+        # let a 0.6 m car through a 0.5 m gap in a scene 5e8 m wide)
+        self.tol = 1e-9 * scene.vehicle.turning_radius
         self.sag = 1e-4 * scene.vehicle.turning_radius
 
     def _points(self, prim: Primitive) -> np.ndarray:

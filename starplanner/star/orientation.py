@@ -128,7 +128,9 @@ class StarParameters:
 
 def star_parameters(theta_i: float, theta_path: float, d_min: float, R: float, rule: str = "paper"
                     ) -> StarParameters:
-    """Eqs. 6-9. beta is the smallest absolute angle between the headings; alpha_i = pi - beta."""
+    """Eqs. 6-9. beta is the smallest absolute angle between the headings; alpha_i = pi - beta, the
+    supplement of beta (the paper says "complement", section 3.3.2 and appendix II, but its own numbers,
+    beta = 160.456 deg and alpha_i = 19.544 deg for fig. 10, add up to 180 deg)."""
     if rule not in ("paper", "minimal"):
         raise ValueError(f"unknown Star rule {rule!r} (paper or minimal)")
     diff = wrap_angle(theta_path - theta_i)

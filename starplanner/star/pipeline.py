@@ -25,6 +25,7 @@ Where the paper is silent and something must still be sound:
 
 from __future__ import annotations
 
+import multiprocessing as mp
 import time
 from dataclasses import dataclass, field, replace
 
@@ -147,6 +148,9 @@ def _plan_from(ctx: Setup, q: Query) -> Attempt:
             return att
         if reasons and reasons[-1].kind is FailureKind.TIME_LIMIT:
             break
+    if att.pa_tried == 0 and not reasons and ctx.expired():
+        att.failure = Failure(FailureKind.TIME_LIMIT, "time limit reached (searching for PA)")
+        return att
     if att.pa_tried == 0 and not reasons:
         failure = Failure(FailureKind.NO_PA,
                           "no collision-free straight-line path between start and goal among the offset polygons")
@@ -161,6 +165,48 @@ def _plan_from(ctx: Setup, q: Query) -> Attempt:
     att.failure = Failure(reasons[0].kind, reasons[0].message + more) if reasons else \
         Failure(FailureKind.NO_CANDIDATE, "no PA candidate")
     return att
+
+
+#: obstacle vertices above which stage 1 runs in a child process that the deadline can stop: GEOS's buffer is
+#: one uninterruptible call, and on spiky polygons it grows far faster than linearly (20,000 random spikes
+#: take minutes)
+FORK_OFFSET_ABOVE = 5000
+
+
+def _offset_child(conn, scene: Scene, mitre_limit: float | None) -> None:
+    try:
+        conn.send((True, offset_environment(scene, mitre_limit)))
+    except Exception as exc:  # noqa: BLE001  (handed to the parent, which raises it)
+        conn.send((False, exc))
+    finally:
+        conn.close()
+
+
+def _offset_within(scene: Scene, mitre_limit: float | None, deadline: float | None) -> OffsetEnvironment | None:
+    """Stage 1, within the deadline: None if it cannot finish by then. Small scenes run here; large ones
+    in a forked child that is killed at the deadline."""
+    vertices = sum(len(p.exterior.coords) + sum(len(r.coords) for r in p.interiors) for p in scene.obstacles)
+    if deadline is None or vertices <= FORK_OFFSET_ABOVE or "fork" not in mp.get_all_start_methods():
+        return offset_environment(scene, mitre_limit)
+    fork = mp.get_context("fork")
+    recv, send = fork.Pipe(duplex=False)
+    proc = fork.Process(target=_offset_child, args=(send, scene, mitre_limit), daemon=True)
+    proc.start()
+    send.close()
+    try:
+        if not recv.poll(max(deadline - time.perf_counter(), 0.0)):
+            return None
+        ok, value = recv.recv()
+    except EOFError:
+        raise RuntimeError("the offset worker died without an answer") from None
+    finally:
+        if proc.is_alive():
+            proc.kill()
+        proc.join()
+        recv.close()
+    if not ok:
+        raise value
+    return value
 
 
 def _in_place(ctx: Setup, art: StarArtefacts) -> tuple[Path | None, StarArtefacts, str | None]:
@@ -212,8 +258,11 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
         raise ValueError(f"unknown centring rule {centring_rule!r} ({' or '.join(CENTRING_RULES)})")
     timings: dict[str, float] = {}
     t = time.perf_counter()
-    env = offset_environment(scene, mitre_limit)  # stage 1, eqs. 1-5
+    env = _offset_within(scene, mitre_limit, deadline)  # stage 1, eqs. 1-5
     timings["offset"] = time.perf_counter() - t
+    if env is None:
+        failure = Failure(FailureKind.TIME_LIMIT, "time limit reached (offsetting the obstacles, eqs. 1-5)")
+        return None, StarArtefacts(timings=timings, failure=failure), failure.message
     ctx = Setup(scene, env, CornerSource(env, reduced),  # stage 2: corners now, their graph only if needed
                 DiskClearance(scene, env.d), CollisionChecker.of(scene), Assembler(scene, env, rule, max_arcs, reverse),
                 search, k_paths, deadline)

@@ -35,6 +35,7 @@ class StarPlanner(Planner):
 
     name = "star"
     deterministic = True
+    default_time_limit = 10.0  # s, where plan() is given none: every loop that can take long checks it
     description = "Paper's planner: offset, visibility PA (Dijkstra), fillets, R-geodesics / minimal Star rule"
 
     def __init__(self, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8, max_arcs: int = 16,
@@ -55,7 +56,8 @@ class StarPlanner(Planner):
         self.centring_rule = centring_rule
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
-        deadline = time.perf_counter() + time_limit if time_limit else None
+        limit = time_limit if time_limit is not None else self.default_time_limit
+        deadline = time.perf_counter() + limit if limit else None
         path, art, reason = plan_pipeline(scene, rule=self.rule, search=self.search, k_paths=self.k_paths,
                                           max_arcs=self.max_arcs, centring=self.centring, reduced=self.reduced,
                                           mitre_limit=self.mitre_limit, deadline=deadline, reverse=self.reverse,

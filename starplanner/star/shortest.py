@@ -175,8 +175,8 @@ def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: 
     return found
 
 
-def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = None, tester=None
-                          ) -> tuple[ShortestPath, np.ndarray, dict]:
+def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = None, tester=None,
+                          deadline: float | None = None) -> tuple[ShortestPath, np.ndarray, dict]:
     """A* over the reduced visibility graph without building it: exact, for maps too large for all pairs.
 
     From each settled node, every corner that passes the bitangent test (vectorised) is pushed with its
@@ -185,7 +185,8 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
     in order of g + h with h the Euclidean distance to the goal (consistent), so the first time the goal is
     popped its cost is optimal, and only the edges cheaper than the optimum are ever checked.
     `tester` (a visibility.SegmentTester) makes each check cheap on large maps; without it, the segment is
-    tested against the free region itself.
+    tested against the free region itself. Past `deadline` (time.perf_counter) it stops: no path, and
+    stats["timed_out"] is True.
     Returns the path (node indices: 0 start, 1..n corners, n+1 goal), the node coordinates, and counters."""
     import shapely
 
@@ -204,7 +205,11 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
     settled = np.zeros(K, bool)
     heap: list[tuple[float, float, int, int]] = [(h[0], 0.0, 0, -1)]
     checks = pops = 0
+    timed_out = False
     while heap:
+        if deadline is not None and time.perf_counter() > deadline:
+            timed_out = True
+            break
         f, gu, v, u = heapq.heappop(heap)
         pops += 1
         if settled[v]:
@@ -235,7 +240,8 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
         for w, dw, fw in zip(targets.tolist(), (gu + d).tolist(), (gu + d + h[targets]).tolist(), strict=True):
             if dw < best[w]:
                 heapq.heappush(heap, (fw, dw, w, v))
-    stats = {"pops": pops, "visibility_checks": checks, "settled": int(settled.sum()), "nodes": K}
+    stats = {"pops": pops, "visibility_checks": checks, "settled": int(settled.sum()), "nodes": K,
+             "timed_out": timed_out}
     if not settled[K - 1]:
         return ShortestPath((), math.inf), nodes, stats
     return ShortestPath(_trace(pred.tolist(), K - 1, 0), float(best[K - 1])), nodes, stats
