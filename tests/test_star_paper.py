@@ -115,6 +115,23 @@ def test_star_paper_centres_on_the_heading_line_where_d_min_is_largest(side):
     assert own.solved and step != 0 and step == pytest.approx(round(step), abs=1e-9)
 
 
+@pytest.mark.parametrize("side", [1, -1])
+def test_star_paper_centres_the_goal_maneuver_on_the_goal_heading_line(side):
+    walls = [shapely.box(0, 0, 8, 20), shapely.box(11, 0, 20, 20)]
+    z = offset_environment(_corridor(9.5), None).polygons[0].z
+    # the goal 0.04 m from a wall, facing away from it: no arrival forward fits there, and no Star maneuver
+    x0 = 9.5 - side * (1.5 - z - 0.04)
+    s = empty_scene(start=(9.5, 2, math.pi / 2), goal=(x0, 10, 0.0 if side > 0 else math.pi), obstacles=walls)
+    r = get_planner("star-paper").plan(s)
+    assert r.solved, r.reason
+    goal = r.artefacts["star"].goal
+    # the maneuver is made in the corridor's middle (d_min = 1.5 - z), then the goal is reached in reverse
+    assert goal.kind == "star" and goal.star.d_min == pytest.approx(1.5 - z, abs=1e-4)
+    assert goal.centring == pytest.approx(-abs(9.5 - x0), abs=1e-4)
+    assert r.path.primitives[-1].direction == -1 and r.path.primitives[-1].length == pytest.approx(abs(9.5 - x0),
+                                                                                                  abs=1e-4)
+
+
 # -- start and goal at one position ----------------------------------------------------------------------
 
 @pytest.mark.parametrize("room", [True, False])

@@ -89,7 +89,9 @@ def max_d_min_move(scene: Scene, checker: CollisionChecker, env: OffsetEnvironme
     h = reach / n
     best: list[tuple[float, float]] = []  # (d_min, s)
     for side in (1, -1):
-        if side < 0 and not scene.vehicle.can_reverse:
+        # a point ahead of the start is reached driving forward; ahead of the goal, the move to the goal
+        # from there is driven in reverse
+        if (side < 0) != at_goal and not scene.vehicle.can_reverse:
             continue
         s = side * h * np.arange(1, n + 1)
         xy = _along(pose, s)
@@ -112,10 +114,10 @@ def max_d_min_move(scene: Scene, checker: CollisionChecker, env: OffsetEnvironme
         if dm <= here or abs(s) <= 0:
             break
         direction, dist = (1 if s > 0 else -1), abs(s)
-        if at_goal:
-            x, y = pose.x - s * math.cos(pose.theta), pose.y - s * math.sin(pose.theta)
+        if at_goal:  # from the point s along the goal's heading line back to the goal
+            x, y = pose.x + s * math.cos(pose.theta), pose.y + s * math.sin(pose.theta)
             new = Pose(x, y, pose.theta)
-            mv = line(new, dist, direction)
+            mv = line(new, dist, -direction)
         else:
             mv = line(pose, dist, direction)
             new = mv.end
