@@ -26,7 +26,8 @@ import numpy as np
 import pandas as pd
 import shapely
 
-from experiments.figures import markdown_table
+from experiments.reporting import markdown_table, save_figure
+from starplanner.planner import SOLVED
 
 
 def random_polygon_map(n_vertices: int, seed: int = 0, verts_per_polygon: int = 8):
@@ -55,11 +56,6 @@ def random_polygon_map(n_vertices: int, seed: int = 0, verts_per_polygon: int = 
     return bounds, polys, (0.01 * side, 0.01 * side), (0.99 * side, 0.99 * side)
 
 
-class _Env:
-    def __init__(self, free):
-        self.free = free
-
-
 def ours(bounds, polys, start, goal):
     """What the star planner does: the free region's bendable corners, then lazy A* (no graph is built)."""
     from starplanner.star.shortest import lazy_visibility_astar
@@ -86,7 +82,7 @@ def ours_full_graph(bounds, polys, start, goal):
 
     t0 = time.perf_counter()
     free = shapely.box(*bounds).difference(shapely.union_all(polys))
-    cg = corner_graph(_Env(free), reduced=True)
+    cg = corner_graph(free, reduced=True)
     t1 = time.perf_counter()
     g = connect(cg, start, goal)
     sp = dijkstra(g.adjacency(), g.start, g.goal)
@@ -96,11 +92,11 @@ def ours_full_graph(bounds, polys, start, goal):
 
 def brute_force(bounds, polys, start, goal):
     from starplanner.star.shortest import dijkstra
-    from starplanner.star.visibility import visibility_graph
+    from starplanner.star.visibility import connect, corner_graph
 
     t0 = time.perf_counter()
     free = shapely.box(*bounds).difference(shapely.union_all(polys))
-    g = visibility_graph(_Env(free), start, goal, reduced=False)
+    g = connect(corner_graph(free, reduced=False), start, goal)
     sp = dijkstra(g.adjacency(), g.start, g.goal)
     return {"build_s": time.perf_counter() - t0, "query_s": 0.0, "length": sp.length, "edges": len(g.edges)}
 
@@ -224,9 +220,9 @@ def checker_throughput(n=20000):
 
 def ompl_checker_share(budget=1.0):
     """Fraction of an OMPL solve spent inside the shared validity checker (wrapped with a timer)."""
-    from baselines import ompl_planners
     from experiments.scenes.suites import suite
     from starplanner import get_planner
+    from starplanner.baselines import ompl_planners
     from starplanner.collision import CollisionChecker
 
     rows = []
@@ -319,7 +315,7 @@ def run_perf(out: Path, quick: bool = False) -> list[Path]:
     (out / "star_stages.md").write_text(markdown_table(agg.round(3), ".4g"))
     files += [out / "star_stages.csv", out / "star_stages.md"]
     rt = random_scene_timings(n_vertices=(23, 60) if quick else (23, 60, 120, 240, 480), n=3 if quick else 8)
-    ok = rt[rt["status"] == "solved"]
+    ok = rt[rt["status"] == SOLVED]
     slope = float(np.polyfit(np.log(ok["vertices"]), np.log(ok["ms"]), 1)[0]) if len(ok) > 2 else math.nan
     rt.to_csv(out / "star_vs_vertices.csv", index=False)
     files.append(out / "star_vs_vertices.csv")
@@ -374,9 +370,6 @@ def _summary(sp, st, slope, ct, share, tq) -> dict:
 
 
 def _plots(sp: pd.DataFrame, rt: pd.DataFrame, out: Path) -> list[Path]:
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     files = []
@@ -389,19 +382,13 @@ def _plots(sp: pd.DataFrame, rt: pd.DataFrame, out: Path) -> list[Path]:
     ax.set_title("shortest path stage")
     ax.grid(alpha=0.3, which="both")
     ax.legend()
-    f = out / "shortest_path_stage.png"
-    fig.savefig(f, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    files.append(f)
+    files += save_figure(fig, out, "shortest_path_stage", dpi=120)
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    ok = rt[rt["status"] == "solved"]
+    ok = rt[rt["status"] == SOLVED]
     ax.loglog(ok["vertices"], ok["ms"], "o", alpha=0.6)
     ax.set_xlabel("obstacle vertices")
     ax.set_ylabel("star planner time (ms)")
     ax.set_title("star planner: time against map size")
     ax.grid(alpha=0.3, which="both")
-    f = out / "star_vs_vertices.png"
-    fig.savefig(f, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    files.append(f)
+    files += save_figure(fig, out, "star_vs_vertices", dpi=120)
     return files

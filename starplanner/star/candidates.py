@@ -51,7 +51,7 @@ class CornerSource:
     @property
     def graph(self):
         if self._graph is None:
-            self._graph = corner_graph(self.env, self.reduced)
+            self._graph = corner_graph(self.env.free, self.reduced)
         return self._graph
 
 

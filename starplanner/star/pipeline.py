@@ -237,8 +237,9 @@ def _in_place(ctx: Setup, art: StarArtefacts) -> tuple[Path | None, StarArtefact
 
 
 def _moved(scene: Scene, start: Pose, goal: Pose) -> Scene:
-    """The same scene with the maneuver points moved (validation of the new poses was done by the caller)."""
-    return Scene.unchecked(scene.bounds, scene.obstacles, scene.vehicle, start, goal, scene.name, scene.note)
+    """The same scene (the same world, not rebuilt) with the maneuver points moved; the caller checked the
+    moved poses and the moves to them with the world's checker."""
+    return Scene.of(scene.world, start, goal, scene.name, scene.note)
 
 
 def _query(ctx: Setup, start: Pose, goal: Pose, pre: Primitive | None, post: Primitive | None) -> Query:

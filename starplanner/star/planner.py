@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import time
 
-from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, solved
 from starplanner.scene import Scene
 from starplanner.star.assemble import Assembler, EndManeuver, Reversal  # noqa: F401  (re-exported)
 from starplanner.star.clearance import DiskClearance  # noqa: F401  (re-exported)
@@ -33,7 +33,6 @@ class StarPlanner(Planner):
     maneuver or reversal (an end that would need more is refused as "no room"). `centring_rule`: `steps`
     (fixed steps, the default here) or `paper` (the move to the largest d_min; centring.py)."""
 
-    name = "star"
     deterministic = True
     default_time_limit = 10.0  # s, where plan() is given none: every loop that can take long checks it
     description = "Paper's planner: offset, visibility PA (Dijkstra), fillets, R-geodesics / minimal Star rule"
@@ -56,7 +55,7 @@ class StarPlanner(Planner):
         self.centring_rule = centring_rule
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
-        limit = time_limit if time_limit is not None else self.default_time_limit
+        limit = time_limit if time_limit is not None else self.default_time_limit  # plan() passes it already
         deadline = time.perf_counter() + limit if limit else None
         path, art, reason = plan_pipeline(scene, rule=self.rule, search=self.search, k_paths=self.k_paths,
                                           max_arcs=self.max_arcs, centring=self.centring, reduced=self.reduced,
@@ -68,7 +67,7 @@ class StarPlanner(Planner):
                  **{f"time_{k}": v for k, v in art.timings.items()}}
         if path is None:
             if deadline is not None and time.perf_counter() > deadline:
-                return PlanResult("timeout", reason=reason or "time limit reached", artefacts=artefacts,
+                return PlanResult(TIMEOUT, reason=reason or "time limit reached", artefacts=artefacts,
                                   stats=stats)
             return failed(reason or "no path", artefacts=artefacts, stats=stats)
         return solved(path, artefacts=artefacts, stats=stats)
@@ -80,7 +79,6 @@ class StarPaperPlanner(StarPlanner):
     artefacts' `pa_source` and the stats say which gave PA), the 2^n-arc Star rule (eqs. 7-8), and the
     centring move to the largest d_min on the heading's line."""
 
-    name = "star-paper"
     description = "Paper's planner as printed: Taha's algorithm (appendix I) and the 2^n-arc Star rule (eqs. 7-8)"
 
     def __init__(self, rule: str = "paper", search: str = "taha", mitre_limit: float | None = None,
@@ -92,7 +90,6 @@ class StarPaperPlanner(StarPlanner):
 class StarReversePlanner(StarPlanner):
     """`star` with the reverse option on: legs of PS driven in reverse where an end faces against PS."""
 
-    name = "star-reverse"
     description = "star, plus legs of PS driven in reverse with one reversal where there is room (beyond the paper)"
 
     def __init__(self, reverse: bool = True, **kw):
