@@ -38,7 +38,8 @@ METRIC_DTYPES = {"length": "float64", "cusps": "Int64", "max_curvature": "float6
                  "mean_clearance": "float64", "collision_free": "boolean", "start_position_error": "float64",
                  "goal_position_error": "float64", "goal_heading_error": "float64", "valid": "boolean"}
 OUTCOME_DTYPES = {"status": "string", "reason": "string", "planning_time": "float64", "wall_time": "float64",
-                  "validator_rejected": "bool", **METRIC_DTYPES, "path": "string", "convergence": "string"}
+                  "validator_rejected": "bool", **METRIC_DTYPES, "path": "string", "convergence": "string",
+                  "pa_source": "string"}  # star planners: where PA came from (exact, taha, ...; star/candidates.py)
 DTYPES = {**SPEC_DTYPES, **OUTCOME_DTYPES}
 COLUMNS = list(DTYPES)
 METRIC_COLUMNS = list(METRIC_DTYPES)
@@ -184,6 +185,7 @@ def execute(spec: dict) -> dict:
         values["path"] = json.dumps(result.path.to_dict())
     conv = result.artefacts.get("convergence")
     values["convergence"] = json.dumps(conv) if conv else None
+    values["pa_source"] = result.stats.get("pa_source")
     return outcome(result.status, result.reason, result.planning_time, wall, **values)
 
 

@@ -158,3 +158,11 @@ def test_heading_change_in_place_with_no_room_fails_with_a_reason():
     r = get_planner("star").plan(empty_scene(start=(10, 10, 0), goal=(10, 10, math.pi / 2), obstacles=walls))
     assert not r.solved and "start and goal coincide" in r.reason
     assert r.artefacts["star"].failure.kind.value == "in-place"
+
+
+def test_the_study_records_where_pa_came_from():
+    from experiments.study import COLUMNS, execute
+
+    s = random_scene(0)
+    spec = {"planner": "star-paper", "params": {}, "scene_dict": s.to_dict(), "budget": 10.0, "seed": 0}
+    assert "pa_source" in COLUMNS and execute(spec)["pa_source"] == "taha-longer-than-shortest"
