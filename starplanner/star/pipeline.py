@@ -186,7 +186,8 @@ def _offset_within(scene: Scene, mitre_limit: float | None, deadline: float | No
     """Stage 1, within the deadline: None if it cannot finish by then. Small scenes run here; large ones
     in a forked child that is killed at the deadline."""
     vertices = sum(len(p.exterior.coords) + sum(len(r.coords) for r in p.interiors) for p in scene.obstacles)
-    if deadline is None or vertices <= FORK_OFFSET_ABOVE or "fork" not in mp.get_all_start_methods():
+    if deadline is None or vertices <= FORK_OFFSET_ABOVE or "fork" not in mp.get_all_start_methods() \
+            or mp.current_process().daemon:  # a daemonic process may not have children: unbounded here
         return offset_environment(scene, mitre_limit)
     fork = mp.get_context("fork")
     recv, send = fork.Pipe(duplex=False)
