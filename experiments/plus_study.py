@@ -28,9 +28,9 @@ import pandas as pd
 
 from experiments.figures import Report, _legend, _save, _write_table, plt
 from experiments.scenes.suites import suite
-from starplanner.lower_bound import lower_bound
 from starplanner import get_planner
 from starplanner.files import read_mapping
+from starplanner.lower_bound import lower_bound
 from starplanner.metrics import evaluate
 from starplanner.plot import draw_path, draw_scene
 

@@ -1,0 +1,231 @@
+"""Candidates and their ranking: PA candidates (stage 3) and PC candidates (stages 5-6).
+
+PA: the shortest straight-line path first, then (where PS does not fit: fillets overlapping on a short
+segment, or an arc clipping another obstacle) the next shortest by Yen's k shortest paths, up to `k_paths`.
+`dijkstra` (the planner `star`): the optimum from lazy A* over the reduced visibility graph without building
+it; the graph is built only if a longer candidate is needed. `taha` (`star-paper`): Taha's algorithm as
+printed on appendix I's matrix, checked against the exact search (`PASearch`, `PASource`).
+
+PC: `Candidate` carries its ranking key (`rank_key`); `assemble.join_headings` tries them in that order.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from starplanner.path import Path
+from starplanner.star.offset import OffsetEnvironment
+from starplanner.star.shortest import ShortestPath, dijkstra, k_shortest, lazy_visibility_astar, taha, unreal_distance
+from starplanner.star.visibility import (
+    Corners,
+    SegmentTester,
+    VisibilityGraph,
+    connect,
+    corner_graph,
+    free_corners,
+    paper_graph,
+)
+
+if TYPE_CHECKING:
+    from starplanner.star.assemble import EndManeuver, Reversal
+    from starplanner.star.reverse import Legs
+
+
+class CornerSource:
+    """The free region's corners; the corner-to-corner visibility graph is built on first use only."""
+
+    def __init__(self, env: OffsetEnvironment, reduced: bool):
+        self.env, self.reduced = env, reduced
+        c = free_corners(env.free)
+        keep = c.bendable
+        self.corners = Corners(c.xy[keep], c.prev[keep], c.next[keep], c.bendable[keep])
+        self._graph = None
+        self.tester = SegmentTester(env.free, env.workspace) if not env.workspace.is_empty else None
+
+    @property
+    def graph(self):
+        if self._graph is None:
+            self._graph = corner_graph(self.env.free, self.reduced)
+        return self._graph
+
+
+@dataclass(frozen=True)
+class PACandidate:
+    """One PA: the path (node indices) and its points."""
+
+    path: ShortestPath
+    points: np.ndarray
+
+
+class PASource(Enum):
+    """Where the PA came from. `star` (search `dijkstra`): always `exact`. `star-paper` (search `taha`):
+    `taha` where Taha's algorithm as printed found the shortest path; otherwise the exact search took over,
+    and the artefacts say so: `taha-longer-than-shortest` (Taha's path was longer) or
+    `exact-after-taha-failed` (Taha found no path although one exists)."""
+
+    EXACT = "exact"
+    TAHA = "taha"
+    TAHA_LONGER = "taha-longer-than-shortest"
+    TAHA_FAILED = "exact-after-taha-failed"
+
+
+#: appendix I's matrix is K x K over every offset vertex: beyond this many nodes `star-paper` refuses
+#: (one visibility test per pair: 2000 nodes are 2 million segments) rather than run out of time or memory
+MAX_PAPER_NODES = 2000
+
+
+class TooLarge(Exception):
+    pass
+
+
+@dataclass
+class PASearch:
+    """PA candidates for one start and goal, shortest first, and what the search found out on the way
+    (kept here, copied into the artefacts by the pipeline). Ask for `first()`, then `rest()` only if the
+    first ones cannot be used: the longer candidates need the corner graph.
+
+    `dijkstra`: lazy A* over the reduced visibility graph gives the optimum without building it (with
+    `reduced=False`, Dijkstra on the full graph). `taha`: Taha's algorithm as printed on M of eq. A2 in
+    appendix I's numbering (start = 1, each offset polygon's vertices clockwise polygon by polygon,
+    target = K; `visibility.paper_graph`), blocked pairs at the "very high unreal distance"
+    (`shortest.unreal_distance`), checked against the exact search: where Taha finds no path or a longer
+    one, the exact one is PA and `source` says so. `tol` (m) decides "longer"; the pipeline sets it from
+    the vehicle (1e-9 R). The longer candidates (Yen) come from the reduced visibility graph either way."""
+
+    corners: CornerSource
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    search: str
+    k: int
+    deadline: float | None = None
+    tol: float = 1e-9
+    graph: VisibilityGraph | None = None
+    paper_graph: VisibilityGraph | None = None
+    stats_lazy: dict = field(default_factory=dict)
+    taha_gap: float = 0.0
+    source: PASource | None = None
+    notes: list[str] = field(default_factory=list)
+    timings: dict[str, float] = field(default_factory=dict)
+    _first: list[PACandidate] = field(default_factory=list)
+
+    def __post_init__(self):
+        if self.search not in ("dijkstra", "taha"):
+            raise ValueError(f"unknown search {self.search!r} (dijkstra or taha)")
+
+    def _time(self, key: str, t0: float) -> None:
+        self.timings[key] = self.timings.get(key, 0.0) + time.perf_counter() - t0
+
+    def first(self) -> list[PACandidate]:
+        """The shortest PA (by the chosen search), or none. Raises `TooLarge` where appendix I's matrix
+        would exceed `MAX_PAPER_NODES`."""
+        best = self._exact()
+        if self.search == "dijkstra":
+            self.source = PASource.EXACT if best is not None else None
+            self._first = [best] if best is not None else []
+            return list(self._first)
+        t = time.perf_counter()
+        env = self.corners.env
+        K = 2 + sum(len(op.polygon.exterior.coords) - 1 for op in env.polygons)
+        if K > MAX_PAPER_NODES:
+            raise TooLarge(f"appendix I's matrix would be {K} x {K} (more than {MAX_PAPER_NODES} nodes): "
+                           "too large for Taha's algorithm as printed; the planner star searches such maps")
+        g, _owner = paper_graph(env, self.start, self.goal)
+        self.paper_graph = g
+        self._time("graph", t)
+        t = time.perf_counter()
+        M, unreal = unreal_distance(g.matrix())
+        found = taha(M, "paper", unreal)
+        self._time("search", t)
+        exact_len = best.path.length if best is not None else math.inf
+        self.taha_gap = (found.length if found.found else math.inf) - exact_len if best is not None else 0.0
+        if found.found and (best is None or found.length <= exact_len + self.tol):
+            self.source = PASource.TAHA
+            self._first = [PACandidate(found, g.nodes[list(found.nodes)])]
+        elif best is not None:
+            self.source = PASource.TAHA_LONGER if found.found else PASource.TAHA_FAILED
+            what = (f"a PA {self.taha_gap:.4g} m longer than the shortest" if found.found
+                    else "no PA although one exists")
+            self.notes.append(f"Taha's algorithm (as printed, appendix I's numbering) gave {what}; "
+                              "the exact shortest path is used")
+            self._first = [best]
+        return list(self._first)
+
+    def _exact(self) -> PACandidate | None:
+        """The exact shortest PA: lazy A* without building the graph, or Dijkstra on the full graph."""
+        if not self.corners.reduced:
+            graph = self._graph()
+            t = time.perf_counter()
+            sp = dijkstra(graph.adjacency(), graph.start, graph.goal)
+            self._time("search", t)
+            return PACandidate(sp, graph.nodes[list(sp.nodes)]) if sp.found else None
+        t = time.perf_counter()
+        sp, nodes, stats = lazy_visibility_astar(self.corners.env.free, self.corners.corners, self.start, self.goal,
+                                                 tester=self.corners.tester, deadline=self.deadline)
+        self._time("search", t)
+        self.stats_lazy = stats
+        return PACandidate(sp, nodes[list(sp.nodes)]) if sp.found else None
+
+    def _graph(self) -> VisibilityGraph:
+        if self.graph is None:
+            t = time.perf_counter()
+            self.graph = connect(self.corners.graph, self.start, self.goal)
+            self._time("graph", t)
+        return self.graph
+
+    def rest(self) -> list[PACandidate]:
+        """The longer candidates after `first()` (Yen's k shortest paths), without the first ones."""
+        if not self._first or self.k <= 1:
+            return []
+        graph = self._graph()
+        t = time.perf_counter()
+        paths = k_shortest(graph.adjacency(), graph.start, graph.goal, self.k, self.deadline)
+        self._time("search", t)
+        out = []
+        for p in paths:
+            pts = graph.nodes[list(p.nodes)]
+            if not any(_same(pts, c.points, self.tol) for c in self._first):
+                out.append(PACandidate(p, pts))
+        return out[: self.k - len(self._first)]
+
+
+def _same(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
+    return a.shape == b.shape and bool(np.all(np.abs(a - b) <= tol))
+
+
+# -- PC candidates -----------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One assembled PC, with the key it is ranked by (`rank_key`) and the order it was built in (ties)."""
+
+    key: tuple
+    order: int
+    pc: Path  # as assembled from PS and the end maneuvers
+    full: Path  # with the centring moves, if any
+    start: EndManeuver
+    goal: EndManeuver
+    legs: Legs
+    reversal: Reversal | None
+
+    @property
+    def order_key(self) -> tuple:
+        return (self.key, self.order)
+
+
+def rank_key(pc: Path, full: Path, start: EndManeuver, goal: EndManeuver, reverse: bool) -> tuple:
+    """The paper's order: fewest Star maneuvers, then length, then fewest maneuvers at all (on equal length,
+    an aligned end wins). With the reverse option: fewest cusps, then length, then the distance driven in
+    reverse."""
+    if reverse:
+        back = sum(p.length for p in full.primitives if p.direction < 0)
+        return (full.cusps, round(pc.length, 9), round(back, 9))
+    stars = (start.kind == "star") + (goal.kind == "star")
+    plain = (start.kind != "aligned") + (goal.kind != "aligned")
+    return (stars, round(pc.length, 9), plain)
