@@ -1,6 +1,6 @@
 # Two targets a new user needs: `make demo` and `make test`. Each creates .venv on
 # first use and installs the project into it, so a fresh machine needs only
-# Python 3.11 and pip.
+# Python 3.11 and pip. Versions are pinned by constraints.txt (those the tests last passed with).
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -8,10 +8,10 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: demo test test-fast lint perf compare clean
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev,cluster]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev,cluster]'
 	touch $(STAMP)
 
 demo: $(STAMP)

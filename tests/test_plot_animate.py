@@ -1,0 +1,103 @@
+"""Plots a reader can use (legend lists what is drawn, arrows inside the axes, zooms where cusps cluster,
+one stable colour per planner) and animations with frames."""
+
+import json
+import math
+
+import pytest
+from PIL import Image
+
+from starplanner.animate import MAX_FRAMES, animate_path, animate_planners
+from starplanner.cli import main
+from starplanner.path import Path, Primitive
+from starplanner.plot import (
+    _clip_arrow,
+    cusp_clusters,
+    path_legend_handles,
+    planner_color,
+    plot_scene,
+)
+from starplanner.scene import Pose
+from tests.conftest import empty_scene
+
+
+def _shuffle(pose: Pose, n: int, R: float = 1.0) -> Path:
+    """n short arcs alternating forward and reverse at one place: a turn on the spot with n - 1 cusps."""
+    prims, p = [], pose
+    for i in range(n):
+        prim = Primitive(p, 0.1, 1.0 / R, 1 if i % 2 == 0 else -1)
+        prims.append(prim)
+        p = prim.end
+    return Path(tuple(prims))
+
+
+def _labels(handles):
+    return [h.get_label() for h in handles]
+
+
+def test_legend_lists_only_what_is_drawn():
+    scene = empty_scene()
+    fwd = Path((Primitive(scene.start, 3.0, 0.0, 1),))
+    assert _labels(path_legend_handles(fwd)) == ["forward"]
+    shuffle = _shuffle(scene.start, 5)
+    assert _labels(path_legend_handles(shuffle)) == ["forward", "reverse", "cusp (4)"]
+    back = Path((Primitive(scene.start, 3.0, 0.0, -1),))
+    assert _labels(path_legend_handles(back)) == ["reverse"]
+
+
+def test_heading_arrow_is_shortened_to_stay_inside_the_bounds():
+    bounds = (0, 0, 10, 10)
+    assert _clip_arrow(Pose(5, 5, 0), 1.2, bounds) == pytest.approx(1.2)
+    assert _clip_arrow(Pose(9.5, 5, 0), 1.2, bounds) == pytest.approx(0.5)
+    assert _clip_arrow(Pose(5, 9.8, math.pi / 2), 1.2, bounds) == pytest.approx(0.2)
+    t = _clip_arrow(Pose(9.5, 9.5, math.pi / 4), 2.0, bounds)
+    assert t == pytest.approx(0.5 * math.sqrt(2))
+
+
+def test_a_turn_on_the_spot_gets_a_zoom_and_a_plain_path_none():
+    scene = empty_scene(bounds=(0, 0, 40, 40))
+    shuffle = _shuffle(Pose(10, 10, 0), 9)
+    boxes = cusp_clusters(shuffle, scene)
+    assert len(boxes) == 1
+    x0, y0, x1, y1 = boxes[0]
+    assert x0 < 10 < x1 and y0 < 10 < y1 and x1 - x0 < 0.15 * scene.extent
+    assert cusp_clusters(Path((Primitive(scene.start, 3.0, 0.0, 1),)), scene) == []
+    fig = plot_scene(scene, shuffle)
+    assert len(fig.axes) == 2  # the scene and one zoom
+    assert fig.axes[0].get_xlabel() == "x (m)" and fig.axes[0].get_ylabel() == "y (m)"
+
+
+def test_planner_colours_are_stable_and_distinct_for_the_study():
+    study = ["star", "star-paper", "star-reverse", "hybrid-astar", "laumond", "reeds-shepp", "ompl-rrtstar-rs",
+             "ompl-informedrrtstar-rs", "ompl-bitstar-rs", "ompl-rrtconnect-rs", "ompl-rrtstar-dubins"]
+    colours = [planner_color(n) for n in study]
+    assert len(set(colours)) == len(study)
+    assert planner_color("some-new-planner") == planner_color("some-new-planner")
+
+
+def test_animation_gif_has_frames_and_is_bounded(tmp_path):
+    scene = empty_scene()
+    path = Path((Primitive(scene.start, 2.0, 0.5, 1), Primitive(Primitive(scene.start, 2.0, 0.5, 1).end, 1.0,
+                                                                     0.0, -1)))
+    out = tmp_path / "a.gif"
+    n = animate_path(scene, path, out, frames=12, fps=10)
+    with Image.open(out) as im:
+        assert im.n_frames >= 12 and im.n_frames <= n
+    assert animate_path(scene, path, tmp_path / "b.gif", frames=10_000, fps=5) <= MAX_FRAMES + 5
+    m = animate_planners(scene, {"star": path, "reeds-shepp": path, "failed": None}, tmp_path / "c.gif", frames=6,
+                         fps=5)
+    with Image.open(tmp_path / "c.gif") as im:
+        assert im.n_frames >= 6 and m >= 6
+
+
+def test_cli_animate_and_plan_animate(tmp_path, example_dict, capsys):
+    scene = tmp_path / "s.json"
+    scene.write_text(json.dumps(example_dict))
+    gif = tmp_path / "anim" / "p.gif"
+    assert main(["plan", str(scene), "--animate", str(gif)]) == 0
+    with Image.open(gif) as im:
+        assert im.n_frames > 10
+    out = tmp_path / "p.json"
+    assert main(["plan", str(scene), "--out", str(out)]) == 0
+    assert main(["animate", str(scene), str(out), "--out", str(tmp_path / "q.gif"), "--frames", "8"]) == 0
+    assert "frames" in capsys.readouterr().out
