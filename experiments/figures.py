@@ -84,9 +84,13 @@ def _plan(scene, spec: dict):
 
 
 def _legend(ax, extra=()):
-    handles = [Line2D([], [], color=FORWARD_COLOR, lw=2, label="forward"),
-               Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="reverse"),
-               Line2D([], [], color="k", marker="D", ls="", label="cusp"), *extra]
+    """Forward, reverse and cusp entries only for what `ax` shows (as drawn by `draw_path`), then `extra`."""
+    drawn = {(ln.get_color(), ln.get_linestyle(), ln.get_marker()) for ln in ax.get_lines()}
+    handles = [h for h, shown in (
+        (Line2D([], [], color=FORWARD_COLOR, lw=2, label="forward"), (FORWARD_COLOR, "-", "None") in drawn),
+        (Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="reverse"), (REVERSE_COLOR, "--", "None") in drawn),
+        (Line2D([], [], color="k", marker="D", ls="", label="cusp"), any(m == "D" for _, _, m in drawn)))
+        if shown] + list(extra)
     ax.legend(handles=handles, loc="best", fontsize=8, framealpha=0.9)
 
 

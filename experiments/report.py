@@ -14,11 +14,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from experiments.figures import markdown_table  # noqa: E402
 from experiments.study import lower_bound  # noqa: E402
 from starplanner.path import Path as SPath  # noqa: E402
-from starplanner.plot import draw_scene  # noqa: E402
+from starplanner.plot import draw_path, draw_scene, planner_color  # noqa: E402
 from starplanner.scene import scene_from_dict  # noqa: E402
 
 
@@ -100,24 +101,32 @@ def _save_png(fig, path: Path, files: list[Path]) -> None:
     files.append(path)
 
 
+def _seed_text(seed) -> str:
+    return "no seed" if seed is None or (isinstance(seed, float) and math.isnan(seed)) else f"seed {int(seed)}"
+
+
 def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int = 60) -> list[Path]:
-    """All planners' paths drawn over each scene (first seed, largest budget)."""
+    """All planners' paths drawn over each scene (each planner's first seed at the largest budget, named in the
+    legend), one colour per planner (`planner_color`, the same in every figure), reverse pieces dashed."""
     files = []
-    planners = sorted(df["planner"].unique())
-    colors = dict(zip(planners, plt.cm.tab20(np.linspace(0, 1, max(len(planners), 2))), strict=False))
     sub = df[(df["status"] == "solved")]
     for name in list(scenes)[:max_scenes]:
         scene = scene_from_dict(scenes[name])
         fig, ax = plt.subplots(figsize=(8, 6.5))
         draw_scene(ax, scene)
         g = sub[sub["scene"] == name].sort_values(["budget", "seed"], ascending=[False, True])
+        handles = []
         for planner, pg in g.groupby("planner"):
-            path = SPath.from_dict(json.loads(pg.iloc[0]["path"]))
-            xy = path.sample(max(path.length / 300, 1e-3))
-            ax.plot(xy[:, 0], xy[:, 1], color=colors[planner], lw=1.6, alpha=0.85,
-                    label=f"{planner} ({path.length:.1f} m, {path.cusps} cusps)")
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=6, loc="best")
+            row = pg.iloc[0]
+            path = SPath.from_dict(json.loads(row["path"]))
+            color = planner_color(planner)
+            draw_path(ax, path, color_fwd=color, color_rev=color, lw=1.8, alpha=0.9, cusp_size=3.5)
+            handles.append(Line2D([], [], color=color, lw=2, label=f"{planner}: {path.length:.2f} m, "
+                                  f"{path.cusps} cusps ({_seed_text(row['seed'])}, {row['budget']:g} s)"))
+        if handles:
+            handles.append(Line2D([], [], color="#555555", lw=2, ls="--", label="reverse (dashed)"))
+            ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8,
+                      frameon=False)
         ax.set_title(name if len(g) else f"{name}: no planner solved it")
         _save_png(fig, out / f"paths_{name}.png", files)
     return files
@@ -132,7 +141,11 @@ def plot_boxes(df: pd.DataFrame, out: Path) -> list[Path]:
         data = [df[(df["planner"] == p) & (df["status"] == "solved")][col].astype(float).dropna().to_numpy()
                 for p in planners]
         fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(planners)), 4.5))
-        ax.boxplot([d if len(d) else [np.nan] for d in data], showfliers=True)
+        box = ax.boxplot([d if len(d) else [np.nan] for d in data], showfliers=True, patch_artist=True,
+                         medianprops={"color": "k"})
+        for patch, planner in zip(box["boxes"], planners, strict=True):
+            patch.set_facecolor(planner_color(planner))
+            patch.set_alpha(0.75)
         ax.set_xticks(range(1, len(planners) + 1), planners, rotation=60, ha="right", fontsize=8)
         ax.set_ylabel(label)
         if log:
@@ -143,29 +156,38 @@ def plot_boxes(df: pd.DataFrame, out: Path) -> list[Path]:
     return files
 
 
+_SEED_STYLES = ("-", "--", ":", "-.")
+
+
 def plot_convergence(df: pd.DataFrame, out: Path, max_scenes: int = 12) -> list[Path]:
-    """Best cost against time for anytime OMPL planners, with the star planner as a point."""
+    """Best cost against time for anytime OMPL planners (one labelled line per planner and seed: colour by
+    planner, line style by seed), with the deterministic planners as points."""
     files = []
     conv = df[df["convergence"].notna() & df["planner"].str.startswith("ompl-")]
     for name in list(dict.fromkeys(conv["scene"]))[:max_scenes]:
-        fig, ax = plt.subplots(figsize=(7, 4.5))
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        seeds = sorted(conv[conv["scene"] == name]["seed"].dropna().unique())
         for (planner, seed), g in conv[conv["scene"] == name].groupby(["planner", "seed"]):
             samples = json.loads(g.iloc[0]["convergence"])
             if len(samples) < 2:
                 continue
             t, c = zip(*samples, strict=True)
-            ax.step(t, c, where="post", lw=1, alpha=0.7, label=planner if seed == g["seed"].min() else None)
+            style = _SEED_STYLES[seeds.index(seed) % len(_SEED_STYLES)] if seed in seeds else "-"
+            ax.step(t, c, where="post", lw=1.3, alpha=0.85, color=planner_color(planner), ls=style,
+                    label=f"{planner}, {_seed_text(seed)}")
         for planner, marker in (("star", "*"), ("star-paper", "P"), ("hybrid-astar", "X")):
             s = df[(df["scene"] == name) & (df["planner"] == planner) & (df["status"] == "solved")]
             if len(s):
-                ax.plot(s["planning_time"], s["length"], marker, ms=12, ls="", label=planner)
+                ax.plot(s["planning_time"], s["length"], marker, ms=12, ls="", color=planner_color(planner),
+                        markeredgecolor="k", label=planner)
         lb = df[df["scene"] == name]["lower_bound"].iloc[0]
         ax.axhline(lb, color="k", ls=":", lw=1, label="lower bound")
         ax.set_xscale("log")
         ax.set_xlabel("time (s)")
         ax.set_ylabel("best path length (m)")
         ax.set_title(f"anytime convergence: {name}")
-        ax.legend(fontsize=6)
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, frameon=False)
+        ax.grid(alpha=0.3)
         _save_png(fig, out / f"convergence_{name}.png", files)
     return files
 

@@ -26,15 +26,15 @@ REVERSE_COLOR = OKABE_ITO["vermillion"]
 START_COLOR = OKABE_ITO["bluish green"]
 GOAL_COLOR = OKABE_ITO["reddish purple"]
 
-# One colour per planner, the same in every figure: fixed for the planners a study compares, otherwise picked
-# from the palette by a hash of the name (stable across runs, unlike Python's hash()).
+# One colour per planner, the same in every figure: fixed for the planners a study compares (Okabe-Ito's eight,
+# then Paul Tol's colour-blind-safe "muted" indigo, wine and olive, and a mid grey), otherwise picked from the
+# rest of Tol's muted palette by a hash of the name (stable across runs, unlike Python's hash()).
 _PLANNER_COLORS = {
     "star": "#0072B2", "star-paper": "#56B4E9", "star-reverse": "#009E73", "hybrid-astar": "#E69F00",
-    "laumond": "#CC79A7", "reeds-shepp": "#000000", "ompl-rrtstar-rs": "#D55E00", "ompl-informedrrtstar-rs": "#A2C8EC",
-    "ompl-bitstar-rs": "#898989", "ompl-rrtconnect-rs": "#C85200", "ompl-rrtstar-dubins": "#5F9ED1",
+    "laumond": "#CC79A7", "reeds-shepp": "#000000", "ompl-rrtstar-rs": "#D55E00", "ompl-rrtconnect-rs": "#332288",
+    "ompl-informedrrtstar-rs": "#882255", "ompl-bitstar-rs": "#999933", "ompl-rrtstar-dubins": "#7F7F7F",
 }
-_FALLBACK = ["#006BA4", "#FF800E", "#ABABAB", "#595959", "#5F9ED1", "#C85200", "#898989", "#A2C8EC", "#FFBC79",
-             "#CFCFCF"]  # matplotlib's tableau-colorblind10
+_FALLBACK = ["#CC6677", "#DDCC77", "#117733", "#88CCEE", "#44AA99", "#AA4499", "#F0E442", "#595959"]
 
 
 def planner_color(name: str) -> str:
