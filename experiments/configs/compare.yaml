@@ -23,7 +23,9 @@ suite_budgets:   # Bench-MR's own time limits on its worlds (15 s Reeds-Shepp, 4
 quick:
   planners: [{name: star}, {name: hybrid-astar}, {name: ompl-rrtconnect-rs}, {name: ompl-rrtstar-rs}]
   suites: [paper, narrow, bench-mr]
-  scenes_per_suite: {paper: 2, narrow: 1, bench-mr: 1}
+  # bench-mr: parking1-q0 (first) is solved by none of these in seconds; parking2-q0 (second) by Hybrid A* and
+  # RRT-Connect in about 0.5 s each, so the quick table has a Bench-MR row with numbers
+  scenes_per_suite: {paper: 2, narrow: 1, bench-mr: 2}
   seeds: [0, 1]
   budgets: [1.0]
-  suite_budgets: {bench-mr: {"": 1.0}}
+  suite_budgets: {bench-mr: {"": 2.0}}
