@@ -165,7 +165,7 @@ def animate_planners(scene: Scene, paths: dict[str, Path], out: str | FilePath, 
     if not paths:
         raise ValueError("no solved path to animate")
     n = len(paths)
-    cols = min(n, 3)
+    cols = 2 if n in (2, 4) else min(n, 3)
     rows = -(-n // cols)
     w = max(scene.bounds[2] - scene.bounds[0], 1e-9)
     h = scene.bounds[3] - scene.bounds[1]
@@ -176,7 +176,7 @@ def animate_planners(scene: Scene, paths: dict[str, Path], out: str | FilePath, 
     for ax, (name, path) in zip(axes.ravel(), paths.items(), strict=False):
         draw_scene(ax, scene, label_obstacles=False)
         color = planner_color(name)
-        tracks.append(_Track.build(ax, scene, path, color, REVERSE_COLOR))
+        tracks.append(_Track.build(ax, scene, path, color, REVERSE_COLOR if color != REVERSE_COLOR else "#000000"))
         ax.set_title(f"{name}\n{path.length:.2f} m, {path.cusps} cusps", fontsize=9, color="k", pad=14)
         ax.tick_params(labelsize=7)
         ax.xaxis.label.set_fontsize(8)

@@ -7,7 +7,7 @@ import math
 import pytest
 from PIL import Image
 
-from starplanner.animate import MAX_FRAMES, animate_path, animate_planners
+from starplanner.animate import MAX_FRAMES, _frame_arcs, animate_path, animate_planners
 from starplanner.cli import main
 from starplanner.path import Path, Primitive
 from starplanner.plot import (
@@ -83,7 +83,7 @@ def test_animation_gif_has_frames_and_is_bounded(tmp_path):
     n = animate_path(scene, path, out, frames=12, fps=10)
     with Image.open(out) as im:
         assert im.n_frames >= 12 and im.n_frames <= n
-    assert animate_path(scene, path, tmp_path / "b.gif", frames=10_000, fps=5) <= MAX_FRAMES + 5
+    assert len(_frame_arcs(path.length, 10_000)) == MAX_FRAMES  # a GIF takes seconds, whatever is asked
     m = animate_planners(scene, {"star": path, "reeds-shepp": path, "failed": None}, tmp_path / "c.gif", frames=6,
                          fps=5)
     with Image.open(tmp_path / "c.gif") as im:
@@ -101,3 +101,30 @@ def test_cli_animate_and_plan_animate(tmp_path, example_dict, capsys):
     assert main(["plan", str(scene), "--out", str(out)]) == 0
     assert main(["animate", str(scene), str(out), "--out", str(tmp_path / "q.gif"), "--frames", "8"]) == 0
     assert "frames" in capsys.readouterr().out
+
+
+def test_study_animation_of_several_planners_on_one_scene(tmp_path, capsys):
+    import pandas as pd
+
+    from experiments.animate import main as animate_main
+    from experiments.scenes.suites import suite
+    from starplanner.planner import get_planner
+
+    scene = next(s for s in suite("paper", 4) if s.name == "fig9")
+    rows = []
+    for name in ("star", "star-paper"):
+        r = get_planner(name).plan(scene)
+        rows.append({"scene": "fig9", "suite": "paper", "planner": name, "status": r.status, "seed": 0,
+                     "budget": 1.0, "path": json.dumps(r.path.to_dict())})
+    rows.append({"scene": "fig9", "suite": "paper", "planner": "laumond", "status": "failed", "seed": 0,
+                 "budget": 1.0, "path": None})
+    table = tmp_path / "results.parquet"
+    pd.DataFrame(rows).to_parquet(table)
+    gif = tmp_path / "study.gif"
+    assert animate_main([str(table), "fig9", "--out", str(gif), "--frames", "6"]) == 0
+    with Image.open(gif) as im:
+        assert im.n_frames >= 6
+    assert "2 planners" in capsys.readouterr().out
+    assert animate_main([str(table), "nope", "--out", str(tmp_path / "x.gif")]) == 2
+    assert animate_main([str(table), "fig9", "--out", str(tmp_path / "x.png")]) == 2
+    assert "error" in capsys.readouterr().err and not (tmp_path / "x.gif").exists()
