@@ -187,3 +187,18 @@ def test_path_file_poses_follow_a_millimetre_scene(tmp_path, example_dict):
     assert max(gaps) <= 1e-3 / 20 * (1 + 1e-9)
     assert max(turns) <= 1 / 20 + 1e-9
     assert len(poses) > d["length"] / (1e-3 / 20)
+
+
+def test_a_coarse_step_still_samples_arcs_finely(tmp_path, example_dict):
+    scene = tmp_path / "s.json"
+    scene.write_text(json.dumps(example_dict))
+    out = tmp_path / "p.json"
+    assert main(["plan", str(scene), "--step", "5", "--out", str(out)]) == 0
+    d = json.loads(out.read_text())
+    poses = d["poses"]
+    turns = [abs((b[2] - a[2] + math.pi) % (2 * math.pi) - math.pi) for a, b in zip(poses, poses[1:], strict=False)]
+    gaps = [math.dist(a[:2], b[:2]) for a, b in zip(poses, poses[1:], strict=False)]
+    assert max(turns) <= d["arc_max_turn_rad"] + 1e-9  # R = 1 m: arcs sampled every 0.05 m, not 5 m
+    assert max(gaps) > 1.0  # the straight legs keep the asked step
+    ends = {(round(p["x"], 9), round(p["y"], 9)) for p in d["primitives"]}
+    assert ends <= {(round(p[0], 9), round(p[1], 9)) for p in poses}  # every primitive's start is a pose
