@@ -118,7 +118,10 @@ def plot_title(scene, result) -> str:
     if result.solved:
         return (f"{head}\nlength {result.path.length:.2f} m, {result.path.cusps} cusps, "
                 f"{result.planning_time * 1e3:.0f} ms")
-    return f"{head}\n{result.status}: {result.reason}"
+    import textwrap
+
+    return f"{head}\n" + textwrap.shorten(f"{result.status}: {result.reason}", 200, placeholder=" [...]").replace(
+        "; ", ";\n", 2)
 
 
 def cmd_plan(args) -> int:
