@@ -5,6 +5,7 @@ import json
 import math
 
 import pytest
+from conftest import empty_scene
 from PIL import Image
 
 from starplanner.animate import MAX_FRAMES, _frame_arcs, animate_path, animate_planners
@@ -18,7 +19,6 @@ from starplanner.plot import (
     plot_scene,
 )
 from starplanner.scene import Pose
-from tests.conftest import empty_scene
 
 
 def _shuffle(pose: Pose, n: int, R: float = 1.0) -> Path:
