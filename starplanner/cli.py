@@ -12,6 +12,7 @@ import argparse
 import json
 import math
 import sys
+import textwrap
 from pathlib import Path as FilePath
 
 import numpy as np
@@ -118,8 +119,6 @@ def plot_title(scene, result) -> str:
     if result.solved:
         return (f"{head}\nlength {result.path.length:.2f} m, {result.path.cusps} cusps, "
                 f"{result.planning_time * 1e3:.0f} ms")
-    import textwrap
-
     return f"{head}\n" + textwrap.shorten(f"{result.status}: {result.reason}", 200, placeholder=" [...]").replace(
         "; ", ";\n", 2)
 
