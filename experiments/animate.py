@@ -27,8 +27,9 @@ def solved_paths(df, scene: str, planners: list[str] | None = None) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from starplanner.cli import _Parser, animation_file, frame_count, positive_float
+    from starplanner.cli import _Parser, animation_file, frame_count, headless, positive_float
 
+    headless()
     p = _Parser(prog="python -m experiments.animate", description=__doc__.splitlines()[0])
     p.add_argument("results", type=Path, help="a study's results.parquet")
     p.add_argument("scene", nargs="?", default=None, help="scene name in the table")

@@ -8,19 +8,17 @@ import platform
 import sqlite3
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.lines import Line2D
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-
-from experiments.figures import markdown_table  # noqa: E402
-from experiments.study import lower_bound  # noqa: E402
-from starplanner.path import Path as SPath  # noqa: E402
-from starplanner.plot import draw_path, draw_scene, planner_color  # noqa: E402
-from starplanner.scene import scene_from_dict  # noqa: E402
+from experiments.reporting import markdown_table, save_figure, write_table
+from starplanner.lower_bound import lower_bound
+from starplanner.path import Path as SPath
+from starplanner.planner import SOLVED, Status
+from starplanner.plot import draw_path, draw_scene, planner_color
+from starplanner.scene import scene_from_dict
 
 
 def _iqr(x: pd.Series) -> float:
@@ -39,7 +37,7 @@ def add_lower_bounds(df: pd.DataFrame, scenes: dict[str, dict]) -> pd.DataFrame:
 def summary(df: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for (suite, planner), g in df.groupby(["suite", "planner"], sort=True):
-        solved = g[g["status"] == "solved"]
+        solved = g[g["status"] == SOLVED]
         claimed = len(solved) + int(g["validator_rejected"].sum())  # what planners reported as solved
         rows.append({
             "suite": suite, "planner": planner, "runs": len(g),
@@ -59,14 +57,14 @@ def headline(df: pd.DataFrame) -> pd.DataFrame:
     """All suites pooled, one row per planner: the table the README quotes."""
     rows = []
     for planner, g in df.groupby("planner", sort=True):
-        solved = g[g["status"] == "solved"]
+        solved = g[g["status"] == SOLVED]
         claimed = len(solved) + int(g["validator_rejected"].sum())
         rows.append({"planner": planner, "runs": len(g), "success_%": 100.0 * len(solved) / len(g),
                      "valid_%_of_solved": 100.0 * len(solved) / claimed if claimed else math.nan,
                      "time_median_s": float(g["planning_time"].median()),
                      "length_ratio_median": float(solved["length_ratio"].median()) if len(solved) else math.nan,
                      "cusps_median": float(solved["cusps"].astype(float).median()) if len(solved) else math.nan,
-                     "suites_all_solved": int(sum((gg["status"] == "solved").all() for _, gg in g.groupby("suite")))})
+                     "suites_all_solved": int(sum((gg["status"] == SOLVED).all() for _, gg in g.groupby("suite")))})
     return pd.DataFrame(rows).sort_values("success_%", ascending=False, kind="stable")
 
 
@@ -83,11 +81,9 @@ def latex_table(df: pd.DataFrame, caption: str) -> str:
 
 
 def write_tables(summ: pd.DataFrame, out: Path) -> list[Path]:
-    files = []
-    summ.to_csv(out / "summary.csv", index=False)
-    (out / "summary.md").write_text(markdown_table(summ, ".4g"))
+    files = write_table(summ, out, "summary", floatfmt=".4g")
     (out / "summary.tex").write_text(latex_table(summ, "Planner comparison by scene suite"))
-    files += [out / "summary.csv", out / "summary.md", out / "summary.tex"]
+    files.append(out / "summary.tex")
     for suite, g in summ.groupby("suite"):
         p = out / f"summary_{suite}.md"
         p.write_text(markdown_table(g.drop(columns="suite"), ".4g"))
@@ -96,9 +92,7 @@ def write_tables(summ: pd.DataFrame, out: Path) -> list[Path]:
 
 
 def _save_png(fig, path: Path, files: list[Path]) -> None:
-    fig.savefig(path, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    files.append(path)
+    files += save_figure(fig, path.parent, path.stem, dpi=110)
 
 
 def _seed_text(seed) -> str:
@@ -109,7 +103,7 @@ def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scen
     """All planners' paths drawn over each scene (each planner's first seed at the largest budget, named in the
     legend), one colour per planner (`planner_color`, the same in every figure), reverse pieces dashed."""
     files = []
-    sub = df[(df["status"] == "solved")]
+    sub = df[(df["status"] == SOLVED)]
     for name in list(scenes)[:max_scenes]:
         scene = scene_from_dict(scenes[name])
         fig, ax = plt.subplots(figsize=(8, 6.5))
@@ -138,7 +132,7 @@ def plot_boxes(df: pd.DataFrame, out: Path) -> list[Path]:
     kinds = (("planning_time", "planning time (s)", True), ("length_ratio", "length / lower bound", False),
              ("cusps", "cusps", False))
     for col, label, log in kinds:
-        data = [df[(df["planner"] == p) & (df["status"] == "solved")][col].astype(float).dropna().to_numpy()
+        data = [df[(df["planner"] == p) & (df["status"] == SOLVED)][col].astype(float).dropna().to_numpy()
                 for p in planners]
         fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(planners)), 4.5))
         box = ax.boxplot([d if len(d) else [np.nan] for d in data], showfliers=True, patch_artist=True,
@@ -176,7 +170,7 @@ def plot_convergence(df: pd.DataFrame, out: Path, max_scenes: int = 12) -> list[
             ax.step(t, c, where="post", lw=1.3, alpha=0.85, color=planner_color(planner), ls=style,
                     label=f"{planner}, {_seed_text(seed)}")
         for planner, marker in (("star", "*"), ("star-paper", "P"), ("hybrid-astar", "X")):
-            s = df[(df["scene"] == name) & (df["planner"] == planner) & (df["status"] == "solved")]
+            s = df[(df["scene"] == name) & (df["planner"] == planner) & (df["status"] == SOLVED)]
             if len(s):
                 ax.plot(s["planning_time"], s["length"], marker, ms=12, ls="", color=planner_color(planner),
                         markeredgecolor="k", label=planner)
@@ -215,7 +209,7 @@ def export_planner_arena(df: pd.DataFrame, path: Path) -> Path:
         CREATE TABLE progress (runid INTEGER, time REAL, best_cost REAL, PRIMARY KEY (runid, time),
             FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);
     """)
-    statuses = ["solved", "failed", "timeout"]
+    statuses = [s.value for s in Status]
     c.executemany("INSERT INTO enums VALUES (?,?,?)", [("status", i, s) for i, s in enumerate(statuses)])
     planner_ids = {}
     for (planner, params), _ in df.groupby(["planner", "params"], sort=True):
@@ -232,7 +226,7 @@ def export_planner_arena(df: pd.DataFrame, path: Path) -> Path:
                    ",".join(map(str, sorted(set(g["seed"])))), json.dumps({"suite": g["suite"].iloc[0]})))
         exp = c.lastrowid
         for r in g.itertuples(index=False):
-            ok = r.status == "solved"
+            ok = r.status == SOLVED
             segs = len(json.loads(r.path)) if ok and isinstance(r.path, str) else None
             c.execute("INSERT INTO runs (experimentid, plannerid, time, solved, status, approximate_solution,"
                       " correct_solution, solution_length, solution_clearance, solution_segments, cusps,"
@@ -264,9 +258,7 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int
     summ = summary(df)
     files = write_tables(summ, out)
     head = headline(df)
-    head.to_csv(out / "headline.csv", index=False)
-    (out / "headline.md").write_text(markdown_table(head, ".3g"))
-    files += [out / "headline.csv", out / "headline.md"]
+    files += write_table(head, out, "headline", floatfmt=".3g")
     files += plot_overlays(df, scenes, out, max_scenes)
     files += plot_boxes(df, out)
     files += plot_convergence(df, out)

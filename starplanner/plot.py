@@ -1,4 +1,4 @@
-"""Drawing scenes, stage artefacts and paths with matplotlib (headless)."""
+"""Drawing scenes, stage artefacts and paths with matplotlib (the entry points choose the headless backend)."""
 
 from __future__ import annotations
 
@@ -7,16 +7,13 @@ import math
 import zlib
 from pathlib import Path as FilePath
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Polygon as MplPolygon
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Polygon as MplPolygon  # noqa: E402
-
-from starplanner.collision import footprint_corners  # noqa: E402
-from starplanner.path import Path  # noqa: E402
-from starplanner.scene import Pose, Scene  # noqa: E402
+from starplanner.collision import footprint_corners
+from starplanner.path import Path
+from starplanner.scene import Pose, Scene
 
 # Okabe & Ito's colour-blind-safe palette (https://jfly.uni-koeln.de/color/), black left out for paths.
 OKABE_ITO = {"blue": "#0072B2", "vermillion": "#D55E00", "bluish green": "#009E73", "reddish purple": "#CC79A7",
