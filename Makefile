@@ -1,17 +1,17 @@
 # Two targets a new user needs: `make demo` and `make test`. Each creates .venv on
 # first use and installs the project into it, so a fresh machine needs only
-# Python 3.11 and pip.
+# Python 3.11 and pip. Versions are pinned by constraints.txt (those the tests last passed with).
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-fast lint perf compare clean
+.PHONY: demo test test-fast lint perf compare clean constraints
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev,cluster]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev,cluster]'
 	touch $(STAMP)
 
 demo: $(STAMP)
@@ -34,6 +34,11 @@ perf: $(STAMP)
 
 compare: $(STAMP)
 	$(BIN)/python -m experiments.run compare
+
+# After a green `make test` with newer packages: record them as the versions the tests last passed with.
+constraints: $(STAMP)
+	{ sed -n '1,3p' constraints.txt; $(BIN)/python -m pip freeze --exclude-editable | grep -vi '^starplanner'; } \
+		> constraints.txt.new && mv constraints.txt.new constraints.txt
 
 clean:
 	rm -rf $(VENV) build *.egg-info
