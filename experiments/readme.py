@@ -51,6 +51,9 @@ def main() -> int:
     head = FIG / "compare" / "headline.md"
     if head.exists():
         text = _fill(text, "headline", head.read_text())
+    beyond = FIG / "compare" / "beyond.md"
+    if beyond.exists():
+        text = _fill(text, "beyond", beyond.read_text())
     bm = FIG / "compare" / "summary_bench-mr.md"
     if bm.exists():
         text = _fill(text, "benchmr", bm.read_text())

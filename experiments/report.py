@@ -44,6 +44,7 @@ def summary(df: pd.DataFrame) -> pd.DataFrame:
             "success_%": 100.0 * len(solved) / len(g),
             "valid_%_of_solved": 100.0 * len(solved) / claimed if claimed else math.nan,
             "time_median_s": float(g["planning_time"].median()), "time_iqr_s": _iqr(g["planning_time"]),
+            "time_p95_s": float(g["planning_time"].quantile(0.95)),
             "length_median_m": float(solved["length"].median()) if len(solved) else math.nan,
             "length_ratio_median": float(solved["length_ratio"].median()) if len(solved) else math.nan,
             "cusps_median": float(solved["cusps"].astype(float).median()) if len(solved) else math.nan,
@@ -66,6 +67,32 @@ def headline(df: pd.DataFrame) -> pd.DataFrame:
                      "cusps_median": float(solved["cusps"].astype(float).median()) if len(solved) else math.nan,
                      "suites_all_solved": int(sum((gg["status"] == SOLVED).all() for _, gg in g.groupby("suite")))})
     return pd.DataFrame(rows).sort_values("success_%", ascending=False, kind="stable")
+
+
+# issue 16's table: the paper's planner, its variants, star-plus and the strongest peers, suite by suite
+BEYOND_PLANNERS = ("star-paper", "star", "star-reverse", "star-plus", "hybrid-astar", "ompl-bitstar-rs",
+                   "ompl-rrtstar-rs")
+
+
+def beyond(df: pd.DataFrame, planners=BEYOND_PLANNERS) -> pd.DataFrame:
+    """Per suite and over all suites: success, median length ratio and cusps, median and p95 planning time."""
+    df = df[df["planner"].isin(planners)]
+    pooled = df.assign(suite="all suites")
+    rows = []
+    for (suite, planner), g in pd.concat([df, pooled]).groupby(["suite", "planner"], sort=False):
+        solved = g[g["status"] == SOLVED]
+        rows.append({"suite": suite, "planner": planner, "runs": len(g),
+                     "success_%": 100.0 * len(solved) / len(g),
+                     "length_ratio_median": float(solved["length_ratio"].median()) if len(solved) else math.nan,
+                     "cusps_median": float(solved["cusps"].astype(float).median()) if len(solved) else math.nan,
+                     "time_median_s": float(g["planning_time"].median()),
+                     "time_p95_s": float(g["planning_time"].quantile(0.95))})
+    out = pd.DataFrame(rows)
+    order = {p: i for i, p in enumerate(planners)}
+    suites = [*sorted(set(df["suite"])), "all suites"]
+    out["_s"] = out["suite"].map({s: i for i, s in enumerate(suites)})
+    out["_p"] = out["planner"].map(order)
+    return out.sort_values(["_s", "_p"]).drop(columns=["_s", "_p"]).reset_index(drop=True)
 
 
 def latex_table(df: pd.DataFrame, caption: str) -> str:
@@ -259,6 +286,7 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int
     files = write_tables(summ, out)
     head = headline(df)
     files += write_table(head, out, "headline", floatfmt=".3g")
+    files += write_table(beyond(df), out, "beyond", floatfmt=".3g")
     files += plot_overlays(df, scenes, out, max_scenes)
     files += plot_boxes(df, out)
     files += plot_convergence(df, out)
