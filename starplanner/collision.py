@@ -9,6 +9,10 @@ cover is enclosed in the convex hull of the two footprints, each grown by the la
 point's circular motion can have over that interval. For a line the hull of the two end footprints is the
 swept area exactly, so a line is one hull however long; arcs are split so that the sagitta stays below
 `sweep_tolerance`. Nothing between samples is missed; the check is conservative by at most that tolerance.
+
+Memory and time are bounded whatever the path: hulls are built and tested in chunks of `SWEEP_CHUNK`, and a
+path needing more than `MAX_SWEEP_HULLS` hulls (arcs turning millions of times, or a body tiny against its
+turning radius) is refused with `SweepTooLarge` before anything is allocated.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ import numpy as np
 import shapely
 from shapely.strtree import STRtree
 
+from starplanner.frame import contact_tolerance, vehicle_size
 from starplanner.geometry import Pose, Vehicle
 from starplanner.path import Path, Primitive
 
@@ -44,6 +49,14 @@ def footprint(vehicle: Vehicle, pose: Pose) -> shapely.Polygon:
     return shapely.Polygon(corners)
 
 
+MAX_SWEEP_HULLS = 500_000  # 10-40 s of checking (idle vs busy core); beyond it refused, never half-checked
+SWEEP_CHUNK = 50_000  # hulls built and tested at once (about 60 MB with their shapely geometries)
+
+
+class SweepTooLarge(ValueError):
+    """The path's sweep would need more hulls than MAX_SWEEP_HULLS: it cannot be checked in bounded time."""
+
+
 @dataclass(frozen=True)
 class Collision:
     """Where a path first collides: arc-length position along the path, the pose, and with what."""
@@ -65,9 +78,10 @@ class CollisionChecker:
         """`world`: anything with `bounds`, `obstacles`, `vehicle` and `extent` (a World or a Scene)."""
         self.world = world
         self.vehicle = world.vehicle
-        size = min(world.vehicle.length, world.vehicle.width)
-        # Relative to the scene, so millimetre and kilometre scenes behave alike.
-        self.contact_tolerance = 1e-9 * max(world.extent, size)
+        size = vehicle_size(world.vehicle)
+        # Relative to the vehicle only, never to the scene (a large scene must not shrink the car); frame.py
+        # refuses worlds whose extent float64 cannot resolve to this precision.
+        self.contact_tolerance = contact_tolerance(world.vehicle)
         self.sweep_tolerance = sweep_tolerance if sweep_tolerance is not None else 1e-3 * size
         self.obstacles = list(world.obstacles)
         self.tree = STRtree(self.obstacles) if self.obstacles else None
@@ -122,30 +136,67 @@ class CollisionChecker:
 
     # -- paths ----------------------------------------------------------------------------------------
 
+    def _sweep_count(self, prim: Primitive) -> int:
+        """How many hulls the primitive's sweep needs (computed without allocating them)."""
+        if not prim.is_arc or prim.length == 0:
+            return 1
+        r_far = 1.0 / abs(prim.curvature) + self.vehicle.circumradius  # farthest body point from the centre
+        # sagitta of a chord subtending dphi on radius r_far: r_far * (1 - cos(dphi / 2)) <= tol
+        dphi = 2.0 * math.acos(max(-1.0, 1.0 - self.sweep_tolerance / r_far))
+        n = abs(prim.heading_change) / dphi
+        return max(1, math.ceil(n)) if n < 1e18 else 10**18
+
+    def sweep_size(self, path: Path) -> int:
+        """Hulls the path's sweep needs; raises SweepTooLarge beyond MAX_SWEEP_HULLS."""
+        n = 0
+        for prim in path.primitives:
+            n += self._sweep_count(prim)
+            if n > MAX_SWEEP_HULLS:
+                raise SweepTooLarge(f"the path's swept body needs more than {MAX_SWEEP_HULLS:,} hulls to check "
+                                    f"(arcs turning {path.total_turning:.3g} rad with a body of "
+                                    f"{vehicle_size(self.vehicle):.3g} m): refused, not checked")
+        return n
+
     def _sweep_samples(self, prim: Primitive) -> tuple[np.ndarray, float]:
         """Sample distances along a primitive and the growth that makes consecutive hulls cover the sweep."""
         if not prim.is_arc or prim.length == 0:
             return np.array([0.0, prim.length]), 0.0
-        r_far = 1.0 / abs(prim.curvature) + self.vehicle.circumradius  # farthest body point from the centre
-        # sagitta of a chord subtending dphi on radius r_far: r_far * (1 - cos(dphi / 2)) <= tol
-        dphi = 2.0 * math.acos(max(-1.0, 1.0 - self.sweep_tolerance / r_far))
-        total = abs(prim.heading_change)
-        n = max(1, math.ceil(total / dphi))
-        sag = r_far * (1.0 - math.cos(total / n / 2.0))
+        r_far = 1.0 / abs(prim.curvature) + self.vehicle.circumradius
+        n = self._sweep_count(prim)
+        if n > MAX_SWEEP_HULLS:
+            raise SweepTooLarge(f"an arc's swept body needs {n:.3g} hulls (> {MAX_SWEEP_HULLS:,}): refused")
+        sag = r_far * (1.0 - math.cos(abs(prim.heading_change) / n / 2.0))
         return np.linspace(0.0, prim.length, n + 1), sag
 
+    def _blocks(self, prim: Primitive):
+        """The primitive's sample distances in blocks of at most SWEEP_CHUNK intervals, with the growth."""
+        if not prim.is_arc or prim.length == 0:
+            yield np.array([0.0, prim.length]), 0.0
+            return
+        n = self._sweep_count(prim)
+        if n > MAX_SWEEP_HULLS:
+            raise SweepTooLarge(f"an arc's swept body needs {n:.3g} hulls (> {MAX_SWEEP_HULLS:,}): refused")
+        r_far = 1.0 / abs(prim.curvature) + self.vehicle.circumradius
+        sag = r_far * (1.0 - math.cos(abs(prim.heading_change) / n / 2.0))
+        for k0 in range(0, n, SWEEP_CHUNK):
+            k1 = min(n, k0 + SWEEP_CHUNK)
+            yield prim.length * np.arange(k0, k1 + 1) / n, sag
+
+    def _block_hulls(self, prim: Primitive, t: np.ndarray, grow: float) -> np.ndarray:
+        c = footprint_corners(self.vehicle, prim.pose_at(t), grow - self.contact_tolerance)
+        return np.concatenate([c[:-1], c[1:]], axis=1)  # (n, 8, 2)
+
     def sweep_hulls(self, path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Hull polygons covering the body's sweep, with the arc length and pose at the start of each."""
+        """Hull polygons covering the body's sweep, with the arc length and pose at the start of each
+        (all at once: for inspection and tests; `first_collision` works in bounded chunks)."""
+        self.sweep_size(path)
         hull_corners, s_at, poses_at = [], [], []
         s0 = 0.0
         for prim in path.primitives:
-            t, grow = self._sweep_samples(prim)
-            poses = prim.pose_at(t)
-            c = footprint_corners(self.vehicle, poses, grow - self.contact_tolerance)
-            pair = np.concatenate([c[:-1], c[1:]], axis=1)  # (n, 8, 2)
-            hull_corners.append(pair)
-            s_at.append(s0 + t[:-1])
-            poses_at.append(poses[:-1])
+            for t, grow in self._blocks(prim):
+                hull_corners.append(self._block_hulls(prim, t, grow))
+                s_at.append(s0 + t[:-1])
+                poses_at.append(prim.pose_at(t[:-1]))
             s0 += prim.length
         if not hull_corners:
             return np.zeros((0, 8, 2)), np.zeros(0), np.zeros((0, 3))
@@ -160,39 +211,46 @@ class CollisionChecker:
         """The first place along the path where the swept body overlaps an obstacle or leaves the bounds.
 
         Hulls are coarse on lines (one per line); the first colliding one is split until the place is known
-        to within the sweep tolerance, so the reported arc length is where the body first touches."""
-        corners, s_at, poses_at = self.sweep_hulls(path)
-        if len(corners) == 0:
-            return None
-        out, hit = self._hull_hits(corners)
-        bad = np.flatnonzero(out | (hit >= 0))
-        if len(bad) == 0:
-            return None
-        i = int(bad[0])
-        # locate within hull i: find the primitive and the interval it covers
-        s_lo = float(s_at[i])
-        s_hi = float(s_at[i + 1]) if i + 1 < len(s_at) else path.length
-        what = "the bounds" if out[i] else f"obstacle {int(hit[i])}"
+        to within the sweep tolerance (or to what float64 resolves), so the reported arc length is where the
+        body first touches. A path too large to sweep (`SweepTooLarge`) is reported as colliding at its start
+        (conservative: planners discard it, the validator says why)."""
+        try:
+            self.sweep_size(path)
+        except SweepTooLarge as exc:
+            st = path.primitives[0].start if path.primitives else Pose(0.0, 0.0, 0.0)
+            return Collision(0.0, st, f"an unbounded sweep ({exc})")
         s0 = 0.0
         for prim in path.primitives:
-            if s0 + prim.length >= s_hi - 1e-12 and s0 <= s_lo + 1e-12:
-                lo, hi = s_lo - s0, s_hi - s0
-                _, grow = self._sweep_samples(prim)
-                while hi - lo > self.sweep_tolerance:
-                    t = np.linspace(lo, hi, 17)
-                    c = footprint_corners(self.vehicle, prim.pose_at(t), grow - self.contact_tolerance)
-                    o2, h2 = self._hull_hits(np.concatenate([c[:-1], c[1:]], axis=1))
-                    sub = np.flatnonzero(o2 | (h2 >= 0))
-                    if len(sub) == 0:
-                        break  # only the coarse hull touched: report its start
-                    j = int(sub[0])
-                    lo, hi = t[j], t[j + 1]
-                    what = "the bounds" if o2[j] else f"obstacle {int(h2[j])}"
-                x, y, th = prim.pose_at(lo)
-                return Collision(s0 + float(lo), Pose(float(x), float(y), float(th)), what)
+            for t, grow in self._blocks(prim):
+                out, hit = self._hull_hits(self._block_hulls(prim, t, grow))
+                bad = np.flatnonzero(out | (hit >= 0))
+                if len(bad):
+                    i = int(bad[0])
+                    what = "the bounds" if out[i] else f"obstacle {int(hit[i])}"
+                    lo, what = self._refine(prim, float(t[i]), float(t[i + 1]), grow, what)
+                    x, y, th = prim.pose_at(lo)
+                    return Collision(s0 + float(lo), Pose(float(x), float(y), float(th)), what)
             s0 += prim.length
-        x, y, th = poses_at[i]
-        return Collision(s_lo, Pose(float(x), float(y), float(th)), what)
+        return None
+
+    def _refine(self, prim: Primitive, lo: float, hi: float, grow: float, what: str) -> tuple[float, str]:
+        """Split [lo, hi] until the first colliding sub-hull is shorter than the sweep tolerance; stops where
+        float64 can split no further (a few ulps of the distances), so tiny arcs cannot loop forever."""
+        for _ in range(64):
+            floor = 8.0 * math.ulp(max(abs(lo), abs(hi), 1e-300))
+            if hi - lo <= max(self.sweep_tolerance, floor):
+                break
+            t = np.linspace(lo, hi, 17)
+            o2, h2 = self._hull_hits(self._block_hulls(prim, t, grow))
+            sub = np.flatnonzero(o2 | (h2 >= 0))
+            if len(sub) == 0:
+                break  # only the coarse hull touched: report its start
+            j = int(sub[0])
+            if t[j] == lo and t[j + 1] == hi:
+                break
+            lo, hi = float(t[j]), float(t[j + 1])
+            what = "the bounds" if o2[j] else f"obstacle {int(h2[j])}"
+        return lo, what
 
     def path_free(self, path: Path) -> bool:
         return self.first_collision(path) is None

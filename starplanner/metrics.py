@@ -17,7 +17,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from starplanner.collision import CollisionChecker
+from starplanner.collision import Collision, CollisionChecker, SweepTooLarge
+from starplanner.frame import coordinate_resolution, local_frame, vehicle_size
 from starplanner.path import Path
 from starplanner.scene import Scene
 
@@ -25,6 +26,7 @@ POSITION_TOLERANCE = 0.01  # m: start and goal reached within 1 cm
 HEADING_TOLERANCE = math.radians(0.5)
 CURVATURE_RTOL = 1e-6
 JUNCTION_HEADING_TOLERANCE = 1e-6  # rad: heading continuity between consecutive primitives
+MAX_CLEARANCE_SAMPLES = 100_000  # bounds the clearance sampling of very long paths
 
 
 @dataclass(frozen=True)
@@ -66,6 +68,10 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
     if not path:
         return Metrics(0.0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, False, None, None, math.inf, math.pi, math.inf,
                        math.pi, 0.0, 0.0, False, ("empty path",))
+    # what a caller-frame file can resolve between two primitives, never more than the position tolerance
+    gap_floor = min(coordinate_resolution(scene), position_tolerance(scene))
+    frame = local_frame(scene)  # checked in the frame it is planned in: the scene centred on the origin
+    path, scene = frame.path_to_local(path), frame.scene(scene)
     checker = CollisionChecker.of(scene)
     length = path.length
     max_k = path.max_curvature
@@ -80,7 +86,7 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
     gap = max((g for _, g, _ in junctions), default=0.0)
     hgap = max((h for _, _, h in junctions), default=0.0)
     pos_tol = position_tolerance(scene)
-    if gap > pos_tol * 1e-2:
+    if gap > max(pos_tol * 1e-2, gap_floor):
         problems.append(f"path is not continuous: gap {gap:.3g} at a junction")
     if hgap > JUNCTION_HEADING_TOLERANCE:
         problems.append(f"heading jumps by {math.degrees(hgap):.4g} deg at a junction")
@@ -94,11 +100,19 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
     if g_err > pos_tol or g_herr > HEADING_TOLERANCE:
         problems.append(f"does not reach the goal (off by {g_err:.3g} m, {math.degrees(g_herr):.3g} deg)")
 
-    hit = checker.first_collision(path)
-    if hit is not None:
-        problems.append(f"collides with {hit.what} at s = {hit.s:.3f} m")
+    try:
+        checker.sweep_size(path)  # refuses, before allocating, a sweep too large to check
+    except SweepTooLarge as exc:
+        problems.append(str(exc))
+        hit = Collision(0.0, path.start, "an unbounded sweep")
+        with_clearance = False
+    else:
+        hit = checker.first_collision(path)
+        if hit is not None:
+            problems.append(f"collides with {hit.what} at s = {hit.s:.3f} m")
 
-    step = clearance_step or max(1e-3 * scene.extent, 0.25 * min(scene.vehicle.length, scene.vehicle.width))
+    # clearance is sampled (a metric, not the verdict): a quarter of the vehicle, at most MAX_CLEARANCE_SAMPLES
+    step = clearance_step or max(0.25 * vehicle_size(scene.vehicle), length / MAX_CLEARANCE_SAMPLES)
     samples = path.sample(step) if with_clearance else np.zeros((0, 4))
     clear = checker.clearances(samples[:, :3]) if len(samples) else np.full(1, np.nan)
     return Metrics(

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from typing import Any, ClassVar
 
+from starplanner.frame import local_frame
 from starplanner.metrics import validate
 from starplanner.path import Path
 from starplanner.scene import Scene
@@ -85,7 +86,9 @@ class Planner:
             time_limit = self.default_time_limit
         if time_limit is not None and not time_limit > 0:
             raise ValueError("time_limit must be > 0")
+        frame = local_frame(scene)  # planned and validated with the scene centred on the origin
         t0 = time.perf_counter()
+        scene = frame.scene(scene)
         result = self._solve(scene, time_limit, seed)
         elapsed = time.perf_counter() - t0
         try:
@@ -105,7 +108,7 @@ class Planner:
                                      stats={**result.stats, "validator_rejected": True})
         elif not result.reason:
             result = replace(result, reason="no reason given")
-        return replace(result, planning_time=elapsed, planner=self.name)
+        return replace(result, path=frame.path_to_caller(result.path), planning_time=elapsed, planner=self.name)
 
 
 # -- registry ---------------------------------------------------------------------------------------------

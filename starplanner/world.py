@@ -38,6 +38,10 @@ class World:
         object.__setattr__(self, "obstacles", obstacles)
         if not isinstance(self.vehicle, Vehicle):
             raise SceneError("vehicle: expected a Vehicle")
+        from starplanner.frame import representability_problem
+
+        if problem := representability_problem(b, self.vehicle):
+            raise SceneError(problem)
 
     @property
     def extent(self) -> float:
