@@ -13,7 +13,6 @@ import math
 import sys
 from pathlib import Path as FilePath
 
-from starplanner.files import read_mapping
 from starplanner.scene import SceneError, load_scene
 
 
@@ -46,18 +45,12 @@ def result_to_dict(result, scene, step: float) -> dict:
 
 def load_path_file(path: str):
     """A path from a `plan` output file: exact primitives when present, else the sampled poses."""
-    from starplanner.path import Path
+    from starplanner.pathfile import PathFileError, read_path_file
 
-    data = read_mapping(path, UsageError)
     try:
-        if data.get("primitives"):
-            return Path.from_dict(data["primitives"])
-        poses = data.get("poses")
-        if not poses:
-            raise UsageError(f"{path}: no poses in the path file (status {data.get('status')!r})")
-        return Path.from_poses(poses)
-    except (KeyError, TypeError, ValueError) as exc:
-        raise UsageError(f"{path}: malformed path ({exc})") from None
+        return read_path_file(path).path()
+    except PathFileError as exc:
+        raise UsageError(str(exc)) from None
 
 
 def cmd_planners(args) -> int:
@@ -106,11 +99,13 @@ def cmd_plan(args) -> int:
 
 
 def cmd_check(args) -> int:
-    from starplanner.metrics import evaluate
+    from starplanner.pathfile import PathFileError, check_path_file, read_path_file
 
     scene = load_scene(args.scene)
-    path = load_path_file(args.path)
-    m = evaluate(path, scene)
+    try:
+        m = check_path_file(read_path_file(args.path), scene)  # the poses and the primitives, and their agreement
+    except PathFileError as exc:
+        raise UsageError(str(exc)) from None
     for k, v in m.as_dict().items():
         if k == "problems":
             continue

@@ -19,17 +19,43 @@ def read_data(path: str | Path, error: type[Exception] = ValueError) -> Any:
     """The parsed contents of a .yaml/.yml file, or of any other file as JSON."""
     path = Path(path)
     try:
-        text = path.read_text()
+        raw = path.read_bytes()
     except OSError as exc:
         raise error(f"{path}: cannot read ({exc.strerror or exc})") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise error(f"{path}: not UTF-8 text (byte {exc.start})") from None
     try:
         if is_yaml(path):
             import yaml
 
-            return yaml.safe_load(text)
-        return json.loads(text)
+            data = yaml.safe_load(text)
+        else:
+            data = json.loads(text)
     except Exception as exc:  # both parsers raise several types; the message is what matters
-        raise error(f"{path}: not valid {'YAML' if is_yaml(path) else 'JSON'} ({exc})") from None
+        msg = " ".join(str(exc).split())  # YAML's messages span several lines
+        raise error(f"{path}: not valid {'YAML' if is_yaml(path) else 'JSON'} ({msg})") from None
+    if problem := _number_problem(data):
+        raise error(f"{path}: {problem}")
+    return data
+
+
+def _number_problem(data: Any) -> str | None:
+    """An integer no float can hold (a 400-digit number would overflow every later float()), or None."""
+    stack = [data]
+    while stack:
+        v = stack.pop()
+        if isinstance(v, dict):
+            stack.extend(v.values())
+        elif isinstance(v, list):
+            stack.extend(v)
+        elif isinstance(v, int) and not isinstance(v, bool) and abs(v) > _MAX_INT:
+            return f"integer with {len(str(abs(v)))} digits is too large for a float"
+    return None
+
+
+_MAX_INT = int(1e300)
 
 
 def read_mapping(path: str | Path, error: type[Exception] = ValueError) -> dict:
