@@ -101,12 +101,14 @@ def compare_main(argv: list[str]) -> int:
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (default: start a LocalCluster)")
     p.add_argument("--out", type=Path, default=None, help="output folder (default paper_figures/compare/)")
     p.add_argument("--resume", action="store_true", help="skip runs already in the results table")
+    p.add_argument("--overwrite", action="store_true",
+                   help="start again; an existing results table is kept as results-previous.parquet")
     p.add_argument("--no-progress", action="store_true")
     try:
         args = p.parse_args(argv)
     except SystemExit as exc:
         return 2 if exc.code else 0
-    from experiments.study import expand, load_study_config, run_study
+    from experiments.study import StudyError, expand, load_study_config, run_study
 
     try:
         cfg = load_study_config(args.config, quick=args.quick)
@@ -121,8 +123,12 @@ def compare_main(argv: list[str]) -> int:
     specs = expand(cfg)
     print(f"{cfg.name}: {len(specs)} runs ({len(cfg.planners)} planners, {len({s.scene for s in specs})} scenes, "
           f"seeds {cfg.seeds}, budgets {cfg.budgets} s) -> {out}")
-    df = run_study(cfg, out, workers=args.workers, executor=args.executor, scheduler=args.scheduler,
-                   resume=args.resume, progress=not args.no_progress)
+    try:
+        df = run_study(cfg, out, workers=args.workers, executor=args.executor, scheduler=args.scheduler,
+                       resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite)
+    except StudyError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     from experiments.report import report
 
     scenes = {s.scene: s.scene_dict for s in specs}

@@ -26,6 +26,7 @@ from typing import Any
 
 import pandas as pd
 
+from experiments.safekeeping import StudyError, keep_results, read_results  # noqa: F401 (StudyError re-exported)
 from starplanner.cli import headless
 from starplanner.planner import FAILED, SOLVED, TIMEOUT
 
@@ -110,6 +111,10 @@ def load_study_config(path: Path, quick: bool = False) -> StudyConfig:
     for k in ("planners", "suites", "seeds", "budgets"):
         if not d.get(k):
             raise ValueError(f"{path}: '{k}' must be a non-empty list")
+    from experiments.configfields import study_field_problem
+
+    if problem := study_field_problem(d):
+        raise ValueError(f"{path}: {problem}")
     planners = [p if isinstance(p, dict) else {"name": p} for p in d["planners"]]
     import importlib
 
@@ -316,14 +321,15 @@ class Progress:
 
 def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, executor: str = "local",
               scheduler: str | None = None, resume: bool = False, progress: bool = True,
-              grace: float = 10.0) -> pd.DataFrame:
+              grace: float = 10.0, overwrite: bool = False) -> pd.DataFrame:
     """Run every spec not yet in `out/results.parquet`; returns the full results table."""
     out.mkdir(parents=True, exist_ok=True)
     results_path = out / "results.parquet"
     specs = expand(cfg)
     rows: list[dict] = []
+    keep_results(results_path, resume=resume, overwrite=overwrite)  # never deletes: refuses, or moves aside
     if resume and results_path.exists():
-        old = pd.read_parquet(results_path)
+        old = read_results(results_path)
         wanted = {s.run_id for s in specs}
         stale = old[~old["run_id"].isin(wanted)]
         if len(stale):  # runs the config no longer asks for: kept aside, so the table matches the config
@@ -336,8 +342,6 @@ def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, execut
         rows = old.to_dict("records")
         have = set(old["run_id"])
         specs = [s for s in specs if s.run_id not in have]
-    elif results_path.exists():
-        results_path.unlink()
     bar = Progress([sp.budget for sp in specs], progress)
     workers = workers or os.cpu_count() or 1
 
