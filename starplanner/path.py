@@ -21,6 +21,7 @@ import numpy as np
 from starplanner.geometry import Pose, wrap_angle
 
 _EPS_CURV = 1e-12
+MAX_SAMPLES = 10_000_000  # poses `Path.sample` returns at most (320 MB)
 
 
 @dataclass(frozen=True)
@@ -151,8 +152,12 @@ class Path:
     def sample(self, step: float) -> np.ndarray:
         """Poses (x, y, theta, direction) at most `step` apart along the path, including every primitive's
         start and end. At a cusp the pose appears twice, once with each direction, so it is never lost."""
-        if step <= 0:
+        if not step > 0:
             raise ValueError("step must be > 0")
+        n_total = sum(p.length / step + 2.0 for p in self.primitives)  # a float: never overflows
+        if n_total > MAX_SAMPLES:
+            raise ValueError(f"sampling every {step:g} m needs {n_total:.3g} poses (> {MAX_SAMPLES:,}): "
+                             f"use a larger step")
         rows: list[np.ndarray] = []
         last_dir = None
         for p in self.primitives:

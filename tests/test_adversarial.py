@@ -438,3 +438,50 @@ def test_validator_and_independent_check_agree_on_the_planned_fixtures(planned):
     path = Path.from_dict(d["primitives"])
     assert validate(path, scene)[0] and not shapely_collides(path, scene)
     assert np.isfinite(evaluate(path, scene).min_clearance)
+
+
+_json_values = st.recursive(
+    st.none() | st.booleans() | st.integers(-10**400, 10**400) | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=5),
+    lambda children: st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=4), children, max_size=3),
+    max_leaves=8,
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(data=st.data())
+def test_mutated_path_files_are_checked_or_refused_in_one_line(planned, tmp_path_factory, data):
+    """Any value in any field of a path file: exit 0/1 with a verdict, or 2 with one line; never a traceback."""
+    scene_file, _, d = planned
+    e = copy.deepcopy({**d, "poses": d["poses"][::40]})
+    for _ in range(data.draw(st.integers(1, 3))):
+        key = data.draw(st.sampled_from(["primitives", "poses"]))
+        rows = e[key]
+        if not isinstance(rows, list) or not rows:
+            e[key] = data.draw(_json_values)
+            continue
+        i = data.draw(st.integers(0, len(rows) - 1))
+        if isinstance(rows[i], dict):
+            rows[i][data.draw(st.sampled_from(sorted(rows[i])))] = data.draw(_json_values)
+        elif isinstance(rows[i], list) and rows[i]:
+            rows[i][data.draw(st.integers(0, len(rows[i]) - 1))] = data.draw(_json_values)
+        else:
+            rows[i] = data.draw(_json_values)
+    p = tmp_path_factory.mktemp("mut") / "p.json"
+    p.write_text(json.dumps(e))
+    import contextlib
+    import io
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = main(["check", str(scene_file), str(p)])
+    assert code in (0, 1, 2)
+    if code == 2:
+        assert err.getvalue().count("\n") == 1
+
+
+def test_sampling_a_long_path_finely_is_refused_not_allocated():
+    path = Path([line(Pose(0, 0, 0), 1e12)])
+    with pytest.raises(ValueError, match="use a larger step"):
+        path.sample(0.05)
+    assert len(path.sample(1e6)) == 1_000_001
