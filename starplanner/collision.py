@@ -219,18 +219,35 @@ class CollisionChecker:
         except SweepTooLarge as exc:
             st = path.primitives[0].start if path.primitives else Pose(0.0, 0.0, 0.0)
             return Collision(0.0, st, f"an unbounded sweep ({exc})")
-        s0 = 0.0
+        pending: list[tuple[Primitive, float, np.ndarray, float, np.ndarray]] = []
+        count, s0 = 0, 0.0
         for prim in path.primitives:
             for t, grow in self._blocks(prim):
-                out, hit = self._hull_hits(self._block_hulls(prim, t, grow))
-                bad = np.flatnonzero(out | (hit >= 0))
-                if len(bad):
-                    i = int(bad[0])
-                    what = "the bounds" if out[i] else f"obstacle {int(hit[i])}"
-                    lo, what = self._refine(prim, float(t[i]), float(t[i + 1]), grow, what)
-                    x, y, th = prim.pose_at(lo)
-                    return Collision(s0 + float(lo), Pose(float(x), float(y), float(th)), what)
+                hulls = self._block_hulls(prim, t, grow)
+                pending.append((prim, s0, t, grow, hulls))
+                count += len(hulls)
+                if count >= SWEEP_CHUNK:
+                    if (hit := self._first_in(pending)) is not None:
+                        return hit
+                    pending, count = [], 0
             s0 += prim.length
+        return self._first_in(pending) if pending else None
+
+    def _first_in(self, pending) -> Collision | None:
+        """The first collision among a chunk of hull blocks (several primitives tested in one shapely call)."""
+        out, hit = self._hull_hits(np.concatenate([b[4] for b in pending]))
+        bad = np.flatnonzero(out | (hit >= 0))
+        if len(bad) == 0:
+            return None
+        i = int(bad[0])
+        for prim, s0, t, grow, hulls in pending:
+            if i < len(hulls):
+                what = "the bounds" if out[i] else f"obstacle {int(hit[i])}"
+                lo, what = self._refine(prim, float(t[i]), float(t[i + 1]), grow, what)
+                x, y, th = prim.pose_at(lo)
+                return Collision(s0 + float(lo), Pose(float(x), float(y), float(th)), what)
+            i -= len(hulls)
+            out, hit = out[len(hulls):], hit[len(hulls):]
         return None
 
     def _refine(self, prim: Primitive, lo: float, hi: float, grow: float, what: str) -> tuple[float, str]:
