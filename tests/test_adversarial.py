@@ -485,3 +485,13 @@ def test_sampling_a_long_path_finely_is_refused_not_allocated():
     with pytest.raises(ValueError, match="use a larger step"):
         path.sample(0.05)
     assert len(path.sample(1e6)) == 1_000_001
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("suite_name", ["narrow", "parking", "bugtrap"])
+def test_independent_check_accepts_every_validated_path_on_tight_suites(suite_name):
+    from experiments.scenes.suites import suite
+
+    for scene in suite(suite_name, 3):
+        for name in ("star", "star-reverse", "reeds-shepp", "laumond"):
+            _assert_honest(get_planner(name).plan(scene, time_limit=10), scene)
