@@ -286,10 +286,21 @@ def test_tiny_car_and_tiny_radius_scenes_are_refused_at_load():
             scene_from_dict(d)
 
 
+def _raw_scene(bounds, obstacles, vehicle, pose):
+    """What the checker and the validator read, without World's validation (which refuses these vehicles)."""
+    from types import SimpleNamespace
+
+    b = tuple(float(v) for v in bounds)
+    raw = SimpleNamespace(bounds=b, obstacles=tuple(obstacles), vehicle=vehicle, start=pose, goal=pose,
+                          extent=max(b[2] - b[0], b[3] - b[1]))
+    raw.checker = CollisionChecker(raw)
+    return raw
+
+
 def test_a_sweep_too_large_is_refused_before_allocating():
-    """Was: 22 GB in sweep_hulls for a 1e-12 m car with R = 1 (built unchecked here: refused at load)."""
+    """Was: 22 GB in sweep_hulls for a 1e-12 m car with R = 1 (built raw here: such a world is refused)."""
     v = Vehicle(1e-9, 1e-9, 1.0)
-    scene = Scene.unchecked((0, 0, 20, 20), (), v, Pose(10, 5, 0), Pose(10, 5, 0))
+    scene = _raw_scene((0, 0, 20, 20), (), v, Pose(10, 5, 0))
     path = Path([arc(Pose(10, 5, 0), 2 * math.pi, 1.0)])
     tracemalloc.start()
     hit = CollisionChecker(scene).first_collision(path)
@@ -304,7 +315,7 @@ def test_bisection_on_a_tiny_arc_terminates():
     """Was: the bisection in first_collision looping below float spacing with R = 1e-12."""
     v = Vehicle(1.0, 0.6, 1e-12)
     box = shapely.box(10.4, 9, 11, 11)
-    scene = Scene.unchecked((0, 0, 20, 20), (box,), v, Pose(10, 10, 0), Pose(10, 10, 0))
+    scene = _raw_scene((0, 0, 20, 20), (box,), v, Pose(10, 10, 0))
     path = Path([arc(Pose(10, 10, 0), 2 * math.pi * 1e-12, 1e12)])
     hit = CollisionChecker(scene).first_collision(path)
     assert hit is not None and hit.what == "obstacle 0"
