@@ -18,13 +18,13 @@ from starplanner.star.shortest import k_shortest, lazy_visibility_astar
 from starplanner.star.visibility import free_corners
 
 
-@pytest.mark.parametrize("size", [20.0, 5e8])
+@pytest.mark.parametrize("size", [20.0, 1e7])  # 1e7: about the largest extent a World accepts for this car
 def test_disk_clearance_tolerance_is_a_fraction_of_the_vehicle_not_of_the_scene(size):
     wall = shapely.box(10, 0, 10.5, 9.75)
     s = Scene("w", (0, 0, size, size), (wall,), Vehicle(1.0, 0.6, 1.0), Pose(5, 10, 0), Pose(15, 15, 0))
     dc = DiskClearance(s, 0.5)
     assert dc.tol == pytest.approx(1e-9 * s.vehicle.turning_radius)
-    # a line 1 mm closer than d to the wall is refused in a 20 m scene and in a 5e8 m one alike
+    # a line 1 mm closer than d to the wall is refused in a 20 m scene and in a 1e7 m one alike
     near = Primitive(Pose(10 - 0.5 + 1e-3, 1.0, math.pi / 2), 5.0, 0.0, 1)
     clear = Primitive(Pose(10 - 0.5 - 1e-3, 1.0, math.pi / 2), 5.0, 0.0, 1)
     assert dc.first_violation([near]) == 0 and dc.first_violation([clear]) is None
