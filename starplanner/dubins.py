@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from starplanner.reeds_shepp import Word, verified
+from starplanner.reeds_shepp import Word, shortest_verified, verified
 from starplanner.scene import Pose, wrap_angle
 
 _TWO_PI = 2 * math.pi
@@ -55,22 +55,33 @@ def _candidates(d: float, a: float, b: float):
         yield "LRL", (t, p, _m(_m(b) - a - t + p))
 
 
+def _normalised(start: Pose, goal: Pose, radius: float) -> tuple[float, float, float]:
+    dx, dy = goal.x - start.x, goal.y - start.y
+    phi = math.atan2(dy, dx)
+    return math.hypot(dx, dy) / radius, _m(start.theta - phi), _m(goal.theta - phi)
+
+
+def _coincident(d: float, start: Pose, goal: Pose) -> bool:
+    return d < 1e-6 and abs(wrap_angle(goal.theta - start.theta)) < 1e-6
+
+
 def words(start: Pose, goal: Pose, radius: float) -> list[Word]:
     """Every Dubins word from start to goal that verifiably reaches it, shortest first."""
-    dx, dy = goal.x - start.x, goal.y - start.y
-    d = math.hypot(dx, dy) / radius
-    phi = math.atan2(dy, dx)
-    a, b = _m(start.theta - phi), _m(goal.theta - phi)
-    if d < 1e-6 and abs(wrap_angle(goal.theta - start.theta)) < 1e-6:
+    d, a, b = _normalised(start, goal, radius)
+    if _coincident(d, start, goal):
         return [Word("LSL", (0.0, d, 0.0))]  # as OMPL: states equal up to rounding are joined straight
     return verified(_candidates(d, a, b), start, goal, radius)
 
 
 def shortest_word(start: Pose, goal: Pose, radius: float) -> Word:
-    ws = words(start, goal, radius)
-    if not ws:
+    """The shortest Dubins word that verifiably reaches the goal (only the shortest candidates integrated)."""
+    d, a, b = _normalised(start, goal, radius)
+    if _coincident(d, start, goal):
+        return Word("LSL", (0.0, d, 0.0))
+    w = shortest_verified(_candidates(d, a, b), start, goal, radius)
+    if w is None:
         raise RuntimeError(f"no Dubins word reaches {goal} from {start}")
-    return ws[0]
+    return w
 
 
 def distance(start: Pose, goal: Pose, radius: float) -> float:

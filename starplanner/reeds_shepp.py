@@ -4,7 +4,8 @@ OMPL's Python bindings give the length and interpolated states of a Reeds-Shepp 
 so this module computes the words itself: the five families CSC, CCC, CCCC, CCSC and CCSCC of Reeds and
 Shepp's paper (in the formulation of their section 8), each widened by the three symmetries
 "timeflip" (x, y, phi) -> (-x, y, -phi), "reflect" (x, y, phi) -> (x, -y, -phi) and "backwards".
-Every candidate is integrated and kept only if it reaches the goal, so a mistake in a formula can cost
+Every candidate is kept only if, integrated, it reaches the goal (`shortest_word` integrates them shortest
+first and stops at the first that arrives), so a mistake in a formula can cost
 optimality but never correctness; the tests compare the lengths with OMPL's `ReedsSheppStateSpace`.
 """
 
@@ -212,18 +213,40 @@ def _relative(start: Pose, goal: Pose, radius: float) -> tuple[float, float, flo
     return (c * dx + s * dy) / radius, (-s * dx + c * dy) / radius, wrap_angle(goal.theta - start.theta)
 
 
+def _reaches(w: Word, start: Pose, goal: Pose, radius: float) -> Path | None:
+    """The word integrated from start, if it ends at the goal."""
+    tol = 1e-7 * max(radius, math.hypot(goal.x - start.x, goal.y - start.y))
+    path = w.to_path(start, radius)
+    end = path.end
+    return path if end.distance(goal) <= tol and end.heading_error(goal) <= 1e-7 else None
+
+
 def verified(candidates, start: Pose, goal: Pose, radius: float) -> list[Word]:
     """The candidate words (types, lengths) that, integrated from start, really reach the goal; shortest first.
     Shared by the Reeds-Shepp and Dubins word sets: a wrong formula can cost optimality, never correctness."""
-    tol = 1e-7 * max(radius, math.hypot(goal.x - start.x, goal.y - start.y))
-    out = []
-    for types, lengths in candidates:
-        w = Word(types, tuple(float(v) for v in lengths))
-        end = w.to_path(start, radius).end
-        if end.distance(goal) <= tol and end.heading_error(goal) <= 1e-7:
-            out.append(w)
-    out.sort(key=lambda w: w.length)
-    return out
+    return [w for w in _by_length(candidates) if _reaches(w, start, goal, radius) is not None]
+
+
+def shortest_verified(candidates, start: Pose, goal: Pose, radius: float) -> Word | None:
+    """The shortest candidate that verifiably reaches the goal, or None: candidates are ordered by their
+    length (cheap) and integrated one by one, so usually only the shortest is, with the same guarantee as
+    `verified` (the next one is tried whenever a shorter one fails to arrive)."""
+    found = _shortest_reaching(candidates, start, goal, radius)
+    return found[0] if found else None
+
+
+def _shortest_reaching(candidates, start: Pose, goal: Pose, radius: float) -> tuple[Word, Path] | None:
+    for w in _by_length(candidates):
+        path = _reaches(w, start, goal, radius)
+        if path is not None:
+            return w, path
+    return None
+
+
+def _by_length(candidates) -> list[Word]:
+    ws = [Word(types, tuple(float(v) for v in lengths)) for types, lengths in candidates]
+    ws.sort(key=lambda w: w.length)  # stable: equal lengths keep the candidates' order, as before
+    return ws
 
 
 def words(start: Pose, goal: Pose, radius: float) -> list[Word]:
@@ -253,17 +276,20 @@ def ompl_distance(radius: float, reverse: bool = True, symmetric: bool = False):
 
 
 def shortest_word(start: Pose, goal: Pose, radius: float) -> Word:
-    ws = words(start, goal, radius)
-    if not ws:  # cannot happen for a correct word set; say so loudly rather than return something wrong
+    w = shortest_verified(_candidates(*_relative(start, goal, radius)), start, goal, radius)
+    if w is None:  # cannot happen for a correct word set; say so loudly rather than return something wrong
         raise RuntimeError(f"no Reeds-Shepp word reaches {goal} from {start}")
-    return ws[0]
+    return w
 
 
 def shortest_path(start: Pose, goal: Pose, radius: float) -> Path:
     """The shortest Reeds-Shepp path from start to goal with turning radius `radius`, as exact primitives."""
     if start.distance(goal) == 0 and start.heading_error(goal) == 0:
         return Path([Primitive(start, 0.0)])
-    return shortest_word(start, goal, radius).to_path(start, radius)
+    found = _shortest_reaching(_candidates(*_relative(start, goal, radius)), start, goal, radius)
+    if found is None:
+        raise RuntimeError(f"no Reeds-Shepp word reaches {goal} from {start}")
+    return found[1]  # the verified integration itself
 
 
 def distance(start: Pose, goal: Pose, radius: float) -> float:

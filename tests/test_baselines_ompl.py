@@ -24,7 +24,7 @@ def test_every_planner_is_registered_on_both_spaces():
                                   "ompl-aorrtc-rs"])
 def test_representative_planners_solve_the_example_with_valid_paths(name):
     s = load_scene(EXAMPLE)
-    r = get_planner(name, time_limit=1.5).plan(s, seed=3)
+    r = get_planner(name).plan(s, seed=3, time_limit=1.5)
     assert r.solved, r.reason
     m = evaluate(r.path, s)
     assert m.valid and m.goal_position_error < 1e-6
@@ -32,7 +32,7 @@ def test_representative_planners_solve_the_example_with_valid_paths(name):
 
 
 def test_convergence_is_recorded_and_never_worsens():
-    r = get_planner("ompl-rrtstar-rs", time_limit=1.0, slices=10).plan(load_scene(EXAMPLE), seed=1)
+    r = get_planner("ompl-rrtstar-rs", slices=10).plan(load_scene(EXAMPLE), seed=1, time_limit=1.0)
     costs = [c for _, c in r.artefacts["convergence"]]
     assert len(costs) >= 3 and all(b <= a + 1e-9 for a, b in zip(costs, costs[1:], strict=False))
     assert r.path.length == pytest.approx(costs[-1], rel=1e-6)  # our exact primitives = OMPL's own length
@@ -40,22 +40,22 @@ def test_convergence_is_recorded_and_never_worsens():
 
 def test_same_seed_same_path_for_a_first_solution_planner():
     s = load_scene(EXAMPLE)
-    a = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=11)
-    b = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=11)
-    c = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=12)
+    a = get_planner("ompl-rrtconnect-rs").plan(s, seed=11, time_limit=2)
+    b = get_planner("ompl-rrtconnect-rs").plan(s, seed=11, time_limit=2)
+    c = get_planner("ompl-rrtconnect-rs").plan(s, seed=12, time_limit=2)
     assert a.path == b.path and a.path != c.path
 
 
 def test_seeds_zero_and_one_are_different_runs():
     s = load_scene(EXAMPLE)
-    a = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=0)
-    b = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=1)
+    a = get_planner("ompl-rrtconnect-rs").plan(s, seed=0, time_limit=2)
+    b = get_planner("ompl-rrtconnect-rs").plan(s, seed=1, time_limit=2)
     assert a.path != b.path
 
 
 def test_goal_heading_pi_is_normalised_before_ompl_sees_it():
     s = empty_scene(start=(3, 10, 0), goal=(15, 10, math.pi))
-    r = get_planner("ompl-rrtconnect-rs", time_limit=2).plan(s, seed=1)
+    r = get_planner("ompl-rrtconnect-rs").plan(s, seed=1, time_limit=2)
     assert r.solved, r.reason
 
 
@@ -63,7 +63,7 @@ def test_unreachable_goal_is_a_timeout_with_a_reason():
     ring = (shapely.box(12, 7, 18, 8), shapely.box(12, 12, 18, 13), shapely.box(12, 7, 13, 13),
             shapely.box(17, 7, 18, 13))
     s = Scene("enclosed", (0, 0, 20, 20), ring, Vehicle(1.0, 0.6, 1.0), Pose(2, 2, 0), Pose(15, 10, 0))
-    r = get_planner("ompl-rrtconnect-rs", time_limit=0.3).plan(s, seed=1)
+    r = get_planner("ompl-rrtconnect-rs").plan(s, seed=1, time_limit=0.3)
     assert r.status in ("timeout", "failed") and r.reason and r.path is None
 
 
@@ -71,7 +71,7 @@ def test_reeds_shepp_space_refuses_a_forward_only_vehicle():
     s = Scene("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False), Pose(2, 2, 0), Pose(15, 10, 0))
     r = get_planner("ompl-rrtconnect-rs").plan(s)
     assert r.status == "failed" and "cannot reverse" in r.reason
-    d = get_planner("ompl-rrt-dubins", time_limit=2).plan(s, seed=1)
+    d = get_planner("ompl-rrt-dubins").plan(s, seed=1, time_limit=2)
     assert d.solved and all(p.direction == 1 for p in d.path.primitives)
 
 
@@ -79,11 +79,15 @@ def test_bad_parameters_are_refused():
     with pytest.raises(ValueError):
         get_planner("ompl-rrtstar-rs", resolution=-1)
     with pytest.raises(ValueError):
-        get_planner("ompl-rrtstar-rs", time_limit=0)
+        get_planner("ompl-rrtstar-rs", motion_check="sometimes")
+    with pytest.raises(ValueError):
+        get_planner("ompl-rrtstar-rs", iterations=0)
+    with pytest.raises(TypeError):  # one time-limit channel: plan(time_limit=...), not the constructor
+        get_planner("ompl-rrtstar-rs", time_limit=1.0)
 
 
 def test_simplify_reports_raw_and_simplified_lengths():
-    r = get_planner("ompl-rrtconnect-rs", time_limit=1, simplify=True).plan(load_scene(EXAMPLE), seed=2)
+    r = get_planner("ompl-rrtconnect-rs", simplify=True).plan(load_scene(EXAMPLE), seed=2, time_limit=1)
     assert r.solved
     assert r.stats["simplified_length"] <= r.stats["raw_length"] + 1e-9
     assert r.artefacts["raw_path"].length == pytest.approx(r.stats["raw_length"])
@@ -106,3 +110,29 @@ def test_all_planners_never_report_an_invalid_path(name):
         assert evaluate(Path.from_dict(json.loads(row["path"])), s).valid
     else:
         assert row["reason"]
+
+
+HUGE = {"name": "huge", "bounds": [0, 0, 5e8, 5e8],
+        "obstacles": [[[10, 0], [10.5, 0], [10.5, 9.75], [10, 9.75]],
+                      [[10, 10.25], [10.5, 10.25], [10.5, 30], [10, 30]]],
+        "vehicle": {"length": 1.0, "width": 0.6, "turning_radius": 1.0}, "start": [5, 10, 0], "goal": [15, 10, 0]}
+TINY_CAR = {"name": "tiny-car", "bounds": [0, 0, 20, 20], "obstacles": [[[10, 0], [10.5, 0], [10.5, 9.75], [10, 9.75]]],
+            "vehicle": {"length": 1e-12, "width": 6e-13, "turning_radius": 1.0}, "start": [5, 10, 0],
+            "goal": [15, 12, 1]}
+
+
+@pytest.mark.parametrize("scene", [HUGE, TINY_CAR], ids=["extent-5e8", "tiny-car"])
+@pytest.mark.parametrize("name", ["ompl-rrtstar-rs", "ompl-bitstar-rs"])
+@pytest.mark.parametrize("motion_check", ["batched", "per-state"])
+def test_time_limit_is_honoured_on_huge_scenes_and_tiny_cars(scene, name, motion_check):
+    # issue 14: these got stuck in the validity callback (motions of billions of states, sweeps of billions of
+    # hulls); a motion check is now bounded and past the deadline every motion is refused at once
+    import time
+
+    from starplanner.scene import scene_from_dict
+
+    s = scene_from_dict(scene)
+    t0 = time.perf_counter()
+    r = get_planner(name, motion_check=motion_check).plan(s, seed=1, time_limit=0.5)
+    assert time.perf_counter() - t0 < 0.5 + 2.0
+    assert r.status in ("solved", "failed", "timeout") and (r.solved or r.reason)

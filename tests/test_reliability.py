@@ -77,7 +77,7 @@ def test_deterministic_planners_on_generated_scenes(scene, name):
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(scene=scenes(), name=st.sampled_from(FAST_OMPL), seed=st.integers(0, 1000))
 def test_ompl_planners_on_generated_scenes(scene, name, seed):
-    _check(get_planner(name, time_limit=0.2).plan(scene, seed=seed), scene)
+    _check(get_planner(name).plan(scene, seed=seed, time_limit=0.2), scene)
 
 
 @pytest.mark.slow

@@ -1,0 +1,134 @@
+"""Whole motions between two states, checked in one vectorised sweep: what a sampling planner asks of a
+collision checker, answered exactly as the shared validator would answer it.
+
+A motion from `a` to `b` is the curve OMPL's state space interpolates between them: the shortest
+Reeds-Shepp path, or the shortest Dubins path (on the symmetric Dubins space the cheaper of a -> b and
+b -> a, the latter driven backwards). `motion_path` builds that curve as exact primitives; `MotionCheck`
+sweeps it with `CollisionChecker.first_collision`, the function the validator runs on a whole path. A path
+made of motions this check accepts is therefore accepted by the validator (the hulls of a concatenation are
+the hulls of its pieces), with no footprint margin and no sampling resolution to choose.
+
+A single check is bounded: a motion whose sweep would need more than `max_hulls` hulls (a car thousands of
+times smaller than its turning radius, where the sweep tolerance, a thousandth of the car, asks for about
+2 pi / sqrt(2 tol / R) hulls a turn) is refused, i.e. treated as colliding, and counted; after the
+`deadline` every motion is refused at once, so a planner's loop sees its termination condition promptly.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+from starplanner import dubins, reeds_shepp
+from starplanner.collision import CollisionChecker
+from starplanner.path import Path, Primitive
+from starplanner.scene import Pose
+
+SPACES = ("rs", "dubins")
+MAX_HULLS = 10_000  # per motion (about 0.1 s of sweeping); a normal car needs about 120 a full turn, a car
+# 100 times smaller than its turning radius about 6,000 for the longest Reeds-Shepp curve (3 pi of turning)
+
+
+def motion_path(a: Pose, b: Pose, radius: float, space: str = "rs", symmetric: bool = False) -> Path:
+    """The curve OMPL interpolates from `a` to `b` on a Reeds-Shepp (`rs`) or Dubins space, as primitives."""
+    if space == "rs":
+        return reeds_shepp.shortest_path(a, b, radius)
+    if space != "dubins":
+        raise ValueError(f"space must be one of {SPACES}, got {space!r}")
+    if a == b:
+        return Path([Primitive(a, 0.0)])
+    fwd = dubins.shortest_word(a, b, radius)
+    if symmetric:
+        back = dubins.shortest_word(b, a, radius)
+        if back.length < fwd.length - 1e-12:  # OMPL takes the b -> a curve, driven backwards
+            return Path([p.reversed() for p in reversed(back.to_path(b, radius).primitives)])
+    return fwd.to_path(a, radius)
+
+
+@dataclass
+class MotionStats:
+    """Counters of one `MotionCheck`: motions checked, their verdicts and the time spent on them."""
+
+    motions: int = 0
+    invalid: int = 0
+    refused: int = 0  # too many hulls, or past the deadline: treated as colliding without a sweep
+    seconds: float = 0.0
+
+    def as_dict(self) -> dict:
+        return {"motions": self.motions, "invalid_motions": self.invalid, "refused_motions": self.refused,
+                "motion_check_s": self.seconds}
+
+
+class MotionCheck:
+    """Checks motions between poses with the shared sweep (one vectorised call per motion)."""
+
+    def __init__(self, checker: CollisionChecker, radius: float, space: str = "rs", symmetric: bool = False,
+                 max_hulls: int = MAX_HULLS, deadline: float | None = None):
+        if space not in SPACES:
+            raise ValueError(f"space must be one of {SPACES}, got {space!r}")
+        if not max_hulls >= 1:
+            raise ValueError("max_hulls must be >= 1")
+        self.checker, self.radius, self.space, self.symmetric = checker, float(radius), space, bool(symmetric)
+        self.max_hulls, self.deadline = int(max_hulls), deadline
+        self.stats = MotionStats()
+        v = checker.vehicle
+        # the farthest body point from an arc's centre; hulls per radian of turning as the sweep samples it
+        r_far = self.radius + v.circumradius
+        dphi = 2.0 * math.acos(max(-1.0, 1.0 - checker.sweep_tolerance / r_far))
+        self._hulls_per_radian = 1.0 / dphi if dphi > 0 else math.inf
+
+    def path(self, a: Pose, b: Pose) -> Path:
+        return motion_path(a, b, self.radius, self.space, self.symmetric)
+
+    def hulls(self, path: Path) -> float:
+        """How many hulls the sweep of `path` needs (lines one each, arcs by their turning): an estimate
+        made before any is built, to bound a check."""
+        n = 0.0
+        for p in path.primitives:
+            n += math.ceil(abs(p.heading_change) * self._hulls_per_radian) if p.is_arc else 1
+        return n
+
+    def _refuse(self) -> bool:
+        self.stats.refused += 1
+        self.stats.invalid += 1
+        return False
+
+    def first_invalid(self, a: Pose, b: Pose) -> tuple[bool, float, Pose | None]:
+        """(valid, fraction, last valid pose): for an invalid motion, the fraction of its length that is free
+        and a valid pose there (None when not even the start is free); (True, 1.0, b) for a free one."""
+        t0 = time.perf_counter()
+        self.stats.motions += 1
+        try:
+            if self.deadline is not None and t0 > self.deadline:
+                return self._refuse(), 0.0, None
+            path = self.path(a, b)
+            if self.hulls(path) > self.max_hulls:
+                return self._refuse(), 0.0, None
+            hit = self.checker.first_collision(path)
+            if hit is None:
+                return True, 1.0, b
+            self.stats.invalid += 1
+            frac = hit.s / path.length if path.length > 0 else 0.0
+            last = hit.pose if self.checker.pose_valid(hit.pose) else None
+            if last is None and self.checker.pose_valid(a):
+                frac, last = 0.0, a
+            return False, frac, last
+        finally:
+            self.stats.seconds += time.perf_counter() - t0
+
+    def check(self, a: Pose, b: Pose) -> bool:
+        """Whether the body's sweep along the motion from a to b is free (the validator's verdict)."""
+        t0 = time.perf_counter()
+        self.stats.motions += 1
+        try:
+            if self.deadline is not None and t0 > self.deadline:
+                return self._refuse()
+            path = self.path(a, b)
+            if self.hulls(path) > self.max_hulls:
+                return self._refuse()
+            ok = self.checker.first_collision(path) is None
+            self.stats.invalid += not ok
+            return ok
+        finally:
+            self.stats.seconds += time.perf_counter() - t0
