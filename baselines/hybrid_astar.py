@@ -2,15 +2,19 @@
 
 A* over (x, y, heading) cells whose nodes keep continuous states. Each expansion applies motion primitives:
 arcs at the minimum radius R (left, right) and a straight piece, forward and (for a car that can reverse)
-reverse, each `step` long (or a half or a quarter of it where the full length collides). Costs are length,
-times `reverse_penalty` in reverse, plus `switch_penalty` at
-every change of direction, `steer_penalty` per metre of turning and `steer_change_penalty` when the
-steering changes. The heuristic is the maximum of the obstacle-free Reeds-Shepp (or Dubins) distance, the
-"non-holonomic without obstacles" heuristic, and the holonomic-with-obstacles heuristic: a 2-D Dijkstra
-distance from the goal over grid cells whose centre keeps the vehicle's inner radius from obstacles.
-Every `analytic_every` expansions, and whenever the heuristic says the goal is near, the exact Reeds-Shepp
-path to the goal is tried ("analytic expansion"); accepted when the shared swept check finds it free, so
-the goal is reached exactly.
+reverse, each `step` long (or a half or a quarter of it where the full length collides); the node and all its
+successors' samples are checked in one vectorised call. Costs are length, times `reverse_penalty` in reverse,
+plus `switch_penalty` at every change of direction, `steer_penalty` per metre of turning and
+`steer_change_penalty` when the steering changes. The heuristic, weighted by `heuristic_weight` (1.5: a
+weighted A*, as Hybrid A* implementations use; at 1 the penalties make the search flood), is the maximum of
+the obstacle-free Reeds-Shepp (or Dubins) distance, the "non-holonomic without obstacles" heuristic, and the
+holonomic-with-obstacles heuristic: 8-connected grid distances from the goal over cells whose centre keeps the
+vehicle's inner radius from obstacles, computed once per scene as an array (a vectorised relaxation; the grid
+coarsened to about HEURISTIC_CELLS cells, a scene needing more than MAX_COARSENING times coarser cells is
+refused with a reason; the deadline is honoured while it is computed). The exact Reeds-Shepp path to the
+goal is tried on a schedule that depends on the heuristic, more often near the goal (Dolgov et al.): at every
+node within 2 R, every k-th node at 2 k R, at most every `analytic_every`; it is accepted when the shared
+swept check finds it free, so the goal is reached exactly.
 
 Primitive pieces are checked on samples with the footprint grown by the largest body displacement between
 samples, so no collision hides between them; the returned path then passes the shared validator.
@@ -21,6 +25,7 @@ from __future__ import annotations
 import heapq
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import shapely
@@ -31,50 +36,112 @@ from starplanner.path import Path, Primitive
 from starplanner.planner import Planner, PlanResult, failed, register, solved
 from starplanner.scene import Pose, Scene, wrap_angle
 
+HEURISTIC_CELLS = 160_000  # the 2-D heuristic grid is coarsened to about this many cells (about 1.3 MB an array)
+MAX_COARSENING = 8  # ... but its cells at most this many times the search's cells: beyond, the scene is refused
 
-def holonomic_heuristic(scene: Scene, resolution: float, clearance: float | None) -> tuple[np.ndarray, tuple]:
-    """Dijkstra distances from the goal over an 8-connected grid (metres; inf where blocked or unreachable).
 
-    With a clearance, a cell is free when its centre keeps that distance from obstacles and bounds (the
-    heuristic). With `clearance=None`, a cell is blocked only when obstacles cover it entirely: an
-    over-approximation of the free space, so "unreachable" on that grid means unreachable for the vehicle."""
+class GridTooLarge(ValueError):
+    """The scene needs more than HEURISTIC_CELLS * MAX_COARSENING**2 cells at the search's resolution."""
+
+
+@dataclass(frozen=True)
+class Grid:
+    """An axis-aligned grid of square cells over the scene's bounds."""
+
+    x0: float
+    y0: float
+    resolution: float
+    nx: int
+    ny: int
+
+    @classmethod
+    def over(cls, scene: Scene, resolution: float) -> Grid:
+        """At `resolution`, or coarser (up to MAX_COARSENING times) to stay near HEURISTIC_CELLS cells."""
+        xmin, ymin, xmax, ymax = scene.bounds
+        cell = max(resolution, math.sqrt((xmax - xmin) * (ymax - ymin) / HEURISTIC_CELLS))
+        if cell > MAX_COARSENING * resolution:
+            n = (xmax - xmin) * (ymax - ymin) / resolution**2
+            raise GridTooLarge(f"the scene needs a heuristic grid of {n:.3g} cells at {resolution:.3g} m, above the "
+                               f"cap of {HEURISTIC_CELLS * MAX_COARSENING**2:,} (set a coarser xy_resolution)")
+        nx = max(1, math.ceil((xmax - xmin) / cell))
+        ny = max(1, math.ceil((ymax - ymin) / cell))
+        return cls(xmin, ymin, cell, nx, ny)
+
+    def centres(self) -> tuple[np.ndarray, np.ndarray]:
+        xs = self.x0 + (np.arange(self.nx) + 0.5) * self.resolution
+        ys = self.y0 + (np.arange(self.ny) + 0.5) * self.resolution
+        return np.meshgrid(xs, ys, indexing="ij")
+
+    def cell(self, x: float, y: float) -> tuple[int, int]:
+        return (min(self.nx - 1, max(0, int((x - self.x0) / self.resolution))),
+                min(self.ny - 1, max(0, int((y - self.y0) / self.resolution))))
+
+
+def free_cells(scene: Scene, grid: Grid, clearance: float | None, deadline: float | None = None) -> np.ndarray | None:
+    """Cells a search may cross. With a clearance: cells whose centre keeps that distance from obstacles and
+    bounds (the obstacles grown once by the clearance, then one vectorised point test). With None: every cell
+    but those obstacles cover entirely, an over-approximation of the free space, so "unreachable" on it means
+    unreachable for the vehicle. None when the deadline passes first."""
+    gx, gy = grid.centres()
     xmin, ymin, xmax, ymax = scene.bounds
-    nx = max(1, math.ceil((xmax - xmin) / resolution))
-    ny = max(1, math.ceil((ymax - ymin) / resolution))
-    xs = xmin + (np.arange(nx) + 0.5) * resolution
-    ys = ymin + (np.arange(ny) + 0.5) * resolution
-    gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    union = shapely.union_all(list(scene.obstacles)) if scene.obstacles else None
     if clearance is None:
-        free = np.ones((nx, ny), bool)
-        if union is not None:
-            h = 0.5 * resolution
-            cells = shapely.box(gx.ravel() - h, gy.ravel() - h, gx.ravel() + h, gy.ravel() + h)
-            free = ~shapely.covered_by(cells, union).reshape(nx, ny)
-    else:
-        free = (gx - xmin >= clearance) & (xmax - gx >= clearance) & (gy - ymin >= clearance) & \
-            (ymax - gy >= clearance)
-        if union is not None:
+        free = np.ones((grid.nx, grid.ny), bool)
+        if scene.obstacles:
+            union = shapely.union_all(list(scene.obstacles))
             shapely.prepare(union)
-            pts = shapely.points(gx.ravel(), gy.ravel())
-            free &= (shapely.distance(pts, union) >= max(clearance, 1e-12)).reshape(nx, ny)
-    dist = np.full((nx, ny), np.inf)
-    gi = min(nx - 1, max(0, int((scene.goal.x - xmin) / resolution)))
-    gj = min(ny - 1, max(0, int((scene.goal.y - ymin) / resolution)))
-    free[gi, gj] = True  # the goal itself is reachable by definition
-    dist[gi, gj] = 0.0
-    heap = [(0.0, gi, gj)]
+            inside = np.flatnonzero(shapely.contains_xy(union, gx, gy).ravel())  # only these can be covered
+            h = 0.5 * grid.resolution
+            flat = free.ravel()
+            for k in range(0, len(inside), 20_000):
+                if deadline is not None and time.perf_counter() > deadline:
+                    return None
+                idx = inside[k:k + 20_000]
+                x, y = gx.ravel()[idx], gy.ravel()[idx]
+                flat[idx] = ~shapely.covered_by(shapely.box(x - h, y - h, x + h, y + h), union)
+        return free
+    free = (gx - xmin >= clearance) & (xmax - gx >= clearance) & (gy - ymin >= clearance) & (ymax - gy >= clearance)
+    if scene.obstacles:
+        grown = shapely.union_all(list(scene.obstacles)).buffer(max(clearance, 1e-12), quad_segs=4)
+        shapely.prepare(grown)
+        free &= ~shapely.intersects_xy(grown, gx, gy)
+    return free
+
+
+def grid_distances(free: np.ndarray, goal: tuple[int, int], resolution: float,
+                   deadline: float | None = None) -> np.ndarray | None:
+    """8-connected shortest distances (metres) from the goal cell over free cells; inf where unreachable.
+
+    Dijkstra's distances computed as the fixpoint of Bellman-Ford relaxation, each sweep vectorised over the
+    whole grid (the number of sweeps is at most the longest shortest path in cells). None at the deadline."""
+    nx, ny = free.shape
+    dist = np.full((nx + 2, ny + 2), np.inf)  # padded: the border is never free
+    ok = np.zeros((nx + 2, ny + 2), bool)
+    ok[1:-1, 1:-1] = free
+    ok[goal[0] + 1, goal[1] + 1] = True
+    dist[goal[0] + 1, goal[1] + 1] = 0.0
     moves = [(di, dj, resolution * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
-    while heap:
-        d, i, j = heapq.heappop(heap)
-        if d > dist[i, j]:
-            continue
+    inner = dist[1:-1, 1:-1]
+    while True:
+        if deadline is not None and time.perf_counter() > deadline:
+            return None
+        best = inner.copy()
         for di, dj, c in moves:
-            a, b = i + di, j + dj
-            if 0 <= a < nx and 0 <= b < ny and free[a, b] and d + c < dist[a, b]:
-                dist[a, b] = d + c
-                heapq.heappush(heap, (d + c, a, b))
-    return dist, (xmin, ymin, resolution, nx, ny)
+            np.minimum(best, dist[1 + di:nx + 1 + di, 1 + dj:ny + 1 + dj] + c, out=best)
+        best[~ok[1:-1, 1:-1]] = np.inf
+        if np.array_equal(best, inner):
+            return inner.copy()
+        inner[...] = best
+
+
+def holonomic_heuristic(scene: Scene, resolution: float, clearance: float | None,
+                        deadline: float | None = None) -> tuple[np.ndarray | None, Grid]:
+    """The holonomic-with-obstacles heuristic of Dolgov et al.: grid distances from the goal (metres; inf where
+    blocked or unreachable), computed once per scene as an array. None when the deadline passes first."""
+    grid = Grid.over(scene, resolution)
+    free = free_cells(scene, grid, clearance, deadline)
+    if free is None:
+        return None, grid
+    return grid_distances(free, grid.cell(scene.goal.x, scene.goal.y), grid.resolution, deadline), grid
 
 
 @register("hybrid-astar")
@@ -85,22 +152,26 @@ class HybridAStar(Planner):
 
     def __init__(self, xy_resolution: float | None = None, heading_bins: int = 72, step: float | None = None,
                  reverse_penalty: float = 2.0, switch_penalty: float | None = None, steer_penalty: float = 0.05,
-                 steer_change_penalty: float = 0.1, analytic_every: int = 5, heuristic_weight: float = 1.0,
-                 max_expansions: int = 200_000, time_limit: float = 10.0):
+                 steer_change_penalty: float = 0.1, analytic_every: int = 10, heuristic_weight: float = 1.5,
+                 max_expansions: int = 200_000):
         if xy_resolution is not None and not xy_resolution > 0:
             raise ValueError("xy_resolution must be > 0")
         if heading_bins < 8:
             raise ValueError("heading_bins must be >= 8")
         if step is not None and not step > 0:
             raise ValueError("step must be > 0")
+        if not int(analytic_every) >= 1:
+            raise ValueError("analytic_every must be >= 1")
         self.xy_resolution, self.heading_bins, self.step = xy_resolution, int(heading_bins), step
         self.reverse_penalty, self.switch_penalty = float(reverse_penalty), switch_penalty
         self.steer_penalty, self.steer_change_penalty = float(steer_penalty), float(steer_change_penalty)
         self.analytic_every, self.heuristic_weight = int(analytic_every), float(heuristic_weight)
-        self.max_expansions, self.time_limit = int(max_expansions), float(time_limit)
+        self.max_expansions = int(max_expansions)
+
+    default_time_limit = 10.0
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
-        t_end = time.perf_counter() + (time_limit or self.time_limit)
+        t_end = time.perf_counter() + (time_limit if time_limit is not None else self.default_time_limit)
         v = scene.vehicle
         R = v.turning_radius
         res = self.xy_resolution or min(0.5 * R, 0.5 * min(v.length, v.width))  # defaults scaled to R, body
@@ -111,13 +182,22 @@ class HybridAStar(Planner):
         directions = (1, -1) if v.can_reverse else (1,)
         steers = (1.0 / R, 0.0, -1.0 / R)
 
-        h2d, (gx0, gy0, gres, gnx, gny) = holonomic_heuristic(scene, res, v.inner_radius)
-        si = min(gnx - 1, max(0, int((scene.start.x - gx0) / gres)))
-        sj = min(gny - 1, max(0, int((scene.start.y - gy0) / gres)))
+        late = PlanResult("timeout", reason="the time limit passed while the 2-D heuristic was computed",
+                          stats={"expansions": 0})
+        try:
+            h2d, grid = holonomic_heuristic(scene, res, v.inner_radius, t_end)
+        except GridTooLarge as exc:
+            return failed(str(exc))
+        if h2d is None:
+            return late
+        gx0, gy0, gres, gnx, gny = grid.x0, grid.y0, grid.resolution, grid.nx, grid.ny
+        si, sj = grid.cell(scene.start.x, scene.start.y)
         if not math.isfinite(h2d[si, sj]):
             # the inner-radius grid may close a passage only the discretisation narrows: fall back to the
             # grid that over-approximates free space; if even that has no route, no path exists
-            h2d, _ = holonomic_heuristic(scene, res, None)
+            h2d, _ = holonomic_heuristic(scene, res, None, t_end)
+            if h2d is None:
+                return late
             if not math.isfinite(h2d[si, sj]):
                 return failed("the goal is unreachable: no 2-D route from the start even for a point")
         rs_dist = reeds_shepp.ompl_distance(R, reverse=v.can_reverse)
@@ -148,6 +228,8 @@ class HybridAStar(Planner):
         heap = [(h(s.x, s.y, s.theta), 0, 0)]
         counter = 1
         expansions = 0
+        since_analytic = math.inf  # the start itself is tried first
+        analytic_tries = 0
         closed = set()
         reason = "the search space was exhausted: no path"
         while heap:
@@ -165,11 +247,15 @@ class HybridAStar(Planner):
             closed.add(kk)
             expansions += 1
             hv = h(x, y, th)
-            if expansions % self.analytic_every == 1 or hv < 4 * R:
+            since_analytic += 1
+            if since_analytic >= self._analytic_interval(hv, R):
+                since_analytic = 0
+                analytic_tries += 1
                 tail = self._analytic(Pose(x, y, th), goal, R, v.can_reverse, checker)
                 if tail is not None:
                     path = Path(self._chain(nodes, idx) + list(tail.primitives))
-                    return solved(path, stats={"expansions": expansions, "nodes": len(nodes)})
+                    return solved(path, stats={"expansions": expansions, "nodes": len(nodes),
+                                               "analytic_tries": analytic_tries})
             # all successors' samples in one vectorised check
             c, s_ = math.cos(th), math.sin(th)
             world = []
@@ -177,8 +263,10 @@ class HybridAStar(Planner):
                 wx = x + c * smp[:, 0] - s_ * smp[:, 1]
                 wy = y + s_ * smp[:, 0] + c * smp[:, 1]
                 world.append(np.column_stack([wx, wy, th + smp[:, 2]]))
-            if checker.poses_valid(np.array([[x, y, th]]), grow)[0]:
-                ok = checker.poses_valid(np.vstack(world), grow).reshape(len(local), n_samples).all(axis=1)
+            # the node and all its successors' samples in one vectorised call
+            valid = checker.poses_valid(np.vstack([np.array([[x, y, th]])] + world), grow)
+            if valid[0]:
+                ok = valid[1:].reshape(len(local), n_samples).all(axis=1)
             else:
                 # a tight node (closer than the margin to an obstacle, e.g. a start in a bay): exact sweeps
                 ok = [checker.first_collision(Path([Primitive(Pose(x, y, th), L, k, d)])) is None
@@ -205,6 +293,11 @@ class HybridAStar(Planner):
                 heapq.heappush(heap, (ng + h(nx_, ny_, nth), counter, len(nodes) - 1))
                 counter += 1
         return failed(reason, stats={"expansions": expansions})
+
+    def _analytic_interval(self, h: float, R: float) -> float:
+        """Expansions between two analytic expansions (Dolgov et al.: more often near the goal): every node
+        within 2 R of the goal by the heuristic, then one more expansion per 2 R, at most `analytic_every`."""
+        return min(self.analytic_every, max(1, int(h / (2 * R))))
 
     @staticmethod
     def _chain(nodes, idx) -> list[Primitive]:

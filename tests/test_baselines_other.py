@@ -72,3 +72,42 @@ def test_planners_command_lists_every_planner_with_a_description(capsys):
     for n in ("star", "star-paper", "reeds-shepp", "hybrid-astar", "laumond", "ompl-rrtstar-rs", "ompl-bitstar-dubins"):
         assert n in names
     assert all(len(ln.split(None, 1)) == 2 for ln in lines)
+
+
+def test_hybrid_astar_heuristic_is_grid_dijkstra():
+    # the vectorised relaxation gives Dijkstra's distances: around a wall, the 8-connected detour
+    import numpy as np
+
+    from baselines.hybrid_astar import Grid, free_cells, grid_distances
+
+    s = empty_scene(start=(1, 1, 0), goal=(1.5, 5.5, 0), bounds=(0, 0, 10, 10), obstacles=[shapely.box(0, 2, 8, 3)])
+    grid = Grid.over(s, 1.0)
+    free = free_cells(s, grid, 0.0)
+    d = grid_distances(free, grid.cell(1.5, 5.5), 1.0)
+    assert d[1, 5] == 0 and not free[1, 2] and math.isinf(d[1, 2])
+    # from cell (1, 1) round the wall's free end (cell (8, 2)) to (1, 5): 10 straight and 4 diagonal steps
+    assert d[1, 1] == pytest.approx(10 + 4 * math.sqrt(2), abs=1e-12)
+    assert np.isfinite(d[free]).all()
+
+
+def test_hybrid_astar_refuses_grids_above_its_memory_cap():
+    big = Scene("huge", (0, 0, 5e8, 5e8), (shapely.box(10, 0, 10.5, 9.75),), Vehicle(1.0, 0.6, 1.0),
+                Pose(5, 10, 0), Pose(15, 10, 0))
+    r = get_planner("hybrid-astar").plan(big, time_limit=5)
+    assert r.status == "failed" and "cap" in r.reason
+    tiny = Scene("tiny-car", (0, 0, 20, 20), (), Vehicle(1e-12, 6e-13, 1.0), Pose(5, 10, 0), Pose(15, 12, 1.0))
+    r = get_planner("hybrid-astar").plan(tiny, time_limit=5)
+    assert r.status == "failed" and "cap" in r.reason
+
+
+def test_hybrid_astar_honours_its_time_limit_on_a_5000_vertex_scene():
+    import time
+
+    from experiments.perf import random_polygon_map
+
+    bounds, polys, start, goal = random_polygon_map(5000, seed=0)
+    s = Scene.unchecked(bounds, tuple(polys), Vehicle(1.0, 0.6, 1.0), Pose(*start, 0.0), Pose(*goal, 0.0))
+    t0 = time.perf_counter()
+    r = get_planner("hybrid-astar").plan(s, time_limit=1.0)
+    assert time.perf_counter() - t0 < 1.0 + 2.0
+    assert r.status in ("solved", "timeout", "failed") and (r.solved or r.reason)
