@@ -27,9 +27,9 @@ lint: $(STAMP)
 	$(BIN)/ruff check .
 
 # The performance study with its peer. extremitypathfinder pins numpy<2 (which pandas 3 cannot use) but runs
-# under numpy 2 with numba, so it is installed without its dependencies.
+# under numpy 2 with numba, so it is installed without its dependencies (networkx, which it imports, named here).
 perf: $(STAMP)
-	$(BIN)/python -m pip install --quiet --no-deps extremitypathfinder numba llvmlite scipy
+	$(BIN)/python -m pip install --quiet --no-deps extremitypathfinder networkx numba llvmlite scipy
 	$(BIN)/python -m experiments.run perf
 
 compare: $(STAMP)

@@ -226,6 +226,8 @@ class OMPLPlanner(Planner):
                  "states_checked": timing["states"], "state_check_s": timing["state_s"]}
         if motions is not None:
             stats.update(motions.stats.as_dict())
+        else:
+            stats["ompl_checked_motions"] = int(si.getMotionValidator().getCheckedMotionCount())
         stats["collision_check_s"] = timing["state_s"] + (motions.stats.seconds if motions is not None else 0.0)
         if self.iterations is not None:
             stats["iterations"] = polls[0]
