@@ -476,13 +476,16 @@ def _write(df: pd.DataFrame, out: Path, name: str, md: pd.DataFrame | None = Non
     return [out / f"{name}.csv", out / f"{name}.md"]
 
 
-def run_perf(out: Path, quick: bool = False) -> list[Path]:
+def run_perf(out: Path, quick: bool = False, sizes: tuple[int, ...] | None = None,
+             seeds: tuple[int, ...] | None = None) -> list[Path]:
+    """The whole study into `out`; `sizes` and `seeds` of the shortest-path stage can be narrowed (its
+    largest maps take most of the time on a busy machine)."""
     require_peer()  # before anything runs: a study without its peer is not this study
     out.mkdir(parents=True, exist_ok=True)
     files = []
-    sizes = (50, 100, 200, 400) if quick else (50, 100, 200, 400, 1000, 2000, 5000, 10000)
+    sizes = sizes or ((50, 100, 200, 400) if quick else (50, 100, 200, 400, 1000, 2000, 5000, 10000))
     _say("shortest-path stage, build plus one query")
-    sp = shortest_path_stage(sizes, seeds=(0,) if quick else (0, 1))
+    sp = shortest_path_stage(sizes, seeds=seeds or ((0,) if quick else (0, 1)))
     sp.to_csv(out / "shortest_path_stage.csv", index=False)
     (out / "shortest_path_stage.md").write_text(markdown_table(sp.round(6), ".4g"))
     files += [out / "shortest_path_stage.csv", out / "shortest_path_stage.md"]

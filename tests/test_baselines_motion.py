@@ -201,7 +201,8 @@ def test_absurd_motions_are_refused_not_swept():
 def test_batched_and_per_state_both_solve_with_valid_paths():
     scene = _with_ends(cluttered(1), Pose(0.6, 0.6, 0.0), Pose(19.4, 19.4, 0.0))
     for mc in ("batched", "per-state"):
-        r = get_planner("ompl-rrtconnect-rs", motion_check=mc).plan(scene, seed=2, time_limit=3)
+        # an iteration budget, so a busy machine cannot make the test fail
+        r = get_planner("ompl-rrtconnect-rs", motion_check=mc, iterations=20_000).plan(scene, seed=2, time_limit=120)
         assert r.solved, (mc, r.reason)
         assert r.stats["motion_check"] == mc and r.stats["collision_check_s"] > 0
     assert r.stats["margin_m"] > 0  # per-state grows the footprint; batched needs no margin
