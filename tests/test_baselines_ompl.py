@@ -24,7 +24,7 @@ def test_every_planner_is_registered_on_both_spaces():
                                   "ompl-aorrtc-rs"])
 def test_representative_planners_solve_the_example_with_valid_paths(name):
     s = load_scene(EXAMPLE)
-    r = get_planner(name).plan(s, seed=3, time_limit=1.5)
+    r = get_planner(name, iterations=400).plan(s, seed=3, time_limit=60)  # load cannot fail it
     assert r.solved, r.reason
     m = evaluate(r.path, s)
     assert m.valid and m.goal_position_error < 1e-6
@@ -32,7 +32,7 @@ def test_representative_planners_solve_the_example_with_valid_paths(name):
 
 
 def test_convergence_is_recorded_and_never_worsens():
-    r = get_planner("ompl-rrtstar-rs", slices=10).plan(load_scene(EXAMPLE), seed=1, time_limit=1.0)
+    r = get_planner("ompl-rrtstar-rs", slices=10, iterations=400).plan(load_scene(EXAMPLE), seed=1, time_limit=60)
     costs = [c for _, c in r.artefacts["convergence"]]
     assert len(costs) >= 3 and all(b <= a + 1e-9 for a, b in zip(costs, costs[1:], strict=False))
     assert r.path.length == pytest.approx(costs[-1], rel=1e-6)  # our exact primitives = OMPL's own length
@@ -40,22 +40,22 @@ def test_convergence_is_recorded_and_never_worsens():
 
 def test_same_seed_same_path_for_a_first_solution_planner():
     s = load_scene(EXAMPLE)
-    a = get_planner("ompl-rrtconnect-rs").plan(s, seed=11, time_limit=2)
-    b = get_planner("ompl-rrtconnect-rs").plan(s, seed=11, time_limit=2)
-    c = get_planner("ompl-rrtconnect-rs").plan(s, seed=12, time_limit=2)
+    a = get_planner("ompl-rrtconnect-rs", iterations=5000).plan(s, seed=11, time_limit=60)
+    b = get_planner("ompl-rrtconnect-rs", iterations=5000).plan(s, seed=11, time_limit=60)
+    c = get_planner("ompl-rrtconnect-rs", iterations=5000).plan(s, seed=12, time_limit=60)
     assert a.path == b.path and a.path != c.path
 
 
 def test_seeds_zero_and_one_are_different_runs():
     s = load_scene(EXAMPLE)
-    a = get_planner("ompl-rrtconnect-rs").plan(s, seed=0, time_limit=2)
-    b = get_planner("ompl-rrtconnect-rs").plan(s, seed=1, time_limit=2)
+    a = get_planner("ompl-rrtconnect-rs", iterations=5000).plan(s, seed=0, time_limit=60)
+    b = get_planner("ompl-rrtconnect-rs", iterations=5000).plan(s, seed=1, time_limit=60)
     assert a.path != b.path
 
 
 def test_goal_heading_pi_is_normalised_before_ompl_sees_it():
     s = empty_scene(start=(3, 10, 0), goal=(15, 10, math.pi))
-    r = get_planner("ompl-rrtconnect-rs").plan(s, seed=1, time_limit=2)
+    r = get_planner("ompl-rrtconnect-rs", iterations=5000).plan(s, seed=1, time_limit=60)
     assert r.solved, r.reason
 
 
@@ -71,7 +71,7 @@ def test_reeds_shepp_space_refuses_a_forward_only_vehicle():
     s = Scene("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False), Pose(2, 2, 0), Pose(15, 10, 0))
     r = get_planner("ompl-rrtconnect-rs").plan(s)
     assert r.status == "failed" and "cannot reverse" in r.reason
-    d = get_planner("ompl-rrt-dubins").plan(s, seed=1, time_limit=2)
+    d = get_planner("ompl-rrt-dubins", iterations=20_000).plan(s, seed=1, time_limit=60)
     assert d.solved and all(p.direction == 1 for p in d.path.primitives)
 
 
@@ -87,7 +87,8 @@ def test_bad_parameters_are_refused():
 
 
 def test_simplify_reports_raw_and_simplified_lengths():
-    r = get_planner("ompl-rrtconnect-rs", simplify=True).plan(load_scene(EXAMPLE), seed=2, time_limit=1)
+    r = get_planner("ompl-rrtconnect-rs", simplify=True, iterations=5000).plan(load_scene(EXAMPLE), seed=2,
+                                                                            time_limit=60)
     assert r.solved
     assert r.stats["simplified_length"] <= r.stats["raw_length"] + 1e-9
     assert r.artefacts["raw_path"].length == pytest.approx(r.stats["raw_length"])
