@@ -5,6 +5,10 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+# The perf study's peer. extremitypathfinder pins numpy<2 (which pandas 3 cannot use) but runs under numpy 2
+# with numba, so it is installed without its dependencies (networkx, which it imports, named here); the tests
+# run the quick perf study against it, so every install has it.
+PEER   := extremitypathfinder networkx numba llvmlite scipy
 
 .PHONY: demo test test-fast lint perf compare clean constraints
 
@@ -12,6 +16,7 @@ $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev,cluster]'
+	$(BIN)/python -m pip install --quiet --no-deps -c constraints.txt $(PEER)
 	touch $(STAMP)
 
 demo: $(STAMP)
@@ -26,10 +31,8 @@ test-fast: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check .
 
-# The performance study with its peer. extremitypathfinder pins numpy<2 (which pandas 3 cannot use) but runs
-# under numpy 2 with numba, so it is installed without its dependencies.
+# The performance study with its peer (installed with the project, see PEER).
 perf: $(STAMP)
-	$(BIN)/python -m pip install --quiet --no-deps extremitypathfinder numba llvmlite scipy
 	$(BIN)/python -m experiments.run perf
 
 compare: $(STAMP)

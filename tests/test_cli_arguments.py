@@ -142,7 +142,8 @@ def test_parameters_come_from_the_constructor_including_forwarded_ones():
     paper = {p.name: p for p in planner_parameters("star-paper")}
     assert paper["search"].default == "taha" and "k_paths" in paper  # k_paths forwarded by **kw to StarPlanner
     ompl = {p.name for p in planner_parameters("ompl-rrtstar-rs")}
-    assert "planner" not in ompl and "space" not in ompl and "time_limit" in ompl  # bound by the factory
+    assert "planner" not in ompl and "space" not in ompl  # bound by the factory
+    assert "motion_check" in ompl and "time_limit" not in ompl  # one time-limit channel: plan(time_limit=...)
     assert planner_parameters("reeds-shepp") == []
 
 
