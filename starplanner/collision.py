@@ -272,6 +272,65 @@ class CollisionChecker:
     def path_free(self, path: Path) -> bool:
         return self.first_collision(path) is None
 
+    def collides(self, path: Path) -> bool:
+        """Whether the swept body overlaps an obstacle or leaves the bounds anywhere along the path: the verdict
+        of `first_collision` (the same hulls, the same chunks), without bisecting to locate the first hit."""
+        try:
+            self.sweep_size(path)
+        except SweepTooLarge:
+            return True  # first_collision reports it colliding at its start
+        pending, count = [], 0
+        for prim in path.primitives:
+            for t, grow in self._blocks(prim):
+                hulls = self._block_hulls(prim, t, grow)
+                pending.append(hulls)
+                count += len(hulls)
+                if count >= SWEEP_CHUNK:
+                    if self._any_hit(np.concatenate(pending)):
+                        return True
+                    pending, count = [], 0
+        return bool(pending) and self._any_hit(np.concatenate(pending))
+
+    def _any_hit(self, corners: np.ndarray) -> bool:
+        """Whether any hull (N, 8, 2) leaves the bounds or overlaps an obstacle (the tests of `_hull_hits`)."""
+        if self._outside_bounds(corners).any():
+            return True
+        if self.tree is None:
+            return False
+        return self.tree.query(shapely.convex_hull(shapely.multipoints(corners)), predicate="intersects").size > 0
+
+    def surely_free(self, path: Path) -> bool:
+        """A broad phase that never changes a verdict: True only when the sweep of `path` is certainly free.
+
+        Every hull the sweep builds is the hull of two footprints, each grown by at most `sweep_tolerance`
+        (the sagitta bound of `_sweep_samples`; lines are not grown), at consecutive samples of the tracking
+        point's curve. A grown footprint lies within rho = hypot(L/2 + tol, W/2 + tol) of its tracking point, so
+        a hull lies within rho of the chord between two samples, and the chord within its sagitta (at most
+        r_far (1 - cos(dphi / 2)) <= tol, as R <= r_far) of the curve. Sampling the curve every h puts each
+        of its points within h / 2 of a sample. So when every sample is farther than
+        rho + tol + h / 2 (+ contact_tolerance, on the safe side) from every obstacle and every side of the
+        bounds, no hull touches an obstacle or leaves the bounds and `first_collision` returns None.
+        False means only "not known": the exact sweep decides."""
+        v, tol = self.vehicle, self.sweep_tolerance
+        h = 0.25 * v.length
+        reach = math.hypot(0.5 * v.length + tol, 0.5 * v.width + tol) + tol + 0.5 * h + self.contact_tolerance
+        pts = []
+        for prim in path.primitives:
+            m = max(1, math.ceil(prim.length / h))
+            if m > MAX_SWEEP_HULLS:
+                return False
+            pts.append(prim.pose_at(np.linspace(0.0, prim.length, m + 1))[:, :2])
+        if not pts:
+            return False
+        xy = np.concatenate(pts)
+        xmin, ymin, xmax, ymax = self.world.bounds
+        if not ((xy[:, 0].min() - xmin > reach) and (xmax - xy[:, 0].max() > reach)
+                and (xy[:, 1].min() - ymin > reach) and (ymax - xy[:, 1].max() > reach)):
+            return False
+        if self.tree is None:
+            return True
+        return self.tree.query(shapely.multipoints(xy), predicate="dwithin", distance=reach).size == 0
+
     # -- clearance ------------------------------------------------------------------------------------
 
     def clearances(self, poses: np.ndarray) -> np.ndarray:

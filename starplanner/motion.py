@@ -53,11 +53,12 @@ class MotionStats:
     motions: int = 0
     invalid: int = 0
     refused: int = 0  # too many hulls, or past the deadline: treated as colliding without a sweep
+    fast_accepts: int = 0  # accepted by the broad phase (`CollisionChecker.surely_free`), no hulls built
     seconds: float = 0.0
 
     def as_dict(self) -> dict:
         return {"motions": self.motions, "invalid_motions": self.invalid, "refused_motions": self.refused,
-                "motion_check_s": self.seconds}
+                "fast_accepted_motions": self.fast_accepts, "motion_check_s": self.seconds}
 
 
 class MotionCheck:
@@ -105,6 +106,9 @@ class MotionCheck:
             path = self.path(a, b)
             if self.hulls(path) > self.max_hulls:
                 return self._refuse(), 0.0, None
+            if self.checker.surely_free(path):
+                self.stats.fast_accepts += 1
+                return True, 1.0, b
             hit = self.checker.first_collision(path)
             if hit is None:
                 return True, 1.0, b
@@ -127,7 +131,10 @@ class MotionCheck:
             path = self.path(a, b)
             if self.hulls(path) > self.max_hulls:
                 return self._refuse()
-            ok = self.checker.first_collision(path) is None
+            if self.checker.surely_free(path):  # broad phase: never accepts what the sweep would reject
+                self.stats.fast_accepts += 1
+                return True
+            ok = not self.checker.collides(path)
             self.stats.invalid += not ok
             return ok
         finally:

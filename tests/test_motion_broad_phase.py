@@ -1,0 +1,64 @@
+"""The broad phase of the motion check (`CollisionChecker.surely_free`): it may only ever say "free" where the
+exact sweep says free, it takes motions far from everything, and it leaves grazing motions to the exact sweep."""
+
+import math
+
+import numpy as np
+import shapely
+from test_baselines_motion import cluttered, motions
+
+from starplanner.collision import CollisionChecker
+from starplanner.motion import MotionCheck, motion_path
+from starplanner.scene import Pose, Scene, Vehicle
+
+CAR = Vehicle(1.0, 0.6, 1.0)
+
+
+def _box_scene() -> Scene:
+    """One 2 x 2 box at (14..16, 9..11) in a 20 x 20 square."""
+    return Scene.unchecked((0, 0, 20, 20), (shapely.box(14, 9, 16, 11),), CAR, Pose(1, 1, 0), Pose(19, 19, 0))
+
+
+def test_far_motions_take_the_fast_path_and_grazing_ones_do_not():
+    scene = _box_scene()
+    check = MotionCheck(CollisionChecker.of(scene), 1.0)
+    assert check.check(Pose(3, 3, 0), Pose(6, 4, 1.0))  # metres from the box and the bounds
+    assert check.stats.fast_accepts == 1
+    half_w = 0.5 * CAR.width
+    for gap, free in ((1e-6, True), (-1e-6, False)):  # passing below the box, 1e-6 clear of it or into it
+        y = 9 - half_w - gap
+        assert check.check(Pose(11, y, 0), Pose(19, y, 0)) is free
+    assert check.check(Pose(3, half_w + 1e-6, 0), Pose(8, half_w + 1e-6, 0))  # along the bounds' lower side
+    assert check.stats.fast_accepts == 1 and check.stats.motions == 4
+    assert check.first_invalid(Pose(3, 3, 0), Pose(6, 4, 1.0)) == (True, 1.0, Pose(6, 4, 1.0))
+    assert check.stats.fast_accepts == 2
+
+
+def test_the_fast_path_only_accepts_what_the_sweep_accepts():
+    fast = 0
+    for k in range(2):
+        scene = cluttered(k)
+        checker = CollisionChecker.of(scene)
+        for space in ("rs", "dubins"):
+            for a, b in motions(scene, 150, seed=7 + k):
+                path = motion_path(a, b, 1.0, space)
+                exact = checker.first_collision(path) is None
+                assert checker.collides(path) is not exact
+                if checker.surely_free(path):
+                    fast += 1
+                    assert exact, (space, a, b)
+                    # and the body's sampled poses keep clear of every obstacle, as the bound says
+                    poses = np.concatenate([p.pose_at(np.linspace(0, p.length, 50)) for p in path.primitives])
+                    assert checker.clearances(poses).min() > 0
+    assert fast > 50, fast
+
+
+def test_the_bound_covers_the_grown_hulls():
+    """Every corner of every hull the sweep builds lies within the broad phase's reach of the tracking curve."""
+    checker = CollisionChecker.of(_box_scene())
+    v, tol = CAR, checker.sweep_tolerance
+    path = motion_path(Pose(3, 3, 0), Pose(5, 6, 2.5), 1.0)
+    corners, _, _ = checker.sweep_hulls(path)
+    curve = np.concatenate([p.pose_at(np.linspace(0, p.length, 2000))[:, :2] for p in path.primitives])
+    d = np.min(np.linalg.norm(corners.reshape(-1, 1, 2) - curve[None], axis=-1), axis=1)
+    assert d.max() <= math.hypot(0.5 * v.length + tol, 0.5 * v.width + tol) + tol + 1e-3
