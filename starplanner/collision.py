@@ -66,6 +66,31 @@ class Collision:
     what: str
 
 
+def _curve_samples(prims, h: float) -> np.ndarray | None:
+    """Points (N, 2) of the tracking point's curve, every primitive sampled from end to end at a spacing of
+    at most h (the formulas of `Primitive.pose_at`, in plain floats: a few dozen points, where numpy's per-call
+    overhead would dominate); None for an empty path or one needing more than MAX_SWEEP_HULLS samples."""
+    if not prims:
+        return None
+    ms = [max(1, math.ceil(p.length / h)) for p in prims]
+    if sum(ms) > MAX_SWEEP_HULLS:
+        return None
+    sin, cos = math.sin, math.cos
+    pts = []
+    for p, m in zip(prims, ms, strict=True):
+        x0, y0, th0, sd = p.start.x, p.start.y, p.start.theta, p.direction
+        dt = p.length / m
+        if p.is_arc:
+            k = p.curvature
+            s0, c0, sk = sin(th0), cos(th0), sd * k
+            pts += [(x0 + (sin(th0 + sk * j * dt) - s0) / k, y0 - (cos(th0 + sk * j * dt) - c0) / k)
+                    for j in range(m + 1)]
+        else:
+            ux, uy = sd * cos(th0), sd * sin(th0)
+            pts += [(x0 + ux * (j * dt), y0 + uy * (j * dt)) for j in range(m + 1)]
+    return np.array(pts)
+
+
 class CollisionChecker:
     """Vectorised footprint checks against one world's obstacles and bounds."""
 
@@ -300,36 +325,48 @@ class CollisionChecker:
         return self.tree.query(shapely.convex_hull(shapely.multipoints(corners)), predicate="intersects").size > 0
 
     def surely_free(self, path: Path) -> bool:
-        """A broad phase that never changes a verdict: True only when the sweep of `path` is certainly free.
+        """True only when the sweep of `path` is certainly free (`broad_phase` says so)."""
+        return self.broad_phase(path) is True
 
-        Every hull the sweep builds is the hull of two footprints, each grown by at most `sweep_tolerance`
-        (the sagitta bound of `_sweep_samples`; lines are not grown), at consecutive samples of the tracking
-        point's curve. A grown footprint lies within rho = hypot(L/2 + tol, W/2 + tol) of its tracking point, so
-        a hull lies within rho of the chord between two samples, and the chord within its sagitta (at most
-        r_far (1 - cos(dphi / 2)) <= tol, as R <= r_far) of the curve. Sampling the curve every h puts each
-        of its points within h / 2 of a sample. So when every sample is farther than
+    def broad_phase(self, path: Path) -> bool | None:
+        """A broad phase that never changes a verdict: True when the sweep of `path` is certainly free, False
+        when it certainly collides, None when only the exact sweep (`collides`, `first_collision`) can tell.
+
+        Free: every hull the sweep builds is the hull of two footprints, each grown by at most
+        `sweep_tolerance` (the sagitta bound of `_sweep_samples`; lines are not grown), at consecutive samples
+        of the tracking point's curve. A grown footprint lies within rho = hypot(L/2 + tol, W/2 + tol) of its
+        tracking point, so a hull lies within rho of the chord between two samples, and the chord within its
+        sagitta (at most r_far (1 - cos(dphi / 2)) <= tol, as R <= r_far) of the curve. Sampling the curve
+        every h puts each of its points within h / 2 of a sample. So when every sample is farther than
         rho + tol + h / 2 (+ contact_tolerance, on the safe side) from every obstacle and every side of the
         bounds, no hull touches an obstacle or leaves the bounds and `first_collision` returns None.
-        False means only "not known": the exact sweep decides."""
-        v, tol = self.vehicle, self.sweep_tolerance
+
+        Colliding: each hull holds the stadium of radius min(L, W) / 2 - contact_tolerance about its chord
+        (each shrunk footprint holds that disc about its tracking point), and the curve lies within tol of the
+        chords, so with tol + contact_tolerance < min(L, W) / 2 every curve point lies in some hull. A sample
+        touching an obstacle, or beyond a side of the bounds by more than contact_tolerance, is then in a hull
+        that `_hull_hits` reports."""
+        v, tol, ctol = self.vehicle, self.sweep_tolerance, self.contact_tolerance
         h = 0.25 * v.length
-        reach = math.hypot(0.5 * v.length + tol, 0.5 * v.width + tol) + tol + 0.5 * h + self.contact_tolerance
-        pts = []
-        for prim in path.primitives:
-            m = max(1, math.ceil(prim.length / h))
-            if m > MAX_SWEEP_HULLS:
-                return False
-            pts.append(prim.pose_at(np.linspace(0.0, prim.length, m + 1))[:, :2])
-        if not pts:
-            return False
-        xy = np.concatenate(pts)
+        reach = math.hypot(0.5 * v.length + tol, 0.5 * v.width + tol) + tol + 0.5 * h + ctol
+        xy = _curve_samples(path.primitives, h)
+        if xy is None:
+            return None
+        can_reject = tol + ctol < 0.5 * min(v.length, v.width)
         xmin, ymin, xmax, ymax = self.world.bounds
-        if not ((xy[:, 0].min() - xmin > reach) and (xmax - xy[:, 0].max() > reach)
-                and (xy[:, 1].min() - ymin > reach) and (ymax - xy[:, 1].max() > reach)):
+        lo, hi = xy.min(axis=0), xy.max(axis=0)
+        if can_reject and (lo[0] < xmin - ctol or hi[0] > xmax + ctol or lo[1] < ymin - ctol or hi[1] > ymax + ctol):
             return False
+        clear = lo[0] - xmin > reach and xmax - hi[0] > reach and lo[1] - ymin > reach and ymax - hi[1] > reach
         if self.tree is None:
-            return True
-        return self.tree.query(shapely.multipoints(xy), predicate="dwithin", distance=reach).size == 0
+            return True if clear else None
+        pts = shapely.points(xy)
+        pairs = self.tree.query(pts, predicate="dwithin", distance=reach)
+        if pairs.shape[1] == 0:
+            return True if clear else None
+        if can_reject and shapely.intersects(self.tree.geometries.take(pairs[1]), pts[pairs[0]]).any():
+            return False
+        return None
 
     # -- clearance ------------------------------------------------------------------------------------
 

@@ -53,12 +53,14 @@ class MotionStats:
     motions: int = 0
     invalid: int = 0
     refused: int = 0  # too many hulls, or past the deadline: treated as colliding without a sweep
-    fast_accepts: int = 0  # accepted by the broad phase (`CollisionChecker.surely_free`), no hulls built
+    fast_accepts: int = 0  # accepted by the broad phase (`CollisionChecker.broad_phase`), no hulls built
+    fast_rejects: int = 0  # rejected by it (the tracking point's curve itself enters an obstacle or leaves)
     seconds: float = 0.0
 
     def as_dict(self) -> dict:
         return {"motions": self.motions, "invalid_motions": self.invalid, "refused_motions": self.refused,
-                "fast_accepted_motions": self.fast_accepts, "motion_check_s": self.seconds}
+                "fast_accepted_motions": self.fast_accepts, "fast_rejected_motions": self.fast_rejects,
+                "motion_check_s": self.seconds}
 
 
 class MotionCheck:
@@ -131,10 +133,12 @@ class MotionCheck:
             path = self.path(a, b)
             if self.hulls(path) > self.max_hulls:
                 return self._refuse()
-            if self.checker.surely_free(path):  # broad phase: never accepts what the sweep would reject
-                self.stats.fast_accepts += 1
-                return True
-            ok = not self.checker.collides(path)
+            ok = self.checker.broad_phase(path)  # never accepts what the sweep rejects, nor the reverse
+            if ok is None:
+                ok = not self.checker.collides(path)
+            else:
+                self.stats.fast_accepts += ok
+                self.stats.fast_rejects += not ok
             self.stats.invalid += not ok
             return ok
         finally:

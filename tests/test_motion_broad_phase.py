@@ -1,5 +1,6 @@
 """The broad phase of the motion check (`CollisionChecker.surely_free`): it may only ever say "free" where the
-exact sweep says free, it takes motions far from everything, and it leaves grazing motions to the exact sweep."""
+exact sweep says free (and "colliding" only where it says colliding), it takes motions far from everything and
+motions whose tracking point runs through an obstacle, and it leaves grazing motions to the exact sweep."""
 
 import math
 
@@ -29,13 +30,16 @@ def test_far_motions_take_the_fast_path_and_grazing_ones_do_not():
         y = 9 - half_w - gap
         assert check.check(Pose(11, y, 0), Pose(19, y, 0)) is free
     assert check.check(Pose(3, half_w + 1e-6, 0), Pose(8, half_w + 1e-6, 0))  # along the bounds' lower side
-    assert check.stats.fast_accepts == 1 and check.stats.motions == 4
+    assert check.stats.fast_accepts == 1 and check.stats.fast_rejects == 0 and check.stats.motions == 4
+    assert not check.check(Pose(12, 10, 0), Pose(18, 10, 0))  # straight through the box
+    assert not check.check(Pose(3, 3, 0), Pose(3, -1, 0))  # out through the lower side
+    assert check.stats.fast_rejects == 2
     assert check.first_invalid(Pose(3, 3, 0), Pose(6, 4, 1.0)) == (True, 1.0, Pose(6, 4, 1.0))
     assert check.stats.fast_accepts == 2
 
 
-def test_the_fast_path_only_accepts_what_the_sweep_accepts():
-    fast = 0
+def test_the_fast_path_only_accepts_what_the_sweep_accepts_and_rejects_what_it_rejects():
+    fast = rejected = 0
     for k in range(2):
         scene = cluttered(k)
         checker = CollisionChecker.of(scene)
@@ -44,13 +48,16 @@ def test_the_fast_path_only_accepts_what_the_sweep_accepts():
                 path = motion_path(a, b, 1.0, space)
                 exact = checker.first_collision(path) is None
                 assert checker.collides(path) is not exact
+                verdict = checker.broad_phase(path)
+                assert verdict is None or verdict is exact, (space, a, b, verdict)
+                rejected += verdict is False
                 if checker.surely_free(path):
                     fast += 1
                     assert exact, (space, a, b)
                     # and the body's sampled poses keep clear of every obstacle, as the bound says
                     poses = np.concatenate([p.pose_at(np.linspace(0, p.length, 50)) for p in path.primitives])
                     assert checker.clearances(poses).min() > 0
-    assert fast > 50, fast
+    assert fast > 50 and rejected > 50, (fast, rejected)
 
 
 def test_the_bound_covers_the_grown_hulls():
