@@ -66,6 +66,31 @@ class Collision:
     what: str
 
 
+def _curve_samples(prims, h: float) -> np.ndarray | None:
+    """Points (N, 2) of the tracking point's curve, every primitive sampled from end to end at a spacing of
+    at most h (the formulas of `Primitive.pose_at`, in plain floats: a few dozen points, where numpy's per-call
+    overhead would dominate); None for an empty path or one needing more than MAX_SWEEP_HULLS samples."""
+    if not prims:
+        return None
+    ms = [max(1, math.ceil(p.length / h)) for p in prims]
+    if sum(ms) > MAX_SWEEP_HULLS:
+        return None
+    sin, cos = math.sin, math.cos
+    pts = []
+    for p, m in zip(prims, ms, strict=True):
+        x0, y0, th0, sd = p.start.x, p.start.y, p.start.theta, p.direction
+        dt = p.length / m
+        if p.is_arc:
+            k = p.curvature
+            s0, c0, sk = sin(th0), cos(th0), sd * k
+            pts += [(x0 + (sin(th0 + sk * j * dt) - s0) / k, y0 - (cos(th0 + sk * j * dt) - c0) / k)
+                    for j in range(m + 1)]
+        else:
+            ux, uy = sd * cos(th0), sd * sin(th0)
+            pts += [(x0 + ux * (j * dt), y0 + uy * (j * dt)) for j in range(m + 1)]
+    return np.array(pts)
+
+
 class CollisionChecker:
     """Vectorised footprint checks against one world's obstacles and bounds."""
 
@@ -271,6 +296,77 @@ class CollisionChecker:
 
     def path_free(self, path: Path) -> bool:
         return self.first_collision(path) is None
+
+    def collides(self, path: Path) -> bool:
+        """Whether the swept body overlaps an obstacle or leaves the bounds anywhere along the path: the verdict
+        of `first_collision` (the same hulls, the same chunks), without bisecting to locate the first hit."""
+        try:
+            self.sweep_size(path)
+        except SweepTooLarge:
+            return True  # first_collision reports it colliding at its start
+        pending, count = [], 0
+        for prim in path.primitives:
+            for t, grow in self._blocks(prim):
+                hulls = self._block_hulls(prim, t, grow)
+                pending.append(hulls)
+                count += len(hulls)
+                if count >= SWEEP_CHUNK:
+                    if self._any_hit(np.concatenate(pending)):
+                        return True
+                    pending, count = [], 0
+        return bool(pending) and self._any_hit(np.concatenate(pending))
+
+    def _any_hit(self, corners: np.ndarray) -> bool:
+        """Whether any hull (N, 8, 2) leaves the bounds or overlaps an obstacle (the tests of `_hull_hits`)."""
+        if self._outside_bounds(corners).any():
+            return True
+        if self.tree is None:
+            return False
+        return self.tree.query(shapely.convex_hull(shapely.multipoints(corners)), predicate="intersects").size > 0
+
+    def surely_free(self, path: Path) -> bool:
+        """True only when the sweep of `path` is certainly free (`broad_phase` says so)."""
+        return self.broad_phase(path) is True
+
+    def broad_phase(self, path: Path) -> bool | None:
+        """A broad phase that never changes a verdict: True when the sweep of `path` is certainly free, False
+        when it certainly collides, None when only the exact sweep (`collides`, `first_collision`) can tell.
+
+        Free: every hull the sweep builds is the hull of two footprints, each grown by at most
+        `sweep_tolerance` (the sagitta bound of `_sweep_samples`; lines are not grown), at consecutive samples
+        of the tracking point's curve. A grown footprint lies within rho = hypot(L/2 + tol, W/2 + tol) of its
+        tracking point, so a hull lies within rho of the chord between two samples, and the chord within its
+        sagitta (at most r_far (1 - cos(dphi / 2)) <= tol, as R <= r_far) of the curve. Sampling the curve
+        every h puts each of its points within h / 2 of a sample. So when every sample is farther than
+        rho + tol + h / 2 (+ contact_tolerance, on the safe side) from every obstacle and every side of the
+        bounds, no hull touches an obstacle or leaves the bounds and `first_collision` returns None.
+
+        Colliding: each hull holds the stadium of radius min(L, W) / 2 - contact_tolerance about its chord
+        (each shrunk footprint holds that disc about its tracking point), and the curve lies within tol of the
+        chords, so with tol + contact_tolerance < min(L, W) / 2 every curve point lies in some hull. A sample
+        touching an obstacle, or beyond a side of the bounds by more than contact_tolerance, is then in a hull
+        that `_hull_hits` reports."""
+        v, tol, ctol = self.vehicle, self.sweep_tolerance, self.contact_tolerance
+        h = 0.25 * v.length
+        reach = math.hypot(0.5 * v.length + tol, 0.5 * v.width + tol) + tol + 0.5 * h + ctol
+        xy = _curve_samples(path.primitives, h)
+        if xy is None:
+            return None
+        can_reject = tol + ctol < 0.5 * min(v.length, v.width)
+        xmin, ymin, xmax, ymax = self.world.bounds
+        lo, hi = xy.min(axis=0), xy.max(axis=0)
+        if can_reject and (lo[0] < xmin - ctol or hi[0] > xmax + ctol or lo[1] < ymin - ctol or hi[1] > ymax + ctol):
+            return False
+        clear = lo[0] - xmin > reach and xmax - hi[0] > reach and lo[1] - ymin > reach and ymax - hi[1] > reach
+        if self.tree is None:
+            return True if clear else None
+        pts = shapely.points(xy)
+        pairs = self.tree.query(pts, predicate="dwithin", distance=reach)
+        if pairs.shape[1] == 0:
+            return True if clear else None
+        if can_reject and shapely.intersects(self.tree.geometries.take(pairs[1]), pts[pairs[0]]).any():
+            return False
+        return None
 
     # -- clearance ------------------------------------------------------------------------------------
 
