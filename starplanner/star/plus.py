@@ -48,7 +48,7 @@ from typing import ClassVar
 
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path
-from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, solved
 from starplanner.scene import Scene, Vehicle
 from starplanner.star.lattice import LatticeOptions, lattice_search
 from starplanner.star.offset import offset_environment
@@ -275,7 +275,7 @@ class StarPlusPlanner(Planner):
             status_timeout = time.perf_counter() > t_end
             reason = "; ".join(reasons)
             if status_timeout:
-                return PlanResult("timeout", reason="time limit reached: " + reason, stats=stats, artefacts=artefacts)
+                return PlanResult(TIMEOUT, reason="time limit reached: " + reason, stats=stats, artefacts=artefacts)
             return failed(reason, stats=stats, artefacts=artefacts)
         best = min(cands, key=lambda c: (round(c.cost, 9), c.source))
         if self.refine and best.source != "direct" and time.perf_counter() < t_end:
