@@ -223,41 +223,37 @@ def _make_parent(path: str) -> None:
     FilePath(path).parent.mkdir(parents=True, exist_ok=True)
 
 
-def positive_float(text: str) -> float:
+def _converted(text: str, convert, what: str):
+    """`convert(text)`, or the one-line argparse error naming `what` was expected."""
     try:
-        v = float(text)
+        return convert(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+
+
+def positive_float(text: str) -> float:
+    v = _converted(text, float, "a number")
     if not (math.isfinite(v) and v > 0):
         raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
     return v
 
 
 def nonnegative_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    v = _converted(text, float, "a number")
     if not (math.isfinite(v) and v >= 0):
         raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
     return v
 
 
 def seed_int(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    v = _converted(text, int, "an integer")
     if not 0 <= v < 2**32:
         raise argparse.ArgumentTypeError(f"must be an integer in [0, 2**32), got {text!r}")
     return v
 
 
 def frame_count(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    v = _converted(text, int, "an integer")
     if not 2 <= v <= 500:
         raise argparse.ArgumentTypeError(f"must be between 2 and 500, got {text!r}")
     return v
