@@ -15,8 +15,6 @@ import sys
 import textwrap
 from pathlib import Path as FilePath
 
-import numpy as np
-
 from starplanner.files import read_mapping
 from starplanner.params import ParameterError
 from starplanner.scene import SceneError, load_scene
@@ -45,22 +43,6 @@ def _write_json(path: str, data: dict) -> None:
 ARC_MAX_TURN = 0.05
 
 
-def sample_poses(path, step: float, max_turn: float = ARC_MAX_TURN) -> np.ndarray:
-    """`path.sample(step)`, except that on an arc of curvature k the poses are at most min(step, max_turn / |k|)
-    apart, so that a consumer following them sees the curve even with a coarse `--step`."""
-    from starplanner.path import Path
-
-    rows, last_dir = [], None
-    for prim in path.primitives:
-        s = step if prim.curvature == 0 else min(step, max_turn / abs(prim.curvature))
-        part = Path((prim,)).sample(s)
-        if rows and last_dir == prim.direction:
-            part = part[1:]  # the previous primitive's end
-        rows.append(part)
-        last_dir = prim.direction
-    return np.vstack(rows) if rows else np.zeros((0, 4))
-
-
 def result_to_dict(result, scene, step: float) -> dict:
     path = result.path if result.solved else None
     d = {
@@ -76,7 +58,7 @@ def result_to_dict(result, scene, step: float) -> dict:
         "step": step,
         "arc_max_turn_rad": ARC_MAX_TURN,
         "pose_fields": POSE_FIELDS,
-        "poses": sample_poses(path, step).tolist() if path else [],
+        "poses": path.sample(step, ARC_MAX_TURN).tolist() if path else [],
         "primitives": path.to_dict() if path else [],
     }
     for row in d["poses"]:

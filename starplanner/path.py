@@ -149,19 +149,22 @@ class Path:
             out.append((i, e.distance(b.start), e.heading_error(b.start)))
         return out
 
-    def sample(self, step: float) -> np.ndarray:
+    def sample(self, step: float, max_turn: float = math.inf) -> np.ndarray:
         """Poses (x, y, theta, direction) at most `step` apart along the path, including every primitive's
-        start and end. At a cusp the pose appears twice, once with each direction, so it is never lost."""
+        start and end; on an arc of curvature k at most min(step, max_turn / |k|) apart, so that a consumer
+        following them sees the curve even with a coarse `step`. At a cusp the pose appears twice, once with
+        each direction, so it is never lost."""
         if not step > 0:
             raise ValueError("step must be > 0")
-        n_total = sum(p.length / step + 2.0 for p in self.primitives)  # a float: never overflows
+        steps = [step if p.curvature == 0 else min(step, max_turn / abs(p.curvature)) for p in self.primitives]
+        n_total = sum(p.length / s + 2.0 for p, s in zip(self.primitives, steps, strict=True))  # a float
         if n_total > MAX_SAMPLES:
             raise ValueError(f"sampling every {step:g} m needs {n_total:.3g} poses (> {MAX_SAMPLES:,}): "
                              f"use a larger step")
         rows: list[np.ndarray] = []
         last_dir = None
-        for p in self.primitives:
-            n = max(1, math.ceil(p.length / step))
+        for p, s in zip(self.primitives, steps, strict=True):
+            n = max(1, math.ceil(p.length / s))
             t = np.linspace(0.0, p.length, n + 1)
             if last_dir == p.direction:
                 t = t[1:]  # same pose as the previous primitive's end
