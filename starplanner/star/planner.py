@@ -1,7 +1,7 @@
 """The registered star planners and their parameters: `star`, `star-paper`, `star-reverse`.
 
 The pipeline itself is `pipeline.plan_pipeline` (section 3 end to end); this module only chooses its
-settings. The names other modules use are re-exported here.
+settings.
 """
 
 from __future__ import annotations
@@ -10,15 +10,9 @@ import time
 
 from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, solved
 from starplanner.scene import Scene
-from starplanner.star.assemble import Assembler, EndManeuver, Reversal  # noqa: F401  (re-exported)
-from starplanner.star.clearance import DiskClearance  # noqa: F401  (re-exported)
-from starplanner.star.pipeline import CENTRING_RULES, StarArtefacts, plan_pipeline
-from starplanner.star.reverse import FORWARD, Legs, reversal_points  # noqa: F401  (re-exported)
+from starplanner.star.pipeline import CENTRING_RULES, plan_pipeline
 
-_Assembler = Assembler  # the name it had before the split
-
-__all__ = ["FORWARD", "DiskClearance", "EndManeuver", "Legs", "Reversal", "StarArtefacts", "StarPaperPlanner",
-           "StarPlanner", "StarReversePlanner", "plan_pipeline", "reversal_points"]
+__all__ = ["StarPaperPlanner", "StarPlanner", "StarReversePlanner"]
 
 
 @register("star")

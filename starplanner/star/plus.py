@@ -52,7 +52,7 @@ from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, 
 from starplanner.scene import Scene, Vehicle
 from starplanner.star.lattice import LatticeOptions, lattice_search
 from starplanner.star.offset import offset_environment
-from starplanner.star.planner import plan_pipeline
+from starplanner.star.pipeline import plan_pipeline
 from starplanner.star.shortcut import ShortcutOptions, shortcut
 from starplanner.star.shortest import lazy_visibility_astar
 from starplanner.star.steer import Steer
