@@ -114,12 +114,9 @@ def _translated_scene(scene, dx: float, dy: float):
     from starplanner.scene import Pose, Scene
 
     def moved(p):
-        return None if p is None else Pose(p.x + dx, p.y + dy, p.theta)
+        return Pose(p.x + dx, p.y + dy, p.theta)
 
     xmin, ymin, xmax, ymax = scene.bounds
     obstacles = tuple(shapely.transform(o, lambda c: c + np.array([dx, dy])) for o in scene.obstacles)
     bounds = (xmin + dx, ymin + dy, xmax + dx, ymax + dy)
-    if scene.start is None or scene.goal is None:  # a probe scene built unchecked: stays unchecked
-        return Scene.unchecked(bounds, obstacles, scene.vehicle, moved(scene.start), moved(scene.goal),
-                               scene.name, scene.note)
     return Scene(scene.name, bounds, obstacles, scene.vehicle, moved(scene.start), moved(scene.goal), scene.note)
