@@ -11,12 +11,14 @@ import json
 import sys
 from pathlib import Path
 
+from starplanner.planner import SOLVED
+
 
 def solved_paths(df, scene: str, planners: list[str] | None = None) -> dict:
     """{planner: Path} for `scene`: each planner's first solved seed at its largest budget."""
     from starplanner.path import Path as SPath
 
-    sub = df[(df["scene"] == scene) & (df["status"] == "solved")]
+    sub = df[(df["scene"] == scene) & (df["status"] == SOLVED)]
     sub = sub.sort_values(["budget", "seed"], ascending=[False, True])
     out = {}
     for planner, g in sub.groupby("planner", sort=True):
@@ -58,7 +60,7 @@ def main(argv: list[str] | None = None) -> int:
     missing = {"scene", "suite", "planner", "status", "path", "budget", "seed"} - set(df.columns)
     if missing:
         return fail(f"{args.results}: not a study's results table (no column {', '.join(sorted(missing))})")
-    solved = df[df["status"] == "solved"]
+    solved = df[df["status"] == SOLVED]
     if args.list:
         for scene, g in solved.groupby("scene"):
             print(f"{scene:28s} {', '.join(sorted(g['planner'].unique()))}")

@@ -32,6 +32,7 @@ from starplanner import get_planner
 from starplanner.files import read_mapping
 from starplanner.lower_bound import lower_bound
 from starplanner.metrics import evaluate
+from starplanner.planner import SOLVED
 from starplanner.plot import draw_path, draw_scene
 
 HERE = FilePath(__file__).resolve().parent
@@ -83,7 +84,7 @@ def run_plus(out: FilePath, progress: bool = True) -> Report:
         r = pooled.loc[p]
         rep.numbers[p] = (f"solved {r['solved']}/{r['scenes']}, length ratio {r['length_ratio_median']:.3f}, "
                           f"median {r['time_median_ms']:.1f} ms, p95 {r['time_p95_ms']:.0f} ms")
-    solved = df[df["status"] == "solved"].pivot_table(index="scene", columns="planner", values="length_m",
+    solved = df[df["status"] == SOLVED].pivot_table(index="scene", columns="planner", values="length_m",
                                                        aggfunc="first")
     ha = set(solved.index[solved["hybrid-astar"].notna()]) if "hybrid-astar" in solved else set()
     sp = set(solved.index[solved["star-plus"].notna()]) if "star-plus" in solved else set()
@@ -109,7 +110,7 @@ def summarise(df: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for (su, p), g in [*df.groupby(["suite", "planner"], sort=False), *[(("all", p), g) for p, g in
                                                                          df.groupby("planner", sort=False)]]:
-        ok = g[g["status"] == "solved"]
+        ok = g[g["status"] == SOLVED]
         rows.append({"suite": su, "planner": p, "scenes": len(g), "solved": len(ok),
                      "success_%": 100.0 * len(ok) / len(g),
                      "length_ratio_median": float(ok["length_ratio"].median()) if len(ok) else math.nan,

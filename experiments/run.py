@@ -13,6 +13,7 @@ from pathlib import Path
 
 from starplanner.cli import headless
 from starplanner.files import read_mapping
+from starplanner.planner import SOLVED
 
 HERE = Path(__file__).resolve().parent
 CONFIGS = HERE / "configs"
@@ -133,7 +134,7 @@ def compare_main(argv: list[str]) -> int:
 
     scenes = {s.scene: s.scene_dict for s in specs}
     summ, files = report(df, scenes, out)
-    print(f"{len(df)} runs in {time.perf_counter() - t0:.0f} s; solved {int((df['status'] == 'solved').sum())}")
+    print(f"{len(df)} runs in {time.perf_counter() - t0:.0f} s; solved {int((df['status'] == SOLVED).sum())}")
     cols = ["suite", "planner", "success_%", "time_median_s", "length_ratio_median", "cusps_median"]
     print(summ[cols].to_string(index=False, float_format=lambda v: f"{v:.3g}"))
     print(f"wrote {out / 'results.parquet'} and {len(files)} tables, plots and planner_arena.db")
