@@ -4,7 +4,7 @@ Writes, into the output folder:
 - `plus.png` / `.pdf`: `star` (top) beside `star-plus` (bottom) on three scenes: one open, one narrow passage,
   one parking slot;
 - `plus_suites.{md,csv}`: per suite and pooled, for star, star-reverse, star-plus and hybrid-astar: success,
-  median length ratio to the study's lower bound (`experiments.study.lower_bound`), median cusps, median and
+  median length ratio to the study's lower bound (`starplanner.lower_bound.lower_bound`), median cusps, median and
   95th-percentile planning time; `plus_scenes.csv` one row per scene and planner.
 
 Everything runs in this process, one planner after another on the same scenes (the study's suites and scene
@@ -95,7 +95,7 @@ def run_plus(out: FilePath, progress: bool = True) -> Report:
         "One run, in this process, on this machine: every planner on the same scenes one after another, with "
         "the study's budgets (2 s; Bench-MR's 15 s on its worlds). Scenes: the study's suites and counts "
         "(configs/compare.yaml) and the `tight` suite (issue 16's scenes).",
-        "length_ratio: path length over `experiments.study.lower_bound` (the larger of the obstacle-free "
+        "length_ratio: path length over `starplanner.lower_bound.lower_bound` (the larger of the obstacle-free "
         "Reeds-Shepp distance and the shortest path among the obstacles inflated by the inner radius), median "
         "over solved scenes; cusps: median over solved scenes; times: median and 95th percentile over all runs.",
         "Every solved path passed the shared validator (Planner.plan).",
