@@ -89,12 +89,12 @@ def _class_parameters(cls: type) -> list[Parameter]:
 
 
 def _factory(name: str):
-    from starplanner.planner import _REGISTRY, _load_plugins
+    from starplanner.planner import planner_factory
 
-    _load_plugins()
-    if name not in _REGISTRY:
-        raise ParameterError(f"unknown planner {name!r}; known: {', '.join(sorted(_REGISTRY))}")
-    return _REGISTRY[name][0]
+    try:
+        return planner_factory(name)
+    except KeyError as exc:
+        raise ParameterError(exc.args[0]) from None
 
 
 def planner_parameters(name: str) -> list[Parameter]:

@@ -187,9 +187,14 @@ def is_deterministic(name: str) -> bool:
     return bool(getattr(_REGISTRY.get(name, (None,))[0], "deterministic", False))
 
 
-def get_planner(name: str, **params: Any) -> Planner:
-    """Build the planner registered as `name` with constructor parameters `params`."""
+def planner_factory(name: str) -> Callable[..., Planner]:
+    """The class (or factory) registered as `name`; KeyError naming the known planners if there is none."""
     _load_plugins()
     if name not in _REGISTRY:
         raise KeyError(f"unknown planner {name!r}; known: {', '.join(sorted(_REGISTRY))}")
-    return _REGISTRY[name][0](**params)
+    return _REGISTRY[name][0]
+
+
+def get_planner(name: str, **params: Any) -> Planner:
+    """Build the planner registered as `name` with constructor parameters `params`."""
+    return planner_factory(name)(**params)
