@@ -75,7 +75,7 @@ class CollisionChecker:
         return world.checker
 
     def __init__(self, world, sweep_tolerance: float | None = None):
-        """`world`: anything with `bounds`, `obstacles`, `vehicle` and `extent` (a World or a Scene)."""
+        """`world`: anything with `bounds`, `obstacles` and `vehicle` (a World or a Scene); its extent is never read."""
         self.world = world
         self.vehicle = world.vehicle
         size = vehicle_size(world.vehicle)
