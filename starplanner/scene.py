@@ -77,10 +77,6 @@ class Scene:
         """The workspace's larger side."""
         return self.world.extent
 
-    @property
-    def bounds_polygon(self) -> Polygon:
-        return self.world.bounds_polygon
-
     @classmethod
     def unchecked(cls, bounds, obstacles, vehicle: Vehicle, start: Pose, goal: Pose, name: str = "unchecked",
                   note: str = "") -> Scene:

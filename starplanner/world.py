@@ -11,7 +11,6 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
 
-import shapely
 from shapely.geometry import Polygon
 
 from starplanner.collision import CollisionChecker
@@ -47,10 +46,6 @@ class World:
     def extent(self) -> float:
         """The workspace's larger side."""
         return max(self.bounds[2] - self.bounds[0], self.bounds[3] - self.bounds[1])
-
-    @property
-    def bounds_polygon(self) -> Polygon:
-        return shapely.box(*self.bounds)
 
     @cached_property
     def checker(self) -> CollisionChecker:
