@@ -50,13 +50,13 @@ from starplanner.collision import CollisionChecker
 from starplanner.path import Path
 from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, solved
 from starplanner.scene import Scene, Vehicle
+from starplanner.star.candidates import CornerSource
 from starplanner.star.lattice import LatticeOptions, lattice_search
 from starplanner.star.offset import offset_environment
 from starplanner.star.pipeline import plan_pipeline
 from starplanner.star.shortcut import ShortcutOptions, shortcut
 from starplanner.star.shortest import lazy_visibility_astar
 from starplanner.star.steer import Steer
-from starplanner.star.visibility import Corners, SegmentTester, free_corners
 
 
 def route_length(scene: Scene, mitre_limit: float = 2.0) -> float:
@@ -67,12 +67,9 @@ def route_length(scene: Scene, mitre_limit: float = 2.0) -> float:
     env = offset_environment(scene, mitre_limit)
     if env.free.is_empty:
         return math.inf
-    c = free_corners(env.free)
-    keep = c.bendable
-    corners = Corners(c.xy[keep], c.prev[keep], c.next[keep], c.bendable[keep])
-    tester = SegmentTester(env.free, env.workspace) if not env.workspace.is_empty else None
+    src = CornerSource(env, reduced=True)  # the bendable corners and segment test `star`'s exact PA search uses
     s, g = scene.start, scene.goal
-    sp, _, _ = lazy_visibility_astar(env.free, corners, (s.x, s.y), (g.x, g.y), tester=tester)
+    sp, _, _ = lazy_visibility_astar(env.free, src.corners, (s.x, s.y), (g.x, g.y), tester=src.tester)
     return sp.length if sp.found else math.inf
 
 
