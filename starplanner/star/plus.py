@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import ClassVar
 
 from starplanner.collision import CollisionChecker
@@ -207,9 +207,7 @@ class StarPlusPlanner(Planner):
                 break  # one shortened guide is enough: the one whose route is the shortest
             t_phase = time.perf_counter()
             free = g.free or checker.first_collision(g.path) is None
-            o = ShortcutOptions(opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
-                                t_end)
-            short, st = shortcut(g.path, scene.start, scene.goal, checker, steer, o, guide_free=free)
+            short, st = shortcut(g.path, scene.start, scene.goal, checker, steer, opts, guide_free=free)
             stats[f"shortcut_{g.label}"] = vars(st)
             stats[f"time_shortcut_{g.label}"] = time.perf_counter() - t_phase
             if short is None:
@@ -236,7 +234,7 @@ class StarPlusPlanner(Planner):
                        else "the obstacle-free Dubins path collides")
 
         cands: list[Candidate] = []
-        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks)
+        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks, deadline=t_end)
         artefacts: dict = {}
 
         def add(path: Path | None, source: str) -> None:
@@ -261,9 +259,7 @@ class StarPlusPlanner(Planner):
                 reasons.append(lst.get("reason", "lattice search failed"))
             else:
                 free = checker.first_collision(guide) is None
-                o = ShortcutOptions(opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
-                                    t_end)
-                short, st = shortcut(guide, scene.start, scene.goal, checker, steer, o, guide_free=free)
+                short, st = shortcut(guide, scene.start, scene.goal, checker, steer, opts, guide_free=free)
                 stats["shortcut_lattice"] = vars(st)
                 add(short if short is not None else (guide if free else None), "lattice")
 
@@ -277,8 +273,7 @@ class StarPlusPlanner(Planner):
         best = min(cands, key=lambda c: (round(c.cost, 9), c.source))
         if self.refine and best.source != "direct" and time.perf_counter() < t_end:
             # 6. one more pass over the winner, with nodes twice as dense: its pieces are known free
-            o = ShortcutOptions(self.refine_step * R, opts.cusp_cost, opts.max_checks, opts.max_nodes,
-                                t_end)
+            o = replace(opts, step=self.refine_step * R)
             again, st = shortcut(best.path, scene.start, scene.goal, checker, steer, o, guide_free=True)
             stats["shortcut_refine"] = vars(st)
             if again is not None:
