@@ -138,9 +138,9 @@ def scene_from_svg(path: str | FilePath, vehicle: Vehicle, *, start: Pose | None
         x0, y0, x1, y1 = shapely.union_all(obstacles).bounds
         bounds = (x0 - margin, y0 - margin, x1 + margin, y1 + margin)
     name = name or FilePath(path).stem
+    world = World(tuple(bounds), tuple(obstacles), vehicle)  # probed for free poses, then the scene's own
     if start is None or goal is None:
-        world = World(tuple(bounds), tuple(obstacles), vehicle)
         start = start or _first_free(world, "low")
         goal = goal or _first_free(world, "high")
         note = (note + " " if note else "") + "Start/goal not given: the free poses nearest two corners were used."
-    return Scene(name, tuple(bounds), tuple(obstacles), vehicle, start, goal, note=note)
+    return Scene.of(world, start, goal, name, note)
