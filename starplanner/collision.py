@@ -157,17 +157,6 @@ class CollisionChecker:
                                     f"{vehicle_size(self.vehicle):.3g} m): refused, not checked")
         return n
 
-    def _sweep_samples(self, prim: Primitive) -> tuple[np.ndarray, float]:
-        """Sample distances along a primitive and the growth that makes consecutive hulls cover the sweep."""
-        if not prim.is_arc or prim.length == 0:
-            return np.array([0.0, prim.length]), 0.0
-        r_far = 1.0 / abs(prim.curvature) + self.vehicle.circumradius
-        n = self._sweep_count(prim)
-        if n > MAX_SWEEP_HULLS:
-            raise SweepTooLarge(f"an arc's swept body needs {n:.3g} hulls (> {MAX_SWEEP_HULLS:,}): refused")
-        sag = r_far * (1.0 - math.cos(abs(prim.heading_change) / n / 2.0))
-        return np.linspace(0.0, prim.length, n + 1), sag
-
     def _blocks(self, prim: Primitive):
         """The primitive's sample distances in blocks of at most SWEEP_CHUNK intervals, with the growth."""
         if not prim.is_arc or prim.length == 0:
