@@ -77,20 +77,6 @@ def sample_guide(guide: Path, step: float, max_nodes: int) -> list[GuideNode]:
     return out
 
 
-def sub_path(guide: Path, s_lo: float, s_hi: float) -> list[Primitive]:
-    """The guide's primitives between arc lengths s_lo and s_hi, cut exactly."""
-    out, s0 = [], 0.0
-    for p in guide.primitives:
-        a, b = max(s_lo - s0, 0.0), min(s_hi - s0, p.length)
-        if b > a + 1e-12:
-            x, y, th = p.pose_at(a)
-            out.append(Primitive(Pose(float(x), float(y), float(th)), float(b - a), p.curvature, p.direction))
-        s0 += p.length
-        if s0 >= s_hi:
-            break
-    return out
-
-
 def _cost(prims: list[Primitive], arriving: int, cusp_cost: float) -> float:
     length = sum(p.length for p in prims)
     d0 = first_direction(prims)

@@ -120,7 +120,3 @@ def first_direction(prims) -> int:
 
 def last_direction(prims) -> int:
     return next((p.direction for p in reversed(prims) if p.length > 0), 0)
-
-
-def is_finite_pose(p: Pose) -> bool:
-    return math.isfinite(p.x) and math.isfinite(p.y) and math.isfinite(p.theta)
