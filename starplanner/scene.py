@@ -80,8 +80,9 @@ class Scene:
     @classmethod
     def unchecked(cls, bounds, obstacles, vehicle: Vehicle, start: Pose, goal: Pose, name: str = "unchecked",
                   note: str = "") -> Scene:
-        """Deprecated: the world is validated as always, the poses are not (for a caller that moved them along
-        a move it checked itself). Probe a map with a `World` instead."""
+        """The world validated as always, the poses not: its one caller is `star-plus`, whose guide scenes are
+        planned for a stand-in body (a disc's square) at poses already validated for the real vehicle. Probe a
+        map with a `World` instead."""
         s = object.__new__(cls)
         world = World(bounds, obstacles, vehicle)
         values = {"name": name, "bounds": world.bounds, "obstacles": world.obstacles, "vehicle": vehicle,
