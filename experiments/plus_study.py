@@ -4,7 +4,7 @@ Writes, into the output folder:
 - `plus.png` / `.pdf`: `star` (top) beside `star-plus` (bottom) on three scenes: one open, one narrow passage,
   one parking slot;
 - `plus_suites.{md,csv}`: per suite and pooled, for star, star-reverse, star-plus and hybrid-astar: success,
-  median length ratio to the study's lower bound (`experiments.study.lower_bound`), median cusps, median and
+  median length ratio to the study's lower bound (`starplanner.lower_bound.lower_bound`), median cusps, median and
   95th-percentile planning time; `plus_scenes.csv` one row per scene and planner.
 
 Everything runs in this process, one planner after another on the same scenes (the study's suites and scene
@@ -32,6 +32,7 @@ from starplanner import get_planner
 from starplanner.files import read_mapping
 from starplanner.lower_bound import lower_bound
 from starplanner.metrics import evaluate
+from starplanner.planner import SOLVED
 from starplanner.plot import draw_path, draw_scene
 
 HERE = FilePath(__file__).resolve().parent
@@ -83,7 +84,7 @@ def run_plus(out: FilePath, progress: bool = True) -> Report:
         r = pooled.loc[p]
         rep.numbers[p] = (f"solved {r['solved']}/{r['scenes']}, length ratio {r['length_ratio_median']:.3f}, "
                           f"median {r['time_median_ms']:.1f} ms, p95 {r['time_p95_ms']:.0f} ms")
-    solved = df[df["status"] == "solved"].pivot_table(index="scene", columns="planner", values="length_m",
+    solved = df[df["status"] == SOLVED].pivot_table(index="scene", columns="planner", values="length_m",
                                                        aggfunc="first")
     ha = set(solved.index[solved["hybrid-astar"].notna()]) if "hybrid-astar" in solved else set()
     sp = set(solved.index[solved["star-plus"].notna()]) if "star-plus" in solved else set()
@@ -94,7 +95,7 @@ def run_plus(out: FilePath, progress: bool = True) -> Report:
         "One run, in this process, on this machine: every planner on the same scenes one after another, with "
         "the study's budgets (2 s; Bench-MR's 15 s on its worlds). Scenes: the study's suites and counts "
         "(configs/compare.yaml) and the `tight` suite (issue 16's scenes).",
-        "length_ratio: path length over `experiments.study.lower_bound` (the larger of the obstacle-free "
+        "length_ratio: path length over `starplanner.lower_bound.lower_bound` (the larger of the obstacle-free "
         "Reeds-Shepp distance and the shortest path among the obstacles inflated by the inner radius), median "
         "over solved scenes; cusps: median over solved scenes; times: median and 95th percentile over all runs.",
         "Every solved path passed the shared validator (Planner.plan).",
@@ -109,7 +110,7 @@ def summarise(df: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for (su, p), g in [*df.groupby(["suite", "planner"], sort=False), *[(("all", p), g) for p, g in
                                                                          df.groupby("planner", sort=False)]]:
-        ok = g[g["status"] == "solved"]
+        ok = g[g["status"] == SOLVED]
         rows.append({"suite": su, "planner": p, "scenes": len(g), "solved": len(ok),
                      "success_%": 100.0 * len(ok) / len(g),
                      "length_ratio_median": float(ok["length_ratio"].median()) if len(ok) else math.nan,

@@ -15,8 +15,6 @@ import sys
 import textwrap
 from pathlib import Path as FilePath
 
-import numpy as np
-
 from starplanner.files import read_mapping
 from starplanner.params import ParameterError
 from starplanner.scene import SceneError, load_scene
@@ -45,22 +43,6 @@ def _write_json(path: str, data: dict) -> None:
 ARC_MAX_TURN = 0.05
 
 
-def sample_poses(path, step: float, max_turn: float = ARC_MAX_TURN) -> np.ndarray:
-    """`path.sample(step)`, except that on an arc of curvature k the poses are at most min(step, max_turn / |k|)
-    apart, so that a consumer following them sees the curve even with a coarse `--step`."""
-    from starplanner.path import Path
-
-    rows, last_dir = [], None
-    for prim in path.primitives:
-        s = step if prim.curvature == 0 else min(step, max_turn / abs(prim.curvature))
-        part = Path((prim,)).sample(s)
-        if rows and last_dir == prim.direction:
-            part = part[1:]  # the previous primitive's end
-        rows.append(part)
-        last_dir = prim.direction
-    return np.vstack(rows) if rows else np.zeros((0, 4))
-
-
 def result_to_dict(result, scene, step: float) -> dict:
     path = result.path if result.solved else None
     d = {
@@ -76,7 +58,7 @@ def result_to_dict(result, scene, step: float) -> dict:
         "step": step,
         "arc_max_turn_rad": ARC_MAX_TURN,
         "pose_fields": POSE_FIELDS,
-        "poses": sample_poses(path, step).tolist() if path else [],
+        "poses": path.sample(step, ARC_MAX_TURN).tolist() if path else [],
         "primitives": path.to_dict() if path else [],
     }
     for row in d["poses"]:
@@ -223,41 +205,37 @@ def _make_parent(path: str) -> None:
     FilePath(path).parent.mkdir(parents=True, exist_ok=True)
 
 
-def positive_float(text: str) -> float:
+def _converted(text: str, convert, what: str):
+    """`convert(text)`, or the one-line argparse error naming `what` was expected."""
     try:
-        v = float(text)
+        return convert(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+
+
+def positive_float(text: str) -> float:
+    v = _converted(text, float, "a number")
     if not (math.isfinite(v) and v > 0):
         raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
     return v
 
 
 def nonnegative_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    v = _converted(text, float, "a number")
     if not (math.isfinite(v) and v >= 0):
         raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
     return v
 
 
 def seed_int(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    v = _converted(text, int, "an integer")
     if not 0 <= v < 2**32:
         raise argparse.ArgumentTypeError(f"must be an integer in [0, 2**32), got {text!r}")
     return v
 
 
 def frame_count(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    v = _converted(text, int, "an integer")
     if not 2 <= v <= 500:
         raise argparse.ArgumentTypeError(f"must be between 2 and 500, got {text!r}")
     return v

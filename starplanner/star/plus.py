@@ -43,20 +43,20 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import ClassVar
 
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path
-from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, solved
 from starplanner.scene import Scene, Vehicle
+from starplanner.star.candidates import CornerSource
 from starplanner.star.lattice import LatticeOptions, lattice_search
 from starplanner.star.offset import offset_environment
-from starplanner.star.planner import plan_pipeline
+from starplanner.star.pipeline import plan_pipeline
 from starplanner.star.shortcut import ShortcutOptions, shortcut
 from starplanner.star.shortest import lazy_visibility_astar
 from starplanner.star.steer import Steer
-from starplanner.star.visibility import Corners, SegmentTester, free_corners
 
 
 def route_length(scene: Scene, mitre_limit: float = 2.0) -> float:
@@ -67,12 +67,9 @@ def route_length(scene: Scene, mitre_limit: float = 2.0) -> float:
     env = offset_environment(scene, mitre_limit)
     if env.free.is_empty:
         return math.inf
-    c = free_corners(env.free)
-    keep = c.bendable
-    corners = Corners(c.xy[keep], c.prev[keep], c.next[keep], c.bendable[keep])
-    tester = SegmentTester(env.free, env.workspace) if not env.workspace.is_empty else None
+    src = CornerSource(env, reduced=True)  # the bendable corners and segment test `star`'s exact PA search uses
     s, g = scene.start, scene.goal
-    sp, _, _ = lazy_visibility_astar(env.free, corners, (s.x, s.y), (g.x, g.y), tester=tester)
+    sp, _, _ = lazy_visibility_astar(env.free, src.corners, (s.x, s.y), (g.x, g.y), tester=src.tester)
     return sp.length if sp.found else math.inf
 
 
@@ -210,9 +207,7 @@ class StarPlusPlanner(Planner):
                 break  # one shortened guide is enough: the one whose route is the shortest
             t_phase = time.perf_counter()
             free = g.free or checker.first_collision(g.path) is None
-            o = ShortcutOptions(opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
-                                t_end)
-            short, st = shortcut(g.path, scene.start, scene.goal, checker, steer, o, guide_free=free)
+            short, st = shortcut(g.path, scene.start, scene.goal, checker, steer, opts, guide_free=free)
             stats[f"shortcut_{g.label}"] = vars(st)
             stats[f"time_shortcut_{g.label}"] = time.perf_counter() - t_phase
             if short is None:
@@ -239,7 +234,7 @@ class StarPlusPlanner(Planner):
                        else "the obstacle-free Dubins path collides")
 
         cands: list[Candidate] = []
-        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks)
+        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks, deadline=t_end)
         artefacts: dict = {}
 
         def add(path: Path | None, source: str) -> None:
@@ -264,9 +259,7 @@ class StarPlusPlanner(Planner):
                 reasons.append(lst.get("reason", "lattice search failed"))
             else:
                 free = checker.first_collision(guide) is None
-                o = ShortcutOptions(opts.step, opts.cusp_cost, opts.max_checks, opts.max_nodes,
-                                    t_end)
-                short, st = shortcut(guide, scene.start, scene.goal, checker, steer, o, guide_free=free)
+                short, st = shortcut(guide, scene.start, scene.goal, checker, steer, opts, guide_free=free)
                 stats["shortcut_lattice"] = vars(st)
                 add(short if short is not None else (guide if free else None), "lattice")
 
@@ -275,13 +268,12 @@ class StarPlusPlanner(Planner):
             status_timeout = time.perf_counter() > t_end
             reason = "; ".join(reasons)
             if status_timeout:
-                return PlanResult("timeout", reason="time limit reached: " + reason, stats=stats, artefacts=artefacts)
+                return PlanResult(TIMEOUT, reason="time limit reached: " + reason, stats=stats, artefacts=artefacts)
             return failed(reason, stats=stats, artefacts=artefacts)
         best = min(cands, key=lambda c: (round(c.cost, 9), c.source))
         if self.refine and best.source != "direct" and time.perf_counter() < t_end:
             # 6. one more pass over the winner, with nodes twice as dense: its pieces are known free
-            o = ShortcutOptions(self.refine_step * R, opts.cusp_cost, opts.max_checks, opts.max_nodes,
-                                t_end)
+            o = replace(opts, step=self.refine_step * R)
             again, st = shortcut(best.path, scene.start, scene.goal, checker, steer, o, guide_free=True)
             stats["shortcut_refine"] = vars(st)
             if again is not None:
