@@ -112,3 +112,11 @@ def test_hybrid_astar_honours_its_time_limit_on_a_5000_vertex_scene():
     r = get_planner("hybrid-astar").plan(s, time_limit=1.0)
     assert time.perf_counter() - t0 < 1.0 + 2.0
     assert r.status in ("solved", "timeout", "failed") and (r.solved or r.reason)
+
+
+def test_hybrid_astar_analytic_schedule_where_the_heuristic_is_infinite():
+    # a node the 2-D grid does not connect to the goal has h = inf: the schedule falls back to its longest
+    # interval instead of raising (the default study hit this on Bench-MR's parking1-q0)
+    h = get_planner("hybrid-astar")
+    assert h._analytic_interval(math.inf, 4.0) == h.analytic_every
+    assert h._analytic_interval(0.0, 4.0) == 1 and h._analytic_interval(8.0 * 3 + 1, 4.0) == 3

@@ -296,8 +296,11 @@ class HybridAStar(Planner):
 
     def _analytic_interval(self, h: float, R: float) -> float:
         """Expansions between two analytic expansions (Dolgov et al.: more often near the goal): every node
-        within 2 R of the goal by the heuristic, then one more expansion per 2 R, at most `analytic_every`."""
-        return min(self.analytic_every, max(1, int(h / (2 * R))))
+        within 2 R of the goal by the heuristic, then one more expansion per 2 R, at most `analytic_every`
+        (also where the heuristic is infinite: a node the 2-D grid does not connect to the goal)."""
+        if not h < 2 * R * self.analytic_every:
+            return self.analytic_every
+        return max(1, int(h / (2 * R)))
 
     @staticmethod
     def _chain(nodes, idx) -> list[Primitive]:
