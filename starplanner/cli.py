@@ -19,6 +19,8 @@ from starplanner.files import read_mapping
 from starplanner.params import ParameterError
 from starplanner.scene import SceneError, load_scene
 
+MAX_FRAMES = 200  # starplanner.animate.MAX_FRAMES (not imported here: it brings matplotlib); a test ties them
+
 #: Written into every path file: what the numbers in it mean.
 UNITS = {"length": "m", "angle": "rad", "time": "s", "curvature": "1/m"}
 POSE_FIELDS = ["x", "y", "theta", "direction"]
@@ -236,8 +238,8 @@ def seed_int(text: str) -> int:
 
 def frame_count(text: str) -> int:
     v = _converted(text, int, "an integer")
-    if not 2 <= v <= 500:
-        raise argparse.ArgumentTypeError(f"must be between 2 and 500, got {text!r}")
+    if not 2 <= v <= MAX_FRAMES:  # the animation's own cap: more would be dropped silently
+        raise argparse.ArgumentTypeError(f"must be between 2 and {MAX_FRAMES}, got {text!r}")
     return v
 
 
@@ -381,7 +383,7 @@ def build_parser() -> argparse.ArgumentParser:
     pa.add_argument("path", help="path file written by `plan`")
     pa.add_argument("--out", type=animation_file, required=True, metavar="ANIM",
                     help="animation to write (.gif; .mp4 with ffmpeg)")
-    pa.add_argument("--frames", type=frame_count, default=120, help="number of frames, 2-500 (default 120)")
+    pa.add_argument("--frames", type=frame_count, default=120, help=f"number of frames, 2-{MAX_FRAMES} (default 120)")
     pa.add_argument("--fps", type=positive_float, default=20.0, help="frames per second (default 20)")
     pa.set_defaults(func=cmd_animate)
     return p

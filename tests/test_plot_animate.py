@@ -128,3 +128,11 @@ def test_study_animation_of_several_planners_on_one_scene(tmp_path, capsys):
     assert animate_main([str(table), "nope", "--out", str(tmp_path / "x.gif")]) == 2
     assert animate_main([str(table), "fig9", "--out", str(tmp_path / "x.png")]) == 2
     assert "error" in capsys.readouterr().err and not (tmp_path / "x.gif").exists()
+
+
+def test_the_cli_frame_limit_is_the_animations_cap():
+    # --frames above the cap would be dropped silently by the animation: the CLI refuses them instead
+    from starplanner import animate, cli
+
+    assert cli.MAX_FRAMES == animate.MAX_FRAMES
+    assert cli.main(["animate", "x.json", "p.json", "--out", "a.gif", "--frames", str(animate.MAX_FRAMES + 1)]) == 2

@@ -202,3 +202,10 @@ def test_reverse_option_only_adds_candidates_on_random_scenes():
         s = random_scene(seed)
         a, b = get_planner("star").plan(s), get_planner("star-reverse").plan(s)
         assert b.solved or not a.solved, (seed, b.reason)
+
+
+@pytest.mark.parametrize("bad", [{"k_paths": 0}, {"k_paths": -3}, {"max_arcs": 0}, {"k_paths": 2.5},
+                                 {"max_arcs": True}])
+def test_star_counts_must_be_positive_integers(bad):
+    with pytest.raises(ValueError, match=next(iter(bad))):
+        get_planner("star", **bad)

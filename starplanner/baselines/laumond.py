@@ -48,6 +48,7 @@ class _Holonomic:
 @register("laumond")
 class LaumondPlanner(Planner):
     deterministic = True
+    default_time_limit = 10.0  # s, where plan() is given none: the subdivision checks it
     description = "Laumond et al. 1994: the star pipeline's PA subdivided into collision-free Reeds-Shepp paths"
 
     def __init__(self, max_depth: int = 10, shortcut: bool = True, mitre_limit: float | None = 2.0):

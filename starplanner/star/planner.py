@@ -38,7 +38,10 @@ class StarPlanner(Planner):
             raise ValueError(f"rule must be 'minimal' or 'paper', got {rule!r}")
         if search not in ("dijkstra", "taha"):
             raise ValueError(f"search must be 'dijkstra' or 'taha', got {search!r}")
-        self.rule, self.search, self.k_paths, self.max_arcs = rule, search, int(k_paths), int(max_arcs)
+        for name, value in (("k_paths", k_paths), ("max_arcs", max_arcs)):
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+        self.rule, self.search, self.k_paths, self.max_arcs = rule, search, k_paths, max_arcs
         self.centring, self.reduced = bool(centring), bool(reduced)
         if mitre_limit is not None and not mitre_limit >= 1.0:
             raise ValueError("mitre_limit must be >= 1 or None")
