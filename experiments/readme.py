@@ -53,7 +53,10 @@ def main() -> int:
         text = _fill(text, "headline", head.read_text())
     beyond = FIG / "compare" / "beyond.md"
     if beyond.exists():
-        text = _fill(text, "beyond", beyond.read_text())
+        rows = beyond.read_text().splitlines()
+        pooled = [r for r in rows[2:] if r.startswith("| all suites |")]
+        text = _fill(text, "beyond-pooled", "\n".join([rows[0], rows[1], *pooled]))
+        text = _fill(text, "beyond", "\n".join(r for r in rows if not r.startswith("| all suites |")))
     bm = FIG / "compare" / "summary_bench-mr.md"
     if bm.exists():
         text = _fill(text, "benchmr", bm.read_text())
