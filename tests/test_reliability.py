@@ -17,8 +17,10 @@ from starplanner.planner import is_deterministic
 from starplanner.scene import Pose, Scene, SceneError, Vehicle, load_scene, scene_from_dict
 
 DETERMINISTIC = [n for n in planners() if is_deterministic(n)]  # each held to its claim below
+# in-process: AORRTC on the (symmetric) Dubins space can loop inside OMPL past its time limit, as SORRT* can
+# (seen here: R = 2, seed 152), and plan() cannot interrupt C++; it runs isolated in the slow all-planner tests
 FAST_OMPL = ["ompl-rrtconnect-rs", "ompl-rrtstar-rs", "ompl-bitstar-rs", "ompl-rrt-dubins", "ompl-kpiece1-rs",
-             "ompl-prm-rs", "ompl-aorrtc-dubins"]
+             "ompl-prm-rs", "ompl-aorrtc-rs"]
 
 
 def _check(result, scene):
