@@ -24,6 +24,13 @@ def perf_lines(p: dict) -> str:
 
     q = p["time_to_star_length_median_s"]
     reach = p["reached_star_length_fraction"]
+    at = p.get("ompl_length_median_at", {})
+
+    def lengths(key: str) -> str:
+        row = at.get(key, {})
+        return ", ".join(f"{t} {f(v, '.1f')}" for t, v in row.items() if v == v)
+
+    per_scene = p.get("star_median_ms_per_scene", {})
     return "\n".join([
         "- Shortest-path stage (polygons -> PA, build plus one query): "
         f"**{f(p['speedup_vs_extremitypathfinder_at_400'])}x** faster than extremitypathfinder "
@@ -33,13 +40,36 @@ def perf_lines(p: dict) -> str:
         f" identical path lengths (largest relative difference {f(p['max_length_rel_diff'])}). Largest map:"
         f" {p['largest_map_vertices']} vertices in {f(p['largest_map_total_s'])} s, peak {f(p['largest_map_peak_mb'])}"
         " MB (Python-side).",
+        "- The peer's own use, prepare once and query k = 20 start/goal pairs on one map (`many_queries.md`): "
+        f"{f(p.get('many_queries_total_speedup_at_400'))}x faster in total at 400 vertices "
+        f"({f(p.get('many_queries_per_query_speedup_at_400'))}x per query), "
+        f"{f(p.get('many_queries_total_speedup_at_1000'))}x at 1000 "
+        f"({f(p.get('many_queries_per_query_speedup_at_1000'))}x per query).",
         f"- Star planner end to end: median {f(p['star_paper_scenes_median_ms'])} ms on the paper's scenes, "
-        f"{f(p['star_random_scenes_median_ms'])} ms on the random suites; time grows as vertices^"
-        f"{f(p['star_time_vs_vertices_exponent'], '.2f')} (fitted; `star_vs_vertices.png`), split by stage in"
-        " `star_stages.md`.",
+        f"{f(p['star_random_scenes_median_ms'])} ms on the random suites; per scene (median of repeats): "
+        + ", ".join(f"{k} {f(v, '.1f')} ms" for k, v in per_scene.items())
+        + f"; time grows as vertices^{f(p['star_time_vs_vertices_exponent'], '.2f')} (fitted;"
+        " `star_vs_vertices.png`), split by stage in `star_stages.md`.",
         f"- Footprint checker: {f(p['checker_vectorised_poses_per_s'], ',.0f')} poses/s vectorised, "
-        f"{f(p['checker_single_poses_per_s'], ',.0f')} poses/s one at a time (how OMPL calls it); OMPL's planners"
-        f" spend a median {f(100 * p['ompl_checker_share_median'], '.0f')}% of their time in it.",
+        f"{f(p['checker_single_poses_per_s'], ',.0f')} poses/s one at a time (median of repeats).",
+        "- OMPL, the motion check per-state against batched (same run, `ompl_checker_share.md`): share of planning"
+        f" time in collision checking {f(100 * p['ompl_checker_share_median_per_state'], '.0f')}% -> "
+        f"{f(100 * p['ompl_checker_share_median_batched'], '.0f')}% (median over RRT*, BIT*, RRT-Connect); motions "
+        f"checked per second of checking {f(p['ompl_motions_per_checker_s_median_per_state'], ',.0f')} -> "
+        f"{f(p['ompl_motions_per_checker_s_median_batched'], ',.0f')} "
+        f"(**{f(p['ompl_motions_per_s_ratio_batched_over_per_state'], '.2g')}x**); RRT* iterations per second "
+        f"{f(p['rrtstar_iterations_per_s_median_per_state'], ',.0f')} -> "
+        f"{f(p['rrtstar_iterations_per_s_median_batched'], ',.0f')}.",
+        "- Median path length reached (m, `ompl_anytime_lengths.md`): "
+        + "; ".join(f"{k}: {lengths(k)}" for k in at)
+        + f". Batched RRT* at 3 s over per-state RRT* at 20 s: "
+        f"{f(p.get('rrtstar_batched_3s_over_per_state_20s_length_median'), '.3f')} (median ratio).",
+        "- Hybrid A*, issue 18's against the old one (same run, `hybrid_astar_old_vs_new.md`): median "
+        f"{f(1e3 * p['hybrid_astar_new_random_median_s'], '.0f')} ms against "
+        f"{f(1e3 * p['hybrid_astar_old_random_median_s'], '.0f')} ms on the random suites; mazes, bug traps and "
+        f"narrow passages at most {f(p['hybrid_astar_new_maze_max_s'], '.2g')} s against "
+        f"{f(p['hybrid_astar_old_maze_max_s'], '.2g')} s; solved {p['hybrid_astar_new_solved']} against "
+        f"{p['hybrid_astar_old_solved']}.",
         "- Time to reach the star planner's path length (median over scenes and seeds; fraction that reached it):"
         + "".join(f" {k}: {f(v)} s ({f(100 * reach[k], '.0f')}%);" for k, v in q.items() if k != "star"),
     ])
