@@ -166,3 +166,17 @@ def test_lattice_search_alone_reaches_the_slot_exactly_and_free():
     assert path.end.distance(s.goal) < 1e-6 and path.end.heading_error(s.goal) < 1e-6
     assert checker.first_collision(path) is None
     assert path.max_curvature <= 1.0 + 1e-9
+
+
+def test_star_plus_solves_at_least_20_of_the_24_bench_mr_queries():
+    # issue 16's target on every derived Bench-MR query (experiments/scenes/bench-mr/*.json); plan() validates
+    import glob
+
+    from conftest import ROOT
+
+    from starplanner import load_scene
+
+    files = sorted(glob.glob(str(ROOT / "experiments" / "scenes" / "bench-mr" / "*.json")))
+    assert len(files) == 24
+    solved = sum(get_planner("star-plus").plan(load_scene(f)).solved for f in files)
+    assert solved >= 20
