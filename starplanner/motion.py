@@ -92,22 +92,25 @@ class MotionCheck:
             n += math.ceil(abs(p.heading_change) * self._hulls_per_radian) if p.is_arc else 1
         return n
 
-    def _refuse(self) -> bool:
-        self.stats.refused += 1
-        self.stats.invalid += 1
-        return False
+    def _admitted(self, a: Pose, b: Pose, t0: float) -> Path | None:
+        """Count the motion and build its curve, or None when it is refused unchecked (treated as colliding):
+        past the deadline, or a sweep needing more than `max_hulls` hulls."""
+        self.stats.motions += 1
+        path = None if self.deadline is not None and t0 > self.deadline else self.path(a, b)
+        if path is None or self.hulls(path) > self.max_hulls:
+            self.stats.refused += 1
+            self.stats.invalid += 1
+            return None
+        return path
 
     def first_invalid(self, a: Pose, b: Pose) -> tuple[bool, float, Pose | None]:
         """(valid, fraction, last valid pose): for an invalid motion, the fraction of its length that is free
         and a valid pose there (None when not even the start is free); (True, 1.0, b) for a free one."""
         t0 = time.perf_counter()
-        self.stats.motions += 1
         try:
-            if self.deadline is not None and t0 > self.deadline:
-                return self._refuse(), 0.0, None
-            path = self.path(a, b)
-            if self.hulls(path) > self.max_hulls:
-                return self._refuse(), 0.0, None
+            path = self._admitted(a, b, t0)
+            if path is None:
+                return False, 0.0, None
             if self.checker.surely_free(path):
                 self.stats.fast_accepts += 1
                 return True, 1.0, b
@@ -126,13 +129,10 @@ class MotionCheck:
     def check(self, a: Pose, b: Pose) -> bool:
         """Whether the body's sweep along the motion from a to b is free (the validator's verdict)."""
         t0 = time.perf_counter()
-        self.stats.motions += 1
         try:
-            if self.deadline is not None and t0 > self.deadline:
-                return self._refuse()
-            path = self.path(a, b)
-            if self.hulls(path) > self.max_hulls:
-                return self._refuse()
+            path = self._admitted(a, b, t0)
+            if path is None:
+                return False
             ok = self.checker.broad_phase(path)  # never accepts what the sweep rejects, nor the reverse
             if ok is None:
                 ok = not self.checker.collides(path)
