@@ -94,8 +94,7 @@ def local_frame(scene) -> LocalFrame:
     extent (nearer, translating gains no precision and only changes the last bits of every result)."""
     xmin, ymin, xmax, ymax = scene.bounds
     cx, cy = 0.5 * (xmin + xmax), 0.5 * (ymin + ymax)
-    extent = max(xmax - xmin, ymax - ymin)
-    if max(abs(cx), abs(cy)) <= extent:
+    if max(abs(cx), abs(cy)) <= scene.extent:
         return LocalFrame()
     return LocalFrame(cx, cy)
 
