@@ -26,6 +26,7 @@ from shapely.strtree import STRtree
 
 from starplanner.frame import contact_tolerance, vehicle_size
 from starplanner.geometry import Pose, Vehicle
+from starplanner.occupancy import OccupancyGrid
 from starplanner.path import Path, Primitive
 
 
@@ -51,6 +52,7 @@ def footprint(vehicle: Vehicle, pose: Pose) -> shapely.Polygon:
 
 MAX_SWEEP_HULLS = 500_000  # 10-40 s of checking (idle vs busy core); beyond it refused, never half-checked
 SWEEP_CHUNK = 50_000  # hulls built and tested at once (about 60 MB with their shapely geometries)
+GRID_CELL = 0.125  # occupancy-grid cell side, in car lengths (a 20 m scene of the study: 25,000 cells, ~5 ms)
 
 
 class SweepTooLarge(ValueError):
@@ -66,10 +68,10 @@ class Collision:
     what: str
 
 
-def _curve_samples(prims, h: float) -> np.ndarray | None:
-    """Points (N, 2) of the tracking point's curve, every primitive sampled from end to end at a spacing of
-    at most h (the formulas of `Primitive.pose_at`, in plain floats: a few dozen points, where numpy's per-call
-    overhead would dominate); None for an empty path or one needing more than MAX_SWEEP_HULLS samples."""
+def _curve_points(prims, h: float) -> list[tuple[float, float]] | None:
+    """Points of the tracking point's curve, every primitive sampled from end to end at a spacing of at most h
+    (the formulas of `Primitive.pose_at`, in plain floats: a few dozen points, where numpy's per-call overhead
+    would dominate); None for an empty path or one needing more than MAX_SWEEP_HULLS samples."""
     if not prims:
         return None
     ms = [max(1, math.ceil(p.length / h)) for p in prims]
@@ -88,7 +90,13 @@ def _curve_samples(prims, h: float) -> np.ndarray | None:
         else:
             ux, uy = sd * cos(th0), sd * sin(th0)
             pts += [(x0 + ux * (j * dt), y0 + uy * (j * dt)) for j in range(m + 1)]
-    return np.array(pts)
+    return pts
+
+
+def _curve_samples(prims, h: float) -> np.ndarray | None:
+    """`_curve_points` as an array (N, 2)."""
+    pts = _curve_points(prims, h)
+    return None if pts is None else np.array(pts)
 
 
 class CollisionChecker:
@@ -112,6 +120,31 @@ class CollisionChecker:
         self.tree = STRtree(self.obstacles) if self.obstacles else None
         for o in self.obstacles:
             shapely.prepare(o)
+        self._grid: OccupancyGrid | None = None
+
+    @property
+    def grid(self) -> OccupancyGrid:
+        """The world's occupancy grid (`starplanner.occupancy`), built on first use: cells a quarter of the
+        car's length, margin the sweep tolerance. Once built, sweeps skip the hulls it proves free and the
+        broad phase reads it instead of querying shapely; neither changes a verdict. A planner that checks
+        many motions asks for it (a millisecond or two, inside its own planning time); a single validation
+        does not."""
+        if self._grid is None:
+            grid = OccupancyGrid.build(self.world.bounds, self.obstacles, GRID_CELL * self.vehicle.length,
+                                       self.sweep_tolerance)
+            # the broad phase reads single cells from plain lists (a few dozen points a motion)
+            self._far = grid.far_cells(self._broad_reach()).ravel().tolist()
+            self._inside = grid.inside.ravel().tolist()
+            self._grid = grid
+        return self._grid
+
+    def _maybe_hit(self, corners: np.ndarray) -> np.ndarray:
+        """Indices of the hulls (N, 8, 2) that may overlap an obstacle: all of them, or with the grid built,
+        those whose bounding box it cannot prove free (the others overlap nothing)."""
+        if self._grid is None:
+            return np.arange(len(corners))
+        lo, hi = corners.min(axis=1), corners.max(axis=1)
+        return np.flatnonzero(~self._grid.boxes_clear(np.concatenate([lo, hi], axis=1)))
 
     # -- poses ----------------------------------------------------------------------------------------
 
@@ -200,6 +233,44 @@ class CollisionChecker:
         c = footprint_corners(self.vehicle, prim.pose_at(t), grow - self.contact_tolerance)
         return np.concatenate([c[:-1], c[1:]], axis=1)  # (n, 8, 2)
 
+    def _chunk_hulls(self, blocks) -> np.ndarray:
+        """The hulls of several blocks (prim, s0, t, grow), in order, built in one vectorised pass: the same
+        numbers `_block_hulls` gives block by block (the same formulas element by element), without numpy's
+        per-call overhead once per primitive (a motion has three to five)."""
+        if len(blocks) == 1:
+            prim, _, t, grow = blocks[0]
+            return self._block_hulls(prim, t, grow)
+        sizes = [len(b[2]) for b in blocks]
+        t = np.concatenate([b[2] for b in blocks])
+
+        def per_sample(values, dtype=float):
+            return np.repeat(np.array(values, dtype=dtype), sizes)
+
+        prims = [b[0] for b in blocks]
+        x0 = per_sample([p.start.x for p in prims])
+        y0 = per_sample([p.start.y for p in prims])
+        th0 = per_sample([p.start.theta for p in prims])
+        k = per_sample([p.curvature for p in prims])
+        sd = per_sample([p.direction for p in prims])
+        arc = per_sample([p.is_arc for p in prims], bool)
+        grow = per_sample([b[3] for b in blocks])
+        poses = np.empty((len(t), 3))
+        a, ln = np.flatnonzero(arc), np.flatnonzero(~arc)
+        if len(a):  # Primitive.pose_at for arcs
+            th = th0[a] + sd[a] * k[a] * t[a]
+            poses[a, 0] = x0[a] + (np.sin(th) - np.sin(th0[a])) / k[a]
+            poses[a, 1] = y0[a] - (np.cos(th) - np.cos(th0[a])) / k[a]
+            poses[a, 2] = th
+        if len(ln):  # and for lines
+            poses[ln, 0] = x0[ln] + sd[ln] * t[ln] * np.cos(th0[ln])
+            poses[ln, 1] = y0[ln] + sd[ln] * t[ln] * np.sin(th0[ln])
+            poses[ln, 2] = th0[ln]
+        c = footprint_corners(self.vehicle, poses, grow - self.contact_tolerance)
+        first = np.ones(len(t), dtype=bool)  # the hull from sample j to j + 1, unless j ends its block
+        first[np.cumsum(sizes) - 1] = False
+        j = np.flatnonzero(first)
+        return np.concatenate([c[j], c[j + 1]], axis=1)
+
     def sweep_hulls(self, path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Hull polygons covering the body's sweep, with the arc length and pose at the start of each
         (all at once: for inspection and tests; `first_collision` works in bounded chunks)."""
@@ -218,7 +289,10 @@ class CollisionChecker:
 
     def _hull_hits(self, corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         out = self._outside_bounds(corners)
-        hit = self._hits(shapely.convex_hull(shapely.multipoints(corners)))
+        hit = np.full(len(corners), -1, dtype=np.int64)
+        idx = self._maybe_hit(corners)
+        if len(idx):
+            hit[idx] = self._hits(shapely.convex_hull(shapely.multipoints(corners[idx])))
         return out, hit
 
     def first_collision(self, path: Path) -> Collision | None:
@@ -233,35 +307,42 @@ class CollisionChecker:
         except SweepTooLarge as exc:
             st = path.primitives[0].start if path.primitives else Pose(0.0, 0.0, 0.0)
             return Collision(0.0, st, f"an unbounded sweep ({exc})")
-        pending: list[tuple[Primitive, float, np.ndarray, float, np.ndarray]] = []
+        for pending in self._chunks(path):
+            if (hit := self._first_in(pending)) is not None:
+                return hit
+        return None
+
+    def _chunks(self, path: Path):
+        """The path's hull blocks (prim, s0, t, grow) in chunks of about SWEEP_CHUNK hulls (memory bound)."""
+        pending: list[tuple[Primitive, float, np.ndarray, float]] = []
         count, s0 = 0, 0.0
         for prim in path.primitives:
             for t, grow in self._blocks(prim):
-                hulls = self._block_hulls(prim, t, grow)
-                pending.append((prim, s0, t, grow, hulls))
-                count += len(hulls)
+                pending.append((prim, s0, t, grow))
+                count += len(t) - 1
                 if count >= SWEEP_CHUNK:
-                    if (hit := self._first_in(pending)) is not None:
-                        return hit
+                    yield pending
                     pending, count = [], 0
             s0 += prim.length
-        return self._first_in(pending) if pending else None
+        if pending:
+            yield pending
 
     def _first_in(self, pending) -> Collision | None:
         """The first collision among a chunk of hull blocks (several primitives tested in one shapely call)."""
-        out, hit = self._hull_hits(np.concatenate([b[4] for b in pending]))
+        out, hit = self._hull_hits(self._chunk_hulls(pending))
         bad = np.flatnonzero(out | (hit >= 0))
         if len(bad) == 0:
             return None
         i = int(bad[0])
-        for prim, s0, t, grow, hulls in pending:
-            if i < len(hulls):
+        for prim, s0, t, grow in pending:
+            n = len(t) - 1
+            if i < n:
                 what = "the bounds" if out[i] else f"obstacle {int(hit[i])}"
                 lo, what = self._refine(prim, float(t[i]), float(t[i + 1]), grow, what)
                 x, y, th = prim.pose_at(lo)
                 return Collision(s0 + float(lo), Pose(float(x), float(y), float(th)), what)
-            i -= len(hulls)
-            out, hit = out[len(hulls):], hit[len(hulls):]
+            i -= n
+            out, hit = out[n:], hit[n:]
         return None
 
     def _refine(self, prim: Primitive, lo: float, hi: float, grow: float, what: str) -> tuple[float, str]:
@@ -293,17 +374,7 @@ class CollisionChecker:
             self.sweep_size(path)
         except SweepTooLarge:
             return True  # first_collision reports it colliding at its start
-        pending, count = [], 0
-        for prim in path.primitives:
-            for t, grow in self._blocks(prim):
-                hulls = self._block_hulls(prim, t, grow)
-                pending.append(hulls)
-                count += len(hulls)
-                if count >= SWEEP_CHUNK:
-                    if self._any_hit(np.concatenate(pending)):
-                        return True
-                    pending, count = [], 0
-        return bool(pending) and self._any_hit(np.concatenate(pending))
+        return any(self._any_hit(self._chunk_hulls(pending)) for pending in self._chunks(path))
 
     def _any_hit(self, corners: np.ndarray) -> bool:
         """Whether any hull (N, 8, 2) leaves the bounds or overlaps an obstacle (the tests of `_hull_hits`)."""
@@ -311,11 +382,44 @@ class CollisionChecker:
             return True
         if self.tree is None:
             return False
-        return self.tree.query(shapely.convex_hull(shapely.multipoints(corners)), predicate="intersects").size > 0
+        idx = self._maybe_hit(corners)
+        if len(idx) == 0:
+            return False
+        hulls = shapely.convex_hull(shapely.multipoints(corners[idx]))
+        return self.tree.query(hulls, predicate="intersects").size > 0
 
     def surely_free(self, path: Path) -> bool:
         """True only when the sweep of `path` is certainly free (`broad_phase` says so)."""
         return self.broad_phase(path) is True
+
+    def _broad_reach(self) -> float:
+        """How far every curve sample must be from obstacles and bounds for `broad_phase` to accept."""
+        v, tol = self.vehicle, self.sweep_tolerance
+        return math.hypot(0.5 * v.length + tol, 0.5 * v.width + tol) + tol + 0.125 * v.length + self.contact_tolerance
+
+    def _grid_broad_phase(self, pts, reach: float, can_reject: bool) -> bool | None:
+        """`broad_phase`'s two tests read from the grid's far / inside cells (both one-sided, occupancy.py)."""
+        g = self._grid
+        far, inside = self._far, self._inside
+        gx0, gy0, inv, nx, ny = g.x0, g.y0, 1.0 / g.cell, g.nx, g.ny
+        xmin, ymin, xmax, ymax = self.world.bounds
+        ctol = self.contact_tolerance
+        all_far = True
+        for x, y in pts:
+            if can_reject and (x < xmin - ctol or x > xmax + ctol or y < ymin - ctol or y > ymax + ctol):
+                return False
+            if x - xmin <= reach or xmax - x <= reach or y - ymin <= reach or ymax - y <= reach:
+                all_far = False
+            fi, fj = (x - gx0) * inv, (y - gy0) * inv
+            if not (0.0 <= fi < nx and 0.0 <= fj < ny):
+                all_far = False
+                continue
+            k = int(fj) * nx + int(fi)
+            if can_reject and inside[k]:
+                return False
+            if not far[k]:
+                all_far = False
+        return True if all_far else None
 
     def broad_phase(self, path: Path) -> bool | None:
         """A broad phase that never changes a verdict: True when the sweep of `path` is certainly free, False
@@ -337,11 +441,16 @@ class CollisionChecker:
         that `_hull_hits` reports."""
         v, tol, ctol = self.vehicle, self.sweep_tolerance, self.contact_tolerance
         h = 0.25 * v.length
-        reach = math.hypot(0.5 * v.length + tol, 0.5 * v.width + tol) + tol + 0.5 * h + ctol
-        xy = _curve_samples(path.primitives, h)
-        if xy is None:
+        reach = self._broad_reach()
+        pts = _curve_points(path.primitives, h)
+        if pts is None:
             return None
         can_reject = tol + ctol < 0.5 * min(v.length, v.width)
+        if self._grid is not None and self.tree is not None:
+            verdict = self._grid_broad_phase(pts, reach, can_reject)
+            if verdict is not None:
+                return verdict  # else shapely's exact distances below may still decide
+        xy = np.array(pts)
         xmin, ymin, xmax, ymax = self.world.bounds
         lo, hi = xy.min(axis=0), xy.max(axis=0)
         if can_reject and (lo[0] < xmin - ctol or hi[0] > xmax + ctol or lo[1] < ymin - ctol or hi[1] > ymax + ctol):

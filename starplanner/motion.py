@@ -75,6 +75,7 @@ class MotionCheck:
         self.checker, self.radius, self.space, self.symmetric = checker, float(radius), space, bool(symmetric)
         self.max_hulls, self.deadline = int(max_hulls), deadline
         self.stats = MotionStats()
+        self.grid = checker.grid  # built once here, so every motion's broad phase and sweep use it
         v = checker.vehicle
         # the farthest body point from an arc's centre; hulls per radian of turning as the sweep samples it
         r_far = self.radius + v.circumradius

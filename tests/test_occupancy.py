@@ -1,0 +1,93 @@
+"""The occupancy grid (starplanner.occupancy) and what the collision checker does with it.
+
+What must hold: its two answers are one-sided (a box called clear holds no obstacle point, a point called inside
+lies in an obstacle's interior, a far cell is farther than the reach from every obstacle), and a checker that
+has built it gives exactly the verdicts and first collisions of one that has not, on motions that graze."""
+
+import math
+
+import numpy as np
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from test_baselines_motion import cluttered, motions
+
+from starplanner.collision import CollisionChecker
+from starplanner.motion import motion_path
+from starplanner.occupancy import MAX_CELLS, OccupancyGrid
+
+
+def _obstacles(seed: int, n: int = 8, size: float = 20.0):
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        c = rng.uniform(0, size, 2)
+        ang = np.sort(rng.uniform(0, 2 * math.pi, int(rng.integers(3, 7))))
+        r = rng.uniform(0.2, 3.0)
+        out.append(shapely.Polygon(np.column_stack([c[0] + r * np.cos(ang), c[1] + r * np.sin(ang)])))
+    return out
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 10_000), cell=st.sampled_from([0.05, 0.125, 0.3, 1.0]))
+def test_clear_boxes_hold_no_obstacle_and_inside_points_are_inside(seed, cell):
+    obs = _obstacles(seed)
+    grid = OccupancyGrid.build((0, 0, 20, 20), obs, cell, 1e-6)
+    union = shapely.union_all(obs)
+    rng = np.random.default_rng(seed + 1)
+    lo = rng.uniform(-1, 21, (400, 2))
+    boxes = np.concatenate([lo, lo + rng.uniform(0, 2, (400, 2))], axis=1)
+    clear = grid.boxes_clear(boxes)
+    assert not shapely.intersects(shapely.box(*boxes[clear].T), union).any()
+    assert clear.sum() > 0
+    # boxes that touch an obstacle within a millionth are never called clear
+    near = boxes[shapely.dwithin(shapely.box(*boxes.T), union, 1e-7)]
+    assert not grid.boxes_clear(near).any()
+    pts = rng.uniform(-1, 21, (2000, 2))
+    inside = grid.points_inside(pts)
+    assert shapely.contains_properly(union, shapely.points(pts[inside])).all()
+    assert inside.sum() > 0 or cell >= 1.0  # coarse cells may be inside no obstacle
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 10_000), reach=st.floats(0.1, 2.0))
+def test_far_cells_are_farther_than_the_reach_from_every_obstacle(seed, reach):
+    obs = _obstacles(seed)
+    grid = OccupancyGrid.build((0, 0, 20, 20), obs, 0.25, 1e-6)
+    far = grid.far_cells(reach)
+    j, i = np.nonzero(far)
+    assert len(i) > 0
+    rng = np.random.default_rng(seed)
+    # random points in the far cells, corners included
+    u = rng.uniform(0, 1, (len(i), 2))
+    u[:4] = [[0, 0], [1, 0], [0, 1], [1, 1]][: min(4, len(i))]
+    x = grid.x0 + (i + u[:, 0]) * grid.cell
+    y = grid.y0 + (j + u[:, 1]) * grid.cell
+    d = shapely.distance(shapely.points(x, y), shapely.union_all(obs))
+    assert d.min() > reach
+
+
+def test_huge_scenes_get_coarser_cells_within_the_cap():
+    grid = OccupancyGrid.build((0, 0, 1e5, 1e5), [shapely.box(10, 10, 20, 20)], 0.01, 1e-6)
+    assert grid.nx * grid.ny <= MAX_CELLS
+    assert not grid.boxes_clear(np.array([[15.0, 15.0, 15.1, 15.1]]))[0]
+    assert grid.boxes_clear(np.array([[5e4, 5e4, 5e4 + 1, 5e4 + 1]]))[0]
+
+
+def test_a_checker_with_the_grid_gives_the_same_verdicts_and_first_collisions():
+    """Grazing motions (a third end within 1e-6 m of touching) in cluttered scenes, Reeds-Shepp and Dubins."""
+    compared = colliding = 0
+    for k in range(3):
+        scene = cluttered(k)
+        plain = CollisionChecker(scene.world)
+        gridded = CollisionChecker(scene.world)
+        assert gridded.grid.nx > 0  # built: from here on its sweeps and broad phase read it
+        for space in ("rs", "dubins"):
+            for a, b in motions(scene, 300, seed=50 + k):
+                path = motion_path(a, b, 1.0, space)
+                assert gridded.collides(path) is plain.collides(path)
+                assert gridded.first_collision(path) == plain.first_collision(path)
+                assert gridded.broad_phase(path) in (None, plain.first_collision(path) is None)
+                compared += 1
+                colliding += plain.collides(path)
+    assert compared == 1800 and 300 < colliding < 1500
