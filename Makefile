@@ -6,9 +6,9 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 # The perf study's peer. extremitypathfinder pins numpy<2 (which pandas 3 cannot use) but runs under numpy 2
-# with numba, so it is installed without its dependencies (networkx, which it imports, named here); the tests
-# run the quick perf study against it, so every install has it.
-PEER   := extremitypathfinder networkx numba llvmlite scipy
+# with numba (a dependency of ours too), so it is installed without its dependencies (networkx, which it
+# imports, named here); the tests run the quick perf study against it, so every install has it.
+PEER   := extremitypathfinder networkx scipy
 
 .PHONY: demo test test-fast lint perf compare clean constraints
 

@@ -75,7 +75,18 @@ class Primitive:
 
     @property
     def end(self) -> Pose:
-        x, y, th = self.pose_at(self.length)
+        """The pose at the end: `pose_at(length)` in plain floats (the same operations in the same order, so
+        the same numbers, without numpy's per-call overhead), the heading wrapped."""
+        x0, y0, th0, s, t = self.start.x, self.start.y, self.start.theta, self.direction, self.length
+        if self.is_arc:
+            k = self.curvature
+            th = th0 + s * k * t
+            x = x0 + (math.sin(th) - math.sin(th0)) / k
+            y = y0 - (math.cos(th) - math.cos(th0)) / k
+        else:
+            th = th0
+            x = x0 + s * t * math.cos(th0)
+            y = y0 + s * t * math.sin(th0)
         return Pose(float(x), float(y), wrap_angle(float(th)))
 
     def reversed(self) -> Primitive:

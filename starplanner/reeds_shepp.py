@@ -12,8 +12,10 @@ optimality but never correctness; the tests compare the lengths with OMPL's `Ree
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+import os
 from dataclasses import dataclass
+
+import numpy as np
 
 from starplanner.geometry import Pose, wrap_angle
 from starplanner.path import Path, Primitive
@@ -33,7 +35,9 @@ def _mod2pi(x: float) -> float:
 
 
 def _polar(x: float, y: float) -> tuple[float, float]:
-    return math.hypot(x, y), math.atan2(y, x)
+    # sqrt(x^2 + y^2), not math.hypot: CPython's hypot is its own algorithm, which numba's (`_rs_kernel`)
+    # does not reproduce to the last bit; sqrt, products and sums are IEEE, so both give the same words
+    return math.sqrt(x * x + y * y), math.atan2(y, x)
 
 
 def _tau_omega(u: float, v: float, xi: float, eta: float, phi: float) -> tuple[float, float]:
@@ -83,7 +87,7 @@ def _lp_rm_l(x, y, phi):
 
 def _lp_rup_lum_rm(x, y, phi):
     xi, eta = x + math.sin(phi), y - 1.0 - math.cos(phi)
-    rho = 0.25 * (2.0 + math.hypot(xi, eta))
+    rho = 0.25 * (2.0 + math.sqrt(xi * xi + eta * eta))  # as in _polar
     if rho <= 1.0:
         u = math.acos(rho)
         t, v = _tau_omega(u, -u, xi, eta, phi)
@@ -145,40 +149,93 @@ def _lp_rm_slm_rp(x, y, phi):
 _SWAP = str.maketrans("LR", "RL")
 
 
-def _variants(x, y, phi, base, build, backwards: bool) -> Iterator[tuple[str, tuple[float, ...]]]:
-    """Apply timeflip / reflect (and optionally backwards) to one base word."""
-    frames = [(x, y, phi, False)]
-    if backwards:
-        xb = x * math.cos(phi) + y * math.sin(phi)
-        yb = x * math.sin(phi) - y * math.cos(phi)
-        frames.append((xb, yb, phi, True))
-    for fx, fy, fphi, back in frames:
-        for flip, refl in ((False, False), (True, False), (False, True), (True, True)):
-            args = (-fx if flip else fx, -fy if refl else fy, -fphi if flip != refl else fphi)
-            res = base(*args)
-            if res is None:
-                continue
-            word, lengths = build(*res)
-            if flip:
-                lengths = tuple(-v for v in lengths)
-            if refl:
-                word = word.translate(_SWAP)
-            if back:
-                word, lengths = word[::-1], lengths[::-1]
-            yield word, lengths
+def _csc(t, u, v):
+    return (t, u, v)
 
 
-def _candidates(x: float, y: float, phi: float) -> Iterator[tuple[str, tuple[float, ...]]]:
-    yield from _variants(x, y, phi, _lp_sp_lp, lambda t, u, v: ("LSL", (t, u, v)), False)
-    yield from _variants(x, y, phi, _lp_sp_rp, lambda t, u, v: ("LSR", (t, u, v)), False)
-    yield from _variants(x, y, phi, _lp_rm_l, lambda t, u, v: ("LRL", (t, u, v)), True)
-    yield from _variants(x, y, phi, _lp_rup_lum_rm, lambda t, u, v: ("LRLR", (t, u, -u, v)), False)
-    yield from _variants(x, y, phi, _lp_rum_lum_rp, lambda t, u, v: ("LRLR", (t, u, u, v)), False)
-    yield from _variants(x, y, phi, _lp_rm_sm_lm, lambda t, u, v: ("LRSL", (t, -_HALF_PI, u, v)), True)
-    yield from _variants(x, y, phi, _lp_rm_sm_rm, lambda t, u, v: ("LRSR", (t, -_HALF_PI, u, v)), True)
-    yield from _variants(
-        x, y, phi, _lp_rm_slm_rp, lambda t, u, v: ("LRSLR", (t, -_HALF_PI, u, -_HALF_PI, v)), False
-    )
+def _cccc_minus(t, u, v):
+    return (t, u, -u, v)
+
+
+def _cccc_plus(t, u, v):
+    return (t, u, u, v)
+
+
+def _ccsc(t, u, v):
+    return (t, -_HALF_PI, u, v)
+
+
+def _ccscc(t, u, v):
+    return (t, -_HALF_PI, u, -_HALF_PI, v)
+
+
+# (base word, its types, its segment lengths from (t, u, v), whether the "backwards" symmetry applies)
+_FAMILIES = (
+    (_lp_sp_lp, "LSL", _csc, False),
+    (_lp_sp_rp, "LSR", _csc, False),
+    (_lp_rm_l, "LRL", _csc, True),
+    (_lp_rup_lum_rm, "LRLR", _cccc_minus, False),
+    (_lp_rum_lum_rp, "LRLR", _cccc_plus, False),
+    (_lp_rm_sm_lm, "LRSL", _ccsc, True),
+    (_lp_rm_sm_rm, "LRSR", _ccsc, True),
+    (_lp_rm_slm_rp, "LRSLR", _ccscc, False),
+)
+_SYMMETRIES = ((False, False), (True, False), (False, True), (True, True))  # (timeflip, reflect)
+
+
+def _candidates(x: float, y: float, phi: float) -> list[tuple[str, tuple[float, ...]]]:
+    """Every candidate word (types, signed lengths) from the origin to (x, y, phi) in units of the turning
+    radius: each base word under timeflip / reflect, and "backwards" where it yields new words, in a fixed
+    order (the order breaks ties between equally long words). Compiled (`_rs_kernel`) when numba is there."""
+    if _kernel is not None:
+        lengths, count, found, _ = _kernel.slots(x, y, phi)
+        return [(_kernel.SLOT_TYPES[i], tuple(lengths[i, :count[i]].tolist())) for i in np.flatnonzero(found)]
+    return _python_candidates(x, y, phi)
+
+
+def _python_candidates(x: float, y: float, phi: float) -> list[tuple[str, tuple[float, ...]]]:
+    """`_candidates` in plain Python (the source `_rs_kernel` compiles)."""
+    c, s = math.cos(phi), math.sin(phi)
+    plain = (x, y, False)
+    back = (x * c + y * s, x * s - y * c, True)
+    out = []
+    for base, types, shape, backwards in _FAMILIES:
+        for fx, fy, is_back in (plain, back) if backwards else (plain,):
+            for flip, refl in _SYMMETRIES:
+                res = base(-fx if flip else fx, -fy if refl else fy, -phi if flip != refl else phi)
+                if res is None:
+                    continue
+                lengths = shape(*res)
+                word = types
+                if flip:
+                    lengths = tuple(-v for v in lengths)
+                if refl:
+                    word = word.translate(_SWAP)
+                if is_back:
+                    word, lengths = word[::-1], lengths[::-1]
+                out.append((word, lengths))
+    return out
+
+
+def word_end(start: Pose, types: str, lengths, radius: float) -> tuple[float, float, float]:
+    """Where a word (segment types, signed lengths in radii) driven from `start` ends, in closed form: what
+    `Word.to_path(start, radius).end` computes up to rounding, in a few microseconds and without primitives;
+    the heading is not wrapped."""
+    sin, cos = math.sin, math.cos
+    x, y, th = start.x, start.y, start.theta
+    for kind, v in zip(types, lengths, strict=True):
+        if kind == "S":
+            x += v * radius * cos(th)
+            y += v * radius * sin(th)
+        elif kind == "L":
+            x += radius * (sin(th + v) - sin(th))
+            y -= radius * (cos(th + v) - cos(th))
+            th += v
+        else:
+            x -= radius * (sin(th - v) - sin(th))
+            y += radius * (cos(th - v) - cos(th))
+            th -= v
+    return x, y, th
 
 
 @dataclass(frozen=True)
@@ -213,40 +270,47 @@ def _relative(start: Pose, goal: Pose, radius: float) -> tuple[float, float, flo
     return (c * dx + s * dy) / radius, (-s * dx + c * dy) / radius, wrap_angle(goal.theta - start.theta)
 
 
-def _reaches(w: Word, start: Pose, goal: Pose, radius: float) -> Path | None:
-    """The word integrated from start, if it ends at the goal."""
+def _arrives(types: str, lengths, start: Pose, goal: Pose, radius: float) -> bool:
+    """Whether the word driven from start ends at the goal: within 1e-7 of the larger of the radius and the
+    start-goal distance, heading within 1e-7 rad (a correct word misses by rounding only, a wrong formula by
+    a large amount)."""
     tol = 1e-7 * max(radius, math.hypot(goal.x - start.x, goal.y - start.y))
-    path = w.to_path(start, radius)
-    end = path.end
-    return path if end.distance(goal) <= tol and end.heading_error(goal) <= 1e-7 else None
+    x, y, th = word_end(start, types, lengths, radius)
+    return math.hypot(x - goal.x, y - goal.y) <= tol and abs(wrap_angle(th - goal.theta)) <= 1e-7
+
+
+def _ranked(candidates) -> list[tuple[str, tuple[float, ...]]]:
+    """Candidates shortest first; stable, so equally long words keep the candidates' order."""
+    ranked = [(sum(map(abs, lengths)), types, lengths) for types, lengths in candidates]
+    ranked.sort(key=lambda c: c[0])
+    return [(types, lengths) for _, types, lengths in ranked]
 
 
 def verified(candidates, start: Pose, goal: Pose, radius: float) -> list[Word]:
-    """The candidate words (types, lengths) that, integrated from start, really reach the goal; shortest first.
+    """The candidate words (types, lengths) that, driven from start, really reach the goal; shortest first.
     Shared by the Reeds-Shepp and Dubins word sets: a wrong formula can cost optimality, never correctness."""
-    return [w for w in _by_length(candidates) if _reaches(w, start, goal, radius) is not None]
+    return [Word(t, tuple(float(v) for v in ls)) for t, ls in _ranked(candidates)
+            if _arrives(t, ls, start, goal, radius)]
 
 
 def shortest_verified(candidates, start: Pose, goal: Pose, radius: float) -> Word | None:
     """The shortest candidate that verifiably reaches the goal, or None: candidates are ordered by their
-    length (cheap) and integrated one by one, so usually only the shortest is, with the same guarantee as
-    `verified` (the next one is tried whenever a shorter one fails to arrive)."""
-    found = _shortest_reaching(candidates, start, goal, radius)
-    return found[0] if found else None
-
-
-def _shortest_reaching(candidates, start: Pose, goal: Pose, radius: float) -> tuple[Word, Path] | None:
-    for w in _by_length(candidates):
-        path = _reaches(w, start, goal, radius)
-        if path is not None:
-            return w, path
+    length and checked one by one in closed form (`word_end`), so usually only the shortest is, with the same
+    guarantee as `verified` (the next one is tried whenever a shorter one fails to arrive)."""
+    candidates = list(candidates)
+    if not candidates:
+        return None
+    best = min(candidates, key=_word_length)  # the first of the shortest, as the stable sort has it first
+    if _arrives(*best, start, goal, radius):
+        return Word(best[0], tuple(float(v) for v in best[1]))
+    for types, lengths in _ranked(candidates):
+        if _arrives(types, lengths, start, goal, radius):
+            return Word(types, tuple(float(v) for v in lengths))
     return None
 
 
-def _by_length(candidates) -> list[Word]:
-    ws = [Word(types, tuple(float(v) for v in lengths)) for types, lengths in candidates]
-    ws.sort(key=lambda w: w.length)  # stable: equal lengths keep the candidates' order, as before
-    return ws
+def _word_length(candidate) -> float:
+    return sum(map(abs, candidate[1]))  # the same additions, in the same order, as Word.length
 
 
 def words(start: Pose, goal: Pose, radius: float) -> list[Word]:
@@ -276,7 +340,18 @@ def ompl_distance(radius: float, reverse: bool = True, symmetric: bool = False):
 
 
 def shortest_word(start: Pose, goal: Pose, radius: float) -> Word:
-    w = shortest_verified(_candidates(*_relative(start, goal, radius)), start, goal, radius)
+    """The shortest Reeds-Shepp word from start to goal that verifiably reaches it."""
+    rel = _relative(start, goal, radius)
+    if _kernel is not None:  # the shortest slot first, without building the others
+        lengths, count, found, best = _kernel.slots(*rel)
+        if best >= 0:
+            types, ls = _kernel.SLOT_TYPES[best], tuple(lengths[best, :count[best]].tolist())
+            if _arrives(types, ls, start, goal, radius):
+                return Word(types, ls)
+        cands = [(_kernel.SLOT_TYPES[i], tuple(lengths[i, :count[i]].tolist())) for i in np.flatnonzero(found)]
+    else:
+        cands = _candidates(*rel)
+    w = shortest_verified(cands, start, goal, radius)
     if w is None:  # cannot happen for a correct word set; say so loudly rather than return something wrong
         raise RuntimeError(f"no Reeds-Shepp word reaches {goal} from {start}")
     return w
@@ -286,11 +361,27 @@ def shortest_path(start: Pose, goal: Pose, radius: float) -> Path:
     """The shortest Reeds-Shepp path from start to goal with turning radius `radius`, as exact primitives."""
     if start.distance(goal) == 0 and start.heading_error(goal) == 0:
         return Path([Primitive(start, 0.0)])
-    found = _shortest_reaching(_candidates(*_relative(start, goal, radius)), start, goal, radius)
-    if found is None:
-        raise RuntimeError(f"no Reeds-Shepp word reaches {goal} from {start}")
-    return found[1]  # the verified integration itself
+    return shortest_word(start, goal, radius).to_path(start, radius)
 
 
 def distance(start: Pose, goal: Pose, radius: float) -> float:
     return shortest_word(start, goal, radius).length * radius
+
+
+def _load_kernel():
+    """The compiled candidate enumeration (`_rs_kernel`), or None: no numba, or STARPLANNER_NO_JIT=1."""
+    if os.environ.get("STARPLANNER_NO_JIT", "") not in ("", "0"):
+        return None
+    try:
+        from starplanner import _rs_kernel
+    except ImportError:
+        return None
+    except Exception as exc:  # a compiler that cannot run here: the plain loop gives the same words
+        import warnings
+
+        warnings.warn(f"Reeds-Shepp words in plain Python (numba failed: {exc})", RuntimeWarning, stacklevel=2)
+        return None
+    return _rs_kernel
+
+
+_kernel = _load_kernel()  # after every function above exists: it compiles them

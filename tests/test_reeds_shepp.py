@@ -52,3 +52,26 @@ def test_planner_fails_cleanly_when_blocked():
     assert r.status == "failed" and r.path is None
     assert "collides with obstacle 0" in r.reason
     assert r.artefacts["rejected_path"].length == pytest.approx(12.0)
+
+
+def test_the_compiled_enumeration_gives_the_plain_python_words_bit_for_bit():
+    """starplanner._rs_kernel compiles reeds_shepp's own base words; with numba present, every candidate (types
+    and signed lengths, in order) and the shortest word must equal the plain-Python loop's exactly."""
+    import math
+
+    import numpy as np
+    import pytest
+
+    from starplanner import reeds_shepp as rs
+    from starplanner.scene import Pose
+
+    if rs._kernel is None:
+        pytest.skip("numba not installed: only the plain-Python enumeration runs")
+    rng = np.random.default_rng(11)
+    for i in range(3000):
+        x, y = (float(v) for v in rng.normal(size=2) * [0.01, 0.3, 3.0, 30.0][i % 4])
+        phi = float(rng.uniform(-math.pi, math.pi)) if i % 7 else [0.0, math.pi, -math.pi, 1e-12][i % 4]
+        assert rs._candidates(x, y, phi) == rs._python_candidates(x, y, phi)
+        a, b = Pose(0.0, 0.0, 0.0), Pose(x, y, phi)
+        rel = rs._relative(a, b, 1.0)  # the heading wrapped to [-pi, pi)
+        assert rs.shortest_word(a, b, 1.0) == rs.shortest_verified(rs._python_candidates(*rel), a, b, 1.0)
