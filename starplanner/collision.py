@@ -132,11 +132,29 @@ class CollisionChecker:
         if self._grid is None:
             grid = OccupancyGrid.build(self.world.bounds, self.obstacles, GRID_CELL * self.vehicle.length,
                                        self.sweep_tolerance)
-            # the broad phase reads single cells from plain lists (a few dozen points a motion)
-            self._far = grid.far_cells(self._broad_reach()).ravel().tolist()
-            self._inside = grid.inside.ravel().tolist()
+            self._cell_codes = self._broad_codes(grid)
             self._grid = grid
         return self._grid
+
+    def _broad_codes(self, grid: OccupancyGrid) -> list[int]:
+        """Per cell, what a curve sample rounded into it tells `broad_phase` (a plain list: it reads a few dozen
+        single cells a motion): 1 the sample is farther than the reach from every obstacle and every side of
+        the bounds, 2 it certainly lies in an obstacle or beyond a side by more than the contact tolerance (only
+        where the broad phase may reject at all), 0 nothing. Each holds for every point within the margin of
+        the cell, so the rounding of a coordinate to its cell cannot mislead it."""
+        v, m, ctol = self.vehicle, grid.margin, self.contact_tolerance
+        reach = self._broad_reach()
+        xmin, ymin, xmax, ymax = self.world.bounds
+        j, i = np.mgrid[0:grid.ny, 0:grid.nx]
+        cx0, cy0 = grid.x0 + i * grid.cell - m, grid.y0 + j * grid.cell - m  # the cell grown by the margin
+        cx1, cy1 = cx0 + grid.cell + 2 * m, cy0 + grid.cell + 2 * m
+        far = grid.far_cells(reach) & (cx0 - xmin > reach) & (xmax - cx1 > reach) & (cy0 - ymin > reach) & (
+            ymax - cy1 > reach)
+        code = far.astype(np.int8)
+        if self.sweep_tolerance + ctol < 0.5 * min(v.length, v.width):  # broad_phase's `can_reject`
+            beyond = (cx1 < xmin - ctol) | (cx0 > xmax + ctol) | (cy1 < ymin - ctol) | (cy0 > ymax + ctol)
+            code[grid.inside | beyond] = 2
+        return code.ravel().tolist()
 
     def _maybe_hit(self, corners: np.ndarray) -> np.ndarray:
         """Indices of the hulls (N, 8, 2) that may overlap an obstacle: all of them, or with the grid built,
@@ -397,27 +415,23 @@ class CollisionChecker:
         v, tol = self.vehicle, self.sweep_tolerance
         return math.hypot(0.5 * v.length + tol, 0.5 * v.width + tol) + tol + 0.125 * v.length + self.contact_tolerance
 
-    def _grid_broad_phase(self, pts, reach: float, can_reject: bool) -> bool | None:
-        """`broad_phase`'s two tests read from the grid's far / inside cells (both one-sided, occupancy.py)."""
-        g = self._grid
-        far, inside = self._far, self._inside
+    def _grid_broad_phase(self, pts, can_reject: bool) -> bool | None:
+        """`broad_phase`'s two tests read from the grid's cell codes (`_broad_codes`, one-sided)."""
+        g, code = self._grid, self._cell_codes
         gx0, gy0, inv, nx, ny = g.x0, g.y0, 1.0 / g.cell, g.nx, g.ny
-        xmin, ymin, xmax, ymax = self.world.bounds
-        ctol = self.contact_tolerance
         all_far = True
         for x, y in pts:
-            if can_reject and (x < xmin - ctol or x > xmax + ctol or y < ymin - ctol or y > ymax + ctol):
-                return False
-            if x - xmin <= reach or xmax - x <= reach or y - ymin <= reach or ymax - y <= reach:
-                all_far = False
             fi, fj = (x - gx0) * inv, (y - gy0) * inv
-            if not (0.0 <= fi < nx and 0.0 <= fj < ny):
-                all_far = False
-                continue
-            k = int(fj) * nx + int(fi)
-            if can_reject and inside[k]:
-                return False
-            if not far[k]:
+            if 0.0 <= fi < nx and 0.0 <= fj < ny:
+                c = code[int(fj) * nx + int(fi)]
+                if c == 2:
+                    return False
+                all_far = all_far and c == 1
+            else:  # beyond the grid, which extends past the bounds by more than a cell
+                xmin, ymin, xmax, ymax = self.world.bounds
+                ctol = self.contact_tolerance
+                if can_reject and (x < xmin - ctol or x > xmax + ctol or y < ymin - ctol or y > ymax + ctol):
+                    return False
                 all_far = False
         return True if all_far else None
 
@@ -447,7 +461,7 @@ class CollisionChecker:
             return None
         can_reject = tol + ctol < 0.5 * min(v.length, v.width)
         if self._grid is not None and self.tree is not None:
-            verdict = self._grid_broad_phase(pts, reach, can_reject)
+            verdict = self._grid_broad_phase(pts, can_reject)
             if verdict is not None:
                 return verdict  # else shapely's exact distances below may still decide
         xy = np.array(pts)
