@@ -260,29 +260,19 @@ class CollisionChecker:
             return self._block_hulls(prim, t, grow)
         sizes = [len(b[2]) for b in blocks]
         t = np.concatenate([b[2] for b in blocks])
-
-        def per_sample(values, dtype=float):
-            return np.repeat(np.array(values, dtype=dtype), sizes)
-
-        prims = [b[0] for b in blocks]
-        x0 = per_sample([p.start.x for p in prims])
-        y0 = per_sample([p.start.y for p in prims])
-        th0 = per_sample([p.start.theta for p in prims])
-        k = per_sample([p.curvature for p in prims])
-        sd = per_sample([p.direction for p in prims])
-        arc = per_sample([p.is_arc for p in prims], bool)
-        grow = per_sample([b[3] for b in blocks])
+        # per block (x0, y0, theta0, curvature, direction, arc?, growth), repeated for each of its samples
+        per_block = np.array([(p.start.x, p.start.y, p.start.theta, p.curvature, p.direction, p.is_arc, g)
+                              for p, _, _, g in blocks])
+        x0, y0, th0, k, sd, arc, grow = np.repeat(per_block, sizes, axis=0).T
+        arc = arc > 0
+        # Primitive.pose_at, element by element: arcs turn (a line's k is 0, so th = th0 exactly), lines not
+        th = th0 + sd * k * t
+        s0, c0 = np.sin(th0), np.cos(th0)
+        k_arc = np.where(arc, k, 1.0)
         poses = np.empty((len(t), 3))
-        a, ln = np.flatnonzero(arc), np.flatnonzero(~arc)
-        if len(a):  # Primitive.pose_at for arcs
-            th = th0[a] + sd[a] * k[a] * t[a]
-            poses[a, 0] = x0[a] + (np.sin(th) - np.sin(th0[a])) / k[a]
-            poses[a, 1] = y0[a] - (np.cos(th) - np.cos(th0[a])) / k[a]
-            poses[a, 2] = th
-        if len(ln):  # and for lines
-            poses[ln, 0] = x0[ln] + sd[ln] * t[ln] * np.cos(th0[ln])
-            poses[ln, 1] = y0[ln] + sd[ln] * t[ln] * np.sin(th0[ln])
-            poses[ln, 2] = th0[ln]
+        poses[:, 0] = np.where(arc, x0 + (np.sin(th) - s0) / k_arc, x0 + sd * t * c0)
+        poses[:, 1] = np.where(arc, y0 - (np.cos(th) - c0) / k_arc, y0 + sd * t * s0)
+        poses[:, 2] = th
         c = footprint_corners(self.vehicle, poses, grow - self.contact_tolerance)
         first = np.ones(len(t), dtype=bool)  # the hull from sample j to j + 1, unless j ends its block
         first[np.cumsum(sizes) - 1] = False

@@ -91,3 +91,18 @@ def test_a_checker_with_the_grid_gives_the_same_verdicts_and_first_collisions():
                 compared += 1
                 colliding += plain.collides(path)
     assert compared == 1800 and 300 < colliding < 1500
+
+
+def test_chunked_hulls_are_the_per_primitive_hulls_exactly():
+    """`_chunk_hulls` builds a chunk's hulls in one numpy pass; they must be the numbers `_block_hulls` gives
+    primitive by primitive (the validator's `sweep_hulls` and `_refine` use those), bit for bit."""
+    scene = cluttered(4)
+    checker = CollisionChecker(scene.world)
+    n = 0
+    for space in ("rs", "dubins"):
+        for a, b in motions(scene, 200, seed=9):
+            for chunk in checker._chunks(motion_path(a, b, 1.0, space)):
+                per_block = np.concatenate([checker._block_hulls(p, t, g) for p, _, t, g in chunk])
+                assert np.array_equal(checker._chunk_hulls(chunk), per_block)
+                n += len(chunk) > 1
+    assert n > 300
