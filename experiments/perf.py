@@ -310,6 +310,14 @@ def checker_throughput(n=20000, repeat=5):
 MODES = ("per-state", "batched")
 
 
+def _fresh(scene):
+    """The scene with a world of its own: each OMPL run builds (and pays for) its collision checker's occupancy
+    grid, as every run of the study does in its own process, instead of inheriting one an earlier run built."""
+    from starplanner.world import World
+
+    return scene.replace(world=World(scene.bounds, scene.obstacles, scene.vehicle))
+
+
 def ompl_checker_share(budget=1.0, repeat=3, scene_name="medium-0"):
     """Per-state against batched motion checks in one run: the share of the planners' solve time spent in
     collision checking, from timers inside the planner's own callbacks (stats `collision_check_s`), and
@@ -323,7 +331,7 @@ def ompl_checker_share(budget=1.0, repeat=3, scene_name="medium-0"):
     for name in ("ompl-rrtstar-rs", "ompl-bitstar-rs", "ompl-rrtconnect-rs"):
         for mode in MODES:
             for seed in range(repeat):
-                r = get_planner(name, motion_check=mode).plan(s, seed=seed, time_limit=budget)
+                r = get_planner(name, motion_check=mode).plan(_fresh(s), seed=seed, time_limit=budget)
                 st = r.stats
                 motions = st.get("motions", st.get("ompl_checked_motions", math.nan))
                 rows.append({"planner": name, "motion_check": mode, "seed": seed, "status": r.status,
@@ -346,7 +354,7 @@ def rrtstar_iterations(budget=1.0, repeat=3, scene_name="medium-0"):
     for mode in MODES:
         for seed in range(repeat):
             r = get_planner("ompl-rrtstar-rs", motion_check=mode, iterations=10**9, slices=1).plan(
-                s, seed=seed, time_limit=budget)
+                _fresh(s), seed=seed, time_limit=budget)
             rows.append({"motion_check": mode, "seed": seed, "iterations": r.stats.get("iterations"),
                          "ompl_s": r.stats.get("ompl_time"),
                          "iterations_per_s": r.stats.get("iterations", 0) / r.stats.get("ompl_time", math.nan)})
@@ -373,7 +381,7 @@ def anytime_lengths(scenes=("three-polygons", "medium-0", "dense-0", "warehouse-
             runs.append(("ompl-rrtstar-rs", "per-state", long_budget))
         for name, mode, b in runs:
             for seed in seeds:
-                r = get_planner(name, motion_check=mode, slices=max(30, int(b / 0.05))).plan(s, seed=seed,
+                r = get_planner(name, motion_check=mode, slices=max(30, int(b / 0.05))).plan(_fresh(s), seed=seed,
                                                                                                time_limit=b)
                 conv = r.artefacts.get("convergence") or []
                 row = {"scene": sname, "planner": name, "motion_check": mode, "budget_s": b, "seed": seed}
@@ -435,7 +443,7 @@ def time_to_quality(scenes=("three-polygons", "medium-0", "dense-0", "warehouse-
                      "best_length": h.path.length if h.solved else math.nan, "star_length": target})
         for name in ("ompl-rrtstar-rs", "ompl-informedrrtstar-rs", "ompl-bitstar-rs"):
             for seed in seeds:
-                r = get_planner(name, slices=100).plan(s, seed=seed, time_limit=budget)
+                r = get_planner(name, slices=100).plan(_fresh(s), seed=seed, time_limit=budget)
                 conv = r.artefacts.get("convergence") or []
                 hit = next((t for t, c in conv if c <= target + 1e-9), math.nan)
                 rows.append({"scene": sname, "planner": name, "seed": seed, "time_to_star_length_s": hit,

@@ -24,6 +24,7 @@ import numpy as np
 import shapely
 from shapely.strtree import STRtree
 
+from starplanner import _jit
 from starplanner.frame import contact_tolerance, vehicle_size
 from starplanner.geometry import Pose, Vehicle
 from starplanner.occupancy import OccupancyGrid
@@ -52,7 +53,7 @@ def footprint(vehicle: Vehicle, pose: Pose) -> shapely.Polygon:
 
 MAX_SWEEP_HULLS = 500_000  # 10-40 s of checking (idle vs busy core); beyond it refused, never half-checked
 SWEEP_CHUNK = 50_000  # hulls built and tested at once (about 60 MB with their shapely geometries)
-GRID_CELL = 0.125  # occupancy-grid cell side, in car lengths (a 20 m scene of the study: 25,000 cells, ~5 ms)
+GRID_CELL = 0.125  # occupancy-grid cell side, in car lengths (a 30 m scene of the study: 60,000 cells, ~10 ms)
 
 
 class SweepTooLarge(ValueError):
@@ -124,15 +125,17 @@ class CollisionChecker:
 
     @property
     def grid(self) -> OccupancyGrid:
-        """The world's occupancy grid (`starplanner.occupancy`), built on first use: cells a quarter of the
+        """The world's occupancy grid (`starplanner.occupancy`), built on first use: cells GRID_CELL of the
         car's length, margin the sweep tolerance. Once built, sweeps skip the hulls it proves free and the
-        broad phase reads it instead of querying shapely; neither changes a verdict. A planner that checks
-        many motions asks for it (a millisecond or two, inside its own planning time); a single validation
-        does not."""
+        broad phase reads it before querying shapely; neither changes a verdict. `MotionCheck` asks for it
+        after its first GRID_AFTER motions (about 10 ms for a 30 m scene, inside the planner's own time); a
+        single validation does not."""
         if self._grid is None:
             grid = OccupancyGrid.build(self.world.bounds, self.obstacles, GRID_CELL * self.vehicle.length,
                                        self.sweep_tolerance)
             self._cell_codes = self._broad_codes(grid)
+            self._grid_args = (np.array([grid.x0, grid.y0, 1.0 / grid.cell, grid.nx, grid.ny]),
+                               np.array(self._cell_codes, dtype=np.int8), np.array(self.world.bounds, dtype=float))
             self._grid = grid
         return self._grid
 
@@ -446,15 +449,27 @@ class CollisionChecker:
         v, tol, ctol = self.vehicle, self.sweep_tolerance, self.contact_tolerance
         h = 0.25 * v.length
         reach = self._broad_reach()
-        pts = _curve_points(path.primitives, h)
-        if pts is None:
-            return None
         can_reject = tol + ctol < 0.5 * min(v.length, v.width)
-        if self._grid is not None and self.tree is not None:
-            verdict = self._grid_broad_phase(pts, can_reject)
-            if verdict is not None:
-                return verdict  # else shapely's exact distances below may still decide
-        xy = np.array(pts)
+        if self._grid is not None and self.tree is not None and _SWEEP_KERNEL is not None and path.primitives:
+            # the two loops below in one compiled call (`_sweep_kernel`, the same samples and verdicts)
+            prims = np.array([(p.start.x, p.start.y, p.start.theta, p.length, p.curvature, p.direction)
+                              for p in path.primitives])
+            grid_args, codes, bounds = self._grid_args
+            verdict, xy = _SWEEP_KERNEL.curve_codes(prims, h, MAX_SWEEP_HULLS, grid_args, codes, bounds, ctol,
+                                                    can_reject)
+            if verdict >= 0:
+                return verdict == 1
+            if len(xy) == 0:
+                return None
+        else:
+            pts = _curve_points(path.primitives, h)
+            if pts is None:
+                return None
+            if self._grid is not None and self.tree is not None:
+                verdict = self._grid_broad_phase(pts, can_reject)
+                if verdict is not None:
+                    return verdict  # else shapely's exact distances below may still decide
+            xy = np.array(pts)
         xmin, ymin, xmax, ymax = self.world.bounds
         lo, hi = xy.min(axis=0), xy.max(axis=0)
         if can_reject and (lo[0] < xmin - ctol or hi[0] > xmax + ctol or lo[1] < ymin - ctol or hi[1] > ymax + ctol):
@@ -484,3 +499,6 @@ class CollisionChecker:
         polys = shapely.polygons(corners)
         _, dist = self.tree.query_nearest(polys, return_distance=True, all_matches=False)
         return np.maximum(np.minimum(to_bounds, dist), 0.0)
+
+
+_SWEEP_KERNEL = _jit.load("_sweep_kernel")  # the compiled broad phase, or None (the plain loops above)

@@ -26,6 +26,8 @@ from starplanner.path import Path, Primitive
 from starplanner.scene import Pose
 
 SPACES = ("rs", "dubins")
+GRID_AFTER = 128  # motions checked before the checker's occupancy grid is built (about 10 ms, which pays for
+# itself over a few thousand motions; a planner that is done after a few dozen never pays it)
 MAX_HULLS = 10_000  # per motion (about 0.1 s of sweeping); a normal car needs about 120 a full turn, a car
 # 100 times smaller than its turning radius about 6,000 for the longest Reeds-Shepp curve (3 pi of turning)
 
@@ -67,7 +69,7 @@ class MotionCheck:
     """Checks motions between poses with the shared sweep (one vectorised call per motion)."""
 
     def __init__(self, checker: CollisionChecker, radius: float, space: str = "rs", symmetric: bool = False,
-                 max_hulls: int = MAX_HULLS, deadline: float | None = None):
+                 max_hulls: int = MAX_HULLS, deadline: float | None = None, grid_after: int = GRID_AFTER):
         if space not in SPACES:
             raise ValueError(f"space must be one of {SPACES}, got {space!r}")
         if not max_hulls >= 1:
@@ -75,7 +77,7 @@ class MotionCheck:
         self.checker, self.radius, self.space, self.symmetric = checker, float(radius), space, bool(symmetric)
         self.max_hulls, self.deadline = int(max_hulls), deadline
         self.stats = MotionStats()
-        self.grid = checker.grid  # built once here, so every motion's broad phase and sweep use it
+        self.grid_after = int(grid_after)
         v = checker.vehicle
         # the farthest body point from an arc's centre; hulls per radian of turning as the sweep samples it
         r_far = self.radius + v.circumradius
@@ -97,6 +99,8 @@ class MotionCheck:
         """Count the motion and build its curve, or None when it is refused unchecked (treated as colliding):
         past the deadline, or a sweep needing more than `max_hulls` hulls."""
         self.stats.motions += 1
+        if self.stats.motions == self.grid_after:
+            self.checker.grid  # noqa: B018 (built now, inside the timed check; verdicts do not change)
         path = None if self.deadline is not None and t0 > self.deadline else self.path(a, b)
         if path is None or self.hulls(path) > self.max_hulls:
             self.stats.refused += 1

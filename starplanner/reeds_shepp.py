@@ -12,11 +12,11 @@ optimality but never correctness; the tests compare the lengths with OMPL's `Ree
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass
 
 import numpy as np
 
+from starplanner import _jit
 from starplanner.geometry import Pose, wrap_angle
 from starplanner.path import Path, Primitive
 
@@ -368,20 +368,4 @@ def distance(start: Pose, goal: Pose, radius: float) -> float:
     return shortest_word(start, goal, radius).length * radius
 
 
-def _load_kernel():
-    """The compiled candidate enumeration (`_rs_kernel`), or None: no numba, or STARPLANNER_NO_JIT=1."""
-    if os.environ.get("STARPLANNER_NO_JIT", "") not in ("", "0"):
-        return None
-    try:
-        from starplanner import _rs_kernel
-    except ImportError:
-        return None
-    except Exception as exc:  # a compiler that cannot run here: the plain loop gives the same words
-        import warnings
-
-        warnings.warn(f"Reeds-Shepp words in plain Python (numba failed: {exc})", RuntimeWarning, stacklevel=2)
-        return None
-    return _rs_kernel
-
-
-_kernel = _load_kernel()  # after every function above exists: it compiles them
+_kernel = _jit.load("_rs_kernel")  # after every function above exists: it compiles them

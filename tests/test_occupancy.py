@@ -106,3 +106,28 @@ def test_chunked_hulls_are_the_per_primitive_hulls_exactly():
                 assert np.array_equal(checker._chunk_hulls(chunk), per_block)
                 n += len(chunk) > 1
     assert n > 300
+
+
+def test_the_compiled_broad_phase_gives_the_plain_samples_and_verdicts(monkeypatch):
+    """starplanner._sweep_kernel compiles `_curve_points` and the grid lookups; with numba present it must give
+    the plain functions' samples bit for bit and the same broad-phase verdicts."""
+    import pytest
+
+    from starplanner import collision
+
+    kernel = collision._SWEEP_KERNEL
+    if kernel is None:
+        pytest.skip("numba not installed: only the plain broad phase runs")
+    scene = cluttered(5)
+    checker = CollisionChecker(scene.world)
+    assert checker.grid.nx > 0
+    h = 0.25 * scene.vehicle.length
+    paths = [motion_path(a, b, 1.0, space) for space in ("rs", "dubins") for a, b in motions(scene, 300, seed=3)]
+    compiled = [checker.broad_phase(p) for p in paths]
+    for p in paths:
+        prims = np.array([(q.start.x, q.start.y, q.start.theta, q.length, q.curvature, q.direction)
+                          for q in p.primitives])
+        assert np.array_equal(kernel._curve(prims, h, 10**6), np.array(collision._curve_points(p.primitives, h)))
+    monkeypatch.setattr(collision, "_SWEEP_KERNEL", None)
+    assert [checker.broad_phase(p) for p in paths] == compiled
+    assert compiled.count(True) > 100 and compiled.count(False) > 100
