@@ -211,7 +211,7 @@ def _context():
     global _CTX
     if _CTX is None:
         _CTX = mp.get_context("forkserver")
-        _CTX.set_forkserver_preload(["starplanner", "starplanner.baselines", "experiments.study"])
+        _CTX.set_forkserver_preload(["experiments.preload"])  # every planner and OMPL, imported once
     return _CTX
 
 
