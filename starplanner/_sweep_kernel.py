@@ -22,14 +22,15 @@ def _curve(prims, h, max_samples):
     """Samples (N, 2) of the curve of primitives (n, 6): x0, y0, theta0, length, curvature, direction; None
     beyond max_samples (as `_curve_points`)."""
     n = prims.shape[0]
-    total = 0
+    total = 0.0  # counted in floats (np.ceil: numba's math.ceil returns an int64, which can wrap)
+    for p in range(n):
+        total += max(1.0, np.ceil(prims[p, 3] / h))
+        if not total <= max_samples:
+            return None
     ms = np.empty(n, dtype=np.int64)
     for p in range(n):
         ms[p] = max(1, math.ceil(prims[p, 3] / h))
-        total += ms[p]
-    if total > max_samples:
-        return None
-    pts = np.empty((total + n, 2))
+    pts = np.empty((int(total) + n, 2))
     q = 0
     for p in range(n):
         x0, y0, th0, length, k, sd = prims[p, 0], prims[p, 1], prims[p, 2], prims[p, 3], prims[p, 4], prims[p, 5]

@@ -75,6 +75,8 @@ def _curve_points(prims, h: float) -> list[tuple[float, float]] | None:
     would dominate); None for an empty path or one needing more than MAX_SWEEP_HULLS samples."""
     if not prims:
         return None
+    if not sum(p.length / h for p in prims) <= MAX_SWEEP_HULLS:  # before ceil, which cannot take inf
+        return None
     ms = [max(1, math.ceil(p.length / h)) for p in prims]
     if sum(ms) > MAX_SWEEP_HULLS:
         return None
@@ -268,8 +270,8 @@ class CollisionChecker:
                               for p, _, _, g in blocks])
         x0, y0, th0, k, sd, arc, grow = np.repeat(per_block, sizes, axis=0).T
         arc = arc > 0
-        # Primitive.pose_at, element by element: arcs turn (a line's k is 0, so th = th0 exactly), lines not
-        th = th0 + sd * k * t
+        # Primitive.pose_at, element by element
+        th = np.where(arc, th0 + sd * k * t, th0)  # a "line" may carry |k| <= 1e-12: it does not turn
         s0, c0 = np.sin(th0), np.cos(th0)
         k_arc = np.where(arc, k, 1.0)
         poses = np.empty((len(t), 3))
@@ -449,6 +451,10 @@ class CollisionChecker:
         v, tol, ctol = self.vehicle, self.sweep_tolerance, self.contact_tolerance
         h = 0.25 * v.length
         reach = self._broad_reach()
+        try:
+            self.sweep_size(path)
+        except SweepTooLarge:
+            return None  # the sweep refuses it (reported colliding), so no broad verdict may say otherwise
         can_reject = tol + ctol < 0.5 * min(v.length, v.width)
         if self._grid is not None and self.tree is not None and _SWEEP_KERNEL is not None and path.primitives:
             # the two loops below in one compiled call (`_sweep_kernel`, the same samples and verdicts)

@@ -99,7 +99,7 @@ class MotionCheck:
         """Count the motion and build its curve, or None when it is refused unchecked (treated as colliding):
         past the deadline, or a sweep needing more than `max_hulls` hulls."""
         self.stats.motions += 1
-        if self.stats.motions == self.grid_after:
+        if self.stats.motions == self.grid_after and (self.deadline is None or t0 < self.deadline):
             self.checker.grid  # noqa: B018 (built now, inside the timed check; verdicts do not change)
         path = None if self.deadline is not None and t0 > self.deadline else self.path(a, b)
         if path is None or self.hulls(path) > self.max_hulls:

@@ -16,8 +16,8 @@ The margin absorbs the rounding of mapping a coordinate to its cell (a few ulps 
 `frame.py` keeps below 1e-7 of the vehicle): it is a fraction of the vehicle, never of the scene.
 
 Its size is bounded: at most `MAX_CELLS` cells, so a scene much wider than the car gets coarser cells (still
-correct, less often decisive). Building it costs one shapely call per obstacle over the cells of its bounding
-box (about a millisecond for the study's scenes).
+correct, less often decisive). Building it tests blocks of 8 x 8 cells of each obstacle's bounding box, and the
+cells only of the blocks its boundary passes through (a few milliseconds for the study's scenes).
 """
 
 from __future__ import annotations
@@ -28,7 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-MAX_CELLS = 1 << 18  # 262,144 cells: a 1 MB summed-area table, about 2 ms to build for the study's scenes
+MAX_CELLS = 1 << 18  # 262,144 cells: a 1 MB summed-area table, about 2-10 ms to build for the study's scenes
+BLOCK = 8  # cells a side of the blocks tested before their cells
 
 
 @dataclass(frozen=True)
@@ -74,12 +75,28 @@ class OccupancyGrid:
             j0, j1 = _span(by0 - margin, by1 + margin, y0, cell, ny)
             if i0 > i1 or j0 > j1:
                 continue
-            ii, jj = np.meshgrid(np.arange(i0, i1 + 1), np.arange(j0, j1 + 1))
-            ii, jj = ii.ravel(), jj.ravel()
-            cx0, cy0 = x0 + ii * cell, y0 + jj * cell
-            boxes = shapely.box(cx0, cy0, cx0 + cell, cy0 + cell)
             shapely.prepare(obs)
-            hit = shapely.dwithin(obs, boxes, margin)
+            # blocks of BLOCK x BLOCK cells first: a block farther than the margin holds no near cell, a block
+            # inside the obstacle (grown by the margin) only near and inside cells; only the others are split
+            # into cells (so a long diagonal wall costs its length in cells, not its bounding box)
+            bi, bj = np.meshgrid(np.arange(i0, i1 + 1, BLOCK), np.arange(j0, j1 + 1, BLOCK))
+            bi, bj = bi.ravel(), bj.ravel()
+            ei, ej = np.minimum(bi + BLOCK, i1 + 1), np.minimum(bj + BLOCK, j1 + 1)
+            bxa, bya, bxb, byb = x0 + bi * cell, y0 + bj * cell, x0 + ei * cell, y0 + ej * cell
+            blk_near = shapely.dwithin(obs, shapely.box(bxa, bya, bxb, byb), margin)
+            blk_in = np.zeros_like(blk_near)
+            blk_in[blk_near] = shapely.contains_properly(obs, shapely.box(
+                bxa[blk_near] - margin, bya[blk_near] - margin, bxb[blk_near] + margin, byb[blk_near] + margin))
+            for b in np.flatnonzero(blk_in):
+                near[bj[b]:ej[b], bi[b]:ei[b]] = True
+                inside[bj[b]:ej[b], bi[b]:ei[b]] = True
+            mixed = np.flatnonzero(blk_near & ~blk_in)
+            if len(mixed) == 0:
+                continue
+            ii = np.concatenate([np.tile(np.arange(bi[b], ei[b]), ej[b] - bj[b]) for b in mixed])
+            jj = np.concatenate([np.repeat(np.arange(bj[b], ej[b]), ei[b] - bi[b]) for b in mixed])
+            cx0, cy0 = x0 + ii * cell, y0 + jj * cell
+            hit = shapely.dwithin(obs, shapely.box(cx0, cy0, cx0 + cell, cy0 + cell), margin)
             near[jj[hit], ii[hit]] = True
             grown = shapely.box(cx0[hit] - margin, cy0[hit] - margin, cx0[hit] + cell + margin,
                                 cy0[hit] + cell + margin)

@@ -131,3 +131,32 @@ def test_the_compiled_broad_phase_gives_the_plain_samples_and_verdicts(monkeypat
     monkeypatch.setattr(collision, "_SWEEP_KERNEL", None)
     assert [checker.broad_phase(p) for p in paths] == compiled
     assert compiled.count(True) > 100 and compiled.count(False) > 100
+
+
+def test_absurd_paths_get_no_broad_verdict_and_tiny_curvature_lines_do_not_turn():
+    """An adversarial pass found these: a primitive too long to sample (its sample count once wrapped an int64
+    in the compiled broad phase, which then called a colliding loop free), a sweep the checker refuses as too
+    large (`first_collision` reports it colliding, so no broad verdict may say free), and a "line" with
+    |curvature| <= 1e-12, which `pose_at` does not turn and the chunked hulls must not either."""
+    import shapely as sh
+
+    from starplanner.path import Path, Primitive
+    from starplanner.scene import Pose, Vehicle
+    from starplanner.world import World
+
+    world = World((0, 0, 20, 20), (sh.box(10, 10, 11, 11),), Vehicle(1.0, 0.6, 1.0))
+    for grid in (False, True):
+        checker = CollisionChecker(world)
+        if grid:
+            assert checker.grid.nx > 0
+        for length in (2.4e18, 1e19, 1.7e308):
+            assert checker.broad_phase(Path([Primitive(Pose(5.0, 5.0, 0.1), length, 0.0, 1)])) is None
+        loop = Path([Primitive(Pose(10.5, 9.0, 0.0), 2.4e18, 1.0, 1)])  # circles round through the box
+        assert checker.broad_phase(loop) is None and checker.collides(loop)
+        free_loops = Path([Primitive(Pose(3.0, 3.0, 0.0), 50_000.0, 1.0, 1)])  # > MAX_SWEEP_HULLS hulls
+        assert checker.broad_phase(free_loops) is None and checker.collides(free_loops)
+    checker = CollisionChecker(world)
+    chunk = [(Primitive(Pose(0.0, 0.0, 0.3), 1500.0, 1e-12, 1), 0.0, np.array([0.0, 1500.0]), 0.0),
+             (Primitive(Pose(1.0, 1.0, 0.3), 2.0, 1.0, 1), 1500.0, np.linspace(0, 2.0, 9), 1e-4)]
+    per_block = np.concatenate([checker._block_hulls(p, t, g) for p, _, t, g in chunk])
+    assert np.array_equal(checker._chunk_hulls(chunk), per_block)
