@@ -52,7 +52,9 @@ class ShortcutStats:
 class ShortcutOptions:
     step: float  # spacing of the guide's nodes (metres)
     cusp_cost: float  # metres per cusp
-    max_checks: int = 3  # words built (and at most as many sweeps) per node
+    max_checks: int = 3  # sweeps per node
+    max_words: int = 24  # words built per node at most, cheapest first, 3 * max_checks at a time (each batch
+    # is screened by sampled poses; later batches only where no word of the earlier ones was free)
     max_nodes: int = 60  # the spacing grows on long guides so that there are at most this many nodes
     deadline: float | None = None  # perf_counter time (the call's time limit) after which only guide pieces count
 
@@ -130,7 +132,7 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     cost[0] = 0.0
     sample_step = 0.5 * min(checker.vehicle.length, checker.vehicle.width)
     gain = 1e-4 * checker.vehicle.turning_radius  # smaller gains are not worth a word and a sweep
-    chords = _ChordTest(checker)
+    chords = _ChordTest(checker, xy)
     for j in range(1, n):
         over = opts.deadline is not None and time.perf_counter() > opts.deadline
         stats.out_of_budget |= over
@@ -142,19 +144,26 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
         bound = via_guide
         taken = False
         if not over:
-            ranked = _ranked_connections(j, nodes, xy, cost, steer, bound, opts.max_checks, stats, gain, chords)
-            words = []
-            for _exact, i in ranked:
-                stats.words += 1
-                w = list(steer.path(nodes[i].pose, nodes[j].pose).primitives)
-                c = cost[i] + _cost(w, arrive[i], opts.cusp_cost)
-                if c < bound - gain:
-                    words.append((c, i, w))
-            words.sort(key=lambda t: (t[0], t[1]))
-            for c, i, w in _prefiltered(words, checker, sample_step):
-                if _free(checker, w, stats):
-                    _take(j, i, w, c, cost, arrive, back)
-                    taken = True
+            ranked = _ranked_connections(j, nodes, xy, cost, steer, bound, opts.max_words, stats, gain, chords)
+            sweeps_left, batch = opts.max_checks, 3 * opts.max_checks
+            for k in range(0, len(ranked), batch):  # cheapest first, a batch of words at a time
+                words = []
+                for _exact, i in ranked[k:k + batch]:
+                    stats.words += 1
+                    w = list(steer.path(nodes[i].pose, nodes[j].pose).primitives)
+                    c = cost[i] + _cost(w, arrive[i], opts.cusp_cost)
+                    if c < bound - gain:
+                        words.append((c, i, w))
+                words.sort(key=lambda t: (t[0], t[1]))
+                for c, i, w in _prefiltered(words, checker, sample_step):
+                    if sweeps_left == 0:
+                        break
+                    sweeps_left -= 1
+                    if _free(checker, w, stats):
+                        _take(j, i, w, c, cost, arrive, back)
+                        taken = True
+                        break
+                if taken or sweeps_left == 0:
                     break
         if not taken and math.isfinite(via_guide) and (not piece or guide_free or _free(checker, piece, stats)):
             _take(j, j - 1, piece, via_guide, cost, arrive, back)
@@ -174,13 +183,14 @@ def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, 
                         gain: float, chords: _ChordTest):
     """The m predecessors i < j with the lowest cost[i] + exact length below `bound`: in order of the
     Euclidean lower bound, stopping once that bound passes the m-th best exact value. A connection must beat
-    `bound` by at least `gain` (a guide that is already shortest there is not rebuilt)."""
+    `bound` by at least `gain` (a guide that is already shortest there is not rebuilt). Of predecessors with
+    the same value (within `gain`) only the latest is kept."""
     ok = np.flatnonzero(np.isfinite(cost[:j]))
     lb = cost[ok] + np.hypot(*(xy[ok] - xy[j]).T)
     near = lb < bound - gain  # only these can beat the guide
     ok, lb = ok[near], lb[near]
     if len(ok) > 1:
-        clear = chords.clear(xy[ok], xy[j], keep_last=bool(ok[-1] == j - 1))
+        clear = chords.clear(ok, xy, j, keep_last=bool(ok[-1] == j - 1))
         ok, lb = ok[clear], lb[clear]
     if len(ok) == 0:
         return []
@@ -195,6 +205,13 @@ def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, 
         stats.distances += 1
         e = float(cost[i]) + steer.length(nodes[i].pose, nodes[j].pose)
         if e < limit:
+            # equal costs (within `gain`) are one connection seen from several nodes of a straight or an arc
+            # it contains: keep the latest node only, so that the m words built are m different connections
+            twin = next((k for k, (e2, _) in enumerate(best) if abs(e2 - e) <= gain), None)
+            if twin is not None:
+                if i > best[twin][1]:
+                    best[twin] = (min(e, best[twin][0]), i)
+                continue
             best.append((e, i))
             best.sort()
             del best[m:]
@@ -204,23 +221,27 @@ def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, 
 class _ChordTest:
     """A ranking heuristic, never a verdict: a connection whose chord (tracking point, start to end) passes
     within the body's inner radius of an obstacle or the bounds almost always collides, so it is not even
-    built. The node's immediate predecessor is always kept (the guide's own piece never depends on this)."""
+    built. Where an end itself lies closer than that (a goal in a bay), the chord need only keep that end's
+    clearance. The node's immediate predecessor is always kept (the guide's own piece never depends on this)."""
 
-    def __init__(self, checker: CollisionChecker):
+    def __init__(self, checker: CollisionChecker, xy: np.ndarray):
         v = checker.vehicle
         self.r = 0.5 * min(v.length, v.width)
-        self.bounds = checker.world.bounds
         obs = list(checker.world.obstacles)
         self.union = shapely.union_all(obs) if obs else None
+        self.ends = np.full(len(xy), self.r)
         if self.union is not None:
             shapely.prepare(self.union)
+            self.ends = np.minimum(self.r, shapely.distance(shapely.points(xy), self.union))
 
-    def clear(self, starts: np.ndarray, end: np.ndarray, keep_last: bool) -> np.ndarray:
-        keep = np.ones(len(starts), bool)
+    def clear(self, idx: np.ndarray, xy: np.ndarray, j: int, keep_last: bool) -> np.ndarray:
+        keep = np.ones(len(idx), bool)
         if self.union is None:
             return keep
-        segs = shapely.linestrings(np.stack([starts, np.broadcast_to(end, starts.shape)], axis=1))
-        keep = shapely.distance(segs, self.union) >= self.r
+        starts = xy[idx]
+        segs = shapely.linestrings(np.stack([starts, np.broadcast_to(xy[j], starts.shape)], axis=1))
+        need = np.minimum(self.ends[idx], self.ends[j]) * (1.0 - 1e-9)
+        keep = shapely.distance(segs, self.union) >= need
         keep[-1] |= keep_last
         return keep
 
