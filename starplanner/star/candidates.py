@@ -47,6 +47,20 @@ class CornerSource:
         self.corners = Corners(c.xy[keep], c.prev[keep], c.next[keep], c.bendable[keep])
         self._graph = None
         self.tester = SegmentTester(env.free, env.workspace) if not env.workspace.is_empty else None
+        self._exact: dict = {}
+
+    def exact_pa(self, start: tuple[float, float], goal: tuple[float, float], deadline: float | None = None):
+        """Lazy A* (the exact shortest PA) from start to goal: (path, its points, stats). A found path is kept,
+        so a caller that ranked a route by its PA and then runs the pipeline on the same corners pays once."""
+        key = (start, goal)
+        if key not in self._exact:
+            sp, nodes, stats = lazy_visibility_astar(self.env.free, self.corners, start, goal, tester=self.tester,
+                                                     deadline=deadline)
+            if not sp.found:
+                return sp, nodes, stats
+            self._exact[key] = (sp, nodes, stats)
+        sp, nodes, stats = self._exact[key]
+        return sp, nodes, dict(stats)
 
     @property
     def graph(self):
@@ -165,8 +179,7 @@ class PASearch:
             self._time("search", t)
             return PACandidate(sp, graph.nodes[list(sp.nodes)]) if sp.found else None
         t = time.perf_counter()
-        sp, nodes, stats = lazy_visibility_astar(self.corners.env.free, self.corners.corners, self.start, self.goal,
-                                                 tester=self.corners.tester, deadline=self.deadline)
+        sp, nodes, stats = self.corners.exact_pa(self.start, self.goal, self.deadline)
         self._time("search", t)
         self.stats_lazy = stats
         return PACandidate(sp, nodes[list(sp.nodes)]) if sp.found else None

@@ -251,8 +251,12 @@ def _query(ctx: Setup, start: Pose, goal: Pose, pre: Primitive | None, post: Pri
 def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8,
                   max_arcs: int = 16, centring: bool = True, reduced: bool = True,
                   mitre_limit: float | None = None, deadline: float | None = None, reverse: bool = False,
-                  centring_rule: str = "steps") -> tuple[Path | None, StarArtefacts, str | None]:
+                  centring_rule: str = "steps", corners: CornerSource | None = None,
+                  ) -> tuple[Path | None, StarArtefacts, str | None]:
     """Section 3 end to end. Returns (PC or None, artefacts, reason when no path).
+
+    `corners`: stages 1 and 2 already done by the caller for this scene, `mitre_limit` and `reduced`
+    (`CornerSource(offset_environment(scene, mitre_limit), reduced)`): reused, with the PA it found.
 
     `reverse` (beyond the paper): also consider driving a leg of PS in reverse (`reverse.leg_options`).
     `centring_rule`: `paper` (the move to the largest d_min on the heading's line) or `steps` (see centring.py)."""
@@ -260,12 +264,14 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
         raise ValueError(f"unknown centring rule {centring_rule!r} ({' or '.join(CENTRING_RULES)})")
     timings: dict[str, float] = {}
     t = time.perf_counter()
-    env = _offset_within(scene, mitre_limit, deadline)  # stage 1, eqs. 1-5
+    env = corners.env if corners is not None else _offset_within(scene, mitre_limit, deadline)  # stage 1, eqs. 1-5
     timings["offset"] = time.perf_counter() - t
     if env is None:
         failure = Failure(FailureKind.TIME_LIMIT, "time limit reached (offsetting the obstacles, eqs. 1-5)")
         return None, StarArtefacts(timings=timings, failure=failure), failure.message
-    ctx = Setup(scene, env, CornerSource(env, reduced),  # stage 2: corners now, their graph only if needed
+    if corners is None or corners.reduced != reduced:
+        corners = CornerSource(env, reduced)  # stage 2: corners now, their graph only if needed
+    ctx = Setup(scene, env, corners,
                 DiskClearance(scene, env.d), CollisionChecker.of(scene), Assembler(scene, env, rule, max_arcs, reverse),
                 search, k_paths, deadline)
     if scene.start.distance(scene.goal) <= 1e-9 * scene.vehicle.turning_radius:  # one point: turn there

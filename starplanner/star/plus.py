@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import ClassVar
 
 from starplanner.collision import CollisionChecker
@@ -55,7 +55,6 @@ from starplanner.star.lattice import LatticeOptions, lattice_search
 from starplanner.star.offset import offset_environment
 from starplanner.star.pipeline import plan_pipeline
 from starplanner.star.shortcut import ShortcutOptions, shortcut
-from starplanner.star.shortest import lazy_visibility_astar
 from starplanner.star.steer import Steer
 
 
@@ -64,13 +63,19 @@ def route_length(scene: Scene, mitre_limit: float = 2.0) -> float:
     (inf when there is none, or the start or goal lies inside one). A path that follows the route those
     offsets leave can be no shorter than this, so a guide level whose PA is already longer than the best path
     found is not worth its pipeline and shortening."""
+    return _route(scene, mitre_limit)[1]
+
+
+def _route(scene: Scene, mitre_limit: float) -> tuple[CornerSource | None, float]:
+    """`route_length` and the corners it searched (handed to `plan_pipeline`, which then reuses stages 1-2 and
+    the PA found here instead of computing them again)."""
     env = offset_environment(scene, mitre_limit)
     if env.free.is_empty:
-        return math.inf
+        return None, math.inf
     src = CornerSource(env, reduced=True)  # the bendable corners and segment test `star`'s exact PA search uses
     s, g = scene.start, scene.goal
-    sp, _, _ = lazy_visibility_astar(env.free, src.corners, (s.x, s.y), (g.x, g.y), tester=src.tester)
-    return sp.length if sp.found else math.inf
+    sp, _, _ = src.exact_pa((s.x, s.y), (g.x, g.y))
+    return src, (sp.length if sp.found else math.inf)
 
 
 @dataclass(frozen=True)
@@ -95,6 +100,30 @@ class GuideLevel:
     label: str
     d: float | None  # None: the vehicle's own circumradius (the paper)
     radius_scale: float = 1.0
+
+
+@dataclass
+class _Call:
+    """What the phases of one `plan` call share: the scene, its checker and steering, the shortening options,
+    the deadline, and what has been found so far (candidates, stats, artefacts, reasons for failures)."""
+
+    scene: Scene
+    checker: CollisionChecker
+    steer: Steer
+    opts: ShortcutOptions
+    t_end: float
+    cusp_m: float  # metres per cusp
+    cands: list[Candidate] = field(default_factory=list)
+    stats: dict = field(default_factory=lambda: {"phases": []})
+    artefacts: dict = field(default_factory=dict)
+    reasons: list[str] = field(default_factory=list)
+
+    def expired(self) -> bool:
+        return time.perf_counter() > self.t_end
+
+    def add(self, path: Path | None, source: str) -> None:
+        if path is not None:
+            self.cands.append(Candidate(path.length + self.cusp_m * path.cusps, source, path))
 
 
 def _number(name: str, value, lo: float, strict: bool = True) -> float:
@@ -168,51 +197,56 @@ class StarPlusPlanner(Planner):
         fake = Vehicle(side, side, v.turning_radius * level.radius_scale, v.can_reverse)
         return Scene.unchecked(scene.bounds, scene.obstacles, fake, scene.start, scene.goal, scene.name, scene.note)
 
-    def _guides(self, scene, levels, checker, cands, add, t_end, stats, artefacts, reasons) -> list[Guide]:
+    def _guides(self, call: _Call, levels: list[GuideLevel]) -> list[Guide]:
         """Run the pipeline for each level (skipping one whose PA is no shorter than a path already found)."""
         out: list[Guide] = []
+        scene, stats = call.scene, call.stats
         R = scene.vehicle.turning_radius
         for level in levels:
-            if time.perf_counter() > t_end:
+            if call.expired():
                 break
             t_phase = time.perf_counter()
             g_scene = self._guide_scene(scene, level)
-            if out and route_length(g_scene) >= min(g.pa_length for g in out) - self.route_gain * R:
-                stats["phases"].append(f"{level.label} (skipped: its PA is not shorter by route_gain * R)")
-                continue
+            corners = None
+            if out:
+                corners, pa_len = _route(g_scene, 2.0)
+                if pa_len >= min(g.pa_length for g in out) - self.route_gain * R:
+                    stats["phases"].append(f"{level.label} (skipped: its PA is not shorter by route_gain * R)")
+                    continue
             paper = level.d is None
             guide, art, why = plan_pipeline(g_scene, reverse=scene.vehicle.can_reverse and paper and self.reverse_legs,
                                             k_paths=self.k_paths, centring=False, mitre_limit=2.0,
-                                            deadline=t_end)
+                                            deadline=call.t_end, corners=corners)
             stats["phases"].append(level.label)
             stats[f"time_pipeline_{level.label}"] = time.perf_counter() - t_phase
             if paper:
-                artefacts["star"] = art
+                call.artefacts["star"] = art
             if guide is None:
-                reasons.append(f"{level.label}: {why}")
+                call.reasons.append(f"{level.label}: {why}")
                 continue
             if paper:
-                add(guide, "pc-unshortened")  # checked by the pipeline against the real footprint
+                call.add(guide, "pc-unshortened")  # checked by the pipeline against the real footprint
             pa = art.pa.length if art.pa is not None and art.pa.found else guide.length
             out.append(Guide(level.label, guide, paper, pa))
         return out
 
-    def _shorten(self, scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons) -> None:
+    def _shorten(self, call: _Call, guides: list[Guide]) -> None:
         """Shorten the guide whose PA is the shortest (its route is the most promising); the next only where
         that one gives no free chain."""
+        scene, checker = call.scene, call.checker
         for g in sorted(guides, key=lambda g: (g.pa_length, g.label)):
-            if time.perf_counter() > t_end:
+            if call.expired():
                 break
-            if any(c.source != "pc-unshortened" for c in cands):
+            if any(c.source != "pc-unshortened" for c in call.cands):
                 break  # one shortened guide is enough: the one whose route is the shortest
             t_phase = time.perf_counter()
             free = g.free or checker.first_collision(g.path) is None
-            short, st = shortcut(g.path, scene.start, scene.goal, checker, steer, opts, guide_free=free)
-            stats[f"shortcut_{g.label}"] = vars(st)
-            stats[f"time_shortcut_{g.label}"] = time.perf_counter() - t_phase
+            short, st = shortcut(g.path, scene.start, scene.goal, checker, call.steer, call.opts, guide_free=free)
+            call.stats[f"shortcut_{g.label}"] = vars(st)
+            call.stats[f"time_shortcut_{g.label}"] = time.perf_counter() - t_phase
             if short is None:
-                reasons.append(f"{g.label}: no free chain of exact connections along the guide")
-            add(short, g.label)
+                call.reasons.append(f"{g.label}: no free chain of exact connections along the guide")
+            call.add(short, g.label)
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
         t_start = time.perf_counter()
@@ -233,24 +267,18 @@ class StarPlusPlanner(Planner):
         reasons.append("the obstacle-free Reeds-Shepp path collides" if v.can_reverse
                        else "the obstacle-free Dubins path collides")
 
-        cands: list[Candidate] = []
         opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks, deadline=t_end)
-        artefacts: dict = {}
-
-        def add(path: Path | None, source: str) -> None:
-            if path is not None:
-                cands.append(Candidate(path.length + cusp_m * path.cusps, source, path))
+        call = _Call(scene, checker, steer, opts, t_end, cusp_m, stats=stats, reasons=reasons)
+        cands, add, artefacts = call.cands, call.add, call.artefacts
 
         # 2-3. guides from the pipeline, shortened
         levels = self._levels(v)
-        guides = self._guides(scene, levels[:2], checker, cands, add, t_end, stats, artefacts, reasons)
-        self._shorten(scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons)
-        if not cands and time.perf_counter() < t_end:  # the smallest offsets only where nothing else worked
-            guides = self._guides(scene, levels[2:], checker, cands, add, t_end, stats, artefacts, reasons)
-            self._shorten(scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons)
+        self._shorten(call, self._guides(call, levels[:2]))
+        if not cands and not call.expired():  # the smallest offsets only where nothing else worked
+            self._shorten(call, self._guides(call, levels[2:]))
 
         # 4. lattice search
-        if not cands and self.lattice and time.perf_counter() < t_end:
+        if not cands and self.lattice and not call.expired():
             stats["phases"].append("lattice")
             lo = LatticeOptions(cusp_cost=cusp_m, max_expansions=self.lattice_expansions, deadline=t_end)
             guide, lst = lattice_search(scene, checker, steer, lo)
