@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from experiments.scenes.generators import random_scene
 from experiments.scenes.suites import narrow, tight
+from experiments.scenes.suites import reverse as reverse_suite
 from starplanner import dubins, get_planner, reeds_shepp
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path, arc, line
@@ -134,7 +135,8 @@ def test_never_invalid_on_random_scenes(seed, n):
                                      ({"margin": float("nan")}, "margin"), ({"refine_step": 0}, "refine_step"),
                                      ({"lattice": "yes"}, "lattice"), ({"lattice_expansions": 0}, "lattice_expansions"),
                                      ({"cusp_cost": True}, "cusp_cost"), ({"route_gain": -1}, "route_gain"),
-                                     ({"refine": 1}, "refine"), ({"reverse_legs": None}, "reverse_legs")])
+                                     ({"refine": 1}, "refine"), ({"reverse_legs": None}, "reverse_legs"),
+                                     ({"flip": "no"}, "flip")])
 def test_bad_parameters_name_themselves(kw, name):
     with pytest.raises(ValueError, match=name):
         get_planner("star-plus", **kw)
@@ -180,3 +182,66 @@ def test_star_plus_solves_at_least_20_of_the_24_bench_mr_queries():
     assert len(files) == 24
     solved = sum(get_planner("star-plus").plan(load_scene(f)).solved for f in files)
     assert solved >= 20
+
+
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 10_000), st.integers(3, 10))
+def test_shortening_never_costs_more_than_its_guide_and_stays_free(seed, n):
+    # star's PC as the guide (free for the real footprint): the cheapest chain can always take the guide's own
+    # pieces, so it costs at most the guide (length + cusp cost) and is free and exact at both ends
+    try:
+        s = random_scene(seed, n_obstacles=n)
+    except SceneError:
+        return
+    pc = get_planner("star").plan(s)
+    if not pc.solved:
+        return
+    checker, R = CollisionChecker.of(s), s.vehicle.turning_radius
+    path, _ = shortcut(pc.path, s.start, s.goal, checker, Steer(R), ShortcutOptions(step=R, cusp_cost=R),
+                       guide_free=True)
+    assert path is not None
+    assert path.length + R * path.cusps <= pc.path.length + R * pc.path.cusps + 1e-9
+    assert checker.first_collision(path) is None
+    assert path.start.distance(s.start) < 1e-9 and path.end.distance(s.goal) < 1e-6
+    assert max((e for _, e, _ in path.junction_errors()), default=0.0) < 1e-6
+
+
+def test_a_guide_with_other_end_headings_is_joined_to_the_true_start_and_goal():
+    # a straight guide (PS-like) along y = 5 whose headings are east, from a start facing north to a goal facing
+    # south: its first and last pieces cannot be driven, so the chain must begin and end with exact connections
+    s = empty_scene(start=(2, 5, math.pi / 2), goal=(14, 5, -math.pi / 2))
+    guide = Path([line(Pose(2, 5, 0), 12.0)])
+    path, _ = shortcut(guide, s.start, s.goal, CollisionChecker.of(s), Steer(1.0),
+                       ShortcutOptions(step=1.0, cusp_cost=1.0), guide_free=True)
+    assert path is not None
+    assert path.start.distance(s.start) < 1e-9 and path.start.heading_error(s.start) < 1e-9
+    assert path.end.distance(s.goal) < 1e-6 and path.end.heading_error(s.goal) < 1e-6
+    assert max((e for _, e, h in path.junction_errors()), default=0.0) < 1e-6
+    # no shorter than the obstacle-free optimum between the two poses
+    assert path.length >= reeds_shepp.distance(s.start, s.goal, 1.0) - 1e-9
+
+
+def test_a_flipped_piece_is_the_same_trace_driven_backwards():
+    from starplanner.star.shortcut import _flipped
+
+    for p in (arc(Pose(1, 2, 0.3), 1.2, 1.0), arc(Pose(1, 2, 0.3), 0.7, -0.5, -1), line(Pose(0, 0, 2.0), 3.0)):
+        q = _flipped(p)
+        a, b = p.pose_at([0.0, 0.4, p.length]), q.pose_at([0.0, 0.4, q.length])
+        assert q.direction == -p.direction and q.length == p.length
+        assert abs(a[:, :2] - b[:, :2]).max() < 1e-12  # the same points at the same distances
+        errors = [Pose(0, 0, x).heading_error(Pose(0, 0, y + math.pi)) for x, y in zip(a[:, 2], b[:, 2], strict=True)]
+        assert max(errors) < 1e-12
+
+
+def test_a_start_facing_away_is_driven_back_along_the_guide():
+    # dead-end-to-bay (reverse suite): the car faces the dead end and its goal is reached backwards, so the
+    # route's guide (PS, driven forward) is best followed in reverse all the way; the reversed twins let the DAG
+    # do that (no cusp), where without them it must turn round (cusps, and longer)
+    s = next(sc for sc in reverse_suite(12) if sc.name == "dead-end-to-bay")
+    with_twins = get_planner("star-plus").plan(s)
+    without = get_planner("star-plus", flip=False).plan(s)
+    assert with_twins.solved and without.solved
+    assert with_twins.path.cusps == 0 and all(p.direction == -1 for p in with_twins.path.moving())
+    R = s.vehicle.turning_radius
+    assert with_twins.path.length + R * with_twins.path.cusps < without.path.length + R * without.path.cusps
+    assert _bytes(get_planner("star-plus").plan(s)) == _bytes(with_twins)

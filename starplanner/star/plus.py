@@ -5,20 +5,25 @@ with exact local connections, the shared footprint sweep judging every piece. In
 
 1. **Direct.** The obstacle-free shortest Reeds-Shepp path (Dubins if the vehicle cannot reverse); when the
    sweep finds it free it is optimal and is returned at once.
-2. **Guides.** The paper's pipeline (`plan_pipeline`, with reverse legs where the vehicle can reverse) gives PC.
-   Its offsets treat the car as a disc of radius d (eq. 1) and add R (1 - sin alpha) for the fillets (eq. 5),
-   so they close gaps narrower than 2z that the rectangle fits through and swallow goals closer than z to an
-   obstacle. The pipeline is therefore also run, as a guide only, for a disc of half the body's width plus
-   `margin` (same R), where its PA (stages 1-3 only, `route_length`) is shorter than the paper's by at least
-   `route_gain` * R (a different, shorter route, e.g. through a gap) or the paper's offsets gave nothing; and,
-   where still nothing is found, with R / 8 too (offsets of about the half width). Those guides are planned for
-   a body that is not ours, so nothing of them is trusted unchecked: they supply poses, and their pieces only
-   where the shared sweep passes them and their curvature is at most 1/R.
+2. **Guides.** The paper's stages 1-4 give PA and PS (`ps_guide`: PA from `route_length`'s search, filleted
+   with R). Its offsets treat the car as a disc of radius d (eq. 1) and add R (1 - sin alpha) for the fillets
+   (eq. 5), so they close gaps narrower than 2z that the rectangle fits through and swallow goals closer than z
+   to an obstacle. The stages are therefore also run, as a guide only, for a disc of half the body's width plus
+   `margin` (same R), where its PA (`route_length`) is shorter than the paper's by at least `route_gain` * R (a
+   different, shorter route, e.g. through a gap) or the paper's offsets gave nothing; and, where still nothing
+   is found, with R / 8 too (offsets of about the half width). PS is the guide; the paper's full pipeline
+   (`plan_pipeline`, with reverse legs where the vehicle can reverse: PC with its end maneuvers, stages 5-6)
+   is planned for a level only where its PS gives no free chain, or cannot be filleted (it reuses the level's
+   stages 1-3). Every guide is planned for a disc or a body that is not ours, so nothing of it is trusted
+   unchecked: it supplies poses, and its pieces only where the shared sweep passes them and their curvature
+   is at most 1/R (PC at the paper's offsets is checked by the pipeline against the real footprint).
 3. **Shortening** (`shortcut`): the poses of the guide with the shortest PA (every `step` * R and every
-   primitive's ends) are the nodes of a DAG whose edges are the guide's own pieces and exact Reeds-Shepp /
-   Dubins connections, each kept only where the shared sweep finds it free; the cheapest chain from start to
-   goal is the candidate (the next guide is shortened only where that gives no chain). The winner is then
-   shortened once more (`refine`, nodes every `refine_step` * R along it: they fall elsewhere than the first
+   primitive's ends; with `flip`, where the start or goal faces away from the guide, each also with the
+   opposite heading: the guide driven in reverse) are the nodes of a DAG whose edges are the guide's own
+   pieces and exact Reeds-Shepp / Dubins connections, each kept only where the shared sweep finds it free; the
+   cheapest chain from start to goal is the candidate (the next guide is shortened only where that gives no
+   chain). The winner is then shortened once more (`refine`, nodes every `refine_step` * R along it, half that
+   after the smallest offsets or the lattice, whose guides wander more: they fall elsewhere than the first
    pass's, so new connections appear).
 4. **Lattice** (`lattice_search`): where no guide gives a free chain, a bounded search over arcs at R and
    straight pieces with the exact footprint (weighted A*), then shortened the same way.
@@ -30,19 +35,22 @@ with exact local connections, the shared footprint sweep judging every piece. In
    the shortest, whatever its cusps.)
 
 Bounds (the tail `star` has, from Yen's alternatives and 40 centring replans): every bound is a count, so the
-result does not depend on the machine's speed. At most three pipeline runs, each with at most `k_paths`
-(default 3) PA candidates and no centring moves; at most five DAG passes of at most 60 nodes with at most
-`max_checks` (default 2) words and sweeps per node, so at most 120 sweeps and words and 1,800 OMPL distances a
-pass; the lattice at most `lattice_expansions` (default 20,000) expansions. The only clock is `time_limit`
-(default `default_time_limit` = 10 s) for the whole call: past it no new phase starts and the lattice stops; the
-best path found by then is returned (it has passed the same checks), or a timeout. Only a call that reaches its
-time limit can depend on the machine's speed.
+result does not depend on the machine's speed. At most three PS and three pipeline runs, each pipeline with at
+most `k_paths` (default 3) PA candidates and no centring moves; at most eight DAG passes (a PS and a PC per
+level, the lattice's, the refinement) of at most 60 guide nodes (118 with the reversed twins), each node with at
+most 24 words built (6 where the guide's own piece cannot reach it) and `max_checks` (default 2) sweeps of
+connections plus one of its own piece, so at most 118 x 24 words, 118 x 3 sweeps and 118^2 / 2 OMPL
+distances a pass; the lattice at most `lattice_expansions` (default 20,000) expansions. The only clock is
+`time_limit` (default `default_time_limit` = 10 s) for the whole call: past it no new phase starts, a DAG
+pass takes only guide pieces and the lattice stops; the best path found by then is returned (it has passed the
+same checks), or a timeout. Only a call that reaches its time limit can depend on the machine's speed.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import ClassVar
 
@@ -51,6 +59,7 @@ from starplanner.path import Path
 from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, solved
 from starplanner.scene import Scene, Vehicle
 from starplanner.star.candidates import CornerSource
+from starplanner.star.fillet import FilletError, smooth
 from starplanner.star.lattice import LatticeOptions, lattice_search
 from starplanner.star.offset import offset_environment
 from starplanner.star.pipeline import plan_pipeline
@@ -81,7 +90,7 @@ def _route(scene: Scene, mitre_limit: float) -> tuple[CornerSource | None, float
 @dataclass(frozen=True)
 class Candidate:
     cost: float  # length + cusp cost
-    source: str  # which phase produced it: direct, pc, pc-halfwidth, pc-halfwidth-small-R, lattice
+    source: str  # which phase produced it: direct, ps / pc (-halfwidth, -halfwidth-small-R), lattice
     path: Path
 
 
@@ -91,6 +100,23 @@ class Guide:
     path: Path
     free: bool  # planned for the real footprint (the paper's offsets): known to pass the sweep
     pa_length: float
+    pc: Callable[[], Path | None] | None = None  # a PS guide: its level's PC, planned where PS gives no chain
+
+
+def ps_guide(scene: Scene, corners: CornerSource) -> Path | None:
+    """Stages 3-4 only: PS, PA (found by `_route`) filleted with the scene's turning radius (eq. 5's R), as a
+    guide from the start's point to the goal's with PA's headings there; None where the fillets do not fit.
+    Planned for a disc, so it is swept like any other guide before its pieces are trusted."""
+    s, g = scene.start, scene.goal
+    sp, nodes, _ = corners.exact_pa((s.x, s.y), (g.x, g.y))
+    if not sp.found:
+        return None
+    try:
+        ps = smooth(nodes[list(sp.nodes)], scene.vehicle.turning_radius)
+    except FilletError:
+        return None
+    prims = [p for p in ps.primitives if p.length > 0]
+    return Path(prims) if prims else None
 
 
 @dataclass(frozen=True)
@@ -146,12 +172,13 @@ class StarPlusPlanner(Planner):
     where its disc offsets are too cautious (see the module docstring for the phases and bounds).
 
     Parameters: `cusp_cost` (in turning radii per cusp, >= 0), `step` (node spacing along a guide, in turning
-    radii, > 0), `max_checks` (words and sweeps per DAG node, >= 1), `k_paths` (PA candidates per pipeline run, >= 1),
-    `margin` (added to the half width for the smaller offsets, as a fraction of the width, >= 0),
+    radii, > 0), `max_checks` (sweeps of connections per DAG node, >= 1), `k_paths` (PA candidates per pipeline
+    run, >= 1), `margin` (added to the half width for the smaller offsets, as a fraction of the width, >= 0),
     `lattice` (use the lattice search last), `lattice_expansions` (>= 1), `refine` (a second DAG pass over the
     winner), `refine_step` (its node spacing in turning radii, > 0), `route_gain` (how much shorter, in turning
     radii, the half-width PA must be for its guide to be planned, >= 0), `reverse_legs` (the paper's pipeline
-    with star-reverse's reverse legs)."""
+    with star-reverse's reverse legs), `flip` (the guide's nodes also with the opposite heading where the start
+    or goal faces away from it)."""
 
     name = "star-plus"
     deterministic = True
@@ -162,7 +189,8 @@ class StarPlusPlanner(Planner):
     def __init__(self, cusp_cost: float = 1.0, step: float = 1.0, max_checks: int = 2, k_paths: int = 3,
                  margin: float = 0.05, lattice: bool = True,
                  lattice_expansions: int = 20_000, refine: bool = True,
-                 refine_step: float = 1.0, route_gain: float = 0.5, reverse_legs: bool = True):
+                 refine_step: float = 1.0, route_gain: float = 0.5, reverse_legs: bool = True,
+                 flip: bool = True):
         self.cusp_cost = _number("cusp_cost", cusp_cost, 0.0, strict=False)
         self.step = _number("step", step, 0.0)
         self.max_checks = _integer("max_checks", max_checks, 1)
@@ -180,6 +208,9 @@ class StarPlusPlanner(Planner):
         if not isinstance(reverse_legs, bool):
             raise ValueError(f"reverse_legs must be true or false, got {reverse_legs!r}")
         self.reverse_legs = reverse_legs
+        if not isinstance(flip, bool):
+            raise ValueError(f"flip must be true or false, got {flip!r}")
+        self.flip = flip
 
     # -- phases -------------------------------------------------------------------------------------------
 
@@ -198,7 +229,8 @@ class StarPlusPlanner(Planner):
         return Scene.unchecked(scene.bounds, scene.obstacles, fake, scene.start, scene.goal, scene.name, scene.note)
 
     def _guides(self, call: _Call, levels: list[GuideLevel]) -> list[Guide]:
-        """Run the pipeline for each level (skipping one whose PA is no shorter than a path already found)."""
+        """For each level (skipping one whose PA is no shorter than a guide's already found): PS as the guide,
+        or the pipeline's PC where PS cannot be built (its PC is planned later too where PS gives no chain)."""
         out: list[Guide] = []
         scene, stats = call.scene, call.stats
         R = scene.vehicle.turning_radius
@@ -207,46 +239,68 @@ class StarPlusPlanner(Planner):
                 break
             t_phase = time.perf_counter()
             g_scene = self._guide_scene(scene, level)
-            corners = None
-            if out:
-                corners, pa_len = _route(g_scene, 2.0)
-                if pa_len >= min(g.pa_length for g in out) - self.route_gain * R:
-                    stats["phases"].append(f"{level.label} (skipped: its PA is not shorter by route_gain * R)")
-                    continue
-            paper = level.d is None
-            guide, art, why = plan_pipeline(g_scene, reverse=scene.vehicle.can_reverse and paper and self.reverse_legs,
-                                            k_paths=self.k_paths, centring=False, mitre_limit=2.0,
-                                            deadline=call.t_end, corners=corners)
-            stats["phases"].append(level.label)
-            stats[f"time_pipeline_{level.label}"] = time.perf_counter() - t_phase
-            if paper:
-                call.artefacts["star"] = art
-            if guide is None:
-                call.reasons.append(f"{level.label}: {why}")
+            corners, pa_len = _route(g_scene, 2.0)
+            if out and pa_len >= min(g.pa_length for g in out) - self.route_gain * R:
+                stats["phases"].append(f"{level.label} (skipped: its PA is not shorter by route_gain * R)")
                 continue
-            if paper:
-                call.add(guide, "pc-unshortened")  # checked by the pipeline against the real footprint
-            pa = art.pa.length if art.pa is not None and art.pa.found else guide.length
-            out.append(Guide(level.label, guide, paper, pa))
+            ps = ps_guide(g_scene, corners) if corners is not None else None
+            stats["phases"].append(level.label)
+            if ps is not None:
+                label = "ps" + level.label[2:]
+                out.append(Guide(label, ps, False, pa_len, pc=lambda lv=level, gs=g_scene, c=corners:
+                                 self._pc(call, lv, gs, c)))
+                stats[f"time_route_{level.label}"] = time.perf_counter() - t_phase
+                continue
+            pc = self._pc(call, level, g_scene, corners)
+            if pc is not None:
+                out.append(Guide(level.label, pc, level.d is None, pa_len))
         return out
+
+    def _pc(self, call: _Call, level: GuideLevel, g_scene: Scene, corners: CornerSource | None) -> Path | None:
+        """The pipeline's PC for one level (its stages 1-2 and PA reused), added unshortened at the paper's level."""
+        t_phase = time.perf_counter()
+        paper = level.d is None
+        guide, art, why = plan_pipeline(g_scene, reverse=call.scene.vehicle.can_reverse and paper and self.reverse_legs,
+                                        k_paths=self.k_paths, centring=False, mitre_limit=2.0,
+                                        deadline=call.t_end, corners=corners)
+        call.stats[f"time_pipeline_{level.label}"] = time.perf_counter() - t_phase
+        if paper:
+            call.artefacts["star"] = art
+        if guide is None:
+            call.reasons.append(f"{level.label}: {why}")
+        elif paper:
+            call.add(guide, "pc-unshortened")  # checked by the pipeline against the real footprint
+        return guide
 
     def _shorten(self, call: _Call, guides: list[Guide]) -> None:
         """Shorten the guide whose PA is the shortest (its route is the most promising); the next only where
-        that one gives no free chain."""
-        scene, checker = call.scene, call.checker
+        that one gives no free chain. A PS guide that gives none is replaced by its level's PC (whose end
+        maneuvers give the exact connections poses to turn at where PS, planned without the end headings, has
+        none)."""
         for g in sorted(guides, key=lambda g: (g.pa_length, g.label)):
             if call.expired():
                 break
             if any(c.source != "pc-unshortened" for c in call.cands):
                 break  # one shortened guide is enough: the one whose route is the shortest
-            t_phase = time.perf_counter()
-            free = g.free or checker.first_collision(g.path) is None
-            short, st = shortcut(g.path, scene.start, scene.goal, checker, call.steer, call.opts, guide_free=free)
-            call.stats[f"shortcut_{g.label}"] = vars(st)
-            call.stats[f"time_shortcut_{g.label}"] = time.perf_counter() - t_phase
-            if short is None:
-                call.reasons.append(f"{g.label}: no free chain of exact connections along the guide")
-            call.add(short, g.label)
+            if self._shorten_one(call, g.label, g.path, g.free) is not None or g.pc is None or call.expired():
+                continue
+            pc = g.pc()
+            if pc is not None:
+                self._shorten_one(call, "pc" + g.label[2:], pc, g.label == "ps")
+
+    @staticmethod
+    def _shorten_one(call: _Call, label: str, guide: Path, known_free: bool) -> Candidate | None:
+        t_phase = time.perf_counter()
+        scene, checker = call.scene, call.checker
+        free = known_free or checker.first_collision(guide) is None
+        short, st = shortcut(guide, scene.start, scene.goal, checker, call.steer, call.opts, guide_free=free)
+        call.stats[f"shortcut_{label}"] = vars(st)
+        call.stats[f"time_shortcut_{label}"] = time.perf_counter() - t_phase
+        if short is None:
+            call.reasons.append(f"{label}: no free chain of exact connections along the guide")
+            return None
+        call.add(short, label)
+        return call.cands[-1]
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
         t_start = time.perf_counter()
@@ -267,7 +321,8 @@ class StarPlusPlanner(Planner):
         reasons.append("the obstacle-free Reeds-Shepp path collides" if v.can_reverse
                        else "the obstacle-free Dubins path collides")
 
-        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks, deadline=t_end)
+        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks, deadline=t_end,
+                               flip=self.flip)
         call = _Call(scene, checker, steer, opts, t_end, cusp_m, stats=stats, reasons=reasons)
         cands, add, artefacts = call.cands, call.add, call.artefacts
 
@@ -301,7 +356,9 @@ class StarPlusPlanner(Planner):
         best = min(cands, key=lambda c: (round(c.cost, 9), c.source))
         if self.refine and best.source != "direct" and time.perf_counter() < t_end:
             # 6. one more pass over the winner, with nodes twice as dense: its pieces are known free
-            o = replace(opts, step=self.refine_step * R)
+            # a guide planned for another body (the smallest offsets, the lattice) wanders more: nodes twice as dense
+            rough = best.source == "lattice" or best.source.endswith("small-R")
+            o = replace(opts, step=self.refine_step * R * (0.5 if rough else 1.0))
             again, st = shortcut(best.path, scene.start, scene.goal, checker, steer, o, guide_free=True)
             stats["shortcut_refine"] = vars(st)
             if again is not None:

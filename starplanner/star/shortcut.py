@@ -1,17 +1,21 @@
 """Shortening a guide path by exact local connections (`star-plus`, beyond the paper).
 
-A guide (the paper's PC, or a path found with smaller offsets or by the lattice search) is sampled into poses
-every `step` along it plus every primitive's ends. The poses are the nodes of a DAG in the guide's order;
-an edge i -> j (i < j) is either the guide's own piece between them or the shortest Reeds-Shepp (Dubins)
-connection, kept only where the shared footprint sweep finds it free. The result is the cheapest chain,
-cost = length + cusp_cost * (number of cusps): dynamic programming in the guide's order, where each node's
-cost is final when it is reached, so every node needs only its best free incoming edge.
+A guide (the paper's PS or PC, or a path found with smaller offsets or by the lattice search) is sampled into
+poses every `step` along it plus every primitive's ends (where the start or goal faces away from the guide,
+`flip` adds each inner pose with the opposite heading: the guide driven in reverse). The poses are the nodes
+of a DAG in the guide's order; an edge i -> j (i < j) is either the guide's own piece between them or the
+shortest Reeds-Shepp (Dubins) connection, kept only where the shared footprint sweep finds it free. The
+result is the cheapest chain, cost = length + cusp_cost * (number of cusps): dynamic programming in the
+guide's order, where each node's cost is final when it is reached, so every node needs only its best free
+incoming edge.
 
 That best edge is found lazily, cheapest first: candidates are ranked by the Euclidean lower bound, then by
-the exact Reeds-Shepp length (OMPL, microseconds), then by the exact cost of the built word (this project's
-words, cusps included); only the first one that is still the cheapest is swept, and the search stops at the
-first free one. `max_checks` sweeps per node bound the work (then the guide's own piece is taken, if free).
-With n nodes that is at most n * max_checks sweeps and words, and n^2 / 2 OMPL distances.
+the exact Reeds-Shepp length (OMPL, microseconds; of equal values only the latest node's), then, a batch of
+3 * max_checks at a time, by the exact cost of the built word (this project's words, cusps included); the
+batch's words whose sampled poses are valid are swept cheapest first, and the search stops at the first free
+one. `max_words` words (one batch where the guide's own piece cannot reach the node) and `max_checks` sweeps
+per node bound the work (then the guide's own piece is taken, if free). With n nodes that is at most
+n * max_words words, n * (max_checks + 1) sweeps and n^2 / 2 OMPL distances.
 
 Each node keeps one best label (cost and arriving direction), so a cusp made at a node is charged to the
 edge that leaves it; that keeps the DP exact for length and approximate for cusps (a label that arrives
@@ -29,7 +33,7 @@ import shapely
 
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path, Primitive
-from starplanner.scene import Pose
+from starplanner.scene import Pose, wrap_angle
 from starplanner.star.steer import Steer, cusps_between, first_direction, last_direction
 
 
@@ -57,6 +61,8 @@ class ShortcutOptions:
     # is screened by sampled poses; later batches only where no word of the earlier ones was free)
     max_nodes: int = 60  # the spacing grows on long guides so that there are at most this many nodes
     deadline: float | None = None  # perf_counter time (the call's time limit) after which only guide pieces count
+    flip: bool = False  # where the start or goal faces away from the guide, also the guide driven backwards (each
+    # inner node with the opposite heading, `_with_flipped`): a vehicle that can reverse may follow it in reverse
 
 
 def sample_guide(guide: Path, step: float, max_nodes: int) -> list[GuideNode]:
@@ -112,7 +118,9 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     """The cheapest chain of free guide pieces and exact connections from start to goal (see the module).
 
     `guide_free`: the guide is known to pass the shared sweep (its pieces need no check). The guide must run
-    from `start` to `goal` (its first and last nodes are replaced by them exactly). None when no chain is free.
+    from `start`'s point to `goal`'s (its first and last nodes are replaced by them exactly); where its heading
+    there is another (PS, planned without the end headings), its first (last) piece is not used, only exact
+    connections from the start (to the goal). None when no chain is free.
     """
     stats = ShortcutStats()
     nodes = sample_guide(guide, opts.step, opts.max_nodes)
@@ -123,6 +131,15 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     pieces = guide_pieces(guide, nodes)
     k_max = (1.0 + 1e-9) / steer.radius  # a guide planned for a smaller radius gives no pieces we may drive
     usable = [all(abs(p.curvature) <= k_max for p in piece) for piece in pieces]
+    tol = 1e-9 * steer.radius  # a guide that starts (ends) with another heading (PS) gives no first (last) piece
+    if usable and (guide.start.distance(start) > tol or guide.start.heading_error(start) > 1e-9):
+        usable[0] = False
+    if usable and (guide.end.distance(goal) > tol or guide.end.heading_error(goal) > 1e-9):
+        usable[-1] = False
+    # own[j]: the node the guide's piece into j leaves (-1: none)
+    own = list(range(-1, len(nodes) - 1))
+    if opts.flip and steer.reverse and len(nodes) > 2 and _faces_away(nodes):
+        nodes, pieces, usable, own = _with_flipped(nodes, pieces, usable)
     n = len(nodes)
     stats.nodes = n
     xy = np.array([[nd.pose.x, nd.pose.y] for nd in nodes])
@@ -138,14 +155,18 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
         stats.out_of_budget |= over
         # the guide's own piece from j - 1 (a zero-length link where the guide has the same pose twice)
         via_guide = math.inf
+        p_own = own[j]
         piece = pieces[j - 1]
-        if math.isfinite(cost[j - 1]) and usable[j - 1]:
-            via_guide = cost[j - 1] + _cost(piece, arrive[j - 1], opts.cusp_cost)
+        if p_own >= 0 and math.isfinite(cost[p_own]) and usable[j - 1]:
+            via_guide = cost[p_own] + _cost(piece, arrive[p_own], opts.cusp_cost)
         bound = via_guide
         taken = False
         if not over:
-            ranked = _ranked_connections(j, nodes, xy, cost, steer, bound, opts.max_words, stats, gain, chords)
             sweeps_left, batch = opts.max_checks, 3 * opts.max_checks
+            # a node the guide cannot reach (no usable piece into it) gets one batch: the search for a
+            # connection that beats its own piece is what the further batches are for
+            m_words = opts.max_words if math.isfinite(bound) else batch
+            ranked = _ranked_connections(j, nodes, xy, cost, steer, bound, m_words, stats, gain, chords)
             for k in range(0, len(ranked), batch):  # cheapest first, a batch of words at a time
                 words = []
                 for _exact, i in ranked[k:k + batch]:
@@ -166,7 +187,7 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
                 if taken or sweeps_left == 0:
                     break
         if not taken and math.isfinite(via_guide) and (not piece or guide_free or _free(checker, piece, stats)):
-            _take(j, j - 1, piece, via_guide, cost, arrive, back)
+            _take(j, p_own, piece, via_guide, cost, arrive, back)
     if not math.isfinite(cost[-1]):
         return None, stats
     chain: list[list[Primitive]] = []
@@ -177,6 +198,44 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
         j = i
     prims = [p for piece in reversed(chain) for p in piece if p.length > 0]
     return Path(prims or [Primitive(start, 0.0)]), stats
+
+
+def _faces_away(nodes: list[GuideNode]) -> bool:
+    """The start's heading more than a right angle from the guide's at the next node, or the goal's from the
+    guide's at the node before it: the guide is then likely best driven (partly) in reverse."""
+    return nodes[0].pose.heading_error(nodes[1].pose) > 0.5 * math.pi or \
+        nodes[-1].pose.heading_error(nodes[-2].pose) > 0.5 * math.pi
+
+
+def _flipped(p: Primitive) -> Primitive:
+    """The same trace driven the other way round: heading + pi, curvature and direction negated."""
+    return Primitive(Pose(p.start.x, p.start.y, wrap_angle(p.start.theta + math.pi)), p.length, -p.curvature,
+                     -p.direction)
+
+
+def _with_flipped(nodes, pieces, usable):
+    """Every inner node k followed by its twin k' with the opposite heading; the twins are joined by the
+    guide's pieces driven in reverse ((k-1)' -> k'), the start and goal stay single. Pieces, their usability
+    and own predecessors renumbered as in `_with_fans`."""
+    n = len(nodes)
+    out = [nodes[0]]
+    for nd in nodes[1:-1]:
+        out += [nd, GuideNode(nd.s, Pose(nd.pose.x, nd.pose.y, wrap_angle(nd.pose.theta + math.pi)))]
+    out.append(nodes[-1])
+    m = len(out)
+    own = [-1] * m
+    new_pieces: list[list[Primitive]] = [[] for _ in range(m - 1)]
+    new_usable = [False] * (m - 1)
+    fwd = [0] + [2 * k - 1 for k in range(1, n - 1)] + [m - 1]  # guide node k -> its index
+    for k in range(1, n):
+        j = fwd[k]
+        own[j] = fwd[k - 1]
+        new_pieces[j - 1], new_usable[j - 1] = pieces[k - 1], usable[k - 1]
+    for k in range(2, n - 1):  # the twins' chain: (k-1)' -> k'
+        j = 2 * k
+        own[j] = 2 * (k - 1)
+        new_pieces[j - 1], new_usable[j - 1] = [_flipped(p) for p in pieces[k - 1]], usable[k - 1]
+    return out, new_pieces, new_usable, own
 
 
 def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, stats: ShortcutStats,
