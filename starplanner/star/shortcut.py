@@ -163,10 +163,12 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
         taken = False
         if not over:
             sweeps_left, batch = opts.max_checks, 3 * opts.max_checks
-            # a node the guide cannot reach (no usable piece into it) gets one batch: the search for a
-            # connection that beats its own piece is what the further batches are for
-            m_words = opts.max_words if math.isfinite(bound) else batch
-            ranked = _ranked_connections(j, nodes, xy, cost, steer, bound, m_words, stats, gain, chords)
+            # a node the guide cannot reach (no usable piece into it) gets one batch, the goal excepted: the
+            # search for a connection that beats its own piece is what the further batches are for
+            m_words = opts.max_words if math.isfinite(bound) or j == n - 1 else batch
+            ranked = _ranked_connections(j, nodes, xy, cost, steer, bound, m_words, stats, gain, chords,
+                                         lambda i, pj=nodes[j].pose: opts.cusp_cost * _cusps_guess(
+                                             nodes[i].pose, pj, arrive[i]))
             for k in range(0, len(ranked), batch):  # cheapest first, a batch of words at a time
                 words = []
                 for _exact, i in ranked[k:k + batch]:
@@ -238,12 +240,24 @@ def _with_flipped(nodes, pieces, usable):
     return out, new_pieces, new_usable, own
 
 
+def _cusps_guess(a: Pose, b: Pose, arriving: int) -> int:
+    """A guess, never a verdict, of the cusps a connection a -> b costs: it leaves a in the direction b lies
+    in along a's heading (a cusp if the vehicle arrived at a the other way) and reaches b in the direction b
+    lies in along b's heading (one more where the two differ). Used to rank words before building them."""
+    dx, dy = b.x - a.x, b.y - a.y
+    d0 = dx * math.cos(a.theta) + dy * math.sin(a.theta)
+    d1 = dx * math.cos(b.theta) + dy * math.sin(b.theta)
+    s0 = (d0 > 0) - (d0 < 0)
+    s1 = (d1 > 0) - (d1 < 0)
+    return int(bool(arriving and s0 and s0 != arriving)) + int(bool(s0 and s1 and s0 != s1))
+
+
 def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, stats: ShortcutStats,
-                        gain: float, chords: _ChordTest):
-    """The m predecessors i < j with the lowest cost[i] + exact length below `bound`: in order of the
-    Euclidean lower bound, stopping once that bound passes the m-th best exact value. A connection must beat
-    `bound` by at least `gain` (a guide that is already shortest there is not rebuilt). Of predecessors with
-    the same value (within `gain`) only the latest is kept."""
+                        gain: float, chords: _ChordTest, guess):
+    """The m predecessors i < j with the lowest cost[i] + exact length + guessed cusp cost (`guess(i)`, see
+    `_cusps_guess`) below `bound`: in order of the Euclidean lower bound, stopping once that bound passes the
+    m-th best value. A connection must beat `bound` by at least `gain` (a guide that is already shortest there
+    is not rebuilt). Of predecessors with the same value (within `gain`) only the latest is kept."""
     ok = np.flatnonzero(np.isfinite(cost[:j]))
     lb = cost[ok] + np.hypot(*(xy[ok] - xy[j]).T)
     near = lb < bound - gain  # only these can beat the guide
@@ -262,7 +276,7 @@ def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, 
             break
         i = int(ok[o])
         stats.distances += 1
-        e = float(cost[i]) + steer.length(nodes[i].pose, nodes[j].pose)
+        e = float(cost[i]) + steer.length(nodes[i].pose, nodes[j].pose) + guess(i)
         if e < limit:
             # equal costs (within `gain`) are one connection seen from several nodes of a straight or an arc
             # it contains: keep the latest node only, so that the m words built are m different connections
