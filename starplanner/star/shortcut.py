@@ -36,6 +36,8 @@ from starplanner.path import Path, Primitive
 from starplanner.scene import Pose, wrap_angle
 from starplanner.star.steer import Steer, cusps_between, first_direction, last_direction
 
+FLIP_SPACING = 1.5  # node spacing along the guide, in `step`s, where the nodes have reversed twins
+
 
 @dataclass(frozen=True)
 class GuideNode:
@@ -124,6 +126,10 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     """
     stats = ShortcutStats()
     nodes = sample_guide(guide, opts.step, opts.max_nodes)
+    flip = opts.flip and steer.reverse and len(nodes) > 2 and _faces_away([GuideNode(0.0, start), *nodes[1:-1],
+                                                                          GuideNode(guide.length, goal)])
+    if flip:  # every node gets a twin: nodes FLIP_SPACING times as far apart keep the pass's work about the same
+        nodes = sample_guide(guide, FLIP_SPACING * opts.step, opts.max_nodes // 2)
     if len(nodes) < 2:
         nodes = [GuideNode(0.0, start), GuideNode(guide.length, goal)]
     nodes[0] = GuideNode(nodes[0].s, start)
@@ -138,7 +144,7 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
         usable[-1] = False
     # own[j]: the node the guide's piece into j leaves (-1: none)
     own = list(range(-1, len(nodes) - 1))
-    if opts.flip and steer.reverse and len(nodes) > 2 and _faces_away(nodes):
+    if flip and len(nodes) > 2:
         nodes, pieces, usable, own = _with_flipped(nodes, pieces, usable)
     n = len(nodes)
     stats.nodes = n
