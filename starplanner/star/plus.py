@@ -62,6 +62,7 @@ from starplanner.star.candidates import CornerSource
 from starplanner.star.fillet import FilletError, smooth
 from starplanner.star.lattice import LatticeOptions, lattice_search
 from starplanner.star.offset import offset_environment
+from starplanner.star.orientation import d_min_at
 from starplanner.star.pipeline import plan_pipeline
 from starplanner.star.shortcut import ShortcutOptions, shortcut
 from starplanner.star.steer import Steer
@@ -87,6 +88,16 @@ def _route(scene: Scene, mitre_limit: float) -> tuple[CornerSource | None, float
     return src, (sp.length if sp.found else math.inf)
 
 
+def _no_pa(scene: Scene, corners: CornerSource | None) -> str:
+    """Why stages 1-3 give no PA (the pipeline's reasons, without running the rest of it)."""
+    if corners is None:
+        return "the offset polygons leave no free space"
+    for label, p in (("start", scene.start), ("goal", scene.goal)):
+        if d_min_at((p.x, p.y), corners.env) <= 0:
+            return f"the {label} lies inside an offset polygon (closer than z to an obstacle)"
+    return "no collision-free straight-line path between start and goal among the offset polygons"
+
+
 @dataclass(frozen=True)
 class Candidate:
     cost: float  # length + cusp cost
@@ -97,10 +108,10 @@ class Candidate:
 @dataclass(frozen=True)
 class Guide:
     label: str
-    path: Path
+    path: Path | None  # None: PS could not be filleted, the guide is the level's PC, planned when it is needed
     free: bool  # planned for the real footprint (the paper's offsets): known to pass the sweep
     pa_length: float
-    pc: Callable[[], Path | None] | None = None  # a PS guide: its level's PC, planned where PS gives no chain
+    pc: Callable[[], Path | None] | None = None  # the level's PC, planned where PS gives no chain
 
 
 def ps_guide(scene: Scene, corners: CornerSource) -> Path | None:
@@ -230,7 +241,7 @@ class StarPlusPlanner(Planner):
 
     def _guides(self, call: _Call, levels: list[GuideLevel]) -> list[Guide]:
         """For each level (skipping one whose PA is no shorter than a guide's already found): PS as the guide,
-        or the pipeline's PC where PS cannot be built (its PC is planned later too where PS gives no chain)."""
+        or, where PS cannot be built, the pipeline's PC; a level's PC is planned only when `_shorten` needs it."""
         out: list[Guide] = []
         scene, stats = call.scene, call.stats
         R = scene.vehicle.turning_radius
@@ -251,9 +262,11 @@ class StarPlusPlanner(Planner):
                                  self._pc(call, lv, gs, c)))
                 stats[f"time_route_{level.label}"] = time.perf_counter() - t_phase
                 continue
-            pc = self._pc(call, level, g_scene, corners)
-            if pc is not None:
-                out.append(Guide(level.label, pc, level.d is None, pa_len))
+            if math.isfinite(pa_len):  # PS cannot be filleted: PC (other PA candidates) only if it is needed
+                out.append(Guide(level.label, None, level.d is None, pa_len, pc=lambda lv=level, gs=g_scene,
+                                 c=corners: self._pc(call, lv, gs, c)))
+            else:
+                call.reasons.append(f"{level.label}: {_no_pa(g_scene, corners)}")
         return out
 
     def _pc(self, call: _Call, level: GuideLevel, g_scene: Scene, corners: CornerSource | None) -> Path | None:
@@ -282,6 +295,11 @@ class StarPlusPlanner(Planner):
                 break
             if any(c.source != "pc-unshortened" for c in call.cands):
                 break  # one shortened guide is enough: the one whose route is the shortest
+            if g.path is None:  # a level whose PS could not be built: its PC, planned now
+                pc = g.pc()
+                if pc is not None:
+                    self._shorten_one(call, g.label, pc, g.free)
+                continue
             if self._shorten_one(call, g.label, g.path, g.free) is not None or g.pc is None or call.expired():
                 continue
             pc = g.pc()
