@@ -22,9 +22,9 @@ with exact local connections, the shared footprint sweep judging every piece. In
    opposite heading: the guide driven in reverse) are the nodes of a DAG whose edges are the guide's own
    pieces and exact Reeds-Shepp / Dubins connections, each kept only where the shared sweep finds it free; the
    cheapest chain from start to goal is the candidate (the next guide is shortened only where that gives no
-   chain). The winner is then shortened once more (`refine`, nodes every `refine_step` * R along it, half that
-   after the smallest offsets or the lattice, whose guides wander more: they fall elsewhere than the first
-   pass's, so new connections appear).
+   chain). The winner is then shortened again (`refine`, `refine_passes` times, nodes every `refine_step` * R
+   along it, 0.7 times that on a second pass and so on, half that after the smallest offsets or the lattice,
+   whose guides wander more: they fall elsewhere than the first pass's, so new connections appear).
 4. **Lattice** (`lattice_search`): where no guide gives a free chain, a bounded search over arcs at R and
    straight pieces with the exact footprint (weighted A*), then shortened the same way.
 5. **Ranking.** Candidates are ranked by length + `cusp_cost` * R per cusp. The default 1.0 (one turning
@@ -36,14 +36,15 @@ with exact local connections, the shared footprint sweep judging every piece. In
 
 Bounds (the tail `star` has, from Yen's alternatives and 40 centring replans): every bound is a count, so the
 result does not depend on the machine's speed. At most three PS and three pipeline runs, each pipeline with at
-most `k_paths` (default 3) PA candidates and no centring moves; at most eight DAG passes (a PS and a PC per
-level, the lattice's, the refinement) of at most 60 guide nodes (118 with the reversed twins), each node with at
-most 24 words built (6 where the guide's own piece cannot reach it) and `max_checks` (default 2) sweeps of
-connections plus one of its own piece, so at most 118 x 24 words, 118 x 3 sweeps and 118^2 / 2 OMPL
-distances a pass; the lattice at most `lattice_expansions` (default 20,000) expansions. The only clock is
-`time_limit` (default `default_time_limit` = 10 s) for the whole call: past it no new phase starts, a DAG
-pass takes only guide pieces and the lattice stops; the best path found by then is returned (it has passed the
-same checks), or a timeout. Only a call that reaches its time limit can depend on the machine's speed.
+most `k_paths` (default 3) PA candidates and no centring moves; at most 7 + `refine_passes` (default 1) DAG
+passes (a PS and a PC per level, the lattice's, the refinements), each of at most 60 nodes (with the reversed
+twins, 30 guide poses and their twins), each node with at most 24 words built (6 where the guide's own piece
+cannot reach it) and `max_checks` (default 2) sweeps of connections plus one of its own piece: at most 1,440
+words, 180 sweeps and 1,800 OMPL distances a pass; the lattice at most `lattice_expansions` (default 20,000)
+expansions. The only clock is `time_limit` (default `default_time_limit` = 10 s) for the whole call: past it no
+new phase starts, a DAG pass takes only guide pieces and the lattice stops; the best path found by then is
+returned (it has passed the same checks), or a timeout. Only a call that reaches its time limit can depend on
+the machine's speed.
 """
 
 from __future__ import annotations
@@ -185,8 +186,9 @@ class StarPlusPlanner(Planner):
     Parameters: `cusp_cost` (in turning radii per cusp, >= 0), `step` (node spacing along a guide, in turning
     radii, > 0), `max_checks` (sweeps of connections per DAG node, >= 1), `k_paths` (PA candidates per pipeline
     run, >= 1), `margin` (added to the half width for the smaller offsets, as a fraction of the width, >= 0),
-    `lattice` (use the lattice search last), `lattice_expansions` (>= 1), `refine` (a second DAG pass over the
-    winner), `refine_step` (its node spacing in turning radii, > 0), `route_gain` (how much shorter, in turning
+    `lattice` (use the lattice search last), `lattice_expansions` (>= 1), `refine` (more DAG passes over the
+    winner), `refine_passes` (how many, >= 1; 2 gives about 0.1% shorter paths for about 30% more time),
+    `refine_step` (their node spacing in turning radii, > 0), `route_gain` (how much shorter, in turning
     radii, the half-width PA must be for its guide to be planned, >= 0), `reverse_legs` (the paper's pipeline
     with star-reverse's reverse legs), `flip` (the guide's nodes also with the opposite heading where the start
     or goal faces away from it)."""
@@ -201,7 +203,7 @@ class StarPlusPlanner(Planner):
                  margin: float = 0.05, lattice: bool = True,
                  lattice_expansions: int = 20_000, refine: bool = True,
                  refine_step: float = 1.0, route_gain: float = 0.5, reverse_legs: bool = True,
-                 flip: bool = True):
+                 flip: bool = True, refine_passes: int = 1):
         self.cusp_cost = _number("cusp_cost", cusp_cost, 0.0, strict=False)
         self.step = _number("step", step, 0.0)
         self.max_checks = _integer("max_checks", max_checks, 1)
@@ -222,6 +224,7 @@ class StarPlusPlanner(Planner):
         if not isinstance(flip, bool):
             raise ValueError(f"flip must be true or false, got {flip!r}")
         self.flip = flip
+        self.refine_passes = _integer("refine_passes", refine_passes, 1)
 
     # -- phases -------------------------------------------------------------------------------------------
 
@@ -372,13 +375,16 @@ class StarPlusPlanner(Planner):
                 return PlanResult(TIMEOUT, reason="time limit reached: " + reason, stats=stats, artefacts=artefacts)
             return failed(reason, stats=stats, artefacts=artefacts)
         best = min(cands, key=lambda c: (round(c.cost, 9), c.source))
-        if self.refine and best.source != "direct" and time.perf_counter() < t_end:
-            # 6. one more pass over the winner, with nodes twice as dense: its pieces are known free
-            # a guide planned for another body (the smallest offsets, the lattice) wanders more: nodes twice as dense
+        for k in range(self.refine_passes if self.refine else 0):
+            # more passes over the winner, its pieces known free, with nodes elsewhere each time (every
+            # refine_step * R, 0.7 times that on a second pass, ...); a guide planned for another body (the
+            # smallest offsets, the lattice) wanders more: nodes twice as dense
+            if best.source == "direct" or time.perf_counter() > t_end:
+                break
             rough = best.source == "lattice" or best.source.endswith("small-R")
-            o = replace(opts, step=self.refine_step * R * (0.5 if rough else 1.0))
+            o = replace(opts, step=self.refine_step * R * 0.7 ** k * (0.5 if rough else 1.0))
             again, st = shortcut(best.path, scene.start, scene.goal, checker, steer, o, guide_free=True)
-            stats["shortcut_refine"] = vars(st)
+            stats["shortcut_refine" + (f"_{k + 1}" if k else "")] = vars(st)
             if again is not None:
                 c = Candidate(again.length + cusp_m * again.cusps, best.source, again)
                 if c.cost < best.cost - 1e-9 * R:
