@@ -17,6 +17,10 @@ one. `max_words` words (one batch where the guide's own piece cannot reach the n
 per node bound the work (then the guide's own piece is taken, if free). With n nodes that is at most
 n * max_words words, n * (max_checks + 1) sweeps and n^2 / 2 OMPL distances.
 
+A built Reeds-Shepp word whose cusps cost more than the length they save is replaced by the forward-only
+(Dubins) connection where that is cheaper (OMPL's Dubins length screens it first): the shortest word is not
+the cheapest one once cusps are charged (a start facing away, where PC's end maneuvers loop round).
+
 Each node keeps one best label (cost and arriving direction), so a cusp made at a node is charged to the
 edge that leaves it; that keeps the DP exact for length and approximate for cusps (a label that arrives
 in the other direction at a slightly higher cost is not kept).
@@ -156,6 +160,9 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     sample_step = 0.5 * min(checker.vehicle.length, checker.vehicle.width)
     gain = 1e-4 * checker.vehicle.turning_radius  # smaller gains are not worth a word and a sweep
     chords = _ChordTest(checker, xy)
+    # the shortest word may buy length with cusps that cost more than they save: the forward-only (Dubins)
+    # connection is then the cheaper one (what PC's end maneuvers give a start facing the wrong way)
+    forward = Steer(steer.radius, reverse=False) if steer.reverse and opts.cusp_cost > 0 else None
     for j in range(1, n):
         over = opts.deadline is not None and time.perf_counter() > opts.deadline
         stats.out_of_budget |= over
@@ -181,6 +188,9 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
                     stats.words += 1
                     w = list(steer.path(nodes[i].pose, nodes[j].pose).primitives)
                     c = cost[i] + _cost(w, arrive[i], opts.cusp_cost)
+                    if forward is not None and c > cost[i] + _cost(w, 0, 0.0) + gain:
+                        w, c = _forward_instead(forward, nodes[i].pose, nodes[j].pose, w, c, cost[i], arrive[i],
+                                                opts.cusp_cost)
                     if c < bound - gain:
                         words.append((c, i, w))
                 words.sort(key=lambda t: (t[0], t[1]))
@@ -206,6 +216,16 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
         j = i
     prims = [p for piece in reversed(chain) for p in piece if p.length > 0]
     return Path(prims or [Primitive(start, 0.0)]), stats
+
+
+def _forward_instead(forward: Steer, a: Pose, b: Pose, w, c: float, base: float, arriving: int, cusp_cost: float):
+    """The forward-only connection a -> b in place of the word w (cost c) where it costs less, cusps counted."""
+    lf = forward.length(a, b)
+    if base + lf + (cusp_cost if arriving == -1 else 0.0) >= c:
+        return w, c
+    wf = list(forward.path(a, b).primitives)
+    cf = base + _cost(wf, arriving, cusp_cost)
+    return (wf, cf) if cf < c else (w, c)
 
 
 def _faces_away(nodes: list[GuideNode]) -> bool:
