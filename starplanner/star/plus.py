@@ -5,21 +5,26 @@ with exact local connections, the shared footprint sweep judging every piece. In
 
 1. **Direct.** The obstacle-free shortest Reeds-Shepp path (Dubins if the vehicle cannot reverse); when the
    sweep finds it free it is optimal and is returned at once.
-2. **Guides.** The paper's pipeline (`plan_pipeline`, with reverse legs where the vehicle can reverse) gives PC.
-   Its offsets treat the car as a disc of radius d (eq. 1) and add R (1 - sin alpha) for the fillets (eq. 5),
-   so they close gaps narrower than 2z that the rectangle fits through and swallow goals closer than z to an
-   obstacle. The pipeline is therefore also run, as a guide only, for a disc of half the body's width plus
-   `margin` (same R), where its PA (stages 1-3 only, `route_length`) is shorter than the paper's by at least
-   `route_gain` * R (a different, shorter route, e.g. through a gap) or the paper's offsets gave nothing; and,
-   where still nothing is found, with R / 8 too (offsets of about the half width). Those guides are planned for
-   a body that is not ours, so nothing of them is trusted unchecked: they supply poses, and their pieces only
-   where the shared sweep passes them and their curvature is at most 1/R.
+2. **Guides.** The paper's stages 1-4 give PA and PS (`ps_guide`: PA from `route_length`'s search, filleted
+   with R). Its offsets treat the car as a disc of radius d (eq. 1) and add R (1 - sin alpha) for the fillets
+   (eq. 5), so they close gaps narrower than 2z that the rectangle fits through and swallow goals closer than z
+   to an obstacle. The stages are therefore also run, as a guide only, for a disc of half the body's width plus
+   `margin` (same R), where its PA (`route_length`) is shorter than the paper's by at least `route_gain` * R (a
+   different, shorter route, e.g. through a gap) or the paper's offsets gave nothing; and, where still nothing
+   is found, with R / 8 too (offsets of about the half width). PS is the guide; the paper's full pipeline
+   (`plan_pipeline`, with reverse legs where the vehicle can reverse: PC with its end maneuvers, stages 5-6)
+   is planned for a level only where its PS gives no free chain, or cannot be filleted (it reuses the level's
+   stages 1-3). Every guide is planned for a disc or a body that is not ours, so nothing of it is trusted
+   unchecked: it supplies poses, and its pieces only where the shared sweep passes them and their curvature
+   is at most 1/R (PC at the paper's offsets is checked by the pipeline against the real footprint).
 3. **Shortening** (`shortcut`): the poses of the guide with the shortest PA (every `step` * R and every
-   primitive's ends) are the nodes of a DAG whose edges are the guide's own pieces and exact Reeds-Shepp /
-   Dubins connections, each kept only where the shared sweep finds it free; the cheapest chain from start to
-   goal is the candidate (the next guide is shortened only where that gives no chain). The winner is then
-   shortened once more (`refine`, nodes every `refine_step` * R along it: they fall elsewhere than the first
-   pass's, so new connections appear).
+   primitive's ends; with `flip`, where the start or goal faces away from the guide, each also with the
+   opposite heading: the guide driven in reverse) are the nodes of a DAG whose edges are the guide's own
+   pieces and exact Reeds-Shepp / Dubins connections, each kept only where the shared sweep finds it free; the
+   cheapest chain from start to goal is the candidate (the next guide is shortened only where that gives no
+   chain). The winner is then shortened again (`refine`, `refine_passes` times, nodes every `refine_step` * R
+   along it, 0.7 times that on a second pass and so on, half that after the smallest offsets or the lattice,
+   whose guides wander more: they fall elsewhere than the first pass's, so new connections appear).
 4. **Lattice** (`lattice_search`): where no guide gives a free chain, a bounded search over arcs at R and
    straight pieces with the exact footprint (weighted A*), then shortened the same way.
 5. **Ranking.** Candidates are ranked by length + `cusp_cost` * R per cusp. The default 1.0 (one turning
@@ -30,20 +35,24 @@ with exact local connections, the shared footprint sweep judging every piece. In
    the shortest, whatever its cusps.)
 
 Bounds (the tail `star` has, from Yen's alternatives and 40 centring replans): every bound is a count, so the
-result does not depend on the machine's speed. At most three pipeline runs, each with at most `k_paths`
-(default 3) PA candidates and no centring moves; at most five DAG passes of at most 60 nodes with at most
-`max_checks` (default 2) words and sweeps per node, so at most 120 sweeps and words and 1,800 OMPL distances a
-pass; the lattice at most `lattice_expansions` (default 20,000) expansions. The only clock is `time_limit`
-(default `default_time_limit` = 10 s) for the whole call: past it no new phase starts and the lattice stops; the
-best path found by then is returned (it has passed the same checks), or a timeout. Only a call that reaches its
-time limit can depend on the machine's speed.
+result does not depend on the machine's speed. At most three PS and three pipeline runs, each pipeline with at
+most `k_paths` (default 3) PA candidates and no centring moves; at most 7 + `refine_passes` (default 1) DAG
+passes (a PS and a PC per level, the lattice's, the refinements), each of at most 60 nodes (with the reversed
+twins, 30 guide poses and their twins), each node with at most 24 words built (6 where the guide's own piece
+cannot reach it) and `max_checks` (default 2) sweeps of connections plus one of its own piece: at most 1,440
+words, 180 sweeps and 1,800 OMPL distances a pass; the lattice at most `lattice_expansions` (default 20,000)
+expansions. The only clock is `time_limit` (default `default_time_limit` = 10 s) for the whole call: past it no
+new phase starts, a DAG pass takes only guide pieces and the lattice stops; the best path found by then is
+returned (it has passed the same checks), or a timeout. Only a call that reaches its time limit can depend on
+the machine's speed.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, replace
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from typing import ClassVar
 
 from starplanner.collision import CollisionChecker
@@ -51,11 +60,12 @@ from starplanner.path import Path
 from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, solved
 from starplanner.scene import Scene, Vehicle
 from starplanner.star.candidates import CornerSource
+from starplanner.star.fillet import FilletError, smooth
 from starplanner.star.lattice import LatticeOptions, lattice_search
 from starplanner.star.offset import offset_environment
+from starplanner.star.orientation import d_min_at
 from starplanner.star.pipeline import plan_pipeline
 from starplanner.star.shortcut import ShortcutOptions, shortcut
-from starplanner.star.shortest import lazy_visibility_astar
 from starplanner.star.steer import Steer
 
 
@@ -64,28 +74,61 @@ def route_length(scene: Scene, mitre_limit: float = 2.0) -> float:
     (inf when there is none, or the start or goal lies inside one). A path that follows the route those
     offsets leave can be no shorter than this, so a guide level whose PA is already longer than the best path
     found is not worth its pipeline and shortening."""
+    return _route(scene, mitre_limit)[1]
+
+
+def _route(scene: Scene, mitre_limit: float) -> tuple[CornerSource | None, float]:
+    """`route_length` and the corners it searched (handed to `plan_pipeline`, which then reuses stages 1-2 and
+    the PA found here instead of computing them again)."""
     env = offset_environment(scene, mitre_limit)
     if env.free.is_empty:
-        return math.inf
+        return None, math.inf
     src = CornerSource(env, reduced=True)  # the bendable corners and segment test `star`'s exact PA search uses
     s, g = scene.start, scene.goal
-    sp, _, _ = lazy_visibility_astar(env.free, src.corners, (s.x, s.y), (g.x, g.y), tester=src.tester)
-    return sp.length if sp.found else math.inf
+    sp, _, _ = src.exact_pa((s.x, s.y), (g.x, g.y))
+    return src, (sp.length if sp.found else math.inf)
+
+
+def _no_pa(scene: Scene, corners: CornerSource | None) -> str:
+    """Why stages 1-3 give no PA (the pipeline's reasons, without running the rest of it)."""
+    if corners is None:
+        return "the offset polygons leave no free space"
+    for label, p in (("start", scene.start), ("goal", scene.goal)):
+        if d_min_at((p.x, p.y), corners.env) <= 0:
+            return f"the {label} lies inside an offset polygon (closer than z to an obstacle)"
+    return "no collision-free straight-line path between start and goal among the offset polygons"
 
 
 @dataclass(frozen=True)
 class Candidate:
     cost: float  # length + cusp cost
-    source: str  # which phase produced it: direct, pc, pc-halfwidth, pc-halfwidth-small-R, lattice
+    source: str  # which phase produced it: direct, ps / pc (-halfwidth, -halfwidth-small-R), lattice
     path: Path
 
 
 @dataclass(frozen=True)
 class Guide:
     label: str
-    path: Path
+    path: Path | None  # None: PS could not be filleted, the guide is the level's PC, planned when it is needed
     free: bool  # planned for the real footprint (the paper's offsets): known to pass the sweep
     pa_length: float
+    pc: Callable[[], Path | None] | None = None  # the level's PC, planned where PS gives no chain
+
+
+def ps_guide(scene: Scene, corners: CornerSource) -> Path | None:
+    """Stages 3-4 only: PS, PA (found by `_route`) filleted with the scene's turning radius (eq. 5's R), as a
+    guide from the start's point to the goal's with PA's headings there; None where the fillets do not fit.
+    Planned for a disc, so it is swept like any other guide before its pieces are trusted."""
+    s, g = scene.start, scene.goal
+    sp, nodes, _ = corners.exact_pa((s.x, s.y), (g.x, g.y))
+    if not sp.found:
+        return None
+    try:
+        ps = smooth(nodes[list(sp.nodes)], scene.vehicle.turning_radius)
+    except FilletError:
+        return None
+    prims = [p for p in ps.primitives if p.length > 0]
+    return Path(prims) if prims else None
 
 
 @dataclass(frozen=True)
@@ -95,6 +138,30 @@ class GuideLevel:
     label: str
     d: float | None  # None: the vehicle's own circumradius (the paper)
     radius_scale: float = 1.0
+
+
+@dataclass
+class _Call:
+    """What the phases of one `plan` call share: the scene, its checker and steering, the shortening options,
+    the deadline, and what has been found so far (candidates, stats, artefacts, reasons for failures)."""
+
+    scene: Scene
+    checker: CollisionChecker
+    steer: Steer
+    opts: ShortcutOptions
+    t_end: float
+    cusp_m: float  # metres per cusp
+    cands: list[Candidate] = field(default_factory=list)
+    stats: dict = field(default_factory=lambda: {"phases": []})
+    artefacts: dict = field(default_factory=dict)
+    reasons: list[str] = field(default_factory=list)
+
+    def expired(self) -> bool:
+        return time.perf_counter() > self.t_end
+
+    def add(self, path: Path | None, source: str) -> None:
+        if path is not None:
+            self.cands.append(Candidate(path.length + self.cusp_m * path.cusps, source, path))
 
 
 def _number(name: str, value, lo: float, strict: bool = True) -> float:
@@ -117,12 +184,14 @@ class StarPlusPlanner(Planner):
     where its disc offsets are too cautious (see the module docstring for the phases and bounds).
 
     Parameters: `cusp_cost` (in turning radii per cusp, >= 0), `step` (node spacing along a guide, in turning
-    radii, > 0), `max_checks` (words and sweeps per DAG node, >= 1), `k_paths` (PA candidates per pipeline run, >= 1),
-    `margin` (added to the half width for the smaller offsets, as a fraction of the width, >= 0),
-    `lattice` (use the lattice search last), `lattice_expansions` (>= 1), `refine` (a second DAG pass over the
-    winner), `refine_step` (its node spacing in turning radii, > 0), `route_gain` (how much shorter, in turning
+    radii, > 0), `max_checks` (sweeps of connections per DAG node, >= 1), `k_paths` (PA candidates per pipeline
+    run, >= 1), `margin` (added to the half width for the smaller offsets, as a fraction of the width, >= 0),
+    `lattice` (use the lattice search last), `lattice_expansions` (>= 1), `refine` (more DAG passes over the
+    winner), `refine_passes` (how many, >= 1; 2 gives about 0.1% shorter paths for about 30% more time),
+    `refine_step` (their node spacing in turning radii, > 0), `route_gain` (how much shorter, in turning
     radii, the half-width PA must be for its guide to be planned, >= 0), `reverse_legs` (the paper's pipeline
-    with star-reverse's reverse legs)."""
+    with star-reverse's reverse legs), `flip` (the guide's nodes also with the opposite heading where the start
+    or goal faces away from it)."""
 
     name = "star-plus"
     deterministic = True
@@ -133,7 +202,8 @@ class StarPlusPlanner(Planner):
     def __init__(self, cusp_cost: float = 1.0, step: float = 1.0, max_checks: int = 2, k_paths: int = 3,
                  margin: float = 0.05, lattice: bool = True,
                  lattice_expansions: int = 20_000, refine: bool = True,
-                 refine_step: float = 1.0, route_gain: float = 0.5, reverse_legs: bool = True):
+                 refine_step: float = 1.0, route_gain: float = 0.5, reverse_legs: bool = True,
+                 flip: bool = True, refine_passes: int = 1):
         self.cusp_cost = _number("cusp_cost", cusp_cost, 0.0, strict=False)
         self.step = _number("step", step, 0.0)
         self.max_checks = _integer("max_checks", max_checks, 1)
@@ -151,6 +221,10 @@ class StarPlusPlanner(Planner):
         if not isinstance(reverse_legs, bool):
             raise ValueError(f"reverse_legs must be true or false, got {reverse_legs!r}")
         self.reverse_legs = reverse_legs
+        if not isinstance(flip, bool):
+            raise ValueError(f"flip must be true or false, got {flip!r}")
+        self.flip = flip
+        self.refine_passes = _integer("refine_passes", refine_passes, 1)
 
     # -- phases -------------------------------------------------------------------------------------------
 
@@ -168,51 +242,86 @@ class StarPlusPlanner(Planner):
         fake = Vehicle(side, side, v.turning_radius * level.radius_scale, v.can_reverse)
         return Scene.unchecked(scene.bounds, scene.obstacles, fake, scene.start, scene.goal, scene.name, scene.note)
 
-    def _guides(self, scene, levels, checker, cands, add, t_end, stats, artefacts, reasons) -> list[Guide]:
-        """Run the pipeline for each level (skipping one whose PA is no shorter than a path already found)."""
+    def _guides(self, call: _Call, levels: list[GuideLevel]) -> list[Guide]:
+        """For each level (skipping one whose PA is no shorter than a guide's already found): PS as the guide,
+        or, where PS cannot be built, the pipeline's PC; a level's PC is planned only when `_shorten` needs it."""
         out: list[Guide] = []
+        scene, stats = call.scene, call.stats
         R = scene.vehicle.turning_radius
         for level in levels:
-            if time.perf_counter() > t_end:
+            if call.expired():
                 break
             t_phase = time.perf_counter()
             g_scene = self._guide_scene(scene, level)
-            if out and route_length(g_scene) >= min(g.pa_length for g in out) - self.route_gain * R:
+            corners, pa_len = _route(g_scene, 2.0)
+            if out and pa_len >= min(g.pa_length for g in out) - self.route_gain * R:
                 stats["phases"].append(f"{level.label} (skipped: its PA is not shorter by route_gain * R)")
                 continue
-            paper = level.d is None
-            guide, art, why = plan_pipeline(g_scene, reverse=scene.vehicle.can_reverse and paper and self.reverse_legs,
-                                            k_paths=self.k_paths, centring=False, mitre_limit=2.0,
-                                            deadline=t_end)
+            ps = ps_guide(g_scene, corners) if corners is not None else None
             stats["phases"].append(level.label)
-            stats[f"time_pipeline_{level.label}"] = time.perf_counter() - t_phase
-            if paper:
-                artefacts["star"] = art
-            if guide is None:
-                reasons.append(f"{level.label}: {why}")
+            if ps is not None:
+                label = "ps" + level.label[2:]
+                out.append(Guide(label, ps, False, pa_len, pc=lambda lv=level, gs=g_scene, c=corners:
+                                 self._pc(call, lv, gs, c)))
+                stats[f"time_route_{level.label}"] = time.perf_counter() - t_phase
                 continue
-            if paper:
-                add(guide, "pc-unshortened")  # checked by the pipeline against the real footprint
-            pa = art.pa.length if art.pa is not None and art.pa.found else guide.length
-            out.append(Guide(level.label, guide, paper, pa))
+            if math.isfinite(pa_len):  # PS cannot be filleted: PC (other PA candidates) only if it is needed
+                out.append(Guide(level.label, None, level.d is None, pa_len, pc=lambda lv=level, gs=g_scene,
+                                 c=corners: self._pc(call, lv, gs, c)))
+            else:
+                call.reasons.append(f"{level.label}: {_no_pa(g_scene, corners)}")
         return out
 
-    def _shorten(self, scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons) -> None:
+    def _pc(self, call: _Call, level: GuideLevel, g_scene: Scene, corners: CornerSource | None) -> Path | None:
+        """The pipeline's PC for one level (its stages 1-2 and PA reused), added unshortened at the paper's level."""
+        t_phase = time.perf_counter()
+        paper = level.d is None
+        guide, art, why = plan_pipeline(g_scene, reverse=call.scene.vehicle.can_reverse and paper and self.reverse_legs,
+                                        k_paths=self.k_paths, centring=False, mitre_limit=2.0,
+                                        deadline=call.t_end, corners=corners)
+        call.stats[f"time_pipeline_{level.label}"] = time.perf_counter() - t_phase
+        if paper:
+            call.artefacts["star"] = art
+        if guide is None:
+            call.reasons.append(f"{level.label}: {why}")
+        elif paper:
+            call.add(guide, "pc-unshortened")  # checked by the pipeline against the real footprint
+        return guide
+
+    def _shorten(self, call: _Call, guides: list[Guide]) -> None:
         """Shorten the guide whose PA is the shortest (its route is the most promising); the next only where
-        that one gives no free chain."""
+        that one gives no free chain. A PS guide that gives none is replaced by its level's PC (whose end
+        maneuvers give the exact connections poses to turn at where PS, planned without the end headings, has
+        none)."""
         for g in sorted(guides, key=lambda g: (g.pa_length, g.label)):
-            if time.perf_counter() > t_end:
+            if call.expired():
                 break
-            if any(c.source != "pc-unshortened" for c in cands):
+            if any(c.source != "pc-unshortened" for c in call.cands):
                 break  # one shortened guide is enough: the one whose route is the shortest
-            t_phase = time.perf_counter()
-            free = g.free or checker.first_collision(g.path) is None
-            short, st = shortcut(g.path, scene.start, scene.goal, checker, steer, opts, guide_free=free)
-            stats[f"shortcut_{g.label}"] = vars(st)
-            stats[f"time_shortcut_{g.label}"] = time.perf_counter() - t_phase
-            if short is None:
-                reasons.append(f"{g.label}: no free chain of exact connections along the guide")
-            add(short, g.label)
+            if g.path is None:  # a level whose PS could not be built: its PC, planned now
+                pc = g.pc()
+                if pc is not None:
+                    self._shorten_one(call, g.label, pc, g.free)
+                continue
+            if self._shorten_one(call, g.label, g.path, g.free) is not None or g.pc is None or call.expired():
+                continue
+            pc = g.pc()
+            if pc is not None:
+                self._shorten_one(call, "pc" + g.label[2:], pc, g.label == "ps")
+
+    @staticmethod
+    def _shorten_one(call: _Call, label: str, guide: Path, known_free: bool) -> Candidate | None:
+        t_phase = time.perf_counter()
+        scene, checker = call.scene, call.checker
+        free = known_free or checker.first_collision(guide) is None
+        short, st = shortcut(guide, scene.start, scene.goal, checker, call.steer, call.opts, guide_free=free)
+        call.stats[f"shortcut_{label}"] = vars(st)
+        call.stats[f"time_shortcut_{label}"] = time.perf_counter() - t_phase
+        if short is None:
+            call.reasons.append(f"{label}: no free chain of exact connections along the guide")
+            return None
+        call.add(short, label)
+        return call.cands[-1]
 
     def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
         t_start = time.perf_counter()
@@ -233,24 +342,19 @@ class StarPlusPlanner(Planner):
         reasons.append("the obstacle-free Reeds-Shepp path collides" if v.can_reverse
                        else "the obstacle-free Dubins path collides")
 
-        cands: list[Candidate] = []
-        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks, deadline=t_end)
-        artefacts: dict = {}
-
-        def add(path: Path | None, source: str) -> None:
-            if path is not None:
-                cands.append(Candidate(path.length + cusp_m * path.cusps, source, path))
+        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks, deadline=t_end,
+                               flip=self.flip)
+        call = _Call(scene, checker, steer, opts, t_end, cusp_m, stats=stats, reasons=reasons)
+        cands, add, artefacts = call.cands, call.add, call.artefacts
 
         # 2-3. guides from the pipeline, shortened
         levels = self._levels(v)
-        guides = self._guides(scene, levels[:2], checker, cands, add, t_end, stats, artefacts, reasons)
-        self._shorten(scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons)
-        if not cands and time.perf_counter() < t_end:  # the smallest offsets only where nothing else worked
-            guides = self._guides(scene, levels[2:], checker, cands, add, t_end, stats, artefacts, reasons)
-            self._shorten(scene, guides, checker, steer, opts, cands, add, t_end, stats, reasons)
+        self._shorten(call, self._guides(call, levels[:2]))
+        if not cands and not call.expired():  # the smallest offsets only where nothing else worked
+            self._shorten(call, self._guides(call, levels[2:]))
 
         # 4. lattice search
-        if not cands and self.lattice and time.perf_counter() < t_end:
+        if not cands and self.lattice and not call.expired():
             stats["phases"].append("lattice")
             lo = LatticeOptions(cusp_cost=cusp_m, max_expansions=self.lattice_expansions, deadline=t_end)
             guide, lst = lattice_search(scene, checker, steer, lo)
@@ -271,11 +375,16 @@ class StarPlusPlanner(Planner):
                 return PlanResult(TIMEOUT, reason="time limit reached: " + reason, stats=stats, artefacts=artefacts)
             return failed(reason, stats=stats, artefacts=artefacts)
         best = min(cands, key=lambda c: (round(c.cost, 9), c.source))
-        if self.refine and best.source != "direct" and time.perf_counter() < t_end:
-            # 6. one more pass over the winner, with nodes twice as dense: its pieces are known free
-            o = replace(opts, step=self.refine_step * R)
+        for k in range(self.refine_passes if self.refine else 0):
+            # more passes over the winner, its pieces known free, with nodes elsewhere each time (every
+            # refine_step * R, 0.7 times that on a second pass, ...); a guide planned for another body (the
+            # smallest offsets, the lattice) wanders more: nodes twice as dense
+            if best.source == "direct" or time.perf_counter() > t_end:
+                break
+            rough = best.source == "lattice" or best.source.endswith("small-R")
+            o = replace(opts, step=self.refine_step * R * 0.7 ** k * (0.5 if rough else 1.0))
             again, st = shortcut(best.path, scene.start, scene.goal, checker, steer, o, guide_free=True)
-            stats["shortcut_refine"] = vars(st)
+            stats["shortcut_refine" + (f"_{k + 1}" if k else "")] = vars(st)
             if again is not None:
                 c = Candidate(again.length + cusp_m * again.cusps, best.source, again)
                 if c.cost < best.cost - 1e-9 * R:

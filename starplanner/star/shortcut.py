@@ -1,17 +1,25 @@
 """Shortening a guide path by exact local connections (`star-plus`, beyond the paper).
 
-A guide (the paper's PC, or a path found with smaller offsets or by the lattice search) is sampled into poses
-every `step` along it plus every primitive's ends. The poses are the nodes of a DAG in the guide's order;
-an edge i -> j (i < j) is either the guide's own piece between them or the shortest Reeds-Shepp (Dubins)
-connection, kept only where the shared footprint sweep finds it free. The result is the cheapest chain,
-cost = length + cusp_cost * (number of cusps): dynamic programming in the guide's order, where each node's
-cost is final when it is reached, so every node needs only its best free incoming edge.
+A guide (the paper's PS or PC, or a path found with smaller offsets or by the lattice search) is sampled into
+poses every `step` along it plus every primitive's ends (where the start or goal faces away from the guide,
+`flip` adds each inner pose with the opposite heading: the guide driven in reverse). The poses are the nodes
+of a DAG in the guide's order; an edge i -> j (i < j) is either the guide's own piece between them or the
+shortest Reeds-Shepp (Dubins) connection, kept only where the shared footprint sweep finds it free. The
+result is the cheapest chain, cost = length + cusp_cost * (number of cusps): dynamic programming in the
+guide's order, where each node's cost is final when it is reached, so every node needs only its best free
+incoming edge.
 
 That best edge is found lazily, cheapest first: candidates are ranked by the Euclidean lower bound, then by
-the exact Reeds-Shepp length (OMPL, microseconds), then by the exact cost of the built word (this project's
-words, cusps included); only the first one that is still the cheapest is swept, and the search stops at the
-first free one. `max_checks` sweeps per node bound the work (then the guide's own piece is taken, if free).
-With n nodes that is at most n * max_checks sweeps and words, and n^2 / 2 OMPL distances.
+the exact Reeds-Shepp length (OMPL, microseconds; of equal values only the latest node's), then, a batch of
+3 * max_checks at a time, by the exact cost of the built word (this project's words, cusps included); the
+batch's words whose sampled poses are valid are swept cheapest first, and the search stops at the first free
+one. `max_words` words (one batch where the guide's own piece cannot reach the node) and `max_checks` sweeps
+per node bound the work (then the guide's own piece is taken, if free). With n nodes that is at most
+n * max_words words, n * (max_checks + 1) sweeps and n^2 / 2 OMPL distances.
+
+A built Reeds-Shepp word whose cusps cost more than the length they save is replaced by the forward-only
+(Dubins) connection where that is cheaper (OMPL's Dubins length screens it first): the shortest word is not
+the cheapest one once cusps are charged (a start facing away, where PC's end maneuvers loop round).
 
 Each node keeps one best label (cost and arriving direction), so a cusp made at a node is charged to the
 edge that leaves it; that keeps the DP exact for length and approximate for cusps (a label that arrives
@@ -29,8 +37,10 @@ import shapely
 
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path, Primitive
-from starplanner.scene import Pose
+from starplanner.scene import Pose, wrap_angle
 from starplanner.star.steer import Steer, cusps_between, first_direction, last_direction
+
+FLIP_SPACING = 1.5  # node spacing along the guide, in `step`s, where the nodes have reversed twins
 
 
 @dataclass(frozen=True)
@@ -52,9 +62,13 @@ class ShortcutStats:
 class ShortcutOptions:
     step: float  # spacing of the guide's nodes (metres)
     cusp_cost: float  # metres per cusp
-    max_checks: int = 3  # words built (and at most as many sweeps) per node
+    max_checks: int = 3  # sweeps per node
+    max_words: int = 24  # words built per node at most, cheapest first, 3 * max_checks at a time (each batch
+    # is screened by sampled poses; later batches only where no word of the earlier ones was free)
     max_nodes: int = 60  # the spacing grows on long guides so that there are at most this many nodes
     deadline: float | None = None  # perf_counter time (the call's time limit) after which only guide pieces count
+    flip: bool = False  # where the start or goal faces away from the guide, also the guide driven backwards (each
+    # inner node with the opposite heading, `_with_flipped`): a vehicle that can reverse may follow it in reverse
 
 
 def sample_guide(guide: Path, step: float, max_nodes: int) -> list[GuideNode]:
@@ -110,10 +124,16 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     """The cheapest chain of free guide pieces and exact connections from start to goal (see the module).
 
     `guide_free`: the guide is known to pass the shared sweep (its pieces need no check). The guide must run
-    from `start` to `goal` (its first and last nodes are replaced by them exactly). None when no chain is free.
+    from `start`'s point to `goal`'s (its first and last nodes are replaced by them exactly); where its heading
+    there is another (PS, planned without the end headings), its first (last) piece is not used, only exact
+    connections from the start (to the goal). None when no chain is free.
     """
     stats = ShortcutStats()
     nodes = sample_guide(guide, opts.step, opts.max_nodes)
+    flip = opts.flip and steer.reverse and len(nodes) > 2 and _faces_away([GuideNode(0.0, start), *nodes[1:-1],
+                                                                          GuideNode(guide.length, goal)])
+    if flip:  # every node gets a twin: nodes FLIP_SPACING times as far apart keep the pass's work about the same
+        nodes = sample_guide(guide, FLIP_SPACING * opts.step, opts.max_nodes // 2)
     if len(nodes) < 2:
         nodes = [GuideNode(0.0, start), GuideNode(guide.length, goal)]
     nodes[0] = GuideNode(nodes[0].s, start)
@@ -121,6 +141,15 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     pieces = guide_pieces(guide, nodes)
     k_max = (1.0 + 1e-9) / steer.radius  # a guide planned for a smaller radius gives no pieces we may drive
     usable = [all(abs(p.curvature) <= k_max for p in piece) for piece in pieces]
+    tol = 1e-9 * steer.radius  # a guide that starts (ends) with another heading (PS) gives no first (last) piece
+    if usable and (guide.start.distance(start) > tol or guide.start.heading_error(start) > 1e-9):
+        usable[0] = False
+    if usable and (guide.end.distance(goal) > tol or guide.end.heading_error(goal) > 1e-9):
+        usable[-1] = False
+    # own[j]: the node the guide's piece into j leaves (-1: none)
+    own = list(range(-1, len(nodes) - 1))
+    if flip and len(nodes) > 2:
+        nodes, pieces, usable, own = _with_flipped(nodes, pieces, usable)
     n = len(nodes)
     stats.nodes = n
     xy = np.array([[nd.pose.x, nd.pose.y] for nd in nodes])
@@ -130,34 +159,53 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     cost[0] = 0.0
     sample_step = 0.5 * min(checker.vehicle.length, checker.vehicle.width)
     gain = 1e-4 * checker.vehicle.turning_radius  # smaller gains are not worth a word and a sweep
-    chords = _ChordTest(checker)
+    chords = _ChordTest(checker, xy)
+    # the shortest word may buy length with cusps that cost more than they save: the forward-only (Dubins)
+    # connection is then the cheaper one (what PC's end maneuvers give a start facing the wrong way)
+    forward = Steer(steer.radius, reverse=False) if steer.reverse and opts.cusp_cost > 0 else None
     for j in range(1, n):
         over = opts.deadline is not None and time.perf_counter() > opts.deadline
         stats.out_of_budget |= over
         # the guide's own piece from j - 1 (a zero-length link where the guide has the same pose twice)
         via_guide = math.inf
+        p_own = own[j]
         piece = pieces[j - 1]
-        if math.isfinite(cost[j - 1]) and usable[j - 1]:
-            via_guide = cost[j - 1] + _cost(piece, arrive[j - 1], opts.cusp_cost)
+        if p_own >= 0 and math.isfinite(cost[p_own]) and usable[j - 1]:
+            via_guide = cost[p_own] + _cost(piece, arrive[p_own], opts.cusp_cost)
         bound = via_guide
         taken = False
         if not over:
-            ranked = _ranked_connections(j, nodes, xy, cost, steer, bound, opts.max_checks, stats, gain, chords)
-            words = []
-            for _exact, i in ranked:
-                stats.words += 1
-                w = list(steer.path(nodes[i].pose, nodes[j].pose).primitives)
-                c = cost[i] + _cost(w, arrive[i], opts.cusp_cost)
-                if c < bound - gain:
-                    words.append((c, i, w))
-            words.sort(key=lambda t: (t[0], t[1]))
-            for c, i, w in _prefiltered(words, checker, sample_step):
-                if _free(checker, w, stats):
-                    _take(j, i, w, c, cost, arrive, back)
-                    taken = True
+            sweeps_left, batch = opts.max_checks, 3 * opts.max_checks
+            # a node the guide cannot reach (no usable piece into it) gets one batch, the goal excepted: the
+            # search for a connection that beats its own piece is what the further batches are for
+            m_words = opts.max_words if math.isfinite(bound) or j == n - 1 else batch
+            ranked = _ranked_connections(j, nodes, xy, cost, steer, bound, m_words, stats, gain, chords,
+                                         lambda i, pj=nodes[j].pose: opts.cusp_cost * _cusps_guess(
+                                             nodes[i].pose, pj, arrive[i]))
+            for k in range(0, len(ranked), batch):  # cheapest first, a batch of words at a time
+                words = []
+                for _exact, i in ranked[k:k + batch]:
+                    stats.words += 1
+                    w = list(steer.path(nodes[i].pose, nodes[j].pose).primitives)
+                    c = cost[i] + _cost(w, arrive[i], opts.cusp_cost)
+                    if forward is not None and c > cost[i] + _cost(w, 0, 0.0) + gain:
+                        w, c = _forward_instead(forward, nodes[i].pose, nodes[j].pose, w, c, cost[i], arrive[i],
+                                                opts.cusp_cost)
+                    if c < bound - gain:
+                        words.append((c, i, w))
+                words.sort(key=lambda t: (t[0], t[1]))
+                for c, i, w in _prefiltered(words, checker, sample_step):
+                    if sweeps_left == 0:
+                        break
+                    sweeps_left -= 1
+                    if _free(checker, w, stats):
+                        _take(j, i, w, c, cost, arrive, back)
+                        taken = True
+                        break
+                if taken or sweeps_left == 0:
                     break
         if not taken and math.isfinite(via_guide) and (not piece or guide_free or _free(checker, piece, stats)):
-            _take(j, j - 1, piece, via_guide, cost, arrive, back)
+            _take(j, p_own, piece, via_guide, cost, arrive, back)
     if not math.isfinite(cost[-1]):
         return None, stats
     chain: list[list[Primitive]] = []
@@ -170,17 +218,78 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     return Path(prims or [Primitive(start, 0.0)]), stats
 
 
+def _forward_instead(forward: Steer, a: Pose, b: Pose, w, c: float, base: float, arriving: int, cusp_cost: float):
+    """The forward-only connection a -> b in place of the word w (cost c) where it costs less, cusps counted."""
+    lf = forward.length(a, b)
+    if base + lf + (cusp_cost if arriving == -1 else 0.0) >= c:
+        return w, c
+    wf = list(forward.path(a, b).primitives)
+    cf = base + _cost(wf, arriving, cusp_cost)
+    return (wf, cf) if cf < c else (w, c)
+
+
+def _faces_away(nodes: list[GuideNode]) -> bool:
+    """The start's heading more than a right angle from the guide's at the next node, or the goal's from the
+    guide's at the node before it: the guide is then likely best driven (partly) in reverse."""
+    return nodes[0].pose.heading_error(nodes[1].pose) > 0.5 * math.pi or \
+        nodes[-1].pose.heading_error(nodes[-2].pose) > 0.5 * math.pi
+
+
+def _flipped(p: Primitive) -> Primitive:
+    """The same trace driven the other way round: heading + pi, curvature and direction negated."""
+    return Primitive(Pose(p.start.x, p.start.y, wrap_angle(p.start.theta + math.pi)), p.length, -p.curvature,
+                     -p.direction)
+
+
+def _with_flipped(nodes, pieces, usable):
+    """Every inner node k followed by its twin k' with the opposite heading; the twins are joined by the
+    guide's pieces driven in reverse ((k-1)' -> k'), the start and goal stay single. Pieces, their usability
+    and own predecessors renumbered as in `_with_fans`."""
+    n = len(nodes)
+    out = [nodes[0]]
+    for nd in nodes[1:-1]:
+        out += [nd, GuideNode(nd.s, Pose(nd.pose.x, nd.pose.y, wrap_angle(nd.pose.theta + math.pi)))]
+    out.append(nodes[-1])
+    m = len(out)
+    own = [-1] * m
+    new_pieces: list[list[Primitive]] = [[] for _ in range(m - 1)]
+    new_usable = [False] * (m - 1)
+    fwd = [0] + [2 * k - 1 for k in range(1, n - 1)] + [m - 1]  # guide node k -> its index
+    for k in range(1, n):
+        j = fwd[k]
+        own[j] = fwd[k - 1]
+        new_pieces[j - 1], new_usable[j - 1] = pieces[k - 1], usable[k - 1]
+    for k in range(2, n - 1):  # the twins' chain: (k-1)' -> k'
+        j = 2 * k
+        own[j] = 2 * (k - 1)
+        new_pieces[j - 1], new_usable[j - 1] = [_flipped(p) for p in pieces[k - 1]], usable[k - 1]
+    return out, new_pieces, new_usable, own
+
+
+def _cusps_guess(a: Pose, b: Pose, arriving: int) -> int:
+    """A guess, never a verdict, of the cusps a connection a -> b costs: it leaves a in the direction b lies
+    in along a's heading (a cusp if the vehicle arrived at a the other way) and reaches b in the direction b
+    lies in along b's heading (one more where the two differ). Used to rank words before building them."""
+    dx, dy = b.x - a.x, b.y - a.y
+    d0 = dx * math.cos(a.theta) + dy * math.sin(a.theta)
+    d1 = dx * math.cos(b.theta) + dy * math.sin(b.theta)
+    s0 = (d0 > 0) - (d0 < 0)
+    s1 = (d1 > 0) - (d1 < 0)
+    return int(bool(arriving and s0 and s0 != arriving)) + int(bool(s0 and s1 and s0 != s1))
+
+
 def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, stats: ShortcutStats,
-                        gain: float, chords: _ChordTest):
-    """The m predecessors i < j with the lowest cost[i] + exact length below `bound`: in order of the
-    Euclidean lower bound, stopping once that bound passes the m-th best exact value. A connection must beat
-    `bound` by at least `gain` (a guide that is already shortest there is not rebuilt)."""
+                        gain: float, chords: _ChordTest, guess):
+    """The m predecessors i < j with the lowest cost[i] + exact length + guessed cusp cost (`guess(i)`, see
+    `_cusps_guess`) below `bound`: in order of the Euclidean lower bound, stopping once that bound passes the
+    m-th best value. A connection must beat `bound` by at least `gain` (a guide that is already shortest there
+    is not rebuilt). Of predecessors with the same value (within `gain`) only the latest is kept."""
     ok = np.flatnonzero(np.isfinite(cost[:j]))
     lb = cost[ok] + np.hypot(*(xy[ok] - xy[j]).T)
     near = lb < bound - gain  # only these can beat the guide
     ok, lb = ok[near], lb[near]
     if len(ok) > 1:
-        clear = chords.clear(xy[ok], xy[j], keep_last=bool(ok[-1] == j - 1))
+        clear = chords.clear(ok, xy, j, keep_last=bool(ok[-1] == j - 1))
         ok, lb = ok[clear], lb[clear]
     if len(ok) == 0:
         return []
@@ -193,8 +302,15 @@ def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, 
             break
         i = int(ok[o])
         stats.distances += 1
-        e = float(cost[i]) + steer.length(nodes[i].pose, nodes[j].pose)
+        e = float(cost[i]) + steer.length(nodes[i].pose, nodes[j].pose) + guess(i)
         if e < limit:
+            # equal costs (within `gain`) are one connection seen from several nodes of a straight or an arc
+            # it contains: keep the latest node only, so that the m words built are m different connections
+            twin = next((k for k, (e2, _) in enumerate(best) if abs(e2 - e) <= gain), None)
+            if twin is not None:
+                if i > best[twin][1]:
+                    best[twin] = (min(e, best[twin][0]), i)
+                continue
             best.append((e, i))
             best.sort()
             del best[m:]
@@ -204,23 +320,27 @@ def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, 
 class _ChordTest:
     """A ranking heuristic, never a verdict: a connection whose chord (tracking point, start to end) passes
     within the body's inner radius of an obstacle or the bounds almost always collides, so it is not even
-    built. The node's immediate predecessor is always kept (the guide's own piece never depends on this)."""
+    built. Where an end itself lies closer than that (a goal in a bay), the chord need only keep that end's
+    clearance. The node's immediate predecessor is always kept (the guide's own piece never depends on this)."""
 
-    def __init__(self, checker: CollisionChecker):
+    def __init__(self, checker: CollisionChecker, xy: np.ndarray):
         v = checker.vehicle
         self.r = 0.5 * min(v.length, v.width)
-        self.bounds = checker.world.bounds
         obs = list(checker.world.obstacles)
         self.union = shapely.union_all(obs) if obs else None
+        self.ends = np.full(len(xy), self.r)
         if self.union is not None:
             shapely.prepare(self.union)
+            self.ends = np.minimum(self.r, shapely.distance(shapely.points(xy), self.union))
 
-    def clear(self, starts: np.ndarray, end: np.ndarray, keep_last: bool) -> np.ndarray:
-        keep = np.ones(len(starts), bool)
+    def clear(self, idx: np.ndarray, xy: np.ndarray, j: int, keep_last: bool) -> np.ndarray:
+        keep = np.ones(len(idx), bool)
         if self.union is None:
             return keep
-        segs = shapely.linestrings(np.stack([starts, np.broadcast_to(end, starts.shape)], axis=1))
-        keep = shapely.distance(segs, self.union) >= self.r
+        starts = xy[idx]
+        segs = shapely.linestrings(np.stack([starts, np.broadcast_to(xy[j], starts.shape)], axis=1))
+        need = np.minimum(self.ends[idx], self.ends[j]) * (1.0 - 1e-9)
+        keep = shapely.distance(segs, self.union) >= need
         keep[-1] |= keep_last
         return keep
 
