@@ -57,36 +57,26 @@ class Primitive:
         r = 1.0 / self.curvature
         return (self.start.x - r * math.sin(self.start.theta), self.start.y + r * math.cos(self.start.theta))
 
+    def _pose(self, t, sin, cos):
+        """x, y, theta at distance t: the one formula of the module's docstring, for a float t with math's
+        sin and cos or an array with numpy's (the same operations, so the same numbers)."""
+        x0, y0, th0, s = self.start.x, self.start.y, self.start.theta, self.direction
+        if self.is_arc:
+            k = self.curvature
+            th = th0 + s * k * t
+            return x0 + (sin(th) - math.sin(th0)) / k, y0 - (cos(th) - math.cos(th0)) / k, th
+        return x0 + s * t * math.cos(th0), y0 + s * t * math.sin(th0), th0
+
     def pose_at(self, t: np.ndarray | float) -> np.ndarray:
         """Poses (x, y, theta) at distances t along the primitive; theta is not wrapped (continuous)."""
         t = np.asarray(t, dtype=float)
-        x0, y0, th0 = self.start.x, self.start.y, self.start.theta
-        s = self.direction
-        if self.is_arc:
-            k = self.curvature
-            th = th0 + s * k * t
-            x = x0 + (np.sin(th) - math.sin(th0)) / k
-            y = y0 - (np.cos(th) - math.cos(th0)) / k
-        else:
-            th = np.full_like(t, th0)
-            x = x0 + s * t * math.cos(th0)
-            y = y0 + s * t * math.sin(th0)
-        return np.stack([x, y, th], axis=-1)
+        x, y, th = self._pose(t, np.sin, np.cos)
+        return np.stack([x, y, th if self.is_arc else np.full_like(t, th)], axis=-1)
 
     @property
     def end(self) -> Pose:
-        """The pose at the end: `pose_at(length)` in plain floats (the same operations in the same order, so
-        the same numbers, without numpy's per-call overhead), the heading wrapped."""
-        x0, y0, th0, s, t = self.start.x, self.start.y, self.start.theta, self.direction, self.length
-        if self.is_arc:
-            k = self.curvature
-            th = th0 + s * k * t
-            x = x0 + (math.sin(th) - math.sin(th0)) / k
-            y = y0 - (math.cos(th) - math.cos(th0)) / k
-        else:
-            th = th0
-            x = x0 + s * t * math.cos(th0)
-            y = y0 + s * t * math.sin(th0)
+        """The pose at the end, heading wrapped: `pose_at(length)` in plain floats (no numpy call overhead)."""
+        x, y, th = self._pose(self.length, math.sin, math.cos)
         return Pose(float(x), float(y), wrap_angle(float(th)))
 
     def reversed(self) -> Primitive:
