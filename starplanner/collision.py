@@ -96,12 +96,6 @@ def _curve_points(prims, h: float) -> list[tuple[float, float]] | None:
     return pts
 
 
-def _curve_samples(prims, h: float) -> np.ndarray | None:
-    """`_curve_points` as an array (N, 2)."""
-    pts = _curve_points(prims, h)
-    return None if pts is None else np.array(pts)
-
-
 class CollisionChecker:
     """Vectorised footprint checks against one world's obstacles and bounds."""
 
@@ -135,17 +129,18 @@ class CollisionChecker:
         if self._grid is None:
             grid = OccupancyGrid.build(self.world.bounds, self.obstacles, GRID_CELL * self.vehicle.length,
                                        self.sweep_tolerance)
-            self._cell_codes = self._broad_codes(grid)
-            self._grid_args = (np.array([grid.x0, grid.y0, 1.0 / grid.cell, grid.nx, grid.ny]),
-                               np.array(self._cell_codes, dtype=np.int8), np.array(self.world.bounds, dtype=float))
+            codes = self._broad_codes(grid)
+            self._cell_codes = codes.tolist()  # the plain loop reads single cells: a list is faster there
+            self._grid_args = (np.array([grid.x0, grid.y0, 1.0 / grid.cell, grid.nx, grid.ny]), codes,
+                               np.array(self.world.bounds, dtype=float))  # the compiled loop's arguments
             self._grid = grid
         return self._grid
 
-    def _broad_codes(self, grid: OccupancyGrid) -> list[int]:
-        """Per cell, what a curve sample rounded into it tells `broad_phase` (a plain list: it reads a few dozen
-        single cells a motion): 1 the sample is farther than the reach from every obstacle and every side of
-        the bounds, 2 it certainly lies in an obstacle or beyond a side by more than the contact tolerance (only
-        where the broad phase may reject at all), 0 nothing. Each holds for every point within the margin of
+    def _broad_codes(self, grid: OccupancyGrid) -> np.ndarray:
+        """Per cell (flat int8, row by row), what a curve sample rounded into it tells `broad_phase`: 1 the
+        sample is farther than the reach from every obstacle and every side of the bounds, 2 it certainly lies
+        in an obstacle or beyond a side by more than the contact tolerance (only where the broad phase may
+        reject at all), 0 nothing. Each holds for every point within the margin of
         the cell, so the rounding of a coordinate to its cell cannot mislead it."""
         v, m, ctol = self.vehicle, grid.margin, self.contact_tolerance
         reach = self._broad_reach()
@@ -159,7 +154,7 @@ class CollisionChecker:
         if self.sweep_tolerance + ctol < 0.5 * min(v.length, v.width):  # broad_phase's `can_reject`
             beyond = (cx1 < xmin - ctol) | (cx0 > xmax + ctol) | (cy1 < ymin - ctol) | (cy0 > ymax + ctol)
             code[grid.inside | beyond] = 2
-        return code.ravel().tolist()
+        return code.ravel()
 
     def _maybe_hit(self, corners: np.ndarray) -> np.ndarray:
         """Indices of the hulls (N, 8, 2) that may overlap an obstacle: all of them, or with the grid built,

@@ -188,9 +188,18 @@ def _candidates(x: float, y: float, phi: float) -> list[tuple[str, tuple[float, 
     radius: each base word under timeflip / reflect, and "backwards" where it yields new words, in a fixed
     order (the order breaks ties between equally long words). Compiled (`_rs_kernel`) when numba is there."""
     if _kernel is not None:
-        lengths, count, found, _ = _kernel.slots(x, y, phi)
-        return [(_kernel.SLOT_TYPES[i], tuple(lengths[i, :count[i]].tolist())) for i in np.flatnonzero(found)]
+        return _slot_words(*_kernel.slots(x, y, phi)[:3])
     return _python_candidates(x, y, phi)
+
+
+def _slot_word(lengths: np.ndarray, count: np.ndarray, i: int) -> tuple[str, tuple[float, ...]]:
+    """Slot i of the compiled enumeration as a candidate (types, signed lengths)."""
+    return _kernel.SLOT_TYPES[i], tuple(lengths[i, :count[i]].tolist())
+
+
+def _slot_words(lengths: np.ndarray, count: np.ndarray, found: np.ndarray) -> list[tuple[str, tuple[float, ...]]]:
+    """Every found slot of the compiled enumeration, in slot order (`_python_candidates`' order)."""
+    return [_slot_word(lengths, count, i) for i in np.flatnonzero(found)]
 
 
 def _python_candidates(x: float, y: float, phi: float) -> list[tuple[str, tuple[float, ...]]]:
@@ -345,10 +354,10 @@ def shortest_word(start: Pose, goal: Pose, radius: float) -> Word:
     if _kernel is not None:  # the shortest slot first, without building the others
         lengths, count, found, best = _kernel.slots(*rel)
         if best >= 0:
-            types, ls = _kernel.SLOT_TYPES[best], tuple(lengths[best, :count[best]].tolist())
+            types, ls = _slot_word(lengths, count, best)
             if _arrives(types, ls, start, goal, radius):
                 return Word(types, ls)
-        cands = [(_kernel.SLOT_TYPES[i], tuple(lengths[i, :count[i]].tolist())) for i in np.flatnonzero(found)]
+        cands = _slot_words(lengths, count, found)
     else:
         cands = _candidates(*rel)
     w = shortest_verified(cands, start, goal, radius)
