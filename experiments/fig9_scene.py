@@ -58,7 +58,7 @@ def obstacle(cx: float) -> shapely.Polygon:
 
 
 def scene(cx: float) -> Scene:
-    return Scene("fig9", BOUNDS, (obstacle(cx),), Vehicle(0.6, 0.4, 1.0), START, GOAL, note=NOTE)
+    return Scene.build("fig9", BOUNDS, (obstacle(cx),), Vehicle(0.6, 0.4, 1.0), START, GOAL, note=NOTE)
 
 
 def theta_path_deg(s: Scene) -> float:

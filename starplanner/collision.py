@@ -25,10 +25,10 @@ import shapely
 from shapely.strtree import STRtree
 
 from starplanner import _jit
-from starplanner.frame import contact_tolerance, vehicle_size
 from starplanner.geometry import Pose, Vehicle
 from starplanner.occupancy import OccupancyGrid
 from starplanner.path import Path, Primitive
+from starplanner.precision import contact_tolerance, vehicle_size
 
 
 def footprint_corners(vehicle: Vehicle, poses: np.ndarray, grow: float | np.ndarray = 0.0) -> np.ndarray:

@@ -18,8 +18,9 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from starplanner.collision import Collision, CollisionChecker, SweepTooLarge
-from starplanner.frame import coordinate_resolution, local_frame, vehicle_size
+from starplanner.frame import local_frame
 from starplanner.path import Path
+from starplanner.precision import coordinate_resolution, vehicle_size
 from starplanner.scene import Scene
 
 POSITION_TOLERANCE = 0.01  # m: start and goal reached within 1 cm
@@ -69,7 +70,7 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
         return Metrics(0.0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, False, None, None, math.inf, math.pi, math.inf,
                        math.pi, 0.0, 0.0, False, ("empty path",))
     # what a caller-frame file can resolve between two primitives, never more than the position tolerance
-    gap_floor = min(coordinate_resolution(scene), position_tolerance(scene))
+    gap_floor = min(coordinate_resolution(scene.bounds), position_tolerance(scene))
     frame = local_frame(scene)  # checked in the frame it is planned in: the scene centred on the origin
     path, scene = frame.path_to_local(path), frame.scene(scene)
     checker = CollisionChecker.of(scene)

@@ -10,7 +10,7 @@ import dataclasses
 import json
 import math
 from collections.abc import Sequence
-from dataclasses import MISSING, dataclass, field, fields
+from dataclasses import MISSING, dataclass, fields
 from pathlib import Path as FilePath
 from typing import Any
 
@@ -27,31 +27,36 @@ __all__ = ["Pose", "Scene", "SceneError", "Vehicle", "World", "load_scene", "mak
 
 @dataclass(frozen=True)
 class Scene:
-    """A query: a `world` (workspace `bounds` (xmin, ymin, xmax, ymax), polygonal `obstacles`, a vehicle) and
-    start and goal poses. Constructing a Scene validates it (SceneError on any problem): the world's part by
-    `World`, the poses here. `Scene.of(world, start, goal)` reuses a world (and its collision checker)."""
+    """A query: a `world` (workspace bounds, polygonal obstacles, the vehicle; `starplanner.world.World`) and
+    the `start` and `goal` poses, with a `name` and a `note` (what the scene is for, how it was built).
 
-    name: str
-    bounds: tuple[float, float, float, float]
-    obstacles: tuple[Polygon, ...]
-    vehicle: Vehicle
+    Constructing a Scene validates the poses (SceneError on any problem; the world validated itself).
+    `Scene.build(name, bounds, obstacles, vehicle, start, goal)` makes the world too; `Scene.of(world, start,
+    goal)` reuses a world and its collision checker. The world's fields read through: `bounds`, `obstacles`,
+    `vehicle`, `checker`, `extent`.
+
+    Examples
+    --------
+    >>> from starplanner import Pose, Scene, Vehicle
+    >>> s = Scene.build("room", (0, 0, 10, 8), [[(4, 0), (6, 0), (6, 5), (4, 5)]], Vehicle(1.0, 0.6, 1.0),
+    ...                 Pose(1, 1, 0), Pose(9, 1, 0))
+    >>> s.bounds, len(s.obstacles), s.vehicle.turning_radius
+    ((0.0, 0.0, 10.0, 8.0), 1, 1.0)
+    """
+
+    world: World
     start: Pose
     goal: Pose
+    name: str = "query"
     note: str = ""
-    world: World = field(default=None, repr=False, compare=False, kw_only=True)  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
             raise SceneError("name: must be a non-empty string")
         if not isinstance(self.note, str):
             raise SceneError("note: expected a string")
-        world = self.world
-        if not isinstance(world, World) or (world.bounds, world.obstacles, world.vehicle) != (
-                self.bounds, self.obstacles, self.vehicle):
-            world = World(self.bounds, self.obstacles, self.vehicle)
-        object.__setattr__(self, "world", world)
-        object.__setattr__(self, "bounds", world.bounds)
-        object.__setattr__(self, "obstacles", world.obstacles)
+        if not isinstance(self.world, World):
+            raise SceneError("world: expected a World")
         for label in ("start", "goal"):
             pose = getattr(self, label)
             if not isinstance(pose, Pose):
@@ -59,14 +64,31 @@ class Scene:
             finite_numbers([pose.x, pose.y, pose.theta], label, 3)
             object.__setattr__(self, label, Pose(pose.x, pose.y, wrap_angle(pose.theta)))
         for label in ("start", "goal"):
-            problem = world.pose_problem(getattr(self, label))
+            problem = self.world.pose_problem(getattr(self, label))
             if problem:
                 raise SceneError(f"{label}: {problem}")
 
     @classmethod
+    def build(cls, name: str, bounds, obstacles, vehicle: Vehicle, start: Pose, goal: Pose, note: str = "") -> Scene:
+        """The scene and its world from their parts (both validated)."""
+        return cls(World(bounds, obstacles, vehicle), start, goal, name, note)
+
+    @classmethod
     def of(cls, world: World, start: Pose, goal: Pose, name: str = "query", note: str = "") -> Scene:
         """The query `start` -> `goal` in `world` (validated; the world's checker is shared, not rebuilt)."""
-        return cls(name, world.bounds, world.obstacles, world.vehicle, start, goal, note, world=world)
+        return cls(world, start, goal, name, note)
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        return self.world.bounds
+
+    @property
+    def obstacles(self) -> tuple[Polygon, ...]:
+        return self.world.obstacles
+
+    @property
+    def vehicle(self) -> Vehicle:
+        return self.world.vehicle
 
     @property
     def checker(self) -> CollisionChecker:
@@ -77,38 +99,41 @@ class Scene:
         """The workspace's larger side."""
         return self.world.extent
 
-    @classmethod
-    def unchecked(cls, bounds, obstacles, vehicle: Vehicle, start: Pose, goal: Pose, name: str = "unchecked",
-                  note: str = "") -> Scene:
-        """The world validated as always, the poses not: its one caller is `star-plus`, whose guide scenes are
-        planned for a stand-in body (a disc's square) at poses already validated for the real vehicle. Probe a
-        map with a `World` instead."""
-        s = object.__new__(cls)
-        world = World(bounds, obstacles, vehicle)
-        values = {"name": name, "bounds": world.bounds, "obstacles": world.obstacles, "vehicle": vehicle,
-                  "start": start, "goal": goal, "note": note, "world": world}
-        for f in fields(cls):
-            object.__setattr__(s, f.name, values[f.name])
+    def stand_in(self, vehicle: Vehicle) -> Scene:
+        """The same geometry and poses with another body, nothing validated: for guides planned for a body that
+        is not the vehicle (`star-plus` plans the paper's pipeline for a disc of half the car's width), whose
+        every piece is then swept with the real vehicle. Probe a map with a `World` instead."""
+        s = object.__new__(type(self))
+        for key, value in (("world", World.unvalidated(self.bounds, self.obstacles, vehicle)), ("start", self.start),
+                           ("goal", self.goal), ("name", self.name), ("note", self.note)):
+            object.__setattr__(s, key, value)
         return s
 
     def replace(self, **changes: Any) -> Scene:
-        """A validated copy with `changes` (the world is reused when they leave it alone)."""
+        """A validated copy with `changes`: any of name, note, start, goal, world, or the world's bounds,
+        obstacles and vehicle (the world is reused when they leave it alone)."""
+        parts = {k: changes.pop(k) for k in ("bounds", "obstacles", "vehicle") if k in changes}
+        if parts:
+            w = self.world
+            changes["world"] = World(parts.get("bounds", w.bounds), parts.get("obstacles", w.obstacles),
+                                     parts.get("vehicle", w.vehicle))
         return dataclasses.replace(self, **changes)
 
     # -- file form ------------------------------------------------------------------------------------
 
     def to_dict(self) -> dict[str, Any]:
         d: dict[str, Any] = {}
-        for f in _FIELDS:
-            value = getattr(self, f.name)
-            if f.default is MISSING or value != f.default:
-                d[f.name] = _to_file(value)
+        for key in _FILE_KEYS:
+            value = getattr(self, key)
+            if key in _REQUIRED or value != _DEFAULTS[key]:
+                d[key] = _to_file(value)
         return d
 
 
-_FIELDS = tuple(f for f in fields(Scene) if f.compare)  # the scene's own fields (the world is derived)
-_REQUIRED = tuple(f.name for f in _FIELDS if f.default is MISSING)
-_OPTIONAL = tuple(f.name for f in _FIELDS if f.default is not MISSING)
+_FILE_KEYS = ("name", "bounds", "obstacles", "vehicle", "start", "goal", "note")  # a scene file's keys, in order
+_REQUIRED = _FILE_KEYS[:6]
+_OPTIONAL = ("note",)
+_DEFAULTS = {"note": ""}
 _VEHICLE_REQUIRED = tuple(f.name for f in fields(Vehicle) if f.default is MISSING)
 _VEHICLE_OPTIONAL = tuple(f.name for f in fields(Vehicle) if f.default is not MISSING)
 
@@ -163,7 +188,7 @@ def scene_from_dict(d: Any, source: str = "scene") -> Scene:
     numbers = {k: float(x) for k, x in v.items() if type(x) is int}  # file integers are lengths like any other
     values = {**d, "vehicle": Vehicle(**{**v, **numbers}), "start": _pose_from_file(d["start"], "start"),
               "goal": _pose_from_file(d["goal"], "goal")}
-    return Scene(**values)
+    return Scene.build(**values)
 
 
 def load_scene(path: str | FilePath) -> Scene:

@@ -15,6 +15,7 @@ from shapely.geometry import Polygon
 
 from starplanner.collision import CollisionChecker
 from starplanner.geometry import Pose, SceneError, Vehicle, finite_numbers, make_polygon
+from starplanner.precision import representability_problem
 
 
 @dataclass(frozen=True)
@@ -37,10 +38,17 @@ class World:
         object.__setattr__(self, "obstacles", obstacles)
         if not isinstance(self.vehicle, Vehicle):
             raise SceneError("vehicle: expected a Vehicle")
-        from starplanner.frame import representability_problem
-
         if problem := representability_problem(b, self.vehicle):
             raise SceneError(problem)
+
+    @classmethod
+    def unvalidated(cls, bounds, obstacles, vehicle: Vehicle) -> World:
+        """A world of already validated obstacles and bounds with a stand-in `vehicle`, not checked for
+        representability (`Scene.stand_in`: guides planned for another body)."""
+        w = object.__new__(cls)
+        for key, value in (("bounds", tuple(bounds)), ("obstacles", tuple(obstacles)), ("vehicle", vehicle)):
+            object.__setattr__(w, key, value)
+        return w
 
     @property
     def extent(self) -> float:

@@ -37,7 +37,18 @@ def example_scene():
 
 
 def empty_scene(start=(2, 2, 0), goal=(10, 6, math.pi / 2), bounds=(0, 0, 20, 20), R=1.0, obstacles=()):
-    return Scene("empty", bounds, tuple(obstacles), Vehicle(1.0, 0.6, R), Pose(*start), Pose(*goal))
+    return Scene.build("empty", bounds, tuple(obstacles), Vehicle(1.0, 0.6, R), Pose(*start), Pose(*goal))
+
+
+def unchecked_scene(bounds, obstacles, vehicle, start, goal, name="unchecked"):
+    """A scene whose world is validated and whose poses are not (tests of checks at colliding poses)."""
+    from starplanner.world import World
+
+    s = object.__new__(Scene)
+    for key, value in (("world", World(bounds, obstacles, vehicle)), ("start", start), ("goal", goal),
+                       ("name", name), ("note", "")):
+        object.__setattr__(s, key, value)
+    return s
 
 
 def random_queries(seed: int, n: int):

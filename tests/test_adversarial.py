@@ -17,10 +17,11 @@ from hypothesis import strategies as st
 from starplanner import get_planner
 from starplanner.cli import main, result_to_dict
 from starplanner.collision import CollisionChecker, footprint_corners
-from starplanner.frame import MAX_EXTENT_RATIO, local_frame
+from starplanner.frame import local_frame
 from starplanner.metrics import evaluate, validate
 from starplanner.path import Path, arc, line
 from starplanner.pathfile import PathFileError, check_path_file, read_path_file
+from starplanner.precision import MAX_EXTENT_RATIO
 from starplanner.scene import Pose, Scene, SceneError, Vehicle, scene_from_dict
 
 DATA = ROOT / "tests" / "data"
@@ -392,7 +393,7 @@ def _transformed(scale: float, ox: float, oy: float) -> Scene:
     v = _BASE.vehicle
     obstacles = tuple(shapely.Polygon([pt(*c) for c in o.exterior.coords[:-1]]) for o in _BASE.obstacles)
     b = _BASE.bounds
-    return Scene("moved", (*pt(b[0], b[1]), *pt(b[2], b[3])), obstacles,
+    return Scene.build("moved", (*pt(b[0], b[1]), *pt(b[2], b[3])), obstacles,
                  Vehicle(v.length * scale, v.width * scale, v.turning_radius * scale),
                  Pose(*pt(_BASE.start.x, _BASE.start.y), _BASE.start.theta),
                  Pose(*pt(_BASE.goal.x, _BASE.goal.y), _BASE.goal.theta))

@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 import shapely
+from conftest import unchecked_scene
 
 from starplanner import get_planner
 from starplanner.baselines.ompl_planners import OMPLPlanner
@@ -32,12 +33,12 @@ def cluttered(seed: int, n: int = 14, size: float = 20.0) -> Scene:
             ang = np.sort(rng.uniform(0, 2 * math.pi, 3))
             r = rng.uniform(0.5, 2.0)
             obs.append(shapely.Polygon(np.column_stack([c[0] + r * np.cos(ang), c[1] + r * np.sin(ang)])))
-    return Scene.unchecked((0, 0, size, size), tuple(obs), Vehicle(1.0, 0.6, 1.0), Pose(0.5, 0.5, 0),
+    return unchecked_scene((0, 0, size, size), tuple(obs), Vehicle(1.0, 0.6, 1.0), Pose(0.5, 0.5, 0),
                            Pose(size - 0.5, size - 0.5, 0))
 
 
 def _with_ends(scene: Scene, a: Pose, b: Pose) -> Scene:
-    return Scene.unchecked(scene.bounds, scene.obstacles, scene.vehicle, a, b)
+    return unchecked_scene(scene.bounds, scene.obstacles, scene.vehicle, a, b)
 
 
 def _graze(union, scene: Scene, b: Pose, rng) -> Pose:
@@ -158,7 +159,7 @@ def test_accepted_motions_pass_a_dense_independent_check():
 def test_last_valid_fraction_and_state():
     from ompl import base as ob
 
-    scene = Scene.unchecked((0, 0, 20, 20), (shapely.box(9, 0, 10, 20),), Vehicle(1.0, 0.6, 1.0),
+    scene = unchecked_scene((0, 0, 20, 20), (shapely.box(9, 0, 10, 20),), Vehicle(1.0, 0.6, 1.0),
                             Pose(2, 10, 0), Pose(18, 10, 0))
     check = MotionCheck(CollisionChecker.of(scene), 1.0, "rs")
     ok, frac, last = check.first_invalid(Pose(2, 10, 0), Pose(16, 10, 0))
@@ -193,7 +194,7 @@ def test_last_valid_fraction_and_state():
 def test_absurd_motions_are_refused_not_swept():
     # a car 1e6 times smaller than its turning radius (in a world small enough for float64 to resolve it):
     # a radian of turning needs about 14,000 hulls, past the cap of 10,000
-    tiny = Scene.unchecked((0, 0, 8, 8), (), Vehicle(1e-6, 6e-7, 1.0), Pose(2, 2, 0), Pose(5, 5, 1.0))
+    tiny = unchecked_scene((0, 0, 8, 8), (), Vehicle(1e-6, 6e-7, 1.0), Pose(2, 2, 0), Pose(5, 5, 1.0))
     check = MotionCheck(CollisionChecker.of(tiny), 1.0, "rs")
     assert check.check(Pose(2, 2, 0), Pose(5, 5, 1.0)) is False and check.stats.refused == 1
     assert check.check(Pose(2, 2, 0), Pose(5, 2, 0)) is True  # a straight line is one hull

@@ -62,13 +62,14 @@ def test_goal_heading_pi_is_normalised_before_ompl_sees_it():
 def test_unreachable_goal_is_a_timeout_with_a_reason():
     ring = (shapely.box(12, 7, 18, 8), shapely.box(12, 12, 18, 13), shapely.box(12, 7, 13, 13),
             shapely.box(17, 7, 18, 13))
-    s = Scene("enclosed", (0, 0, 20, 20), ring, Vehicle(1.0, 0.6, 1.0), Pose(2, 2, 0), Pose(15, 10, 0))
+    s = Scene.build("enclosed", (0, 0, 20, 20), ring, Vehicle(1.0, 0.6, 1.0), Pose(2, 2, 0), Pose(15, 10, 0))
     r = get_planner("ompl-rrtconnect-rs").plan(s, seed=1, time_limit=0.3)
     assert r.status in ("timeout", "failed") and r.reason and r.path is None
 
 
 def test_reeds_shepp_space_refuses_a_forward_only_vehicle():
-    s = Scene("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False), Pose(2, 2, 0), Pose(15, 10, 0))
+    s = Scene.build("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False), Pose(2, 2, 0),
+                    Pose(15, 10, 0))
     r = get_planner("ompl-rrtconnect-rs").plan(s)
     assert r.status == "failed" and "cannot reverse" in r.reason
     d = get_planner("ompl-rrt-dubins", iterations=20_000).plan(s, seed=1, time_limit=60)

@@ -4,7 +4,7 @@ import math
 
 import pytest
 import shapely
-from conftest import ROOT, empty_scene
+from conftest import ROOT, empty_scene, unchecked_scene
 
 from experiments.scenes.generators import random_scene
 from starplanner import get_planner, load_scene
@@ -47,13 +47,13 @@ def test_hybrid_astar_searches_around_a_wall():
 def test_hybrid_astar_reports_an_unreachable_goal():
     ring = (shapely.box(12, 7, 18, 8), shapely.box(12, 12, 18, 13), shapely.box(12, 7, 13, 13),
             shapely.box(17, 7, 18, 13))
-    s = Scene("enclosed", (0, 0, 20, 20), ring, Vehicle(1.0, 0.6, 1.0), Pose(2, 2, 0), Pose(15, 10, 0))
+    s = Scene.build("enclosed", (0, 0, 20, 20), ring, Vehicle(1.0, 0.6, 1.0), Pose(2, 2, 0), Pose(15, 10, 0))
     r = get_planner("hybrid-astar", xy_resolution=0.5).plan(s, time_limit=20)
     assert r.status == "failed" and "unreachable" in r.reason  # found without exhausting the search
 
 
 def test_hybrid_astar_forward_only_uses_dubins_and_never_reverses():
-    s = Scene("fwd", (0, 0, 20, 20), (shapely.box(9, 3, 11, 17),), Vehicle(1.0, 0.6, 1.0, can_reverse=False),
+    s = Scene.build("fwd", (0, 0, 20, 20), (shapely.box(9, 3, 11, 17),), Vehicle(1.0, 0.6, 1.0, can_reverse=False),
               Pose(3, 10, 0), Pose(17, 10, math.pi))
     r = get_planner("hybrid-astar").plan(s)
     assert r.solved and all(p.direction == 1 for p in r.path.primitives)
@@ -92,11 +92,11 @@ def test_hybrid_astar_heuristic_is_grid_dijkstra():
 
 def test_hybrid_astar_refuses_grids_above_its_memory_cap():
     # the largest extent and the smallest car a World accepts (issue 14's 5e8 m and 1e-12 m are refused at load)
-    big = Scene("huge", (0, 0, 1.6e7, 1.6e7), (shapely.box(10, 0, 10.5, 9.75),), Vehicle(1.0, 0.6, 1.0),
+    big = Scene.build("huge", (0, 0, 1.6e7, 1.6e7), (shapely.box(10, 0, 10.5, 9.75),), Vehicle(1.0, 0.6, 1.0),
                 Pose(5, 10, 0), Pose(15, 10, 0))
     r = get_planner("hybrid-astar").plan(big, time_limit=5)
     assert r.status == "failed" and "cap" in r.reason
-    tiny = Scene("tiny-car", (0, 0, 16, 16), (), Vehicle(1e-6, 6e-7, 1.0), Pose(5, 10, 0), Pose(15, 12, 1.0))
+    tiny = Scene.build("tiny-car", (0, 0, 16, 16), (), Vehicle(1e-6, 6e-7, 1.0), Pose(5, 10, 0), Pose(15, 12, 1.0))
     r = get_planner("hybrid-astar").plan(tiny, time_limit=5)
     assert r.status == "failed" and "cap" in r.reason
 
@@ -107,7 +107,7 @@ def test_hybrid_astar_honours_its_time_limit_on_a_5000_vertex_scene():
     from experiments.perf import random_polygon_map
 
     bounds, polys, start, goal = random_polygon_map(5000, seed=0)
-    s = Scene.unchecked(bounds, tuple(polys), Vehicle(1.0, 0.6, 1.0), Pose(*start, 0.0), Pose(*goal, 0.0))
+    s = unchecked_scene(bounds, tuple(polys), Vehicle(1.0, 0.6, 1.0), Pose(*start, 0.0), Pose(*goal, 0.0))
     t0 = time.perf_counter()
     r = get_planner("hybrid-astar").plan(s, time_limit=1.0)
     assert time.perf_counter() - t0 < 1.0 + 2.0

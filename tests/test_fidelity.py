@@ -109,7 +109,8 @@ def test_d_min_paper_measures_to_the_real_obstacles_and_walls():
     from starplanner.scene import Pose, Scene, Vehicle
     from starplanner.star.orientation import d_min_paper
 
-    s = Scene("t", (0, 0, 10, 10), (shapely.box(6, 4, 8, 6),), Vehicle(0.6, 0.4, 1.0), Pose(3, 5, 0), Pose(9, 9, 0))
+    s = Scene.build("t", (0, 0, 10, 10), (shapely.box(6, 4, 8, 6),), Vehicle(0.6, 0.4, 1.0), Pose(3, 5, 0),
+                    Pose(9, 9, 0))
     assert d_min_paper((3, 5), s) == pytest.approx(3.0)  # the wall x = 0 and the box x = 6 are both 3 away
     assert d_min_paper((5, 5), s) == pytest.approx(1.0)  # the box
     assert d_min_paper((5, 0.5), s) == pytest.approx(0.5)  # the wall

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import shapely
+from conftest import unchecked_scene
 from test_baselines_motion import cluttered, motions
 
 from starplanner.collision import CollisionChecker
@@ -17,7 +18,7 @@ CAR = Vehicle(1.0, 0.6, 1.0)
 
 def _box_scene() -> Scene:
     """One 2 x 2 box at (14..16, 9..11) in a 20 x 20 square."""
-    return Scene.unchecked((0, 0, 20, 20), (shapely.box(14, 9, 16, 11),), CAR, Pose(1, 1, 0), Pose(19, 19, 0))
+    return unchecked_scene((0, 0, 20, 20), (shapely.box(14, 9, 16, 11),), CAR, Pose(1, 1, 0), Pose(19, 19, 0))
 
 
 def test_far_motions_take_the_fast_path_and_grazing_ones_do_not():

@@ -65,7 +65,7 @@ def scenes(draw):
     start = Pose(draw(st.floats(1, size - 1)), draw(st.floats(1, size - 1)), draw(st.floats(-math.pi, math.pi)))
     goal = Pose(draw(st.floats(1, size - 1)), draw(st.floats(1, size - 1)), draw(st.floats(-math.pi, math.pi)))
     try:
-        return Scene("generated", (0, 0, size, size), tuple(obstacles), veh, start, goal)
+        return Scene.build("generated", (0, 0, size, size), tuple(obstacles), veh, start, goal)
     except SceneError:
         assume(False)
 
@@ -108,7 +108,7 @@ SMALL = Vehicle(1.0, 0.6, 1.0)
 
 
 def _scene(obstacles=(), start=(3, 3, 0), goal=(15, 12, 0), bounds=(0, 0, 20, 20), vehicle=SMALL):
-    return Scene("degenerate", bounds, tuple(obstacles), vehicle, Pose(*start), Pose(*goal))
+    return Scene.build("degenerate", bounds, tuple(obstacles), vehicle, Pose(*start), Pose(*goal))
 
 
 @pytest.mark.parametrize("name", DETERMINISTIC + ["ompl-rrtconnect-rs"])
@@ -132,7 +132,7 @@ def test_start_heading_already_on_ps_needs_no_maneuver():
 def test_beta_exactly_pi(rule):
     # boxed in so that no geodesic fits: the Star maneuver must turn through exactly pi
     box = [shapely.box(0, 0, 20, 3.9), shapely.box(0, 6.1, 20, 20), shapely.box(0, 0, 1.0, 20)]
-    s = Scene("beta-pi", (0, 0, 30, 20), tuple(box), Vehicle(1.0, 0.6, 1.0), Pose(3.5, 5.0, math.pi),
+    s = Scene.build("beta-pi", (0, 0, 30, 20), tuple(box), Vehicle(1.0, 0.6, 1.0), Pose(3.5, 5.0, math.pi),
               Pose(26, 5.0, 0.0))
     r = get_planner("star", rule=rule).plan(s)
     _check(r, s)
@@ -177,7 +177,7 @@ def test_enclosed_goal_is_a_failure_for_every_deterministic_planner():
 def test_room_smaller_than_any_star_maneuver():
     # a 1.4 m wide dead end: the body fits, but no maneuver of R = 1 can turn it round
     walls = (shapely.box(0, 0, 12, 4.3), shapely.box(0, 5.7, 12, 20), shapely.box(0, 0, 1.0, 20))
-    s = Scene("dead-end", (0, 0, 20, 20), walls, Vehicle(1.0, 0.6, 1.0), Pose(3, 5, math.pi), Pose(17, 10, 0))
+    s = Scene.build("dead-end", (0, 0, 20, 20), walls, Vehicle(1.0, 0.6, 1.0), Pose(3, 5, math.pi), Pose(17, 10, 0))
     for name in ("star", "star-paper"):
         r = get_planner(name).plan(s)
         _check(r, s)
@@ -191,7 +191,7 @@ def test_far_from_the_origin_and_millimetre_scenes(shift, scale):
         return shapely.affinity.translate(shapely.affinity.scale(p, scale, scale, origin=(0, 0)), shift, shift)
 
     v = base.vehicle
-    s = Scene("moved", tuple(np.array(base.bounds) * scale + shift), tuple(tf(o) for o in base.obstacles),
+    s = Scene.build("moved", tuple(np.array(base.bounds) * scale + shift), tuple(tf(o) for o in base.obstacles),
               Vehicle(v.length * scale, v.width * scale, v.turning_radius * scale),
               Pose(base.start.x * scale + shift, base.start.y * scale + shift, 0.0),
               Pose(base.goal.x * scale + shift, base.goal.y * scale + shift, 0.0))
@@ -295,7 +295,7 @@ def test_ten_thousand_vertex_scene_plans_within_memory():
 
     b, polys, s, g = random_polygon_map(10_000, 3)
     assert sum(len(p.exterior.coords) - 1 for p in polys) >= 9_000
-    scene = Scene("big", b, tuple(polys), SMALL, Pose(*s, 0.0), Pose(*g, 0.0))
+    scene = Scene.build("big", b, tuple(polys), SMALL, Pose(*s, 0.0), Pose(*g, 0.0))
     r = get_planner("star").plan(scene, time_limit=60)
     _check(r, scene)
     assert r.solved

@@ -21,7 +21,7 @@ from starplanner.star.visibility import free_corners
 @pytest.mark.parametrize("size", [20.0, 1e7])  # 1e7: about the largest extent a World accepts for this car
 def test_disk_clearance_tolerance_is_a_fraction_of_the_vehicle_not_of_the_scene(size):
     wall = shapely.box(10, 0, 10.5, 9.75)
-    s = Scene("w", (0, 0, size, size), (wall,), Vehicle(1.0, 0.6, 1.0), Pose(5, 10, 0), Pose(15, 15, 0))
+    s = Scene.build("w", (0, 0, size, size), (wall,), Vehicle(1.0, 0.6, 1.0), Pose(5, 10, 0), Pose(15, 15, 0))
     dc = DiskClearance(s, 0.5)
     assert dc.tol == pytest.approx(1e-9 * s.vehicle.turning_radius)
     # a line 1 mm closer than d to the wall is refused in a 20 m scene and in a 1e7 m one alike
@@ -48,7 +48,7 @@ def test_searches_stop_at_their_deadline():
 
 
 def test_a_passed_deadline_is_a_timeout_with_a_reason():
-    s = Scene("w", (0, 0, 20, 20), (shapely.box(8, 5, 12, 15),), Vehicle(1.0, 0.6, 1.0), Pose(2, 10, 0),
+    s = Scene.build("w", (0, 0, 20, 20), (shapely.box(8, 5, 12, 15),), Vehicle(1.0, 0.6, 1.0), Pose(2, 10, 0),
               Pose(18, 10, 0))
     r = get_planner("star").plan(s, time_limit=1e-9)
     assert r.status == "timeout" and "time limit" in r.reason
@@ -64,7 +64,7 @@ n = 100_000
 t = np.linspace(0, 2 * math.pi, n, endpoint=False)
 r = 10 + np.random.default_rng(0).random(n)  # 100,000 random spikes: GEOS's buffer alone takes minutes
 poly = shapely.Polygon(np.column_stack([50 + r * np.cos(t), 50 + r * np.sin(t)]))
-s = Scene("big", (0, 0, 100, 100), (poly,), Vehicle(1.0, 0.6, 1.0), Pose(20, 50, math.pi / 2),
+s = Scene.build("big", (0, 0, 100, 100), (poly,), Vehicle(1.0, 0.6, 1.0), Pose(20, 50, math.pi / 2),
           Pose(80, 50, -math.pi / 2))
 t0 = time.perf_counter()
 res = get_planner("star").plan(s, time_limit=10)

@@ -77,7 +77,7 @@ def test_goal_facing_back_is_met_as_the_reversed_start_problem():
 def test_start_boxed_in_needs_a_star_maneuver():
     # a pocket 2.6 m wide: no turning circle of R = 1 fits with the body's clearance
     pocket = [shapely.box(0, 0, 9, 3.5), shapely.box(0, 6.1, 9, 20), shapely.box(0, 0, 1.2, 20)]
-    s = Scene("pocket", (0, 0, 20, 20), tuple(pocket), Vehicle(1.0, 0.6, 1.0), Pose(3.5, 4.8, math.pi / 2),
+    s = Scene.build("pocket", (0, 0, 20, 20), tuple(pocket), Vehicle(1.0, 0.6, 1.0), Pose(3.5, 4.8, math.pi / 2),
               Pose(15, 10, 0))
     r = get_planner("star").plan(s)
     assert r.solved, r.reason
@@ -85,11 +85,11 @@ def test_start_boxed_in_needs_a_star_maneuver():
 
 
 def test_forward_only_vehicle_is_refused_when_reversing_is_needed():
-    fwd = Scene("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False),
+    fwd = Scene.build("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False),
                 Pose(3.5, 4.8, math.pi / 2), Pose(15, 10, 0))
     r = get_planner("star").plan(fwd)
     assert r.solved and r.path.cusps == 0 and all(p.direction == 1 for p in r.path.primitives)
-    boxed = Scene("fwd-boxed", (0, 0, 20, 20), (shapely.box(0, 0, 9, 3.5), shapely.box(0, 6.1, 9, 20),
+    boxed = Scene.build("fwd-boxed", (0, 0, 20, 20), (shapely.box(0, 0, 9, 3.5), shapely.box(0, 6.1, 9, 20),
                                                 shapely.box(0, 0, 1.2, 20)),
                   Vehicle(1.0, 0.6, 1.0, can_reverse=False), Pose(3.5, 4.8, math.pi / 2), Pose(15, 10, 0))
     r = get_planner("star").plan(boxed)
@@ -99,7 +99,7 @@ def test_forward_only_vehicle_is_refused_when_reversing_is_needed():
 def test_enclosed_goal_fails_with_a_reason():
     ring = (shapely.box(12, 7, 18, 8), shapely.box(12, 12, 18, 13), shapely.box(12, 7, 13, 13),
             shapely.box(17, 7, 18, 13))
-    s = Scene("enclosed", (0, 0, 20, 20), ring, Vehicle(1.0, 0.6, 1.0), Pose(2, 2, 0), Pose(15, 10, 0))
+    s = Scene.build("enclosed", (0, 0, 20, 20), ring, Vehicle(1.0, 0.6, 1.0), Pose(2, 2, 0), Pose(15, 10, 0))
     r = get_planner("star").plan(s)
     assert r.status == "failed" and r.reason
 
@@ -190,7 +190,7 @@ def test_both_ends_against_ps_drive_all_of_it_in_reverse():
 
 
 def test_reverse_option_does_nothing_for_a_forward_only_vehicle():
-    s = Scene("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False), Pose(3.5, 4.8, math.pi / 2),
+    s = Scene.build("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False), Pose(3.5, 4.8, math.pi / 2),
               Pose(15, 10, 0))
     a, b = get_planner("star").plan(s), get_planner("star-reverse").plan(s)
     assert a.solved and b.solved and a.path == b.path

@@ -34,7 +34,7 @@ def test_empty_scene_gives_exactly_the_reeds_shepp_shortest_path():
 
 def test_a_vehicle_that_cannot_reverse_gets_the_dubins_path():
     v = Vehicle(1.0, 0.6, 1.0, can_reverse=False)
-    s = Scene("dubins", (0, 0, 20, 20), (), v, Pose(3, 3, 0), Pose(9, 4, math.pi))
+    s = Scene.build("dubins", (0, 0, 20, 20), (), v, Pose(3, 3, 0), Pose(9, 4, math.pi))
     r = get_planner("star-plus").plan(s)
     assert r.solved and r.path.cusps == 0
     assert r.path.length == pytest.approx(dubins.distance(s.start, s.goal, 1.0), abs=1e-9)
@@ -43,7 +43,7 @@ def test_a_vehicle_that_cannot_reverse_gets_the_dubins_path():
 def test_straight_corridor_no_longer_than_star():
     # a corridor 2.4 m wide with a wall across the direct line: both must go round, star-plus never longer
     walls = (shapely.box(0, 0, 30, 1), shapely.box(0, 3.4, 30, 4.4), shapely.box(14, 1, 15, 2.4))
-    s = Scene("corridor", (0, 0, 30, 4.4), walls, Vehicle(1.0, 0.6, 1.0), Pose(2, 2.2, 0), Pose(28, 2.2, 0))
+    s = Scene.build("corridor", (0, 0, 30, 4.4), walls, Vehicle(1.0, 0.6, 1.0), Pose(2, 2.2, 0), Pose(28, 2.2, 0))
     star = get_planner("star").plan(s)
     plus = get_planner("star-plus").plan(s)
     assert plus.solved

@@ -1,6 +1,5 @@
 """World (a map) and Scene (a query in it): one validation path, one field list, one checker per world."""
 
-import dataclasses
 import math
 
 import pytest
@@ -46,6 +45,6 @@ def test_equality_hash_and_file_form_come_from_the_one_field_list():
     a = Scene.of(w, Pose(1, 1, 0), Pose(9, 9, 0.5), name="a", note="n")
     b = scene_from_dict(a.to_dict())
     assert a == b and hash(a) == hash(b) and b.world is not a.world
-    assert list(a.to_dict()) == [f.name for f in dataclasses.fields(Scene) if f.compare]
+    assert list(a.to_dict()) == ["name", "bounds", "obstacles", "vehicle", "start", "goal", "note"]
     other = a.replace(obstacles=(shapely.box(4, 4, 6, 6.5),))
     assert other != a and other.to_dict()["obstacles"] != a.to_dict()["obstacles"]

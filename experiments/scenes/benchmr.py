@@ -131,7 +131,7 @@ def build_scene_files(out: Path = HERE, per_map: int = 6) -> list[Path]:
             note = (f"Bench-MR polygon world {name} (MIT licence, see svg/LICENSE), converted with Bench-MR's "
                     f"convention (y flipped, bounds = obstacles' bounding box); robot {robot}'s bounding box, R = "
                     f"{TURNING_RADIUS}. Query: {why}. " + " ".join(notes))
-            s = Scene(f"{name}-q{k}", bounds, tuple(obstacles), vehicle, a, b, note=note)
+            s = Scene.build(f"{name}-q{k}", bounds, tuple(obstacles), vehicle, a, b, note=note)
             f = out / f"{name}-q{k}.json"
             save_scene(s, f)
             files.append(f)

@@ -56,10 +56,10 @@ def random_scene(seed: int, n_obstacles: int = 6, size: float = 30.0, nonconvex:
         x, y = rng.uniform(0.05 * size, 0.95 * size, 2)
         p = Pose(float(x), float(y), float(rng.uniform(-math.pi, math.pi)))
         try:  # the scene's own validation is the shared collision check of the pose
-            Scene(f"random-{seed}", bounds, tuple(obstacles), vehicle, p, p)
+            Scene.build(f"random-{seed}", bounds, tuple(obstacles), vehicle, p, p)
         except SceneError:
             continue
         free.append(p)
         if len(free) >= 2 and free[0].distance(free[-1]) > 0.4 * size:
-            return Scene(f"random-{seed}", bounds, tuple(obstacles), vehicle, free[0], free[-1])
+            return Scene.build(f"random-{seed}", bounds, tuple(obstacles), vehicle, free[0], free[-1])
     raise SceneError(f"random-{seed}: could not place start and goal")

@@ -58,7 +58,7 @@ def narrow(n: int) -> list[Scene]:
     for w in widths[:n] if n < len(widths) else widths:
         lo, hi = 6.0 - w / 2, 6.0 + w / 2
         obstacles = (shapely.box(14.5, 0, 15.5, lo), shapely.box(14.5, hi, 15.5, 12))
-        out.append(Scene(f"narrow-{w:g}m", (0, 0, 30, 12), obstacles, SMALL, Pose(3, 6, 0), Pose(27, 6, 0),
+        out.append(Scene.build(f"narrow-{w:g}m", (0, 0, 30, 12), obstacles, SMALL, Pose(3, 6, 0), Pose(27, 6, 0),
                          note=f"gap {w:g} m wide for a vehicle {SMALL.width:g} m wide"))
     return out[:n]
 
@@ -76,14 +76,14 @@ def parking(n: int) -> list[Scene]:
     bays = [_parked(3.0 * i + 1.5, 17.25, 90) for i in range(10) if i != 5]
     wall = shapely.box(0, 20, 30, 21)
     for label, th in (("in", 90.0), ("out", -90.0)):  # nose in (drive forward in) or nose out (reverse in)
-        out.append(Scene(f"perpendicular-{label}", (0, 0, 30, 21), tuple(bays) + (wall,), CAR,
+        out.append(Scene.build(f"perpendicular-{label}", (0, 0, 30, 21), tuple(bays) + (wall,), CAR,
                          Pose(4.0, 8.0, 0.0), Pose(16.5, 17.25, math.radians(th)),
                          note="free bay between parked cars; 'out' faces the lane, so the car must reverse in"))
     # parallel: a curb at y = 0..1, parked cars with an 11.2 m slot between them, lane above
     curb = shapely.box(0, 0, 40, 1.0)
     cars = (_parked(6.0, 2.1, 0), _parked(21.6, 2.1, 0), _parked(27.7, 2.1, 0))
     for label, th in (("forward", 0.0), ("reversed", 180.0)):
-        out.append(Scene(f"parallel-{label}", (0, 0, 40, 14), (curb, *cars), CAR, Pose(3.0, 8.5, 0.0),
+        out.append(Scene.build(f"parallel-{label}", (0, 0, 40, 14), (curb, *cars), CAR, Pose(3.0, 8.5, 0.0),
                          Pose(13.8, 2.45, math.radians(th)),
                          note="11.2 m slot along a curb; 'reversed' faces against the approach"))
     return out[:n]
@@ -93,9 +93,9 @@ def bugtrap(n: int) -> list[Scene]:
     """A U-shaped trap: the start is inside, facing its closed end; the goal is behind it."""
     u = shapely.Polygon([(8, 4), (20, 4), (20, 16), (8, 16), (8, 14.5), (18.5, 14.5), (18.5, 5.5), (8, 5.5)])
     scenes = [
-        Scene("bugtrap", (0, 0, 28, 20), (u,), SMALL, Pose(14, 10, 0), Pose(24, 10, 0),
+        Scene.build("bugtrap", (0, 0, 28, 20), (u,), SMALL, Pose(14, 10, 0), Pose(24, 10, 0),
               note="start inside the trap facing its closed end"),
-        Scene("bugtrap-reversed", (0, 0, 28, 20), (u,), SMALL, Pose(14, 10, math.pi), Pose(24, 10, math.pi),
+        Scene.build("bugtrap-reversed", (0, 0, 28, 20), (u,), SMALL, Pose(14, 10, math.pi), Pose(24, 10, math.pi),
               note="start facing the opening, goal facing back towards the trap"),
     ]
     return scenes[:n]
@@ -113,7 +113,7 @@ def warehouse(n: int) -> list[Scene]:
     # aisles run along y = 1.5 (below the first row), 5.8, 9.8, 13.8 and 18.3; cross aisles at x = 12 and 21
     queries = [((2.0, 1.5, 0.0), (30.5, 9.8, math.pi)), ((6.0, 5.8, 0.0), (17.0, 13.8, math.pi)),
                ((33.0, 9.0, math.pi / 2), (8.0, 9.8, math.pi)), ((16.5, 18.3, math.pi), (25.0, 5.8, 0.0))]
-    out = [Scene(f"warehouse-{k}", (0, 0, 36, 20), shelves, SMALL, Pose(*a), Pose(*b), note="aisle to aisle")
+    out = [Scene.build(f"warehouse-{k}", (0, 0, 36, 20), shelves, SMALL, Pose(*a), Pose(*b), note="aisle to aisle")
            for k, (a, b) in enumerate(queries)]
     return out[:n]
 
@@ -142,18 +142,18 @@ def reverse(n: int) -> list[Scene]:
     out = []
     for w in (1.6, 2.2, 3.0):
         for depth in (2.5, 4.0):
-            out.append(Scene(f"bay-out-{w:g}x{depth:g}", (0, 0, 20, 7 + depth), _bay(w, depth), SMALL,
+            out.append(Scene.build(f"bay-out-{w:g}x{depth:g}", (0, 0, 20, 7 + depth), _bay(w, depth), SMALL,
                              Pose(2, 3, 0), Pose(10, 6 + depth - 0.9, -math.pi / 2),
                              note=f"bay {w:g} m wide, {depth:g} m deep; the goal faces out of it"))
     for w in (1.6, 2.2, 3.0):
-        out.append(Scene(f"dead-end-{w:g}", (0, 0, 20, 12), _dead_end(w, False), SMALL, Pose(4, 9.6, math.pi / 2),
+        out.append(Scene.build(f"dead-end-{w:g}", (0, 0, 20, 12), _dead_end(w, False), SMALL, Pose(4, 9.6, math.pi / 2),
                          Pose(16, 3, 0), note=f"corridor {w:g} m wide; the start faces its closed end"))
     for w in (1.6, 2.2):
-        out.append(Scene(f"dead-end-bend-{w:g}", (0, 0, 20, 14), _dead_end(w, True), SMALL, Pose(8.1, 9, 0),
+        out.append(Scene.build(f"dead-end-bend-{w:g}", (0, 0, 20, 14), _dead_end(w, True), SMALL, Pose(8.1, 9, 0),
                          Pose(16, 3, 0), note=f"corridor {w:g} m wide turning right; the start faces its end"))
     walls = (shapely.box(0, 6, 2.9, 12), shapely.box(5.1, 6, 11.7, 12), shapely.box(13.9, 6, 20, 12),
              shapely.box(2.9, 10.5, 5.1, 12), shapely.box(11.7, 10.5, 13.9, 12))  # two 2.2 m pockets
-    out.append(Scene("dead-end-to-bay", (0, 0, 20, 12), walls, SMALL, Pose(4, 9.6, math.pi / 2),
+    out.append(Scene.build("dead-end-to-bay", (0, 0, 20, 12), walls, SMALL, Pose(4, 9.6, math.pi / 2),
                      Pose(12.8, 9.6, -math.pi / 2),
                      note="start facing a corridor's closed end, goal facing out of a bay: both ends against PS"))
     return out[:n]
@@ -166,19 +166,19 @@ def tight(n: int) -> list[Scene]:
     `dense-0` of the study."""
     out = []
     bay = _bay(0.84, 1.5)  # lane y 0..6, bay x 9.58..10.42, y 6..7.5
-    out.append(Scene("bay-0.84", (0, 0, 20, 8.5), bay, SMALL, Pose(7.5, 3.0, 0.0), Pose(10.0, 6.9, math.pi / 2),
+    out.append(Scene.build("bay-0.84", (0, 0, 20, 8.5), bay, SMALL, Pose(7.5, 3.0, 0.0), Pose(10.0, 6.9, math.pi / 2),
                      note="perpendicular bay 0.84 m wide, 1.5 m deep, for a 0.6 m wide body; nose in"))
-    out.append(Scene("bay-0.84-out", (0, 0, 20, 8.5), bay, SMALL, Pose(7.5, 3.0, 0.0),
+    out.append(Scene.build("bay-0.84-out", (0, 0, 20, 8.5), bay, SMALL, Pose(7.5, 3.0, 0.0),
                      Pose(10.0, 6.9, -math.pi / 2),
                      note="the same bay, the goal facing the lane: the body must reverse in"))
     curb = shapely.box(0, 0, 20, 0.3)
     parked = (shapely.box(6.0, 0.35, 8.0, 1.0), shapely.box(10.2, 0.35, 12.2, 1.0))  # a 2.2 m slot between them
-    out.append(Scene("parallel-2.2", (0, 0, 20, 6), (curb, *parked), SMALL, Pose(2.0, 2.5, 0.0),
+    out.append(Scene.build("parallel-2.2", (0, 0, 20, 6), (curb, *parked), SMALL, Pose(2.0, 2.5, 0.0),
                      Pose(9.1, 0.7, 0.0), note="parallel slot 2.2 m long, 0.7 m deep, for a 1.0 x 0.6 m body"))
     rocks = (shapely.box(5, 7, 7, 9), shapely.box(14, 7.5, 16, 9.5), shapely.box(9, 0, 11, 0.8))
-    out.append(Scene("open-0", (0, 0, 20, 10), rocks, SMALL, Pose(2, 2, 0), Pose(17, 4, 0.5),
+    out.append(Scene.build("open-0", (0, 0, 20, 10), rocks, SMALL, Pose(2, 2, 0), Pose(17, 4, 0.5),
                      note="obstacles off the way: the obstacle-free Reeds-Shepp path is free"))
-    out.append(Scene("open-1", (0, 0, 20, 10), rocks, SMALL, Pose(3, 4, math.pi / 2), Pose(12, 4, -math.pi / 2),
+    out.append(Scene.build("open-1", (0, 0, 20, 10), rocks, SMALL, Pose(3, 4, math.pi / 2), Pose(12, 4, -math.pi / 2),
                      note="obstacles off the way: the obstacle-free Reeds-Shepp path is free"))
     out.extend(random_dense(1))
     return out[:n]

@@ -240,7 +240,7 @@ class StarPlusPlanner(Planner):
         v = scene.vehicle
         side = math.sqrt(2.0) * level.d  # a square whose circumradius is d: the offsets of a disc of radius d
         fake = Vehicle(side, side, v.turning_radius * level.radius_scale, v.can_reverse)
-        return Scene.unchecked(scene.bounds, scene.obstacles, fake, scene.start, scene.goal, scene.name, scene.note)
+        return scene.stand_in(fake)
 
     def _guides(self, call: _Call, levels: list[GuideLevel]) -> list[Guide]:
         """For each level (skipping one whose PA is no shorter than a guide's already found): PS as the guide,
