@@ -5,10 +5,11 @@ from __future__ import annotations
 
 import math
 
-from starplanner import dubins, reeds_shepp
 from starplanner.path import Path, line
-from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.planner import Planner, PlanResult, failed, solved
+from starplanner.registry import register
 from starplanner.scene import Scene
+from starplanner.steering import dubins, reeds_shepp
 
 
 @register("toy-straight-or-rs")
@@ -30,5 +31,5 @@ class StraightOrReedsShepp(Planner):
             path = dubins.shortest_word(s, g, r).to_path(s, r)
         hit = scene.checker.first_collision(path)
         if hit is not None:  # a reason a person can act on; the path is kept for a look
-            return failed(f"the path meets {hit.what} at s = {hit.s:.2f} m", artefacts={"rejected_path": path})
+            return failed(f"the path meets {hit.what} at s = {hit.s:.2f} m", rejected_path=path)
         return solved(path)  # Planner.plan validates it once more before anyone sees it

@@ -6,7 +6,8 @@ import ctypes
 import time
 
 from starplanner.path import Path, line
-from starplanner.planner import Planner, PlanResult, register, solved
+from starplanner.planner import Planner, PlanResult, solved
+from starplanner.registry import register
 
 
 @register("fault-segfault", description="test only: crashes the interpreter")

@@ -16,8 +16,7 @@ a peer on the same inputs, with the machine and library versions recorded.
    planner's own callbacks, nothing monkeypatched), motions checked per second, RRT* iterations per second,
    and the length RRT* and BIT* reach at 0.1 / 0.3 / 1 / 3 s; and a per-state RRT* given 20 s as the target
    a batched one given 3 s should reach.
-6. Hybrid A* before and after issue 18 (experiments/hybrid_astar_legacy.py against starplanner.baselines.hybrid_astar).
-7. The peer's intended use: prepare a map once, then k = 20 random start/goal queries on it (ours reuses its
+6. The peer's intended use: prepare a map once, then k = 20 random start/goal queries on it (ours reuses its
    corners and segment tester the same way).
 
 The peer is required: without extremitypathfinder (and networkx, which it imports) the study stops with a
@@ -391,25 +390,6 @@ def anytime_lengths(scenes=("three-polygons", "medium-0", "dense-0", "warehouse-
     return pd.DataFrame(rows)
 
 
-def hybrid_old_vs_new(suites=("random-sparse", "random-medium", "random-dense", "nonconvex", "narrow", "bugtrap",
-                              "warehouse"), n=None, budget=10.0) -> pd.DataFrame:
-    """Hybrid A* before issue 18 (experiments.hybrid_astar_legacy) and now, on the study's scenes."""
-    from experiments.hybrid_astar_legacy import LegacyHybridAStar
-    from experiments.scenes.suites import suite
-    from starplanner.baselines.hybrid_astar import HybridAStar
-
-    counts = _suite_counts()
-    rows = []
-    for sn in suites:
-        for s in suite(sn, n or counts.get(sn, 3)):
-            for label, planner in (("old", LegacyHybridAStar()), ("new", HybridAStar())):
-                r = planner.plan(s, time_limit=budget)
-                rows.append({"suite": sn, "scene": s.name, "version": label, "status": r.status,
-                             "time_s": r.planning_time, "expansions": r.stats.get("expansions"),
-                             "length": r.path.length if r.solved else math.nan, "reason": r.reason})
-    return pd.DataFrame(rows)
-
-
 def _suite_counts() -> dict:
     from starplanner.files import read_mapping
 
@@ -533,16 +513,6 @@ def run_perf(out: Path, quick: bool = False, sizes: tuple[int, ...] | None = Non
                          long_budget=None if quick else 20.0)
     al_md = al.groupby(["planner", "motion_check", "budget_s"]).median(numeric_only=True).reset_index()
     files += _write(al, out, "ompl_anytime_lengths", al_md.drop(columns="seed"))
-    _say("Hybrid A*, old against new")
-    hy = hybrid_old_vs_new(suites=("random-medium",) if quick else ("random-sparse", "random-medium",
-                                                                    "random-dense", "nonconvex", "narrow",
-                                                                    "bugtrap", "warehouse"),
-                           n=1 if quick else None, budget=2.0 if quick else 10.0)
-    hy_md = hy.groupby(["suite", "version"]).agg(solved=("status", lambda x: int((x == "solved").sum())),
-                                                 scenes=("status", "size"), time_median_s=("time_s", "median"),
-                                                 time_max_s=("time_s", "max"),
-                                                 length_median=("length", "median")).reset_index()
-    files += _write(hy.drop(columns="reason"), out, "hybrid_astar_old_vs_new", hy_md)
     _say("time to the star planner's length")
     tq = time_to_quality(scenes=("three-polygons",) if quick else ("three-polygons", "medium-0", "dense-0",
                                                                    "warehouse-1"),
@@ -551,7 +521,7 @@ def run_perf(out: Path, quick: bool = False, sizes: tuple[int, ...] | None = Non
     (out / "time_to_quality.md").write_text(markdown_table(tq.round(4), ".4g"))
     files += [out / "time_to_quality.csv", out / "time_to_quality.md"]
     summary = _summary(sp, st, slope, ct, share, tq)
-    summary.update(_summary_new(mq, per_scene, share, it, al, hy))
+    summary.update(_summary_new(mq, per_scene, share, it, al))
     (out / "perf_summary.json").write_text(json.dumps({"machine": machine(), **summary}, indent=1, default=float))
     files.append(out / "perf_summary.json")
     files += _plots(sp, rt, out)
@@ -559,7 +529,7 @@ def run_perf(out: Path, quick: bool = False, sizes: tuple[int, ...] | None = Non
     return files
 
 
-def _summary_new(mq, per_scene, share, it, al, hy) -> dict:
+def _summary_new(mq, per_scene, share, it, al) -> dict:
     def med(df, col, **where):
         for k, v in where.items():
             df = df[df[k] == v]
@@ -592,14 +562,6 @@ def _summary_new(mq, per_scene, share, it, al, hy) -> dict:
             "length_at_3s"]
         ratio = (batched3.median() / long.median()).dropna()
         out["rrtstar_batched_3s_over_per_state_20s_length_median"] = float(ratio.median()) if len(ratio) else math.nan
-    for v in ("old", "new"):
-        g = hy[hy["version"] == v]
-        rnd = g[g["suite"].str.startswith("random")]
-        maze = g[g["suite"].isin(["bugtrap", "warehouse", "narrow"])]
-        out[f"hybrid_astar_{v}_random_median_s"] = float(rnd["time_s"].median()) if len(rnd) else math.nan
-        out[f"hybrid_astar_{v}_solved"] = f"{int((g['status'] == 'solved').sum())}/{len(g)}"
-        out[f"hybrid_astar_{v}_maze_max_s"] = float(maze["time_s"].max()) if len(maze) else math.nan
-        out[f"hybrid_astar_{v}_maze_solved"] = f"{int((maze['status'] == 'solved').sum())}/{len(maze)}"
     return out
 
 

@@ -71,7 +71,7 @@ def run_plus(out: FilePath, progress: bool = True) -> Report:
                              "length_m": r.path.length if r.solved else math.nan,
                              "length_ratio": r.path.length / lb if r.solved and lb > 0 else math.nan,
                              "cusps": r.path.cusps if r.solved else math.nan, "time_s": r.planning_time,
-                             "source": r.stats.get("source", "") if pname == "star-plus" else "",
+                             "source": (r.source or "") if pname == "star-plus" else "",
                              "reason": "" if r.solved else r.reason})
             if progress:
                 print(f"  {name} {k + 1}/{len(scenes)} {scene.name}", flush=True)
@@ -165,7 +165,7 @@ def random_check(n: int, out: FilePath, progress: bool = True) -> Report:
         b = planner.plan(scene, seed=1)
         times.append(a.planning_time)
         solved += a.solved
-        if a.stats.get("validator_rejected") or b.stats.get("validator_rejected"):
+        if a.validator_rejected or b.validator_rejected:
             rejected.append(seed)
         if a.status != b.status or _bytes(a) != _bytes(b):
             differ.append(seed)

@@ -64,12 +64,6 @@ def perf_lines(p: dict) -> str:
         + "; ".join(f"{k}: {lengths(k)}" for k in at)
         + f". Batched RRT* at 3 s over per-state RRT* at 20 s: "
         f"{f(p.get('rrtstar_batched_3s_over_per_state_20s_length_median'), '.3f')} (median ratio).",
-        "- Hybrid A*, issue 18's against the old one (same run, `hybrid_astar_old_vs_new.md`): median "
-        f"{f(1e3 * p['hybrid_astar_new_random_median_s'], '.0f')} ms against "
-        f"{f(1e3 * p['hybrid_astar_old_random_median_s'], '.0f')} ms on the random suites; mazes, bug traps and "
-        f"narrow passages at most {f(p['hybrid_astar_new_maze_max_s'], '.2g')} s against "
-        f"{f(p['hybrid_astar_old_maze_max_s'], '.2g')} s; solved {p['hybrid_astar_new_solved']} against "
-        f"{p['hybrid_astar_old_solved']}.",
         "- Time to reach the star planner's path length (median over scenes and seeds; fraction that reached it):"
         + "".join(f" {k}: {f(v)} s ({f(100 * reach[k], '.0f')}%);" for k, v in q.items() if k != "star"),
     ])

@@ -149,7 +149,7 @@ def load_study_config(path: Path, quick: bool = False) -> StudyConfig:
 def expand(cfg: StudyConfig) -> list[RunSpec]:
     """Every run of the study. Deterministic planners run once per scene and budget (the first seed)."""
     from experiments.scenes.suites import suite
-    from starplanner.planner import is_deterministic
+    from starplanner.registry import is_deterministic
 
     specs = []
     for suite_name in cfg.suites:
@@ -183,14 +183,13 @@ def execute(spec: dict) -> dict:
     t0 = time.perf_counter()
     result = planner.plan(scene, time_limit=spec["budget"], seed=spec["seed"])
     wall = time.perf_counter() - t0
-    values: dict[str, Any] = {"validator_rejected": bool(result.stats.get("validator_rejected"))}
+    values: dict[str, Any] = {"validator_rejected": result.validator_rejected}
     if result.solved:
         m = evaluate(result.path, scene).as_dict()
         values.update({k: m[k] for k in METRIC_COLUMNS})
         values["path"] = json.dumps(result.path.to_dict())
-    conv = result.artefacts.get("convergence")
-    values["convergence"] = json.dumps(conv) if conv else None
-    values["pa_source"] = result.stats.get("pa_source")
+    values["convergence"] = json.dumps([list(c) for c in result.convergence]) if result.convergence else None
+    values["pa_source"] = result.source if spec["planner"].startswith("star") else None
     return outcome(result.status, result.reason, result.planning_time, wall, **values)
 
 

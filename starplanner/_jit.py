@@ -1,30 +1,23 @@
-"""Where numba compiles a hot loop of this package: which compiled modules load, and when they do not.
+"""Where numba compiles a hot loop of this package: which compiled modules load.
 
-A compiled module (`_rs_kernel`, `_sweep_kernel`) is an optional twin of plain-Python code in the module that
-loads it, tested to give the same answers; `load` returns it, or None without numba, with STARPLANNER_NO_JIT=1,
-or when the compiler fails here (with a warning), and the caller then runs its plain loop.
+A compiled module (`steering._rs_kernel`, `_sweep_kernel`) is a twin of plain-Python code in the module that
+loads it, tested to give the same answers. numba is a dependency, so `load` imports the compiled module and lets
+any failure propagate (a broken compiler is an error to fix, not a silent slowdown); only STARPLANNER_NO_JIT=1
+asks for the plain loops (the tests compare the two).
 """
 
 from __future__ import annotations
 
 import importlib
 import os
-import warnings
 
 
 def enabled() -> bool:
     return os.environ.get("STARPLANNER_NO_JIT", "") in ("", "0")
 
 
-def load(name: str):
-    """The compiled module `starplanner.<name>`, or None (see the module's docstring)."""
+def load(module: str):
+    """The compiled module `module` (a full dotted name), or None where STARPLANNER_NO_JIT=1."""
     if not enabled():
         return None
-    try:
-        return importlib.import_module(f"starplanner.{name}")
-    except ImportError:
-        return None
-    except Exception as exc:  # a compiler that cannot run here: the plain loop gives the same answers
-        warnings.warn(f"starplanner.{name} not compiled, plain Python instead ({exc})", RuntimeWarning,
-                      stacklevel=2)
-        return None
+    return importlib.import_module(module)

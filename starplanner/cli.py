@@ -80,11 +80,11 @@ def load_path_file(path: str):
 
 def cmd_planners(args) -> int:
     from starplanner.params import planner_parameters
-    from starplanner.planner import describe_planners
+    from starplanner.registry import describe_planners
 
     if args.params:
         for prm in planner_parameters(args.params):
-            print(f"{prm.name:22s} {prm.type_name:16s} default {prm.default!r}")
+            print(f"{prm.name:22s} {prm.type_name:18s} default {prm.default!r:10s} {prm.meaning}; {prm.allowed()}")
         return 0
     for name, desc in describe_planners().items():
         print(f"{name:28s} {desc}")
@@ -321,7 +321,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
     pl = sub.add_parser("planners", help="list the registered planners (or one planner's parameters)")
     pl.add_argument("--params", metavar="PLANNER", default=None,
-                    help="list this planner's parameters: name, type and default (for plan --param)")
+                    help="list this planner's parameters: name, type, default, meaning and allowed values (for "
+                         "plan --param)")
     pl.set_defaults(func=cmd_planners)
 
     pp = sub.add_parser("plan", help="plan a path in a scene file",

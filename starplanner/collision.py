@@ -51,6 +51,16 @@ def footprint(vehicle: Vehicle, pose: Pose) -> shapely.Polygon:
     return shapely.Polygon(corners)
 
 
+def sampling_margin(checker, spacing: float) -> float:
+    """How much a footprint checked at poses `spacing` apart along a motion of curvature at most 1/R must be grown
+    so that the check covers the swept body as the validator sees it: between two samples no body point moves
+    more than spacing / 2 * (1 + d / R) (d the circumradius), plus the validator's own conservative slack (its
+    sweep tolerance) and the contact tolerance. Used by every planner that checks motions at samples."""
+    v = checker.vehicle
+    return 0.5 * spacing * (1 + v.circumradius / v.turning_radius) + checker.sweep_tolerance + \
+        checker.contact_tolerance
+
+
 MAX_SWEEP_HULLS = 500_000  # 10-40 s of checking (idle vs busy core); beyond it refused, never half-checked
 SWEEP_CHUNK = 50_000  # hulls built and tested at once (about 60 MB with their shapely geometries)
 GRID_CELL = 0.125  # occupancy-grid cell side, in car lengths (a 30 m scene of the study: 60,000 cells, ~10 ms)
@@ -502,4 +512,4 @@ class CollisionChecker:
         return np.maximum(np.minimum(to_bounds, dist), 0.0)
 
 
-_SWEEP_KERNEL = _jit.load("_sweep_kernel")  # the compiled broad phase, or None (the plain loops above)
+_SWEEP_KERNEL = _jit.load("starplanner._sweep_kernel")  # the compiled broad phase, or None (the plain loops above)

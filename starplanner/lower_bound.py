@@ -10,10 +10,10 @@ import math
 
 import shapely
 
-from starplanner import dubins, reeds_shepp
 from starplanner.scene import Scene
 from starplanner.star.shortest import dijkstra
 from starplanner.star.visibility import connect, corner_graph
+from starplanner.steering import dubins, reeds_shepp
 
 
 def lower_bound(scene: Scene) -> tuple[float, float, float]:

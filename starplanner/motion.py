@@ -3,7 +3,7 @@ collision checker, answered exactly as the shared validator would answer it.
 
 A motion from `a` to `b` is the curve OMPL's state space interpolates between them: the shortest
 Reeds-Shepp path, or the shortest Dubins path (on the symmetric Dubins space the cheaper of a -> b and
-b -> a, the latter driven backwards). `motion_path` builds that curve as exact primitives; `MotionCheck`
+b -> a, the latter driven backwards). `steering.motion_path` builds that curve as exact primitives; `MotionCheck`
 sweeps it with `CollisionChecker.first_collision`, the function the validator runs on a whole path. A path
 made of motions this check accepts is therefore accepted by the validator (the hulls of a concatenation are
 the hulls of its pieces), with no footprint margin and no sampling resolution to choose.
@@ -11,7 +11,7 @@ the hulls of its pieces), with no footprint margin and no sampling resolution to
 A single check is bounded: a motion whose sweep would need more than `max_hulls` hulls (a car thousands of
 times smaller than its turning radius, where the sweep tolerance, a thousandth of the car, asks for about
 2 pi / sqrt(2 tol / R) hulls a turn) is refused, i.e. treated as colliding, and counted; after the
-`deadline` every motion is refused at once, so a planner's loop sees its termination condition promptly.
+termination condition `stop` every motion is refused at once, so a planner's loop sees it promptly.
 """
 
 from __future__ import annotations
@@ -20,32 +20,16 @@ import math
 import time
 from dataclasses import dataclass
 
-from starplanner import dubins, reeds_shepp
 from starplanner.collision import CollisionChecker
-from starplanner.path import Path, Primitive
+from starplanner.path import Path
+from starplanner.planner import NEVER, Termination
 from starplanner.scene import Pose
+from starplanner.steering import SPACES, motion_path
 
-SPACES = ("rs", "dubins")
 GRID_AFTER = 128  # motions checked before the checker's occupancy grid is built (about 10 ms, which pays for
 # itself over a few thousand motions; a planner that is done after a few dozen never pays it)
 MAX_HULLS = 10_000  # per motion (about 0.1 s of sweeping); a normal car needs about 120 a full turn, a car
 # 100 times smaller than its turning radius about 6,000 for the longest Reeds-Shepp curve (3 pi of turning)
-
-
-def motion_path(a: Pose, b: Pose, radius: float, space: str = "rs", symmetric: bool = False) -> Path:
-    """The curve OMPL interpolates from `a` to `b` on a Reeds-Shepp (`rs`) or Dubins space, as primitives."""
-    if space == "rs":
-        return reeds_shepp.shortest_path(a, b, radius)
-    if space != "dubins":
-        raise ValueError(f"space must be one of {SPACES}, got {space!r}")
-    if a == b:
-        return Path([Primitive(a, 0.0)])
-    fwd = dubins.shortest_word(a, b, radius)
-    if symmetric:
-        back = dubins.shortest_word(b, a, radius)
-        if back.length < fwd.length - 1e-12:  # OMPL takes the b -> a curve, driven backwards
-            return Path([p.reversed() for p in reversed(back.to_path(b, radius).primitives)])
-    return fwd.to_path(a, radius)
 
 
 @dataclass
@@ -69,13 +53,13 @@ class MotionCheck:
     """Checks motions between poses with the shared sweep (one vectorised call per motion)."""
 
     def __init__(self, checker: CollisionChecker, radius: float, space: str = "rs", symmetric: bool = False,
-                 max_hulls: int = MAX_HULLS, deadline: float | None = None, grid_after: int = GRID_AFTER):
+                 max_hulls: int = MAX_HULLS, stop: Termination = NEVER, grid_after: int = GRID_AFTER):
         if space not in SPACES:
             raise ValueError(f"space must be one of {SPACES}, got {space!r}")
         if not max_hulls >= 1:
             raise ValueError("max_hulls must be >= 1")
         self.checker, self.radius, self.space, self.symmetric = checker, float(radius), space, bool(symmetric)
-        self.max_hulls, self.deadline = int(max_hulls), deadline
+        self.max_hulls, self.stop = int(max_hulls), stop
         self.stats = MotionStats()
         self.grid_after = int(grid_after)
         v = checker.vehicle
@@ -95,13 +79,14 @@ class MotionCheck:
             n += math.ceil(abs(p.heading_change) * self._hulls_per_radian) if p.is_arc else 1
         return n
 
-    def _admitted(self, a: Pose, b: Pose, t0: float) -> Path | None:
+    def _admitted(self, a: Pose, b: Pose) -> Path | None:
         """Count the motion and build its curve, or None when it is refused unchecked (treated as colliding):
         past the deadline, or a sweep needing more than `max_hulls` hulls."""
         self.stats.motions += 1
-        if self.stats.motions == self.grid_after and (self.deadline is None or t0 < self.deadline):
+        late = self.stop()
+        if self.stats.motions == self.grid_after and not late:
             self.checker.grid  # noqa: B018 (built now, inside the timed check; verdicts do not change)
-        path = None if self.deadline is not None and t0 > self.deadline else self.path(a, b)
+        path = None if late else self.path(a, b)
         if path is None or self.hulls(path) > self.max_hulls:
             self.stats.refused += 1
             self.stats.invalid += 1
@@ -113,7 +98,7 @@ class MotionCheck:
         and a valid pose there (None when not even the start is free); (True, 1.0, b) for a free one."""
         t0 = time.perf_counter()
         try:
-            path = self._admitted(a, b, t0)
+            path = self._admitted(a, b)
             if path is None:
                 return False, 0.0, None
             if self.checker.surely_free(path):
@@ -135,7 +120,7 @@ class MotionCheck:
         """Whether the body's sweep along the motion from a to b is free (the validator's verdict)."""
         t0 = time.perf_counter()
         try:
-            path = self._admitted(a, b, t0)
+            path = self._admitted(a, b)
             if path is None:
                 return False
             ok = self.checker.broad_phase(path)  # never accepts what the sweep rejects, nor the reverse

@@ -129,8 +129,7 @@ class Path:
     @property
     def cusps(self) -> int:
         """Number of changes of driving direction."""
-        dirs = [p.direction for p in self.moving()]
-        return sum(1 for a, b in zip(dirs, dirs[1:], strict=False) if a != b)
+        return cusps_of(self.primitives)
 
     @property
     def max_curvature(self) -> float:
@@ -232,6 +231,22 @@ class Path:
             x, y, th = a[0, :3]
             prims.append(line(Pose(x, y, th), 0.0))
         return cls(prims)
+
+
+def cusps_of(prims: Sequence[Primitive]) -> int:
+    """Changes of driving direction along a sequence of primitives (zero-length ones carry none)."""
+    dirs = [p.direction for p in prims if p.length > 0]
+    return sum(1 for a, b in zip(dirs, dirs[1:], strict=False) if a != b)
+
+
+def first_direction(prims: Sequence[Primitive]) -> int:
+    """The driving direction of the first primitive that moves (0 if none does)."""
+    return next((p.direction for p in prims if p.length > 0), 0)
+
+
+def last_direction(prims: Sequence[Primitive]) -> int:
+    """The driving direction of the last primitive that moves (0 if none does)."""
+    return next((p.direction for p in reversed(prims) if p.length > 0), 0)
 
 
 def transform_for_goal(path: Path) -> Path:

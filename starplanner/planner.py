@@ -1,24 +1,30 @@
-"""The planner protocol, its result type, and the registry.
+"""The planner protocol: `Planner`, its result `PlanResult`, `Status`, and the stopping rule `Termination`.
 
-Like a scikit-learn estimator: parameters go to the constructor, `plan(scene)` returns a `PlanResult`.
-Subclasses implement `_solve`; the base class's `plan` times the call and re-checks every path reported as
-solved with the shared validator, so no planner can return a colliding or kinked path as a success.
+Like OMPL's split of a planner from its problem: parameters are declared once by the class (`parameters`,
+`starplanner.params`) and given to the constructor; `plan(scene)` returns a `PlanResult`. Subclasses implement
+`_solve(scene, stop, seed)`, where `stop` is the `Termination` to honour (OMPL's PlannerTerminationCondition);
+the base class's `plan` times the call and re-checks every path reported as solved with the shared validator, so
+no planner can return a colliding or kinked path as a success. This module imports no planner (the registry is
+`starplanner.registry`).
 """
 
 from __future__ import annotations
 
-import functools
-import importlib.metadata
+import math
 import time
-from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from typing import Any, ClassVar
 
 from starplanner.frame import local_frame
 from starplanner.metrics import validate
+from starplanner.params import Param, resolve
 from starplanner.path import Path
 from starplanner.scene import Scene
+
+#: The longest time limit `plan` accepts (s; about 11.6 days): beyond it a limit is a typo, and deadlines of
+#: time.perf_counter() plus 9e18 s overflow in OMPL.
+MAX_TIME_LIMIT = 1e6
 
 
 class Status(StrEnum):
@@ -32,8 +38,65 @@ class Status(StrEnum):
 SOLVED, FAILED, TIMEOUT = Status.SOLVED, Status.FAILED, Status.TIMEOUT
 
 
+class Termination:
+    """When a planner must stop: a deadline on `time.perf_counter`, or never (OMPL's PlannerTerminationCondition).
+
+    Call it (or `expired()`) to ask whether to stop; `remaining()` is what is left of the budget. A stage with a
+    budget of its own takes `within(seconds)`, which stops at whichever comes first.
+
+    Examples
+    --------
+    >>> stop = Termination(5.0)
+    >>> stop(), 4.0 < stop.remaining() <= 5.0
+    (False, True)
+    >>> Termination(None).remaining()
+    inf
+    """
+
+    __slots__ = ("deadline", "time_limit")
+
+    def __init__(self, time_limit: float | None = None, *, deadline: float | None = None):
+        self.time_limit = time_limit
+        if deadline is None and time_limit is not None:
+            deadline = time.perf_counter() + time_limit
+        self.deadline = deadline
+
+    @classmethod
+    def until(cls, deadline: float | None) -> Termination:
+        """Stop at `deadline` (a time.perf_counter() value), or never for None."""
+        return cls(None, deadline=deadline)
+
+    def __call__(self) -> bool:
+        return self.deadline is not None and time.perf_counter() > self.deadline
+
+    expired = __call__
+
+    def remaining(self) -> float:
+        """Seconds until the deadline (0 once past it; inf without one)."""
+        return math.inf if self.deadline is None else max(self.deadline - time.perf_counter(), 0.0)
+
+    def within(self, seconds: float) -> Termination:
+        """A condition that stops `seconds` from now, or at this one's deadline if that comes first."""
+        mine = self.deadline if self.deadline is not None else math.inf
+        return Termination.until(min(mine, time.perf_counter() + seconds))
+
+    def __repr__(self) -> str:
+        return "Termination(never)" if self.deadline is None else f"Termination({self.remaining():.3g} s left)"
+
+
+NEVER = Termination(None)
+
+
 @dataclass(frozen=True)
 class PlanResult:
+    """What `Planner.plan` returns. `path` is a validated path when `status` is solved and None otherwise (a path
+    the validator refused is kept as `rejected_path` for diagnosis, with `validator_rejected` set).
+
+    The fields the framework itself reads: `source` (what produced the path, in the planner's words: the PA
+    search for the star planners, the phase for star-plus), `convergence` ((seconds, best cost) of an anytime
+    planner's improving solutions) and `budget_ended_by` ("time" or "iterations" where a planner has both).
+    `artefacts` and `stats` are the planner's own, for figures and diagnosis."""
+
     status: Status
     path: Path | None = None
     reason: str | None = None
@@ -41,6 +104,11 @@ class PlanResult:
     planner: str = ""
     artefacts: dict[str, Any] = field(default_factory=dict, compare=False)
     stats: dict[str, Any] = field(default_factory=dict, compare=False)
+    validator_rejected: bool = False
+    rejected_path: Path | None = field(default=None, compare=False)
+    source: str | None = None
+    convergence: tuple[tuple[float, float], ...] = ()
+    budget_ended_by: str | None = None
 
     @property
     def solved(self) -> bool:
@@ -55,146 +123,84 @@ def failed(reason: str, **kw: Any) -> PlanResult:
     return PlanResult(FAILED, reason=reason, **kw)
 
 
-class Planner:
-    """Base class of every planner. Register it with `@register("name")` (which gives it its `name`) and set
-    `description`; implement `_solve`.
+def timed_out(reason: str, **kw: Any) -> PlanResult:
+    return PlanResult(TIMEOUT, reason=reason, **kw)
 
-    `deterministic`: the same scene gives the same result whatever the seed (studies then run it once per
-    scene, and the tests hold it to that bit for bit). `default_time_limit`: the limit `_solve` is given when
-    the caller of `plan` gives none (None: no limit)."""
+
+def check_time_limit(time_limit: float | None) -> None:
+    """ValueError unless `time_limit` is None or a finite number in (0, MAX_TIME_LIMIT]."""
+    if time_limit is None:
+        return
+    if isinstance(time_limit, bool) or not isinstance(time_limit, (int, float)) or \
+            not (0 < time_limit <= MAX_TIME_LIMIT):
+        raise ValueError(f"time_limit must be a number of seconds in (0, {MAX_TIME_LIMIT:g}], got {time_limit!r}")
+
+
+class Planner:
+    """Base class of every planner. Register it with `@register("name")` (`starplanner.registry`, which gives it
+    its `name`), set `description`, declare `parameters` and implement `_solve`.
+
+    `parameters`: the declared parameters (`starplanner.params.Param`); the constructor takes them as keywords,
+    checks each against its declaration and stores it as an attribute of the same name. `deterministic`: the same
+    scene gives the same result whatever the seed (studies then run it once per scene, and the tests hold it to
+    that bit for bit). `default_time_limit`: the limit `_solve` is given when the caller of `plan` gives none
+    (None: no limit)."""
 
     name: ClassVar[str] = ""
     description: ClassVar[str] = ""
     deterministic: ClassVar[bool] = False
     default_time_limit: ClassVar[float | None] = None
+    parameters: ClassVar[tuple[Param, ...]] = ()
+
+    def __init__(self, **values: Any):
+        for key, value in resolve(type(self).parameters, values, type(self).name or type(self).__name__).items():
+            setattr(self, key, value)
 
     def params(self) -> dict[str, Any]:
-        return dict(vars(self))
+        """The planner's parameter values, by name."""
+        return {p.name: getattr(self, p.name) for p in type(self).parameters}
 
     def __repr__(self) -> str:
         args = ", ".join(f"{k}={v!r}" for k, v in self.params().items())
         return f"{type(self).__name__}({args})"
 
-    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
-        """Plan in `scene` within `time_limit` seconds (the effective limit: the caller's or the default)."""
+    def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
+        """Plan in `scene` until `stop` says so (`stop.time_limit` is the effective limit: the caller's or the
+        class's default)."""
         raise NotImplementedError
 
     def plan(self, scene: Scene, *, time_limit: float | None = None, seed: int | None = None) -> PlanResult:
-        """Plan in `scene` within `time_limit` (default: the class's `default_time_limit`). The returned result
-        is timed here and a `solved` path has passed `validate`."""
+        """Plan in `scene` within `time_limit` seconds (default: the class's `default_time_limit`).
+
+        The result is timed here, and a `solved` path has passed `starplanner.metrics.validate`; a path the
+        validator rejects makes the result failed, with the path kept as `rejected_path`."""
         if time_limit is None:
             time_limit = self.default_time_limit
-        if time_limit is not None and not time_limit > 0:
-            raise ValueError("time_limit must be > 0")
+        check_time_limit(time_limit)
         frame = local_frame(scene)  # planned and validated with the scene centred on the origin
         t0 = time.perf_counter()
         scene = frame.scene(scene)
-        result = self._solve(scene, time_limit, seed)
+        result = self._solve(scene, Termination(time_limit), seed)
         elapsed = time.perf_counter() - t0
         try:
             result = replace(result, status=Status(result.status))  # a planner may still return the literal
         except ValueError:
             raise ValueError(f"{self.name}: unknown status {result.status!r}") from None
+        rejected = result.rejected_path  # in the local frame until the end
         if result.status == SOLVED:
             if result.path is None:
                 result = replace(result, status=FAILED, reason="planner reported success without a path")
             else:
                 ok, problems = validate(result.path, scene)
-                if not ok:
-                    # the path is kept for diagnosis, never as the result's path
-                    result = replace(result, status=FAILED, path=None,
-                                     reason="rejected by the shared validator: " + "; ".join(problems),
-                                     artefacts={**result.artefacts, "rejected_path": result.path},
-                                     stats={**result.stats, "validator_rejected": True})
-        elif not result.reason:
-            result = replace(result, reason="no reason given")
+                if not ok:  # the path is kept for diagnosis, never as the result's path
+                    rejected = result.path
+                    result = replace(result, status=FAILED, path=None, validator_rejected=True,
+                                     reason="rejected by the shared validator: " + "; ".join(problems))
+        else:
+            if result.path is not None:  # the path of a run that did not solve is unvalidated: never handed out
+                rejected = rejected or result.path
+                result = replace(result, path=None)
+            if not result.reason:
+                result = replace(result, reason="no reason given")
+        result = replace(result, rejected_path=frame.path_to_caller(rejected))
         return replace(result, path=frame.path_to_caller(result.path), planning_time=elapsed, planner=self.name)
-
-
-# -- registry ---------------------------------------------------------------------------------------------
-
-_REGISTRY: dict[str, tuple[Callable[..., Planner], str]] = {}
-_PLUGINS_LOADED = False
-
-
-def _origin(f: Any) -> tuple:
-    """What a registered factory is, independent of the import that made it (a module imported again, or
-    under a second name, makes new objects for the same planner)."""
-    if isinstance(f, functools.partial):
-        return (_origin(f.func), f.args, tuple(sorted(f.keywords.items())))
-    return (getattr(f, "__module__", None), getattr(f, "__qualname__", repr(f)))
-
-
-def register(name: str | None = None, factory: Callable[..., Planner] | None = None,
-             description: str | None = None):
-    """Register a planner class (or factory) under `name`; usable as a class decorator, `@register("name")`,
-    which gives the class its `name` (or `@register()`, which takes the class's own `name`). A name is
-    registered once: registering another planner under it raises ValueError."""
-
-    def deco(f):
-        key = name
-        if isinstance(f, type):
-            own = f.__dict__.get("name")
-            if key is None:
-                key = own
-            elif own and own != key:
-                raise ValueError(f"{f.__qualname__} is named {own!r} and registered as {key!r}: give one name")
-            f.name = key
-        if not key:
-            raise ValueError(f"{f!r}: no name to register it under")
-        if key in _REGISTRY and _origin(_REGISTRY[key][0]) != _origin(f):
-            raise ValueError(f"planner name {key!r} is registered twice ({_REGISTRY[key][0]!r} and {f!r})")
-        desc = description if description is not None else getattr(f, "description", "")
-        _REGISTRY[key] = (f, desc)
-        return f
-
-    return deco(factory) if factory is not None else deco
-
-
-def _load_plugins() -> None:
-    """Import the core planners and every `starplanner.planners` entry point (e.g. `starplanner.baselines`) once."""
-    global _PLUGINS_LOADED
-    if _PLUGINS_LOADED:
-        return
-    _PLUGINS_LOADED = True
-    import starplanner.reeds_shepp_planner  # noqa: F401
-    import starplanner.star.planner  # noqa: F401
-    import starplanner.star.plus  # noqa: F401
-
-    for ep in importlib.metadata.entry_points(group="starplanner.planners"):
-        try:
-            ep.load()
-        except ImportError as exc:  # an optional dependency missing must not hide the other planners
-            import warnings
-
-            warnings.warn(f"planner plugin {ep.name!r} not loaded: {exc}", stacklevel=2)
-
-
-def planners() -> list[str]:
-    """Names of all registered planners, sorted."""
-    _load_plugins()
-    return sorted(_REGISTRY)
-
-
-def describe_planners() -> dict[str, str]:
-    _load_plugins()
-    return {n: _REGISTRY[n][1] for n in sorted(_REGISTRY)}
-
-
-def is_deterministic(name: str) -> bool:
-    """Whether the planner registered as `name` ignores its seed (False for unknown names and factories)."""
-    _load_plugins()
-    return bool(getattr(_REGISTRY.get(name, (None,))[0], "deterministic", False))
-
-
-def planner_factory(name: str) -> Callable[..., Planner]:
-    """The class (or factory) registered as `name`; KeyError naming the known planners if there is none."""
-    _load_plugins()
-    if name not in _REGISTRY:
-        raise KeyError(f"unknown planner {name!r}; known: {', '.join(sorted(_REGISTRY))}")
-    return _REGISTRY[name][0]
-
-
-def get_planner(name: str, **params: Any) -> Planner:
-    """Build the planner registered as `name` with constructor parameters `params`."""
-    return planner_factory(name)(**params)

@@ -5,10 +5,10 @@ It is the lower bound that comparisons quote, and the simplest planner that exer
 
 from __future__ import annotations
 
-from starplanner import reeds_shepp
-from starplanner.collision import CollisionChecker
-from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.planner import Planner, PlanResult, Termination, failed, solved
+from starplanner.registry import register
 from starplanner.scene import Scene
+from starplanner.steering import reeds_shepp
 
 
 def ompl_distance(scene: Scene) -> float:
@@ -22,15 +22,14 @@ class ReedsSheppPlanner(Planner):
     deterministic = True
     description = "Exact obstacle-free Reeds-Shepp shortest path; solved only if it is collision-free"
 
-    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
+    def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
         if not scene.vehicle.can_reverse:
             return failed("the vehicle cannot reverse; Reeds-Shepp paths need reversing")
         word = reeds_shepp.shortest_word(scene.start, scene.goal, scene.vehicle.turning_radius)
         path = word.to_path(scene.start, scene.vehicle.turning_radius)
         artefacts = {"word": word.types, "segment_lengths": word.lengths, "ompl_distance": ompl_distance(scene)}
-        hit = CollisionChecker.of(scene).first_collision(path)
+        hit = scene.checker.first_collision(path)
         if hit is not None:
-            artefacts["rejected_path"] = path
             return failed(f"the Reeds-Shepp path collides with {hit.what} at s = {hit.s:.3f} m",
-                          artefacts=artefacts)
+                          artefacts=artefacts, rejected_path=path)
         return solved(path, artefacts=artefacts)

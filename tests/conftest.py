@@ -65,6 +65,6 @@ def random_queries(seed: int, n: int):
 
 def ompl_length(a: Pose, b: Pose, R: float, reverse: bool) -> float:
     """OMPL's Reeds-Shepp (reverse) or Dubins distance between two poses."""
-    from starplanner.reeds_shepp import ompl_distance
+    from starplanner.steering.reeds_shepp import ompl_distance
 
     return ompl_distance(R, reverse=reverse)((a.x, a.y, a.theta), (b.x, b.y, b.theta))

@@ -13,11 +13,11 @@ import shapely
 from conftest import unchecked_scene
 
 from starplanner import get_planner
-from starplanner.baselines.ompl_planners import OMPLPlanner
 from starplanner.collision import CollisionChecker, footprint
 from starplanner.metrics import validate
-from starplanner.motion import MotionCheck, motion_path
+from starplanner.motion import MotionCheck
 from starplanner.scene import Pose, Scene, Vehicle
+from starplanner.steering import motion_path
 
 
 def cluttered(seed: int, n: int = 14, size: float = 20.0) -> Scene:
@@ -76,7 +76,7 @@ def _same_verdicts(n_motions: int, scenes: int = 5):
         checker = CollisionChecker.of(scene)
         for space, symmetric in (("rs", False), ("dubins", False)):
             check = MotionCheck(checker, 1.0, space, symmetric)
-            planner = OMPLPlanner("rrtstar", space)
+            planner = get_planner(f"ompl-rrtstar-{space}")
             for a, b in motions(scene, n_motions // (2 * scenes), seed=100 * k + len(space)):
                 verdict = check.check(a, b)
                 # the path the planner returns for this motion, through the validator, in a scene whose

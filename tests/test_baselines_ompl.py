@@ -83,7 +83,7 @@ def test_bad_parameters_are_refused():
         get_planner("ompl-rrtstar-rs", motion_check="sometimes")
     with pytest.raises(ValueError):
         get_planner("ompl-rrtstar-rs", iterations=0)
-    with pytest.raises(TypeError):  # one time-limit channel: plan(time_limit=...), not the constructor
+    with pytest.raises(ValueError, match="no parameter 'time_limit'"):  # one channel: plan(time_limit=...)
         get_planner("ompl-rrtstar-rs", time_limit=1.0)
 
 

@@ -10,8 +10,8 @@ from experiments.scenes.generators import random_scene
 from starplanner import get_planner, load_scene
 from starplanner.cli import main
 from starplanner.metrics import evaluate
-from starplanner.reeds_shepp import distance as rs_distance
 from starplanner.scene import Pose, Scene, Vehicle
+from starplanner.steering.reeds_shepp import distance as rs_distance
 
 
 @pytest.mark.parametrize("name", ["hybrid-astar", "laumond"])
@@ -78,7 +78,7 @@ def test_hybrid_astar_heuristic_is_grid_dijkstra():
     # the vectorised relaxation gives Dijkstra's distances: around a wall, the 8-connected detour
     import numpy as np
 
-    from starplanner.baselines.hybrid_astar import Grid, free_cells, grid_distances
+    from starplanner.grid import Grid, free_cells, grid_distances
 
     s = empty_scene(start=(1, 1, 0), goal=(1.5, 5.5, 0), bounds=(0, 0, 10, 10), obstacles=[shapely.box(0, 2, 8, 3)])
     grid = Grid.over(s, 1.0)

@@ -1,14 +1,13 @@
 """Every command-line argument is checked before any work starts: one line naming the argument, exit 2, no
-traceback, nothing written. And `--param` values are converted by the planner's own parameter types."""
+traceback, nothing written. And `--param` values are converted and checked by the planner's declarations."""
 
 import json
 import math
-from typing import Literal
 
 import pytest
 
 from starplanner.cli import build_parser, default_step, main
-from starplanner.params import ParameterError, build_planner, convert, planner_parameters
+from starplanner.params import Param, ParameterError, build_planner, choice, flag, number, planner_parameters
 from starplanner.scene import Vehicle
 
 SVG = ('<svg xmlns="http://www.w3.org/2000/svg" width="20" height="10">'
@@ -43,8 +42,9 @@ BAD = [
     (["plan", "{d}/s.json", "--out", "{d}/adir"], "--out"),
     (["plan", "{d}/s.json", "--out", "{d}/new.json", "--animate", "{d}/new.png"], "--animate"),
     (["plan", "{d}/s.json"], "--out, --plot or --animate"),
-    (["plan", "{d}/s.json", "--param", "reverse=maybe", "--out", "{d}/new.json"], "reverse"),
-    (["plan", "{d}/s.json", "--param", "reverse", "--out", "{d}/new.json"], "NAME=VALUE"),
+    (["plan", "{d}/s.json", "--param", "centring=maybe", "--out", "{d}/new.json"], "centring"),
+    (["plan", "{d}/s.json", "--param", "centring", "--out", "{d}/new.json"], "NAME=VALUE"),
+    (["plan", "{d}/s.json", "--param", "k_path=2", "--out", "{d}/new.json"], "did you mean 'k_paths'"),
     (["plan", "{d}/s.json", "--param", "nope=1", "--out", "{d}/new.json"], "known: centring"),
     (["plan", "{d}/s.json", "--param", "k_paths=2.5", "--out", "{d}/new.json"], "k_paths"),
     (["plan", "{d}/s.json", "--param", "mitre_limit=0", "--out", "{d}/new.json"], "mitre_limit"),
@@ -103,46 +103,55 @@ def test_plot_only_writes_no_path_file_and_creates_folders(files, capsys):
 @pytest.mark.parametrize(("text", "value"), [("true", True), ("YES", True), ("1", True), ("False", False),
                                              ("no", False), ("0", False)])
 def test_booleans_accept_the_six_spellings_in_any_case(text, value):
-    assert convert(text, bool) is value
+    assert flag("f", False, "a flag").parse(text) is value
 
 
 @pytest.mark.parametrize("text", ["maybe", "2", "", "on", "t"])
 def test_anything_else_is_not_a_boolean(text):
     with pytest.raises(ParameterError, match="boolean"):
-        convert(text, bool)
+        flag("f", False, "a flag").parse(text)
 
 
-def test_conversion_follows_the_annotation():
-    assert convert("none", float | None) is None and convert("NULL", float | None) is None
-    assert convert("2.5", float | None) == 2.5
-    assert convert("auto", float | str) == "auto" and convert("3", float | str) == 3.0
-    assert convert("7", int) == 7
-    assert convert("b", Literal["a", "b"]) == "b"
-    with pytest.raises(ParameterError, match="one of"):
-        convert("c", Literal["a", "b"])
-    for bad in ("inf", "nan", "x"):
+def test_numbers_choices_and_none_follow_the_declaration():
+    opt = number("x", None, "a length", low=0.0, low_open=True, optional=True)
+    assert opt.parse("none") is None and opt.parse("NULL") is None and opt.parse("2.5") == 2.5
+    auto = number("m", "auto", "a margin", low=0.0, also=("auto",))
+    assert auto.parse("auto") == "auto" and auto.parse("3") == 3.0 and auto.check(2) == 2.0
+    assert Param("n", int, 1, "a count", low=1).parse("7") == 7
+    assert choice("c", "a", ("a", "b"), "a choice").parse("b") == "b"
+    with pytest.raises(ParameterError, match="one of a, b"):
+        choice("c", "a", ("a", "b"), "a choice").parse("c")
+    for bad in ("inf", "nan", "x", "0", "-1"):  # 0 is outside (0, inf)
         with pytest.raises(ParameterError):
-            convert(bad, float)
+            opt.parse(bad)
     with pytest.raises(ParameterError):
-        convert("none", float)  # None only where the annotation allows it
+        number("y", 1.0, "a number").parse("none")  # None only where the declaration allows it
+    with pytest.raises(ParameterError, match="an integer"):
+        Param("n", int, 1, "a count").check(2.5)
 
 
-def test_reverse_no_turns_the_option_off():
-    # the reported bug: "no" and "False" were strings, and strings are true
-    assert build_planner("star", ["reverse=no"]).reverse is False
-    assert build_planner("star", ["reverse=False"]).reverse is False
-    assert build_planner("star-reverse", []).reverse is True
-    assert build_planner("star-reverse", ["reverse=0"]).reverse is False
+def test_a_declaration_is_what_the_constructor_checks():
+    assert build_planner("star", ["centring=no"]).centring is False
+    assert build_planner("star", ["centring=False"]).centring is False
+    assert build_planner("star-paper", []).rule == "paper" and build_planner("star-paper", []).search == "taha"
+    with pytest.raises(ParameterError, match="k_paths"):
+        build_planner("star", ["k_paths=0"])
+    from starplanner import get_planner
+
+    with pytest.raises(ParameterError, match="expected an integer in"):
+        get_planner("star-plus", max_checks=0)
+    with pytest.raises(ParameterError, match="has no parameter 'reverse'"):
+        get_planner("star", reverse=True)  # the reverse legs are star-reverse's, beyond the paper
 
 
-def test_parameters_come_from_the_constructor_including_forwarded_ones():
+def test_parameters_are_declared_with_type_default_range_and_meaning():
     star = {p.name: p for p in planner_parameters("star")}
-    assert star["reverse"].annotation is bool and star["reverse"].default is False
-    assert star["k_paths"].annotation is int and star["k_paths"].default == 8
+    assert star["k_paths"].kind is int and star["k_paths"].default == 8 and star["k_paths"].low == 1
+    assert all(p.meaning for p in star.values())
     paper = {p.name: p for p in planner_parameters("star-paper")}
-    assert paper["search"].default == "taha" and "k_paths" in paper  # k_paths forwarded by **kw to StarPlanner
+    assert paper["search"].default == "taha" and "k_paths" in paper  # a preset: the same declarations
     ompl = {p.name for p in planner_parameters("ompl-rrtstar-rs")}
-    assert "planner" not in ompl and "space" not in ompl  # bound by the factory
+    assert "planner" not in ompl and "space" not in ompl  # fixed by the registered class
     assert "motion_check" in ompl and "time_limit" not in ompl  # one time-limit channel: plan(time_limit=...)
     assert planner_parameters("reeds-shepp") == []
 
@@ -151,6 +160,7 @@ def test_planners_params_lists_names_types_and_defaults(capsys):
     assert main(["planners", "--params", "hybrid-astar"]) == 0
     out = capsys.readouterr().out
     assert "heading_bins" in out and "int" in out and "72" in out
+    assert "an integer in [8, 3600]" in out and "heading cells per turn" in out  # allowed values and meaning
 
 
 def test_plan_help_has_text_for_every_option(capsys):

@@ -3,8 +3,8 @@ import math
 import pytest
 from conftest import ompl_length, random_queries
 
-from starplanner import dubins
 from starplanner.scene import Pose
+from starplanner.steering import dubins
 
 
 def _ompl(a, b, R):

@@ -10,8 +10,9 @@ from conftest import unchecked_scene
 from test_baselines_motion import cluttered, motions
 
 from starplanner.collision import CollisionChecker
-from starplanner.motion import MotionCheck, motion_path
+from starplanner.motion import MotionCheck
 from starplanner.scene import Pose, Scene, Vehicle
+from starplanner.steering import motion_path
 
 CAR = Vehicle(1.0, 0.6, 1.0)
 

@@ -13,8 +13,8 @@ from hypothesis import strategies as st
 from test_baselines_motion import cluttered, motions
 
 from starplanner.collision import CollisionChecker
-from starplanner.motion import motion_path
 from starplanner.occupancy import MAX_CELLS, OccupancyGrid
+from starplanner.steering import motion_path
 
 
 def _obstacles(seed: int, n: int = 8, size: float = 20.0):

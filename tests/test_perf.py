@@ -18,13 +18,13 @@ def test_perf_quick_writes_every_table(tmp_path):
     assert 0 < summary["ompl_checker_share_median"] <= 1
     for f in ("star_stages.md", "time_to_quality.md", "shortest_path_stage.png", "star_vs_vertices.png",
               "many_queries.md", "ompl_checker_share.md", "rrtstar_iterations.md", "ompl_anytime_lengths.md",
-              "hybrid_astar_old_vs_new.md", "ompl_anytime_lengths.png"):
+              "ompl_anytime_lengths.png"):
         assert (out / f).stat().st_size > 100
     share = pd.read_csv(out / "ompl_checker_share.csv")
     assert set(share["motion_check"]) == {"per-state", "batched"} and (share["share"].between(0, 1)).all()
     mq = pd.read_csv(out / "many_queries.csv")
     assert set(mq["method"]) == {"ours (lazy A*)", "extremitypathfinder"} and (mq["max_length_rel_diff"] < 1e-6).all()
-    assert "star_median_ms_per_scene" in summary and summary["hybrid_astar_new_solved"]
+    assert "star_median_ms_per_scene" in summary and summary["ompl_motions_per_s_ratio_batched_over_per_state"] > 0
 
 
 def test_a_missing_peer_stops_the_study_with_a_message(tmp_path, monkeypatch, capsys):

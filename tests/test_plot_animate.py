@@ -108,7 +108,7 @@ def test_study_animation_of_several_planners_on_one_scene(tmp_path, capsys):
 
     from experiments.animate import main as animate_main
     from experiments.scenes.suites import suite
-    from starplanner.planner import get_planner
+    from starplanner.registry import get_planner
 
     scene = next(s for s in suite("paper", 4) if s.name == "fig9")
     rows = []

@@ -5,9 +5,9 @@ import shapely
 from conftest import empty_scene, ompl_length, random_queries
 
 from starplanner import get_planner, planners
-from starplanner.reeds_shepp import shortest_path, words
 from starplanner.reeds_shepp_planner import ompl_distance as scene_ompl_distance
 from starplanner.scene import Pose
+from starplanner.steering.reeds_shepp import shortest_path, words
 
 
 def _ompl(a, b, R):
@@ -51,7 +51,7 @@ def test_planner_fails_cleanly_when_blocked():
     r = get_planner("reeds-shepp").plan(s)
     assert r.status == "failed" and r.path is None
     assert "collides with obstacle 0" in r.reason
-    assert r.artefacts["rejected_path"].length == pytest.approx(12.0)
+    assert r.rejected_path.length == pytest.approx(12.0) and r.path is None
 
 
 def test_the_compiled_enumeration_gives_the_plain_python_words_bit_for_bit():
@@ -62,8 +62,8 @@ def test_the_compiled_enumeration_gives_the_plain_python_words_bit_for_bit():
     import numpy as np
     import pytest
 
-    from starplanner import reeds_shepp as rs
     from starplanner.scene import Pose
+    from starplanner.steering import reeds_shepp as rs
 
     if rs._kernel is None:
         pytest.skip("numba not installed: only the plain-Python enumeration runs")

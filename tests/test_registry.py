@@ -2,14 +2,15 @@
 
 import pytest
 
-from starplanner import planner as registry
+from starplanner import registry
 from starplanner.path import Path, line
-from starplanner.planner import Planner, PlanResult, register, solved
+from starplanner.planner import Planner, PlanResult, solved
+from starplanner.registry import register
 
 
 @pytest.fixture
 def clean_registry(monkeypatch):
-    registry._load_plugins()  # first, so that what these tests register is all that is thrown away
+    registry._load()  # first, so that what these tests register is all that is thrown away
     monkeypatch.setattr(registry, "_REGISTRY", dict(registry._REGISTRY))
 
 
@@ -18,8 +19,8 @@ class _Straight(Planner):
 
     seen: list = []
 
-    def _solve(self, scene, time_limit, seed) -> PlanResult:
-        type(self).seen.append(time_limit)
+    def _solve(self, scene, stop, seed) -> PlanResult:
+        type(self).seen.append(stop.time_limit)
         s, g = scene.start, scene.goal
         return solved(Path([line(s, s.distance(g))]))
 
@@ -55,3 +56,12 @@ def test_solve_always_receives_the_effective_time_limit(clean_registry, example_
     assert cls.seen == [7.0, 2.5]
     with pytest.raises(ValueError, match="time_limit"):
         p.plan(example_scene, time_limit=0)
+    with pytest.raises(ValueError, match="time_limit"):  # OMPL's int64 nanosecond deadlines overflow past ~7e9 s
+        p.plan(example_scene, time_limit=9.3e18)
+
+
+def test_an_unknown_name_suggests_the_closest_ones():
+    with pytest.raises(KeyError, match="did you mean 'star-plus'"):
+        registry.get_planner("star-pluss")
+    with pytest.raises(KeyError, match="starplanner planners"):
+        registry.get_planner("no-such-thing")

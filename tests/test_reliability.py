@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from starplanner import get_planner, planners
 from starplanner.cli import main
 from starplanner.metrics import evaluate
-from starplanner.planner import is_deterministic
+from starplanner.registry import is_deterministic
 from starplanner.scene import Pose, Scene, SceneError, Vehicle, load_scene, scene_from_dict
 
 DETERMINISTIC = [n for n in planners() if is_deterministic(n)]  # each held to its claim below

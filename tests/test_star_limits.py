@@ -11,9 +11,10 @@ from conftest import ROOT
 
 from starplanner import get_planner
 from starplanner.path import Primitive
+from starplanner.plus.reverse import StarReversePlanner
 from starplanner.scene import Pose, Scene, Vehicle
 from starplanner.star.clearance import DiskClearance
-from starplanner.star.planner import StarPaperPlanner, StarPlanner, StarReversePlanner
+from starplanner.star.presets import StarPaperPlanner, StarPlanner
 from starplanner.star.shortest import k_shortest, lazy_visibility_astar
 from starplanner.star.visibility import free_corners
 
@@ -36,12 +37,12 @@ def test_star_planners_have_a_default_time_limit():
 
 
 def test_searches_stop_at_their_deadline():
-    # a deadline already passed: Yen returns what it has (the first path), lazy A* nothing, and says why
+    # a stop that has already come: Yen returns what it has (the first path), lazy A* nothing, and says why
     adj = [[(1, 1.0), (2, 1.0)], [(0, 1.0), (3, 1.0)], [(0, 1.0), (3, 1.5)], [(1, 1.0), (2, 1.5)]]
     assert len(k_shortest(adj, 0, 3, 4)) == 2
-    assert len(k_shortest(adj, 0, 3, 4, deadline=0.0)) == 1
+    assert len(k_shortest(adj, 0, 3, 4, stop=lambda: True)) == 1
     free = shapely.box(0, 0, 10, 10).difference(shapely.box(4, 2, 6, 8))
-    sp, _, stats = lazy_visibility_astar(free, free_corners(free), (1, 5), (9, 5), deadline=0.0)
+    sp, _, stats = lazy_visibility_astar(free, free_corners(free), (1, 5), (9, 5), stop=lambda: True)
     assert not sp.found and stats["timed_out"]
     sp, _, stats = lazy_visibility_astar(free, free_corners(free), (1, 5), (9, 5))
     assert sp.found and not stats["timed_out"]

@@ -48,7 +48,7 @@ def test_where_taha_as_printed_is_longer_the_artefacts_say_so_and_pa_is_the_shor
     r = get_planner("star-paper").plan(s)
     assert r.solved, r.reason
     art = r.artefacts["star"]
-    assert art.pa_source is PASource.TAHA_LONGER and r.stats["pa_source"] == "taha-longer-than-shortest"
+    assert art.pa_source is PASource.TAHA_LONGER and r.source == "taha-longer-than-shortest"
     assert art.pa.length == pytest.approx(exact.length, abs=1e-9)
     assert art.taha_gap == pytest.approx(printed.length - exact.length, abs=1e-9)
     assert any("longer than the shortest" in n for n in art.notes)
@@ -61,7 +61,7 @@ def test_where_taha_as_printed_finds_nothing_the_exact_search_takes_over_and_say
     r = get_planner("star-paper").plan(s)
     assert r.solved, r.reason
     art = r.artefacts["star"]
-    assert art.pa_source is PASource.TAHA_FAILED and r.stats["pa_source"] == "exact-after-taha-failed"
+    assert art.pa_source is PASource.TAHA_FAILED and r.source == "exact-after-taha-failed"
     assert art.pa.length == pytest.approx(exact.length, abs=1e-9) and math.isinf(art.taha_gap)
 
 
@@ -81,7 +81,7 @@ def test_paper_figures_take_pa_from_taha_in_appendix_i_numbering(name):
 
 def test_star_keeps_the_exact_search():
     r = get_planner("star").plan(random_scene(0))
-    assert r.solved and r.stats["pa_source"] == "exact" and r.artefacts["star"].paper_graph is None
+    assert r.solved and r.source == "exact" and r.artefacts["star"].paper_graph is None
 
 
 # -- the centring move as the paper describes it ----------------------------------------------------------

@@ -12,12 +12,12 @@ from hypothesis import strategies as st
 from experiments.scenes.generators import random_scene
 from experiments.scenes.suites import narrow, tight
 from experiments.scenes.suites import reverse as reverse_suite
-from starplanner import dubins, get_planner, reeds_shepp
+from starplanner import get_planner
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path, arc, line
+from starplanner.plus.shortcut import ShortcutOptions, shortcut
 from starplanner.scene import Pose, Scene, SceneError, Vehicle
-from starplanner.star.shortcut import ShortcutOptions, shortcut
-from starplanner.star.steer import Steer
+from starplanner.steering import Steer, dubins, reeds_shepp
 
 
 def _bytes(result) -> str:
@@ -27,7 +27,7 @@ def _bytes(result) -> str:
 def test_empty_scene_gives_exactly_the_reeds_shepp_shortest_path():
     s = empty_scene(start=(2, 2, 0.3), goal=(9, 5, 2.0))
     r = get_planner("star-plus").plan(s)
-    assert r.solved and r.stats["source"] == "direct"
+    assert r.solved and r.source == "direct"
     rs = reeds_shepp.shortest_path(s.start, s.goal, 1.0)
     assert r.path.primitives == rs.primitives
 
@@ -126,7 +126,7 @@ def test_never_invalid_on_random_scenes(seed, n):
     except SceneError:
         return
     r = get_planner("star-plus").plan(s)
-    assert not r.stats.get("validator_rejected"), r.reason
+    assert not r.validator_rejected, r.reason
     assert r.status in ("solved", "failed", "timeout")
 
 
@@ -150,7 +150,7 @@ def test_time_limit_is_honoured():
 
 
 def test_route_length_is_the_straight_line_in_the_open_and_inf_inside_an_offset():
-    from starplanner.star.plus import route_length
+    from starplanner.plus.planner import route_length
 
     s = empty_scene(start=(2, 2, 0), goal=(10, 8, 1.0))
     assert route_length(s) == pytest.approx(10.0, abs=1e-9)  # a 6-8-10 triangle
@@ -159,7 +159,7 @@ def test_route_length_is_the_straight_line_in_the_open_and_inf_inside_an_offset(
 
 
 def test_lattice_search_alone_reaches_the_slot_exactly_and_free():
-    from starplanner.star.lattice import LatticeOptions, lattice_search
+    from starplanner.plus.lattice import LatticeOptions, lattice_search
 
     s = next(sc for sc in tight(10) if sc.name == "parallel-2.2")
     checker = CollisionChecker.of(s)
@@ -222,7 +222,7 @@ def test_a_guide_with_other_end_headings_is_joined_to_the_true_start_and_goal():
 
 
 def test_a_flipped_piece_is_the_same_trace_driven_backwards():
-    from starplanner.star.shortcut import _flipped
+    from starplanner.plus.shortcut import _flipped
 
     for p in (arc(Pose(1, 2, 0.3), 1.2, 1.0), arc(Pose(1, 2, 0.3), 0.7, -0.5, -1), line(Pose(0, 0, 2.0), 3.0)):
         q = _flipped(p)
@@ -250,7 +250,7 @@ def test_a_start_facing_away_is_driven_back_along_the_guide():
 def test_a_cusp_that_saves_less_than_it_costs_gives_way_to_the_forward_connection():
     # b lies just behind a: the shortest Reeds-Shepp word backs up (cusps); at 10 R a cusp, the forward-only
     # (Dubins) loop is the cheaper connection, and it is the one kept, exact at b
-    from starplanner.star.shortcut import _cost, _forward_instead
+    from starplanner.plus.shortcut import _cost, _forward_instead
 
     a, b = Pose(0, 0, 0), Pose(-0.5, 0.3, 0.2)
     rs = list(Steer(1.0).path(a, b).primitives)

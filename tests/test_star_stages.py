@@ -9,14 +9,13 @@ from conftest import empty_scene
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from starplanner.plus.reverse import reversal_maneuver, reversal_parameters
 from starplanner.scene import Vehicle
 from starplanner.star.fillet import FilletError, fillet_corner, smooth
 from starplanner.star.offset import offset_environment, offset_polygon, sharpest_half_angle
 from starplanner.star.orientation import (
     d_min_at,
     d_min_many,
-    reversal_maneuver,
-    reversal_parameters,
     star_maneuver,
     star_parameters,
     tangent,

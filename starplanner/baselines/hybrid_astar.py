@@ -24,273 +24,221 @@ from __future__ import annotations
 
 import heapq
 import math
-import time
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
 
-from starplanner import dubins, reeds_shepp
-from starplanner.collision import CollisionChecker
+from starplanner.collision import CollisionChecker, sampling_margin
+from starplanner.grid import Grid, GridTooLarge, holonomic_heuristic
+from starplanner.params import integer, number
 from starplanner.path import Path, Primitive
-from starplanner.planner import Planner, PlanResult, failed, register, solved
+from starplanner.planner import Planner, PlanResult, Termination, failed, solved, timed_out
+from starplanner.registry import register
 from starplanner.scene import Pose, Scene, wrap_angle
-
-HEURISTIC_CELLS = 160_000  # the 2-D heuristic grid is coarsened to about this many cells (about 1.3 MB an array)
-MAX_COARSENING = 8  # ... but its cells at most this many times the search's cells: beyond, the scene is refused
-
-
-class GridTooLarge(ValueError):
-    """The scene needs more than HEURISTIC_CELLS * MAX_COARSENING**2 cells at the search's resolution."""
+from starplanner.steering import reeds_shepp, shortest_path
 
 
 @dataclass(frozen=True)
-class Grid:
-    """An axis-aligned grid of square cells over the scene's bounds."""
+class Motion:
+    """One motion primitive in the frame of the pose it leaves: direction, curvature, length, its samples."""
 
-    x0: float
-    y0: float
-    resolution: float
-    nx: int
-    ny: int
-
-    @classmethod
-    def over(cls, scene: Scene, resolution: float) -> Grid:
-        """At `resolution`, or coarser (up to MAX_COARSENING times) to stay near HEURISTIC_CELLS cells."""
-        xmin, ymin, xmax, ymax = scene.bounds
-        cell = max(resolution, math.sqrt((xmax - xmin) * (ymax - ymin) / HEURISTIC_CELLS))
-        if cell > MAX_COARSENING * resolution:
-            n = (xmax - xmin) * (ymax - ymin) / resolution**2
-            raise GridTooLarge(f"the scene needs a heuristic grid of {n:.3g} cells at {resolution:.3g} m, above the "
-                               f"cap of {HEURISTIC_CELLS * MAX_COARSENING**2:,} (set a coarser xy_resolution)")
-        nx = max(1, math.ceil((xmax - xmin) / cell))
-        ny = max(1, math.ceil((ymax - ymin) / cell))
-        return cls(xmin, ymin, cell, nx, ny)
-
-    def centres(self) -> tuple[np.ndarray, np.ndarray]:
-        xs = self.x0 + (np.arange(self.nx) + 0.5) * self.resolution
-        ys = self.y0 + (np.arange(self.ny) + 0.5) * self.resolution
-        return np.meshgrid(xs, ys, indexing="ij")
-
-    def cell(self, x: float, y: float) -> tuple[int, int]:
-        return (min(self.nx - 1, max(0, int((x - self.x0) / self.resolution))),
-                min(self.ny - 1, max(0, int((y - self.y0) / self.resolution))))
+    direction: int
+    curvature: float
+    length: float
+    samples: np.ndarray  # (n, 3) poses along it, from (0, 0, 0)
 
 
-def free_cells(scene: Scene, grid: Grid, clearance: float | None, deadline: float | None = None) -> np.ndarray | None:
-    """Cells a search may cross. With a clearance: cells whose centre keeps that distance from obstacles and
-    bounds (the obstacles grown once by the clearance, then one vectorised point test). With None: every cell
-    but those obstacles cover entirely, an over-approximation of the free space, so "unreachable" on it means
-    unreachable for the vehicle. None when the deadline passes first."""
-    gx, gy = grid.centres()
-    xmin, ymin, xmax, ymax = scene.bounds
-    if clearance is None:
-        free = np.ones((grid.nx, grid.ny), bool)
-        if scene.obstacles:
-            union = shapely.union_all(list(scene.obstacles))
-            shapely.prepare(union)
-            inside = np.flatnonzero(shapely.contains_xy(union, gx, gy).ravel())  # only these can be covered
-            h = 0.5 * grid.resolution
-            flat = free.ravel()
-            for k in range(0, len(inside), 20_000):
-                if deadline is not None and time.perf_counter() > deadline:
-                    return None
-                idx = inside[k:k + 20_000]
-                x, y = gx.ravel()[idx], gy.ravel()[idx]
-                flat[idx] = ~shapely.covered_by(shapely.box(x - h, y - h, x + h, y + h), union)
-        return free
-    free = (gx - xmin >= clearance) & (xmax - gx >= clearance) & (gy - ymin >= clearance) & (ymax - gy >= clearance)
-    if scene.obstacles:
-        grown = shapely.union_all(list(scene.obstacles)).buffer(max(clearance, 1e-12), quad_segs=4)
-        shapely.prepare(grown)
-        free &= ~shapely.intersects_xy(grown, gx, gy)
-    return free
+@dataclass
+class Node:
+    x: float
+    y: float
+    theta: float
+    g: float
+    parent: int
+    primitive: Primitive | None
+    direction: int
+    curvature: float
 
 
-def grid_distances(free: np.ndarray, goal: tuple[int, int], resolution: float,
-                   deadline: float | None = None) -> np.ndarray | None:
-    """8-connected shortest distances (metres) from the goal cell over free cells; inf where unreachable.
+@dataclass
+class _Search:
+    """What one search shares: the scene and checker, the discretisation, the motions and the heuristic."""
 
-    Dijkstra's distances computed as the fixpoint of Bellman-Ford relaxation, each sweep vectorised over the
-    whole grid (the number of sweeps is at most the longest shortest path in cells). None at the deadline."""
-    nx, ny = free.shape
-    dist = np.full((nx + 2, ny + 2), np.inf)  # padded: the border is never free
-    ok = np.zeros((nx + 2, ny + 2), bool)
-    ok[1:-1, 1:-1] = free
-    ok[goal[0] + 1, goal[1] + 1] = True
-    dist[goal[0] + 1, goal[1] + 1] = 0.0
-    moves = [(di, dj, resolution * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
-    inner = dist[1:-1, 1:-1]
-    while True:
-        if deadline is not None and time.perf_counter() > deadline:
-            return None
-        best = inner.copy()
-        for di, dj, c in moves:
-            np.minimum(best, dist[1 + di:nx + 1 + di, 1 + dj:ny + 1 + dj] + c, out=best)
-        best[~ok[1:-1, 1:-1]] = np.inf
-        if np.array_equal(best, inner):
-            return inner.copy()
-        inner[...] = best
+    scene: Scene
+    checker: CollisionChecker
+    res: float
+    heading_bins: int
+    switch: float
+    grow: float
+    motions: list[Motion]
+    h2d: np.ndarray
+    grid: Grid
+    rs_dist: object
+    weight: float
 
+    def h(self, x: float, y: float, th: float) -> float:
+        """max(obstacle-free Reeds-Shepp distance, 2-D grid distance), weighted (Dolgov et al.)."""
+        g = self.grid
+        i = min(g.nx - 1, max(0, int((x - g.x0) / g.resolution)))
+        j = min(g.ny - 1, max(0, int((y - g.y0) / g.resolution)))
+        goal = self.scene.goal
+        return self.weight * max(self.rs_dist((x, y, th), (goal.x, goal.y, goal.theta)), self.h2d[i, j])
 
-def holonomic_heuristic(scene: Scene, resolution: float, clearance: float | None,
-                        deadline: float | None = None) -> tuple[np.ndarray | None, Grid]:
-    """The holonomic-with-obstacles heuristic of Dolgov et al.: grid distances from the goal (metres; inf where
-    blocked or unreachable), computed once per scene as an array. None when the deadline passes first."""
-    grid = Grid.over(scene, resolution)
-    free = free_cells(scene, grid, clearance, deadline)
-    if free is None:
-        return None, grid
-    return grid_distances(free, grid.cell(scene.goal.x, scene.goal.y), grid.resolution, deadline), grid
+    def key(self, x: float, y: float, th: float) -> tuple[int, int, int]:
+        b = int(round(wrap_angle(th) / (2 * math.pi) * self.heading_bins)) % self.heading_bins
+        return (int(math.floor((x - self.grid.x0) / self.res)), int(math.floor((y - self.grid.y0) / self.res)), b)
 
 
 @register("hybrid-astar")
 class HybridAStar(Planner):
+    """Hybrid A* in the steps of PythonRobotics' implementation: the heuristic (`_heuristic`), the motions
+    (`_motions`), a node's successors (`_successors`) with their costs (`_cost`), the analytic expansion
+    (`_analytic`), and the search that puts them together (`_search`)."""
+
     name = "hybrid-astar"
     deterministic = True
     description = "Hybrid A* (Dolgov et al. 2008): lattice of arcs at R, RS + 2-D heuristics, analytic RS expansion"
-
-    def __init__(self, xy_resolution: float | None = None, heading_bins: int = 72, step: float | None = None,
-                 reverse_penalty: float = 2.0, switch_penalty: float | None = None, steer_penalty: float = 0.05,
-                 steer_change_penalty: float = 0.1, analytic_every: int = 10, heuristic_weight: float = 1.5,
-                 max_expansions: int = 200_000):
-        if xy_resolution is not None and not xy_resolution > 0:
-            raise ValueError("xy_resolution must be > 0")
-        if heading_bins < 8:
-            raise ValueError("heading_bins must be >= 8")
-        if step is not None and not step > 0:
-            raise ValueError("step must be > 0")
-        if not int(analytic_every) >= 1:
-            raise ValueError("analytic_every must be >= 1")
-        self.xy_resolution, self.heading_bins, self.step = xy_resolution, int(heading_bins), step
-        self.reverse_penalty, self.switch_penalty = float(reverse_penalty), switch_penalty
-        self.steer_penalty, self.steer_change_penalty = float(steer_penalty), float(steer_change_penalty)
-        self.analytic_every, self.heuristic_weight = int(analytic_every), float(heuristic_weight)
-        self.max_expansions = int(max_expansions)
-
     default_time_limit = 10.0
+    parameters = (
+        number("xy_resolution", None, "cell side in metres (none: min(R, width) / 2)", low=0.0, low_open=True,
+               high=1e4, optional=True),
+        integer("heading_bins", 72, "heading cells per turn", low=8, high=3600),
+        number("step", None, "motion length in metres (none: 1.5 sqrt(2) cells)", low=0.0, low_open=True, high=1e4,
+               optional=True),
+        number("reverse_penalty", 2.0, "cost factor of driving in reverse", low=1.0, high=100.0),
+        number("switch_penalty", None, "cost of a change of direction in metres (none: 2 R)", low=0.0, high=1e6,
+               optional=True),
+        number("steer_penalty", 0.05, "cost per metre of turning, in turning radii", low=0.0, high=100.0),
+        number("steer_change_penalty", 0.1, "cost of a change of steering, in turning radii", low=0.0, high=100.0),
+        integer("analytic_every", 10, "most expansions between two analytic Reeds-Shepp expansions", low=1,
+                high=1_000_000),
+        number("heuristic_weight", 1.5, "weight of the heuristic (weighted A*)", low=1.0, high=100.0),
+        integer("max_expansions", 200_000, "most node expansions", low=1, high=100_000_000),
+    )
 
-    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
-        t_end = time.perf_counter() + (time_limit if time_limit is not None else self.default_time_limit)
+    def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
         v = scene.vehicle
         R = v.turning_radius
         res = self.xy_resolution or min(0.5 * R, 0.5 * min(v.length, v.width))  # defaults scaled to R, body
+        h2d = self._heuristic(scene, res, stop)
+        if isinstance(h2d, PlanResult):
+            return h2d
+        h2d, grid = h2d
         step = self.step or 1.5 * res * math.sqrt(2)  # long enough to leave the cell
-        switch = self.switch_penalty if self.switch_penalty is not None else 2.0 * R
-        checker = CollisionChecker.of(scene)
-        goal = scene.goal
-        directions = (1, -1) if v.can_reverse else (1,)
-        steers = (1.0 / R, 0.0, -1.0 / R)
+        n_samples = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
+        search = _Search(scene, scene.checker, res, self.heading_bins,
+                         self.switch_penalty if self.switch_penalty is not None else 2.0 * R,
+                         sampling_margin(scene.checker, step / (n_samples - 1)), self._motions(v, step, n_samples),
+                         h2d, grid, reeds_shepp.ompl_distance(R, reverse=v.can_reverse), self.heuristic_weight)
+        return self._search(search, stop)
 
-        late = PlanResult("timeout", reason="the time limit passed while the 2-D heuristic was computed",
-                          stats={"expansions": 0})
+    def _heuristic(self, scene: Scene, res: float, stop: Termination):
+        """(2-D distances, grid) at the inner-radius clearance, or on the over-approximated free space where that
+        closes a passage only the discretisation narrows; a PlanResult where none can be had."""
+        late = timed_out("the time limit passed while the 2-D heuristic was computed", stats={"expansions": 0})
         try:
-            h2d, grid = holonomic_heuristic(scene, res, v.inner_radius, t_end)
+            h2d, grid = holonomic_heuristic(scene, res, scene.vehicle.inner_radius, stop)
         except GridTooLarge as exc:
             return failed(str(exc))
         if h2d is None:
             return late
-        gx0, gy0, gres, gnx, gny = grid.x0, grid.y0, grid.resolution, grid.nx, grid.ny
         si, sj = grid.cell(scene.start.x, scene.start.y)
         if not math.isfinite(h2d[si, sj]):
             # the inner-radius grid may close a passage only the discretisation narrows: fall back to the
             # grid that over-approximates free space; if even that has no route, no path exists
-            h2d, _ = holonomic_heuristic(scene, res, None, t_end)
+            h2d, _ = holonomic_heuristic(scene, res, None, stop)
             if h2d is None:
                 return late
             if not math.isfinite(h2d[si, sj]):
                 return failed("the goal is unreachable: no 2-D route from the start even for a point")
-        rs_dist = reeds_shepp.ompl_distance(R, reverse=v.can_reverse)
-        gpose = (goal.x, goal.y, goal.theta)
+        return h2d, grid
 
-        def h(x, y, th):
-            i = min(gnx - 1, max(0, int((x - gx0) / gres)))
-            j = min(gny - 1, max(0, int((y - gy0) / gres)))
-            return self.heuristic_weight * max(rs_dist((x, y, th), gpose), h2d[i, j])
+    @staticmethod
+    def _motions(v, step: float, n_samples: int) -> list[Motion]:
+        """Arcs at R left and right and a straight piece, forward and (if the car can reverse) reverse, each in
+        three lengths; the shorter ones are taken only where the full one collides (tight spots)."""
+        R = v.turning_radius
+        out = []
+        for d in ((1, -1) if v.can_reverse else (1,)):
+            for k in (1.0 / R, 0.0, -1.0 / R):
+                for L in (step, 0.5 * step, 0.25 * step):
+                    out.append(Motion(d, k, L, Primitive(Pose(0, 0, 0), L, k, d).pose_at(np.linspace(0, L, n_samples))))
+        return out
 
-        def key(x, y, th):
-            b = int(round(wrap_angle(th) / (2 * math.pi) * self.heading_bins)) % self.heading_bins
-            return (int(math.floor((x - gx0) / res)), int(math.floor((y - gy0) / res)), b)
+    @staticmethod
+    def _successors(s: _Search, x: float, y: float, th: float):
+        """The longest free length of each motion from (x, y, th): (motion, end pose). The node and all its
+        successors' samples in one vectorised call, each footprint grown by the sampling margin."""
+        c, s_ = math.cos(th), math.sin(th)
+        world = [np.column_stack([x + c * m.samples[:, 0] - s_ * m.samples[:, 1],
+                                  y + s_ * m.samples[:, 0] + c * m.samples[:, 1], th + m.samples[:, 2]])
+                 for m in s.motions]
+        valid = s.checker.poses_valid(np.vstack([np.array([[x, y, th]])] + world), s.grow)
+        if valid[0]:
+            ok = valid[1:].reshape(len(s.motions), -1).all(axis=1)
+        else:
+            # a tight node (closer than the margin to an obstacle, e.g. a start in a bay): exact sweeps
+            ok = [s.checker.first_collision(Path([Primitive(Pose(x, y, th), m.length, m.curvature, m.direction)]))
+                  is None for m in s.motions]
+        taken = set()
+        for m, smp, free in zip(s.motions, world, ok, strict=True):
+            if free and (m.direction, m.curvature) not in taken:
+                taken.add((m.direction, m.curvature))
+                yield m, smp[-1]
 
-        # samples along a primitive, and the footprint growth that covers the sweep between them; each motion
-        # comes in three lengths, the shorter ones tried only where the full one collides (tight spots)
-        n_samples = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
-        spacing = step / (n_samples - 1)
-        grow = 0.5 * spacing * (1 + v.circumradius / R) + checker.sweep_tolerance + checker.contact_tolerance
-        lengths = (step, 0.5 * step, 0.25 * step)
-        local = [(d, k, L) for d in directions for k in steers for L in lengths]
-        local_samples = [Primitive(Pose(0, 0, 0), L, k, d).pose_at(np.linspace(0, L, n_samples))
-                         for d, k, L in local]
-        # nodes: (x, y, theta, g, parent, primitive, direction, curvature)
-        s = scene.start
-        nodes = [(s.x, s.y, s.theta, 0.0, -1, None, 0, 0.0)]
-        best_g = {key(s.x, s.y, s.theta): 0.0}
-        heap = [(h(s.x, s.y, s.theta), 0, 0)]
-        counter = 1
-        expansions = 0
+    def _cost(self, m: Motion, node: Node, R: float, switch: float) -> float:
+        """Length, times `reverse_penalty` in reverse, plus the steering, switching and steering-change penalties."""
+        cost = m.length * (self.reverse_penalty if m.direction < 0 else 1.0)
+        cost += self.steer_penalty * m.length * abs(m.curvature) * R
+        if node.direction and m.direction != node.direction:
+            cost += switch
+        if node.direction and m.curvature != node.curvature:
+            cost += self.steer_change_penalty * abs(m.curvature - node.curvature) * R
+        return cost
+
+    def _search(self, s: _Search, stop: Termination) -> PlanResult:
+        """A* over (x, y, heading) cells whose nodes keep continuous poses, with the analytic expansion."""
+        scene, R = s.scene, s.scene.vehicle.turning_radius
+        st = scene.start
+        nodes = [Node(st.x, st.y, st.theta, 0.0, -1, None, 0, 0.0)]
+        best_g = {s.key(st.x, st.y, st.theta): 0.0}
+        heap = [(s.h(st.x, st.y, st.theta), 0, 0)]
+        counter, expansions, analytic_tries = 1, 0, 0
         since_analytic = math.inf  # the start itself is tried first
-        analytic_tries = 0
         closed = set()
         reason = "the search space was exhausted: no path"
         while heap:
-            if time.perf_counter() > t_end:
-                return PlanResult("timeout", reason=f"no path within the time limit ({expansions} expansions)",
-                                  stats={"expansions": expansions})
+            if stop():
+                return timed_out(f"no path within the time limit ({expansions} expansions)",
+                                 stats={"expansions": expansions})
             if expansions >= self.max_expansions:
                 reason = f"no path within {self.max_expansions} expansions"
                 break
             _, _, idx = heapq.heappop(heap)
-            x, y, th, g, _, _, d0, k0 = nodes[idx]
-            kk = key(x, y, th)
+            n = nodes[idx]
+            kk = s.key(n.x, n.y, n.theta)
             if kk in closed:
                 continue
             closed.add(kk)
             expansions += 1
-            hv = h(x, y, th)
             since_analytic += 1
-            if since_analytic >= self._analytic_interval(hv, R):
+            if since_analytic >= self._analytic_interval(s.h(n.x, n.y, n.theta), R):
                 since_analytic = 0
                 analytic_tries += 1
-                tail = self._analytic(Pose(x, y, th), goal, R, v.can_reverse, checker)
+                tail = self._analytic(Pose(n.x, n.y, n.theta), scene.goal, R, scene.vehicle.can_reverse, s.checker)
                 if tail is not None:
                     path = Path(self._chain(nodes, idx) + list(tail.primitives))
                     return solved(path, stats={"expansions": expansions, "nodes": len(nodes),
                                                "analytic_tries": analytic_tries})
-            # all successors' samples in one vectorised check
-            c, s_ = math.cos(th), math.sin(th)
-            world = []
-            for smp in local_samples:
-                wx = x + c * smp[:, 0] - s_ * smp[:, 1]
-                wy = y + s_ * smp[:, 0] + c * smp[:, 1]
-                world.append(np.column_stack([wx, wy, th + smp[:, 2]]))
-            # the node and all its successors' samples in one vectorised call
-            valid = checker.poses_valid(np.vstack([np.array([[x, y, th]])] + world), grow)
-            if valid[0]:
-                ok = valid[1:].reshape(len(local), n_samples).all(axis=1)
-            else:
-                # a tight node (closer than the margin to an obstacle, e.g. a start in a bay): exact sweeps
-                ok = [checker.first_collision(Path([Primitive(Pose(x, y, th), L, k, d)])) is None
-                      for d, k, L in local]
-            taken = set()
-            for (d, k, L), smp, free in zip(local, world, ok, strict=True):
-                if not free or (d, k) in taken:
-                    continue
-                taken.add((d, k))  # the longest free length of each motion
-                nx_, ny_, nth = smp[-1]
-                cost = L * (self.reverse_penalty if d < 0 else 1.0)
-                cost += self.steer_penalty * L * abs(k) * R
-                if d0 and d != d0:
-                    cost += switch
-                if d0 and k != k0:
-                    cost += self.steer_change_penalty * abs(k - k0) * R
-                ng = g + cost
-                nk = key(nx_, ny_, nth)
+            for m, (nx_, ny_, nth) in self._successors(s, n.x, n.y, n.theta):
+                ng = n.g + self._cost(m, n, R, s.switch)
+                nk = s.key(nx_, ny_, nth)
                 if nk in closed or ng >= best_g.get(nk, math.inf):
                     continue
                 best_g[nk] = ng
-                prim = Primitive(Pose(x, y, th), L, k, d)
-                nodes.append((float(nx_), float(ny_), float(nth), ng, idx, prim, d, k))
-                heapq.heappush(heap, (ng + h(nx_, ny_, nth), counter, len(nodes) - 1))
+                prim = Primitive(Pose(n.x, n.y, n.theta), m.length, m.curvature, m.direction)
+                nodes.append(Node(float(nx_), float(ny_), float(nth), ng, idx, prim, m.direction, m.curvature))
+                heapq.heappush(heap, (ng + s.h(nx_, ny_, nth), counter, len(nodes) - 1))
                 counter += 1
         return failed(reason, stats={"expansions": expansions})
 
@@ -303,18 +251,15 @@ class HybridAStar(Planner):
         return max(1, int(h / (2 * R)))
 
     @staticmethod
-    def _chain(nodes, idx) -> list[Primitive]:
+    def _chain(nodes: list[Node], idx: int) -> list[Primitive]:
         prims = []
         while idx > 0:
-            prims.append(nodes[idx][5])
-            idx = nodes[idx][4]
+            prims.append(nodes[idx].primitive)
+            idx = nodes[idx].parent
         return prims[::-1]
 
     @staticmethod
     def _analytic(pose: Pose, goal: Pose, R: float, can_reverse: bool, checker: CollisionChecker) -> Path | None:
         """The exact Reeds-Shepp (Dubins, forward only) path to the goal, if the shared sweep finds it free."""
-        if can_reverse:
-            tail = reeds_shepp.shortest_path(pose, goal, R)
-        else:
-            tail = dubins.shortest_word(pose, goal, R).to_path(pose, R)
+        tail = shortest_path(pose, goal, R, can_reverse)
         return tail if checker.first_collision(tail) is None else None

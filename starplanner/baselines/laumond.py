@@ -10,18 +10,17 @@ Star maneuvers buy over a generic steering-function approach on the same PA.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
-from starplanner import reeds_shepp
-from starplanner.collision import CollisionChecker
+from starplanner.params import flag, integer, number
 from starplanner.path import Path, Primitive
-from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, solved
+from starplanner.planner import Planner, PlanResult, Termination, failed, solved, timed_out
+from starplanner.registry import register
 from starplanner.scene import Pose, Scene
 from starplanner.star.offset import offset_environment
 from starplanner.star.shortest import dijkstra
 from starplanner.star.visibility import visibility_graph
+from starplanner.steering import reeds_shepp
 
 
 class _Holonomic:
@@ -51,13 +50,14 @@ class LaumondPlanner(Planner):
     default_time_limit = 10.0  # s, where plan() is given none: the subdivision checks it
     description = "Laumond et al. 1994: the star pipeline's PA subdivided into collision-free Reeds-Shepp paths"
 
-    def __init__(self, max_depth: int = 10, shortcut: bool = True, mitre_limit: float | None = 2.0):
-        if max_depth < 1:
-            raise ValueError("max_depth must be >= 1")
-        self.max_depth, self.shortcut, self.mitre_limit = int(max_depth), bool(shortcut), mitre_limit
+    parameters = (
+        integer("max_depth", 10, "most halvings of a stretch of PA before giving up", low=1, high=40),
+        flag("shortcut", True, "after subdividing, jump to the farthest configuration a free RS path reaches"),
+        number("mitre_limit", 2.0, "offset spikes clipped at this many z (none: every mitre vertex kept)",
+               low=1.0, high=1e6, optional=True),
+    )
 
-    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
-        deadline = time.perf_counter() + time_limit if time_limit else None
+    def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
         if not scene.vehicle.can_reverse:
             return failed("Reeds-Shepp steering needs reversing and the vehicle cannot reverse")
         R = scene.vehicle.turning_radius
@@ -67,7 +67,7 @@ class LaumondPlanner(Planner):
         if not sp.found:
             return failed("no holonomic path (PA) between start and goal among the offset polygons")
         hol = _Holonomic(g.nodes[list(sp.nodes)])
-        checker = CollisionChecker.of(scene)
+        checker = scene.checker
         cache: dict[tuple, Path | None] = {}
 
         def steer(a: Pose, b: Pose) -> Path | None:
@@ -81,7 +81,7 @@ class LaumondPlanner(Planner):
         configs: list[tuple[float, Pose]] = []
 
         def subdivide(sa: float, a: Pose, sb: float, b: Pose, depth: int) -> bool:
-            if deadline is not None and time.perf_counter() > deadline:
+            if stop():
                 return False
             if steer(a, b) is not None:
                 configs.append((sb, b))
@@ -94,8 +94,8 @@ class LaumondPlanner(Planner):
 
         configs.append((0.0, scene.start))
         if not subdivide(0.0, scene.start, hol.length, scene.goal, self.max_depth):
-            if deadline is not None and time.perf_counter() > deadline:
-                return PlanResult(TIMEOUT, reason="time limit reached during subdivision")
+            if stop():
+                return timed_out("time limit reached during subdivision")
             return failed(f"Reeds-Shepp subdivision of PA did not converge within depth {self.max_depth}")
         poses = [p for _, p in configs]
         subdivided = len(poses) - 1

@@ -25,12 +25,17 @@ from __future__ import annotations
 
 import functools
 import time
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
 
-from starplanner.collision import CollisionChecker
-from starplanner.motion import MotionCheck, motion_path
+from starplanner.collision import CollisionChecker, sampling_margin
+from starplanner.motion import MotionCheck
+from starplanner.params import choice, flag, integer, number
 from starplanner.path import Path, Primitive
-from starplanner.planner import FAILED, TIMEOUT, Planner, PlanResult, failed, register, solved
+from starplanner.planner import Planner, PlanResult, Termination, failed, solved, timed_out
+from starplanner.registry import register
 from starplanner.scene import Pose, Scene, wrap_angle
+from starplanner.steering import motion_path
 
 PLANNERS = {
     "rrtstar": ("RRTstar", True, "RRT* (Karaman & Frazzoli 2011)"),
@@ -64,56 +69,78 @@ def _quiet():
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
 
 
+@dataclass
+class _Problem:
+    """One OMPL problem as built for a scene: the SimpleSetup and what it holds, and our checks' counters."""
+
+    ss: Any
+    si: Any
+    space: Any
+    pdef: Any
+    planner: Any
+    checker: CollisionChecker
+    symmetric: bool
+    batched: bool
+    res: float
+    grow: float
+    motions: MotionCheck | None
+    timing: dict = field(default_factory=lambda: {"states": 0, "state_s": 0.0})
+
+
 class OMPLPlanner(Planner):
-    """An OMPL geometric planner on a Reeds-Shepp (`rs`) or Dubins (`dubins`) state space."""
+    """An OMPL geometric planner (`algorithm`) on a Reeds-Shepp (`rs`) or Dubins (`dubins`) state space; one
+    registered subclass per algorithm and space (`ompl-<algorithm>-<space>`)."""
 
+    algorithm: ClassVar[str] = "rrtstar"
+    space: ClassVar[str] = "rs"
     default_time_limit = 5.0
-
-    def __init__(self, planner: str = "rrtstar", space: str = "rs", resolution: float | None = None,
-                 simplify: bool = False, slices: int = 40, range: float | None = None,
-                 margin: float | str = "auto", motion_check: str = "batched", iterations: int | None = None):
-        if planner not in PLANNERS:
-            raise ValueError(f"unknown OMPL planner {planner!r}; one of {', '.join(PLANNERS)}")
-        if space not in ("rs", "dubins"):
-            raise ValueError("space must be 'rs' or 'dubins'")
-        if resolution is not None and not resolution > 0:
-            raise ValueError("resolution must be > 0 (metres)")
-        if motion_check not in MOTION_CHECKS:
-            raise ValueError(f"motion_check must be one of {', '.join(MOTION_CHECKS)}, got {motion_check!r}")
-        if iterations is not None and not (isinstance(iterations, int) and iterations >= 1):
-            raise ValueError("iterations must be a whole number >= 1")
-        self.planner, self.space = planner, space
-        self.resolution, self.simplify, self.slices, self.range = resolution, bool(simplify), int(slices), range
-        if margin != "auto" and not (isinstance(margin, (int, float)) and margin >= 0):
-            raise ValueError("margin must be 'auto' or a distance >= 0")
-        self.margin, self.motion_check, self.iterations = margin, motion_check, iterations
-
-    @property
-    def name(self) -> str:  # type: ignore[override]
-        return f"ompl-{self.planner}-{self.space}"
+    parameters = (
+        number("resolution", None, "per-state checks: spacing in metres (none: a tenth of the car's width)",
+               low=0.0, low_open=True, high=1e4, optional=True),
+        flag("simplify", False, "OMPL's path simplifier after solve (within the time limit)"),
+        integer("slices", 40, "anytime planners: solve() calls the budget is split into (convergence samples)",
+                low=1, high=10_000),
+        number("range", None, "the planner's range (OMPL's setRange), metres (none: OMPL's default)", low=0.0,
+               low_open=True, high=1e6, optional=True),
+        number("margin", "auto", "per-state checks: footprint growth in metres (auto: covers the sweep)",
+               low=0.0, high=1e3, also=("auto",)),
+        choice("motion_check", "batched", MOTION_CHECKS,
+               "batched: each motion swept whole by the validator's sweep; per-state: OMPL's discrete checks"),
+        integer("iterations", None, "budget in termination-condition polls instead of seconds (none: time)",
+                low=1, high=10**9, optional=True),
+    )
 
     @property
     def optimal(self) -> bool:
-        return PLANNERS[self.planner][1]
+        return PLANNERS[self.algorithm][1]
 
-    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
-        from ompl import base as ob
-        from ompl import geometric as og
+    def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
         from ompl import util as ou
 
         _quiet()
-        v = scene.vehicle
-        if self.space == "rs" and not v.can_reverse:
+        if self.space == "rs" and not scene.vehicle.can_reverse:
             return failed("Reeds-Shepp paths reverse and the vehicle cannot reverse; use the dubins space")
-        budget = float(time_limit if time_limit is not None else self.default_time_limit)
-        R = v.turning_radius
         if scene.start.distance(scene.goal) == 0 and scene.start.heading_error(scene.goal) == 0:
             # OMPL does not notice a start that is already the goal and wanders off: answer it here
             return solved(Path([Primitive(scene.start, 0.0)]), stats={"trivial": True})
         if seed is not None:
             # before any OMPL object draws random numbers; OMPL ignores a zero seed, so seed s is s + 1
             ou.RNG.setSeed(int(seed) % 0xFFFFFFFF + 1)
-        symmetric = self.space == "dubins" and (self.optimal or self.planner in BIDIRECTIONAL)
+        budget = float(stop.remaining())
+        prob = self._problem(scene, stop)
+        t0 = time.perf_counter()
+        convergence, polls = self._run(prob, budget, stop)
+        return self._result(prob, scene, convergence, polls, budget, time.perf_counter() - t0)
+
+    def _problem(self, scene: Scene, stop: Termination) -> _Problem:
+        """The state space (symmetric Dubins where the planner needs it), bounds, validity and motion checks, start
+        and goal, the path-length objective and the planner."""
+        from ompl import base as ob
+        from ompl import geometric as og
+
+        v = scene.vehicle
+        R = v.turning_radius
+        symmetric = self.space == "dubins" and (self.optimal or self.algorithm in BIDIRECTIONAL)
         space = ob.ReedsSheppStateSpace(R) if self.space == "rs" else ob.DubinsStateSpace(R, symmetric)
         bounds = ob.RealVectorBounds(2)
         xmin, ymin, xmax, ymax = scene.bounds
@@ -123,8 +150,7 @@ class OMPLPlanner(Planner):
         bounds.setHigh(1, ymax)
         space.setBounds(bounds)
         ss = og.SimpleSetup(space)
-        checker = CollisionChecker.of(scene)
-        pose_valid = checker.pose_valid
+        checker = scene.checker
         batched = self.motion_check == "batched"
         res = self.resolution or 0.1 * min(v.length, v.width)
         if not batched:
@@ -135,23 +161,44 @@ class OMPLPlanner(Planner):
         if batched:
             grow = 0.0  # states are checked exactly; motions by the validator's own sweep
         elif self.margin == "auto":
-            # Motions are checked at states `res` apart; between two, no body point moves more than
-            # res/2 * (1 + d/R). Growing the footprint by that, plus the validator's own conservative slack
-            # (its sweep tolerance), makes OMPL's discrete checks cover the sweep as the validator sees it.
-            grow = 0.5 * res * (1 + v.circumradius / R) + checker.sweep_tolerance + checker.contact_tolerance
+            # Motions are checked at states `res` apart: the sampling margin covers the sweep between them.
+            grow = sampling_margin(checker, res)
         else:
             grow = float(self.margin)
-        t_start = time.perf_counter()
-        deadline = t_start + budget
-        timing = {"states": 0, "state_s": 0.0}
+        si = ss.getSpaceInformation()
+        prob = _Problem(ss, si, space, ss.getProblemDefinition(), None, checker, symmetric, batched, res, grow, None)
+        ss.setStateValidityChecker(self._validity(prob, scene, stop))
+        if batched:
+            prob.motions = MotionCheck(checker, R, self.space, symmetric, stop=stop)
+            si.setMotionValidator(_validator_class()(si, prob.motions))
+        else:
+            si.setStateValidityCheckingResolution(min(1.0, res / space.getMaximumExtent()))
+        start, goal = si.allocState(), si.allocState()
+        for st, pose in ((start, scene.start), (goal, scene.goal)):
+            st.setX(pose.x)
+            st.setY(pose.y)
+            st.setYaw(wrap_angle(pose.theta))  # OMPL's yaw bounds are [-pi, pi): pi itself is "invalid"
+        ss.setStartAndGoalStates(start, goal)
+        ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+        prob.planner = getattr(og, PLANNERS[self.algorithm][0])(si)
+        if self.range is not None and hasattr(prob.planner, "setRange"):
+            prob.planner.setRange(float(self.range))
+        ss.setPlanner(prob.planner)
+        return prob
 
+    @staticmethod
+    def _validity(prob: _Problem, scene: Scene, stop: Termination):
+        """The state validity checker: the shared footprint check (grown by `prob.grow` for per-state motion
+        checks), timed into `prob.timing`."""
+        xmin, ymin, xmax, ymax = scene.bounds
+        pose_valid, grow, timing, batched = prob.checker.pose_valid, prob.grow, prob.timing, prob.batched
         ends = [(scene.start.x, scene.start.y, scene.start.theta), (scene.goal.x, scene.goal.y, scene.goal.theta)]
 
         def valid(state) -> bool:
             t = time.perf_counter()
             timing["states"] += 1
             try:
-                if not batched and t > deadline:
+                if not batched and stop():
                     # per-state motions are sequences of these calls (OMPL stops a motion at its first
                     # invalid state): past the deadline one False ends the motion, so the planner's loop
                     # sees its termination condition even where a motion would need millions of states
@@ -169,42 +216,32 @@ class OMPLPlanner(Planner):
             finally:
                 timing["state_s"] += time.perf_counter() - t
 
-        ss.setStateValidityChecker(valid)
-        si = ss.getSpaceInformation()
-        motions = None
-        if batched:
-            motions = MotionCheck(checker, R, self.space, symmetric, deadline=deadline)
-            validator = _validator_class()(si, motions)
-            si.setMotionValidator(validator)
-        else:
-            si.setStateValidityCheckingResolution(min(1.0, res / space.getMaximumExtent()))
-        start, goal = si.allocState(), si.allocState()
-        for st, pose in ((start, scene.start), (goal, scene.goal)):
-            st.setX(pose.x)
-            st.setY(pose.y)
-            st.setYaw(wrap_angle(pose.theta))  # OMPL's yaw bounds are [-pi, pi): pi itself is "invalid"
-        ss.setStartAndGoalStates(start, goal)
-        ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-        cls = getattr(og, PLANNERS[self.planner][0])
-        planner = cls(si)
-        if self.range is not None and hasattr(planner, "setRange"):
-            planner.setRange(float(self.range))
-        ss.setPlanner(planner)
-        pdef = ss.getProblemDefinition()
+        return valid
 
+    def _run(self, prob: _Problem, budget: float, stop: Termination) -> tuple[list[tuple[float, float]], list[int]]:
+        """Solve within the budget: in slices for the anytime planners (the best cost after each is the
+        convergence), or in termination-condition polls with `iterations`."""
+        from ompl import base as ob
+
+        ss, pdef = prob.ss, prob.pdef
         convergence: list[tuple[float, float]] = []
         polls = [0]
         t0 = time.perf_counter()
-        sliced = self.planner in SLICED and self.slices > 1
+        deadline = stop.deadline if stop.deadline is not None else t0 + budget
+        sliced = self.algorithm in SLICED and self.slices > 1
+
+        def record() -> None:
+            if pdef.hasExactSolution():
+                convergence.append((time.perf_counter() - t0, float(pdef.getSolutionPath().length())))
+
         if self.iterations is not None:
             # a budget in termination-condition polls, independent of the machine's load; the time limit
             # still caps it (the result says which of the two ended the run)
             per_slice = max(1, self.iterations // self.slices) if sliced else self.iterations
             while polls[0] < self.iterations and time.perf_counter() < deadline:
-                stop = min(self.iterations, polls[0] + per_slice)
-                ss.solve(ob.PlannerTerminationCondition(_counting(polls, stop, deadline)))
-                if pdef.hasExactSolution():
-                    convergence.append((time.perf_counter() - t0, float(pdef.getSolutionPath().length())))
+                ss.solve(ob.PlannerTerminationCondition(_counting(polls, min(self.iterations, polls[0] + per_slice),
+                                                                  deadline)))
+                record()
                 if not sliced:
                     break
         elif sliced:
@@ -214,54 +251,57 @@ class OMPLPlanner(Planner):
                 if left <= 1e-3:
                     break
                 ss.solve(min(dt, left))
-                if pdef.hasExactSolution():
-                    convergence.append((time.perf_counter() - t0, float(pdef.getSolutionPath().length())))
+                record()
         else:
             ss.solve(budget)
-            if pdef.hasExactSolution():
-                convergence.append((time.perf_counter() - t0, float(pdef.getSolutionPath().length())))
-        elapsed = time.perf_counter() - t0
-        stats = {"ompl_time": elapsed, "resolution_m": None if batched else res, "margin_m": grow,
-                 "symmetric": symmetric, "motion_check": self.motion_check,
-                 "states_checked": timing["states"], "state_check_s": timing["state_s"]}
+            record()
+        return convergence, polls
+
+    def _result(self, prob: _Problem, scene: Scene, convergence, polls, budget: float, elapsed: float) -> PlanResult:
+        """The solution copied out of OMPL at once, as the exact curves OMPL interpolates, or why there is none."""
+        from ompl import geometric as og
+
+        pdef, motions = prob.pdef, prob.motions
+        stats = {"ompl_time": elapsed, "resolution_m": None if prob.batched else prob.res, "margin_m": prob.grow,
+                 "symmetric": prob.symmetric, "motion_check": self.motion_check,
+                 "states_checked": prob.timing["states"], "state_check_s": prob.timing["state_s"]}
         if motions is not None:
             stats.update(motions.stats.as_dict())
         else:
-            stats["ompl_checked_motions"] = int(si.getMotionValidator().getCheckedMotionCount())
-        stats["collision_check_s"] = timing["state_s"] + (motions.stats.seconds if motions is not None else 0.0)
+            stats["ompl_checked_motions"] = int(prob.si.getMotionValidator().getCheckedMotionCount())
+        stats["collision_check_s"] = prob.timing["state_s"] + (motions.stats.seconds if motions is not None else 0.0)
+        ended_by = None
         if self.iterations is not None:
             stats["iterations"] = polls[0]
-            stats["budget_ended_by"] = "iterations" if polls[0] >= self.iterations else "time"
-        artefacts = {"convergence": convergence}
+            ended_by = stats["budget_ended_by"] = "iterations" if polls[0] >= self.iterations else "time"
+        kw = {"stats": stats, "artefacts": {"convergence": convergence}, "convergence": tuple(convergence),
+              "budget_ended_by": ended_by}
         if not pdef.hasSolution():
-            within = f"{self.iterations} iterations" if stats.get("budget_ended_by") == "iterations" \
-                else f"{budget:g} s"
+            within = f"{self.iterations} iterations" if ended_by == "iterations" else f"{budget:g} s"
             if motions is not None and motions.stats.refused and not motions.stats.motions - motions.stats.refused:
                 within += " (every motion refused: its sweep would need too many hulls for this vehicle)"
-            return PlanResult(TIMEOUT, reason=f"no solution within {within}", stats=stats, artefacts=artefacts)
+            return timed_out(f"no solution within {within}", **kw)
         if not pdef.hasExactSolution():
             gap = float(pdef.getSolutionDifference())
-            return PlanResult(FAILED, reason=f"only an approximate solution, {gap:.3g} from the goal", stats=stats,
-                              artefacts=artefacts)
+            return failed(f"only an approximate solution, {gap:.3g} from the goal", **kw)
+        R = scene.vehicle.turning_radius
         # Copy to Python numbers now: the solution path is a reference into pdef (see DEVELOPERS.md).
-        raw = _states(og.PathGeometric(ss.getSolutionPath()))
+        raw = _states(og.PathGeometric(prob.ss.getSolutionPath()))
         stats["raw_length_ompl"] = float(pdef.getSolutionPath().length())
         stats["raw_states"] = len(raw)
-        path = self._exact(raw, R, symmetric)
+        path = self._exact(raw, R, prob.symmetric)
         stats["raw_length"] = path.length
         if self.simplify:
-            ss.simplifySolution(max(0.1, 0.1 * budget))
-            simp = _states(og.PathGeometric(ss.getSolutionPath()))
-            artefacts["raw_path"] = path
-            path = self._exact(simp, R, symmetric)
+            prob.ss.simplifySolution(max(0.1, 0.1 * budget))
+            simp = _states(og.PathGeometric(prob.ss.getSolutionPath()))
+            kw["artefacts"]["raw_path"] = path
+            path = self._exact(simp, R, prob.symmetric)
             stats["simplified_length"] = path.length
-        sizer = motions or MotionCheck(checker, R, self.space, symmetric)
+        sizer = motions or MotionCheck(prob.checker, R, self.space, prob.symmetric)
         if sizer.hulls(path) > sizer.max_hulls * max(1, len(raw)):
             # the per-state check accepted a path whose sweep the validator could not afford to build
-            return failed("the path's sweep would need too many hulls for this vehicle (car tiny against R)",
-                          stats=stats, artefacts=artefacts)
-        del ss, planner, pdef, si, space
-        return solved(path, stats=stats, artefacts=artefacts)
+            return failed("the path's sweep would need too many hulls for this vehicle (car tiny against R)", **kw)
+        return solved(path, **kw)
 
     def _exact(self, states: list[tuple[float, float, float]], R: float, symmetric: bool) -> Path:
         """The curve OMPL interpolates between consecutive states, as exact primitives (the same curves the
@@ -335,7 +375,16 @@ def _states(path) -> list[tuple[float, float, float]]:
     return out
 
 
-for _key, (_cls, _opt, _desc) in PLANNERS.items():
-    for _space, _label in (("rs", "Reeds-Shepp"), ("dubins", "Dubins")):
-        register(f"ompl-{_key}-{_space}", functools.partial(OMPLPlanner, planner=_key, space=_space),
-                 description=f"OMPL {_desc} on the {_label} state space")
+def _register_all() -> None:
+    """One OMPLPlanner subclass per algorithm and space, registered as `ompl-<algorithm>-<space>`."""
+    for key, (cls_name, _opt, desc) in PLANNERS.items():
+        for space, label in (("rs", "Reeds-Shepp"), ("dubins", "Dubins")):
+            cls = type(f"OMPL{cls_name}_{space}", (OMPLPlanner,),
+                       {"algorithm": key, "space": space, "__module__": __name__,
+                        "description": f"OMPL {desc} on the {label} state space"})
+            cls.__qualname__ = cls.__name__
+            register(f"ompl-{key}-{space}", cls)
+            globals()[cls.__name__] = cls  # importable by name (pickling, repr)
+
+
+_register_all()

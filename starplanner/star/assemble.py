@@ -1,38 +1,88 @@
 """Stages 5 and 6 (section 3.3): PC from PS and the end maneuvers.
 
 Each end is an anchor: a turning circle (an R-geodesic, left or right; section 3.3.1) or the point itself
-(aligned, or the Star maneuver there; section 3.3.2). `Assembler.build` makes PC for one choice of anchors
-and one way of driving PS (`reverse.Legs`); `join_headings` builds every combination, ranks them
-(`candidates.Candidate`) and returns the first that is clear. Geodesics are preferred to Star maneuvers
-(the paper's order), then the shortest wins.
+(aligned, or the Star maneuver there; section 3.3.2). `Assembler.build` makes PC for one choice of anchors and
+one way of driving PS (`Legs`); `join.join_headings` builds every combination, ranks them and returns the first
+that is clear.
+
+The paper drives all of PS forward (`FORWARD`, `PaperLegs`). `Legs` and `LegPolicy` are the pipeline's one
+extension point: a policy may offer other ways of driving PS (a leg in reverse, joined to the rest by a reversal
+at a point Q of PS) and rank the candidates its own way; the reversal itself is the policy's to build.
+`starplanner.plus.reverse` (the planner `star-reverse`) is such a policy; nothing here builds a reversal.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Protocol
 
 import numpy as np
 
 from starplanner.path import Path, Primitive, flipped, flipped_path, flipped_pose, line, transform_for_goal
 from starplanner.scene import Pose, Scene, wrap_angle
-from starplanner.star.candidates import Candidate, rank_key
-from starplanner.star.context import Query, Setup
-from starplanner.star.failure import Failure, FailureKind, Reject
+from starplanner.star.failure import FailureKind, Reject
 from starplanner.star.fillet import Smoothed, fillet_corner, heading, signed_turn
 from starplanner.star.offset import OffsetEnvironment
 from starplanner.star.orientation import (
     StarParameters,
     arc_to,
     d_min_at,
-    reversal_maneuver,
-    reversal_parameters,
     star_maneuver,
     star_parameters,
     tangent,
     turning_centre,
 )
-from starplanner.star.reverse import FORWARD, Legs, leg_options
+
+
+@dataclass(frozen=True)
+class Legs:
+    """Which way PS is driven. `before` up to the reversal point Q, `after` from it; without Q one direction
+    throughout. Q is inserted into PS after vertex `segment` (it lies on the segment from that vertex to the
+    next). The paper: `FORWARD`."""
+
+    before: int = 1
+    after: int = 1
+    q: tuple[float, float] | None = None
+    segment: int = -1
+
+    @property
+    def label(self) -> str:
+        word = {1: "forward", -1: "reverse"}
+        return word[self.before] if self.q is None else f"{word[self.before]}-then-{word[self.after]}"
+
+
+FORWARD = Legs()
+
+
+class LegPolicy(Protocol):
+    """The ways of driving PS a planner considers, how it reverses at Q, and how it ranks PC candidates."""
+
+    def options(self, scene: Scene, assembler: Assembler, ps: Smoothed) -> list[Legs]: ...
+
+    def reversal(self, assembler: Assembler, Q: np.ndarray, u_in: np.ndarray, u_out: np.ndarray
+                 ) -> tuple[float, Reversal]: ...
+
+    def rank_key(self, pc: Path, full: Path, start: EndManeuver, goal: EndManeuver) -> tuple: ...
+
+
+class PaperLegs:
+    """The paper: PS driven forward throughout; candidates in the paper's order (fewest Star maneuvers, then
+    length, then fewest maneuvers at all: on equal length an aligned end wins)."""
+
+    def options(self, scene: Scene, assembler: Assembler, ps: Smoothed) -> list[Legs]:
+        return [FORWARD]
+
+    def reversal(self, assembler, Q, u_in, u_out):
+        raise AssertionError("the paper's legs have no reversal")
+
+    def rank_key(self, pc: Path, full: Path, start: EndManeuver, goal: EndManeuver) -> tuple:
+        stars = (start.kind == "star") + (goal.kind == "star")
+        plain = (start.kind != "aligned") + (goal.kind != "aligned")
+        return (stars, round(pc.length, 9), plain)
+
+
+PAPER_LEGS = PaperLegs()
 
 
 @dataclass(frozen=True)
@@ -90,15 +140,16 @@ class Assembler:
 
     `max_arcs` caps the arcs of any one Star maneuver or reversal (default 16 in the planners): beyond it the
     end is refused as "no room" rather than built as a long shuffle; eq. 8's 2^n grows without bound as
-    d_min shrinks towards 0."""
+    d_min shrinks towards 0. `legs`: the ways of driving PS (`PAPER_LEGS`: forward, the paper)."""
 
-    def __init__(self, scene: Scene, env: OffsetEnvironment, rule: str, max_arcs: int, reverse: bool = False):
-        self.scene, self.env, self.rule, self.max_arcs, self.reverse = scene, env, rule, max_arcs, reverse
+    def __init__(self, scene: Scene, env: OffsetEnvironment, rule: str, max_arcs: int,
+                 legs: LegPolicy = PAPER_LEGS):
+        self.scene, self.env, self.rule, self.max_arcs, self.legs = scene, env, rule, max_arcs, legs
         self.R = scene.vehicle.turning_radius
 
     def for_scene(self, scene: Scene) -> Assembler:
         """The same settings on another scene (the centring moves' moved start and goal)."""
-        return Assembler(scene, self.env, self.rule, self.max_arcs, self.reverse)
+        return Assembler(scene, self.env, self.rule, self.max_arcs, self.legs)
 
     def star_or_aligned(self, pose: Pose, line_heading: float, at_goal: bool) -> tuple[EndManeuver, float]:
         """Maneuver at a point end so that the vehicle leaves (or, at the goal, arrives) along the line.
@@ -122,13 +173,6 @@ class Assembler:
         if at_goal:
             path = transform_for_goal(path)
         return EndManeuver("star", path, params), params.r_min
-
-    def _reversal(self, Q: np.ndarray, u_in: np.ndarray, u_out: np.ndarray) -> tuple[float, Reversal]:
-        params = reversal_parameters(heading(u_in), heading(u_out), d_min_at(Q, self.env), self.R, self.rule)
-        if not math.isfinite(params.arcs) or params.arcs > self.max_arcs:
-            raise Reject(FailureKind.NO_ROOM_REVERSAL, f"no room for a reversal at ({Q[0]:.3g}, {Q[1]:.3g})")
-        pt = (float(Q[0]), float(Q[1]))
-        return params.r_min, Reversal(pt, params, reversal_maneuver(Q, params))
 
     def build(self, pts: list[np.ndarray], start_choice, goal_choice, legs: Legs = FORWARD) -> Built:
         """PC for one choice of anchors.
@@ -174,7 +218,7 @@ class Assembler:
         for k in range(1, len(chain) - 1):
             u_in, u_out = lines[k - 1][2], lines[k][2]
             if k == at:
-                t, reversal = self._reversal(chain[k].centre, u_in, u_out)
+                t, reversal = self.legs.reversal(self, chain[k].centre, u_in, u_out)
                 corners.append((t, list(reversal.path.primitives)))
                 continue
             if abs(signed_turn(u_in, u_out)) > math.pi - 1e-9:
@@ -206,62 +250,3 @@ class Assembler:
         if reversal is not None and legs.before < 0:
             reversal = replace(reversal, path=flipped_path(reversal.path))
         return Built(Path([p for p in prims if p.length > 0] or prims[:1]), sm, gm, reversal)
-
-
-@dataclass(frozen=True)
-class Joined:
-    """PC with the maneuvers that make it (the centring moves included in `path`)."""
-
-    path: Path
-    start: EndManeuver
-    goal: EndManeuver
-    legs: Legs
-    reversal: Reversal | None
-
-
-def _candidates(q: Query, ps: Smoothed, rejected: dict[Failure, None]) -> list[Candidate]:
-    """Every start x goal anchor (and, with the reverse option, every way of driving PS), ranked."""
-    scene, asm = q.scene, q.assembler
-    pts = [np.asarray(p) for p in ps.points]
-    R = scene.vehicle.turning_radius
-    built: list[Candidate] = []
-    for legs in leg_options(scene, asm, ps):
-        s_pose = scene.start if legs.before > 0 else flipped_pose(scene.start)
-        g_pose = scene.goal if legs.after > 0 else flipped_pose(scene.goal)
-        for sc in anchors(s_pose, R):
-            for gc in anchors(g_pose, R):
-                try:
-                    b = asm.build(pts, sc, gc, legs)
-                except Reject as exc:
-                    rejected[exc.failure] = None
-                    continue
-                full = Path(([q.pre] if q.pre is not None else []) + list(b.pc.primitives)
-                            + ([q.post] if q.post is not None else []))
-                built.append(Candidate(rank_key(b.pc, full, b.start, b.goal, asm.reverse), len(built), b.pc, full,
-                                       b.start, b.goal, legs, b.reversal))
-    return sorted(built, key=lambda c: c.order_key)
-
-
-def join_headings(ctx: Setup, q: Query, ps: Smoothed) -> Joined | Failure:
-    """Stages 5 and 6: the best candidate (`_candidates`) that is clear is PC. Ranking: the paper's order,
-    geodesics before Star maneuvers, then length; with the reverse option, fewest cusps, then length, then
-    the distance driven in reverse (`candidates.rank_key`)."""
-    rejected: dict[Failure, None] = {}  # distinct reasons, in order
-    for c in _candidates(q, ps, rejected):
-        if ctx.expired():
-            rejected[Failure(FailureKind.TIME_LIMIT, "time limit reached")] = None
-            break
-        what = f"{c.start.kind} / {c.goal.kind}" + ("" if c.legs == FORWARD else f" ({c.legs.label})")
-        if ctx.clearance.first_violation(c.pc.primitives) is not None:
-            rejected[Failure(FailureKind.CONNECTION_CLEARANCE,
-                             f"the {what} connection comes closer than d to an obstacle")] = None
-            continue
-        if not ctx.checker.path_free(c.full):
-            rejected[Failure(FailureKind.CONNECTION_COLLIDES, f"the {what} connection collides")] = None
-            continue
-        return Joined(c.full, c.start, c.goal, c.legs, c.reversal)
-    # say the most telling reasons first: a vehicle that cannot reverse, then no room for a Star maneuver
-    order = sorted(rejected, key=lambda f: f.kind.rank)
-    if not order:
-        return Failure(FailureKind.NO_HEADING_JOIN, "no way to meet the start and goal headings")
-    return Failure(order[0].kind, "; ".join(f.message for f in order[:3]))

@@ -1,4 +1,4 @@
-"""Candidates and their ranking: PA candidates (stage 3) and PC candidates (stages 5-6).
+"""PA candidates (stage 3): the shortest straight-line path first, then the next shortest.
 
 PA: the shortest straight-line path first, then (where PS does not fit: fillets overlapping on a short
 segment, or an arc clipping another obstacle) the next shortest by Yen's k shortest paths, up to `k_paths`.
@@ -6,7 +6,6 @@ segment, or an arc clipping another obstacle) the next shortest by Yen's k short
 it; the graph is built only if a longer candidate is needed. `taha` (`star-paper`): Taha's algorithm as
 printed on appendix I's matrix, checked against the exact search (`PASearch`, `PASource`).
 
-PC: `Candidate` carries its ranking key (`rank_key`); `assemble.join_headings` tries them in that order.
 """
 
 from __future__ import annotations
@@ -15,11 +14,10 @@ import math
 import time
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from starplanner.path import Path
+from starplanner.planner import NEVER, Termination
 from starplanner.star.offset import OffsetEnvironment
 from starplanner.star.shortest import ShortestPath, dijkstra, k_shortest, lazy_visibility_astar, taha, unreal_distance
 from starplanner.star.visibility import (
@@ -31,10 +29,6 @@ from starplanner.star.visibility import (
     free_corners,
     paper_graph,
 )
-
-if TYPE_CHECKING:
-    from starplanner.star.assemble import EndManeuver, Reversal
-    from starplanner.star.reverse import Legs
 
 
 class CornerSource:
@@ -49,13 +43,13 @@ class CornerSource:
         self.tester = SegmentTester(env.free, env.workspace) if not env.workspace.is_empty else None
         self._exact: dict = {}
 
-    def exact_pa(self, start: tuple[float, float], goal: tuple[float, float], deadline: float | None = None):
+    def exact_pa(self, start: tuple[float, float], goal: tuple[float, float], stop: Termination = NEVER):
         """Lazy A* (the exact shortest PA) from start to goal: (path, its points, stats). A found path is kept,
         so a caller that ranked a route by its PA and then runs the pipeline on the same corners pays once."""
         key = (start, goal)
         if key not in self._exact:
             sp, nodes, stats = lazy_visibility_astar(self.env.free, self.corners, start, goal, tester=self.tester,
-                                                     deadline=deadline)
+                                                     stop=stop)
             if not sp.found:
                 return sp, nodes, stats
             self._exact[key] = (sp, nodes, stats)
@@ -117,7 +111,7 @@ class PASearch:
     goal: tuple[float, float]
     search: str
     k: int
-    deadline: float | None = None
+    stop: Termination = NEVER
     tol: float = 1e-9
     graph: VisibilityGraph | None = None
     paper_graph: VisibilityGraph | None = None
@@ -179,7 +173,7 @@ class PASearch:
             self._time("search", t)
             return PACandidate(sp, graph.nodes[list(sp.nodes)]) if sp.found else None
         t = time.perf_counter()
-        sp, nodes, stats = self.corners.exact_pa(self.start, self.goal, self.deadline)
+        sp, nodes, stats = self.corners.exact_pa(self.start, self.goal, self.stop)
         self._time("search", t)
         self.stats_lazy = stats
         return PACandidate(sp, nodes[list(sp.nodes)]) if sp.found else None
@@ -197,7 +191,7 @@ class PASearch:
             return []
         graph = self._graph()
         t = time.perf_counter()
-        paths = k_shortest(graph.adjacency(), graph.start, graph.goal, self.k, self.deadline)
+        paths = k_shortest(graph.adjacency(), graph.start, graph.goal, self.k, self.stop)
         self._time("search", t)
         out = []
         for p in paths:
@@ -209,36 +203,3 @@ class PASearch:
 
 def _same(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
     return a.shape == b.shape and bool(np.all(np.abs(a - b) <= tol))
-
-
-# -- PC candidates -----------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Candidate:
-    """One assembled PC, with the key it is ranked by (`rank_key`) and the order it was built in (ties)."""
-
-    key: tuple
-    order: int
-    pc: Path  # as assembled from PS and the end maneuvers
-    full: Path  # with the centring moves, if any
-    start: EndManeuver
-    goal: EndManeuver
-    legs: Legs
-    reversal: Reversal | None
-
-    @property
-    def order_key(self) -> tuple:
-        return (self.key, self.order)
-
-
-def rank_key(pc: Path, full: Path, start: EndManeuver, goal: EndManeuver, reverse: bool) -> tuple:
-    """The paper's order: fewest Star maneuvers, then length, then fewest maneuvers at all (on equal length,
-    an aligned end wins). With the reverse option: fewest cusps, then length, then the distance driven in
-    reverse."""
-    if reverse:
-        back = sum(p.length for p in full.primitives if p.direction < 0)
-        return (full.cusps, round(pc.length, 9), round(back, 9))
-    stars = (start.kind == "star") + (goal.kind == "star")
-    plain = (start.kind != "aligned") + (goal.kind != "aligned")
-    return (stars, round(pc.length, 9), plain)

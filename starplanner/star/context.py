@@ -3,12 +3,12 @@ the maneuvers are made at, after any centring move)."""
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from starplanner.collision import CollisionChecker
 from starplanner.path import Primitive
+from starplanner.planner import NEVER, Termination
 from starplanner.scene import Scene
 
 if TYPE_CHECKING:
@@ -21,7 +21,7 @@ if TYPE_CHECKING:
 @dataclass(frozen=True)
 class Setup:
     """Per scene: the offset environment, its corners, the clearance and collision checks, the assembler,
-    the PA search (`dijkstra` or `taha`) with its number of candidates, and the deadline (perf_counter)."""
+    the PA search (`dijkstra` or `taha`) with its number of candidates, and when to stop."""
 
     scene: Scene
     env: OffsetEnvironment
@@ -31,10 +31,7 @@ class Setup:
     assembler: Assembler
     search: str
     k_paths: int
-    deadline: float | None = None
-
-    def expired(self) -> bool:
-        return self.deadline is not None and time.perf_counter() > self.deadline
+    stop: Termination = NEVER
 
 
 @dataclass(frozen=True)

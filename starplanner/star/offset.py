@@ -8,7 +8,7 @@ For a polygon whose sharpest convex vertex has interior angle 2*alpha,
 
 With this offset, the fillet of radius R at the offset vertex passes exactly d from the original vertex.
 When R < d, eq. 5 gives z < d, and a straight run along an offset edge would bring the body closer than d,
-so the offset used is max(z, d) (paper-reading note, section 1).
+so the offset used is max(z, d) (and said so in the artefacts: `OffsetPolygon.z_eq5` beside `z`).
 
 Offsets use mitred joins that keep every vertex (shapely's mitre limit is raised above 1/sin(alpha) so no
 vertex is bevelled); overlapping offset polygons are merged, and the workspace is shrunk by d.

@@ -12,11 +12,11 @@ the distance from the tracking point to the nearest offset polygon or shrunk wor
     n         = log2( beta / (pi - alpha_min) ), rounded up     (eq. 8, with alpha_i = pi - beta)
     r_min     = R / tan(alpha / 2)                              (eq. 9)
 
-The maneuver (reconstructed: the figures are missing; paper-reading note, section 5) is a straight move of
-r_min from P along theta_i, then k arcs of radius R, each turning the heading by beta / k in the same sense,
-alternately reverse and forward with a cusp between consecutive pieces, the last arc forward. Every arc is
-the fillet of a corner at P with interior angle alpha, so all cusps lie on the circle of radius r_min about
-P and the whole maneuver stays inside it; it ends on the ray from P at theta_path, r_min from P.
+The maneuver (reconstructed: the paper's figures are missing, and this construction meets every equation) is
+a straight move of r_min from P along theta_i, then k arcs of radius R, each turning the heading by beta / k in
+the same sense, alternately reverse and forward with a cusp between consecutive pieces, the last arc forward.
+Every arc is the fillet of a corner at P with interior angle alpha, so all cusps lie on the circle of radius
+r_min about P and the whole maneuver stays inside it; it ends on the ray from P at theta_path, r_min from P.
 
 Rules: `paper` uses k = 2^n arcs (eqs. 7-8); `minimal` uses the fewest arcs that fit,
 k = ceil(beta / (pi - alpha_min)), which is never more than 2^n.
@@ -25,7 +25,7 @@ k = ceil(beta / (pi - alpha_min)), which is never more than 2^n.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import shapely
@@ -159,7 +159,7 @@ def star_parameters(theta_i: float, theta_path: float, d_min: float, R: float, r
                           sense)
 
 
-def _fillet_arcs(P: np.ndarray, a: np.ndarray, params: StarParameters, first_direction: int) -> list[Primitive]:
+def fillet_arcs(P: np.ndarray, a: np.ndarray, params: StarParameters, first_direction: int) -> list[Primitive]:
     """The k arcs of a Star-type maneuver about P: each the fillet of a corner at P (interior angle alpha),
     entered moving along `a` towards P, turning the motion by beta / k, alternately forward and reverse."""
     k, R = params.arcs, params.R
@@ -184,40 +184,7 @@ def star_maneuver(P, params: StarParameters) -> Path:
     s0 = 1 if k % 2 == 0 else -1  # so that the last arc is driven forward
     m0 = s0 * direction(params.theta_i)
     prims = [line(Pose(float(P[0]), float(P[1]), params.theta_i), params.r_min, s0)]
-    return Path(prims + _fillet_arcs(P, -m0, params, -s0))  # the first arc moves back towards P
-
-
-# -- beyond the paper: reversing the driving direction at a point of PS -------------------------------------
-
-
-def reversal_parameters(h_in: float, h_out: float, d_min: float, R: float, rule: str = "minimal"
-                        ) -> StarParameters:
-    """Eqs. 6-9 for a reversal at a point Q of PS: arrive moving along h_in driving forward, leave moving
-    along h_out driving in reverse (body heading h_out + pi). Not in the paper.
-
-    The body turns by beta = |h_out + pi - h_in| (pi where PS runs straight through Q), made by an even
-    number k of arcs so that the first is driven forward and the last in reverse: k - 1 cusps, no straight
-    moves, and every arc the fillet of a corner at Q, so the whole reversal stays within r_min of Q
-    exactly as a Star maneuver does. `minimal`: the fewest even k that fit; `paper`: k = 2^n, n >= 1.
-    Where PS runs straight on, k = 2 (one cusp, r_min = R) needs d_min >= R: the familiar three-point turn
-    without its middle straight."""
-    p = star_parameters(h_in, wrap_angle(h_out + math.pi), d_min, R, rule)
-    if p.arcs in (0, math.inf) or p.arcs % 2 == 0:
-        return p
-    k = p.arcs + 1  # only the paper rule's n = 0 (one arc) or an odd minimal count gets here
-    alpha = math.pi - p.beta / k
-    return replace(p, arcs=k, n=(1 if rule == "paper" else None), alpha=alpha, r_min=R / math.tan(alpha / 2.0))
-
-
-def reversal_maneuver(Q, params: StarParameters) -> Path:
-    """The reversal of `params` at Q, arriving forward r_min before Q along theta_i, leaving in reverse
-    r_min beyond Q along theta_path + pi (the direction of motion). Zero arcs: a plain cusp at Q."""
-    Q = np.asarray(Q, float)
-    if params.arcs == 0:
-        return Path([line(Pose(float(Q[0]), float(Q[1]), params.theta_i), 0.0)])
-    if not math.isfinite(params.arcs):
-        raise ValueError("no reversal fits: d_min is zero")
-    return Path(_fillet_arcs(Q, direction(params.theta_i), params, 1))
+    return Path(prims + fillet_arcs(P, -m0, params, -s0))  # the first arc moves back towards P
 
 
 # -- d_min as the paper prints it --------------------------------------------------------------------------

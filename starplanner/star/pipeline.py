@@ -1,9 +1,10 @@
 """The paper's planner, section 3, as one pipeline: offset -> visibility -> PA -> PS -> headings -> PC.
 
 Read `plan_pipeline` top to bottom: it is the paper's sequence, and every stage's output is kept in
-`StarArtefacts` so figures and tests can show it. The pieces live by concern: `candidates` (PA candidates,
-PC ranking), `assemble` (PC from PS and the end maneuvers), `reverse` (legs driven in reverse, beyond the
-paper), `centring` (the centring move), `clearance` (the paper's clearance model), `failure` (reasons).
+`StarArtefacts` so figures and tests can show it. Its settings are a `StarSettings` (the planners `star` and
+`star-paper` are presets of it, `star.presets`); it returns a `StarResult`. The pieces live by concern:
+`candidates` (PA candidates), `assemble` (PC from PS and the end maneuvers), `join` (the PC candidates ranked),
+`centring` (the centring move), `clearance` (the paper's clearance model), `failure` (reasons).
 
 Where the paper is silent and something must still be sound:
 - PS that does not fit (fillets overlapping on a short segment, or an arc clipping another obstacle): the
@@ -15,9 +16,8 @@ Where the paper is silent and something must still be sound:
   paper's centring move, a straight run along the current heading, then the pipeline again from there
   (centring.py: `star-paper` moves to the point of that line with the largest d_min, as the paper says;
   `star` and `star-reverse` try fixed steps of R/2 up to 4 R and keep the shortest PC).
-- Beyond the paper, off by default (`reverse=True`, the planner `star-reverse`): an end whose heading faces
-  against PS has its leg of PS driven in reverse, joined to the rest by one reversal at a point of PS with
-  room (`reverse.leg_options`, `reverse.reversal_points`, `orientation.reversal_parameters`).
+- One extension point, not used by the paper: `legs`, a policy offering other ways of driving PS
+  (`assemble.LegPolicy`; `starplanner.plus.reverse` drives a leg in reverse, the planner `star-reverse`).
 - Clearance: the planner holds every piece to the paper's model, the tracking point at least d from every
   obstacle and inside the workspace shrunk by d (which keeps the rectangle inside the disk of radius d), and
   the result is then checked by the shared validator before it is returned.
@@ -25,29 +25,83 @@ Where the paper is silent and something must still be sound:
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from starplanner.collision import CollisionChecker
+from starplanner.bounded import TIMED_OUT, call_within
+from starplanner.params import check_fields, choice, declared, flag, integer, number, setting
 from starplanner.path import Path, Primitive, line
+from starplanner.planner import NEVER, Termination
 from starplanner.scene import Pose, Scene
-from starplanner.star.assemble import Assembler, EndManeuver, Joined, Reversal, join_headings
+from starplanner.star.assemble import FORWARD, PAPER_LEGS, Assembler, EndManeuver, LegPolicy, Legs, Reversal
 from starplanner.star.candidates import CornerSource, PACandidate, PASearch, PASource, TooLarge
 from starplanner.star.centring import fixed_step_moves, paper_moves
 from starplanner.star.clearance import DiskClearance
 from starplanner.star.context import Query, Setup
 from starplanner.star.failure import Failure, FailureKind, Reject
 from starplanner.star.fillet import FilletError, Smoothed, smooth
+from starplanner.star.join import Joined, join_headings
 from starplanner.star.offset import OffsetEnvironment, offset_environment
 from starplanner.star.orientation import d_min_at
-from starplanner.star.reverse import FORWARD, Legs
 from starplanner.star.shortest import ShortestPath
 from starplanner.star.visibility import VisibilityGraph
 
 CENTRING_RULES = {"steps": fixed_step_moves, "paper": paper_moves}
+
+
+@dataclass(frozen=True)
+class StarSettings:
+    """The pipeline's settings, each declared once (name, type, default, range, meaning) and checked when the
+    settings are made; the planners' parameters are these declarations (`star.presets`).
+
+    Examples
+    --------
+    >>> StarSettings(rule="paper").rule
+    'paper'
+    >>> StarSettings(k_paths=0)
+    Traceback (most recent call last):
+    ...
+    starplanner.params.ParameterError: k_paths: expected an integer in [1, 1000], got 0
+    """
+
+    rule: str = setting(choice("rule", "minimal", ("minimal", "paper"),
+                               "Star maneuver: the fewest arcs that fit (minimal) or 2^n arcs (paper, eqs. 7-8)"))
+    search: str = setting(choice("search", "dijkstra", ("dijkstra", "taha"),
+                                 "PA: exact lazy A* on the visibility graph, or Taha's algorithm as printed"))
+    k_paths: int = setting(integer("k_paths", 8, "PA candidates tried (Yen) where PS or PC cannot be built",
+                                   low=1, high=1000))
+    max_arcs: int = setting(integer("max_arcs", 16, "most arcs of one Star maneuver (more: no room)", low=1,
+                                    high=4096))
+    centring: bool = setting(flag("centring", True, "the centring move (section 3.3.2) where no maneuver fits"))
+    reduced: bool = setting(flag("reduced", True, "reduced visibility graph (bitangent edges only)"))
+    mitre_limit: float | None = setting(number("mitre_limit", 2.0, "offset spikes clipped at this many z "
+                                                "(none: every mitre vertex kept, as the paper)", low=1.0,
+                                                high=1e6, optional=True))
+    centring_rule: str = setting(choice("centring_rule", "steps", ("steps", "paper"),
+                                        "centring moves: fixed steps of R/2 to 4R (steps) or to the largest "
+                                        "d_min on the heading's line (paper)"))
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+    @classmethod
+    def parameters(cls):
+        return declared(cls)
+
+
+@dataclass(frozen=True)
+class StarResult:
+    """What `plan_pipeline` returns: PC (or None), every stage's output, and why there is no path."""
+
+    path: Path | None
+    artefacts: StarArtefacts
+    failure: Failure | None = None
+
+    @property
+    def reason(self) -> str | None:
+        return None if self.failure is None else self.failure.message
 
 
 @dataclass
@@ -125,7 +179,7 @@ def _try(ctx: Setup, q: Query, cand: PACandidate, att: Attempt) -> tuple[Smoothe
 def _plan_from(ctx: Setup, q: Query) -> Attempt:
     """Stages 3-6 from the query's start and goal: PA candidates, shortest first, until one gives a PC."""
     start, goal = q.scene.start, q.scene.goal
-    search = PASearch(ctx.corners, (start.x, start.y), (goal.x, goal.y), ctx.search, ctx.k_paths, ctx.deadline,
+    search = PASearch(ctx.corners, (start.x, start.y), (goal.x, goal.y), ctx.search, ctx.k_paths, ctx.stop,
                       tol=1e-9 * ctx.scene.vehicle.turning_radius)
     att = Attempt(search, timings={"fillet": 0.0, "orientation": 0.0})
     reasons: list[Failure] = []
@@ -136,7 +190,7 @@ def _plan_from(ctx: Setup, q: Query) -> Attempt:
             att.failure = Failure(FailureKind.TOO_LARGE, str(exc))
             return att
         for cand in cands:
-            if ctx.expired():
+            if ctx.stop():
                 reasons.append(Failure(FailureKind.TIME_LIMIT, "time limit reached"))
                 break
             att.pa_tried += 1
@@ -148,7 +202,7 @@ def _plan_from(ctx: Setup, q: Query) -> Attempt:
             return att
         if reasons and reasons[-1].kind is FailureKind.TIME_LIMIT:
             break
-    if att.pa_tried == 0 and not reasons and ctx.expired():
+    if att.pa_tried == 0 and not reasons and ctx.stop():
         att.failure = Failure(FailureKind.TIME_LIMIT, "time limit reached (searching for PA)")
         return att
     if att.pa_tried == 0 and not reasons:
@@ -173,44 +227,17 @@ def _plan_from(ctx: Setup, q: Query) -> Attempt:
 FORK_OFFSET_ABOVE = 5000
 
 
-def _offset_child(conn, scene: Scene, mitre_limit: float | None) -> None:
-    try:
-        conn.send((True, offset_environment(scene, mitre_limit)))
-    except Exception as exc:  # noqa: BLE001  (handed to the parent, which raises it)
-        conn.send((False, exc))
-    finally:
-        conn.close()
-
-
-def _offset_within(scene: Scene, mitre_limit: float | None, deadline: float | None) -> OffsetEnvironment | None:
-    """Stage 1, within the deadline: None if it cannot finish by then. Small scenes run here; large ones
-    in a forked child that is killed at the deadline."""
+def _offset_within(scene: Scene, mitre_limit: float | None, stop: Termination) -> OffsetEnvironment | None:
+    """Stage 1 before `stop`: None if it cannot finish by then. Small scenes run here; large ones in a forked
+    child that is killed at the deadline (`starplanner.bounded`)."""
     vertices = sum(len(p.exterior.coords) + sum(len(r.coords) for r in p.interiors) for p in scene.obstacles)
-    if deadline is None or vertices <= FORK_OFFSET_ABOVE or "fork" not in mp.get_all_start_methods() \
-            or mp.current_process().daemon:  # a daemonic process may not have children: unbounded here
+    if vertices <= FORK_OFFSET_ABOVE:
         return offset_environment(scene, mitre_limit)
-    fork = mp.get_context("fork")
-    recv, send = fork.Pipe(duplex=False)
-    proc = fork.Process(target=_offset_child, args=(send, scene, mitre_limit), daemon=True)
-    proc.start()
-    send.close()
-    try:
-        if not recv.poll(max(deadline - time.perf_counter(), 0.0)):
-            return None
-        ok, value = recv.recv()
-    except EOFError:
-        raise RuntimeError("the offset worker died without an answer") from None
-    finally:
-        if proc.is_alive():
-            proc.kill()
-        proc.join()
-        recv.close()
-    if not ok:
-        raise value
-    return value
+    env = call_within(stop, offset_environment, scene, mitre_limit)
+    return None if env is TIMED_OUT else env
 
 
-def _in_place(ctx: Setup, art: StarArtefacts) -> tuple[Path | None, StarArtefacts, str | None]:
+def _in_place(ctx: Setup, art: StarArtefacts) -> StarResult:
     """Start and goal at the same point P (PA is a point): nothing to do, or the Star maneuver on the spot.
 
     The Star maneuver (eqs. 6-9) from the start heading to the goal heading ends r_min from P on the ray at
@@ -220,21 +247,21 @@ def _in_place(ctx: Setup, art: StarArtefacts) -> tuple[Path | None, StarArtefact
     if scene.start.heading_error(scene.goal) <= 1e-12:
         art.start = art.goal = EndManeuver("aligned", Path([line(scene.start, 0.0)]))
         art.pc = Path([line(scene.start, 0.0)])
-        return art.pc, art, None
+        return StarResult(art.pc, art)
     try:
         man, r_min = ctx.assembler.star_or_aligned(scene.start, scene.goal.theta, at_goal=False)
     except Reject as exc:
         art.failure = Failure(FailureKind.IN_PLACE,
                               f"start and goal coincide and the heading cannot be changed there: {exc}")
-        return None, art, art.failure.message
+        return StarResult(None, art, art.failure)
     end = man.path.end
     back = line(Pose(end.x, end.y, scene.goal.theta), r_min, -1)  # straight back to P at the goal heading
     man = replace(man, path=Path(list(man.path.primitives) + [back]))
     if not ctx.checker.path_free(man.path):
         art.failure = Failure(FailureKind.IN_PLACE, "start and goal coincide and the Star maneuver there collides")
-        return None, art, art.failure.message
+        return StarResult(None, art, art.failure)
     art.start, art.goal, art.pc = man, EndManeuver("aligned", Path([line(scene.goal, 0.0)])), man.path
-    return man.path, art, None
+    return StarResult(man.path, art)
 
 
 def _moved(scene: Scene, start: Pose, goal: Pose) -> Scene:
@@ -248,52 +275,69 @@ def _query(ctx: Setup, start: Pose, goal: Pose, pre: Primitive | None, post: Pri
     return Query(scene, ctx.assembler.for_scene(scene), pre, post)
 
 
-def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstra", k_paths: int = 8,
-                  max_arcs: int = 16, centring: bool = True, reduced: bool = True,
-                  mitre_limit: float | None = None, deadline: float | None = None, reverse: bool = False,
-                  centring_rule: str = "steps", corners: CornerSource | None = None,
-                  ) -> tuple[Path | None, StarArtefacts, str | None]:
-    """Section 3 end to end. Returns (PC or None, artefacts, reason when no path).
+def plan_pipeline(scene: Scene, settings: StarSettings = StarSettings(), *, stop: Termination = NEVER,
+                  corners: CornerSource | None = None, legs: LegPolicy = PAPER_LEGS) -> StarResult:
+    """Section 3 end to end: offset (eqs. 1-5) -> PA (appendix I) -> PS (fillets) -> headings (eqs. 6-9) -> PC.
 
-    `corners`: stages 1 and 2 already done by the caller for this scene, `mitre_limit` and `reduced`
-    (`CornerSource(offset_environment(scene, mitre_limit), reduced)`): reused, with the PA it found.
+    Parameters
+    ----------
+    scene : Scene
+        The query: world, start and goal (a car-like vehicle of turning radius R).
+    settings : StarSettings
+        The paper's choices and this implementation's (Star rule, PA search, centring rule, mitre limit...).
+    stop : Termination
+        When to give up (`starplanner.planner.Termination`; never by default).
+    corners : CornerSource, optional
+        Stages 1 and 2 already done by the caller for this scene and `settings.mitre_limit`
+        (`CornerSource(offset_environment(scene, mitre_limit), reduced)`): reused, with the PA it found.
+    legs : LegPolicy
+        The ways of driving PS (`assemble.PAPER_LEGS`, the paper's: forward only).
 
-    `reverse` (beyond the paper): also consider driving a leg of PS in reverse (`reverse.leg_options`).
-    `centring_rule`: `paper` (the move to the largest d_min on the heading's line) or `steps` (see centring.py)."""
-    if centring_rule not in CENTRING_RULES:
-        raise ValueError(f"unknown centring rule {centring_rule!r} ({' or '.join(CENTRING_RULES)})")
+    Returns
+    -------
+    StarResult
+        PC (None when there is none), every stage's output (`StarArtefacts`) and the `Failure` that says why.
+
+    Examples
+    --------
+    >>> from starplanner import load_scene
+    >>> r = plan_pipeline(load_scene("experiments/scenes/fig9.json"), StarSettings(rule="paper"))
+    >>> r.artefacts.start.kind, r.artefacts.start.star.arcs
+    ('star', 4)
+    """
     timings: dict[str, float] = {}
     t = time.perf_counter()
-    env = corners.env if corners is not None else _offset_within(scene, mitre_limit, deadline)  # stage 1, eqs. 1-5
+    mitre, reduced = settings.mitre_limit, settings.reduced
+    env = corners.env if corners is not None else _offset_within(scene, mitre, stop)  # stage 1, eqs. 1-5
     timings["offset"] = time.perf_counter() - t
     if env is None:
         failure = Failure(FailureKind.TIME_LIMIT, "time limit reached (offsetting the obstacles, eqs. 1-5)")
-        return None, StarArtefacts(timings=timings, failure=failure), failure.message
+        return StarResult(None, StarArtefacts(timings=timings, failure=failure), failure)
     if corners is None or corners.reduced != reduced:
         corners = CornerSource(env, reduced)  # stage 2: corners now, their graph only if needed
-    ctx = Setup(scene, env, corners,
-                DiskClearance(scene, env.d), CollisionChecker.of(scene), Assembler(scene, env, rule, max_arcs, reverse),
-                search, k_paths, deadline)
+    ctx = Setup(scene, env, corners, DiskClearance(scene, env.d), scene.checker,
+                Assembler(scene, env, settings.rule, settings.max_arcs, legs), settings.search, settings.k_paths,
+                stop)
     if scene.start.distance(scene.goal) <= 1e-9 * scene.vehicle.turning_radius:  # one point: turn there
         return _in_place(ctx, StarArtefacts(env=env, timings=timings))
 
     first = _plan_from(ctx, Query(scene, ctx.assembler))
     art = first.artefacts(env, timings)
-    if first.path is not None or not centring:
-        return first.path, art, None if first.failure is None else first.failure.message
+    if first.path is not None or not settings.centring:
+        return StarResult(first.path, art, first.failure)
 
     # The paper's last resort: a straight move along the current heading to where there is more room.
     t = time.perf_counter()
     best: tuple[Attempt, Primitive | None, Primitive | None] | None = None
-    for (s_pre, s_pose), (g_post, g_pose) in CENTRING_RULES[centring_rule](scene, ctx.checker, env):
-        if ctx.expired():
+    for (s_pre, s_pose), (g_post, g_pose) in CENTRING_RULES[settings.centring_rule](scene, ctx.checker, env):
+        if stop():
             break
         sub = _plan_from(ctx, _query(ctx, s_pose, g_pose, s_pre, g_post))
         if sub.path is not None and (best is None or sub.path.length < best[0].path.length):
             best = (sub, s_pre, g_post)
     art.timings["centring"] = time.perf_counter() - t
     if best is None:
-        return None, art, first.failure.message
+        return StarResult(None, art, first.failure)
     sub, s_pre, g_post = best
     out = sub.artefacts(env, {})
     out.timings = {**art.timings, **out.timings}
@@ -301,4 +345,4 @@ def plan_pipeline(scene: Scene, *, rule: str = "minimal", search: str = "dijkstr
     for end, mv in (("start", s_pre), ("goal", g_post)):
         if mv is not None:
             setattr(out, end, replace(getattr(out, end), centring=mv.length * mv.direction))
-    return out.pc, out, None
+    return StarResult(out.pc, out)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import heapq
 import math
-import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,15 +61,49 @@ def unreal_distance(M: np.ndarray) -> tuple[np.ndarray, float]:
     return M, U
 
 
-def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf) -> ShortestPath:
-    """Appendix I's algorithm on the distance matrix M (eq. A2); node 0 is the start, node K-1 the target.
+@dataclass(frozen=True)
+class TahaStep:
+    """The labels right after one step of `taha`: the forward step at `node` (eq. A3) and, if it was triggered,
+    its backward pass (eq. A4). Nodes are 0-based (node 0 is the paper's point 1); pred -1 marks the start."""
 
-    variant `paper`: as printed (trigger u_i < u_{i-1}, backward pass stops at the first unchanged label);
-    `full-backward`: same trigger, backward pass always down to node 2; `exact`: backward pass after every
-    node, sweeps repeated until no label changes (a Gauss-Seidel Bellman-Ford, exact on every graph).
-    `unreal`: the "very high unreal distance" M holds for blocked pairs (`unreal_distance`); a target label
-    at or above it is no path. With infinity for blocked pairs (the default) the passes run the same way
-    except that no label is ever set through a blocked pair."""
+    node: int
+    u: tuple[float, ...]
+    pred: tuple[int, ...]
+    backward: tuple[int, ...]  # nodes visited by the backward pass, in order (empty: not triggered)
+    relabelled: tuple[int, ...]  # nodes whose label the backward pass changed
+
+
+def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf,
+         on_step: Callable[[TahaStep], None] | None = None) -> ShortestPath:
+    """Appendix I's label-correcting algorithm (after Taha, *Operations Research*) on the distance matrix M.
+
+    Parameters
+    ----------
+    M : (K, K) array
+        Eq. A2's matrix; node 0 is the start, node K-1 the target; blocked pairs infinite or `unreal`.
+    variant : {"paper", "full-backward", "exact"}
+        `paper`: as printed (trigger u_i < u_{i-1}, backward pass stops at the first unchanged label);
+        `full-backward`: same trigger, backward pass always down to node 2; `exact`: backward pass after every
+        node, sweeps repeated until no label changes (a Gauss-Seidel Bellman-Ford, exact on every graph).
+    unreal : float
+        The "very high unreal distance" M holds for blocked pairs (`unreal_distance`); a target label at or
+        above it is no path. With infinity (the default) no label is ever set through a blocked pair.
+    on_step : callable, optional
+        Called after every step (a forward step and its backward pass) with a `TahaStep`, the labels as they
+        are then: how Tables I and II are read (a visitor, as networkx's algorithms take).
+
+    Returns
+    -------
+    ShortestPath
+        The path (empty where none was found), its length and every label [u_i, predecessor].
+
+    Examples
+    --------
+    >>> inf = math.inf
+    >>> M = np.array([[0, 1, 4], [1, 0, 1], [4, 1, 0]], dtype=float)
+    >>> taha(M).nodes, taha(M).length
+    ((0, 1, 2), 2.0)
+    """
     if variant not in TAHA_VARIANTS:
         raise ValueError(f"unknown Taha variant {variant!r}; one of {', '.join(TAHA_VARIANTS)}")
     M = np.asarray(M, dtype=float)
@@ -86,18 +120,21 @@ def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf) -> Sho
             if cand[j] < u[i]:
                 u[i], pred[i] = cand[j], j
                 changed = True
-            triggered = variant == "exact" or (i >= 2 and u[i] < u[i - 1])  # the paper's trigger
-            if not triggered:
-                continue
-            for h in range(i - 1, 0, -1):  # eq. A4, h = i-1, ..., 2 in the paper's 1-based numbering
-                ls = np.arange(h + 1, i + 1)
-                c = u[ls] + M[h, ls]
-                k = int(np.argmin(c))
-                if c[k] < u[h]:
-                    u[h], pred[h] = c[k], int(ls[k])
-                    changed = True
-                elif variant == "paper":
-                    break  # "when arriving at a point that doesn't change ... the inverse loop is finished"
+            visited, relabelled = [], []
+            if variant == "exact" or (i >= 2 and u[i] < u[i - 1]):  # the paper's trigger
+                for h in range(i - 1, 0, -1):  # eq. A4, h = i-1, ..., 2 in the paper's 1-based numbering
+                    visited.append(h)
+                    ls = np.arange(h + 1, i + 1)
+                    c = u[ls] + M[h, ls]
+                    k = int(np.argmin(c))
+                    if c[k] < u[h]:
+                        u[h], pred[h] = c[k], int(ls[k])
+                        relabelled.append(h)
+                        changed = True
+                    elif variant == "paper":
+                        break  # "when arriving at a point that doesn't change ... the inverse loop is finished"
+            if on_step is not None:
+                on_step(TahaStep(i, tuple(float(x) for x in u), tuple(pred), tuple(visited), tuple(relabelled)))
         return changed
 
     sweep()
@@ -114,7 +151,8 @@ def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf) -> Sho
 def dijkstra(adj: list[list[tuple[int, float]]], source: int, target: int,
              banned_nodes: frozenset[int] = frozenset(), banned_edges: frozenset[tuple[int, int]] = frozenset()
              ) -> ShortestPath:
-    """Dijkstra's algorithm on an adjacency list; banned nodes/edges support Yen's k-shortest paths."""
+    """Dijkstra's algorithm (Dijkstra 1959) on an adjacency list; banned nodes/edges support Yen's k shortest
+    paths."""
     dist = [math.inf] * len(adj)
     pred = [-1] * len(adj)
     dist[source] = 0.0
@@ -138,9 +176,9 @@ def dijkstra(adj: list[list[tuple[int, float]]], source: int, target: int,
 
 
 def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: int,
-               deadline: float | None = None) -> list[ShortestPath]:
-    """Yen's algorithm: up to k loopless paths in order of length. Past `deadline` (time.perf_counter) it
-    returns the paths found so far."""
+               stop: Callable[[], bool] | None = None) -> list[ShortestPath]:
+    """Yen's algorithm (Yen 1971, "Finding the k shortest loopless paths in a network"): up to k loopless paths
+    in order of length. Once `stop()` is true it returns the paths found so far."""
     first = dijkstra(adj, source, target)
     if not first.found:
         return []
@@ -151,7 +189,7 @@ def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: 
     while len(found) < k:
         last = found[-1].nodes
         for i in range(len(last) - 1):
-            if deadline is not None and time.perf_counter() > deadline:
+            if stop is not None and stop():
                 return found
             spur, root = last[i], last[: i + 1]
             banned_edges = set()
@@ -176,7 +214,7 @@ def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: 
 
 
 def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = None, tester=None,
-                          deadline: float | None = None) -> tuple[ShortestPath, np.ndarray, dict]:
+                          stop: Callable[[], bool] | None = None) -> tuple[ShortestPath, np.ndarray, dict]:
     """A* over the reduced visibility graph without building it: exact, for maps too large for all pairs.
 
     From each settled node, every corner that passes the bitangent test (vectorised) is pushed with its
@@ -185,8 +223,8 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
     in order of g + h with h the Euclidean distance to the goal (consistent), so the first time the goal is
     popped its cost is optimal, and only the edges cheaper than the optimum are ever checked.
     `tester` (a visibility.SegmentTester) makes each check cheap on large maps; without it, the segment is
-    tested against the free region itself. Past `deadline` (time.perf_counter) it stops: no path, and
-    stats["timed_out"] is True.
+    tested against the free region itself. Once `stop()` is true it stops: no path, and stats["timed_out"] is
+    True.
     Returns the path (node indices: 0 start, 1..n corners, n+1 goal), the node coordinates, and counters."""
     import shapely
 
@@ -207,7 +245,7 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
     checks = pops = 0
     timed_out = False
     while heap:
-        if deadline is not None and time.perf_counter() > deadline:
+        if stop is not None and stop():
             timed_out = True
             break
         f, gu, v, u = heapq.heappop(heap)

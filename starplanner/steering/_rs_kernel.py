@@ -1,4 +1,4 @@
-"""The Reeds-Shepp candidate enumeration of `starplanner.reeds_shepp`, compiled with numba when it is there.
+"""The Reeds-Shepp candidate enumeration of `starplanner.steering.reeds_shepp`, compiled with numba.
 
 Nothing here has formulas of its own: the base words are `reeds_shepp`'s own functions, compiled as they are
 (`numba.njit` of the same Python source), and `slots` applies the same symmetries in the same order as
@@ -7,18 +7,19 @@ function can cost optimality, never correctness; the tests check the two give th
 
 A motion check of a sampling planner computes one word (about 50 us of plain Python, 48 base-word
 evaluations); compiled, the enumeration takes about a microsecond. The first use in a fresh checkout
-compiles it (a few seconds) and caches the machine code next to this file; without numba (or with
-STARPLANNER_NO_JIT=1) this module is not imported and `reeds_shepp` runs its plain-Python loop.
+compiles it (a few seconds) and caches the machine code next to this file; with STARPLANNER_NO_JIT=1 this
+module is not imported and `reeds_shepp` runs its plain-Python loop.
 """
 
 from __future__ import annotations
 
 import math
+import types
 
 import numpy as np
-from numba import njit  # an ImportError here tells reeds_shepp to stay plain Python
+from numba import njit
 
-from starplanner import reeds_shepp as _rs
+from starplanner.steering import reeds_shepp as _rs
 
 _OPTS = {"cache": True, "error_model": "python"}  # Python's float semantics, no fastmath
 _TWO_PI, _PI, _HALF_PI = 2 * math.pi, math.pi, _rs._HALF_PI
@@ -51,11 +52,20 @@ def _mod2pi(x):
     return v
 
 
-# the module's base words, compiled from their own source; they call `_mod2pi`, `_polar` and `_tau_omega`
-# through reeds_shepp's globals, which hold the compiled twins while the words are compiled (see `_warm`)
-_polar, _tau_omega = njit(**_OPTS)(_rs._polar), njit(**_OPTS)(_rs._tau_omega)
+def _twin(f, namespace: dict):
+    """`f` with its global names looked up in `namespace` instead of its module: the same code, bound to the
+    compiled helpers, so that compiling it changes nothing in `reeds_shepp`."""
+    return types.FunctionType(f.__code__, namespace, f.__name__, f.__defaults__, f.__closure__)
+
+
+# the module's base words, compiled from their own source against a copy of reeds_shepp's globals in which
+# `_mod2pi`, `_polar` and `_tau_omega` are the compiled twins (reeds_shepp's own module is never touched)
+_NS = dict(vars(_rs))
+_NS["_mod2pi"] = _mod2pi
+_polar = _NS["_polar"] = njit(**_OPTS)(_twin(_rs._polar, _NS))
+_tau_omega = _NS["_tau_omega"] = njit(**_OPTS)(_twin(_rs._tau_omega, _NS))
 (_lp_sp_lp, _lp_sp_rp, _lp_rm_l, _lp_rup_lum_rm, _lp_rum_lum_rp, _lp_rm_sm_lm, _lp_rm_sm_rm,
- _lp_rm_slm_rp) = (njit(**_OPTS)(base) for base, _w, _s, _b in _rs._FAMILIES)
+ _lp_rm_slm_rp) = (njit(**_OPTS)(_twin(base, _NS)) for base, _w, _s, _b in _rs._FAMILIES)
 
 
 @njit(**_OPTS)
@@ -130,14 +140,8 @@ def slots(x: float, y: float, phi: float):
 
 
 def _warm() -> None:
-    """Compile now (or load the cached machine code), with reeds_shepp's helpers swapped for their compiled
-    twins so the base words compile against them; restored afterwards."""
-    saved = _rs._mod2pi, _rs._polar, _rs._tau_omega
-    _rs._mod2pi, _rs._polar, _rs._tau_omega = _mod2pi, _polar, _tau_omega
-    try:
-        slots(0.5, 0.3, 0.2)
-    finally:
-        _rs._mod2pi, _rs._polar, _rs._tau_omega = saved
+    """Compile now (or load the cached machine code)."""
+    slots(0.5, 0.3, 0.2)
 
 
 _warm()

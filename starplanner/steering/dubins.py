@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 
 from starplanner.geometry import Pose, wrap_angle
-from starplanner.reeds_shepp import Word, shortest_verified, verified
+from starplanner.steering.reeds_shepp import Word, shortest_verified, verified
 
 _TWO_PI = 2 * math.pi
 

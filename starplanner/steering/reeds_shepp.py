@@ -377,4 +377,4 @@ def distance(start: Pose, goal: Pose, radius: float) -> float:
     return shortest_word(start, goal, radius).length * radius
 
 
-_kernel = _jit.load("_rs_kernel")  # after every function above exists: it compiles them
+_kernel = _jit.load("starplanner.steering._rs_kernel")  # after every function above exists: it compiles them

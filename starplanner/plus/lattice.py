@@ -4,8 +4,8 @@ Where even the smallest offsets give no guide (a goal deep in a bay the disc mod
 offsets cut in two), this finds one with the exact footprint: A* over (x, y, heading) cells whose nodes keep
 continuous poses (the idea of Dolgov et al.'s Hybrid A*, written here in small steps):
 
-1. `grid_distances`: a 2-D Dijkstra from the goal over grid cells that keep the body's inner radius from
-   obstacles, an admissible-in-practice estimate of the distance around them;
+1. `distance_grid`: 2-D shortest distances from the goal over grid cells that keep the body's inner radius from
+   obstacles (`starplanner.grid`), an admissible-in-practice estimate of the distance around them;
 2. `_motions`: arcs at the turning radius R left and right and a straight piece, `step` long, forward and
    (for a vehicle that can reverse) reverse, each also at a half and a quarter of that length;
 3. `_expand`: every motion's samples checked at once with the footprint grown by the largest displacement
@@ -16,76 +16,53 @@ continuous poses (the idea of Dolgov et al.'s Hybrid A*, written here in small s
 Cost is length plus `cusp_cost` per change of direction: the same ranking as the rest of `star-plus`, no
 penalty for reversing as such. The heuristic is weighted (`heuristic_weight`, default 2: weighted A*, whose
 paths cost at most twice the lattice optimum) because the path is only a guide: finding one fast matters more
-than its length, which the shortening recovers. Bounded by `max_expansions` and a deadline; the path it returns is then
-shortened by `shortcut` and judged, like every other, by the shared sweep and the validator.
+than its length, which the shortening recovers. Bounded by `max_expansions` and the termination condition; the
+path it returns is then shortened by `shortcut` and judged, like every other, by the shared sweep and the validator.
 """
 
 from __future__ import annotations
 
 import heapq
 import math
-import time
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
 
-from starplanner.collision import CollisionChecker
+from starplanner.collision import CollisionChecker, sampling_margin
+from starplanner.grid import Grid, free_cells, grid_distances
 from starplanner.path import Path, Primitive
+from starplanner.planner import NEVER, Termination
 from starplanner.scene import Pose, Scene, wrap_angle
-from starplanner.star.steer import Steer
+from starplanner.steering import Steer
 
 
 @dataclass(frozen=True)
 class LatticeOptions:
     cusp_cost: float  # metres per change of direction
     max_expansions: int = 20_000
-    deadline: float | None = None
+    stop: Termination = NEVER
     heading_bins: int = 72
     analytic_every: int = 8
     heuristic_weight: float = 2.0  # weighted A*: a guide found fast; `shortcut` then takes the detours out
 
 
-@dataclass(frozen=True)
-class Grid:
-    x0: float
-    y0: float
-    res: float
-    dist: np.ndarray  # metres to the goal around obstacles; inf where blocked or unreachable
+def distance_grid(scene: Scene, res: float, clearance: float, stop: Termination = NEVER):
+    """Step 1: 8-connected shortest distances from the goal (metres; inf where blocked or unreachable) over the
+    cells of `starplanner.grid` whose centre keeps `clearance` from every obstacle and the bounds (exact
+    distances), and a lookup `at(x, y)`; None when `stop` expires first. The goal's own cell is always free."""
+    grid = Grid.over(scene, res)
+    free = free_cells(scene, grid, clearance, stop, exact=True)
+    if free is None:
+        return None
+    dist = grid_distances(free, grid.cell(scene.goal.x, scene.goal.y), grid.resolution, stop)
+    if dist is None:
+        return None
 
-    def at(self, x: float, y: float) -> float:
-        i = min(self.dist.shape[0] - 1, max(0, int((x - self.x0) / self.res)))
-        j = min(self.dist.shape[1] - 1, max(0, int((y - self.y0) / self.res)))
-        return float(self.dist[i, j])
+    def at(x: float, y: float) -> float:
+        i, j = grid.cell(x, y)
+        return float(dist[i, j])
 
-
-def grid_distances(scene: Scene, res: float, clearance: float) -> Grid:
-    """Step 1: Dijkstra distances from the goal over an 8-connected grid of cells whose centre keeps
-    `clearance` from every obstacle and the bounds (the goal's own cell is always free)."""
-    xmin, ymin, xmax, ymax = scene.bounds
-    nx, ny = max(1, math.ceil((xmax - xmin) / res)), max(1, math.ceil((ymax - ymin) / res))
-    gx, gy = np.meshgrid(xmin + (np.arange(nx) + 0.5) * res, ymin + (np.arange(ny) + 0.5) * res, indexing="ij")
-    free = (gx - xmin >= clearance) & (xmax - gx >= clearance) & (gy - ymin >= clearance) & (ymax - gy >= clearance)
-    if scene.obstacles:
-        union = shapely.union_all(list(scene.obstacles))
-        free &= (shapely.distance(shapely.points(gx.ravel(), gy.ravel()), union) >= clearance).reshape(nx, ny)
-    grid = Grid(xmin, ymin, res, np.full((nx, ny), np.inf))
-    gi = min(nx - 1, max(0, int((scene.goal.x - xmin) / res)))
-    gj = min(ny - 1, max(0, int((scene.goal.y - ymin) / res)))
-    free[gi, gj] = True
-    grid.dist[gi, gj] = 0.0
-    heap = [(0.0, gi, gj)]
-    steps = [(a, b, res * math.hypot(a, b)) for a in (-1, 0, 1) for b in (-1, 0, 1) if a or b]
-    while heap:
-        d, i, j = heapq.heappop(heap)
-        if d > grid.dist[i, j]:
-            continue
-        for a, b, c in steps:
-            u, v = i + a, j + b
-            if 0 <= u < nx and 0 <= v < ny and free[u, v] and d + c < grid.dist[u, v]:
-                grid.dist[u, v] = d + c
-                heapq.heappush(heap, (d + c, u, v))
-    return grid
+    return at
 
 
 def _motions(R: float, step: float, can_reverse: bool, n_samples: int):
@@ -108,20 +85,24 @@ def lattice_search(scene: Scene, checker: CollisionChecker, steer: Steer, opts: 
     R = v.turning_radius
     res = min(0.5 * R, 0.5 * min(v.length, v.width))
     step = 1.5 * res * math.sqrt(2.0)
-    grid = grid_distances(scene, res, v.inner_radius)
+    at = distance_grid(scene, res, v.inner_radius, opts.stop)
+    if at is None:
+        return None, {"expansions": 0, "reason": "lattice search: time budget spent (the distance grid)"}
     s, goal = scene.start, scene.goal
     n_samples = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
     spacing = step / (n_samples - 1)
-    grow = 0.5 * spacing * (1.0 + v.circumradius / R) + checker.sweep_tolerance + checker.contact_tolerance
+    grow = sampling_margin(checker, spacing)
     motions = _motions(R, step, v.can_reverse, n_samples)
     bins = opts.heading_bins
 
+    x0, y0 = scene.bounds[0], scene.bounds[1]
+
     def key(x, y, th):
-        return (math.floor((x - grid.x0) / res), math.floor((y - grid.y0) / res),
+        return (math.floor((x - x0) / res), math.floor((y - y0) / res),
                 int(round(wrap_angle(th) / (2 * math.pi) * bins)) % bins)
 
     def h(pose: Pose) -> float:
-        g2 = grid.at(pose.x, pose.y)
+        g2 = at(pose.x, pose.y)
         return opts.heuristic_weight * max(steer.length(pose, goal), g2 if math.isfinite(g2) else 0.0)
 
     # nodes: (pose, cost, parent, primitive, direction)
@@ -131,7 +112,7 @@ def lattice_search(scene: Scene, checker: CollisionChecker, steer: Steer, opts: 
     closed: set = set()
     stats = {"expansions": 0}
     while heap:
-        if opts.deadline is not None and time.perf_counter() > opts.deadline:
+        if opts.stop():
             stats["reason"] = "lattice search: time budget spent"
             return None, stats
         if stats["expansions"] >= opts.max_expansions:

@@ -29,16 +29,16 @@ in the other direction at a slightly higher cost is not kept).
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
 
 import numpy as np
 import shapely
 
 from starplanner.collision import CollisionChecker
-from starplanner.path import Path, Primitive
+from starplanner.path import Path, Primitive, cusps_of, first_direction, last_direction
+from starplanner.planner import NEVER, Termination
 from starplanner.scene import Pose, wrap_angle
-from starplanner.star.steer import Steer, cusps_between, first_direction, last_direction
+from starplanner.steering import Steer
 
 FLIP_SPACING = 1.5  # node spacing along the guide, in `step`s, where the nodes have reversed twins
 
@@ -66,7 +66,7 @@ class ShortcutOptions:
     max_words: int = 24  # words built per node at most, cheapest first, 3 * max_checks at a time (each batch
     # is screened by sampled poses; later batches only where no word of the earlier ones was free)
     max_nodes: int = 60  # the spacing grows on long guides so that there are at most this many nodes
-    deadline: float | None = None  # perf_counter time (the call's time limit) after which only guide pieces count
+    stop: Termination = NEVER  # past it (the call's time limit) only the guide's own pieces count
     flip: bool = False  # where the start or goal faces away from the guide, also the guide driven backwards (each
     # inner node with the opposite heading, `_with_flipped`): a vehicle that can reverse may follow it in reverse
 
@@ -94,7 +94,7 @@ def sample_guide(guide: Path, step: float, max_nodes: int) -> list[GuideNode]:
 def _cost(prims: list[Primitive], arriving: int, cusp_cost: float) -> float:
     length = sum(p.length for p in prims)
     d0 = first_direction(prims)
-    cusps = cusps_between(prims) + (1 if arriving and d0 and d0 != arriving else 0)
+    cusps = cusps_of(prims) + (1 if arriving and d0 and d0 != arriving else 0)
     return length + cusp_cost * cusps
 
 
@@ -164,7 +164,7 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     # connection is then the cheaper one (what PC's end maneuvers give a start facing the wrong way)
     forward = Steer(steer.radius, reverse=False) if steer.reverse and opts.cusp_cost > 0 else None
     for j in range(1, n):
-        over = opts.deadline is not None and time.perf_counter() > opts.deadline
+        over = opts.stop()
         stats.out_of_budget |= over
         # the guide's own piece from j - 1 (a zero-length link where the guide has the same pose twice)
         via_guide = math.inf

@@ -56,20 +56,25 @@ from dataclasses import dataclass, field, replace
 from typing import ClassVar
 
 from starplanner.collision import CollisionChecker
+from starplanner.params import flag, integer, number
 from starplanner.path import Path
-from starplanner.planner import TIMEOUT, Planner, PlanResult, failed, register, solved
+from starplanner.planner import Planner, PlanResult, Termination, failed, solved, timed_out
+from starplanner.plus.lattice import LatticeOptions, lattice_search
+from starplanner.plus.reverse import REVERSE_LEGS
+from starplanner.plus.shortcut import ShortcutOptions, shortcut
+from starplanner.registry import register
 from starplanner.scene import Scene, Vehicle
+from starplanner.star.assemble import PAPER_LEGS
 from starplanner.star.candidates import CornerSource
 from starplanner.star.fillet import FilletError, smooth
-from starplanner.star.lattice import LatticeOptions, lattice_search
 from starplanner.star.offset import offset_environment
 from starplanner.star.orientation import d_min_at
 from starplanner.star.pipeline import plan_pipeline
-from starplanner.star.shortcut import ShortcutOptions, shortcut
-from starplanner.star.steer import Steer
+from starplanner.star.presets import STAR
+from starplanner.steering import Steer
 
 
-def route_length(scene: Scene, mitre_limit: float = 2.0) -> float:
+def route_length(scene: Scene, mitre_limit: float | None = STAR.mitre_limit) -> float:
     """Stages 1-3 only: the length of the shortest straight-line path PA among the scene's offset polygons
     (inf when there is none, or the start or goal lies inside one). A path that follows the route those
     offsets leave can be no shorter than this, so a guide level whose PA is already longer than the best path
@@ -77,7 +82,7 @@ def route_length(scene: Scene, mitre_limit: float = 2.0) -> float:
     return _route(scene, mitre_limit)[1]
 
 
-def _route(scene: Scene, mitre_limit: float) -> tuple[CornerSource | None, float]:
+def _route(scene: Scene, mitre_limit: float | None) -> tuple[CornerSource | None, float]:
     """`route_length` and the corners it searched (handed to `plan_pipeline`, which then reuses stages 1-2 and
     the PA found here instead of computing them again)."""
     env = offset_environment(scene, mitre_limit)
@@ -100,7 +105,9 @@ def _no_pa(scene: Scene, corners: CornerSource | None) -> str:
 
 
 @dataclass(frozen=True)
-class Candidate:
+class Option:
+    """One path star-plus may return, with what made it and its cost."""
+
     cost: float  # length + cusp cost
     source: str  # which phase produced it: direct, ps / pc (-halfwidth, -halfwidth-small-R), lattice
     path: Path
@@ -143,39 +150,22 @@ class GuideLevel:
 @dataclass
 class _Call:
     """What the phases of one `plan` call share: the scene, its checker and steering, the shortening options,
-    the deadline, and what has been found so far (candidates, stats, artefacts, reasons for failures)."""
+    when to stop, and what has been found so far (options, stats, artefacts, reasons for failures)."""
 
     scene: Scene
     checker: CollisionChecker
     steer: Steer
     opts: ShortcutOptions
-    t_end: float
+    stop: Termination
     cusp_m: float  # metres per cusp
-    cands: list[Candidate] = field(default_factory=list)
+    cands: list[Option] = field(default_factory=list)
     stats: dict = field(default_factory=lambda: {"phases": []})
     artefacts: dict = field(default_factory=dict)
     reasons: list[str] = field(default_factory=list)
 
-    def expired(self) -> bool:
-        return time.perf_counter() > self.t_end
-
     def add(self, path: Path | None, source: str) -> None:
         if path is not None:
-            self.cands.append(Candidate(path.length + self.cusp_m * path.cusps, source, path))
-
-
-def _number(name: str, value, lo: float, strict: bool = True) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
-    if (strict and not value > lo) or (not strict and not value >= lo):
-        raise ValueError(f"{name} must be {'>' if strict else '>='} {lo}, got {value!r}")
-    return float(value)
-
-
-def _integer(name: str, value, lo: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < lo:
-        raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
-    return int(value)
+            self.cands.append(Option(path.length + self.cusp_m * path.cusps, source, path))
 
 
 @register("star-plus")
@@ -183,15 +173,7 @@ class StarPlusPlanner(Planner):
     """The paper's pipeline as a guide, shortened by exact Reeds-Shepp connections and made footprint-exact
     where its disc offsets are too cautious (see the module docstring for the phases and bounds).
 
-    Parameters: `cusp_cost` (in turning radii per cusp, >= 0), `step` (node spacing along a guide, in turning
-    radii, > 0), `max_checks` (sweeps of connections per DAG node, >= 1), `k_paths` (PA candidates per pipeline
-    run, >= 1), `margin` (added to the half width for the smaller offsets, as a fraction of the width, >= 0),
-    `lattice` (use the lattice search last), `lattice_expansions` (>= 1), `refine` (more DAG passes over the
-    winner), `refine_passes` (how many, >= 1; 2 gives about 0.1% shorter paths for about 30% more time),
-    `refine_step` (their node spacing in turning radii, > 0), `route_gain` (how much shorter, in turning
-    radii, the half-width PA must be for its guide to be planned, >= 0), `reverse_legs` (the paper's pipeline
-    with star-reverse's reverse legs), `flip` (the guide's nodes also with the opposite heading where the start
-    or goal faces away from it)."""
+    Its parameters are declared in `parameters` (`starplanner planners --params star-plus`)."""
 
     name = "star-plus"
     deterministic = True
@@ -199,32 +181,24 @@ class StarPlusPlanner(Planner):
     description = ("star's pipeline as a guide + exact Reeds-Shepp shortening, footprint-exact offsets and a "
                    "bounded lattice search (beyond the paper)")
 
-    def __init__(self, cusp_cost: float = 1.0, step: float = 1.0, max_checks: int = 2, k_paths: int = 3,
-                 margin: float = 0.05, lattice: bool = True,
-                 lattice_expansions: int = 20_000, refine: bool = True,
-                 refine_step: float = 1.0, route_gain: float = 0.5, reverse_legs: bool = True,
-                 flip: bool = True, refine_passes: int = 1):
-        self.cusp_cost = _number("cusp_cost", cusp_cost, 0.0, strict=False)
-        self.step = _number("step", step, 0.0)
-        self.max_checks = _integer("max_checks", max_checks, 1)
-        self.k_paths = _integer("k_paths", k_paths, 1)
-        self.margin = _number("margin", margin, 0.0, strict=False)
-        if not isinstance(lattice, bool):
-            raise ValueError(f"lattice must be true or false, got {lattice!r}")
-        self.lattice = lattice
-        self.lattice_expansions = _integer("lattice_expansions", lattice_expansions, 1)
-        if not isinstance(refine, bool):
-            raise ValueError(f"refine must be true or false, got {refine!r}")
-        self.refine = refine
-        self.refine_step = _number("refine_step", refine_step, 0.0)
-        self.route_gain = _number("route_gain", route_gain, 0.0, strict=False)
-        if not isinstance(reverse_legs, bool):
-            raise ValueError(f"reverse_legs must be true or false, got {reverse_legs!r}")
-        self.reverse_legs = reverse_legs
-        if not isinstance(flip, bool):
-            raise ValueError(f"flip must be true or false, got {flip!r}")
-        self.flip = flip
-        self.refine_passes = _integer("refine_passes", refine_passes, 1)
+    parameters = (
+        number("cusp_cost", 1.0, "cost of a cusp, in turning radii of length", low=0.0, high=100.0),
+        number("step", 1.0, "node spacing along a guide, in turning radii", low=0.0, low_open=True, high=100.0),
+        integer("max_checks", 2, "sweeps of connections per DAG node", low=1, high=1000),
+        integer("k_paths", 3, "PA candidates per pipeline run", low=1, high=100),
+        number("margin", 0.05, "added to the half width for the smaller offsets, as a fraction of the width",
+               low=0.0, high=1.0),
+        flag("lattice", True, "the bounded lattice search where no guide gives a free chain"),
+        integer("lattice_expansions", 20_000, "most lattice expansions", low=1, high=10_000_000),
+        flag("refine", True, "more DAG passes over the winner"),
+        number("refine_step", 1.0, "node spacing of the refinement, in turning radii", low=0.0, low_open=True,
+               high=100.0),
+        number("route_gain", 0.5, "how much shorter (turning radii) the half-width PA must be to be planned",
+               low=0.0, high=1000.0),
+        flag("reverse_legs", True, "the paper's pipeline with star-reverse's reverse legs"),
+        flag("flip", True, "guide nodes also with the opposite heading where an end faces away"),
+        integer("refine_passes", 1, "refinement passes (2: about 0.1% shorter for 30% more time)", low=1, high=20),
+    )
 
     # -- phases -------------------------------------------------------------------------------------------
 
@@ -249,11 +223,11 @@ class StarPlusPlanner(Planner):
         scene, stats = call.scene, call.stats
         R = scene.vehicle.turning_radius
         for level in levels:
-            if call.expired():
+            if call.stop():
                 break
             t_phase = time.perf_counter()
             g_scene = self._guide_scene(scene, level)
-            corners, pa_len = _route(g_scene, 2.0)
+            corners, pa_len = _route(g_scene, STAR.mitre_limit)
             if out and pa_len >= min(g.pa_length for g in out) - self.route_gain * R:
                 stats["phases"].append(f"{level.label} (skipped: its PA is not shorter by route_gain * R)")
                 continue
@@ -276,9 +250,10 @@ class StarPlusPlanner(Planner):
         """The pipeline's PC for one level (its stages 1-2 and PA reused), added unshortened at the paper's level."""
         t_phase = time.perf_counter()
         paper = level.d is None
-        guide, art, why = plan_pipeline(g_scene, reverse=call.scene.vehicle.can_reverse and paper and self.reverse_legs,
-                                        k_paths=self.k_paths, centring=False, mitre_limit=2.0,
-                                        deadline=call.t_end, corners=corners)
+        legs = REVERSE_LEGS if call.scene.vehicle.can_reverse and paper and self.reverse_legs else PAPER_LEGS
+        res = plan_pipeline(g_scene, replace(STAR, k_paths=self.k_paths, centring=False), stop=call.stop,
+                            corners=corners, legs=legs)
+        guide, art, why = res.path, res.artefacts, res.reason
         call.stats[f"time_pipeline_{level.label}"] = time.perf_counter() - t_phase
         if paper:
             call.artefacts["star"] = art
@@ -294,7 +269,7 @@ class StarPlusPlanner(Planner):
         maneuvers give the exact connections poses to turn at where PS, planned without the end headings, has
         none)."""
         for g in sorted(guides, key=lambda g: (g.pa_length, g.label)):
-            if call.expired():
+            if call.stop():
                 break
             if any(c.source != "pc-unshortened" for c in call.cands):
                 break  # one shortened guide is enough: the one whose route is the shortest
@@ -303,14 +278,14 @@ class StarPlusPlanner(Planner):
                 if pc is not None:
                     self._shorten_one(call, g.label, pc, g.free)
                 continue
-            if self._shorten_one(call, g.label, g.path, g.free) is not None or g.pc is None or call.expired():
+            if self._shorten_one(call, g.label, g.path, g.free) is not None or g.pc is None or call.stop():
                 continue
             pc = g.pc()
             if pc is not None:
                 self._shorten_one(call, "pc" + g.label[2:], pc, g.label == "ps")
 
     @staticmethod
-    def _shorten_one(call: _Call, label: str, guide: Path, known_free: bool) -> Candidate | None:
+    def _shorten_one(call: _Call, label: str, guide: Path, known_free: bool) -> Option | None:
         t_phase = time.perf_counter()
         scene, checker = call.scene, call.checker
         free = known_free or checker.first_collision(guide) is None
@@ -323,9 +298,7 @@ class StarPlusPlanner(Planner):
         call.add(short, label)
         return call.cands[-1]
 
-    def _solve(self, scene: Scene, time_limit: float | None, seed: int | None) -> PlanResult:
-        t_start = time.perf_counter()
-        t_end = t_start + (time_limit or self.default_time_limit)
+    def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
         v = scene.vehicle
         R = v.turning_radius
         cusp_m = self.cusp_cost * R
@@ -338,25 +311,25 @@ class StarPlusPlanner(Planner):
         direct = steer.path(scene.start, scene.goal)
         if checker.first_collision(direct) is None:
             stats["phases"].append("direct")
-            return solved(direct, stats={**stats, "source": "direct"}, artefacts={"star-plus": {"source": "direct"}})
+            return solved(direct, stats=stats, artefacts={"star-plus": {"source": "direct"}}, source="direct")
         reasons.append("the obstacle-free Reeds-Shepp path collides" if v.can_reverse
                        else "the obstacle-free Dubins path collides")
 
-        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks, deadline=t_end,
+        opts = ShortcutOptions(step=self.step * R, cusp_cost=cusp_m, max_checks=self.max_checks, stop=stop,
                                flip=self.flip)
-        call = _Call(scene, checker, steer, opts, t_end, cusp_m, stats=stats, reasons=reasons)
+        call = _Call(scene, checker, steer, opts, stop, cusp_m, stats=stats, reasons=reasons)
         cands, add, artefacts = call.cands, call.add, call.artefacts
 
         # 2-3. guides from the pipeline, shortened
         levels = self._levels(v)
         self._shorten(call, self._guides(call, levels[:2]))
-        if not cands and not call.expired():  # the smallest offsets only where nothing else worked
+        if not cands and not call.stop():  # the smallest offsets only where nothing else worked
             self._shorten(call, self._guides(call, levels[2:]))
 
         # 4. lattice search
-        if not cands and self.lattice and not call.expired():
+        if not cands and self.lattice and not call.stop():
             stats["phases"].append("lattice")
-            lo = LatticeOptions(cusp_cost=cusp_m, max_expansions=self.lattice_expansions, deadline=t_end)
+            lo = LatticeOptions(cusp_cost=cusp_m, max_expansions=self.lattice_expansions, stop=stop)
             guide, lst = lattice_search(scene, checker, steer, lo)
             stats["lattice"] = lst
             if guide is None:
@@ -369,26 +342,24 @@ class StarPlusPlanner(Planner):
 
         stats["words"] = steer.words_built
         if not cands:
-            status_timeout = time.perf_counter() > t_end
             reason = "; ".join(reasons)
-            if status_timeout:
-                return PlanResult(TIMEOUT, reason="time limit reached: " + reason, stats=stats, artefacts=artefacts)
+            if stop():
+                return timed_out("time limit reached: " + reason, stats=stats, artefacts=artefacts)
             return failed(reason, stats=stats, artefacts=artefacts)
         best = min(cands, key=lambda c: (round(c.cost, 9), c.source))
         for k in range(self.refine_passes if self.refine else 0):
             # more passes over the winner, its pieces known free, with nodes elsewhere each time (every
             # refine_step * R, 0.7 times that on a second pass, ...); a guide planned for another body (the
             # smallest offsets, the lattice) wanders more: nodes twice as dense
-            if best.source == "direct" or time.perf_counter() > t_end:
+            if best.source == "direct" or stop():
                 break
             rough = best.source == "lattice" or best.source.endswith("small-R")
             o = replace(opts, step=self.refine_step * R * 0.7 ** k * (0.5 if rough else 1.0))
             again, st = shortcut(best.path, scene.start, scene.goal, checker, steer, o, guide_free=True)
             stats["shortcut_refine" + (f"_{k + 1}" if k else "")] = vars(st)
             if again is not None:
-                c = Candidate(again.length + cusp_m * again.cusps, best.source, again)
+                c = Option(again.length + cusp_m * again.cusps, best.source, again)
                 if c.cost < best.cost - 1e-9 * R:
                     best = c
-        stats["source"] = best.source
         artefacts["star-plus"] = {"source": best.source, "candidates": [(c.source, c.cost) for c in cands]}
-        return solved(best.path, stats=stats, artefacts=artefacts)
+        return solved(best.path, stats=stats, artefacts=artefacts, source=best.source)

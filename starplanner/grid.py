@@ -1,0 +1,129 @@
+"""2-D grids over a world: cells, the cells a search may cross, and shortest distances over them.
+
+What the grid-based planners share (Hybrid A*'s holonomic-with-obstacles heuristic, star-plus's lattice search):
+a square grid over the scene's bounds whose size is bounded (`Grid.over` coarsens it to about HEURISTIC_CELLS
+cells, at most MAX_COARSENING times the asked resolution, and refuses larger scenes with `GridTooLarge`), the
+free cells (`free_cells`) and 8-connected shortest distances from the goal (`grid_distances`, a vectorised
+Bellman-Ford fixpoint: Dijkstra's distances, one numpy sweep at a time).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from starplanner.scene import Scene
+
+HEURISTIC_CELLS = 160_000  # the 2-D heuristic grid is coarsened to about this many cells (about 1.3 MB an array)
+MAX_COARSENING = 8  # ... but its cells at most this many times the search's cells: beyond, the scene is refused
+
+
+class GridTooLarge(ValueError):
+    """The scene needs more than HEURISTIC_CELLS * MAX_COARSENING**2 cells at the search's resolution."""
+
+
+@dataclass(frozen=True)
+class Grid:
+    """An axis-aligned grid of square cells over the scene's bounds."""
+
+    x0: float
+    y0: float
+    resolution: float
+    nx: int
+    ny: int
+
+    @classmethod
+    def over(cls, scene: Scene, resolution: float) -> Grid:
+        """At `resolution`, or coarser (up to MAX_COARSENING times) to stay near HEURISTIC_CELLS cells."""
+        xmin, ymin, xmax, ymax = scene.bounds
+        cell = max(resolution, math.sqrt((xmax - xmin) * (ymax - ymin) / HEURISTIC_CELLS))
+        if cell > MAX_COARSENING * resolution:
+            n = (xmax - xmin) * (ymax - ymin) / resolution**2
+            raise GridTooLarge(f"the scene needs a heuristic grid of {n:.3g} cells at {resolution:.3g} m, above the "
+                               f"cap of {HEURISTIC_CELLS * MAX_COARSENING**2:,} (set a coarser xy_resolution)")
+        nx = max(1, math.ceil((xmax - xmin) / cell))
+        ny = max(1, math.ceil((ymax - ymin) / cell))
+        return cls(xmin, ymin, cell, nx, ny)
+
+    def centres(self) -> tuple[np.ndarray, np.ndarray]:
+        xs = self.x0 + (np.arange(self.nx) + 0.5) * self.resolution
+        ys = self.y0 + (np.arange(self.ny) + 0.5) * self.resolution
+        return np.meshgrid(xs, ys, indexing="ij")
+
+    def cell(self, x: float, y: float) -> tuple[int, int]:
+        return (min(self.nx - 1, max(0, int((x - self.x0) / self.resolution))),
+                min(self.ny - 1, max(0, int((y - self.y0) / self.resolution))))
+
+
+def free_cells(scene: Scene, grid: Grid, clearance: float | None, stop=None, exact: bool = False
+               ) -> np.ndarray | None:
+    """Cells a search may cross. With a clearance: cells whose centre keeps that distance from obstacles and
+    bounds (the obstacles grown once by the clearance, then one vectorised point test; `exact`: the centres'
+    exact distances to the obstacles instead, a little slower). With None: every cell but those obstacles cover
+    entirely, an over-approximation of the free space, so "unreachable" on it means unreachable for the
+    vehicle. None when `stop()` becomes true first."""
+    gx, gy = grid.centres()
+    xmin, ymin, xmax, ymax = scene.bounds
+    if clearance is None:
+        free = np.ones((grid.nx, grid.ny), bool)
+        if scene.obstacles:
+            union = shapely.union_all(list(scene.obstacles))
+            shapely.prepare(union)
+            inside = np.flatnonzero(shapely.contains_xy(union, gx, gy).ravel())  # only these can be covered
+            h = 0.5 * grid.resolution
+            flat = free.ravel()
+            for k in range(0, len(inside), 20_000):
+                if stop is not None and stop():
+                    return None
+                idx = inside[k:k + 20_000]
+                x, y = gx.ravel()[idx], gy.ravel()[idx]
+                flat[idx] = ~shapely.covered_by(shapely.box(x - h, y - h, x + h, y + h), union)
+        return free
+    free = (gx - xmin >= clearance) & (xmax - gx >= clearance) & (gy - ymin >= clearance) & (ymax - gy >= clearance)
+    if scene.obstacles and exact:
+        union = shapely.union_all(list(scene.obstacles))
+        free &= (shapely.distance(shapely.points(gx.ravel(), gy.ravel()), union) >= clearance).reshape(free.shape)
+    elif scene.obstacles:
+        grown = shapely.union_all(list(scene.obstacles)).buffer(max(clearance, 1e-12), quad_segs=4)
+        shapely.prepare(grown)
+        free &= ~shapely.intersects_xy(grown, gx, gy)
+    return free
+
+
+def grid_distances(free: np.ndarray, goal: tuple[int, int], resolution: float, stop=None) -> np.ndarray | None:
+    """8-connected shortest distances (metres) from the goal cell over free cells; inf where unreachable.
+
+    Dijkstra's distances computed as the fixpoint of Bellman-Ford relaxation, each sweep vectorised over the
+    whole grid (the number of sweeps is at most the longest shortest path in cells). None once `stop()` is true."""
+    nx, ny = free.shape
+    dist = np.full((nx + 2, ny + 2), np.inf)  # padded: the border is never free
+    ok = np.zeros((nx + 2, ny + 2), bool)
+    ok[1:-1, 1:-1] = free
+    ok[goal[0] + 1, goal[1] + 1] = True
+    dist[goal[0] + 1, goal[1] + 1] = 0.0
+    moves = [(di, dj, resolution * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
+    inner = dist[1:-1, 1:-1]
+    while True:
+        if stop is not None and stop():
+            return None
+        best = inner.copy()
+        for di, dj, c in moves:
+            np.minimum(best, dist[1 + di:nx + 1 + di, 1 + dj:ny + 1 + dj] + c, out=best)
+        best[~ok[1:-1, 1:-1]] = np.inf
+        if np.array_equal(best, inner):
+            return inner.copy()
+        inner[...] = best
+
+
+def holonomic_heuristic(scene: Scene, resolution: float, clearance: float | None,
+                        stop=None) -> tuple[np.ndarray | None, Grid]:
+    """The holonomic-with-obstacles heuristic of Dolgov et al.: grid distances from the goal (metres; inf where
+    blocked or unreachable), computed once per scene as an array. None when `stop()` becomes true first."""
+    grid = Grid.over(scene, resolution)
+    free = free_cells(scene, grid, clearance, stop)
+    if free is None:
+        return None, grid
+    return grid_distances(free, grid.cell(scene.goal.x, scene.goal.y), grid.resolution, stop), grid

@@ -1,0 +1,160 @@
+"""The planner registry: names to planner classes.
+
+Every planner, the built-in ones included, registers itself when its module is imported (`@register("name")`),
+and every such module is named by an entry point of the group `starplanner.planners` (see pyproject.toml), which
+the registry loads the first time it is asked for a planner; a package of your own adds its planners the same
+way, and `load_plugin` imports one more module or file (`--plugin`). The registry imports no planner itself.
+"""
+
+from __future__ import annotations
+
+import difflib
+import importlib
+import importlib.metadata
+import importlib.util
+import sys
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+GROUP = "starplanner.planners"
+_REGISTRY: dict[str, tuple[Callable[..., Any], str]] = {}
+_LOADED = False
+
+
+def _origin(f: Any) -> tuple:
+    """What a registered class is, independent of the import that made it (a module imported again, or under
+    a second name, makes new objects for the same planner)."""
+    return (getattr(f, "__module__", None), getattr(f, "__qualname__", repr(f)))
+
+
+def register(name: str | None = None, cls: type | None = None, description: str | None = None):
+    """Register a planner class under `name`; usable as a class decorator, `@register("name")`, which gives the
+    class its `name` (or `@register()`, which takes the class's own `name`). A name is registered once:
+    registering another planner under it raises ValueError."""
+
+    def deco(c):
+        key = name
+        own = c.__dict__.get("name") if isinstance(c, type) else None
+        if key is None:
+            key = own
+        elif own and own != key:
+            raise ValueError(f"{c.__qualname__} is named {own!r} and registered as {key!r}: give one name")
+        if not key:
+            raise ValueError(f"{c!r}: no name to register it under")
+        if key in _REGISTRY and _origin(_REGISTRY[key][0]) != _origin(c):
+            raise ValueError(f"planner name {key!r} is registered twice ({_REGISTRY[key][0]!r} and {c!r})")
+        if isinstance(c, type):
+            c.name = key
+        desc = description if description is not None else getattr(c, "description", "")
+        _REGISTRY[key] = (c, desc)
+        return c
+
+    return deco(cls) if cls is not None else deco
+
+
+def _load() -> None:
+    """Import every module of the `starplanner.planners` entry points once (the built-ins and plugins)."""
+    global _LOADED
+    if _LOADED:
+        return
+    _LOADED = True
+    for ep in importlib.metadata.entry_points(group=GROUP):
+        try:
+            ep.load()
+        except ImportError as exc:  # an optional dependency missing must not hide the other planners
+            warnings.warn(f"planner plugin {ep.name!r} not loaded: {exc}", stacklevel=3)
+
+
+def load_plugin(spec: str) -> list[str]:
+    """Import `spec`, a module name (`my_pkg.planners`) or a Python file (`./my_planner.py`), so that the planners
+    it registers can be used; returns the names it registered. ValueError (one line) when it cannot be loaded."""
+    _load()
+    before = set(_REGISTRY)
+    path = Path(spec)
+    try:
+        if spec.endswith(".py") or path.is_file():
+            if not path.is_file():
+                raise ValueError(f"plugin {spec}: no such file")
+            mod_name = f"starplanner_plugin_{path.stem}"
+            if mod_name not in sys.modules:
+                loader = importlib.util.spec_from_file_location(mod_name, path)
+                module = importlib.util.module_from_spec(loader)
+                sys.modules[mod_name] = module
+                try:
+                    loader.loader.exec_module(module)
+                except BaseException:
+                    del sys.modules[mod_name]
+                    raise
+        else:
+            importlib.import_module(spec)
+    except ValueError:
+        raise
+    except Exception as exc:  # the plugin's own error, in one line
+        raise ValueError(f"plugin {spec}: cannot be loaded ({type(exc).__name__}: {exc})") from None
+    return sorted(set(_REGISTRY) - before)
+
+
+def planners() -> list[str]:
+    """Names of all registered planners, sorted."""
+    _load()
+    return sorted(_REGISTRY)
+
+
+def describe_planners() -> dict[str, str]:
+    """{name: one-line description} of every registered planner, sorted by name."""
+    _load()
+    return {n: _REGISTRY[n][1] for n in sorted(_REGISTRY)}
+
+
+def is_deterministic(name: str) -> bool:
+    """Whether the planner registered as `name` ignores its seed (False for unknown names)."""
+    _load()
+    return bool(getattr(_REGISTRY.get(name, (None,))[0], "deterministic", False))
+
+
+def unknown_planner(name: str) -> str:
+    """"unknown planner 'x'", with the closest names and how to list them all."""
+    close = difflib.get_close_matches(name, list(_REGISTRY), n=3, cutoff=0.6)
+    hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
+    if not _REGISTRY:
+        return (f"unknown planner {name!r}: no planner is registered (is starplanner installed? `pip install -e .` "
+                f"registers the built-in planners through the {GROUP!r} entry points)")
+    return f"unknown planner {name!r}{hint} (`starplanner planners` lists all {len(_REGISTRY)})"
+
+
+def planner_factory(name: str) -> Callable[..., Any]:
+    """The class registered as `name`; KeyError with the closest known names if there is none."""
+    _load()
+    if name not in _REGISTRY:
+        raise KeyError(unknown_planner(name))
+    return _REGISTRY[name][0]
+
+
+def get_planner(name: str, **params: Any):
+    """The planner registered as `name`, built with parameters `params` (checked by its declarations).
+
+    Parameters
+    ----------
+    name : str
+        A registered name (`planners()` lists them), e.g. ``"star"`` or ``"ompl-rrtstar-rs"``.
+    **params
+        Values for its declared parameters (`starplanner planners --params NAME` lists them).
+
+    Returns
+    -------
+    Planner
+        Call its `plan(scene, time_limit=..., seed=...)`.
+
+    Examples
+    --------
+    >>> from starplanner import get_planner
+    >>> get_planner("star", k_paths=3).k_paths
+    3
+    >>> get_planner("star", k_paths=0)
+    Traceback (most recent call last):
+    ...
+    starplanner.params.ParameterError: k_paths: expected an integer in [1, 1000], got 0
+    """
+    return planner_factory(name)(**params)
