@@ -109,10 +109,11 @@ def compare_main(argv: list[str]) -> int:
         args = p.parse_args(argv)
     except SystemExit as exc:
         return 2 if exc.code else 0
-    from experiments.study import StudyError, expand, load_study_config, run_study
+    from experiments.scenes.suites import SUITE_NAMES, suite
+    from starplanner.study import StudyError, expand, load_study_config, run_study
 
     try:
-        cfg = load_study_config(args.config, quick=args.quick)
+        cfg = load_study_config(args.config, quick=args.quick, known_suites=SUITE_NAMES)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -121,12 +122,13 @@ def compare_main(argv: list[str]) -> int:
         return 2
     out = args.out or (DEFAULT_OUT / ("compare-quick" if args.quick else "compare"))
     t0 = time.perf_counter()
-    specs = expand(cfg)
+    specs = expand(cfg, suite)
     print(f"{cfg.name}: {len(specs)} runs ({len(cfg.planners)} planners, {len({s.scene for s in specs})} scenes, "
           f"seeds {cfg.seeds}, budgets {cfg.budgets} s) -> {out}")
     try:
         df = run_study(cfg, out, workers=args.workers, executor=args.executor, scheduler=args.scheduler,
-                       resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite)
+                       resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite,
+                       suite_source=suite)
     except StudyError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

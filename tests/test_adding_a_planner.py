@@ -6,8 +6,9 @@ import pytest
 from conftest import empty_scene
 
 from examples import toy_planner as toy  # importing it registers "toy-straight-or-rs"
-from experiments.study import StudyConfig, expand, run_study
+from experiments.scenes.suites import suite
 from starplanner import get_planner, planners
+from starplanner.study import StudyConfig, expand, run_study
 
 
 def test_the_example_is_registered_under_its_one_name():
@@ -24,8 +25,8 @@ def test_the_goal_dead_ahead_is_one_straight_line():
 def test_a_quick_study_runs_it_isolated_and_scores_it_like_reeds_shepp(tmp_path):
     cfg = StudyConfig("toy", [{"name": "toy-straight-or-rs"}, {"name": "reeds-shepp"}], ["narrow", "bugtrap"], 1,
                       [0, 1], [1.0], plugins=["examples.toy_planner"])
-    assert sum(s.planner == "toy-straight-or-rs" for s in expand(cfg)) == 2  # deterministic: one seed a scene
-    df = run_study(cfg, tmp_path, workers=2, progress=False)
+    assert sum(s.planner == "toy-straight-or-rs" for s in expand(cfg, suite)) == 2  # deterministic: one seed a scene
+    df = run_study(cfg, tmp_path, workers=2, progress=False, suite_source=suite)
     assert not df["reason"].fillna("").str.startswith(("raised", "crashed")).any()
     toy_rows = df[df["planner"] == "toy-straight-or-rs"].set_index("scene")
     rs_rows = df[df["planner"] == "reeds-shepp"].set_index("scene")

@@ -267,7 +267,7 @@ def test_yaml_errors_are_one_line(tmp_path, capsys):
 def test_bad_study_config_fields_name_the_field(tmp_path, field, value):
     import yaml
 
-    from experiments.study import load_study_config
+    from starplanner.study import load_study_config
 
     cfg = {"name": "t", "planners": [{"name": "star"}], "suites": ["paper"], "seeds": [0], "budgets": [1.0],
            "scenes_per_suite": 1, field: value}
@@ -324,35 +324,41 @@ def test_bisection_on_a_tiny_arc_terminates():
 
 # -- item 5: studies never delete results -------------------------------------------------------------
 
+def _suite(name, n):
+    from experiments.scenes.suites import suite
+
+    return suite(name, n)
+
+
 def _study_cfg():
-    from experiments.study import StudyConfig
+    from starplanner.study import StudyConfig
 
     return StudyConfig("t", [{"name": "reeds-shepp"}], ["paper"], 1, [0], [1.0])
 
 
 def test_a_study_refuses_a_folder_holding_results_and_keeps_them(tmp_path):
-    from experiments.study import StudyError, run_study, to_frame
+    from starplanner.study import StudyError, run_study, to_frame
 
     results = tmp_path / "results.parquet"
     to_frame([{"study": "old", "run_id": "x", "seed": 0, "budget": 1.0, "validator_rejected": False}]).to_parquet(
         results)
     before = results.read_bytes()
     with pytest.raises(StudyError, match="--resume.*--overwrite"):
-        run_study(_study_cfg(), tmp_path, workers=1, progress=False)
+        run_study(_study_cfg(), tmp_path, workers=1, progress=False, suite_source=_suite)
     assert results.read_bytes() == before
-    df = run_study(_study_cfg(), tmp_path, workers=1, progress=False, overwrite=True)
+    df = run_study(_study_cfg(), tmp_path, workers=1, progress=False, suite_source=_suite, overwrite=True)
     assert len(df) == 1 and (tmp_path / "results-previous.parquet").read_bytes() == before
 
 
 def test_a_truncated_results_file_is_a_one_line_error_naming_it(tmp_path):
-    from experiments.study import StudyError, run_study, to_frame
+    from starplanner.study import StudyError, run_study, to_frame
 
     results = tmp_path / "results.parquet"
     to_frame([{"study": "old", "run_id": "x", "seed": 0, "budget": 1.0, "validator_rejected": False}]).to_parquet(
         results)
     results.write_bytes(results.read_bytes()[:100])
     with pytest.raises(StudyError, match="results.parquet: unreadable") as exc:
-        run_study(_study_cfg(), tmp_path, workers=1, progress=False, resume=True)
+        run_study(_study_cfg(), tmp_path, workers=1, progress=False, suite_source=_suite, resume=True)
     assert "\n" not in str(exc.value) and results.stat().st_size == 100
 
 
@@ -360,7 +366,7 @@ def test_compare_without_resume_exits_2_and_keeps_the_table(tmp_path, capsys):
     import yaml
 
     from experiments.run import compare_main
-    from experiments.study import to_frame
+    from starplanner.study import to_frame
 
     cfg = tmp_path / "c.yaml"
     cfg.write_text(yaml.safe_dump({"name": "t", "planners": ["reeds-shepp"], "suites": ["paper"], "seeds": [0],

@@ -101,8 +101,8 @@ def test_all_planners_never_report_an_invalid_path(name):
     # isolated, as studies run them: SORRT* on Dubins can loop forever inside OMPL (OrderedInfSampler)
     import json
 
-    from experiments.study import run_isolated
     from starplanner.path import Path
+    from starplanner.study import run_isolated
 
     s = load_scene(EXAMPLE)
     row = run_isolated({"planner": name, "params": {}, "scene_dict": s.to_dict(), "seed": 5, "budget": 2.0,

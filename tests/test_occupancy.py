@@ -1,4 +1,4 @@
-"""The occupancy grid (starplanner.occupancy) and what the collision checker does with it.
+"""The occupancy grid (starplanner.collision.occupancy) and what the collision checker does with it.
 
 What must hold: its two answers are one-sided (a box called clear holds no obstacle point, a point called inside
 lies in an obstacle's interior, a far cell is farther than the reach from every obstacle), and a checker that
@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from test_baselines_motion import cluttered, motions
 
 from starplanner.collision import CollisionChecker
-from starplanner.occupancy import MAX_CELLS, OccupancyGrid
+from starplanner.collision.occupancy import MAX_CELLS, OccupancyGrid
 from starplanner.steering import motion_path
 
 
@@ -109,15 +109,13 @@ def test_chunked_hulls_are_the_per_primitive_hulls_exactly():
 
 
 def test_the_compiled_broad_phase_gives_the_plain_samples_and_verdicts(monkeypatch):
-    """starplanner._sweep_kernel compiles `_curve_points` and the grid lookups; with numba present it must give
-    the plain functions' samples bit for bit and the same broad-phase verdicts."""
-    import pytest
+    """starplanner.collision._sweep_kernel compiles `curve_points` and the grid lookups: it must give the plain
+    functions' samples bit for bit and the same broad-phase verdicts (numba is a dependency: no skipping)."""
+    from starplanner.collision import broad_phase
+    from starplanner.collision.sweep import curve_points
 
-    from starplanner import collision
-
-    kernel = collision._SWEEP_KERNEL
-    if kernel is None:
-        pytest.skip("numba not installed: only the plain broad phase runs")
+    kernel = broad_phase.SWEEP_KERNEL
+    assert kernel is not None, "the compiled broad phase did not load"
     scene = cluttered(5)
     checker = CollisionChecker(scene.world)
     assert checker.grid.nx > 0
@@ -127,8 +125,8 @@ def test_the_compiled_broad_phase_gives_the_plain_samples_and_verdicts(monkeypat
     for p in paths:
         prims = np.array([(q.start.x, q.start.y, q.start.theta, q.length, q.curvature, q.direction)
                           for q in p.primitives])
-        assert np.array_equal(kernel._curve(prims, h, 10**6), np.array(collision._curve_points(p.primitives, h)))
-    monkeypatch.setattr(collision, "_SWEEP_KERNEL", None)
+        assert np.array_equal(kernel._curve(prims, h, 10**6), np.array(curve_points(p.primitives, h)))
+    monkeypatch.setattr(broad_phase, "SWEEP_KERNEL", None)
     assert [checker.broad_phase(p) for p in paths] == compiled
     assert compiled.count(True) > 100 and compiled.count(False) > 100
 

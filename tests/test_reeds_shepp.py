@@ -60,13 +60,11 @@ def test_the_compiled_enumeration_gives_the_plain_python_words_bit_for_bit():
     import math
 
     import numpy as np
-    import pytest
 
     from starplanner.scene import Pose
     from starplanner.steering import reeds_shepp as rs
 
-    if rs._kernel is None:
-        pytest.skip("numba not installed: only the plain-Python enumeration runs")
+    assert rs._kernel is not None, "the compiled Reeds-Shepp search did not load (numba is a dependency)"
     rng = np.random.default_rng(11)
     for i in range(3000):
         x, y = (float(v) for v in rng.normal(size=2) * [0.01, 0.3, 3.0, 30.0][i % 4])

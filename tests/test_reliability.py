@@ -92,8 +92,8 @@ def test_every_registered_planner_on_generated_scenes(scene, data):
         return
     # OMPL planners run isolated, as in studies: some never return from solve() (SORRT* on Dubins loops in
     # OMPL's OrderedInfSampler), which no in-process code can interrupt; isolated, that is a recorded timeout
-    from experiments.study import run_isolated
     from starplanner.path import Path
+    from starplanner.study import run_isolated
 
     row = run_isolated({"planner": name, "params": {}, "scene_dict": scene.to_dict(), "seed": 1, "budget": 0.3,
                         "grace": 5.0})

@@ -161,7 +161,7 @@ def test_heading_change_in_place_with_no_room_fails_with_a_reason():
 
 
 def test_the_study_records_where_pa_came_from():
-    from experiments.study import COLUMNS, execute
+    from starplanner.study import COLUMNS, execute
 
     s = random_scene(0)
     spec = {"planner": "star-paper", "params": {}, "scene_dict": s.to_dict(), "budget": 10.0, "seed": 0}

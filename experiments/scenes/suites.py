@@ -191,6 +191,9 @@ SUITES: dict[str, Callable[[int], list[Scene]]] = {
 }
 
 
+SUITE_NAMES = (*SUITES, "bench-mr")  # every suite `suite` knows
+
+
 def suite(name: str, n: int) -> list[Scene]:
     if name == "bench-mr":
         from experiments.scenes.benchmr import bench_mr_scenes

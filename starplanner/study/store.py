@@ -9,10 +9,13 @@
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 
 import pandas as pd
+
+from starplanner.study.spec import COLUMNS, DTYPES, OUTCOME_DTYPES, SPEC_DTYPES, RunSpec
 
 
 class StudyError(ValueError):
@@ -44,3 +47,23 @@ def keep_results(path: Path, *, resume: bool, overwrite: bool) -> None:
     if not resume:
         raise StudyError(f"{path} already holds results: pass --resume to add the missing runs or --overwrite "
                          f"to start again (the old table is then kept as results-previous.parquet)")
+
+
+def result_row(spec: RunSpec, out: dict, study: str) -> dict:
+    """One row of the results table: the run's spec and its outcome."""
+    row = dict(zip(SPEC_DTYPES, (study, spec.run_id, spec.planner, json.dumps(spec.params, sort_keys=True),
+                                 spec.suite, spec.scene, spec.seed, spec.budget), strict=True))
+    return {**row, **{k: out.get(k) for k in OUTCOME_DTYPES}}
+
+
+def to_frame(rows: list[dict]) -> pd.DataFrame:
+    df = pd.DataFrame(rows, columns=COLUMNS)
+    return df.astype(DTYPES)
+
+
+def write_atomic(df: pd.DataFrame, path: Path) -> None:
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    df.to_parquet(tmp, index=False)
+    os.replace(tmp, path)
+
+

@@ -6,14 +6,10 @@ every OMPL baseline) and the star planners' modules inside the timed call, which
 child per run charged to every run.
 """
 
-import starplanner
+import ompl.base  # noqa: F401
+import ompl.geometric  # noqa: F401
 
-try:
-    import ompl.base  # noqa: F401
-    import ompl.geometric  # noqa: F401
-except ImportError:  # OMPL is optional: its planners then say so themselves
-    pass
+import starplanner
+import starplanner.study.execute  # noqa: F401
 
 starplanner.planners()  # the core planners and every entry point's
-
-import experiments.study  # noqa: E402,F401

@@ -1,6 +1,6 @@
 """The grid part of `CollisionChecker.broad_phase`, compiled with numba (loaded by `starplanner._jit`).
 
-`curve_codes` is `collision._curve_points` followed by `CollisionChecker._grid_broad_phase` in one compiled
+`curve_codes` is `sweep.curve_points` followed by `CollisionChecker._grid_broad_phase` in one compiled
 call: the tracking point's curve sampled primitive by primitive at a spacing of at most h (the same formulas,
 both ends of every primitive), each sample looked up in the grid's cell codes. A sampling planner's motion
 check runs it on every motion (about 30 us of plain Python, 2 us compiled). The tests hold it to the plain

@@ -1,4 +1,5 @@
-"""Field checks of a study config (compare.yaml), before any value is converted: one line naming the field.
+"""Field checks of a study config (experiments/configs/compare.yaml), before any value is converted: one line
+naming the field.
 
 Seeds are integers (not booleans, not strings), budgets finite numbers > 0, scene counts integers >= 1,
 planner entries a name or a mapping with a string `name` and a mapping `params`; lists are lists.
@@ -26,7 +27,7 @@ def _budget_problem(v: Any, where: str) -> str | None:
 
 def study_field_problem(d: dict) -> str | None:
     """What is wrong with a study config's fields, or None (keys and names are checked by the loader)."""
-    for key in ("planners", "suites", "seeds", "budgets", "metrics", "plugins"):
+    for key in ("planners", "suites", "scenes", "seeds", "budgets", "metrics", "plugins"):
         if key in d and d[key] is not None and not isinstance(d[key], list):
             return f"{key}: expected a list, got {type(d[key]).__name__}"
     if "name" in d and not isinstance(d["name"], str):
@@ -41,6 +42,9 @@ def study_field_problem(d: dict) -> str | None:
     for i, s in enumerate(d.get("suites") or []):
         if not isinstance(s, str):
             return f"suites[{i}]: expected a suite name, got {type(s).__name__}"
+    for i, s in enumerate(d.get("scenes") or []):
+        if not isinstance(s, str):
+            return f"scenes[{i}]: expected a scene file or glob, got {type(s).__name__}"
     for i, s in enumerate(d.get("seeds") or []):
         if not _is_int(s) or not 0 <= s < 2**32:
             return f"seeds[{i}]: expected an integer in [0, 2^32), got {s!r}"

@@ -1,0 +1,153 @@
+"""Command line: `starplanner planners | plan | check | show | animate | import-svg`.
+
+Every option is checked before any work starts: bad input (scene files, path files, options, planner
+parameters) prints one line naming the argument and exits with status 2, with nothing written and no traceback.
+`plan` exits 1 when the planner fails (the path file is still written with the status and reason);
+`check` exits 0 for a valid path and 1 otherwise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from starplanner.cli.args import (
+    MAX_FRAMES,
+    animation_file,
+    figure_file,
+    frame_count,
+    nonnegative_float,
+    output_file,
+    pose_spec,
+    positive_float,
+    seed_int,
+    vehicle_spec,
+)
+from starplanner.cli.commands import (
+    POSE_FIELDS,
+    UNITS,
+    UsageError,
+    cmd_animate,
+    cmd_check,
+    cmd_import_svg,
+    cmd_plan,
+    cmd_planners,
+    cmd_show,
+    default_step,
+    result_to_dict,
+)
+from starplanner.params import ParameterError
+from starplanner.scene import SceneError
+
+__all__ = ["MAX_FRAMES", "POSE_FIELDS", "UNITS", "UsageError", "build_parser", "default_step", "headless", "main",
+           "result_to_dict"]
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error (no usage block): `starplanner plan: error: argument --step: ...`."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="starplanner", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    pl = sub.add_parser("planners", help="list the registered planners (or one planner's parameters)")
+    pl.add_argument("--params", metavar="PLANNER", default=None,
+                    help="list this planner's parameters: name, type, default, meaning and allowed values (for "
+                         "plan --param)")
+    pl.set_defaults(func=cmd_planners)
+
+    pp = sub.add_parser("plan", help="plan a path in a scene file",
+                        description="Plan a path in SCENE and write it as a path file (--out), a figure (--plot) "
+                                    "and/or an animation (--animate); at least one of the three is needed.")
+    pp.add_argument("scene", help="scene file (.json, .yaml)")
+    pp.add_argument("--planner", default="star", help="registered planner name (see `starplanner planners`; "
+                                                       "default star)")
+    pp.add_argument("--time-limit", type=positive_float, default=None, metavar="S",
+                    help="planning budget in seconds, > 0 (default: the planner's own, see the README)")
+    pp.add_argument("--seed", type=seed_int, default=None, help="random seed for sampling planners (integer >= 0)")
+    pp.add_argument("--step", type=positive_float, default=None, metavar="M",
+                    help="spacing of the poses written, in metres (default min(0.05, R/20, L/10) for the "
+                         "scene's vehicle: turning radius R, length L)")
+    pp.add_argument("--param", action="append", metavar="NAME=VALUE",
+                    help="planner constructor parameter, converted by its type (repeatable; "
+                         "`starplanner planners --params NAME` lists them)")
+    pp.add_argument("--out", type=output_file, default=None, metavar="PATH.json",
+                    help="path file to write (poses in m and rad, exact primitives, status and reason)")
+    pp.add_argument("--plot", type=figure_file, default=None, metavar="FIG",
+                    help="draw the scene and path to this figure (.png, .pdf, .svg, ...)")
+    pp.add_argument("--animate", type=animation_file, default=None, metavar="ANIM",
+                    help="animate the vehicle driving the path (.gif; .mp4 with ffmpeg)")
+    pp.set_defaults(func=cmd_plan)
+
+    pc = sub.add_parser("check", help="score a path file and say whether it is valid")
+    pc.add_argument("scene", help="scene file (.json, .yaml)")
+    pc.add_argument("path", help="path file written by `plan` (or any JSON with poses [[x, y, theta, dir], ...])")
+    pc.set_defaults(func=cmd_check)
+
+    pi = sub.add_parser("import-svg", help="make a scene file from an SVG drawing of obstacles")
+    pi.add_argument("svg", help="SVG drawing; every closed shape is an obstacle")
+    pi.add_argument("--out", type=output_file, required=True, help="scene file to write (.json, .yaml)")
+    pi.add_argument("--vehicle", type=vehicle_spec, default="1.0,0.6,1.0", metavar="L,W,R",
+                    help="length,width,turning radius in metres (default 1.0,0.6,1.0)")
+    pi.add_argument("--vehicle-svg", default=None, help="take length and width from this drawing's bounding box")
+    pi.add_argument("--turning-radius", type=positive_float, default=4.0, metavar="M",
+                    help="turning radius with --vehicle-svg, in metres (default 4.0)")
+    pi.add_argument("--start", type=pose_spec, default=None, metavar="X,Y,DEG",
+                    help="start pose (default: a free pose near the lower-left corner)")
+    pi.add_argument("--goal", type=pose_spec, default=None, metavar="X,Y,DEG",
+                    help="goal pose (default: a free pose near the upper-right corner)")
+    pi.add_argument("--benchmr", action="store_true", help="Bench-MR's convention: y flipped")
+    pi.add_argument("--convex-hull", action="store_true", help="replace each polygon by its convex hull (Bench-MR)")
+    pi.add_argument("--margin", type=nonnegative_float, default=0.0, metavar="M",
+                    help="grow the obstacles' bounding box by this, in metres (default 0)")
+    pi.add_argument("--name", default=None, help="scene name (default: the SVG file's name)")
+    pi.set_defaults(func=cmd_import_svg)
+
+    ps = sub.add_parser("show", help="draw a scene (and a path)")
+    ps.add_argument("scene", help="scene file (.json, .yaml)")
+    ps.add_argument("--path", default=None, help="path file to draw on the scene")
+    ps.add_argument("--out", type=figure_file, required=True, metavar="FIG",
+                    help="figure to write (.png, .pdf, .svg, ...)")
+    ps.set_defaults(func=cmd_show)
+
+    pa = sub.add_parser("animate", help="animate the vehicle driving a path file")
+    pa.add_argument("scene", help="scene file (.json, .yaml)")
+    pa.add_argument("path", help="path file written by `plan`")
+    pa.add_argument("--out", type=animation_file, required=True, metavar="ANIM",
+                    help="animation to write (.gif; .mp4 with ffmpeg)")
+    pa.add_argument("--frames", type=frame_count, default=120, help=f"number of frames, 2-{MAX_FRAMES} (default 120)")
+    pa.add_argument("--fps", type=positive_float, default=20.0, help="frames per second (default 20)")
+    pa.set_defaults(func=cmd_animate)
+    return p
+
+
+def headless() -> None:
+    """Draw to files, never to a window: the entry points call this, no module does at import."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
+def main(argv: list[str] | None = None) -> int:
+    headless()
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command == "plan" and not (args.out or args.plot or args.animate):
+            raise UsageError("plan: give --out, --plot or --animate (otherwise nothing is written)")
+    except SystemExit as exc:  # argparse already printed its message
+        return 2 if exc.code else 0
+    except UsageError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    try:
+        code = args.func(args)
+    except (SceneError, UsageError, ParameterError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        return 0
+    return code

@@ -1,0 +1,113 @@
+"""Argument types of the command line: each checks its value at parse time and names the problem in one line."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path as FilePath
+
+MAX_FRAMES = 200  # starplanner.animate.MAX_FRAMES (not imported here: it brings matplotlib); a test ties them
+
+
+def _converted(text: str, convert, what: str):
+    """`convert(text)`, or the one-line argparse error naming `what` was expected."""
+    try:
+        return convert(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+
+
+def positive_float(text: str) -> float:
+    v = _converted(text, float, "a number")
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
+    return v
+
+
+def nonnegative_float(text: str) -> float:
+    v = _converted(text, float, "a number")
+    if not (math.isfinite(v) and v >= 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
+    return v
+
+
+def seed_int(text: str) -> int:
+    v = _converted(text, int, "an integer")
+    if not 0 <= v < 2**32:
+        raise argparse.ArgumentTypeError(f"must be an integer in [0, 2**32), got {text!r}")
+    return v
+
+
+def frame_count(text: str) -> int:
+    v = _converted(text, int, "an integer")
+    if not 2 <= v <= MAX_FRAMES:  # the animation's own cap: more would be dropped silently
+        raise argparse.ArgumentTypeError(f"must be between 2 and {MAX_FRAMES}, got {text!r}")
+    return v
+
+
+def _not_a_directory(text: str) -> str:
+    if not text:
+        raise argparse.ArgumentTypeError("empty file name")
+    if FilePath(text).is_dir() or text.endswith(("/", "\\")):
+        raise argparse.ArgumentTypeError(f"{text!r} is a directory; give a file name")
+    return text
+
+
+def output_file(text: str) -> str:
+    """A file to write (JSON, YAML): not a directory; its parent folders are created when it is written."""
+    return _not_a_directory(text)
+
+
+def figure_file(text: str) -> str:
+    """A figure to write: an extension matplotlib can write (.png, .pdf, .svg, ...), not a directory."""
+    _not_a_directory(text)
+    from starplanner.plot import figure_formats
+
+    ext = FilePath(text).suffix.lower().lstrip(".")
+    if ext not in figure_formats():
+        raise argparse.ArgumentTypeError(f"{text!r}: cannot write a figure as {'.' + ext if ext else 'no extension'}"
+                                         f"; use one of {', '.join('.' + e for e in figure_formats())}")
+    return text
+
+
+def animation_file(text: str) -> str:
+    """An animation to write: .gif (Pillow), or .mp4 when ffmpeg is installed."""
+    _not_a_directory(text)
+    ext = FilePath(text).suffix.lower()
+    if ext == ".mp4":
+        from matplotlib import animation
+
+        if not animation.writers.is_available("ffmpeg"):
+            raise argparse.ArgumentTypeError(f"{text!r}: MP4 needs ffmpeg, which is not installed; write a .gif")
+    elif ext != ".gif":
+        raise argparse.ArgumentTypeError(f"{text!r}: an animation is written as .gif (or .mp4 with ffmpeg)")
+    return text
+
+
+def vehicle_spec(text: str):
+    from starplanner.scene import Vehicle
+
+    try:
+        length, width, radius = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected LENGTH,WIDTH,TURNING_RADIUS, got {text!r}") from None
+    if not all(math.isfinite(v) and v > 0 for v in (length, width, radius)):
+        raise argparse.ArgumentTypeError(f"length, width and turning radius must be finite and > 0, got {text!r}")
+    try:
+        return Vehicle(length, width, radius)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def pose_spec(text: str):
+    from starplanner.scene import Pose
+
+    try:
+        x, y, deg = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected X,Y,HEADING_DEG, got {text!r}") from None
+    if not all(math.isfinite(v) for v in (x, y, deg)):
+        raise argparse.ArgumentTypeError(f"x, y and heading must be finite, got {text!r}")
+    return Pose(x, y, math.radians(deg))
+
+

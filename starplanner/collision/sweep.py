@@ -1,0 +1,255 @@
+"""Sweeps: a path's swept body enclosed in convex hulls, and the first place it overlaps an obstacle.
+
+Between consecutive samples the region the body can cover is enclosed in the convex hull of the two footprints,
+each grown by the largest sagitta any body point's circular motion can have over that interval. For a line the
+hull of the two end footprints is the swept area exactly, so a line is one hull however long; arcs are split so
+that the sagitta stays below `sweep_tolerance`. Nothing between samples is missed; the check is conservative by
+at most that tolerance. Memory and time are bounded: hulls are built and tested in chunks of `SWEEP_CHUNK`, and a
+path needing more than `MAX_SWEEP_HULLS` hulls is refused with `SweepTooLarge` before anything is allocated.
+
+`SweepChecks` is the part of `CollisionChecker` that does this (a mixin: the checker's state is its own).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from starplanner.collision.footprint import footprint_corners
+from starplanner.geometry import Pose
+from starplanner.path import Path, Primitive
+from starplanner.precision import vehicle_size
+
+MAX_SWEEP_HULLS = 500_000  # 10-40 s of checking (idle vs busy core); beyond it refused, never half-checked
+SWEEP_CHUNK = 50_000  # hulls built and tested at once (about 60 MB with their shapely geometries)
+
+
+class SweepTooLarge(ValueError):
+    """The path's sweep would need more hulls than MAX_SWEEP_HULLS: it cannot be checked in bounded time."""
+
+
+@dataclass(frozen=True)
+class Collision:
+    """Where a path first collides: arc-length position along the path, the pose, and with what."""
+
+    s: float
+    pose: Pose
+    what: str
+
+
+def curve_points(prims, h: float) -> list[tuple[float, float]] | None:
+    """Points of the tracking point's curve, every primitive sampled from end to end at a spacing of at most h
+    (the formulas of `Primitive.pose_at`, in plain floats: a few dozen points, where numpy's per-call overhead
+    would dominate); None for an empty path or one needing more than MAX_SWEEP_HULLS samples."""
+    if not prims:
+        return None
+    if not sum(p.length / h for p in prims) <= MAX_SWEEP_HULLS:  # before ceil, which cannot take inf
+        return None
+    ms = [max(1, math.ceil(p.length / h)) for p in prims]
+    if sum(ms) > MAX_SWEEP_HULLS:
+        return None
+    sin, cos = math.sin, math.cos
+    pts = []
+    for p, m in zip(prims, ms, strict=True):
+        x0, y0, th0, sd = p.start.x, p.start.y, p.start.theta, p.direction
+        dt = p.length / m
+        if p.is_arc:
+            k = p.curvature
+            s0, c0, sk = sin(th0), cos(th0), sd * k
+            pts += [(x0 + (sin(th0 + sk * j * dt) - s0) / k, y0 - (cos(th0 + sk * j * dt) - c0) / k)
+                    for j in range(m + 1)]
+        else:
+            ux, uy = sd * cos(th0), sd * sin(th0)
+            pts += [(x0 + ux * (j * dt), y0 + uy * (j * dt)) for j in range(m + 1)]
+    return pts
+
+
+class SweepChecks:
+    """`CollisionChecker`'s sweeps (see the module's docstring)."""
+
+    def _sweep_count(self, prim: Primitive) -> int:
+        """How many hulls the primitive's sweep needs (computed without allocating them)."""
+        if not prim.is_arc or prim.length == 0:
+            return 1
+        r_far = 1.0 / abs(prim.curvature) + self.vehicle.circumradius  # farthest body point from the centre
+        # sagitta of a chord subtending dphi on radius r_far: r_far * (1 - cos(dphi / 2)) <= tol
+        dphi = 2.0 * math.acos(max(-1.0, 1.0 - self.sweep_tolerance / r_far))
+        n = abs(prim.heading_change) / dphi
+        return max(1, math.ceil(n)) if n < 1e18 else 10**18
+
+    def sweep_size(self, path: Path) -> int:
+        """Hulls the path's sweep needs; raises SweepTooLarge beyond MAX_SWEEP_HULLS."""
+        n = 0
+        for prim in path.primitives:
+            n += self._sweep_count(prim)
+            if n > MAX_SWEEP_HULLS:
+                raise SweepTooLarge(f"the path's swept body needs more than {MAX_SWEEP_HULLS:,} hulls to check "
+                                    f"(arcs turning {path.total_turning:.3g} rad with a body of "
+                                    f"{vehicle_size(self.vehicle):.3g} m): refused, not checked")
+        return n
+
+    def _blocks(self, prim: Primitive):
+        """The primitive's sample distances in blocks of at most SWEEP_CHUNK intervals, with the growth."""
+        if not prim.is_arc or prim.length == 0:
+            yield np.array([0.0, prim.length]), 0.0
+            return
+        n = self._sweep_count(prim)
+        if n > MAX_SWEEP_HULLS:
+            raise SweepTooLarge(f"an arc's swept body needs {n:.3g} hulls (> {MAX_SWEEP_HULLS:,}): refused")
+        r_far = 1.0 / abs(prim.curvature) + self.vehicle.circumradius
+        sag = r_far * (1.0 - math.cos(abs(prim.heading_change) / n / 2.0))
+        for k0 in range(0, n, SWEEP_CHUNK):
+            k1 = min(n, k0 + SWEEP_CHUNK)
+            yield prim.length * np.arange(k0, k1 + 1) / n, sag
+
+    def _block_hulls(self, prim: Primitive, t: np.ndarray, grow: float) -> np.ndarray:
+        c = footprint_corners(self.vehicle, prim.pose_at(t), grow - self.contact_tolerance)
+        return np.concatenate([c[:-1], c[1:]], axis=1)  # (n, 8, 2)
+
+    def _chunk_hulls(self, blocks) -> np.ndarray:
+        """The hulls of several blocks (prim, s0, t, grow), in order, built in one vectorised pass: the same
+        numbers `_block_hulls` gives block by block (the same formulas element by element), without numpy's
+        per-call overhead once per primitive (a motion has three to five)."""
+        if len(blocks) == 1:
+            prim, _, t, grow = blocks[0]
+            return self._block_hulls(prim, t, grow)
+        sizes = [len(b[2]) for b in blocks]
+        t = np.concatenate([b[2] for b in blocks])
+        # per block (x0, y0, theta0, curvature, direction, arc?, growth), repeated for each of its samples
+        per_block = np.array([(p.start.x, p.start.y, p.start.theta, p.curvature, p.direction, p.is_arc, g)
+                              for p, _, _, g in blocks])
+        x0, y0, th0, k, sd, arc, grow = np.repeat(per_block, sizes, axis=0).T
+        arc = arc > 0
+        # Primitive.pose_at, element by element
+        th = np.where(arc, th0 + sd * k * t, th0)  # a "line" may carry |k| <= 1e-12: it does not turn
+        s0, c0 = np.sin(th0), np.cos(th0)
+        k_arc = np.where(arc, k, 1.0)
+        poses = np.empty((len(t), 3))
+        poses[:, 0] = np.where(arc, x0 + (np.sin(th) - s0) / k_arc, x0 + sd * t * c0)
+        poses[:, 1] = np.where(arc, y0 - (np.cos(th) - c0) / k_arc, y0 + sd * t * s0)
+        poses[:, 2] = th
+        c = footprint_corners(self.vehicle, poses, grow - self.contact_tolerance)
+        first = np.ones(len(t), dtype=bool)  # the hull from sample j to j + 1, unless j ends its block
+        first[np.cumsum(sizes) - 1] = False
+        j = np.flatnonzero(first)
+        return np.concatenate([c[j], c[j + 1]], axis=1)
+
+    def sweep_hulls(self, path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Hull polygons covering the body's sweep, with the arc length and pose at the start of each
+        (all at once: for inspection and tests; `first_collision` works in bounded chunks)."""
+        self.sweep_size(path)
+        hull_corners, s_at, poses_at = [], [], []
+        s0 = 0.0
+        for prim in path.primitives:
+            for t, grow in self._blocks(prim):
+                hull_corners.append(self._block_hulls(prim, t, grow))
+                s_at.append(s0 + t[:-1])
+                poses_at.append(prim.pose_at(t[:-1]))
+            s0 += prim.length
+        if not hull_corners:
+            return np.zeros((0, 8, 2)), np.zeros(0), np.zeros((0, 3))
+        return np.concatenate(hull_corners), np.concatenate(s_at), np.concatenate(poses_at)
+
+    def _hull_hits(self, corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        out = self._outside_bounds(corners)
+        hit = np.full(len(corners), -1, dtype=np.int64)
+        idx = self._maybe_hit(corners)
+        if len(idx):
+            hit[idx] = self._hits(shapely.convex_hull(shapely.multipoints(corners[idx])))
+        return out, hit
+
+    def first_collision(self, path: Path) -> Collision | None:
+        """The first place along the path where the swept body overlaps an obstacle or leaves the bounds.
+
+        Hulls are coarse on lines (one per line); the first colliding one is split until the place is known
+        to within the sweep tolerance (or to what float64 resolves), so the reported arc length is where the
+        body first touches. A path too large to sweep (`SweepTooLarge`) is reported as colliding at its start
+        (conservative: planners discard it, the validator says why)."""
+        try:
+            self.sweep_size(path)
+        except SweepTooLarge as exc:
+            st = path.primitives[0].start if path.primitives else Pose(0.0, 0.0, 0.0)
+            return Collision(0.0, st, f"an unbounded sweep ({exc})")
+        for pending in self._chunks(path):
+            if (hit := self._first_in(pending)) is not None:
+                return hit
+        return None
+
+    def _chunks(self, path: Path):
+        """The path's hull blocks (prim, s0, t, grow) in chunks of about SWEEP_CHUNK hulls (memory bound)."""
+        pending: list[tuple[Primitive, float, np.ndarray, float]] = []
+        count, s0 = 0, 0.0
+        for prim in path.primitives:
+            for t, grow in self._blocks(prim):
+                pending.append((prim, s0, t, grow))
+                count += len(t) - 1
+                if count >= SWEEP_CHUNK:
+                    yield pending
+                    pending, count = [], 0
+            s0 += prim.length
+        if pending:
+            yield pending
+
+    def _first_in(self, pending) -> Collision | None:
+        """The first collision among a chunk of hull blocks (several primitives tested in one shapely call)."""
+        out, hit = self._hull_hits(self._chunk_hulls(pending))
+        bad = np.flatnonzero(out | (hit >= 0))
+        if len(bad) == 0:
+            return None
+        i = int(bad[0])
+        for prim, s0, t, grow in pending:
+            n = len(t) - 1
+            if i < n:
+                what = "the bounds" if out[i] else f"obstacle {int(hit[i])}"
+                lo, what = self._refine(prim, float(t[i]), float(t[i + 1]), grow, what)
+                x, y, th = prim.pose_at(lo)
+                return Collision(s0 + float(lo), Pose(float(x), float(y), float(th)), what)
+            i -= n
+            out, hit = out[n:], hit[n:]
+        return None
+
+    def _refine(self, prim: Primitive, lo: float, hi: float, grow: float, what: str) -> tuple[float, str]:
+        """Split [lo, hi] until the first colliding sub-hull is shorter than the sweep tolerance; stops where
+        float64 can split no further (a few ulps of the distances), so tiny arcs cannot loop forever."""
+        for _ in range(64):
+            floor = 8.0 * math.ulp(max(abs(lo), abs(hi), 1e-300))
+            if hi - lo <= max(self.sweep_tolerance, floor):
+                break
+            t = np.linspace(lo, hi, 17)
+            o2, h2 = self._hull_hits(self._block_hulls(prim, t, grow))
+            sub = np.flatnonzero(o2 | (h2 >= 0))
+            if len(sub) == 0:
+                break  # only the coarse hull touched: report its start
+            j = int(sub[0])
+            if t[j] == lo and t[j + 1] == hi:
+                break
+            lo, hi = float(t[j]), float(t[j + 1])
+            what = "the bounds" if o2[j] else f"obstacle {int(h2[j])}"
+        return lo, what
+
+    def path_free(self, path: Path) -> bool:
+        return self.first_collision(path) is None
+
+    def collides(self, path: Path) -> bool:
+        """Whether the swept body overlaps an obstacle or leaves the bounds anywhere along the path: the verdict
+        of `first_collision` (the same hulls, the same chunks), without bisecting to locate the first hit."""
+        try:
+            self.sweep_size(path)
+        except SweepTooLarge:
+            return True  # first_collision reports it colliding at its start
+        return any(self._any_hit(self._chunk_hulls(pending)) for pending in self._chunks(path))
+
+    def _any_hit(self, corners: np.ndarray) -> bool:
+        """Whether any hull (N, 8, 2) leaves the bounds or overlaps an obstacle (the tests of `_hull_hits`)."""
+        if self._outside_bounds(corners).any():
+            return True
+        if self.tree is None:
+            return False
+        idx = self._maybe_hit(corners)
+        if len(idx) == 0:
+            return False
+        hulls = shapely.convex_hull(shapely.multipoints(corners[idx]))
+        return self.tree.query(hulls, predicate="intersects").size > 0

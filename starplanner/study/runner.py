@@ -1,0 +1,127 @@
+"""Running a study: every run of its config not yet in the results table, in isolation, on this machine or a
+Dask cluster; results written atomically after every run, so an interrupted study loses nothing and
+`resume=True` skips what is already there.
+
+Executors: `local` (a pool of `workers` slots on this machine) and `dask` (tasks on a Dask cluster: a scheduler
+address, or a LocalCluster started here). Workers build their own planners and OMPL objects from the run spec, a
+plain dict, so nothing unpicklable crosses the wire; what they run is `starplanner.study.execute.run_isolated`, in
+the installed package.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import pandas as pd
+
+from starplanner.planner import SOLVED
+from starplanner.study.execute import run_isolated
+from starplanner.study.spec import RunSpec, StudyConfig, expand
+from starplanner.study.store import keep_results, read_results, result_row, to_frame, write_atomic
+
+
+class Progress:
+    """A one-line progress bar on stderr: done/total, not solved, and an ETA that weighs the runs still to
+    come by their time budgets (the long-budget runs would otherwise make the estimate far too short)."""
+
+    def __init__(self, budgets: list[float], enabled: bool = True):
+        self.total, self.done, self.failed, self.t0 = len(budgets), 0, 0, time.perf_counter()
+        self.left = float(sum(budgets)) + 0.05 * len(budgets)
+        self.spent = 0.0
+        self.enabled = enabled and self.total > 0
+
+    def update(self, ok: bool, budget: float) -> None:
+        self.done += 1
+        self.failed += not ok
+        w = budget + 0.05
+        self.left -= w
+        self.spent += w
+        if not self.enabled:
+            return
+        el = time.perf_counter() - self.t0
+        eta = el / self.spent * max(self.left, 0.0) if self.spent else 0.0
+        bar = 30
+        fill = int(bar * self.done / self.total)
+        sys.stderr.write(f"\r[{'#' * fill}{'.' * (bar - fill)}] {self.done}/{self.total} runs, {self.failed} not "
+                         f"solved, {el:5.0f} s elapsed, ETA {eta:5.0f} s ")
+        sys.stderr.flush()
+        if self.done == self.total:
+            sys.stderr.write("\n")
+
+
+def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, executor: str = "local",
+              scheduler: str | None = None, resume: bool = False, progress: bool = True,
+              grace: float = 10.0, overwrite: bool = False,
+              suite_source: Callable[[str, int], list] | None = None) -> pd.DataFrame:
+    """Run every spec not yet in `out/results.parquet`; returns the full results table. `suite_source` gives
+    the scenes of the config's built-in suites (`experiments.scenes.suites.suite`)."""
+    out.mkdir(parents=True, exist_ok=True)
+    results_path = out / "results.parquet"
+    specs = expand(cfg, suite_source)
+    rows: list[dict] = []
+    keep_results(results_path, resume=resume, overwrite=overwrite)  # never deletes: refuses, or moves aside
+    if resume and results_path.exists():
+        old = read_results(results_path)
+        wanted = {s.run_id for s in specs}
+        stale = old[~old["run_id"].isin(wanted)]
+        if len(stale):  # runs the config no longer asks for: kept aside, so the table matches the config
+            aside = out / "results-stale.parquet"
+            if aside.exists():
+                stale = pd.concat([pd.read_parquet(aside), stale], ignore_index=True)
+            write_atomic(stale, aside)
+            print(f"{len(stale)} results of runs no longer in the config moved to {aside}", file=sys.stderr)
+            old = old[old["run_id"].isin(wanted)]
+        rows = old.to_dict("records")
+        have = set(old["run_id"])
+        specs = [s for s in specs if s.run_id not in have]
+    bar = Progress([sp.budget for sp in specs], progress)
+    workers = workers or os.cpu_count() or 1
+
+    def record(spec: RunSpec, out_: dict) -> None:
+        rows.append(result_row(spec, out_, cfg.name))
+        write_atomic(to_frame(rows), results_path)
+        bar.update(out_.get("status") == SOLVED, spec.budget)
+
+    if executor == "local":
+        from concurrent.futures import ThreadPoolExecutor, as_completed
+
+        # threads only wait on child processes; the work happens in the isolated children
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            futures = {pool.submit(run_isolated, {**s.as_dict(), "grace": grace}): s for s in specs}
+            for f in as_completed(futures):
+                record(futures[f], f.result())
+    elif executor == "dask":
+        from dask.distributed import Client, LocalCluster, as_completed
+
+        cluster = None
+        if scheduler:
+            client = Client(scheduler)
+        else:
+            import dask
+
+            # non-daemonic workers may start the forkserver children that isolate each run
+            with dask.config.set({"distributed.worker.daemon": False}):
+                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                       dashboard_address=None)
+            client = Client(cluster)
+        try:
+            futures = {client.submit(run_isolated, {**s.as_dict(), "grace": grace}, key=f"run-{s.run_id}",
+                                     pure=False): s for s in specs}
+            for f in as_completed(futures):
+                record(futures[f], f.result())
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    else:
+        raise ValueError("executor must be 'local' or 'dask'")
+    df = to_frame(rows) if rows else to_frame([])
+    df = df.sort_values(["suite", "scene", "planner", "budget", "seed"], kind="stable").reset_index(drop=True)
+    write_atomic(df, results_path)
+    return df
+
+

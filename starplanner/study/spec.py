@@ -1,0 +1,216 @@
+"""What a study is: its config (planners x scenes x seeds x budgets), the runs it expands to, and the results
+table's columns.
+
+A config is a plain mapping (YAML or JSON; `experiments/configs/compare.yaml` is the built-in study): `planners`
+(names, or `{name, params}`), the scenes as built-in `suites` (named, resolved by the caller's suite source:
+`experiments.scenes.suites.suite`) and/or `scenes` (scene files or globs, relative to the config file; a file's
+suite is its folder's name), `seeds`, `budgets` (seconds), `scenes_per_suite`, `suite_budgets` (per suite,
+planner-name substring -> seconds) and `plugins` (modules or files that register planners). Every field is
+checked before anything runs (`fields.study_field_problem`, then every planner's declared parameters).
+"""
+
+from __future__ import annotations
+
+import glob
+import hashlib
+import json
+from collections.abc import Callable, Collection
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from starplanner.files import read_mapping
+from starplanner.study.fields import study_field_problem
+
+# The results table, defined once: each column and its dtype, in table order. A run's spec fills the first
+# group; its outcome the rest (the shared metrics and the path only when it solved).
+SPEC_DTYPES = {"study": "string", "run_id": "string", "planner": "string", "params": "string", "suite": "string",
+               "scene": "string", "seed": "int64", "budget": "float64"}
+METRIC_DTYPES = {"length": "float64", "cusps": "Int64", "max_curvature": "float64",
+                 "normalized_curvature": "float64", "aol": "float64", "min_clearance": "float64",
+                 "mean_clearance": "float64", "collision_free": "boolean", "start_position_error": "float64",
+                 "goal_position_error": "float64", "goal_heading_error": "float64", "valid": "boolean"}
+OUTCOME_DTYPES = {"status": "string", "reason": "string", "planning_time": "float64", "wall_time": "float64",
+                  "validator_rejected": "bool", **METRIC_DTYPES, "path": "string", "convergence": "string",
+                  "pa_source": "string"}  # star planners: where PA came from (exact, taha, ...; star/candidates.py)
+DTYPES = {**SPEC_DTYPES, **OUTCOME_DTYPES}
+COLUMNS = list(DTYPES)
+METRIC_COLUMNS = list(METRIC_DTYPES)
+
+
+def outcome(status: str, reason: str | None, planning_time: float, wall_time: float, **values: Any) -> dict:
+    """One run's outcome: every outcome column, None where the run gave nothing."""
+    unknown = set(values) - set(OUTCOME_DTYPES)
+    if unknown:
+        raise KeyError(f"not results columns: {', '.join(sorted(unknown))}")
+    row = dict.fromkeys(OUTCOME_DTYPES)
+    row.update(status=status, reason=reason, planning_time=planning_time, wall_time=wall_time,
+               validator_rejected=False)
+    row.update(values)
+    return row
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    planner: str
+    params: dict
+    suite: str
+    scene: str
+    scene_dict: dict
+    seed: int
+    budget: float
+    plugins: tuple[str, ...] = ()  # modules the worker imports first (planners outside the registry)
+
+    @property
+    def run_id(self) -> str:
+        key = json.dumps([self.planner, self.params, self.suite, self.scene, self.scene_dict, self.seed,
+                          self.budget], sort_keys=True)
+        return hashlib.sha1(key.encode()).hexdigest()[:16]
+
+    def as_dict(self) -> dict:
+        return {"planner": self.planner, "params": self.params, "suite": self.suite, "scene": self.scene,
+                "scene_dict": self.scene_dict, "seed": self.seed, "budget": self.budget,
+                "plugins": list(self.plugins)}
+
+
+@dataclass
+class StudyConfig:
+    """A study: planners (each `{"name": ..., "params": {...}}`), built-in suites and/or scene files, seeds,
+    budgets (s), and the options described in the module's docstring."""
+
+    name: str
+    planners: list[dict]
+    suites: list[str]
+    scenes_per_suite: int | dict[str, int]
+    seeds: list[int]
+    budgets: list[float]
+    metrics: list[str] = field(default_factory=lambda: list(METRIC_COLUMNS))
+    # per suite, planner-name substring -> budget (first match wins), e.g. {bench-mr: {"-rs": 15, "-dubins": 45}}
+    suite_budgets: dict[str, dict[str, float]] = field(default_factory=dict)
+    plugins: list[str] = field(default_factory=list)
+    scenes: list[str] = field(default_factory=list)  # scene files, resolved (absolute paths)
+
+
+KEYS = {"name", "description", "planners", "suites", "scenes", "scenes_per_suite", "seeds", "budgets", "metrics",
+        "suite_budgets", "plugins", "quick"}
+
+
+def scene_files(patterns: list[str], base: Path | None = None) -> list[str]:
+    """The scene files `patterns` name (paths or globs, relative to `base`), in order, each once; ValueError
+    naming a pattern that matches no file."""
+    out: list[str] = []
+    for pat in patterns:
+        full = pat if base is None or Path(pat).is_absolute() else str(base / pat)
+        hits = sorted(glob.glob(full, recursive=True)) if glob.has_magic(full) else ([full] if Path(full).is_file()
+                                                                                     else [])
+        hits = [h for h in hits if Path(h).is_file()]
+        if not hits:
+            raise ValueError(f"scenes: {pat!r} matches no scene file")
+        out += [str(Path(h).resolve()) for h in hits if str(Path(h).resolve()) not in out]
+    return out
+
+
+def check_planners(planners: list[dict], plugins: list[str]) -> None:
+    """Every planner registered (after loading `plugins`) and its params checked by its declarations; one-line
+    ValueError naming what is wrong (an unknown name suggests the closest ones)."""
+    from starplanner.params import resolve
+    from starplanner.registry import load_plugin, planner_factory
+
+    for mod in plugins:
+        load_plugin(mod)
+    for p in planners:
+        try:
+            cls = planner_factory(p["name"])
+        except KeyError as exc:
+            raise ValueError(exc.args[0]) from None
+        resolve(cls.parameters, dict(p.get("params", {})), p["name"])
+
+
+def study_config(d: dict, source: str = "study", base: Path | None = None,
+                 known_suites: Collection[str] | None = None) -> StudyConfig:
+    """A checked `StudyConfig` from its mapping form (`base`: where relative scene paths start)."""
+    unknown = set(d) - KEYS
+    if unknown:
+        raise ValueError(f"{source}: unknown key(s) {', '.join(sorted(unknown))}")
+    for k in ("planners", "seeds", "budgets"):
+        if not d.get(k):
+            raise ValueError(f"{source}: '{k}' must be a non-empty list")
+    if not d.get("suites") and not d.get("scenes"):
+        raise ValueError(f"{source}: give 'suites' (built-in suite names) or 'scenes' (scene files or globs)")
+    if problem := study_field_problem(d):
+        raise ValueError(f"{source}: {problem}")
+    planners = [p if isinstance(p, dict) else {"name": p} for p in d["planners"]]
+    try:
+        check_planners(planners, list(d.get("plugins") or []))
+        scenes = scene_files([str(s) for s in d.get("scenes") or []], base)
+    except ValueError as exc:
+        raise ValueError(f"{source}: {exc}") from None
+    suites = list(d.get("suites") or [])
+    if suites and known_suites is None:
+        raise ValueError(f"{source}: built-in suites ({', '.join(suites)}) need the repository's experiments "
+                         "package; give scene files with 'scenes' instead")
+    for s in suites:
+        if s not in known_suites:
+            raise ValueError(f"{source}: unknown suite {s!r}; known: {', '.join(known_suites)}")
+    per = d.get("scenes_per_suite", 3)
+    per = {str(k): int(v) for k, v in per.items()} if isinstance(per, dict) else int(per)
+    return StudyConfig(d.get("name", Path(source).stem), planners, suites, per,
+                       [int(s) for s in d["seeds"]], [float(b) for b in d["budgets"]],
+                       list(d.get("metrics", METRIC_COLUMNS)),
+                       {str(k): {str(a): float(b) for a, b in v.items()}
+                        for k, v in (d.get("suite_budgets") or {}).items()},
+                       list(d.get("plugins") or []), scenes)
+
+
+def load_study_config(path: Path, quick: bool = False, known_suites: Collection[str] | None = None
+                      ) -> StudyConfig:
+    """The study config in `path` (its `quick` section laid over it with `quick`); ValueError, one line."""
+    d = read_mapping(path, ValueError)
+    if quick:
+        if "quick" not in d:
+            raise ValueError(f"{path}: no 'quick' section")
+        d = {**d, **d["quick"]}
+    d.pop("quick", None)
+    return study_config(d, str(path), Path(path).parent, known_suites)
+
+
+def _file_scenes(files: list[str]):
+    """(suite, scene) for each scene file: the suite is the file's folder's name."""
+    from starplanner.scene import load_scene
+
+    seen: dict[tuple[str, str], str] = {}
+    for f in files:
+        scene = load_scene(f)
+        suite = Path(f).parent.name or "scenes"
+        if (suite, scene.name) in seen:
+            raise ValueError(f"{f}: scene name {scene.name!r} is also the name of {seen[(suite, scene.name)]} in "
+                             f"suite {suite!r}; give the scenes different names")
+        seen[(suite, scene.name)] = f
+        yield suite, scene
+
+
+def expand(cfg: StudyConfig, suite_source: Callable[[str, int], list] | None = None) -> list[RunSpec]:
+    """Every run of the study. Deterministic planners run once per scene and budget (the first seed).
+    `suite_source(name, n)` gives a built-in suite's scenes (needed where `cfg.suites` is not empty)."""
+    from starplanner.registry import is_deterministic
+
+    if cfg.suites and suite_source is None:
+        raise ValueError("built-in suites need a suite source (experiments.scenes.suites.suite)")
+    pairs = []
+    for suite_name in cfg.suites:
+        per = cfg.scenes_per_suite
+        n = per.get(suite_name, 3) if isinstance(per, dict) else per
+        pairs += [(suite_name, scene) for scene in suite_source(suite_name, n)]
+    pairs += list(_file_scenes(cfg.scenes))
+    specs = []
+    for suite_name, scene in pairs:
+        sd = scene.to_dict()
+        overrides = cfg.suite_budgets.get(suite_name, {})
+        for p in cfg.planners:
+            seeds = cfg.seeds[:1] if is_deterministic(p["name"]) else cfg.seeds
+            for budget in cfg.budgets:
+                b = next((v for k, v in overrides.items() if k in p["name"]), budget)
+                for seed in seeds:
+                    specs.append(RunSpec(p["name"], dict(p.get("params", {})), suite_name, scene.name, sd,
+                                         seed, float(b), tuple(cfg.plugins)))
+    return specs
