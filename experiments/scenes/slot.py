@@ -1,0 +1,439 @@
+"""The tightest parallel slot a vehicle can enter with ONE reverse S-manoeuvre.
+
+Results, for the default geometry (the body parks `curb_gap` = W/4 from the curb, between blocks as deep as a
+parked body, `block_depth` = curb_gap + W). `python -m experiments.scenes.slot` recomputes the table, `slot.md`
+keeps it:
+
+=======  ====================  ===========  ======================  ======================================
+vehicle  L x W, R              closed form  exact search            closed form's manoeuvre, exact sweep
+=======  ====================  ===========  ======================  ======================================
+SMALL    1.0 x 0.6 m, R = 1    1.7042 m     1.7051 m (+0.9 mm)      arcs of 50.0 deg, no straight: 1.7052 m
+CAR      4.2 x 1.8 m, R = 4.5  6.6398 m     6.6423 m (+2.5 mm)      arcs of 40.5 deg, no straight: 6.6442 m
+=======  ====================  ===========  ======================  ======================================
+
+(1.70 and 1.58 body lengths.) The exact sweep is conservative: its hulls are grown by up to the sweep tolerance
+(1e-3 of the body's smaller side, 0.6 mm and 1.8 mm), and where the corner crosses the blocks' top at a slant the
+slot it needs grows by a few times that. `slot_tolerance(vehicle)` (three sweep tolerances plus the two
+bisections' `tol`) is the bound the tests hold the closed form and the searches to.
+
+**Frame and manoeuvre.** The curb's face is the line y = 0 (the curb below it); parked blocks fill the strip
+0 <= y <= D: the rear block x <= 0 and the front block x >= l, the slot of length l between them. The vehicle
+ends at F = (x_f, y_f, 0), y_f = c + W/2 (c the gap to the curb), parallel to the curb and facing +x. The
+manoeuvre is driven in reverse from a start P0 = (x0, y0, 0) in the lane: an arc of radius R steering right
+(heading 0 -> phi), a straight piece of length s >= 0 at heading phi, an arc of radius R steering left (heading
+phi -> 0). The tracking point is the body's centre (`starplanner.geometry.Vehicle`), so each arc turns the whole
+rectangle about a point R to the side of its centre. "In the lane" means the start's footprint is clear of the
+strip: y0 - W/2 >= D, i.e. 2R(1 - cos phi) + s sin phi >= D - y_f + W/2.
+
+**Closed form (how it is derived).** The last arc turns the body about C2 = (x_f, y_f + R). The body point
+farthest from C2 is the front corner on the curb side, at rho = sqrt((L/2)^2 + (R + W/2)^2). That corner starts
+above the strip (the start is in the lane) and ends inside it, so it crosses the line y = D. If it does so
+during the last arc, it crosses at x = x_f + sqrt(rho^2 - h^2), h = R + y_f - D, and no body point in the strip
+during that arc is farther right (every one lies within rho of C2, at or below the line). Behind, every body
+point of the last arc lies below C2 and, going back in time, turns counterclockwise about it, i.e. to the
+right, so the leftmost point of the sweep in the strip is the final rear face, x_f - L/2 >= 0. Hence
+
+    l* = L/2 + sqrt((L/2)^2 + (R + W/2)^2 - (R + y_f - D)^2)      (= L/2 + sqrt(L^2/4 + 2 R W) when D = y_f + W/2)
+
+reached with no straight and an arc angle at or above phi_A = max(theta*, phi_lane) (theta* the angle of the
+last arc at which the corner reaches y = D, phi_lane the angle that puts the start in the lane), provided that
+
+- the curb leaves room for the rear corner on the curb side: it has the same radius rho and dips to
+  y_f + R - rho once the last arc turns past atan((L/2) / (R + W/2)), i.e. by rho - R - W/2 below its final
+  height (9.3 cm for SMALL, 39.4 cm for CAR; hence the default gap of W/4);
+- the first arc does not put the body into the strip farther right. That is not closed: just above phi_A the
+  start clears the blocks by millimetres and the first arc drags the body's curb-side edge along their top.
+  `first_arc_reach` evaluates it from the first arc's geometry, and `closed_form_slot` takes the least angle
+  (in steps of 0.5 deg) at which it stays 5% of L inside the bound: 50.0 deg for SMALL, 40.5 deg for CAR.
+
+That no manoeuvre of the family needs less (the corner crossing y = D in the straight or the first arc instead)
+is argued only in part (a straight at heading phi meets y = D right of the last arc's circle, as the circle's
+tangent there is steeper); the exact search is the check, and it finds none.
+
+**Exact search (the definition where the closed form does not hold, and its check where it does).** For each
+arc angle phi in 2, 4, ..., 90 deg and straight s = s_lane(phi) + k R / 2, k = 0, 1 (s_lane the least straight
+that puts the start in the lane, `lane_straight`), the manoeuvre's slot length is x_lo + d_front
+(`manoeuvre_slot`): x_lo the least x_f for which `CollisionChecker.first_collision` finds the manoeuvre free of
+the curb and the rear block, d_front the least distance from x_f to the front block's face for which it is free
+of the curb and the front block, each by bisection to `tol` (both collisions are monotone in x_f, the blocks
+running to the probe world's bounds). The least over that grid is refined by golden-section search over phi
+within 2 deg of the grid's best (with its k). A manoeuvre that hits the curb wherever it is placed counts as
+infinitely long.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import shapely
+
+from experiments.scenes.vehicles import CAR, SMALL
+from starplanner.collision import CollisionChecker
+from starplanner.geometry import Pose, Vehicle
+from starplanner.path import Path, arc, line
+from starplanner.world import World
+
+_BIG = 80.0  # m: half the extent of the probe worlds (blocks and curb run to their bounds)
+
+
+@dataclass(frozen=True)
+class Slot:
+    """The tightest slot found for one vehicle and slot geometry, and the manoeuvre that enters it.
+
+    Attributes
+    ----------
+    length : float
+        The slot length l (m) between the rear and the front block.
+    phi : float
+        The angle (rad) each arc of the reverse S turns.
+    straight : float
+        The straight piece (m) between the arcs.
+    x_final : float
+        Where the manoeuvre ends: the tracking point's distance (m) in front of the rear block's face.
+    method : str
+        "closed form" or "search".
+    vehicle, curb_gap, block_depth
+        The geometry it was computed for (see the module docstring).
+    evaluated : tuple
+        For a search: every (phi, straight, slot length) it evaluated; empty for the closed form.
+    """
+
+    length: float
+    phi: float
+    straight: float
+    x_final: float
+    method: str
+    vehicle: Vehicle
+    curb_gap: float
+    block_depth: float
+    evaluated: tuple = field(default=(), repr=False, compare=False)
+
+    def manoeuvre(self, rear_face_x: float = 0.0, curb_y: float = 0.0, x_final: float | None = None) -> Path:
+        """The reverse S as exact primitives, in a frame with the rear block's face at x = `rear_face_x` and the
+        curb's face at y = `curb_y` (slot along +x, lane above); it ends `x_final` (default `self.x_final`) in
+        front of the rear face."""
+        xf = self.x_final if x_final is None else x_final
+        final = Pose(rear_face_x + xf, curb_y + self.curb_gap + self.vehicle.width / 2, 0.0)
+        return s_manoeuvre(self.vehicle, self.phi, self.straight, final)
+
+
+def slot_tolerance(vehicle: Vehicle, tol: float = 1e-4) -> float:
+    """How far (m) the exact sweep's slot lengths may lie above the closed form: three sweep tolerances of the
+    collision model (1e-3 of the body's smaller side each) and the two bisections' `tol` (module docstring)."""
+    rear, _ = _probes(vehicle, *_defaults(vehicle, None, None))
+    return 3 * rear.sweep_tolerance + 2 * tol
+
+
+def _defaults(vehicle: Vehicle, curb_gap: float | None, block_depth: float | None) -> tuple[float, float]:
+    c = 0.25 * vehicle.width if curb_gap is None else float(curb_gap)
+    d = c + vehicle.width if block_depth is None else float(block_depth)
+    if c < 0 or d <= c + vehicle.width / 2 - 1e-12:
+        raise ValueError(f"need curb_gap >= 0 and a block deeper than the parked body's centre line (got c = {c}, "
+                         f"D = {d})")
+    return c, d
+
+
+def s_manoeuvre(vehicle: Vehicle, phi: float, straight: float, final: Pose) -> Path:
+    """The reverse S ending at `final` (heading 0 there): arc right, straight, arc left, all driven backwards.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Gives the radius R of both arcs.
+    phi : float
+        The angle (rad, in (0, pi/2]) each arc turns.
+    straight : float
+        The length (m, >= 0) of the straight piece; none is added when it is 0.
+    final : Pose
+        Where the manoeuvre ends; only heading 0 is supported (slot along +x).
+
+    Returns
+    -------
+    Path
+        Two or three primitives from the start in the lane, (final.x + 2R sin phi + s cos phi,
+        final.y + 2R (1 - cos phi) + s sin phi, 0), to `final`.
+    """
+    if final.theta != 0.0:
+        raise ValueError("s_manoeuvre: the final heading must be 0 (the slot runs along +x)")
+    R = vehicle.turning_radius
+    start = Pose(final.x + 2 * R * math.sin(phi) + straight * math.cos(phi),
+                 final.y + 2 * R * (1 - math.cos(phi)) + straight * math.sin(phi), 0.0)
+    first = arc(start, R * phi, -1.0 / R, -1)
+    prims = [first]
+    if straight > 0:
+        prims.append(line(first.end, straight, -1))
+    prims.append(arc(prims[-1].end, R * phi, 1.0 / R, -1))
+    return Path(prims)
+
+
+def lane_straight(vehicle: Vehicle, phi: float, curb_gap: float, block_depth: float) -> float:
+    """The least straight piece (m) that puts the start of the S with arcs of `phi` in the lane (0 if the arcs
+    alone do): its footprint clear of the strip of parked blocks."""
+    R, W = vehicle.turning_radius, vehicle.width
+    need = block_depth - (curb_gap + W / 2) + W / 2
+    shift = 2 * R * (1 - math.cos(phi))
+    return max(0.0, (need - shift) / math.sin(phi))
+
+
+def first_arc_reach(vehicle: Vehicle, phi: float, curb_gap: float, block_depth: float, samples: int = 2000
+                    ) -> float:
+    """How far right of the final tracking point (m) the first arc of the S with arcs of `phi` and no straight
+    puts a body point into the strip of parked blocks (-inf if it puts none), from the sweep's geometry.
+
+    In the first arc the body turns about C1, R to the right of the start. With the front corner on the curb
+    side above the strip (it is, at both ends of the arc, when the start is in the lane and phi >= theta*, and
+    its height is concave in between), the point of the body farthest right in the strip is where the curb-side
+    edge crosses y = D: at heading theta that is the edge point bx = ((R - W/2)(1 - cos theta) - g) / sin theta
+    from the centre (g the start's clearance above the strip), at x = 2R sin phi - (R - W/2) sin theta +
+    bx cos theta; the maximum over theta in (0, phi] (on `samples` headings) is returned."""
+    R, W, L = vehicle.turning_radius, vehicle.width, vehicle.length
+    yf = curb_gap + W / 2
+    g = yf + 2 * R * (1 - math.cos(phi)) - W / 2 - block_depth
+    best = -math.inf
+    for i in range(1, samples + 1):
+        th = phi * i / samples
+        bx = ((R - W / 2) * (1 - math.cos(th)) - g) / math.sin(th)
+        if bx >= -L / 2:
+            best = max(best, 2 * R * math.sin(phi) - (R - W / 2) * math.sin(th) + min(bx, L / 2) * math.cos(th))
+    return best
+
+
+def closed_form_slot(vehicle: Vehicle, curb_gap: float | None = None, block_depth: float | None = None
+                     ) -> tuple[float, float] | None:
+    """The closed form l* and the arc angle of a manoeuvre reaching it (module docstring), or None where it
+    does not hold.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The body L x W and its turning radius R.
+    curb_gap : float, optional
+        The final gap (m) between the body and the curb (default W / 4).
+    block_depth : float, optional
+        How far (m) the parked blocks reach from the curb (default curb_gap + W).
+
+    Returns
+    -------
+    tuple of float or None
+        (slot length in m, arc angle in rad). The angle is the least multiple of 0.5 deg at or above phi_A at
+        which the first arc keeps the body in the strip at least 5% of L left of the bound (`first_arc_reach`:
+        just above phi_A the start clears the blocks by millimetres and the first arc drags the body's edge
+        along their top, which the sweep's tolerance turns into a much longer slot) and the rear corner clears
+        the curb. None when no angle up to 90 deg does, or the blocks' top is not below C2.
+    """
+    c, D = _defaults(vehicle, curb_gap, block_depth)
+    L, W, R = vehicle.length, vehicle.width, vehicle.turning_radius
+    yf = c + W / 2
+    rho = math.hypot(L / 2, R + W / 2)
+    h = R + yf - D  # C2's height above the blocks' top
+    if not 0 < h < rho:
+        return None
+    reach = math.sqrt(rho * rho - h * h)  # the corner's crossing of y = D, right of the final tracking point
+    psi0 = -math.atan2(R + W / 2, L / 2)  # the front corner's angle about C2 at the final pose
+    theta_star = math.asin(-h / rho) - psi0
+    need = D - yf + W / 2
+    phi_lane = math.acos(1 - need / (2 * R)) if need < 2 * R else math.inf
+    phi_a = max(theta_star, phi_lane)
+    beta0 = math.atan2(-(R + W / 2), -L / 2)  # the rear corner on the curb side, about C2
+    for half_degrees in range(math.ceil(2 * math.degrees(phi_a)), 181):
+        phi = math.radians(half_degrees / 2)
+        lowest = -1.0 if beta0 + phi >= -math.pi / 2 else math.sin(beta0 + phi)
+        if yf + R + rho * lowest < 0:  # the rear corner dips into the curb (deeper for larger angles)
+            return None
+        if first_arc_reach(vehicle, phi, c, D) <= reach - 0.05 * L:
+            return L / 2 + reach, phi
+    return None
+
+
+def _probe(vehicle: Vehicle, curb_gap: float, block_depth: float, side: str) -> CollisionChecker:
+    """A checker for the curb and one block: the rear one (x <= 0) or the front one (x >= 0)."""
+    curb = shapely.box(-_BIG, -1.0, _BIG, 0.0)
+    block = shapely.box(-_BIG, 0.0, 0.0, block_depth) if side == "rear" else shapely.box(0.0, 0.0, _BIG, block_depth)
+    return CollisionChecker(World((-_BIG, -1.0, _BIG, _BIG), (curb, block), vehicle))
+
+
+@lru_cache(maxsize=16)
+def _probes(vehicle: Vehicle, curb_gap: float, block_depth: float) -> tuple[CollisionChecker, CollisionChecker]:
+    return _probe(vehicle, curb_gap, block_depth, "rear"), _probe(vehicle, curb_gap, block_depth, "front")
+
+
+def _edge(free, bad: float, guess: float, step: float, tol: float, limit: float) -> float:
+    """The boundary between colliding placements (at and beyond `bad`) and free ones (on the side of `guess`
+    away from `bad`), for a collision monotone in the placement: bracketed by galloping from `guess`, then
+    bisected to `tol`. Returns a free placement within `tol` of the boundary, or inf when none up to `limit`
+    (measured from `bad`) is free."""
+    d = 1.0 if guess > bad else -1.0
+    x = guess
+    if free(x):
+        b, a = x, x - d * step
+        while d * (a - bad) > 0 and free(a):
+            b, step = a, 2 * step
+            a = b - d * step
+        if d * (a - bad) <= 0:
+            a = bad
+    else:
+        a, b = x, x + d * step
+        while not free(b):
+            a, step = b, 2 * step
+            b = a + d * step
+            if d * (b - bad) > limit:
+                return math.inf
+    while abs(b - a) > tol:
+        mid = 0.5 * (a + b)
+        a, b = (a, mid) if free(mid) else (mid, b)
+    return b
+
+
+def manoeuvre_slot(vehicle: Vehicle, phi: float, straight: float, curb_gap: float | None = None,
+                   block_depth: float | None = None, tol: float = 1e-4, guess: float | None = None
+                   ) -> tuple[float, float]:
+    """The slot one S-manoeuvre needs, by the exact sweep: (slot length, x_final), both in m.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    phi : float
+        Arc angle (rad).
+    straight : float
+        Straight piece (m).
+    curb_gap, block_depth : float, optional
+        The slot geometry (defaults as `tightest_parallel_slot`).
+    tol : float
+        Bisection tolerance (m) of each of the two bisections.
+    guess : float, optional
+        A guess of the slot length, to bracket the front bisection (only its speed depends on it).
+
+    Returns
+    -------
+    tuple of float
+        x_lo + d_front (module docstring) and x_lo; (inf, nan) when the manoeuvre hits the curb wherever it is
+        placed.
+    """
+    c, D = _defaults(vehicle, curb_gap, block_depth)
+    rear, front = _probes(vehicle, c, D)
+    yf = c + vehicle.width / 2
+    half = vehicle.length / 2
+    reach = vehicle.length + 2 * vehicle.turning_radius + straight + 1.0
+
+    def free(checker: CollisionChecker, x: float) -> bool:
+        return checker.first_collision(s_manoeuvre(vehicle, phi, straight, Pose(x, yf, 0.0))) is None
+
+    # x_f below L/2 overlaps the rear block at the final pose; x_f = L/2 is where the closed form has it
+    x_lo = _edge(lambda x: free(rear, x), half - 2 * tol, half + tol, 0.01 * vehicle.length, tol, reach)
+    if not math.isfinite(x_lo):
+        return math.inf, math.nan
+    # the final pose nearer than L/2 to the front face overlaps the front block
+    need = (guess if guess is not None else 1.7 * vehicle.length) - x_lo
+    back = _edge(lambda x: free(front, x), -half + 2 * tol, -max(need, half + tol), 0.01 * vehicle.length, tol,
+                 reach)
+    if not math.isfinite(back):
+        return math.inf, math.nan
+    return x_lo - back, x_lo
+
+
+def _search(vehicle: Vehicle, c: float, D: float, tol: float) -> Slot:
+    R = vehicle.turning_radius
+    evaluated = []
+
+    last = [None]
+
+    def length(phi: float, k: int) -> float:
+        s = lane_straight(vehicle, phi, c, D) + k * R / 2
+        ell, _ = manoeuvre_slot(vehicle, phi, s, c, D, tol, guess=last[0])
+        evaluated.append((phi, s, ell))
+        if math.isfinite(ell):
+            last[0] = ell
+        return ell
+
+    grid = [(math.radians(deg), k) for deg in range(2, 91, 2) for k in (0, 1)]
+    values = [length(phi, k) for phi, k in grid]
+    i = min(range(len(grid)), key=values.__getitem__)
+    phi0, k = grid[i]
+    a, b = max(1e-3, phi0 - math.radians(2)), min(math.pi / 2, phi0 + math.radians(2))
+    g = (math.sqrt(5) - 1) / 2
+    x1, x2 = b - g * (b - a), a + g * (b - a)
+    f1, f2 = length(x1, k), length(x2, k)
+    for _ in range(8):
+        if f1 <= f2:
+            b, x2, f2 = x2, x1, f1
+            x1 = b - g * (b - a)
+            f1 = length(x1, k)
+        else:
+            a, x1, f1 = x1, x2, f2
+            x2 = a + g * (b - a)
+            f2 = length(x2, k)
+    phi, s, ell = min(evaluated, key=lambda e: e[2])
+    _, x_final = manoeuvre_slot(vehicle, phi, s, c, D, tol)
+    return Slot(ell, phi, s, x_final, "search", vehicle, c, D, tuple(evaluated))
+
+
+@lru_cache(maxsize=16)
+def _cached_search(vehicle: Vehicle, c: float, D: float, tol: float) -> Slot:
+    return _search(vehicle, c, D, tol)
+
+
+def tightest_parallel_slot(vehicle: Vehicle, curb_gap: float | None = None, block_depth: float | None = None,
+                           search: bool = False, tol: float = 1e-4) -> Slot:
+    """The shortest slot between a rear and a front block along a curb that `vehicle` enters with one reverse
+    S-manoeuvre (two arcs of radius R, optionally a straight between them) from a pose in the lane parallel to
+    the curb, ending parallel to the curb in the slot (the module docstring defines all of it).
+
+    =======  ===========  ==============  ===============================================
+    vehicle  closed form  exact search    closed form's manoeuvre (exact sweep bisection)
+    =======  ===========  ==============  ===============================================
+    SMALL    1.7042 m     1.7051 m        arcs of 50.0 deg, no straight (1.7052 m)
+    CAR      6.6398 m     6.6423 m        arcs of 40.5 deg, no straight (6.6442 m)
+    =======  ===========  ==============  ===============================================
+
+    (default geometry; closed form L/2 + sqrt(L^2/4 + 2RW); the searches lie within `slot_tolerance`.)
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The body L x W with the tracking point at its centre, and its turning radius R.
+    curb_gap : float, optional
+        The final gap (m) between the body's side and the curb; default W / 4 (clears the dip of the rear corner
+        towards the curb in the last arc for both suite vehicles).
+    block_depth : float, optional
+        How far (m) the parked blocks reach out from the curb; default curb_gap + W (a parked body like this one
+        at the same gap).
+    search : bool
+        Run the exact search (a second or two) even where the closed form holds.
+    tol : float
+        The search's bisection tolerance (m).
+
+    Returns
+    -------
+    Slot
+        The length, the manoeuvre that reaches it (arc angle, straight, where it ends) and the method: the
+        closed form where it holds (`closed_form_slot`, which also gives the manoeuvre's angle), else the
+        exact search, which is then the definition.
+    """
+    c, D = _defaults(vehicle, curb_gap, block_depth)
+    closed = None if search else closed_form_slot(vehicle, c, D)
+    if closed is None:
+        return _cached_search(vehicle, c, D, tol)
+    length, phi = closed
+    return Slot(length, phi, 0.0, vehicle.length / 2, "closed form", vehicle, c, D)
+
+
+def table() -> str:
+    """The markdown table of `slot.md`: closed form and exact search for SMALL and CAR (runs both searches)."""
+    rows = ["| vehicle | L x W, R | curb gap, block depth | closed form (m) | exact search (m) | search's manoeuvre | "
+            "exact bisection of the closed form's manoeuvre (m) |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for label, v in (("SMALL", SMALL), ("CAR", CAR)):
+        closed = tightest_parallel_slot(v)
+        found = tightest_parallel_slot(v, search=True)
+        at_a, _ = manoeuvre_slot(v, closed.phi, 0.0, closed.curb_gap, closed.block_depth)
+        rows.append(f"| {label} | {v.length:g} x {v.width:g} m, R = {v.turning_radius:g} | {closed.curb_gap:g} m, "
+                    f"{closed.block_depth:g} m | {closed.length:.4f} (arcs of {math.degrees(closed.phi):.1f} deg) | "
+                    f"{found.length:.4f} | arcs of {math.degrees(found.phi):.1f} deg, straight "
+                    f"{found.straight:.3f} m | {at_a:.4f} |")
+    return "\n".join(rows)
+
+
+if __name__ == "__main__":
+    print(table())

@@ -1,0 +1,18 @@
+"""The two vehicles of the scene suites (re-exported by `experiments.scenes.suites`).
+
+They live in a module of their own so that the suite families (`hard`, `slot`, `heldout`) can use them without
+importing `suites`, which imports those families to register them.
+"""
+
+from __future__ import annotations
+
+from starplanner.scene import Vehicle
+
+SMALL = Vehicle(1.0, 0.6, 1.0)  # the paper-sized test vehicle
+CAR = Vehicle(4.2, 1.8, 4.5)  # a passenger car: 4.2 x 1.8 m, 4.5 m minimum turning radius
+
+
+def describe(vehicle: Vehicle) -> str:
+    """`L x W m, R = r, reverse` (or `forward only`): the vehicle as the suite listings print it."""
+    drive = "reverse" if vehicle.can_reverse else "forward only"
+    return f"{vehicle.length:g} x {vehicle.width:g} m, R = {vehicle.turning_radius:g}, {drive}"
