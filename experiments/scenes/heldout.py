@@ -1,0 +1,84 @@
+"""The `heldout` family: the `hard` generators drawn with seeds reserved for evaluation.
+
+These seeds are for evaluation only: no constant of any planner may be chosen by looking at them, nor at the
+scenes, results or plots they produce. Develop and tune on the `hard` suites (their seeds are in `hard._SPECS`);
+report the `heldout` suites beside them, so that a planner tuned to the committed instances shows it.
+
+Each held-out scene draws its parameters (gap width and wall tilt, bay width, angle and direction, slot factor,
+vehicle) from its seed's random stream, then the scene itself from the same stream, with the generators of
+`hard.py` (the same acceptance: direct path colliding, witness free). `HELDOUT_SEEDS` is the one place the seeds
+are written; the suites take consecutive slices of it (`_SLICES`).
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+
+from experiments.scenes import hard
+from experiments.scenes.hard import Drawn
+from experiments.scenes.vehicles import CAR, SMALL
+from starplanner.scene import Scene
+
+HELDOUT_SEEDS: tuple[int, ...] = tuple(range(9_100_000, 9_100_026))
+"""These seeds are for evaluation only: no constant of any planner may be chosen by looking at them (or at the
+scenes and results they produce). They are disjoint from every seed the `hard` suites use (tests/test_suites.py)."""
+
+_SLICES = {"gaps": (0, 8), "bays": (8, 16), "parallel": (16, 20), "clutter": (20, 26)}
+
+
+def _gap(seed: int, i: int) -> Drawn:
+    rng = np.random.default_rng(seed)
+    width = float(rng.choice([0.7, 0.8, 0.9, 1.0]))
+    tilt = float(rng.choice([0, 30, 45, 60]))
+    kind = "gap" if tilt == 0 else f"gap-diag{tilt:g}"
+    return hard.gap_scene(rng, width, SMALL, tilt, name=f"heldout-{kind}-small-{width:g}m-{i}")
+
+
+def _bay(seed: int, i: int) -> Drawn:
+    rng = np.random.default_rng(seed)
+    vehicle = SMALL if rng.uniform() < 0.5 else CAR
+    angle = float(rng.choice([90, 45]))
+    reverse_in = bool(rng.uniform() < 0.5)
+    width = round(vehicle.width + float(rng.uniform(0.05, 0.9 * vehicle.width)), 2)
+    kind = "bay" if angle == 90 else f"bay{angle:g}"
+    name = f"heldout-{kind}-{hard.vehicle_label(vehicle)}-{width:g}m-{'reverse' if reverse_in else 'nose'}-{i}"
+    return hard.bay_scene(rng, vehicle, width, angle, reverse_in, name=name)
+
+
+def _parallel(seed: int, i: int) -> Drawn:
+    rng = np.random.default_rng(seed)
+    vehicle = SMALL if rng.uniform() < 0.5 else CAR
+    factor = round(float(rng.uniform(1.05, 1.5)), 2)
+    name = f"heldout-parallel-{hard.vehicle_label(vehicle)}-x{factor:g}-{i}"
+    return hard.parallel_scene(rng, vehicle, factor, name=name)
+
+
+def _clutter(seed: int, i: int) -> Drawn:
+    rng = np.random.default_rng(seed)
+    vehicle = CAR if rng.uniform() < 0.3 else SMALL
+    return hard.clutter_scene(rng, vehicle, name=f"heldout-clutter-{hard.vehicle_label(vehicle)}-{i}")
+
+
+_MAKERS = {"gaps": _gap, "bays": _bay, "parallel": _parallel, "clutter": _clutter}
+FAMILIES = tuple(_SLICES)
+
+
+def heldout_seeds(family: str) -> tuple[int, ...]:
+    """The seeds of the suite `heldout-<family>`: a slice of `HELDOUT_SEEDS`."""
+    a, b = _SLICES[family]
+    return HELDOUT_SEEDS[a:b]
+
+
+@cache
+def drawn(family: str) -> tuple[Drawn, ...]:
+    """The held-out instances of one family (`FAMILIES`), with their witnesses (built once, then cached)."""
+    make = _MAKERS[family]
+    return tuple(make(seed, i) for i, seed in enumerate(heldout_seeds(family)))
+
+
+def heldout_suite(family: str, n: int) -> list[Scene]:
+    """Up to n scenes of the suite `heldout-<family>` (for evaluation only; see the module docstring)."""
+    return [d.scene for d in drawn(family)][: max(n, 0)]
+
