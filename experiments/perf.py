@@ -284,11 +284,10 @@ def random_scene_timings(n_vertices=(23, 60, 120, 240), n=8):
 
 
 def checker_throughput(n=20000, repeat=5):
-    from experiments.scenes.suites import suite
     from starplanner.collision import CollisionChecker
     from starplanner.scene import Pose
 
-    s = suite("random-dense", 1)[0]
+    s = _scene_pool()["dense-0"]  # the scene this was always measured on (its direct path is free: `direct`)
     c = CollisionChecker(s)
     rng = np.random.default_rng(0)
     poses = np.column_stack([rng.uniform(0, 30, n), rng.uniform(0, 30, n), rng.uniform(-3, 3, n)])
@@ -422,7 +421,9 @@ def _suite_counts() -> dict:
 def _scene_pool() -> dict:
     from experiments.scenes.suites import SUITES
 
-    return {s.name: s for name in ("paper", "random-medium", "random-dense", "warehouse") for s in SUITES[name](4)}
+    # dense-0 (a free direct path) is in `direct` since the suites keep only scenes that need planning
+    names = ("paper", "random-medium", "random-dense", "warehouse", "direct")
+    return {s.name: s for name in names for s in SUITES[name](None if name == "direct" else 4)}
 
 
 def time_to_quality(scenes=("three-polygons", "medium-0", "dense-0", "warehouse-1"), budget=10.0, seeds=(0, 1)):

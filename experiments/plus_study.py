@@ -37,7 +37,7 @@ from starplanner.plot import draw_path, draw_scene
 
 HERE = FilePath(__file__).resolve().parent
 PLANNERS = ("star", "star-reverse", "star-plus", "hybrid-astar")
-EXAMPLES = (("tight", "dense-0", "open: the obstacle-free Reeds-Shepp path is free"),
+EXAMPLES = (("direct", "dense-0", "open: the obstacle-free Reeds-Shepp path is free"),
             ("narrow", "narrow-0.8m", "narrow: a gap 0.8 m wide"),
             ("tight", "parallel-2.2", "parking: a parallel slot 2.2 m long"))
 

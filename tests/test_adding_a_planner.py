@@ -22,7 +22,7 @@ def test_the_goal_dead_ahead_is_one_straight_line():
 
 
 def test_a_quick_study_runs_it_isolated_and_scores_it_like_reeds_shepp(tmp_path):
-    cfg = StudyConfig("toy", [{"name": "toy-straight-or-rs"}, {"name": "reeds-shepp"}], ["narrow", "bugtrap"], 1,
+    cfg = StudyConfig("toy", [{"name": "toy-straight-or-rs"}, {"name": "reeds-shepp"}], ["direct", "bugtrap"], 1,
                       [0, 1], [1.0], plugins=["examples.toy_planner"])
     assert sum(s.planner == "toy-straight-or-rs" for s in expand(cfg)) == 2  # deterministic: one seed a scene
     df = run_study(cfg, tmp_path, workers=2, progress=False)
@@ -32,6 +32,6 @@ def test_a_quick_study_runs_it_isolated_and_scores_it_like_reeds_shepp(tmp_path)
     # off the straight case the toy is the Reeds-Shepp curve: same verdict and, where solved, the same length
     assert (toy_rows["status"] == rs_rows["status"]).all()
     solved = toy_rows[toy_rows["status"] == "solved"]
-    assert len(solved) and len(solved) < len(toy_rows)  # narrow-3m: one line through the gap; the trap: not
+    assert len(solved) and len(solved) < len(toy_rows)  # direct's first scene: the Reeds-Shepp curve; the trap: not
     for scene, row in solved.iterrows():
         assert row["valid"] and math.isclose(row["length"], rs_rows.loc[scene, "length"], rel_tol=1e-12)

@@ -1,66 +1,107 @@
-"""Scene suites for the comparative studies: seeded generators and the paper's scene files.
+"""Scene suites for the comparative studies: seeded generators, the paper's scene files, and the hard families.
 
-`suite(name, n)` returns up to n scenes. Every scene is a valid `Scene` (start and goal footprints free).
+`suite(name, n)` returns up to n scenes of the suite `name` (`ALL_SUITES` lists every name). Every scene is a
+valid `Scene` (start and goal footprints free).
+
+**Headline scenes need planning.** Every suite except `direct` holds only scenes whose direct path (the
+obstacle-free shortest Reeds-Shepp path, Dubins for a vehicle that cannot reverse) collides
+(`experiments.scenes.direct.direct_free`): the count *filters first, then takes n*. For the suites built from a
+fixed list (paper, narrow, parking, bugtrap, warehouse, reverse, tight, bench-mr) that is the first n of the list's
+colliding scenes; for the generated ones (random-sparse, random-medium, random-dense, nonconvex) the generator
+draws seed after seed, keeping the colliding scenes, until it has n (names keep the seed's offset, so
+`dense-0` stays the scene of the first seed wherever it is listed). `n=None` gives a suite's *listed* scenes: all
+of a fixed list, and for a generated suite the colliding scenes among its first `DIRECT_WINDOW` candidates.
+
+**`direct` is reported apart** (`HEADLINE` is False for it alone): the scenes of those suites whose direct path is
+free, from every fixed list and from the first `DIRECT_WINDOW` candidates of each generated suite, each with its
+name and a note saying where it came from. The `hard-*` suites (`hard.py`) and the `heldout-*` suites
+(`heldout.py`, for evaluation only) are built so that every direct path collides.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 import shapely
 
+from experiments.scenes import hard, heldout
+from experiments.scenes.direct import direct_free
 from experiments.scenes.generators import random_scene
+from experiments.scenes.hard import Drawn, chain
+from experiments.scenes.vehicles import CAR, SMALL
 from starplanner.scene import Pose, Scene, SceneError, Vehicle, load_scene
 
+__all__ = ["ALL_SUITES", "CAR", "DIRECT_WINDOW", "SMALL", "SUITES", "direct_free", "is_headline", "suite"]
+
 HERE = Path(__file__).resolve().parent
-SMALL = Vehicle(1.0, 0.6, 1.0)  # the paper-sized test vehicle
-CAR = Vehicle(4.2, 1.8, 4.5)  # a passenger car: 4.2 x 1.8 m, 4.5 m minimum turning radius
+DIRECT_WINDOW = 10  # candidates of each generated suite that are listed (and whose free scenes go to `direct`)
 
 
-def paper(n: int) -> list[Scene]:
-    return [load_scene(HERE / "fig9.json"), load_scene(HERE / "three_polygons.json")][:n]
+def _scene(name: str, bounds, obstacles, vehicle: Vehicle, start: Pose, goal: Pose, note: str = "") -> Scene:
+    """The one place this module constructs a Scene (validated: start and goal footprints free)."""
+    return Scene(name, tuple(bounds), tuple(obstacles), vehicle, start, goal, note=note)
 
 
-def _random(n: int, n_obstacles: int, nonconvex: float, tag: str, base: int) -> list[Scene]:
-    out, seed = [], base
-    while len(out) < n and seed < base + 50 * n + 50:
-        try:
-            s = random_scene(seed, n_obstacles=n_obstacles, nonconvex=nonconvex)
-            out.append(s.replace(name=f"{tag}-{seed - base}"))
-        except SceneError:
-            pass
-        seed += 1
+def _headline(candidates: Iterable[Scene], n: int | None) -> list[Scene]:
+    """The candidates whose direct path collides, the first n of them (all for n=None): filter, then take n."""
+    out: list[Scene] = []
+    if n is not None and n <= 0:
+        return out
+    for s in candidates:
+        if not direct_free(s):
+            out.append(s)
+            if n is not None and len(out) >= n:
+                break
     return out
 
 
-def random_sparse(n: int) -> list[Scene]:
-    return _random(n, 4, 0.0, "sparse", 1000)
+# -- candidate lists of the suites that predate the direct-path filter --------------------------------------------
+
+def _paper_all() -> list[Scene]:
+    return [load_scene(HERE / "fig9.json"), load_scene(HERE / "three_polygons.json")]
 
 
-def random_medium(n: int) -> list[Scene]:
-    return _random(n, 8, 0.0, "medium", 2000)
+_GENERATED = {  # name: (obstacles, non-convex share, name tag, first seed)
+    "random-sparse": (4, 0.0, "sparse", 1000), "random-medium": (8, 0.0, "medium", 2000),
+    "random-dense": (14, 0.0, "dense", 3000), "nonconvex": (5, 1.0, "nonconvex", 4000)}
 
 
-def random_dense(n: int) -> list[Scene]:
-    return _random(n, 14, 0.0, "dense", 3000)
+def _random_candidates(name: str, limit: int) -> Iterator[Scene]:
+    """The generated suite's scenes in seed order, from its first seed up to `limit` seeds on (seeds whose scene
+    cannot place start and goal are skipped; the names keep the seed's offset)."""
+    n_obstacles, nonconvex, tag, base = _GENERATED[name]
+    for seed in range(base, base + limit):
+        try:
+            s = random_scene(seed, n_obstacles=n_obstacles, nonconvex=nonconvex)
+        except SceneError:
+            continue
+        yield _scene(f"{tag}-{seed - base}", s.bounds, s.obstacles, s.vehicle, s.start, s.goal, s.note)
 
 
-def nonconvex(n: int) -> list[Scene]:
-    return _random(n, 5, 1.0, "nonconvex", 4000)
+def _generated(name: str, n: int | None) -> list[Scene]:
+    if n is None:
+        return _headline(_random_candidates(name, DIRECT_WINDOW), None)
+    return _headline(_random_candidates(name, 50 * n + 50), n)
 
 
-def narrow(n: int) -> list[Scene]:
-    """A wall across a 30 x 12 m room with one gap, from wide down to just above the vehicle's width."""
-    widths = [3.0, 2.0, 1.4, 1.0, 0.8, 0.7]
+def _narrow_drawn() -> list[Drawn]:
+    """The narrow passages with their witnesses (start and goal off the gap's axis)."""
+    start, goal = Pose(4.0, 9.5, math.radians(-40.0)), Pose(26.0, 9.0, math.radians(140.0))
     out = []
-    for w in widths[:n] if n < len(widths) else widths:
+    for w in (3.0, 2.0, 1.4, 1.0, 0.8, 0.7):
         lo, hi = 6.0 - w / 2, 6.0 + w / 2
         obstacles = (shapely.box(14.5, 0, 15.5, lo), shapely.box(14.5, hi, 15.5, 12))
-        out.append(Scene(f"narrow-{w:g}m", (0, 0, 30, 12), obstacles, SMALL, Pose(3, 6, 0), Pose(27, 6, 0),
-                         note=f"gap {w:g} m wide for a vehicle {SMALL.width:g} m wide"))
-    return out[:n]
+        s = _scene(f"narrow-{w:g}m", (0, 0, 30, 12), obstacles, SMALL, start, goal,
+                   note=f"gap {w:g} m wide for a vehicle {SMALL.width:g} m wide, in a wall 1 m thick across the room; "
+                        f"start 3.5 m and goal 3 m off the gap's axis (same side), headings -40 and 140 deg")
+        out.append(Drawn(s, chain(SMALL, [start, Pose(12.5, 6.0, 0.0), Pose(17.5, 6.0, 0.0), goal])))
+    return out
+
+
+def _narrow_all() -> list[Scene]:
+    return [d.scene for d in _narrow_drawn()]
 
 
 def _parked(x: float, y: float, heading: float) -> shapely.Polygon:
@@ -69,40 +110,36 @@ def _parked(x: float, y: float, heading: float) -> shapely.Polygon:
     return shapely.affinity.translate(shapely.affinity.rotate(b, heading, origin=(0, 0)), x, y)
 
 
-def parking(n: int) -> list[Scene]:
-    """Perpendicular bays off a lane and parallel slots along a curb; goals face against the approach."""
+def _parking_all() -> list[Scene]:
     out = []
     # perpendicular: bays 3 m wide and 5.5 m deep above a 7 m lane; one bay free
     bays = [_parked(3.0 * i + 1.5, 17.25, 90) for i in range(10) if i != 5]
     wall = shapely.box(0, 20, 30, 21)
     for label, th in (("in", 90.0), ("out", -90.0)):  # nose in (drive forward in) or nose out (reverse in)
-        out.append(Scene(f"perpendicular-{label}", (0, 0, 30, 21), tuple(bays) + (wall,), CAR,
-                         Pose(4.0, 8.0, 0.0), Pose(16.5, 17.25, math.radians(th)),
-                         note="free bay between parked cars; 'out' faces the lane, so the car must reverse in"))
+        out.append(_scene(f"perpendicular-{label}", (0, 0, 30, 21), tuple(bays) + (wall,), CAR,
+                          Pose(4.0, 8.0, 0.0), Pose(16.5, 17.25, math.radians(th)),
+                          note="free bay between parked cars; 'out' faces the lane, so the car must reverse in"))
     # parallel: a curb at y = 0..1, parked cars with an 11.2 m slot between them, lane above
     curb = shapely.box(0, 0, 40, 1.0)
     cars = (_parked(6.0, 2.1, 0), _parked(21.6, 2.1, 0), _parked(27.7, 2.1, 0))
     for label, th in (("forward", 0.0), ("reversed", 180.0)):
-        out.append(Scene(f"parallel-{label}", (0, 0, 40, 14), (curb, *cars), CAR, Pose(3.0, 8.5, 0.0),
-                         Pose(13.8, 2.45, math.radians(th)),
-                         note="11.2 m slot along a curb; 'reversed' faces against the approach"))
-    return out[:n]
+        out.append(_scene(f"parallel-{label}", (0, 0, 40, 14), (curb, *cars), CAR, Pose(3.0, 8.5, 0.0),
+                          Pose(13.8, 2.45, math.radians(th)),
+                          note="11.2 m slot along a curb; 'reversed' faces against the approach"))
+    return out
 
 
-def bugtrap(n: int) -> list[Scene]:
-    """A U-shaped trap: the start is inside, facing its closed end; the goal is behind it."""
+def _bugtrap_all() -> list[Scene]:
     u = shapely.Polygon([(8, 4), (20, 4), (20, 16), (8, 16), (8, 14.5), (18.5, 14.5), (18.5, 5.5), (8, 5.5)])
-    scenes = [
-        Scene("bugtrap", (0, 0, 28, 20), (u,), SMALL, Pose(14, 10, 0), Pose(24, 10, 0),
-              note="start inside the trap facing its closed end"),
-        Scene("bugtrap-reversed", (0, 0, 28, 20), (u,), SMALL, Pose(14, 10, math.pi), Pose(24, 10, math.pi),
-              note="start facing the opening, goal facing back towards the trap"),
+    return [
+        _scene("bugtrap", (0, 0, 28, 20), (u,), SMALL, Pose(14, 10, 0), Pose(24, 10, 0),
+               note="start inside the trap facing its closed end"),
+        _scene("bugtrap-reversed", (0, 0, 28, 20), (u,), SMALL, Pose(14, 10, math.pi), Pose(24, 10, math.pi),
+               note="start facing the opening, goal facing back towards the trap"),
     ]
-    return scenes[:n]
 
 
-def warehouse(n: int) -> list[Scene]:
-    """Rows of shelves with 2.4 m aisles; start and goal in different aisles."""
+def _warehouse_all() -> list[Scene]:
     shelves = []
     for row in range(4):
         y0 = 3.0 + row * 4.0
@@ -113,9 +150,8 @@ def warehouse(n: int) -> list[Scene]:
     # aisles run along y = 1.5 (below the first row), 5.8, 9.8, 13.8 and 18.3; cross aisles at x = 12 and 21
     queries = [((2.0, 1.5, 0.0), (30.5, 9.8, math.pi)), ((6.0, 5.8, 0.0), (17.0, 13.8, math.pi)),
                ((33.0, 9.0, math.pi / 2), (8.0, 9.8, math.pi)), ((16.5, 18.3, math.pi), (25.0, 5.8, 0.0))]
-    out = [Scene(f"warehouse-{k}", (0, 0, 36, 20), shelves, SMALL, Pose(*a), Pose(*b), note="aisle to aisle")
-           for k, (a, b) in enumerate(queries)]
-    return out[:n]
+    return [_scene(f"warehouse-{k}", (0, 0, 36, 20), shelves, SMALL, Pose(*a), Pose(*b), note="aisle to aisle")
+            for k, (a, b) in enumerate(queries)]
 
 
 def _bay(width: float, depth: float) -> tuple[shapely.Polygon, ...]:
@@ -136,66 +172,195 @@ def _dead_end(width: float, bend: bool) -> tuple[shapely.Polygon, ...]:
     return (shapely.box(0, 6, 20, 14).difference(corridor),)
 
 
-def reverse(n: int) -> list[Scene]:
-    """Ends facing against PS, where driving a leg of PS in reverse pays: goals facing out of a bay (the
-    vehicle must arrive reversing), starts facing the closed end of a corridor, and both at once."""
+def _reverse_all() -> list[Scene]:
     out = []
     for w in (1.6, 2.2, 3.0):
         for depth in (2.5, 4.0):
-            out.append(Scene(f"bay-out-{w:g}x{depth:g}", (0, 0, 20, 7 + depth), _bay(w, depth), SMALL,
-                             Pose(2, 3, 0), Pose(10, 6 + depth - 0.9, -math.pi / 2),
-                             note=f"bay {w:g} m wide, {depth:g} m deep; the goal faces out of it"))
+            out.append(_scene(f"bay-out-{w:g}x{depth:g}", (0, 0, 20, 7 + depth), _bay(w, depth), SMALL,
+                              Pose(2, 3, 0), Pose(10, 6 + depth - 0.9, -math.pi / 2),
+                              note=f"bay {w:g} m wide, {depth:g} m deep; the goal faces out of it"))
     for w in (1.6, 2.2, 3.0):
-        out.append(Scene(f"dead-end-{w:g}", (0, 0, 20, 12), _dead_end(w, False), SMALL, Pose(4, 9.6, math.pi / 2),
-                         Pose(16, 3, 0), note=f"corridor {w:g} m wide; the start faces its closed end"))
+        out.append(_scene(f"dead-end-{w:g}", (0, 0, 20, 12), _dead_end(w, False), SMALL,
+                          Pose(4, 9.6, math.pi / 2), Pose(16, 3, 0),
+                          note=f"corridor {w:g} m wide; the start faces its closed end"))
     for w in (1.6, 2.2):
-        out.append(Scene(f"dead-end-bend-{w:g}", (0, 0, 20, 14), _dead_end(w, True), SMALL, Pose(8.1, 9, 0),
-                         Pose(16, 3, 0), note=f"corridor {w:g} m wide turning right; the start faces its end"))
+        out.append(_scene(f"dead-end-bend-{w:g}", (0, 0, 20, 14), _dead_end(w, True), SMALL, Pose(8.1, 9, 0),
+                          Pose(16, 3, 0), note=f"corridor {w:g} m wide turning right; the start faces its end"))
     walls = (shapely.box(0, 6, 2.9, 12), shapely.box(5.1, 6, 11.7, 12), shapely.box(13.9, 6, 20, 12),
              shapely.box(2.9, 10.5, 5.1, 12), shapely.box(11.7, 10.5, 13.9, 12))  # two 2.2 m pockets
-    out.append(Scene("dead-end-to-bay", (0, 0, 20, 12), walls, SMALL, Pose(4, 9.6, math.pi / 2),
-                     Pose(12.8, 9.6, -math.pi / 2),
-                     note="start facing a corridor's closed end, goal facing out of a bay: both ends against PS"))
-    return out[:n]
+    out.append(_scene("dead-end-to-bay", (0, 0, 20, 12), walls, SMALL, Pose(4, 9.6, math.pi / 2),
+                      Pose(12.8, 9.6, -math.pi / 2),
+                      note="start facing a corridor's closed end, goal facing out of a bay: both ends against PS"))
+    return out
 
 
-def tight(n: int) -> list[Scene]:
-    """Scenes a new user tried on `star` (issue 16), built to the issue's description (it prints no
-    coordinates): a perpendicular bay 0.84 m wide for the 1.0 x 0.6 m body (R = 1) entered from the lane, a
-    parallel slot 2.2 m long along a curb, two open scenes whose obstacle-free Reeds-Shepp path is free, and
-    `dense-0` of the study."""
+def _tight_all() -> list[Scene]:
     out = []
     bay = _bay(0.84, 1.5)  # lane y 0..6, bay x 9.58..10.42, y 6..7.5
-    out.append(Scene("bay-0.84", (0, 0, 20, 8.5), bay, SMALL, Pose(7.5, 3.0, 0.0), Pose(10.0, 6.9, math.pi / 2),
-                     note="perpendicular bay 0.84 m wide, 1.5 m deep, for a 0.6 m wide body; nose in"))
-    out.append(Scene("bay-0.84-out", (0, 0, 20, 8.5), bay, SMALL, Pose(7.5, 3.0, 0.0),
-                     Pose(10.0, 6.9, -math.pi / 2),
-                     note="the same bay, the goal facing the lane: the body must reverse in"))
+    out.append(_scene("bay-0.84", (0, 0, 20, 8.5), bay, SMALL, Pose(7.5, 3.0, 0.0), Pose(10.0, 6.9, math.pi / 2),
+                      note="perpendicular bay 0.84 m wide, 1.5 m deep, for a 0.6 m wide body; nose in"))
+    out.append(_scene("bay-0.84-out", (0, 0, 20, 8.5), bay, SMALL, Pose(7.5, 3.0, 0.0),
+                      Pose(10.0, 6.9, -math.pi / 2),
+                      note="the same bay, the goal facing the lane: the body must reverse in"))
     curb = shapely.box(0, 0, 20, 0.3)
     parked = (shapely.box(6.0, 0.35, 8.0, 1.0), shapely.box(10.2, 0.35, 12.2, 1.0))  # a 2.2 m slot between them
-    out.append(Scene("parallel-2.2", (0, 0, 20, 6), (curb, *parked), SMALL, Pose(2.0, 2.5, 0.0),
-                     Pose(9.1, 0.7, 0.0), note="parallel slot 2.2 m long, 0.7 m deep, for a 1.0 x 0.6 m body"))
+    out.append(_scene("parallel-2.2", (0, 0, 20, 6), (curb, *parked), SMALL, Pose(2.0, 2.5, 0.0),
+                      Pose(9.1, 0.7, 0.0), note="parallel slot 2.2 m long, 0.7 m deep, for a 1.0 x 0.6 m body"))
     rocks = (shapely.box(5, 7, 7, 9), shapely.box(14, 7.5, 16, 9.5), shapely.box(9, 0, 11, 0.8))
-    out.append(Scene("open-0", (0, 0, 20, 10), rocks, SMALL, Pose(2, 2, 0), Pose(17, 4, 0.5),
-                     note="obstacles off the way: the obstacle-free Reeds-Shepp path is free"))
-    out.append(Scene("open-1", (0, 0, 20, 10), rocks, SMALL, Pose(3, 4, math.pi / 2), Pose(12, 4, -math.pi / 2),
-                     note="obstacles off the way: the obstacle-free Reeds-Shepp path is free"))
-    out.extend(random_dense(1))
-    return out[:n]
+    out.append(_scene("open-0", (0, 0, 20, 10), rocks, SMALL, Pose(2, 2, 0), Pose(17, 4, 0.5),
+                      note="obstacles off the way: the obstacle-free Reeds-Shepp path is free"))
+    out.append(_scene("open-1", (0, 0, 20, 10), rocks, SMALL, Pose(3, 4, math.pi / 2), Pose(12, 4, -math.pi / 2),
+                      note="obstacles off the way: the obstacle-free Reeds-Shepp path is free"))
+    return out
 
 
-SUITES: dict[str, Callable[[int], list[Scene]]] = {
+def _bench_mr_all() -> list[Scene]:
+    from experiments.scenes.benchmr import bench_mr_scenes
+
+    return bench_mr_scenes()
+
+
+_FIXED: dict[str, Callable[[], list[Scene]]] = {
+    "paper": _paper_all, "narrow": _narrow_all, "parking": _parking_all, "bugtrap": _bugtrap_all,
+    "warehouse": _warehouse_all, "reverse": _reverse_all, "tight": _tight_all, "bench-mr": _bench_mr_all}
+LEGACY = ("paper", "random-sparse", "random-medium", "random-dense", "nonconvex", "narrow", "parking", "bugtrap",
+          "warehouse", "reverse", "tight", "bench-mr")  # the suites the direct-path filter was added to
+
+
+# -- the suites --------------------------------------------------------------------------------------------------
+
+def paper(n: int | None = None) -> list[Scene]:
+    """The paper's two scene files (fig. 9 and the three polygons)."""
+    return _headline(_paper_all(), n)
+
+
+def random_sparse(n: int | None = None) -> list[Scene]:
+    """Random convex fields, 4 polygons in 30 x 30 m (`generators.random_scene`, seeds from 1000)."""
+    return _generated("random-sparse", n)
+
+
+def random_medium(n: int | None = None) -> list[Scene]:
+    """Random convex fields, 8 polygons (seeds from 2000)."""
+    return _generated("random-medium", n)
+
+
+def random_dense(n: int | None = None) -> list[Scene]:
+    """Random convex fields, 14 polygons (seeds from 3000)."""
+    return _generated("random-dense", n)
+
+
+def nonconvex(n: int | None = None) -> list[Scene]:
+    """Random fields of 5 L, U and comb shapes (seeds from 4000)."""
+    return _generated("nonconvex", n)
+
+
+def narrow(n: int | None = None) -> list[Scene]:
+    """A wall across a 30 x 12 m room with one gap, from 3 m down to 0.7 m for the 0.6 m wide vehicle; start and
+    goal on the same side of the gap's axis, 3.5 and 3 m off it, with headings 40 deg off it (the old suite had
+    both on the axis, where the obstacle-free Reeds-Shepp path went straight through)."""
+    return _headline(_narrow_all(), n)
+
+
+def parking(n: int | None = None) -> list[Scene]:
+    """Perpendicular bays off a lane and parallel slots along a curb (the car); goals face against the approach."""
+    return _headline(_parking_all(), n)
+
+
+def bugtrap(n: int | None = None) -> list[Scene]:
+    """A U-shaped trap: the start is inside, facing its closed end; the goal is behind it."""
+    return _headline(_bugtrap_all(), n)
+
+
+def warehouse(n: int | None = None) -> list[Scene]:
+    """Rows of shelves with 2.4 m aisles; start and goal in different aisles."""
+    return _headline(_warehouse_all(), n)
+
+
+def reverse(n: int | None = None) -> list[Scene]:
+    """Ends facing against PS, where driving a leg of PS in reverse pays: goals facing out of a bay (the
+    vehicle must arrive reversing), starts facing the closed end of a corridor, and both at once."""
+    return _headline(_reverse_all(), n)
+
+
+def tight(n: int | None = None) -> list[Scene]:
+    """Scenes a new user tried on `star` (issue 16), built to the issue's description (it prints no
+    coordinates): a perpendicular bay 0.84 m wide for the 1.0 x 0.6 m body (R = 1) entered from the lane, and a
+    parallel slot 2.2 m long along a curb. Its two open scenes, whose obstacle-free Reeds-Shepp path is free, are
+    in `direct`; the copy of `dense-0` it used to end with is gone (that scene is random-dense's first)."""
+    return _headline(_tight_all(), n)
+
+
+def bench_mr(n: int | None = None) -> list[Scene]:
+    """Bench-MR's polygon worlds (`benchmr.py`), round-robin over the maps; n <= 0 or None: all."""
+    return _headline(_bench_mr_all(), n if n is not None and n > 0 else None)
+
+
+def _legacy_candidates(name: str) -> list[Scene]:
+    """Every candidate of a pre-filter suite that is listed: a fixed list, or a generated suite's first
+    `DIRECT_WINDOW` candidates."""
+    return list(_random_candidates(name, DIRECT_WINDOW)) if name in _GENERATED else _FIXED[name]()
+
+
+def direct(n: int | None = None) -> list[Scene]:
+    """Report apart: the scenes of the pre-filter suites (`LEGACY`) whose direct path is free, from every fixed
+    list and from each generated suite's first `DIRECT_WINDOW` candidates, in suite order; names kept, the note
+    says where each came from."""
+    out = []
+    for name in LEGACY:
+        for s in _legacy_candidates(name):
+            if direct_free(s):
+                note = f"{s.note}; " if s.note else ""
+                out.append(_scene(s.name, s.bounds, s.obstacles, s.vehicle, s.start, s.goal,
+                                  f"{note}from suite {name}: its obstacle-free shortest path is collision-free"))
+                if n is not None and len(out) >= n:
+                    return out
+    return out
+
+
+def _family(build: Callable[[str, int], list[Scene]], family: str) -> Callable[[int | None], list[Scene]]:
+    def scenes(n: int | None = None) -> list[Scene]:
+        return build(family, 10**9 if n is None else n)
+
+    scenes.__doc__ = f"The `{family}` family's scenes (see `{build.__module__}`)."
+    return scenes
+
+
+SUITES: dict[str, Callable[[int | None], list[Scene]]] = {
     "paper": paper, "random-sparse": random_sparse, "random-medium": random_medium, "random-dense": random_dense,
     "nonconvex": nonconvex, "narrow": narrow, "parking": parking, "bugtrap": bugtrap, "warehouse": warehouse,
-    "reverse": reverse, "tight": tight,
+    "reverse": reverse, "tight": tight, "direct": direct,
+    **{f"hard-{f}": _family(hard.hard_suite, f) for f in hard.FAMILIES},
+    **{f"heldout-{f}": _family(heldout.heldout_suite, f) for f in heldout.FAMILIES},
 }
+ALL_SUITES: tuple[str, ...] = (*LEGACY, "direct", *(f"hard-{f}" for f in hard.FAMILIES),
+                               *(f"heldout-{f}" for f in heldout.FAMILIES))
+REPORT_APART = ("direct",)
 
 
-def suite(name: str, n: int) -> list[Scene]:
+def is_headline(name: str) -> bool:
+    """Whether the suite's scenes count in the headline tables: every suite's but `direct`'s."""
+    if name not in ALL_SUITES:
+        raise KeyError(f"unknown suite {name!r}; known: {', '.join(ALL_SUITES)}")
+    return name not in REPORT_APART
+
+
+def suite(name: str, n: int | None = None) -> list[Scene]:
+    """Up to n scenes of the suite `name` (module docstring: the direct-path filter comes first, then n).
+
+    Parameters
+    ----------
+    name : str
+        One of `ALL_SUITES`.
+    n : int or None
+        How many scenes at most; None: the suite's listed scenes. For `bench-mr`, n <= 0 also means all.
+
+    Returns
+    -------
+    list of Scene
+        Deterministic: the same call gives the same scenes.
+    """
     if name == "bench-mr":
-        from experiments.scenes.benchmr import bench_mr_scenes
-
-        return bench_mr_scenes()[: n if n > 0 else None]
+        return bench_mr(n)
     if name not in SUITES:
-        raise KeyError(f"unknown suite {name!r}; known: {', '.join(SUITES)}")
+        raise KeyError(f"unknown suite {name!r}; known: {', '.join(ALL_SUITES)}")
     return SUITES[name](n)
