@@ -38,7 +38,8 @@ class ConfigError(Exception):
 
 STUDIES = {"compare": "Comparative study: every planner on the scene suites (tables, plots, Planner Arena db)",
            "perf": "Performance: shortest-path stage vs peers, star stages, time to equal quality, checker",
-           "plus": "Beyond the paper: star-plus against star, star-reverse and Hybrid A* (figure, table per suite)"}
+           "plus": "Beyond the paper: star-plus against star, star-reverse and Hybrid A* (figure, table per suite)",
+           "suites": "Every scene suite and its scenes, direct path free or not ([--csv] [--export DIR])"}
 
 
 def available() -> dict[str, Path]:
@@ -197,6 +198,9 @@ def main(argv: list[str] | None = None) -> int:
         return compare_main(argv[1:])
     if argv and argv[0] == "perf":
         return perf_main(argv[1:])
+    if argv and argv[0] == "suites":
+        from experiments.suites_cmd import main as suites_main
+        return suites_main(argv[1:])
     p = argparse.ArgumentParser(prog="python -m experiments.run", description=__doc__.splitlines()[0])
     p.add_argument("name", help="experiment name, `compare`, `all` or `list`")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default paper_figures/)")
