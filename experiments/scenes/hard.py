@@ -48,7 +48,7 @@ from starplanner import dubins, reeds_shepp
 from starplanner.collision import CollisionChecker
 from starplanner.geometry import Pose, SceneError, Vehicle, wrap_angle
 from starplanner.path import Path, arc
-from starplanner.scene import Scene
+from starplanner.scene import Scene, scene_from_dict
 from starplanner.world import World
 
 Seed = int | np.random.Generator
@@ -65,8 +65,16 @@ class Drawn:
 
 
 def _scene(name: str, bounds, obstacles, vehicle: Vehicle, start: Pose, goal: Pose, note: str) -> Scene:
-    """The one place this module constructs a Scene (validated: start and goal footprints free)."""
-    return Scene(name, tuple(bounds), tuple(obstacles), vehicle, start, goal, note=note)
+    """The one place this module constructs a Scene (validated: start and goal footprints free), as its scene file
+    gives it back (a heading with no degree value that loads back to the same float moves by an ulp), so that an
+    exported scene reruns exactly."""
+    scene = Scene(name, tuple(bounds), tuple(obstacles), vehicle, start, goal, note=note)
+    for _ in range(16):  # a round trip may move a heading by an ulp (the file's angle wrap rounds): to a fixed point
+        back = scene_from_dict(scene.to_dict())
+        if back == scene:
+            return scene
+        scene = back
+    raise SceneError(f"{name}: its scene file does not give back the same headings")
 
 
 def _rng(seed: Seed) -> np.random.Generator:

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable, Iterator
+from functools import cache
 from pathlib import Path
 
 import shapely
@@ -31,7 +32,7 @@ from experiments.scenes.direct import direct_free
 from experiments.scenes.generators import random_scene
 from experiments.scenes.hard import Drawn, chain
 from experiments.scenes.vehicles import CAR, SMALL
-from starplanner.scene import Pose, Scene, SceneError, Vehicle, load_scene
+from starplanner.scene import Pose, Scene, SceneError, Vehicle, load_scene, scene_from_dict
 
 __all__ = ["ALL_SUITES", "CAR", "DIRECT_WINDOW", "SMALL", "SUITES", "direct_free", "is_headline", "suite"]
 
@@ -40,8 +41,16 @@ DIRECT_WINDOW = 10  # candidates of each generated suite that are listed (and wh
 
 
 def _scene(name: str, bounds, obstacles, vehicle: Vehicle, start: Pose, goal: Pose, note: str = "") -> Scene:
-    """The one place this module constructs a Scene (validated: start and goal footprints free)."""
-    return Scene(name, tuple(bounds), tuple(obstacles), vehicle, start, goal, note=note)
+    """The one place this module constructs a Scene (validated: start and goal footprints free), as its scene file
+    gives it back: a few headings in radians have no degree value that loads back to the same float, and those
+    move by an ulp, so that an exported scene reruns exactly."""
+    scene = Scene(name, tuple(bounds), tuple(obstacles), vehicle, start, goal, note=note)
+    for _ in range(16):  # a round trip may move a heading by an ulp (the file's angle wrap rounds): to a fixed point
+        back = scene_from_dict(scene.to_dict())
+        if back == scene:
+            return scene
+        scene = back
+    raise SceneError(f"{name}: its scene file does not give back the same headings")
 
 
 def _headline(candidates: Iterable[Scene], n: int | None) -> list[Scene]:
@@ -68,16 +77,24 @@ _GENERATED = {  # name: (obstacles, non-convex share, name tag, first seed)
     "random-dense": (14, 0.0, "dense", 3000), "nonconvex": (5, 1.0, "nonconvex", 4000)}
 
 
-def _random_candidates(name: str, limit: int) -> Iterator[Scene]:
-    """The generated suite's scenes in seed order, from its first seed up to `limit` seeds on (seeds whose scene
-    cannot place start and goal are skipped; the names keep the seed's offset)."""
+@cache
+def _random_candidate(name: str, seed: int) -> Scene | None:
+    """The generated suite's scene for one seed (None when it cannot place start and goal); the name keeps the
+    seed's offset. Scenes are immutable and the generators deterministic, so each is built once."""
     n_obstacles, nonconvex, tag, base = _GENERATED[name]
+    try:
+        s = random_scene(seed, n_obstacles=n_obstacles, nonconvex=nonconvex)
+    except SceneError:
+        return None
+    return _scene(f"{tag}-{seed - base}", s.bounds, s.obstacles, s.vehicle, s.start, s.goal, s.note)
+
+
+def _random_candidates(name: str, limit: int) -> Iterator[Scene]:
+    """The generated suite's scenes in seed order, from its first seed up to `limit` seeds on."""
+    base = _GENERATED[name][3]
     for seed in range(base, base + limit):
-        try:
-            s = random_scene(seed, n_obstacles=n_obstacles, nonconvex=nonconvex)
-        except SceneError:
-            continue
-        yield _scene(f"{tag}-{seed - base}", s.bounds, s.obstacles, s.vehicle, s.start, s.goal, s.note)
+        if (s := _random_candidate(name, seed)) is not None:
+            yield s
 
 
 def _generated(name: str, n: int | None) -> list[Scene]:
@@ -220,9 +237,15 @@ def _bench_mr_all() -> list[Scene]:
     return bench_mr_scenes()
 
 
-_FIXED: dict[str, Callable[[], list[Scene]]] = {
+def _once(build: Callable[[], list[Scene]]) -> Callable[[], list[Scene]]:
+    """`build`, run once: its scenes are immutable and deterministic; each call gets a fresh list."""
+    cached = cache(lambda: tuple(build()))
+    return lambda: list(cached())
+
+
+_FIXED: dict[str, Callable[[], list[Scene]]] = {name: _once(build) for name, build in {
     "paper": _paper_all, "narrow": _narrow_all, "parking": _parking_all, "bugtrap": _bugtrap_all,
-    "warehouse": _warehouse_all, "reverse": _reverse_all, "tight": _tight_all, "bench-mr": _bench_mr_all}
+    "warehouse": _warehouse_all, "reverse": _reverse_all, "tight": _tight_all, "bench-mr": _bench_mr_all}.items()}
 LEGACY = ("paper", "random-sparse", "random-medium", "random-dense", "nonconvex", "narrow", "parking", "bugtrap",
           "warehouse", "reverse", "tight", "bench-mr")  # the suites the direct-path filter was added to
 
@@ -231,7 +254,7 @@ LEGACY = ("paper", "random-sparse", "random-medium", "random-dense", "nonconvex"
 
 def paper(n: int | None = None) -> list[Scene]:
     """The paper's two scene files (fig. 9 and the three polygons)."""
-    return _headline(_paper_all(), n)
+    return _headline(_FIXED["paper"](), n)
 
 
 def random_sparse(n: int | None = None) -> list[Scene]:
@@ -258,28 +281,28 @@ def narrow(n: int | None = None) -> list[Scene]:
     """A wall across a 30 x 12 m room with one gap, from 3 m down to 0.7 m for the 0.6 m wide vehicle; start and
     goal on the same side of the gap's axis, 3.5 and 3 m off it, with headings 40 deg off it (the old suite had
     both on the axis, where the obstacle-free Reeds-Shepp path went straight through)."""
-    return _headline(_narrow_all(), n)
+    return _headline(_FIXED["narrow"](), n)
 
 
 def parking(n: int | None = None) -> list[Scene]:
     """Perpendicular bays off a lane and parallel slots along a curb (the car); goals face against the approach."""
-    return _headline(_parking_all(), n)
+    return _headline(_FIXED["parking"](), n)
 
 
 def bugtrap(n: int | None = None) -> list[Scene]:
     """A U-shaped trap: the start is inside, facing its closed end; the goal is behind it."""
-    return _headline(_bugtrap_all(), n)
+    return _headline(_FIXED["bugtrap"](), n)
 
 
 def warehouse(n: int | None = None) -> list[Scene]:
     """Rows of shelves with 2.4 m aisles; start and goal in different aisles."""
-    return _headline(_warehouse_all(), n)
+    return _headline(_FIXED["warehouse"](), n)
 
 
 def reverse(n: int | None = None) -> list[Scene]:
     """Ends facing against PS, where driving a leg of PS in reverse pays: goals facing out of a bay (the
     vehicle must arrive reversing), starts facing the closed end of a corridor, and both at once."""
-    return _headline(_reverse_all(), n)
+    return _headline(_FIXED["reverse"](), n)
 
 
 def tight(n: int | None = None) -> list[Scene]:
@@ -287,12 +310,12 @@ def tight(n: int | None = None) -> list[Scene]:
     coordinates): a perpendicular bay 0.84 m wide for the 1.0 x 0.6 m body (R = 1) entered from the lane, and a
     parallel slot 2.2 m long along a curb. Its two open scenes, whose obstacle-free Reeds-Shepp path is free, are
     in `direct`; the copy of `dense-0` it used to end with is gone (that scene is random-dense's first)."""
-    return _headline(_tight_all(), n)
+    return _headline(_FIXED["tight"](), n)
 
 
 def bench_mr(n: int | None = None) -> list[Scene]:
     """Bench-MR's polygon worlds (`benchmr.py`), round-robin over the maps; n <= 0 or None: all."""
-    return _headline(_bench_mr_all(), n if n is not None and n > 0 else None)
+    return _headline(_FIXED["bench-mr"](), n if n is not None and n > 0 else None)
 
 
 def _legacy_candidates(name: str) -> list[Scene]:
