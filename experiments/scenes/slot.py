@@ -8,7 +8,7 @@ keeps it:
 vehicle  L x W, R              closed form  exact search            closed form's manoeuvre, exact sweep
 =======  ====================  ===========  ======================  ======================================
 SMALL    1.0 x 0.6 m, R = 1    1.7042 m     1.7051 m (+0.9 mm)      arcs of 50.0 deg, no straight: 1.7052 m
-CAR      4.2 x 1.8 m, R = 4.5  6.6398 m     6.6423 m (+2.5 mm)      arcs of 40.5 deg, no straight: 6.6442 m
+CAR      4.2 x 1.8 m, R = 4.5  6.6398 m     6.6427 m (+2.9 mm)      arcs of 40.5 deg, no straight: 6.6442 m
 =======  ====================  ===========  ======================  ======================================
 
 (1.70 and 1.58 body lengths.) The exact sweep is conservative: its hulls are grown by up to the sweep tolerance
@@ -51,13 +51,13 @@ is argued only in part (a straight at heading phi meets y = D right of the last 
 tangent there is steeper); the exact search is the check, and it finds none.
 
 **Exact search (the definition where the closed form does not hold, and its check where it does).** For each
-arc angle phi in 2, 4, ..., 90 deg and straight s = s_lane(phi) + k R / 2, k = 0, 1 (s_lane the least straight
+arc angle phi in 3, 6, ..., 90 deg and straight s = s_lane(phi) + k R / 2, k = 0, 1 (s_lane the least straight
 that puts the start in the lane, `lane_straight`), the manoeuvre's slot length is x_lo + d_front
 (`manoeuvre_slot`): x_lo the least x_f for which `CollisionChecker.first_collision` finds the manoeuvre free of
 the curb and the rear block, d_front the least distance from x_f to the front block's face for which it is free
 of the curb and the front block, each by bisection to `tol` (both collisions are monotone in x_f, the blocks
 running to the probe world's bounds). The least over that grid is refined by golden-section search over phi
-within 2 deg of the grid's best (with its k). A manoeuvre that hits the curb wherever it is placed counts as
+within 3 deg of the grid's best (with its k). A manoeuvre that hits the curb wherever it is placed counts as
 infinitely long.
 """
 
@@ -348,11 +348,11 @@ def _search(vehicle: Vehicle, c: float, D: float, tol: float) -> Slot:
             last[0] = ell
         return ell
 
-    grid = [(math.radians(deg), k) for deg in range(2, 91, 2) for k in (0, 1)]
+    grid = [(math.radians(deg), k) for deg in range(3, 91, 3) for k in (0, 1)]
     values = [length(phi, k) for phi, k in grid]
     i = min(range(len(grid)), key=values.__getitem__)
     phi0, k = grid[i]
-    a, b = max(1e-3, phi0 - math.radians(2)), min(math.pi / 2, phi0 + math.radians(2))
+    a, b = max(1e-3, phi0 - math.radians(3)), min(math.pi / 2, phi0 + math.radians(3))
     g = (math.sqrt(5) - 1) / 2
     x1, x2 = b - g * (b - a), a + g * (b - a)
     f1, f2 = length(x1, k), length(x2, k)
@@ -385,7 +385,7 @@ def tightest_parallel_slot(vehicle: Vehicle, curb_gap: float | None = None, bloc
     vehicle  closed form  exact search    closed form's manoeuvre (exact sweep bisection)
     =======  ===========  ==============  ===============================================
     SMALL    1.7042 m     1.7051 m        arcs of 50.0 deg, no straight (1.7052 m)
-    CAR      6.6398 m     6.6423 m        arcs of 40.5 deg, no straight (6.6442 m)
+    CAR      6.6398 m     6.6427 m        arcs of 40.5 deg, no straight (6.6442 m)
     =======  ===========  ==============  ===============================================
 
     (default geometry; closed form L/2 + sqrt(L^2/4 + 2RW); the searches lie within `slot_tolerance`.)
