@@ -12,6 +12,7 @@ are written; the suites take consecutive slices of it (`_SLICES`).
 
 from __future__ import annotations
 
+import dataclasses
 from functools import cache
 
 import numpy as np
@@ -75,7 +76,7 @@ def heldout_seeds(family: str) -> tuple[int, ...]:
 def drawn(family: str) -> tuple[Drawn, ...]:
     """The held-out instances of one family (`FAMILIES`), with their witnesses (built once, then cached)."""
     make = _MAKERS[family]
-    return tuple(make(seed, i) for i, seed in enumerate(heldout_seeds(family)))
+    return tuple(dataclasses.replace(make(seed, i), seed=seed) for i, seed in enumerate(heldout_seeds(family)))
 
 
 def heldout_suite(family: str, n: int) -> list[Scene]:
