@@ -30,7 +30,14 @@ class _Parser(argparse.ArgumentParser):
 
 
 def rows() -> list[dict]:
-    """One dict per scene of every suite (`ALL_SUITES` order), with the keys of `COLUMNS` (and `scene_obj`)."""
+    """The listing's table.
+
+    Returns
+    -------
+    list of dict
+        One per scene of every suite, in `ALL_SUITES` order and each suite's order, with the keys of `COLUMNS`
+        (`direct_free` computed here) and `scene_obj`, the Scene.
+    """
     from experiments.scenes.suites import ALL_SUITES, direct_free, is_headline, suite
     from experiments.scenes.vehicles import describe
 
@@ -45,7 +52,20 @@ def rows() -> list[dict]:
 
 
 def export(table: list[dict], out: Path) -> int:
-    """Write every scene of `table` (from `rows`) as `out/SUITE/SCENE.json`; returns how many were written."""
+    """Write every scene of a listing as a scene file.
+
+    Parameters
+    ----------
+    table : list of dict
+        From `rows`.
+    out : Path
+        The folder; `out/SUITE/SCENE.json` is written for each row (folders created as needed).
+
+    Returns
+    -------
+    int
+        How many files were written.
+    """
     from starplanner.scene import save_scene
 
     for r in table:
@@ -73,7 +93,18 @@ def _text(table: list[dict]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command; returns the exit status (0, or 2 for bad arguments or an unwritable export folder)."""
+    """Run the command.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after `suites` (default: the process's).
+
+    Returns
+    -------
+    int
+        The exit status: 0, or 2 for bad arguments or an export folder that cannot be written.
+    """
     p = _Parser(prog="python -m experiments.run suites",
                 description="List every scene suite and its scenes, with whether each direct path is free.")
     p.add_argument("--csv", action="store_true", help=f"print CSV with the columns {', '.join(COLUMNS)}")

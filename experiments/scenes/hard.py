@@ -57,7 +57,17 @@ MAX_TRIES = 400  # draws a generator makes before it gives up (SceneError)
 
 @dataclass(frozen=True)
 class Drawn:
-    """A generated scene with its witness: a collision-free path from start to goal built with the scene."""
+    """A generated scene with its witness.
+
+    Attributes
+    ----------
+    scene : Scene
+        The scene (its direct path collides).
+    witness : Path
+        A collision-free path from start to goal, built from the scene's geometry (it proves the scene solvable).
+    seed : int or None
+        The integer seed it was drawn with (None when drawn from a Generator).
+    """
 
     scene: Scene
     witness: Path
@@ -91,8 +101,18 @@ def _scale(vehicle: Vehicle) -> float:
 
 
 def vehicle_label(vehicle: Vehicle) -> str:
-    """The vehicle in scene names: `small`, `car` (SMALL's and CAR's sizes), else `LxWrR`; `-fwd` if it cannot
-    reverse."""
+    """The vehicle as scene names give it.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Any vehicle.
+
+    Returns
+    -------
+    str
+        `small` or `car` for SMALL's and CAR's sizes, else `LxWrR`; `-fwd` appended if it cannot reverse.
+    """
     size = (vehicle.length, vehicle.width, vehicle.turning_radius)
     names = {(v.length, v.width, v.turning_radius): label for v, label in ((SMALL, "small"), (CAR, "car"))}
     base = names.get(size, f"{vehicle.length:g}x{vehicle.width:g}r{vehicle.turning_radius:g}")
@@ -169,9 +189,17 @@ def _pose(xy, theta: float) -> Pose:
     return Pose(float(xy[0]), float(xy[1]), wrap_angle(float(theta)))
 
 
-def _off(rng: np.random.Generator, lo_deg: float, hi_deg: float) -> float:
-    """A heading offset (rad) of lo..hi deg either way."""
-    return float(rng.choice([-1.0, 1.0]) * math.radians(rng.uniform(lo_deg, hi_deg)))
+def _off(rng: np.random.Generator, lo: float, hi: float) -> float:
+    """A heading offset of lo..hi (rad) either way."""
+    return float(rng.choice([-1.0, 1.0]) * rng.uniform(lo, hi))
+
+
+def _deg(angle: float) -> str:
+    """An angle (rad) in whole-ish degrees, for names and notes."""
+    return f"{round(math.degrees(angle), 6):g}"
+
+
+_DEG = math.pi / 180  # one degree, in radians: the draws' ranges below are written as multiples of it
 
 
 # -- gaps in straight and diagonal walls ----------------------------------------------------------------------
@@ -213,7 +241,7 @@ def gap_world(vehicle: Vehicle, width: float, tilt: float, bounds, thickness: fl
     return _polygons(wall.difference(cut)), c, n
 
 
-def gap_scene(seed: Seed, width: float, vehicle: Vehicle = SMALL, tilt_deg: float = 0.0, open_ends: bool = False,
+def gap_scene(seed: Seed, width: float, vehicle: Vehicle = SMALL, tilt: float = 0.0, open_ends: bool = False,
               name: str | None = None) -> Drawn:
     """A room split by a wall with one gap; start and goal on either side, off the gap's axis.
 
@@ -225,8 +253,8 @@ def gap_scene(seed: Seed, width: float, vehicle: Vehicle = SMALL, tilt_deg: floa
         The gap's width (m), e.g. the body's width + 0.1 to 0.4 m.
     vehicle : Vehicle
         The vehicle; the room is 32 x 24 m times `_scale(vehicle)`.
-    tilt_deg : float
-        The wall's tilt from the room's y axis (deg; a name-and-note edge value, converted here).
+    tilt : float
+        The wall's tilt (rad) from the room's y axis: 0 a wall straight across, the gap's axis along x.
     open_ends : bool
         A wall 40% of the room's diagonal long, with room to drive round either end, instead of one running to the
         bounds.
@@ -242,21 +270,20 @@ def gap_scene(seed: Seed, width: float, vehicle: Vehicle = SMALL, tilt_deg: floa
     """
     k = _scale(vehicle)
     bounds = (0.0, 0.0, 32.0 * k, 24.0 * k)
-    tilt = math.radians(tilt_deg)
     length = 0.4 * math.hypot(bounds[2], bounds[3]) if open_ends else None
     walls, c, n = gap_world(vehicle, width, tilt, bounds, wall_length=length)
     u = _unit(tilt + math.pi / 2)
     t = 0.5 * vehicle.length
     L, W = vehicle.length, vehicle.width
-    kind = "straight" if tilt_deg == 0 else f"diagonal (tilted {tilt_deg:g} deg from across the room)"
-    label = name or (f"gap-{vehicle_label(vehicle)}-{width:g}m" if tilt_deg == 0 else
-                     f"gap-diag{tilt_deg:g}-{vehicle_label(vehicle)}-{width:g}m" + ("-open" if open_ends else ""))
+    kind = "straight" if tilt == 0 else f"diagonal (tilted {_deg(tilt)} deg from across the room)"
+    label = name or (f"gap-{vehicle_label(vehicle)}-{width:g}m" if tilt == 0 else
+                     f"gap-diag{_deg(tilt)}-{vehicle_label(vehicle)}-{width:g}m" + ("-open" if open_ends else ""))
     approach = t / 2 + L / 2 + 0.5 * k + vehicle.turning_radius  # on the axis, clear of the wall, room to align
 
     def attempt(rng: np.random.Generator) -> Drawn | None:
         e_s, e_g = rng.uniform(3.0, 6.0, 2) * k
         d_s, d_g = rng.uniform(2.0, 4.0, 2) * k * rng.choice([-1.0, 1.0], 2)
-        h_s, h_g = _off(rng, 30, 135), _off(rng, 30, 135)
+        h_s, h_g = _off(rng, 30 * _DEG, 135 * _DEG), _off(rng, 30 * _DEG, 135 * _DEG)
         start = _pose(c - e_s * n + d_s * u, tilt + h_s)
         goal = _pose(c + e_g * n + d_g * u, tilt + h_g)
         before, after = _pose(c - approach * n, tilt), _pose(c + approach * n, tilt)
@@ -294,9 +321,9 @@ def _mouth_distance(vehicle: Vehicle, angle: float, clearance: float) -> float:
     return (L / 2 * s + W / 2 * abs(math.cos(angle)) + clearance) / s
 
 
-def bay_scene(seed: Seed, vehicle: Vehicle, width: float, angle_deg: float = 90.0, reverse_in: bool = False,
+def bay_scene(seed: Seed, vehicle: Vehicle, width: float, angle: float = math.pi / 2, reverse_in: bool = False,
               name: str | None = None) -> Drawn:
-    """One free bay off a lane: a pocket `width` wide in the solid row above the lane, at `angle_deg` to it.
+    """One free bay off a lane: a pocket `width` wide in the solid row above the lane, at `angle` to it.
 
     Parameters
     ----------
@@ -307,8 +334,8 @@ def bay_scene(seed: Seed, vehicle: Vehicle, width: float, angle_deg: float = 90.
         The vehicle; the lane is 24 m long times `_scale(vehicle)`, wide enough for the witness's single arc.
     width : float
         The bay's width (m), from generous down to a few cm above the body's width.
-    angle_deg : float
-        The bay's axis against the lane (90 perpendicular, 45 angled; deg, converted here).
+    angle : float
+        The bay's axis against the lane (rad; pi/2 perpendicular, pi/4 angled).
     reverse_in : bool
         The goal faces the lane: the vehicle must reverse in (else it faces into the bay: nose in).
     name : str, optional
@@ -323,7 +350,8 @@ def bay_scene(seed: Seed, vehicle: Vehicle, width: float, angle_deg: float = 90.
     """
     k = _scale(vehicle)
     L, W, R = vehicle.length, vehicle.width, vehicle.turning_radius
-    gamma = math.radians(angle_deg)
+    gamma = angle
+    square = math.isclose(angle, math.pi / 2)
     depth = 1.25 * L
     dip = math.hypot(L / 2, R + W / 2) - R - W / 2  # how far the outer rear corner swings out in the arc
     clear = 0.05 * L
@@ -341,8 +369,8 @@ def bay_scene(seed: Seed, vehicle: Vehicle, width: float, angle_deg: float = 90.
     goal = _pose(f + inside * a, goal_heading)
     entry = _pose(f - q * a, goal_heading)
     how = "reverse in (the goal faces the lane)" if reverse_in else "nose in"
-    kind = "perpendicular" if angle_deg == 90 else f"{angle_deg:g} deg angled"
-    label = name or f"bay{'' if angle_deg == 90 else f'{angle_deg:g}'}-{vehicle_label(vehicle)}-{width:g}m-" + (
+    kind = "perpendicular" if square else f"{_deg(angle)} deg angled"
+    label = name or f"bay{'' if square else _deg(angle)}-{vehicle_label(vehicle)}-{width:g}m-" + (
         "reverse" if reverse_in else "nose")
 
     def attempt(rng: np.random.Generator) -> Drawn | None:
@@ -360,7 +388,7 @@ def bay_scene(seed: Seed, vehicle: Vehicle, width: float, angle_deg: float = 90.
         x = x_mouth + side * rng.uniform(2 * R + 2 * L, extent / 2 - L)
         y = rng.uniform(W / 2 + 0.1 * k, lane - W / 2 - 0.1 * k)
         heading = lane_pose.theta if rng.uniform() < 0.65 else lane_pose.theta + math.pi
-        start = _pose((x, y), heading + math.radians(rng.uniform(-30, 30)))
+        start = _pose((x, y), heading + rng.uniform(-30 * _DEG, 30 * _DEG))
         note = (f"{kind} bay {width:g} m wide ({100 * (width - W):.0f} cm wider than the {W:g} m body), "
                 f"{depth:g} m deep, off a lane {lane:.2f} m wide; {how}; start in the lane "
                 f"{abs(x - x_mouth):.1f} m from the bay, heading {math.degrees(start.theta):.0f} deg; witness: "
@@ -404,7 +432,7 @@ def dead_end_scene(seed: Seed, vehicle: Vehicle, width: float, start_inside: boo
     label = name or f"deadend-{vehicle_label(vehicle)}-{width:g}m-{mode}-inside"
 
     def attempt(rng: np.random.Generator) -> Drawn | None:
-        gamma = math.radians(rng.uniform(60, 120))
+        gamma = rng.uniform(60 * _DEG, 120 * _DEG)
         top = yard + depth * math.sin(gamma) + width + 1.0 * k
         x_mouth = rng.uniform(0.3, 0.7) * extent
         mass = _pocket_mass(extent, yard, top, x_mouth, gamma, width, depth)
@@ -473,7 +501,7 @@ def parallel_scene(seed: Seed, vehicle: Vehicle, factor: float, name: str | None
     def attempt(rng: np.random.Generator) -> Drawn | None:
         x = rng.uniform(L, max(L, rear_x - 2 * block))
         y = rng.uniform(curb_y + depth + W / 2 + 0.1 * k, top - W / 2 - 0.1 * k)
-        start = _pose((x, y), math.radians(rng.uniform(-20, 20)))
+        start = _pose((x, y), rng.uniform(-20 * _DEG, 20 * _DEG))
         note = (f"a parallel slot {ell:.3f} m long = {factor:g} x the tightest slot {slot.length:.4f} m the "
                 f"{L:g} x {W:g} m body (R = {vehicle.turning_radius:g}) enters with one reverse S "
                 f"(experiments/scenes/slot.py, {slot.method}), between parked blocks {depth:g} m deep along a curb; "
@@ -624,8 +652,8 @@ def racks_scene(seed: Seed, vehicle: Vehicle, factor: float, name: str | None = 
         lane = (a - W) / 4
         xs = xc - d * rng.uniform(R + 2 * L, rack_len - L)
         xg = xc - d * rng.uniform(R + 2 * L, rack_len - L)
-        start = _pose((xs, centres[i] + rng.uniform(-lane, lane)), h + math.radians(rng.uniform(-3, 3)))
-        goal = _pose((xg, centres[j] + rng.uniform(-lane, lane)), h + math.pi + math.radians(rng.uniform(-3, 3)))
+        start = _pose((xs, centres[i] + rng.uniform(-lane, lane)), h + rng.uniform(-3 * _DEG, 3 * _DEG))
+        goal = _pose((xg, centres[j] + rng.uniform(-lane, lane)), h + math.pi + rng.uniform(-3 * _DEG, 3 * _DEG))
         up = 1.0 if centres[j] > centres[i] else -1.0
         e1 = _pose((xc - d * R, centres[i]), h)
         e2 = _pose((xc, centres[i] + up * R), up * math.pi / 2)
@@ -724,11 +752,11 @@ _SPECS: dict[str, tuple[tuple, ...]] = {
     "gaps": tuple((51_000 + 10 * i + r, gap_scene, (w,), {"vehicle": SMALL, "name": f"gap-small-{w:g}m-{r}"})
                   for i, w in enumerate(_GAP_WIDTHS[SMALL]) for r in range(2))
     + tuple((51_100 + i, gap_scene, (w,), {"vehicle": CAR}) for i, w in enumerate(_GAP_WIDTHS[CAR])),
-    "diagonal": tuple((52_000 + 10 * i + j, gap_scene, (w,), {"vehicle": SMALL, "tilt_deg": tilt})
+    "diagonal": tuple((52_000 + 10 * i + j, gap_scene, (w,), {"vehicle": SMALL, "tilt": tilt * _DEG})
                       for i, tilt in enumerate((30, 45, 60)) for j, w in enumerate(_GAP_WIDTHS[SMALL]))
-    + ((52_100, gap_scene, (0.9,), {"vehicle": SMALL, "tilt_deg": 45, "open_ends": True}),),
+    + ((52_100, gap_scene, (0.9,), {"vehicle": SMALL, "tilt": 45 * _DEG, "open_ends": True}),),
     "bays": tuple((53_000 + 100 * vi + 10 * ai + 2 * wi + ri, bay_scene, (v, w),
-                   {"angle_deg": angle, "reverse_in": bool(ri)})
+                   {"angle": angle * _DEG, "reverse_in": bool(ri)})
                   for vi, (v, widths) in enumerate(((SMALL, (1.2, 0.8, 0.65)), (CAR, (3.0, 2.2, 1.85))))
                   for ai, angle in enumerate((90, 45)) for wi, w in enumerate(widths) for ri in range(2)),
     "parallel": tuple((54_000 + 10 * vi + fi, parallel_scene, (v, f), {})
@@ -749,16 +777,46 @@ FAMILIES = tuple(_SPECS)
 
 
 def hard_seeds() -> dict[str, tuple[int, ...]]:
-    """Every seed the committed `hard` instances use, per family."""
+    """The seeds of the committed `hard` instances.
+
+    Returns
+    -------
+    dict of str to tuple of int
+        Per family (`FAMILIES`), the seed of each instance, in suite order.
+    """
     return {family: tuple(spec[0] for spec in specs) for family, specs in _SPECS.items()}
 
 
 @cache
 def drawn(family: str) -> tuple[Drawn, ...]:
-    """The committed instances of one family (`FAMILIES`), with their witnesses (built once, then cached)."""
+    """The committed instances of one family, with their witnesses (built once, then cached).
+
+    Parameters
+    ----------
+    family : str
+        One of `FAMILIES`.
+
+    Returns
+    -------
+    tuple of Drawn
+        In suite order.
+    """
     return tuple(gen(seed, *args, **kwargs) for seed, gen, args, kwargs in _SPECS[family])
 
 
 def hard_suite(family: str, n: int) -> list[Scene]:
-    """Up to n scenes of the suite `hard-<family>` (all of them are headline scenes: their direct paths collide)."""
+    """The scenes of the suite `hard-<family>`.
+
+    Parameters
+    ----------
+    family : str
+        One of `FAMILIES`.
+    n : int
+        At most this many.
+
+    Returns
+    -------
+    list of Scene
+        Headline scenes: every direct path collides.
+    """
     return [d.scene for d in drawn(family)][: max(n, 0)]

@@ -13,6 +13,7 @@ are written; the suites take consecutive slices of it (`_SLICES`).
 from __future__ import annotations
 
 import dataclasses
+import math
 from functools import cache
 
 import numpy as np
@@ -32,20 +33,20 @@ _SLICES = {"gaps": (0, 8), "bays": (8, 16), "parallel": (16, 20), "clutter": (20
 def _gap(seed: int, i: int) -> Drawn:
     rng = np.random.default_rng(seed)
     width = float(rng.choice([0.7, 0.8, 0.9, 1.0]))
-    tilt = float(rng.choice([0, 30, 45, 60]))
-    kind = "gap" if tilt == 0 else f"gap-diag{tilt:g}"
-    return hard.gap_scene(rng, width, SMALL, tilt, name=f"heldout-{kind}-small-{width:g}m-{i}")
+    tilt_deg = float(rng.choice([0, 30, 45, 60]))  # degrees for the name; the generator takes radians
+    kind = "gap" if tilt_deg == 0 else f"gap-diag{tilt_deg:g}"
+    return hard.gap_scene(rng, width, SMALL, math.radians(tilt_deg), name=f"heldout-{kind}-small-{width:g}m-{i}")
 
 
 def _bay(seed: int, i: int) -> Drawn:
     rng = np.random.default_rng(seed)
     vehicle = SMALL if rng.uniform() < 0.5 else CAR
-    angle = float(rng.choice([90, 45]))
+    angle_deg = float(rng.choice([90, 45]))  # degrees for the name; the generator takes radians
     reverse_in = bool(rng.uniform() < 0.5)
     width = round(vehicle.width + float(rng.uniform(0.05, 0.9 * vehicle.width)), 2)
-    kind = "bay" if angle == 90 else f"bay{angle:g}"
+    kind = "bay" if angle_deg == 90 else f"bay{angle_deg:g}"
     name = f"heldout-{kind}-{hard.vehicle_label(vehicle)}-{width:g}m-{'reverse' if reverse_in else 'nose'}-{i}"
-    return hard.bay_scene(rng, vehicle, width, angle, reverse_in, name=name)
+    return hard.bay_scene(rng, vehicle, width, math.radians(angle_deg), reverse_in, name=name)
 
 
 def _parallel(seed: int, i: int) -> Drawn:
@@ -67,19 +68,54 @@ FAMILIES = tuple(_SLICES)
 
 
 def heldout_seeds(family: str) -> tuple[int, ...]:
-    """The seeds of the suite `heldout-<family>`: a slice of `HELDOUT_SEEDS`."""
+    """The seeds of the suite `heldout-<family>`.
+
+    Parameters
+    ----------
+    family : str
+        One of `FAMILIES`.
+
+    Returns
+    -------
+    tuple of int
+        A slice of `HELDOUT_SEEDS`, one seed a scene.
+    """
     a, b = _SLICES[family]
     return HELDOUT_SEEDS[a:b]
 
 
 @cache
 def drawn(family: str) -> tuple[Drawn, ...]:
-    """The held-out instances of one family (`FAMILIES`), with their witnesses (built once, then cached)."""
+    """The held-out instances of one family, with their witnesses (built once, then cached).
+
+    Parameters
+    ----------
+    family : str
+        One of `FAMILIES`.
+
+    Returns
+    -------
+    tuple of Drawn
+        One per seed of `heldout_seeds(family)`, each recording its seed.
+    """
     make = _MAKERS[family]
     return tuple(dataclasses.replace(make(seed, i), seed=seed) for i, seed in enumerate(heldout_seeds(family)))
 
 
 def heldout_suite(family: str, n: int) -> list[Scene]:
-    """Up to n scenes of the suite `heldout-<family>` (for evaluation only; see the module docstring)."""
+    """The scenes of the suite `heldout-<family>`, for evaluation only (module docstring).
+
+    Parameters
+    ----------
+    family : str
+        One of `FAMILIES`.
+    n : int
+        At most this many.
+
+    Returns
+    -------
+    list of Scene
+        Headline scenes: every direct path collides.
+    """
     return [d.scene for d in drawn(family)][: max(n, 0)]
 

@@ -111,17 +111,42 @@ class Slot:
     evaluated: tuple = field(default=(), repr=False, compare=False)
 
     def manoeuvre(self, rear_face_x: float = 0.0, curb_y: float = 0.0, x_final: float | None = None) -> Path:
-        """The reverse S as exact primitives, in a frame with the rear block's face at x = `rear_face_x` and the
-        curb's face at y = `curb_y` (slot along +x, lane above); it ends `x_final` (default `self.x_final`) in
-        front of the rear face."""
+        """The reverse S as exact primitives, placed in a scene.
+
+        Parameters
+        ----------
+        rear_face_x : float
+            Where (m) the rear block's face is; the slot runs along +x from it, the lane above.
+        curb_y : float
+            Where (m) the curb's face is.
+        x_final : float, optional
+            How far (m) in front of the rear face the manoeuvre ends (default `self.x_final`).
+
+        Returns
+        -------
+        Path
+            From the start in the lane to the final pose, parallel to the curb and `curb_gap` from it.
+        """
         xf = self.x_final if x_final is None else x_final
         final = Pose(rear_face_x + xf, curb_y + self.curb_gap + self.vehicle.width / 2, 0.0)
         return s_manoeuvre(self.vehicle, self.phi, self.straight, final)
 
 
 def slot_tolerance(vehicle: Vehicle, tol: float = 1e-4) -> float:
-    """How far (m) the exact sweep's slot lengths may lie above the closed form: three sweep tolerances of the
-    collision model (1e-3 of the body's smaller side each) and the two bisections' `tol` (module docstring)."""
+    """How far the exact sweep's slot lengths may lie above the closed form (module docstring).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle; the collision model's sweep tolerance is 1e-3 of its smaller side.
+    tol : float
+        The bisections' tolerance (m).
+
+    Returns
+    -------
+    float
+        Three sweep tolerances and two `tol` (m).
+    """
     rear, _ = _probes(vehicle, *_defaults(vehicle, None, None))
     return 3 * rear.sweep_tolerance + 2 * tol
 
@@ -169,8 +194,23 @@ def s_manoeuvre(vehicle: Vehicle, phi: float, straight: float, final: Pose) -> P
 
 
 def lane_straight(vehicle: Vehicle, phi: float, curb_gap: float, block_depth: float) -> float:
-    """The least straight piece (m) that puts the start of the S with arcs of `phi` in the lane (0 if the arcs
-    alone do): its footprint clear of the strip of parked blocks."""
+    """The least straight piece that puts the start of the S in the lane.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    phi : float
+        The arcs' angle (rad).
+    curb_gap, block_depth : float
+        The slot geometry (m).
+
+    Returns
+    -------
+    float
+        The straight (m, 0 if the arcs alone do) for which the start's footprint is just clear of the strip of
+        parked blocks.
+    """
     R, W = vehicle.turning_radius, vehicle.width
     need = block_depth - (curb_gap + W / 2) + W / 2
     shift = 2 * R * (1 - math.cos(phi))
@@ -179,9 +219,27 @@ def lane_straight(vehicle: Vehicle, phi: float, curb_gap: float, block_depth: fl
 
 def first_arc_reach(vehicle: Vehicle, phi: float, curb_gap: float, block_depth: float, samples: int = 2000
                     ) -> float:
-    """How far right of the final tracking point (m) the first arc of the S with arcs of `phi` and no straight
-    puts a body point into the strip of parked blocks (-inf if it puts none), from the sweep's geometry.
+    """How far in front of the final tracking point the first arc of the S puts a body point into the strip.
 
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    phi : float
+        The arcs' angle (rad); no straight.
+    curb_gap, block_depth : float
+        The slot geometry (m).
+    samples : int
+        Headings of the first arc evaluated.
+
+    Returns
+    -------
+    float
+        The distance (m) along the curb from the final tracking point to the farthest body point in the strip of
+        parked blocks during the first arc, from the sweep's geometry; -inf if no body point enters the strip.
+
+    Notes
+    -----
     In the first arc the body turns about C1, R to the right of the start. With the front corner on the curb
     side above the strip (it is, at both ends of the arc, when the start is in the lane and phi >= theta*, and
     its height is concave in between), the point of the body farthest right in the strip is where the curb-side
@@ -237,8 +295,9 @@ def closed_form_slot(vehicle: Vehicle, curb_gap: float | None = None, block_dept
     phi_lane = math.acos(1 - need / (2 * R)) if need < 2 * R else math.inf
     phi_a = max(theta_star, phi_lane)
     beta0 = math.atan2(-(R + W / 2), -L / 2)  # the rear corner on the curb side, about C2
-    for half_degrees in range(math.ceil(2 * math.degrees(phi_a)), 181):
-        phi = math.radians(half_degrees / 2)
+    step = math.pi / 360  # half a degree
+    for i in range(math.ceil(phi_a / step - 1e-9), 181):
+        phi = i * step
         lowest = -1.0 if beta0 + phi >= -math.pi / 2 else math.sin(beta0 + phi)
         if yf + R + rho * lowest < 0:  # the rear corner dips into the curb (deeper for larger angles)
             return None
@@ -348,11 +407,12 @@ def _search(vehicle: Vehicle, c: float, D: float, tol: float) -> Slot:
             last[0] = ell
         return ell
 
-    grid = [(math.radians(deg), k) for deg in range(3, 91, 3) for k in (0, 1)]
+    step = math.pi / 60  # 3 deg
+    grid = [(i * step, k) for i in range(1, 31) for k in (0, 1)]
     values = [length(phi, k) for phi, k in grid]
     i = min(range(len(grid)), key=values.__getitem__)
     phi0, k = grid[i]
-    a, b = max(1e-3, phi0 - math.radians(3)), min(math.pi / 2, phi0 + math.radians(3))
+    a, b = max(1e-3, phi0 - step), min(math.pi / 2, phi0 + step)
     g = (math.sqrt(5) - 1) / 2
     x1, x2 = b - g * (b - a), a + g * (b - a)
     f1, f2 = length(x1, k), length(x2, k)
@@ -421,7 +481,14 @@ def tightest_parallel_slot(vehicle: Vehicle, curb_gap: float | None = None, bloc
 
 
 def table() -> str:
-    """The markdown table of `slot.md`: closed form and exact search for SMALL and CAR (runs both searches)."""
+    """The markdown table of `slot.md`.
+
+    Returns
+    -------
+    str
+        For SMALL and CAR: the closed form, the exact search (run here, a second or two each) and the exact
+        bisection of the closed form's manoeuvre.
+    """
     rows = ["| vehicle | L x W, R | curb gap, block depth | closed form (m) | exact search (m) | search's manoeuvre | "
             "exact bisection of the closed form's manoeuvre (m) |", "| --- | --- | --- | --- | --- | --- | --- |"]
     for label, v in (("SMALL", SMALL), ("CAR", CAR)):

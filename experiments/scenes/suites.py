@@ -252,31 +252,57 @@ LEGACY = ("paper", "random-sparse", "random-medium", "random-dense", "nonconvex"
 
 # -- the suites --------------------------------------------------------------------------------------------------
 
+_SUITE_SECTIONS = """
+
+    Parameters
+    ----------
+    n : int or None
+        At most this many scenes, after the direct-path filter; None: the suite's listed scenes.
+
+    Returns
+    -------
+    list of Scene
+        Deterministic: the same call gives the same scenes.
+    """
+
+
+def _suite_doc(fn: Callable) -> Callable:
+    """Give a suite function the Parameters and Returns sections every suite shares."""
+    fn.__doc__ = (fn.__doc__ or "").rstrip() + _SUITE_SECTIONS
+    return fn
+
+
+@_suite_doc
 def paper(n: int | None = None) -> list[Scene]:
     """The paper's two scene files (fig. 9 and the three polygons)."""
     return _headline(_FIXED["paper"](), n)
 
 
+@_suite_doc
 def random_sparse(n: int | None = None) -> list[Scene]:
     """Random convex fields, 4 polygons in 30 x 30 m (`generators.random_scene`, seeds from 1000)."""
     return _generated("random-sparse", n)
 
 
+@_suite_doc
 def random_medium(n: int | None = None) -> list[Scene]:
     """Random convex fields, 8 polygons (seeds from 2000)."""
     return _generated("random-medium", n)
 
 
+@_suite_doc
 def random_dense(n: int | None = None) -> list[Scene]:
     """Random convex fields, 14 polygons (seeds from 3000)."""
     return _generated("random-dense", n)
 
 
+@_suite_doc
 def nonconvex(n: int | None = None) -> list[Scene]:
     """Random fields of 5 L, U and comb shapes (seeds from 4000)."""
     return _generated("nonconvex", n)
 
 
+@_suite_doc
 def narrow(n: int | None = None) -> list[Scene]:
     """A wall across a 30 x 12 m room with one gap, from 3 m down to 0.7 m for the 0.6 m wide vehicle; start and
     goal on the same side of the gap's axis, 3.5 and 3 m off it, with headings 40 deg off it (the old suite had
@@ -284,27 +310,32 @@ def narrow(n: int | None = None) -> list[Scene]:
     return _headline(_FIXED["narrow"](), n)
 
 
+@_suite_doc
 def parking(n: int | None = None) -> list[Scene]:
     """Perpendicular bays off a lane and parallel slots along a curb (the car); goals face against the approach."""
     return _headline(_FIXED["parking"](), n)
 
 
+@_suite_doc
 def bugtrap(n: int | None = None) -> list[Scene]:
     """A U-shaped trap: the start is inside, facing its closed end; the goal is behind it."""
     return _headline(_FIXED["bugtrap"](), n)
 
 
+@_suite_doc
 def warehouse(n: int | None = None) -> list[Scene]:
     """Rows of shelves with 2.4 m aisles; start and goal in different aisles."""
     return _headline(_FIXED["warehouse"](), n)
 
 
+@_suite_doc
 def reverse(n: int | None = None) -> list[Scene]:
     """Ends facing against PS, where driving a leg of PS in reverse pays: goals facing out of a bay (the
     vehicle must arrive reversing), starts facing the closed end of a corridor, and both at once."""
     return _headline(_FIXED["reverse"](), n)
 
 
+@_suite_doc
 def tight(n: int | None = None) -> list[Scene]:
     """Scenes a new user tried on `star` (issue 16), built to the issue's description (it prints no
     coordinates): a perpendicular bay 0.84 m wide for the 1.0 x 0.6 m body (R = 1) entered from the lane, and a
@@ -313,6 +344,7 @@ def tight(n: int | None = None) -> list[Scene]:
     return _headline(_FIXED["tight"](), n)
 
 
+@_suite_doc
 def bench_mr(n: int | None = None) -> list[Scene]:
     """Bench-MR's polygon worlds (`benchmr.py`), round-robin over the maps; n <= 0 or None: all."""
     return _headline(_FIXED["bench-mr"](), n if n is not None and n > 0 else None)
@@ -324,6 +356,7 @@ def _legacy_candidates(name: str) -> list[Scene]:
     return list(_random_candidates(name, DIRECT_WINDOW)) if name in _GENERATED else _FIXED[name]()
 
 
+@_suite_doc
 def direct(n: int | None = None) -> list[Scene]:
     """Report apart: the scenes of the pre-filter suites (`LEGACY`) whose direct path is free, from every fixed
     list and from each generated suite's first `DIRECT_WINDOW` candidates, in suite order; names kept, the note
@@ -344,7 +377,7 @@ def _family(build: Callable[[str, int], list[Scene]], family: str) -> Callable[[
     def scenes(n: int | None = None) -> list[Scene]:
         return build(family, 10**9 if n is None else n)
 
-    scenes.__doc__ = f"The `{family}` family's scenes (see `{build.__module__}`)."
+    scenes.__doc__ = f"The `{family}` family's scenes (see `{build.__module__}`)." + _SUITE_SECTIONS
     return scenes
 
 
@@ -361,7 +394,18 @@ REPORT_APART = ("direct",)
 
 
 def is_headline(name: str) -> bool:
-    """Whether the suite's scenes count in the headline tables: every suite's but `direct`'s."""
+    """Whether the suite's scenes count in the headline tables.
+
+    Parameters
+    ----------
+    name : str
+        One of `ALL_SUITES` (KeyError otherwise).
+
+    Returns
+    -------
+    bool
+        True for every suite but `direct`, whose scenes are reported apart.
+    """
     if name not in ALL_SUITES:
         raise KeyError(f"unknown suite {name!r}; known: {', '.join(ALL_SUITES)}")
     return name not in REPORT_APART

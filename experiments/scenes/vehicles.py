@@ -13,6 +13,17 @@ CAR = Vehicle(4.2, 1.8, 4.5)  # a passenger car: 4.2 x 1.8 m, 4.5 m minimum turn
 
 
 def describe(vehicle: Vehicle) -> str:
-    """`L x W m, R = r, reverse` (or `forward only`): the vehicle as the suite listings print it."""
+    """The vehicle as the suite listings print it.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Any vehicle.
+
+    Returns
+    -------
+    str
+        `L x W m, R = r, reverse`, or `forward only` for one that cannot reverse.
+    """
     drive = "reverse" if vehicle.can_reverse else "forward only"
     return f"{vehicle.length:g} x {vehicle.width:g} m, R = {vehicle.turning_radius:g}, {drive}"
