@@ -392,7 +392,8 @@ def bay_scene(seed: Seed, vehicle: Vehicle, width: float, angle: float = math.pi
         note = (f"{kind} bay {width:g} m wide ({100 * (width - W):.0f} cm wider than the {W:g} m body), "
                 f"{depth:g} m deep, off a lane {lane:.2f} m wide; {how}; start in the lane "
                 f"{abs(x - x_mouth):.1f} m from the bay, heading {math.degrees(start.theta):.0f} deg; witness: "
-                f"along the lane, one arc of radius R onto the bay's axis, straight in")
+                f"along the lane{' past the bay, a stop,' if reverse_in else ','} one arc of radius R onto the "
+                f"bay's axis{' in reverse' if reverse_in else ''}, straight in")
         return _keep(label, bounds, mass, vehicle, start, goal, note,
                      lambda: chain(vehicle, [start, pre, lane_pose, entry, goal]))
 
