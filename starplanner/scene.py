@@ -62,7 +62,7 @@ class Scene:
             if not isinstance(pose, Pose):
                 raise SceneError(f"{label}: expected a Pose")
             finite_numbers([pose.x, pose.y, pose.theta], label, 3)
-            object.__setattr__(self, label, Pose(pose.x, pose.y, wrap_angle(pose.theta)))
+            object.__setattr__(self, label, Pose(pose.x, pose.y, normal_angle(pose.theta)))
         for label in ("start", "goal"):
             problem = self.world.pose_problem(getattr(self, label))
             if problem:
@@ -109,6 +109,12 @@ class Scene:
             object.__setattr__(s, key, value)
         return s
 
+    def file_form(self) -> Scene:
+        """The scene as its file gives it back (`scene_from_dict(to_dict())`): the same, except a heading that no
+        degree value in a file reaches exactly, which moves to the nearest one that does (about an ulp). Suites
+        are built this way, so that an exported scene reruns to the same bytes."""
+        return scene_from_dict(self.to_dict(), self.name)
+
     def replace(self, **changes: Any) -> Scene:
         """A validated copy with `changes`: any of name, note, start, goal, world, or the world's bounds,
         obstacles and vehicle (the world is reused when they leave it alone)."""
@@ -128,6 +134,12 @@ class Scene:
             if key in _REQUIRED or value != _DEFAULTS[key]:
                 d[key] = _to_file(value)
         return d
+
+
+def normal_angle(theta: float) -> float:
+    """`theta` in [-pi, pi): unchanged where it already is (so that normalising twice changes nothing, and a scene
+    file gives back its scene's headings to the last bit), else `wrap_angle(theta)`."""
+    return theta if -math.pi <= theta < math.pi else wrap_angle(theta)
 
 
 _FILE_KEYS = ("name", "bounds", "obstacles", "vehicle", "start", "goal", "note")  # a scene file's keys, in order
@@ -151,21 +163,25 @@ def _to_file(value: Any) -> Any:
 
 
 def _pose_to_file(p: Pose) -> list[float]:
-    """Degrees for the file, chosen so that loading gives back exactly the same radians: the short
-    rounded form when it round-trips, else the nearest float that does."""
+    """Degrees for the file, chosen so that loading gives back exactly the same radians: the short rounded form
+    when it round-trips, else the nearest float (within 8 ulps either side of degrees(theta)) that does. A heading
+    that came from a file always has one; one computed in radians may have none (not every float is a degree
+    value times pi / 180), and then moves by about an ulp when saved (`Scene.file_form` gives that value)."""
     deg = math.degrees(p.theta)
     candidates = [round(deg, 9), deg]
-    for _ in range(4):
-        candidates += [math.nextafter(candidates[-2], math.inf), math.nextafter(candidates[-1], -math.inf)]
+    up = down = deg
+    for _ in range(8):
+        up, down = math.nextafter(up, math.inf), math.nextafter(down, -math.inf)
+        candidates += [up, down]
     for c in candidates:
-        if wrap_angle(math.radians(c)) == p.theta:
+        if normal_angle(math.radians(c)) == p.theta:
             return [p.x, p.y, c]
     return [p.x, p.y, deg]
 
 
 def _pose_from_file(value: Any, where: str) -> Pose:
     x, y, deg = finite_numbers(value, where, 3)
-    return Pose(x, y, wrap_angle(math.radians(deg)))
+    return Pose(x, y, normal_angle(math.radians(deg)))
 
 
 def _check_keys(d: Any, required: Sequence[str], optional: Sequence[str], where: str) -> None:

@@ -2,6 +2,8 @@ import json
 import math
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from starplanner.cli import main
 from starplanner.scene import Pose, SceneError, Vehicle, load_scene, save_scene, scene_from_dict, wrap_angle
@@ -91,3 +93,18 @@ def test_vehicle_circumradius_is_eq_1():
 def test_wrap_angle_is_half_open():
     assert wrap_angle(math.pi) == pytest.approx(-math.pi)
     assert -math.pi <= wrap_angle(7.0) < math.pi
+
+
+@given(st.floats(-180.0, 180.0, allow_nan=False, exclude_max=True), st.floats(-9.0, 9.0, allow_nan=False))
+def test_a_heading_from_a_file_and_a_file_form_heading_round_trip_to_the_bit(deg, rad):
+    from starplanner.scene import scene_from_dict
+
+    d = {"name": "h", "bounds": [0, 0, 20, 20], "obstacles": [], "vehicle": {"length": 1.0, "width": 0.6,
+                                                                          "turning_radius": 1.0},
+         "start": [5, 5, deg], "goal": [15, 15, 0]}
+    a = scene_from_dict(d)
+    assert scene_from_dict(a.to_dict()) == a  # a file's heading in [-180, 180) is always written back exactly
+    r = a.replace(start=Pose(5, 5, rad))
+    b = r.file_form()  # any heading in radians (or a file's beyond 180): its file form is stable, a few ulps away
+    assert scene_from_dict(b.to_dict()) == b
+    assert abs(b.start.theta - r.start.theta) <= 4 * math.ulp(math.pi)

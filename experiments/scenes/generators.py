@@ -61,5 +61,5 @@ def random_scene(seed: int, n_obstacles: int = 6, size: float = 30.0, nonconvex:
             continue
         free.append(p)
         if len(free) >= 2 and free[0].distance(free[-1]) > 0.4 * size:
-            return Scene.build(f"random-{seed}", bounds, tuple(obstacles), vehicle, free[0], free[-1])
+            return Scene.build(f"random-{seed}", bounds, tuple(obstacles), vehicle, free[0], free[-1]).file_form()
     raise SceneError(f"random-{seed}: could not place start and goal")
