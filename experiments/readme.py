@@ -3,9 +3,10 @@ numbers the README quotes are the ones in paper_figures/ (run after `compare` an
 
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
+
+from experiments.perf.summary import PerfSummary
 
 ROOT = Path(__file__).resolve().parent.parent
 FIG = ROOT / "paper_figures"
@@ -18,54 +19,62 @@ def _fill(text: str, tag: str, body: str) -> str:
     return pattern.sub(lambda m: m.group(1) + body.rstrip() + "\n" + m.group(2), text)
 
 
-def perf_lines(p: dict) -> str:
+def perf_lines(p: PerfSummary) -> str:
+    """The README's perf section: one bullet per measurement, from a perf study's summary.
+
+    Parameters
+    ----------
+    p : PerfSummary
+        As the study wrote it (`PerfSummary.from_json`).
+
+    Returns
+    -------
+    str
+        Markdown bullets; a figure the run did not measure (NaN or None) shows as n/a.
+    """
     def f(v, spec=".3g"):
         return "n/a" if v is None or v != v else format(v, spec)
 
-    q = p["time_to_star_length_median_s"]
-    reach = p["reached_star_length_fraction"]
-    at = p.get("ompl_length_median_at", {})
-
     def lengths(key: str) -> str:
-        row = at.get(key, {})
+        row = p.ompl_length_median_at.get(key, {})
         return ", ".join(f"{t} {f(v, '.1f')}" for t, v in row.items() if v == v)
 
-    per_scene = p.get("star_median_ms_per_scene", {})
+    total, per_query = p.many_queries_total_speedup, p.many_queries_per_query_speedup
+    reach = p.reached_star_length_fraction
     return "\n".join([
         "- Shortest-path stage (polygons -> PA, build plus one query): "
-        f"**{f(p['speedup_vs_extremitypathfinder_at_400'])}x** faster than extremitypathfinder "
-        f"{p['machine'].get('extremitypathfinder')} (with numba) at 400 vertices,"
-        f" {f(p['speedup_vs_brute_force_at_400'])}x faster than brute-force all-pairs visibility, and "
-        f"{f(p.get('speedup_vs_own_full_graph_at_1000'))}x faster than building our own full reduced graph at 1000;"
-        f" identical path lengths (largest relative difference {f(p['max_length_rel_diff'])}). Largest map:"
-        f" {p['largest_map_vertices']} vertices in {f(p['largest_map_total_s'])} s, peak {f(p['largest_map_peak_mb'])}"
+        f"**{f(p.speedup_vs_extremitypathfinder_at_400)}x** faster than extremitypathfinder "
+        f"{p.machine.get('extremitypathfinder')} (with numba) at 400 vertices,"
+        f" {f(p.speedup_vs_brute_force_at_400)}x faster than brute-force all-pairs visibility, and "
+        f"{f(p.speedup_vs_own_full_graph_at_1000)}x faster than building our own full reduced graph at 1000;"
+        f" identical path lengths (largest relative difference {f(p.max_length_rel_diff)}). Largest map:"
+        f" {p.largest_map_vertices} vertices in {f(p.largest_map_total_s)} s, peak {f(p.largest_map_peak_mb)}"
         " MB (Python-side).",
         "- The peer's own use, prepare once and query k = 20 start/goal pairs on one map (`many_queries.md`): "
-        f"{f(p.get('many_queries_total_speedup_at_400'))}x faster in total at 400 vertices "
-        f"({f(p.get('many_queries_per_query_speedup_at_400'))}x per query), "
-        f"{f(p.get('many_queries_total_speedup_at_1000'))}x at 1000 "
-        f"({f(p.get('many_queries_per_query_speedup_at_1000'))}x per query).",
-        f"- Star planner end to end: median {f(p['star_paper_scenes_median_ms'])} ms on the paper's scenes, "
-        f"{f(p['star_random_scenes_median_ms'])} ms on the random suites; per scene (median of repeats): "
-        + ", ".join(f"{k} {f(v, '.1f')} ms" for k, v in per_scene.items())
-        + f"; time grows as vertices^{f(p['star_time_vs_vertices_exponent'], '.2f')} (fitted;"
+        f"{f(total.get(400))}x faster in total at 400 vertices ({f(per_query.get(400))}x per query), "
+        f"{f(total.get(1000))}x at 1000 ({f(per_query.get(1000))}x per query).",
+        f"- Star planner end to end: median {f(p.star_paper_scenes_median_ms)} ms on the paper's scenes, "
+        f"{f(p.star_random_scenes_median_ms)} ms on the random suites; per scene (median of repeats): "
+        + ", ".join(f"{k} {f(v, '.1f')} ms" for k, v in p.star_median_ms_per_scene.items())
+        + f"; time grows as vertices^{f(p.star_time_vs_vertices_exponent, '.2f')} (fitted;"
         " `star_vs_vertices.png`), split by stage in `star_stages.md`.",
-        f"- Footprint checker: {f(p['checker_vectorised_poses_per_s'], ',.0f')} poses/s vectorised, "
-        f"{f(p['checker_single_poses_per_s'], ',.0f')} poses/s one at a time (median of repeats).",
+        f"- Footprint checker: {f(p.checker_vectorised_poses_per_s, ',.0f')} poses/s vectorised, "
+        f"{f(p.checker_single_poses_per_s, ',.0f')} poses/s one at a time (median of repeats).",
         "- OMPL, the motion check per-state against batched (same run, `ompl_checker_share.md`): share of planning"
-        f" time in collision checking {f(100 * p['ompl_checker_share_median_per_state'], '.0f')}% -> "
-        f"{f(100 * p['ompl_checker_share_median_batched'], '.0f')}% (median over RRT*, BIT*, RRT-Connect); motions "
-        f"checked per second of checking {f(p['ompl_motions_per_checker_s_median_per_state'], ',.0f')} -> "
-        f"{f(p['ompl_motions_per_checker_s_median_batched'], ',.0f')} "
-        f"(**{f(p['ompl_motions_per_s_ratio_batched_over_per_state'], '.2g')}x**); RRT* iterations per second "
-        f"{f(p['rrtstar_iterations_per_s_median_per_state'], ',.0f')} -> "
-        f"{f(p['rrtstar_iterations_per_s_median_batched'], ',.0f')}.",
+        f" time in collision checking {f(100 * p.ompl_checker_share_median_per_state, '.0f')}% -> "
+        f"{f(100 * p.ompl_checker_share_median_batched, '.0f')}% (median over RRT*, BIT*, RRT-Connect); motions "
+        f"checked per second of checking {f(p.ompl_motions_per_checker_s_median_per_state, ',.0f')} -> "
+        f"{f(p.ompl_motions_per_checker_s_median_batched, ',.0f')} "
+        f"(**{f(p.ompl_motions_per_s_ratio_batched_over_per_state, '.2g')}x**); RRT* iterations per second "
+        f"{f(p.rrtstar_iterations_per_s_median_per_state, ',.0f')} -> "
+        f"{f(p.rrtstar_iterations_per_s_median_batched, ',.0f')}.",
         "- Median path length reached (m, `ompl_anytime_lengths.md`): "
-        + "; ".join(f"{k}: {lengths(k)}" for k in at)
+        + "; ".join(f"{k}: {lengths(k)}" for k in p.ompl_length_median_at)
         + f". Batched RRT* at 3 s over per-state RRT* at 20 s: "
-        f"{f(p.get('rrtstar_batched_3s_over_per_state_20s_length_median'), '.3f')} (median ratio).",
+        f"{f(p.rrtstar_batched_3s_over_per_state_20s_length_median, '.3f')} (median ratio).",
         "- Time to reach the star planner's path length (median over scenes and seeds; fraction that reached it):"
-        + "".join(f" {k}: {f(v)} s ({f(100 * reach[k], '.0f')}%);" for k, v in q.items() if k != "star"),
+        + "".join(f" {k}: {f(v)} s ({f(100 * reach[k], '.0f')}%);"
+                  for k, v in p.time_to_star_length_median_s.items() if k != "star"),
     ])
 
 
@@ -86,7 +95,7 @@ def main() -> int:
         text = _fill(text, "benchmr", bm.read_text())
     perf = FIG / "perf" / "perf_summary.json"
     if perf.exists():
-        text = _fill(text, "perf", perf_lines(json.loads(perf.read_text())))
+        text = _fill(text, "perf", perf_lines(PerfSummary.from_json(perf)))
     readme.write_text(text)
     print(f"updated {readme}")
     return 0
