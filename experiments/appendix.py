@@ -25,7 +25,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Arc as MplArc
 from matplotlib.patches import Circle
 
-from experiments.figures import OFFSET_STYLE, Report, _legend, _save, _write_table
+from experiments.figures.common import OFFSET_STYLE, Report, path_legend, report_figure, report_table
 from starplanner import load_scene
 from starplanner.plot import draw_path, draw_polygon, draw_scene
 from starplanner.star.offset import offset_environment
@@ -177,8 +177,8 @@ def taha_report(cfg: dict, out: FilePath) -> Report:
         "unchanged label. Full backward pass: the same trigger, the backward pass always run down to point 2. "
         "Excess = (length - shortest) / shortest over the scenes where the method's path is longer.",
     ]
-    _write_table(summ, out, cfg["name"], rep, notes)
-    _write_table(df, out, f"{cfg['name']}_scenes", rep)
+    report_table(summ, out, cfg["name"], rep, notes)
+    report_table(df, out, f"{cfg['name']}_scenes", rep)
     for r in summ.itertuples(index=False):
         rep.numbers[r.method] = (f"exact {r.exact}, longer {r.longer}, none found {r._4} of {r._1}; "
                                  f"median excess {r._5:.2f}%, max {r._6:.2f}%")
@@ -285,7 +285,7 @@ def tables(cfg: dict, out: FilePath) -> Report:
     a3 = cfg.get("figA3", FIG_A3)
     t3 = table_iii(math.radians(a3["theta_i"]), math.radians(a3["theta_path"]), a3["R"])
     p = star_parameters(math.radians(a3["theta_i"]), math.radians(a3["theta_path"]), 1.0, a3["R"])
-    _write_table(t3, out, "table3", rep, [
+    report_table(t3, out, "table3", rep, [
         f"Eq. A7: alpha_n = alpha_i + (2^n - 1)/2^n beta, on fig. A3's example: theta_i = {a3['theta_i']:g} deg, "
         f"theta_path = {a3['theta_path']:g} deg, so beta = {math.degrees(p.beta):g} deg and alpha_i = pi - beta = "
         f"{math.degrees(p.alpha_i):g} deg (the paper calls alpha_i the complement of beta; it is the supplement). "
@@ -322,7 +322,7 @@ def _draw_a1(scene, env, g, owner, trace, out, rep) -> None:
               loc="upper left", fontsize=8)
     ax.set_title(f"Fig. A1 (reconstructed): K = {len(g.nodes)} points, N = {len(env.polygons)} polygons; "
                  "Table II's labels")
-    _save(fig, out, "figA1", rep)
+    report_figure(fig, out, "figA1", rep)
 
 
 # -- fig. A3 -----------------------------------------------------------------------------------------------
@@ -377,8 +377,8 @@ def reorientation(cfg: dict, out: FilePath) -> Report:
         ax.set_ylim(-m, m)
         ax.set_title(f"n = {n}: {p.arcs} arcs, {p.cusps} cusps; d_min = {d_min:.3f} m in [{lo:.3f}, {hi:.3f}) m\n"
                      f"α_{n} = {math.degrees(p.alpha):.3f}°, r_min = {p.r_min:.3f} m", fontsize=10)
-        _legend(ax, [Line2D([], [], color="#2a9d3a", ls="--", label="free circle (radius d_min)"),
-                     Line2D([], [], color="#b5179e", ls="-.", label="r_min circle")])
+        path_legend(ax, [Line2D([], [], color="#2a9d3a", ls="--", label="free circle (radius d_min)"),
+                         Line2D([], [], color="#b5179e", ls="-.", label="r_min circle")])
         rows.append({"n": n, "d_min_m": d_min, "d_min from_m": lo, "d_min below_m": hi,
                      "alpha_n_deg": math.degrees(p.alpha), "r_min_m": p.r_min, "arcs": p.arcs, "cusps": p.cusps,
                      "maneuver_length_m": path.length})
@@ -386,8 +386,8 @@ def reorientation(cfg: dict, out: FilePath) -> Report:
                                    f"{p.r_min:.4f} m, {p.arcs} arcs")
     fig.suptitle(f"Fig. A3: reorientation from θ_i = {a3['theta_i']:g}° to θ_path = {a3['theta_path']:g}° "
                  f"(β = {math.degrees(beta):g}°, R = {R:g} m)", fontsize=12)
-    _save(fig, out, cfg["name"], rep)
-    _write_table(pd.DataFrame(rows), out, f"{cfg['name']}_maneuvers", rep, [
+    report_figure(fig, out, cfg["name"], rep)
+    report_table(pd.DataFrame(rows), out, f"{cfg['name']}_maneuvers", rep, [
         "d_min for each n is the geometric middle of the interval in which eq. 8 picks that n (Table III). The "
         "maneuver is star_maneuver's: a straight move of r_min along theta_i, then 2^n arcs of radius R, each the "
         "fillet of a corner at P with interior angle alpha_n, so every cusp lies on the r_min circle.",

@@ -23,10 +23,11 @@ import textwrap
 import time
 from pathlib import Path as FilePath
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from experiments.figures import Report, _legend, _save, _write_table, plt
+from experiments.figures.common import Report, path_legend, report_figure, report_table
 from experiments.scenes.suites import suite
 from starplanner import get_planner
 from starplanner.files import read_mapping
@@ -101,7 +102,7 @@ def run_plus(out: FilePath, progress: bool = True) -> Report:
         "Every solved path passed the shared validator (Planner.plan).",
         f"Scenes Hybrid A* solves and star-plus does not: {rep.numbers['hybrid-astar solves, star-plus does not']}.",
     ]
-    _write_table(table, out, "plus_suites", rep, notes)
+    report_table(table, out, "plus_suites", rep, notes)
     figure(out, rep)
     return rep
 
@@ -138,10 +139,10 @@ def figure(out: FilePath, rep: Report) -> None:
             ax.set_title(f"{what}\n{title}" if i == 0 else title, fontsize=9)
             if su == "tight" and name == "parallel-2.2":
                 ax.set_xlim(0, 14)
-    _legend(axes[0, 0])
+    path_legend(axes[0, 0])
     fig.suptitle("Beyond the paper: star (top) and star-plus (bottom)", fontsize=11)
     fig.tight_layout()
-    _save(fig, out, "plus", rep)
+    report_figure(fig, out, "plus", rep)
 
 
 def random_check(n: int, out: FilePath, progress: bool = True) -> Report:

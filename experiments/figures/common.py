@@ -1,0 +1,118 @@
+"""What every figure and table function of the experiments shares: the `Report` it returns, saving figures and
+tables into it, the checked plan, the path legend and the offset polygons' style."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path as FilePath
+from typing import Any
+
+import pandas as pd
+from matplotlib.lines import Line2D
+
+from experiments.reporting import save_figure, write_table
+from starplanner import get_planner
+from starplanner.metrics import evaluate
+from starplanner.plot import FORWARD_COLOR, REVERSE_COLOR
+
+OFFSET_STYLE = {"facecolor": "#f4a23a22", "edgecolor": "#e08a00", "linewidth": 1.3, "zorder": 1}
+
+
+@dataclass
+class Report:
+    """What an experiment wrote and the key numbers the runner prints.
+
+    Attributes
+    ----------
+    files : list of pathlib.Path
+        Every file written, in order.
+    numbers : dict
+        Label -> value, printed by `python -m experiments.run`.
+    """
+
+    files: list[FilePath] = field(default_factory=list)
+    numbers: dict[str, Any] = field(default_factory=dict)
+
+
+def report_figure(fig, out: FilePath, stem: str, report: Report) -> None:
+    """Save `fig` as `out/stem.png` and `out/stem.pdf` (150 dpi, no creation date), close it and add the files
+    to `report`.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    out : pathlib.Path
+        The folder.
+    stem : str
+        The files' name without extension.
+    report : Report
+        Receives the two files.
+    """
+    report.files += save_figure(fig, out, stem, ("png", "pdf"), dpi=150)
+
+
+def report_table(df: pd.DataFrame, out: FilePath, stem: str, report: Report, notes: Sequence[str] = ()) -> None:
+    """Write `df` as `out/stem.csv` and `out/stem.md` (with `notes` as a list under the table) and add the files
+    to `report`.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+    out : pathlib.Path
+        The folder.
+    stem : str
+        The files' name without extension.
+    report : Report
+        Receives the two files.
+    notes : sequence of str
+        Bullets under the markdown table.
+    """
+    report.files += write_table(df, out, stem, notes)
+
+
+def plan_checked(scene, spec: dict):
+    """Plan `scene` with the planner `spec` names, and fail loudly unless it solved it with a valid path.
+
+    Parameters
+    ----------
+    scene : starplanner.scene.Scene
+    spec : dict
+        {"name": registered planner name, "params": {...} (optional)}.
+
+    Returns
+    -------
+    starplanner.planner.PlanResult
+        The solved result (its path validated once more by `metrics.evaluate`).
+
+    Raises
+    ------
+    RuntimeError
+        If the planner did not solve the scene.
+    """
+    planner = get_planner(spec["name"], **spec.get("params", {}))
+    result = planner.plan(scene)
+    if not result.solved:
+        raise RuntimeError(f"{spec['name']} did not solve {scene.name}: {result.reason}")
+    m = evaluate(result.path, scene)
+    assert m.valid, m.problems  # plan() already validated; a figure must never show an invalid path
+    return result
+
+
+def path_legend(ax, extra=()) -> None:
+    """A legend with forward, reverse and cusp entries only for what `ax` shows (as drawn by `draw_path`), then
+    `extra`.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    extra : sequence of matplotlib artists
+        Further legend handles, after the path's.
+    """
+    drawn = {(ln.get_color(), ln.get_linestyle(), ln.get_marker()) for ln in ax.get_lines()}
+    handles = [h for h, shown in (
+        (Line2D([], [], color=FORWARD_COLOR, lw=2, label="forward"), (FORWARD_COLOR, "-", "None") in drawn),
+        (Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="reverse"), (REVERSE_COLOR, "--", "None") in drawn),
+        (Line2D([], [], color="k", marker="D", ls="", label="cusp"), any(m == "D" for _, _, m in drawn)))
+        if shown] + list(extra)
+    ax.legend(handles=handles, loc="best", fontsize=8, framealpha=0.9)

@@ -1,0 +1,361 @@
+"""Figures that set two things side by side: fig. 10 (the Star maneuver of fig. 9 under the paper's rule and the
+minimal one, with its parameter table), several planners on one scene, and (beyond the paper) legs of PS driven
+in reverse against the paper's planner."""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from pathlib import Path as FilePath
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.lines import Line2D
+from matplotlib.patches import Arc as MplArc
+from matplotlib.patches import Circle
+
+from experiments.figures.common import OFFSET_STYLE, Report, path_legend, plan_checked, report_figure, report_table
+from starplanner import get_planner, load_scene
+from starplanner.metrics import evaluate
+from starplanner.path import Path
+from starplanner.plot import draw_path, draw_polygon, draw_scene
+from starplanner.star.orientation import star_parameters
+
+# -- fig. 10: the Star maneuver ----------------------------------------------------------------------
+
+def _draw_star(ax, scene, result, title):
+    art = result.artefacts["star"]
+    st = art.start.star
+    P = np.array([scene.start.x, scene.start.y])
+    for poly in art.env.merged:
+        draw_polygon(ax, poly, **OFFSET_STYLE)
+    draw_scene(ax, scene, show_poses=False, label_obstacles=False)
+    n_prims = 1 + st.arcs
+    draw_path(ax, Path(result.path.primitives[:n_prims + 2]), scene, step=0.002, lw=2.2)
+    ax.add_patch(Circle(P, st.d_min, fill=False, ls="--", color="#777777", lw=1))
+    ax.add_patch(Circle(P, st.r_min, fill=False, ls="-.", color="#b5179e", lw=1))
+    u = np.array([math.cos(st.theta_path), math.sin(st.theta_path)])
+    ax.annotate("", xy=P + 0.95 * u, xytext=P, zorder=2,
+                arrowprops={"arrowstyle": "->", "color": "#444", "lw": 1.0, "ls": ":"})
+    ax.text(*(P + 0.8 * u + [0.04, 0.0]), f"θ_path = {math.degrees(st.theta_path):.3f}°", fontsize=8)
+    ui = np.array([math.cos(st.theta_i), math.sin(st.theta_i)])
+    ax.annotate("", xy=P + 0.3 * ui, xytext=P, zorder=2, arrowprops={"arrowstyle": "->", "color": "#2a9d3a", "lw": 1})
+    ax.text(*(P + 0.55 * ui + [0.04, 0.0]), f"θ_i = {math.degrees(st.theta_i):.0f}°", fontsize=8, color="#2a9d3a")
+    a0, a1 = sorted((math.degrees(st.theta_i), math.degrees(st.theta_i) + st.sense * math.degrees(st.beta)))
+    ax.add_patch(MplArc(P, 0.5, 0.5, theta1=a0, theta2=a1, color="#444", lw=0.8, zorder=2))
+    mid = math.radians(0.5 * (a0 + a1))
+    ax.text(P[0] + 0.29 * math.cos(mid), P[1] + 0.29 * math.sin(mid), "β", fontsize=9, color="#444")
+    ax.text(P[0] - 0.95, P[1] + 0.92,
+            f"β = {math.degrees(st.beta):.3f}°\nα = {math.degrees(st.alpha):.3f}°\n"
+            f"α_min = {math.degrees(st.alpha_min):.3f}°\nd_min = {st.d_min:.3f} m\n"
+            f"r_min = {st.r_min:.3f} m\narcs = {st.arcs}" + (f", n = {st.n}" if st.n is not None else ""),
+            fontsize=8, va="top", bbox={"fc": "white", "ec": "#999", "alpha": 0.9})
+    ax.set_xlim(P[0] - 1.0, P[0] + 1.0)
+    ax.set_ylim(P[1] - 1.0, P[1] + 1.0)
+    ax.set_title(title, fontsize=10)
+    path_legend(ax, [Line2D([], [], color="#777777", ls="--", label="d_min circle"),
+                     Line2D([], [], color="#b5179e", ls="-.", label="r_min circle")])
+
+
+def star_detail(cfg: dict, out: FilePath) -> Report:
+    """Fig. 10: the start maneuver of fig. 9 enlarged, paper rule beside minimal rule, and the parameter table.
+
+    d_min two ways: as the paper defines it (to the nearest obstacle or the real workspace limit,
+    `orientation.d_min_paper`) and as the planner measures it (to the offset polygons and the workspace shrunk by
+    d, so that the body stays clear); the table gives the n each one yields under eqs. 6-9.
+
+    Parameters
+    ----------
+    cfg : dict
+        The experiment's config: name, scene_path, planners (label -> {name, params}, one panel each) and paper
+        (the values printed for fig. 10).
+    out : pathlib.Path
+        The folder: `<name>.png/.pdf` and `<name>_parameters.csv/.md`.
+
+    Returns
+    -------
+    Report
+        The files; per planner its arcs, alpha, r_min, n and both d_min.
+    """
+    from starplanner.star.orientation import d_min_paper
+
+    rep = Report()
+    scene = load_scene(cfg["scene_path"])
+    results = {label: plan_checked(scene, spec) for label, spec in cfg["planners"].items()}
+    first = next(iter(results.values())).artefacts["star"].start  # where the maneuver is made (after a centring
+    move = first.centring  # move, if the planner made one)
+    P = (scene.start.x + move * math.cos(scene.start.theta), scene.start.y + move * math.sin(scene.start.theta))
+    dm_paper = d_min_paper(P, scene)
+    fig, axes = plt.subplots(1, len(results), figsize=(6.2 * len(results), 6.4))
+    for ax, (label, r) in zip(np.atleast_1d(axes), results.items(), strict=True):
+        st = r.artefacts["star"].start.star
+        _draw_star(ax, scene, r, f"{label} rule: {st.arcs} arcs, {st.cusps} cusps")
+        ax.add_patch(Circle(P, dm_paper, fill=False, ls=":", color="#1d3557", lw=1.2))
+        handles = ax.get_legend().legend_handles
+        for h in handles:
+            if h.get_label() == "d_min circle":
+                h.set_label(f"planner's d_min = {st.d_min:.3f} m")
+        ax.legend(handles=[*handles, Line2D([], [], color="#1d3557", ls=":",
+                                            label=f"paper's d_min = {dm_paper:.3f} m")],
+                  loc="best", fontsize=8, framealpha=0.9)
+    fig.suptitle("Fig. 10: initial orientation maneuver (Star method) of fig. 9", fontsize=12)
+    report_figure(fig, out, cfg["name"], rep)
+    df, notes = _star_parameters_table(cfg["paper"], results, dm_paper, rep)
+    report_table(df, out, f"{cfg['name']}_parameters", rep, notes)
+    return rep
+
+
+def _star_parameters_table(printed: dict, results: dict, dm_paper: float, rep: Report
+                           ) -> tuple[pd.DataFrame, list[str]]:
+    """Fig. 10's parameter table: eqs. 6-9 on the printed inputs, on our scene with the paper's d_min, and as the
+    planner measured them, one set of columns per planner; and its notes. Adds each planner's key numbers to
+    `rep`."""
+    deg = math.radians
+    theta_i, theta_path = deg(printed["theta_i"]), deg(printed["theta_path"])
+    quantities = ["theta_path", "theta_i", "beta", "alpha_i", "d_min", "R", "alpha_min", "n", "alpha", "r_min",
+                  "arcs", "cusps", "maneuver_length"]
+    cols = {"quantity": quantities, "unit": ["deg", "deg", "deg", "deg", "m", "m", "deg", "", "deg", "m", "", "",
+                                             "m"],
+            "paper (printed)": [printed.get(q) for q in quantities]}
+
+    def column(p, length=None):
+        return [math.degrees(p.theta_path), math.degrees(p.theta_i), math.degrees(p.beta), math.degrees(p.alpha_i),
+                p.d_min, p.R, math.degrees(p.alpha_min), p.n, math.degrees(p.alpha), p.r_min, p.arcs, p.cusps, length]
+
+    on_printed = {}
+    for label, r in results.items():
+        st = r.artefacts["star"].start.star
+        rule = st.rule
+        on_printed[label] = eq = star_parameters(theta_i, theta_path, printed["d_min"], printed["R"], rule)
+        cols[f"{label}: eqs. 6-9 on printed inputs"] = column(eq)
+        ours = star_parameters(st.theta_i, st.theta_path, dm_paper, st.R, rule)
+        cols[f"{label}: eqs. 6-9, paper's d_min on our scene"] = column(ours)
+        cols[f"{label}: measured on our scene"] = column(st, Path(r.path.primitives[: 1 + st.arcs]).length)
+        rep.numbers[f"{label}: arcs"] = st.arcs
+        rep.numbers[f"{label}: alpha deg"] = round(math.degrees(st.alpha), 3)
+        rep.numbers[f"{label}: r_min m"] = round(st.r_min, 4)
+        rep.numbers[f"{label}: n"] = st.n
+        rep.numbers[f"{label}: d_min paper / planner m"] = f"{dm_paper:.4f} / {st.d_min:.4f}"
+        if rule == "paper":
+            rep.numbers["n under the paper's d_min / the planner's"] = f"{ours.n} / {st.n}"
+    df = pd.DataFrame(cols)
+    for c in df.columns[2:]:
+        df[c] = df[c].astype(object)
+    eq = on_printed.get("paper", next(iter(on_printed.values())))
+    R = printed["R"]
+    paper_alpha = deg(printed["alpha"])
+    return df, [
+        "Printed: the values in the paper's text for fig. 10. eqs. 6-9 (orientation.star_parameters): alpha_min = "
+        "2 atan(R / d_min); n = log2(beta / (pi - alpha_min)) rounded up; alpha = alpha_i + (2^n - 1)/2^n beta; "
+        "r_min = R / tan(alpha / 2); the minimal rule uses k = ceil(beta / (pi - alpha_min)) arcs of beta / k each "
+        "(alpha = pi - beta / k). alpha_i = pi - beta: the paper calls it the complement of beta; it is the "
+        "supplement.",
+        f"The paper prints alpha = {printed['alpha']} deg and r_min = {printed['r_min']} m, but its own eq. 7 on its "
+        f"own inputs gives alpha = {math.degrees(eq.alpha):.3f} deg (n = {eq.n}) and eq. 9 then r_min = "
+        f"{eq.r_min:.3f} m. {printed['alpha']} deg would give r_min = {R / math.tan(paper_alpha / 2):.3f} m, and "
+        f"{printed['r_min']} m would need alpha of about {math.degrees(2 * math.atan(R / printed['r_min'])):.1f} deg: "
+        "the printed pair is consistent with neither the equations nor each other. This table reports both and "
+        "does not fit the scene to the printed values.",
+        f"d_min two ways on our scene (experiments/scenes/fig9.json): as the paper defines it, the distance from the "
+        f"tracking point to the nearest obstacle or the physical workspace limit, {dm_paper:.4f} m "
+        "(orientation.d_min_paper; the 'paper's d_min' columns, and the dotted circle in the figure); and as the "
+        "planner measures it, to the offset polygons and the workspace shrunk by d, so that the whole body stays "
+        "clear (the 'measured' columns, and the dashed circle). Each column's n is what eqs. 6-9 give on its d_min.",
+        "Measured: the planner's own parameters on the reconstructed scene, built so that theta_path = 109.544 deg "
+        "and the paper's d_min = 0.82 m (experiments/fig9_scene.py); cusps count the one after the initial straight "
+        "move and those between arcs; maneuver_length is the straight move plus the arcs.",
+        "The paper calls n the number of arc pairs; under its rule the maneuver has 2^n arcs (4 for n = 2).",
+    ]
+
+
+def side_by_side(cfg: dict, out: FilePath) -> Report:
+    """One scene, several planners, one panel each (their paths validated by the shared checker).
+
+    Parameters
+    ----------
+    cfg : dict
+        The experiment's config: name, scene_path, planners (label -> {name, params, time_limit, seed}),
+        title and footprints (optional).
+    out : pathlib.Path
+        The folder: `<name>.png/.pdf` and `<name>_table.csv/.md` (status, length, cusps, time, clearance).
+
+    Returns
+    -------
+    Report
+        The files; each panel's title.
+    """
+    rep = Report()
+    scene = load_scene(cfg["scene_path"])
+    specs = cfg["planners"]
+    fig, axes = plt.subplots(1, len(specs), figsize=(7.5 * len(specs), 6.5))
+    rows = []
+    for ax, (label, spec) in zip(np.atleast_1d(axes), specs.items(), strict=True):
+        planner = get_planner(spec["name"], **spec.get("params", {}))
+        r = planner.plan(scene, time_limit=spec.get("time_limit"), seed=spec.get("seed"))
+        draw_scene(ax, scene, label_obstacles=False)
+        if r.solved:
+            m = evaluate(r.path, scene)
+            assert m.valid, m.problems
+            draw_path(ax, r.path, scene, footprints=cfg.get("footprints", 10))
+            title = f"{label}: {m.length:.2f} m, {m.cusps} cusps, {r.planning_time:.2f} s"
+            rows.append({"planner": label, "status": r.status, "length_m": m.length, "cusps": m.cusps,
+                         "time_s": r.planning_time, "min_clearance_m": m.min_clearance})
+        else:
+            title = f"{label}: {r.status} ({r.reason[:60]})"
+            rows.append({"planner": label, "status": r.status})
+        ax.set_title(title, fontsize=10)
+        path_legend(ax)
+        rep.numbers[label] = title.split(": ", 1)[1]
+    fig.suptitle(cfg.get("title", scene.name), fontsize=12)
+    report_figure(fig, out, cfg["name"], rep)
+    report_table(pd.DataFrame(rows), out, f"{cfg['name']}_table", rep)
+    return rep
+
+
+# -- beyond the paper: legs of PS driven in reverse ------------------------------------------------------
+
+EXPERIMENTS = FilePath(__file__).resolve().parent.parent  # experiments/: the configs' paths start there
+
+
+def _group_scenes(name: str, n: int):
+    if name == "random":  # the 200 random scenes of the planner's tests and the Taha report
+        from experiments.scenes.generators import random_scene
+
+        return [random_scene(seed) for seed in range(n)]
+    from experiments.scenes.suites import suite
+
+    return suite(name, n)
+
+
+def _draw_reverse_panel(ax, scene, result, title):
+    art = result.artefacts["star"]
+    if art.env is not None:
+        for poly in art.env.merged:
+            draw_polygon(ax, poly, **OFFSET_STYLE)
+    draw_scene(ax, scene, label_obstacles=False)
+    if result.solved:
+        draw_path(ax, result.path, scene, footprints=14)
+        if art.reversal is not None:
+            q, prm = art.reversal.point, art.reversal.params
+            ax.plot(*q, marker="*", ms=12, color="#b5179e", zorder=7, ls="")
+            ax.add_patch(Circle(q, prm.r_min, fill=False, ls="-.", color="#b5179e", lw=1, zorder=6))
+            ax.add_patch(Circle(q, prm.d_min, fill=False, ls="--", color="#777777", lw=0.8, zorder=6))
+    ax.set_title(title, fontsize=9)
+
+
+def reverse_legs(cfg: dict, out: FilePath) -> Report:
+    """The reverse-leg option (beyond the paper) against the paper's planner: example panels, a table per
+    scene group and one per scene of the `reverse` suite. Every solved path passed the shared validator.
+
+    Parameters
+    ----------
+    cfg : dict
+        The experiment's config: name, planners (exactly two: the paper's, then the option), examples (scene
+        files, relative to experiments/) and groups (suite name or "random" -> number of scenes).
+    out : pathlib.Path
+        The folder: `<name>.png/.pdf`, `<name>_groups.csv/.md` and `<name>_scenes.csv/.md`.
+
+    Returns
+    -------
+    Report
+        The files; per group the solved counts and mean cusps of both.
+    """
+    rep = Report()
+    (la, spec_a), (lb, spec_b) = cfg["planners"].items()
+    planners = {la: get_planner(spec_a["name"], **spec_a.get("params", {})),
+                lb: get_planner(spec_b["name"], **spec_b.get("params", {}))}
+
+    def run(scene):  # plan() has validated every solved path
+        return {label: p.plan(scene) for label, p in planners.items()}
+
+    _reverse_examples([load_scene(EXPERIMENTS / p) for p in cfg["examples"]], run, out, cfg["name"], rep)
+    group_rows, scene_rows = [], []
+    for group, n in cfg["groups"].items():
+        runs = [(s, run(s)) for s in _group_scenes(group, n)]
+        row = _reverse_group_row(group, runs, la, lb)
+        group_rows.append(row)
+        rep.numbers[f"{group}: solved"] = f"{row[f'{la}: solved']} / {row[f'{lb}: solved']} of {len(runs)}"
+        rep.numbers[f"{group}: cusps (mean)"] = (f"{row[f'{la}: cusps (mean, both solved)']:.2f} / "
+                                                 f"{row[f'{lb}: cusps (mean, both solved)']:.2f}")
+        if group == "reverse":
+            scene_rows += [_reverse_scene_row(s, r, la, lb) for s, r in runs]
+    notes = [
+        f"{la}: the paper's planner (minimal Star rule): PS is always driven forward, and a start or goal heading "
+        "that faces against PS is met by an R-geodesic or, without room, by turning round on the spot with the "
+        "Star maneuver (eqs. 6-9), or not at all.",
+        f"{lb}: the same planner with reverse=True (not in the paper): an end whose heading faces against PS "
+        "(more than 90 deg off) has its leg of PS driven in reverse, with one reversal at a point Q of PS where "
+        "d_min allows the fewest arcs (two arcs, one cusp, where d_min >= R); with both ends against PS, all of "
+        "PS is driven in reverse. Candidates are ranked by cusps, then length, then distance reversed.",
+        "The option only adds candidates, so it solves every scene the paper's planner solves. Cusps and the "
+        "length ratio are over the scenes both solve; 'paths changed' counts those where the option chose another "
+        "path. Times are measured in this run, on this machine, and vary between runs.",
+        "Goals inside an offset polygon (parallel parking, Bench-MR bays) stay out of reach of both: the paper's "
+        "clearance model keeps the tracking point d from every obstacle, and no choice of direction changes that.",
+    ]
+    report_table(pd.DataFrame(group_rows), out, f"{cfg['name']}_groups", rep, notes)
+    report_table(pd.DataFrame(scene_rows), out, f"{cfg['name']}_scenes", rep)
+    return rep
+
+
+def _reverse_examples(examples: list, run, out: FilePath, stem: str, rep: Report) -> None:
+    """The example panels: the paper's planner (top) and the reverse-leg option (bottom), one column a scene."""
+    fig, axes = plt.subplots(2, len(examples), figsize=(6.0 * len(examples), 7.4), squeeze=False)
+    for j, scene in enumerate(examples):
+        for i, (label, r) in enumerate(run(scene).items()):
+            if r.solved:
+                m = evaluate(r.path, scene)
+                assert m.valid, m.problems  # as every figure here: a drawn path is checked once more
+                legs = r.artefacts["star"].legs.label
+                title = f"{scene.name}, {label}: {r.path.length:.2f} m, {r.path.cusps} cusps ({legs})"
+            else:
+                title = f"{scene.name}, {label}: {r.status}\n" + textwrap.fill(r.reason, 70, max_lines=2)
+            _draw_reverse_panel(axes[i, j], scene, r, title)
+    path_legend(axes[0, 0], [Line2D([], [], color="#b5179e", marker="*", ls="", label="reversal point Q"),
+                             Line2D([], [], color="#b5179e", ls="-.", label="r_min circle"),
+                             Line2D([], [], color="#777777", ls="--", label="d_min circle")])
+    fig.suptitle("Beyond the paper: driving a leg of PS in reverse (bottom) against turning round on the spot "
+                 "with the Star maneuver (top)", fontsize=11)
+    fig.tight_layout()
+    report_figure(fig, out, stem, rep)
+
+
+def _reverse_group_row(group: str, runs: list, la: str, lb: str) -> dict:
+    """One scene group's row: solved counts, mean cusps and the median length ratio over the scenes both solve,
+    paths changed, the legs the option used and median times."""
+    both = [(s, r) for s, r in runs if r[la].solved and r[lb].solved]
+    legs: dict[str, int] = {}
+    for _, r in runs:
+        if r[lb].solved:
+            key = r[lb].artefacts["star"].legs.label
+            legs[key] = legs.get(key, 0) + 1
+    row = {"group": group, "scenes": len(runs)}
+    for label in (la, lb):
+        row[f"{label}: solved"] = sum(r[label].solved for _, r in runs)
+    for label in (la, lb):
+        row[f"{label}: cusps (mean, both solved)"] = float(np.mean([r[label].path.cusps for _, r in both])) \
+            if both else math.nan
+    row["length ratio (median, both solved)"] = float(np.median(
+        [r[lb].path.length / r[la].path.length for _, r in both])) if both else math.nan
+    row["paths changed"] = sum(r[la].path != r[lb].path for _, r in both)
+    row[f"{lb}: legs used"] = ", ".join(f"{k} {v}" for k, v in sorted(legs.items()))
+    for label in (la, lb):
+        row[f"{label}: median ms"] = float(np.median([r[label].planning_time for _, r in runs])) * 1e3
+    return row
+
+
+def _reverse_scene_row(s, r: dict, la: str, lb: str) -> dict:
+    """One scene's row of the `reverse` suite: each planner's status, length, cusps and reason, and the legs and
+    reversal arcs of the option."""
+    row = {"scene": s.name}
+    for label in (la, lb):
+        res = r[label]
+        row[f"{label}: status"] = res.status
+        row[f"{label}: length_m"] = res.path.length if res.solved else math.nan
+        row[f"{label}: cusps"] = res.path.cusps if res.solved else None
+        row[f"{label}: reason"] = res.reason if not res.solved else ""
+    art = r[lb].artefacts["star"]
+    row[f"{lb}: legs"] = art.legs.label if r[lb].solved else ""
+    row[f"{lb}: reversal arcs"] = art.reversal.params.arcs if art.reversal is not None else None
+    return row
