@@ -8,8 +8,8 @@
 - `reorientation` (`python -m experiments.run figA3`): fig. A3, the -90 deg to 45 deg reorientation for n = 1
   and n = 2 side by side.
 
-`taha_trace` re-runs the passes of `starplanner.star.shortest.taha` step by step (read only: the tests check
-that it ends where `taha` does on many random matrices), so that the labels can be read between two steps.
+`taha_trace` collects the labels `starplanner.star.shortest.taha` hands its `on_step` visitor after every step,
+so that Tables I and II can be read between two steps of the algorithm itself.
 """
 
 from __future__ import annotations
@@ -30,79 +30,67 @@ from starplanner import load_scene
 from starplanner.plot import draw_path, draw_polygon, draw_scene
 from starplanner.star.offset import offset_environment
 from starplanner.star.orientation import star_maneuver, star_parameters
-from starplanner.star.shortest import TAHA_VARIANTS, ShortestPath, _trace, dijkstra, taha
+from starplanner.star.shortest import ShortestPath, TahaStep, dijkstra, taha
 from starplanner.star.visibility import paper_graph
 
 # -- Taha's passes, step by step ---------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
-class TahaStep:
-    """The labels right after one step: the forward step at `node` (eq. A3) and, if it was triggered, its
-    backward pass (eq. A4). Nodes are 0-based (node 0 is the paper's point 1); pred -1 marks the start."""
-
-    node: int
-    u: tuple[float, ...]
-    pred: tuple[int, ...]
-    backward: tuple[int, ...]  # nodes visited by the backward pass, in order (empty: not triggered)
-    relabelled: tuple[int, ...]  # nodes whose label the backward pass changed
-
-
-@dataclass(frozen=True)
 class TahaTrace:
-    steps: tuple[TahaStep, ...]  # every step of every sweep, in order
+    """`shortest.taha`'s labels after every step, and its result.
+
+    Attributes
+    ----------
+    steps : tuple of TahaStep
+        Every step of every sweep, in order (what `taha` hands its `on_step` visitor).
+    result : ShortestPath
+        What `taha` returned.
+    """
+
+    steps: tuple[TahaStep, ...]
     result: ShortestPath
 
     def after(self, node: int) -> TahaStep:
-        """The labels once the first sweep has processed `node` (0-based), backward pass included."""
+        """The labels once the first sweep has processed `node` (0-based), backward pass included.
+
+        Parameters
+        ----------
+        node : int
+            A node after the start (1 .. K-1).
+
+        Returns
+        -------
+        TahaStep
+        """
         return next(s for s in self.steps if s.node == node)
 
 
 def taha_trace(M: np.ndarray, variant: str = "paper") -> TahaTrace:
-    """Appendix I's passes exactly as `shortest.taha` runs them, recording the labels after every step."""
-    if variant not in TAHA_VARIANTS:
-        raise ValueError(f"unknown Taha variant {variant!r}; one of {', '.join(TAHA_VARIANTS)}")
-    M = np.asarray(M, dtype=float)
-    K = len(M)
-    u = [math.inf] * K
-    pred = [-1] * K
-    u[0] = 0.0
+    """Appendix I's passes as `shortest.taha` runs them, with the labels recorded after every step.
+
+    Parameters
+    ----------
+    M : (K, K) array
+        Eq. A2's matrix (node 0 the start, node K-1 the target; blocked pairs infinite).
+    variant : {"paper", "full-backward", "exact"}
+        As `shortest.taha`.
+
+    Returns
+    -------
+    TahaTrace
+        The steps and `taha`'s own result.
+
+    Examples
+    --------
+    >>> M = np.array([[0, 1, 4], [1, 0, 1], [4, 1, 0]], dtype=float)
+    >>> trace = taha_trace(M)
+    >>> trace.result.nodes, [s.node for s in trace.steps], trace.after(2).pred
+    ((0, 1, 2), [1, 2], (-1, 0, 1))
+    """
     steps: list[TahaStep] = []
-
-    def sweep() -> bool:
-        changed = False
-        for i in range(1, K):
-            best_j, best = -1, math.inf
-            for j in range(i):  # eq. A3: u_i = min_{j<i} (u_j + d_ij), the first minimum on ties
-                if u[j] + M[i, j] < best:
-                    best_j, best = j, u[j] + M[i, j]
-            if best < u[i]:
-                u[i], pred[i] = best, best_j
-                changed = True
-            visited, relabelled = [], []
-            if variant == "exact" or (i >= 2 and u[i] < u[i - 1]):  # the paper's trigger
-                for h in range(i - 1, 0, -1):  # eq. A4
-                    visited.append(h)
-                    best_l, best = -1, math.inf
-                    for ll in range(h + 1, i + 1):
-                        if u[ll] + M[h, ll] < best:
-                            best_l, best = ll, u[ll] + M[h, ll]
-                    if best < u[h]:
-                        u[h], pred[h] = best, best_l
-                        relabelled.append(h)
-                        changed = True
-                    elif variant == "paper":
-                        break  # the first unchanged label ends the inverse loop
-            steps.append(TahaStep(i, tuple(u), tuple(pred), tuple(visited), tuple(relabelled)))
-        return changed
-
-    sweep()
-    if variant == "exact":
-        for _ in range(K + 1):
-            if not sweep():
-                break
-    nodes = _trace(pred, K - 1, 0) if math.isfinite(u[K - 1]) else ()
-    return TahaTrace(tuple(steps), ShortestPath(nodes, float(u[K - 1]), tuple(zip(u, pred, strict=True))))
+    result = taha(M, variant, on_step=steps.append)
+    return TahaTrace(tuple(steps), result)
 
 
 # -- the Taha report ------------------------------------------------------------------------------------

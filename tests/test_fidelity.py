@@ -24,12 +24,19 @@ def _random_matrix(rng, K, density):
 def test_trace_ends_where_taha_does(variant):
     rng = np.random.default_rng(7)
     for _ in range(150):
-        M = _random_matrix(rng, int(rng.integers(2, 14)), rng.uniform(0.2, 0.9))
-        t, tr = taha(M, variant), taha_trace(M, variant).result
-        assert tr.nodes == t.nodes
-        assert tr.length == t.length or (math.isinf(tr.length) and math.isinf(t.length))
-        assert [p for _, p in tr.labels] == [p for _, p in t.labels]
-        np.testing.assert_array_equal([u for u, _ in tr.labels], [u for u, _ in t.labels])
+        K = int(rng.integers(2, 14))
+        M = _random_matrix(rng, K, rng.uniform(0.2, 0.9))
+        t, trace = taha(M, variant), taha_trace(M, variant)
+        assert trace.result == t
+        # one step per node after the start, sweep after sweep; the last step's labels are taha's final labels
+        nodes = [s.node for s in trace.steps]
+        assert len(nodes) % (K - 1) == 0 and nodes == list(range(1, K)) * (len(nodes) // (K - 1))
+        assert variant == "exact" or len(nodes) == K - 1  # the paper's variants make one sweep
+        last = trace.steps[-1]
+        assert list(last.pred) == [p for _, p in t.labels]
+        np.testing.assert_array_equal(last.u, [u for u, _ in t.labels])
+        for s in trace.steps:  # only a triggered backward pass relabels, and only nodes it visited
+            assert set(s.relabelled) <= set(s.backward)
 
 
 def test_trace_records_the_backward_pass_as_printed():
