@@ -31,7 +31,13 @@ from experiments.reporting import markdown_table
 
 
 def say(msg: str) -> None:
-    """Progress on stderr, prefixed "perf:"."""
+    """Progress on stderr, prefixed "perf:".
+
+    Parameters
+    ----------
+    msg : str
+        What the study is about to measure.
+    """
     print(f"perf: {msg}", file=sys.stderr, flush=True)
 
 

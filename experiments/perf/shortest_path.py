@@ -58,7 +58,15 @@ def ours(bounds, polys, start, goal) -> dict:
 def ours_full_graph(bounds, polys, start, goal) -> dict:
     """The reduced visibility graph built in full (what Yen's alternatives need), then Dijkstra.
 
-    Parameters and returns as `ours` (edges: the graph's).
+    Parameters
+    ----------
+    bounds, polys, start, goal
+        A map, as `maps.random_polygon_map` returns it.
+
+    Returns
+    -------
+    dict
+        build_s (the graph), query_s (connecting start and goal, then Dijkstra), length and edges (the graph's).
     """
     from starplanner.star.shortest import dijkstra
     from starplanner.star.visibility import connect, corner_graph
@@ -76,7 +84,15 @@ def ours_full_graph(bounds, polys, start, goal) -> dict:
 def brute_force(bounds, polys, start, goal) -> dict:
     """Every pair of vertices checked for visibility (the full graph), then Dijkstra; all of it counted as build.
 
-    Parameters and returns as `ours` (edges: the graph's).
+    Parameters
+    ----------
+    bounds, polys, start, goal
+        A map, as `maps.random_polygon_map` returns it.
+
+    Returns
+    -------
+    dict
+        build_s (everything), query_s (0), length and edges (the full graph's).
     """
     from starplanner.star.shortest import dijkstra
     from starplanner.star.visibility import connect, corner_graph
@@ -91,7 +107,15 @@ def brute_force(bounds, polys, start, goal) -> dict:
 def peer(bounds, polys, start, goal) -> dict:
     """extremitypathfinder: store and prepare the map, then one query.
 
-    Parameters as `ours`; returns build_s, query_s and length (infinite where the peer finds no path).
+    Parameters
+    ----------
+    bounds, polys, start, goal
+        A map, as `maps.random_polygon_map` returns it.
+
+    Returns
+    -------
+    dict
+        build_s, query_s and length (infinite where the peer finds no path).
     """
     t0 = time.perf_counter()
     env = peer_environment(bounds, polys)
