@@ -8,8 +8,8 @@
 - `reorientation` (`python -m experiments.run figA3`): fig. A3, the -90 deg to 45 deg reorientation for n = 1
   and n = 2 side by side.
 
-`taha_trace` re-runs the passes of `starplanner.star.shortest.taha` step by step (read only: the tests check
-that it ends where `taha` does on many random matrices), so that the labels can be read between two steps.
+`taha_trace` collects the labels `starplanner.star.shortest.taha` hands its `on_step` visitor after every step,
+so that Tables I and II can be read between two steps of the algorithm itself.
 """
 
 from __future__ import annotations
@@ -25,84 +25,72 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Arc as MplArc
 from matplotlib.patches import Circle
 
-from experiments.figures import OFFSET_STYLE, Report, _legend, _save, _write_table
+from experiments.figures.common import OFFSET_STYLE, Report, path_legend, report_figure, report_table
 from starplanner import load_scene
 from starplanner.plot import draw_path, draw_polygon, draw_scene
 from starplanner.star.offset import offset_environment
 from starplanner.star.orientation import star_maneuver, star_parameters
-from starplanner.star.shortest import TAHA_VARIANTS, ShortestPath, _trace, dijkstra, taha
+from starplanner.star.shortest import ShortestPath, TahaStep, dijkstra, taha
 from starplanner.star.visibility import paper_graph
 
 # -- Taha's passes, step by step ---------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
-class TahaStep:
-    """The labels right after one step: the forward step at `node` (eq. A3) and, if it was triggered, its
-    backward pass (eq. A4). Nodes are 0-based (node 0 is the paper's point 1); pred -1 marks the start."""
-
-    node: int
-    u: tuple[float, ...]
-    pred: tuple[int, ...]
-    backward: tuple[int, ...]  # nodes visited by the backward pass, in order (empty: not triggered)
-    relabelled: tuple[int, ...]  # nodes whose label the backward pass changed
-
-
-@dataclass(frozen=True)
 class TahaTrace:
-    steps: tuple[TahaStep, ...]  # every step of every sweep, in order
+    """`shortest.taha`'s labels after every step, and its result.
+
+    Attributes
+    ----------
+    steps : tuple of TahaStep
+        Every step of every sweep, in order (what `taha` hands its `on_step` visitor).
+    result : ShortestPath
+        What `taha` returned.
+    """
+
+    steps: tuple[TahaStep, ...]
     result: ShortestPath
 
     def after(self, node: int) -> TahaStep:
-        """The labels once the first sweep has processed `node` (0-based), backward pass included."""
+        """The labels once the first sweep has processed `node` (0-based), backward pass included.
+
+        Parameters
+        ----------
+        node : int
+            A node after the start (1 .. K-1).
+
+        Returns
+        -------
+        TahaStep
+        """
         return next(s for s in self.steps if s.node == node)
 
 
 def taha_trace(M: np.ndarray, variant: str = "paper") -> TahaTrace:
-    """Appendix I's passes exactly as `shortest.taha` runs them, recording the labels after every step."""
-    if variant not in TAHA_VARIANTS:
-        raise ValueError(f"unknown Taha variant {variant!r}; one of {', '.join(TAHA_VARIANTS)}")
-    M = np.asarray(M, dtype=float)
-    K = len(M)
-    u = [math.inf] * K
-    pred = [-1] * K
-    u[0] = 0.0
+    """Appendix I's passes as `shortest.taha` runs them, with the labels recorded after every step.
+
+    Parameters
+    ----------
+    M : (K, K) array
+        Eq. A2's matrix (node 0 the start, node K-1 the target; blocked pairs infinite).
+    variant : {"paper", "full-backward", "exact"}
+        As `shortest.taha`.
+
+    Returns
+    -------
+    TahaTrace
+        The steps and `taha`'s own result.
+
+    Examples
+    --------
+    >>> M = np.array([[0, 1, 4], [1, 0, 1], [4, 1, 0]], dtype=float)
+    >>> trace = taha_trace(M)
+    >>> trace.result.nodes, [s.node for s in trace.steps], trace.after(2).pred
+    ((0, 1, 2), [1, 2], (-1, 0, 1))
+    """
     steps: list[TahaStep] = []
-
-    def sweep() -> bool:
-        changed = False
-        for i in range(1, K):
-            best_j, best = -1, math.inf
-            for j in range(i):  # eq. A3: u_i = min_{j<i} (u_j + d_ij), the first minimum on ties
-                if u[j] + M[i, j] < best:
-                    best_j, best = j, u[j] + M[i, j]
-            if best < u[i]:
-                u[i], pred[i] = best, best_j
-                changed = True
-            visited, relabelled = [], []
-            if variant == "exact" or (i >= 2 and u[i] < u[i - 1]):  # the paper's trigger
-                for h in range(i - 1, 0, -1):  # eq. A4
-                    visited.append(h)
-                    best_l, best = -1, math.inf
-                    for ll in range(h + 1, i + 1):
-                        if u[ll] + M[h, ll] < best:
-                            best_l, best = ll, u[ll] + M[h, ll]
-                    if best < u[h]:
-                        u[h], pred[h] = best, best_l
-                        relabelled.append(h)
-                        changed = True
-                    elif variant == "paper":
-                        break  # the first unchanged label ends the inverse loop
-            steps.append(TahaStep(i, tuple(u), tuple(pred), tuple(visited), tuple(relabelled)))
-        return changed
-
-    sweep()
-    if variant == "exact":
-        for _ in range(K + 1):
-            if not sweep():
-                break
-    nodes = _trace(pred, K - 1, 0) if math.isfinite(u[K - 1]) else ()
-    return TahaTrace(tuple(steps), ShortestPath(nodes, float(u[K - 1]), tuple(zip(u, pred, strict=True))))
+    result = taha(M, variant, on_step=steps.append)
+    return TahaTrace(tuple(steps), result)
 
 
 # -- the Taha report ------------------------------------------------------------------------------------
@@ -177,8 +165,8 @@ def taha_report(cfg: dict, out: FilePath) -> Report:
         "unchanged label. Full backward pass: the same trigger, the backward pass always run down to point 2. "
         "Excess = (length - shortest) / shortest over the scenes where the method's path is longer.",
     ]
-    _write_table(summ, out, cfg["name"], rep, notes)
-    _write_table(df, out, f"{cfg['name']}_scenes", rep)
+    report_table(summ, out, cfg["name"], rep, notes)
+    report_table(df, out, f"{cfg['name']}_scenes", rep)
     for r in summ.itertuples(index=False):
         rep.numbers[r.method] = (f"exact {r.exact}, longer {r.longer}, none found {r._4} of {r._1}; "
                                  f"median excess {r._5:.2f}%, max {r._6:.2f}%")
@@ -215,7 +203,7 @@ def label_table(step: TahaStep, paper: dict[int, tuple[str, int]]) -> pd.DataFra
 def _write_labels(df: pd.DataFrame, out: FilePath, stem: str, rep: Report, notes: list[str]) -> None:
     csv = out / f"{stem}.csv"
     df.drop(columns="u_m").to_csv(csv, index=False)
-    from experiments.reporting import markdown_table
+    from starplanner.tables import markdown_table
 
     md = out / f"{stem}.md"
     md.write_text(markdown_table(df) + "\n" + "\n".join(f"- {n}" for n in notes) + "\n")
@@ -285,7 +273,7 @@ def tables(cfg: dict, out: FilePath) -> Report:
     a3 = cfg.get("figA3", FIG_A3)
     t3 = table_iii(math.radians(a3["theta_i"]), math.radians(a3["theta_path"]), a3["R"])
     p = star_parameters(math.radians(a3["theta_i"]), math.radians(a3["theta_path"]), 1.0, a3["R"])
-    _write_table(t3, out, "table3", rep, [
+    report_table(t3, out, "table3", rep, [
         f"Eq. A7: alpha_n = alpha_i + (2^n - 1)/2^n beta, on fig. A3's example: theta_i = {a3['theta_i']:g} deg, "
         f"theta_path = {a3['theta_path']:g} deg, so beta = {math.degrees(p.beta):g} deg and alpha_i = pi - beta = "
         f"{math.degrees(p.alpha_i):g} deg (the paper calls alpha_i the complement of beta; it is the supplement). "
@@ -322,7 +310,7 @@ def _draw_a1(scene, env, g, owner, trace, out, rep) -> None:
               loc="upper left", fontsize=8)
     ax.set_title(f"Fig. A1 (reconstructed): K = {len(g.nodes)} points, N = {len(env.polygons)} polygons; "
                  "Table II's labels")
-    _save(fig, out, "figA1", rep)
+    report_figure(fig, out, "figA1", rep)
 
 
 # -- fig. A3 -----------------------------------------------------------------------------------------------
@@ -377,8 +365,8 @@ def reorientation(cfg: dict, out: FilePath) -> Report:
         ax.set_ylim(-m, m)
         ax.set_title(f"n = {n}: {p.arcs} arcs, {p.cusps} cusps; d_min = {d_min:.3f} m in [{lo:.3f}, {hi:.3f}) m\n"
                      f"α_{n} = {math.degrees(p.alpha):.3f}°, r_min = {p.r_min:.3f} m", fontsize=10)
-        _legend(ax, [Line2D([], [], color="#2a9d3a", ls="--", label="free circle (radius d_min)"),
-                     Line2D([], [], color="#b5179e", ls="-.", label="r_min circle")])
+        path_legend(ax, [Line2D([], [], color="#2a9d3a", ls="--", label="free circle (radius d_min)"),
+                         Line2D([], [], color="#b5179e", ls="-.", label="r_min circle")])
         rows.append({"n": n, "d_min_m": d_min, "d_min from_m": lo, "d_min below_m": hi,
                      "alpha_n_deg": math.degrees(p.alpha), "r_min_m": p.r_min, "arcs": p.arcs, "cusps": p.cusps,
                      "maneuver_length_m": path.length})
@@ -386,8 +374,8 @@ def reorientation(cfg: dict, out: FilePath) -> Report:
                                    f"{p.r_min:.4f} m, {p.arcs} arcs")
     fig.suptitle(f"Fig. A3: reorientation from θ_i = {a3['theta_i']:g}° to θ_path = {a3['theta_path']:g}° "
                  f"(β = {math.degrees(beta):g}°, R = {R:g} m)", fontsize=12)
-    _save(fig, out, cfg["name"], rep)
-    _write_table(pd.DataFrame(rows), out, f"{cfg['name']}_maneuvers", rep, [
+    report_figure(fig, out, cfg["name"], rep)
+    report_table(pd.DataFrame(rows), out, f"{cfg['name']}_maneuvers", rep, [
         "d_min for each n is the geometric middle of the interval in which eq. 8 picks that n (Table III). The "
         "maneuver is star_maneuver's: a straight move of r_min along theta_i, then 2^n arcs of radius R, each the "
         "fillet of a corner at P with interior angle alpha_n, so every cusp lies on the r_min circle.",
