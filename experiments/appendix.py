@@ -154,7 +154,7 @@ def taha_report(cfg: dict, out: FilePath) -> Report:
     summ = taha_summary(df)
     unsolvable = int((~np.isfinite(df["shortest_m"])).sum())
     notes = [
-        f"The {n} random scenes random_scene(seed), seeds 0..{n - 1} (the star tests' and issue 3's), offset as "
+        f"The {n} random scenes random_scene(seed), seeds 0..{n - 1} (those the star tests use), offset as "
         f"star-paper offsets them (eq. 5, mitre_limit = {mitre}: every mitre vertex kept). Each scene's matrix M "
         "(eq. A2) is the full visibility graph in appendix I's numbering (visibility.paper_graph: start = 1, each "
         "offset polygon's vertices clockwise, target = K), infinity for blocked pairs.",

@@ -95,7 +95,7 @@ def run_plus(out: FilePath, progress: bool = True) -> Report:
     notes = [
         "One run, in this process, on this machine: every planner on the same scenes one after another, with "
         "the study's budgets (2 s; Bench-MR's 15 s on its worlds). Scenes: the study's suites and counts "
-        "(configs/compare.yaml) and the `tight` suite (issue 16's scenes).",
+        "(configs/compare.yaml) and the `tight` suite (scenes a new user tried on `star`).",
         "length_ratio: path length over `starplanner.lower_bound.lower_bound` (the larger of the obstacle-free "
         "Reeds-Shepp distance and the shortest path among the obstacles inflated by the inner radius), median "
         "over solved scenes; cusps: median over solved scenes; times: median and 95th percentile over all runs.",

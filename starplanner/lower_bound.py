@@ -17,10 +17,32 @@ from starplanner.steering import dubins, reeds_shepp
 
 
 def lower_bound(scene: Scene) -> tuple[float, float, float]:
-    """(bound, Reeds-Shepp distance, Euclidean shortest path among obstacles inflated by the inner radius).
+    """A lower bound on the length of any feasible path: the larger of the obstacle-free Reeds-Shepp (Dubins)
+    distance and the Euclidean shortest path among the obstacles inflated by the vehicle's inner radius.
 
     The inflation uses shapely's round buffer, whose polygon is inscribed in the true rounded shape, so the
-    shortest path around it is never longer than the true one: still a lower bound."""
+    shortest path around it is never longer than the true one: still a lower bound.
+
+    Parameters
+    ----------
+    scene : Scene
+        The query.
+
+    Returns
+    -------
+    (float, float, float)
+        The bound, the Reeds-Shepp (Dubins) distance, and the Euclidean shortest path length.
+
+    Examples
+    --------
+    >>> import shapely
+    >>> from starplanner import Pose, Scene, Vehicle
+    >>> s = Scene.build("wall", (0, 0, 10, 10), [shapely.box(4, 0, 6, 8)], Vehicle(1.0, 0.6, 1.0),
+    ...                 Pose(1, 2, 0), Pose(9, 2, 0))
+    >>> bound, rs, euclid = lower_bound(s)
+    >>> rs, round(euclid, 3), bound == euclid
+    (8.0, 16.09, True)
+    """
     v = scene.vehicle
     rs = (reeds_shepp.distance if v.can_reverse else dubins.distance)(scene.start, scene.goal, v.turning_radius)
     r = v.inner_radius

@@ -64,7 +64,36 @@ def position_tolerance(scene: Scene) -> float:
 
 def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
              with_clearance: bool = True) -> Metrics:
-    """Score `path` in `scene` with the shared collision model."""
+    """Score `path` in `scene` with the shared collision model: every metric and the one `valid` verdict.
+
+    Parameters
+    ----------
+    path : Path
+        Exact primitives (lines and arcs), in the scene's frame.
+    scene : Scene
+        The query the path is for (its start, goal, world and vehicle).
+    clearance_step : float, optional
+        Spacing of the clearance samples (default a quarter of the vehicle's smaller side); a metric only, the
+        collision verdict is the exact sweep.
+    with_clearance : bool
+        Whether to sample clearances (the validator does not).
+
+    Returns
+    -------
+    Metrics
+        Length, cusps, curvature, smoothness, clearance, start and goal errors, junction gaps, and `valid` with
+        the `problems` that make a path invalid.
+
+    Examples
+    --------
+    >>> from starplanner import Pose, Scene, Vehicle, line, Path
+    >>> s = Scene.build("open", (0, 0, 10, 10), [], Vehicle(1.0, 0.6, 1.0), Pose(1, 5, 0), Pose(9, 5, 0))
+    >>> m = evaluate(Path([line(s.start, 8.0)]), s)
+    >>> m.valid, m.length, m.cusps
+    (True, 8.0, 0)
+    >>> evaluate(Path([line(s.start, 7.0)]), s).problems
+    ('does not reach the goal (off by 1 m, 0 deg)',)
+    """
     problems: list[str] = []
     if not path:
         return Metrics(0.0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, False, None, None, math.inf, math.pi, math.inf,
@@ -139,6 +168,29 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
 
 
 def validate(path: Path, scene: Scene) -> tuple[bool, tuple[str, ...]]:
-    """The shared `valid` verdict with its reasons."""
+    """The shared `valid` verdict with its reasons: what `Planner.plan` holds every solved path to.
+
+    Parameters
+    ----------
+    path : Path
+        Exact primitives.
+    scene : Scene
+        The query.
+
+    Returns
+    -------
+    (bool, tuple of str)
+        Whether the path is collision-free (swept body), within the curvature bound, continuous, reversing only
+        if the vehicle can, and from the start to the goal; and the problems where it is not.
+
+    Examples
+    --------
+    >>> import shapely
+    >>> from starplanner import Pose, Scene, Vehicle, line, Path
+    >>> s = Scene.build("wall", (0, 0, 10, 10), [shapely.box(4, 0, 6, 10)], Vehicle(1.0, 0.6, 1.0),
+    ...                 Pose(1, 5, 0), Pose(9, 5, 0))
+    >>> validate(Path([line(s.start, 8.0)]), s)
+    (False, ('collides with obstacle 0 at s = 2.500 m',))
+    """
     m = evaluate(path, scene, with_clearance=False)
     return m.valid, m.problems

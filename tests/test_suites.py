@@ -11,13 +11,10 @@ import shapely
 from experiments.run import main as run_main
 from experiments.scenes import hard, heldout
 from experiments.scenes.direct import direct_free
-from experiments.scenes.slot import (
-    manoeuvre_slot,
-    s_manoeuvre,
-    slot_tolerance,
-    tightest_parallel_slot,
-)
-from experiments.scenes.suites import ALL_SUITES, _narrow_drawn, is_headline, suite
+from experiments.scenes.legacy import _narrow_drawn
+from experiments.scenes.slot import s_manoeuvre, slot_tolerance
+from experiments.scenes.slot_search import manoeuvre_slot, tightest_parallel_slot
+from experiments.scenes.suites import ALL_SUITES, is_headline, suite
 from experiments.scenes.vehicles import CAR, SMALL
 from experiments.suites_cmd import COLUMNS
 from starplanner.collision import CollisionChecker

@@ -119,16 +119,9 @@ def guide_pieces(guide: Path, nodes: list[GuideNode]) -> list[list[Primitive]]:
     return out
 
 
-def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, steer: Steer,
-             opts: ShortcutOptions, guide_free: bool) -> tuple[Path | None, ShortcutStats]:
-    """The cheapest chain of free guide pieces and exact connections from start to goal (see the module).
-
-    `guide_free`: the guide is known to pass the shared sweep (its pieces need no check). The guide must run
-    from `start`'s point to `goal`'s (its first and last nodes are replaced by them exactly); where its heading
-    there is another (PS, planned without the end headings), its first (last) piece is not used, only exact
-    connections from the start (to the goal). None when no chain is free.
-    """
-    stats = ShortcutStats()
+def _guide_graph(guide: Path, start: Pose, goal: Pose, steer: Steer, opts: ShortcutOptions):
+    """The DAG's nodes (the guide's poses, with reversed twins where `flip` applies), the guide's pieces between
+    consecutive nodes, whether each may be driven, and the node each piece leaves (`own`)."""
     nodes = sample_guide(guide, opts.step, opts.max_nodes)
     flip = opts.flip and steer.reverse and len(nodes) > 2 and _faces_away([GuideNode(0.0, start), *nodes[1:-1],
                                                                           GuideNode(guide.length, goal)])
@@ -150,6 +143,32 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     own = list(range(-1, len(nodes) - 1))
     if flip and len(nodes) > 2:
         nodes, pieces, usable, own = _with_flipped(nodes, pieces, usable)
+    return nodes, pieces, usable, own
+
+
+def _chain(back, n: int, start: Pose) -> Path:
+    """The chain of pieces the DP's back pointers give from node n - 1 back to node 0, in driving order."""
+    chain: list[list[Primitive]] = []
+    j = n - 1
+    while j > 0:
+        i, prims = back[j]
+        chain.append(prims)
+        j = i
+    prims = [p for piece in reversed(chain) for p in piece if p.length > 0]
+    return Path(prims or [Primitive(start, 0.0)])
+
+
+def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, steer: Steer,
+             opts: ShortcutOptions, guide_free: bool) -> tuple[Path | None, ShortcutStats]:
+    """The cheapest chain of free guide pieces and exact connections from start to goal (see the module).
+
+    `guide_free`: the guide is known to pass the shared sweep (its pieces need no check). The guide must run
+    from `start`'s point to `goal`'s (its first and last nodes are replaced by them exactly); where its heading
+    there is another (PS, planned without the end headings), its first (last) piece is not used, only exact
+    connections from the start (to the goal). None when no chain is free.
+    """
+    stats = ShortcutStats()
+    nodes, pieces, usable, own = _guide_graph(guide, start, goal, steer, opts)
     n = len(nodes)
     stats.nodes = n
     xy = np.array([[nd.pose.x, nd.pose.y] for nd in nodes])
@@ -208,14 +227,7 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
             _take(j, p_own, piece, via_guide, cost, arrive, back)
     if not math.isfinite(cost[-1]):
         return None, stats
-    chain: list[list[Primitive]] = []
-    j = n - 1
-    while j > 0:
-        i, prims = back[j]
-        chain.append(prims)
-        j = i
-    prims = [p for piece in reversed(chain) for p in piece if p.length > 0]
-    return Path(prims or [Primitive(start, 0.0)]), stats
+    return _chain(back, n, start), stats
 
 
 def _forward_instead(forward: Steer, a: Pose, b: Pose, w, c: float, base: float, arriving: int, cusp_cost: float):

@@ -349,7 +349,27 @@ def ompl_distance(radius: float, reverse: bool = True, symmetric: bool = False):
 
 
 def shortest_word(start: Pose, goal: Pose, radius: float) -> Word:
-    """The shortest Reeds-Shepp word from start to goal that verifiably reaches it."""
+    """The shortest Reeds-Shepp word (Reeds & Shepp 1990) from start to goal that verifiably reaches it.
+
+    Parameters
+    ----------
+    start, goal : Pose
+        Poses (radians).
+    radius : float
+        The turning radius R.
+
+    Returns
+    -------
+    Word
+        Segment types (L, R, S) and signed lengths in units of R (negative: driven in reverse); `to_path`
+        turns it into exact primitives. Its length equals OMPL's ReedsSheppStateSpace distance.
+
+    Examples
+    --------
+    >>> w = shortest_word(Pose(0, 0, 0), Pose(-2, 0, 0), 1.0)  # two metres straight back
+    >>> w.types, w.length, w.to_path(Pose(0, 0, 0), 1.0).primitives[0].direction
+    ('LSL', 2.0, -1)
+    """
     rel = _relative(start, goal, radius)
     if _kernel is not None:  # the shortest slot first, without building the others
         lengths, count, found, best = _kernel.slots(*rel)
