@@ -39,7 +39,8 @@ class ConfigError(Exception):
 STUDIES = {"compare": "Comparative study: every planner on the scene suites (tables, plots, Planner Arena db)",
            "perf": "Performance: shortest-path stage vs peers, star stages, time to equal quality, checker",
            "plus": "Beyond the paper: star-plus against star, star-reverse and Hybrid A* (figure, table per suite)",
-           "suites": "Every scene suite and its scenes, direct path free or not ([--csv] [--export DIR])"}
+           "suites": "Every scene suite and its scenes, direct path free or not ([--csv] [--export DIR])",
+           "best-known": "Long anytime runs and the best-known length of every hard/held-out scene (best_known.json)"}
 
 
 def available() -> dict[str, Path]:
@@ -203,6 +204,9 @@ def main(argv: list[str] | None = None) -> int:
     if argv and argv[0] == "suites":
         from experiments.suites_cmd import main as suites_main
         return suites_main(argv[1:])
+    if argv and argv[0] == "best-known":
+        from experiments.best_known import main as best_main
+        return best_main(argv[1:])
     p = argparse.ArgumentParser(prog="python -m experiments.run", description=__doc__.splitlines()[0])
     p.add_argument("name", help="experiment name, `compare`, `all` or `list`")
     p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default paper_figures/)")

@@ -20,6 +20,7 @@ from typing import Any
 
 GROUP = "starplanner.planners"
 _REGISTRY: dict[str, tuple[Callable[..., Any], str]] = {}
+_POST: dict[str, Callable[[type], type]] = {}  # post-processor name -> (planner class -> the class followed by it)
 _LOADED = False
 
 
@@ -52,6 +53,14 @@ def register(name: str | None = None, cls: type | None = None, description: str 
         return c
 
     return deco(cls) if cls is not None else deco
+
+
+def register_post(name: str, wrap: Callable[[type], type]) -> None:
+    """Register a post-processor: `wrap(cls)` is the planner `cls` followed by it, asked for as `"<planner>+<name>"`
+    (e.g. `hybrid-astar+shortcut`); the wrapped class keeps the planner's declared parameters."""
+    if name in _POST and _origin(_POST[name]) != _origin(wrap):
+        raise ValueError(f"post-processor {name!r} is registered twice")
+    _POST[name] = wrap
 
 
 def _load() -> None:
@@ -110,8 +119,10 @@ def describe_planners() -> dict[str, str]:
 
 def is_deterministic(name: str) -> bool:
     """Whether the planner registered as `name` ignores its seed (False for unknown names)."""
-    _load()
-    return bool(getattr(_REGISTRY.get(name, (None,))[0], "deterministic", False))
+    try:
+        return bool(getattr(planner_factory(name), "deterministic", False))
+    except KeyError:
+        return False
 
 
 def unknown_planner(name: str) -> str:
@@ -125,11 +136,26 @@ def unknown_planner(name: str) -> str:
 
 
 def planner_factory(name: str) -> Callable[..., Any]:
-    """The class registered as `name`; KeyError with the closest known names if there is none."""
+    """The class registered as `name`, or `"<planner>+<post>"` (the planner followed by a registered
+    post-processor, built on first use); KeyError with the closest known names if there is none."""
     _load()
+    if name not in _REGISTRY and "+" in name:
+        base, _, post = name.rpartition("+")
+        if base in _REGISTRY and post in _POST:
+            cls = _POST[post](_REGISTRY[base][0])
+            cls.name = name
+            _REGISTRY[name] = (cls, getattr(cls, "description", ""))
+        elif base in _REGISTRY:
+            raise KeyError(f"unknown post-processor {post!r} in {name!r}; known: {', '.join(sorted(_POST)) or 'none'}")
     if name not in _REGISTRY:
         raise KeyError(unknown_planner(name))
     return _REGISTRY[name][0]
+
+
+def post_processors() -> list[str]:
+    """Names of the registered post-processors (`<planner>+<name>`)."""
+    _load()
+    return sorted(_POST)
 
 
 def get_planner(name: str, **params: Any):

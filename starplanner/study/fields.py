@@ -39,6 +39,12 @@ def study_field_problem(d: dict) -> str | None:
             return f"planners[{i}]: expected a planner name or a mapping with a string 'name'"
         if not isinstance(p.get("params", {}), dict):
             return f"planners[{i}].params: expected a mapping"
+        if set(p) - {"name", "params", "label", "suites"}:
+            return f"planners[{i}]: unknown key(s) {', '.join(sorted(set(p) - {'name', 'params', 'label', 'suites'}))}"
+        if "label" in p and not (isinstance(p["label"], str) and p["label"]):
+            return f"planners[{i}].label: expected a non-empty string"
+        if "suites" in p and not (isinstance(p["suites"], list) and all(isinstance(x, str) for x in p["suites"])):
+            return f"planners[{i}].suites: expected a list of suite names"
     for i, s in enumerate(d.get("suites") or []):
         if not isinstance(s, str):
             return f"suites[{i}]: expected a suite name, got {type(s).__name__}"

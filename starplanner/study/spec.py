@@ -2,7 +2,8 @@
 table's columns.
 
 A config is a plain mapping (YAML or JSON; `experiments/configs/compare.yaml` is the built-in study): `planners`
-(names, or `{name, params}`), the scenes as built-in `suites` (named, resolved by the caller's suite source:
+(names, or `{name, params, label, suites}`: `label` names the entry in the tables, `suites` restricts it to
+some), the scenes as built-in `suites` (named, resolved by the caller's suite source:
 `experiments.scenes.suites.suite`) and/or `scenes` (scene files or globs, relative to the config file; a file's
 suite is its folder's name), `seeds`, `budgets` (seconds), `scenes_per_suite`, `suite_budgets` (per suite,
 planner-name substring -> seconds) and `plugins` (modules or files that register planners). Every field is
@@ -24,8 +25,8 @@ from starplanner.study.fields import study_field_problem
 
 # The results table, defined once: each column and its dtype, in table order. A run's spec fills the first
 # group; its outcome the rest (the shared metrics and the path only when it solved).
-SPEC_DTYPES = {"study": "string", "run_id": "string", "planner": "string", "params": "string", "suite": "string",
-               "scene": "string", "seed": "int64", "budget": "float64"}
+SPEC_DTYPES = {"study": "string", "run_id": "string", "planner": "string", "params": "string", "label": "string",
+               "suite": "string", "scene": "string", "scene_sha": "string", "seed": "int64", "budget": "float64"}
 METRIC_DTYPES = {"length": "float64", "cusps": "Int64", "max_curvature": "float64",
                  "normalized_curvature": "float64", "aol": "float64", "min_clearance": "float64",
                  "mean_clearance": "float64", "collision_free": "boolean", "start_position_error": "float64",
@@ -50,6 +51,19 @@ def outcome(status: str, reason: str | None, planning_time: float, wall_time: fl
     return row
 
 
+def scene_sha(scene_dict: dict) -> str:
+    """A short hash of a scene's file form: what identifies a scene across studies (names can be reused)."""
+    return hashlib.sha1(json.dumps(scene_dict, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def planner_label(entry: dict) -> str:
+    """How a study's tables name a planner entry: its `label`, else the name with any params (`name[k=v]`)."""
+    if entry.get("label"):
+        return str(entry["label"])
+    params = entry.get("params") or {}
+    return entry["name"] + (f"[{','.join(f'{k}={v}' for k, v in sorted(params.items()))}]" if params else "")
+
+
 @dataclass(frozen=True)
 class RunSpec:
     planner: str
@@ -60,6 +74,7 @@ class RunSpec:
     seed: int
     budget: float
     plugins: tuple[str, ...] = ()  # modules the worker imports first (planners outside the registry)
+    label: str = ""  # how the tables name the planner entry (`planner_label`)
 
     @property
     def run_id(self) -> str:
@@ -111,13 +126,16 @@ def scene_files(patterns: list[str], base: Path | None = None) -> list[str]:
 
 
 def check_planners(planners: list[dict], plugins: list[str]) -> None:
-    """Every planner registered (after loading `plugins`) and its params checked by its declarations; one-line
-    ValueError naming what is wrong (an unknown name suggests the closest ones)."""
+    """Every planner registered (after loading `plugins`) and its params checked by its declarations, each label
+    used once; one-line ValueError naming what is wrong (an unknown name suggests the closest ones)."""
     from starplanner.params import resolve
     from starplanner.registry import load_plugin, planner_factory
 
     for mod in plugins:
         load_plugin(mod)
+    labels = [planner_label(p) for p in planners]
+    if dup := sorted({x for x in labels if labels.count(x) > 1}):
+        raise ValueError(f"planners: the label(s) {', '.join(dup)} are given twice (set 'label' to tell them apart)")
     for p in planners:
         try:
             cls = planner_factory(p["name"])
@@ -207,10 +225,12 @@ def expand(cfg: StudyConfig, suite_source: Callable[[str, int], list] | None = N
         sd = scene.to_dict()
         overrides = cfg.suite_budgets.get(suite_name, {})
         for p in cfg.planners:
+            if p.get("suites") and suite_name not in p["suites"]:
+                continue  # an entry restricted to some suites (a Dubins planner for the forward-only scenes)
             seeds = cfg.seeds[:1] if is_deterministic(p["name"]) else cfg.seeds
             for budget in cfg.budgets:
                 b = next((v for k, v in overrides.items() if k in p["name"]), budget)
                 for seed in seeds:
                     specs.append(RunSpec(p["name"], dict(p.get("params", {})), suite_name, scene.name, sd,
-                                         seed, float(b), tuple(cfg.plugins)))
+                                         seed, float(b), tuple(cfg.plugins), planner_label(p)))
     return specs

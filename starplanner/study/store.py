@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from starplanner.study.spec import COLUMNS, DTYPES, OUTCOME_DTYPES, SPEC_DTYPES, RunSpec
+from starplanner.study.spec import COLUMNS, DTYPES, OUTCOME_DTYPES, SPEC_DTYPES, RunSpec, scene_sha
 
 
 class StudyError(ValueError):
@@ -52,7 +52,8 @@ def keep_results(path: Path, *, resume: bool, overwrite: bool) -> None:
 def result_row(spec: RunSpec, out: dict, study: str) -> dict:
     """One row of the results table: the run's spec and its outcome."""
     row = dict(zip(SPEC_DTYPES, (study, spec.run_id, spec.planner, json.dumps(spec.params, sort_keys=True),
-                                 spec.suite, spec.scene, spec.seed, spec.budget), strict=True))
+                                 spec.label or spec.planner, spec.suite, spec.scene, scene_sha(spec.scene_dict),
+                                 spec.seed, spec.budget), strict=True))
     return {**row, **{k: out.get(k) for k in OUTCOME_DTYPES}}
 
 
