@@ -135,12 +135,16 @@ def compare_main(argv: list[str]) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     from experiments.report import report
+    from starplanner.study.spec import scene_sha
 
-    scenes = {s.scene: s.scene_dict for s in specs}
+    scenes = {scene_sha(s.scene_dict): s.scene_dict for s in specs}
     summ, files = report(df, scenes, out)
     print(f"{len(df)} runs in {time.perf_counter() - t0:.0f} s; solved {int((df['status'] == SOLVED).sum())}")
     cols = ["suite", "planner", "success_%", "time_median_s", "length_ratio_median", "cusps_median"]
+    if summ["suite"].nunique() > 6 and (summ["planner"] == "star-plus").any():
+        summ = summ[summ["planner"] == "star-plus"]  # one row a suite; all of them are in summary.md
     print(summ[cols].to_string(index=False, float_format=lambda v: f"{v:.3g}"))
+    print(f"(every planner and suite: {out / 'summary.md'}; the paired headline: {out / 'headline.md'})")
     print(f"wrote {out / 'results.parquet'} and {len(files)} tables, plots and planner_arena.db")
     return 0
 

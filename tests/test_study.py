@@ -72,9 +72,18 @@ def test_quick_study_writes_tables_plots_and_planner_arena_db(tmp_path, capsys):
     out = tmp_path / "q"
     assert main(["compare", "--quick", "--out", str(out), "--no-progress"]) == 0
     df = pd.read_parquet(out / "results.parquet")
-    assert set(df["planner"]) == {"star", "hybrid-astar", "ompl-rrtconnect-rs", "ompl-rrtstar-rs"}
-    for f in ("summary.md", "summary.csv", "summary.tex", "box_planning_time.png", "box_length_ratio.png"):
+    assert set(df["planner"]) == {"star-plus", "star", "hybrid-astar", "ompl-rrtconnect-rs", "ompl-rrtstar-rs"}
+    for f in ("summary.md", "summary.csv", "summary.tex", "box_planning_time.png", "box_length_ratio.png",
+              "paired.csv", "headline.md"):
         assert (out / f).stat().st_size > 100
+    paired = pd.read_csv(out / "paired.csv")
+    assert list(paired.columns[:10]) == ["planner_a", "planner_b", "scenes", "suites", "wins", "ties", "losses",
+                                         "median_ratio", "ci_low", "ci_high"]
+    assert len(paired) == 5 * 4 and (paired["wins"] + paired["ties"] + paired["losses"] == paired["scenes"]).all()
+    mirror = paired.set_index(["planner_a", "planner_b"])
+    for (a, b), row in mirror.iterrows():  # a's wins are b's losses
+        assert row["wins"] == mirror.loc[(b, a), "losses"]
+    assert "star-plus against every other planner" in (out / "headline.md").read_text()
     assert list(out.glob("paths_*.png")) and list(out.glob("convergence_*.png"))
     summ = pd.read_csv(out / "summary.csv")
     assert (summ["length_ratio_median"].dropna() >= 1 - 1e-9).all()  # never below the lower bound

@@ -77,7 +77,7 @@ def compare(values: pd.DataFrame, a: str, b: str, boot: int = BOOTSTRAP, seed: i
     """The paired comparison of labels `a` and `b` on the scenes both solve (see the module's docstring)."""
     va = values[values["label"] == a].set_index(["suite", "scene"])
     vb = values[values["label"] == b].set_index(["suite", "scene"])
-    both = va[["length", "time"]].join(vb[["length", "time"]], lsuffix="_a", rsuffix="_b", how="inner").dropna()
+    both = va[["length", "time"]].join(vb[["length", "time"]], suffixes=("_a", "_b"), how="inner").dropna()
     row = {"planner_a": a, "planner_b": b, "scenes": len(both), "suites": both.index.get_level_values(0).nunique()}
     if not len(both):
         return {**row, **dict.fromkeys(COLUMNS[4:], math.nan), "wins": 0, "ties": 0, "losses": 0}

@@ -5,9 +5,10 @@ A config is a plain mapping (YAML or JSON; `experiments/configs/compare.yaml` is
 (names, or `{name, params, label, suites}`: `label` names the entry in the tables, `suites` restricts it to
 some), the scenes as built-in `suites` (named, resolved by the caller's suite source:
 `experiments.scenes.suites.suite`) and/or `scenes` (scene files or globs, relative to the config file; a file's
-suite is its folder's name), `seeds`, `budgets` (seconds), `scenes_per_suite`, `suite_budgets` (per suite,
-planner-name substring -> seconds) and `plugins` (modules or files that register planners). Every field is
-checked before anything runs (`fields.study_field_problem`, then every planner's declared parameters).
+suite is its folder's name), `seeds`, `budgets` (seconds), `scenes_per_suite` (a count, or per suite with a
+`default`; 3 without), `suite_budgets` (per suite, planner-name substring -> seconds) and `plugins` (modules or
+files that register planners). Every field is checked before anything runs (`fields.study_field_problem`, then
+every planner's declared parameters).
 """
 
 from __future__ import annotations
@@ -217,7 +218,7 @@ def expand(cfg: StudyConfig, suite_source: Callable[[str, int], list] | None = N
     pairs = []
     for suite_name in cfg.suites:
         per = cfg.scenes_per_suite
-        n = per.get(suite_name, 3) if isinstance(per, dict) else per
+        n = per.get(suite_name, per.get("default", 3)) if isinstance(per, dict) else per
         pairs += [(suite_name, scene) for scene in suite_source(suite_name, n)]
     pairs += list(_file_scenes(cfg.scenes))
     specs = []

@@ -1,0 +1,75 @@
+"""Paired statistics and best-known lengths: numbers fixed by construction."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from starplanner.study.best import refresh
+from starplanner.study.paired import compare, paired_table, scene_values, weighted_median
+
+
+def _runs(rows):
+    """A results table from (label, suite, scene, seed, status, length, time)."""
+    df = pd.DataFrame(rows, columns=["label", "suite", "scene", "seed", "status", "length", "planning_time"])
+    return df.assign(planner=df["label"], scene_sha=df["suite"] + "/" + df["scene"], budget=1.0, study="t",
+                     cusps=0, validator_rejected=False)
+
+
+@given(st.lists(st.floats(0.5, 2.0), min_size=1, max_size=40))
+def test_equal_weights_give_numpys_median(values):
+    v = np.array(values)
+    assert weighted_median(v[None], np.ones(len(v)))[0] == pytest.approx(np.median(v))
+
+
+def test_every_suite_weighs_the_same():
+    # suite a: 9 scenes where a is 10% shorter; suite b: 1 scene where it is 10% longer. Pooled, the median would
+    # be 0.9; with each suite weighing a half the two halves meet, and the midpoint is 1.0
+    rows = []
+    for k in range(9):
+        rows += [("x", "a", f"s{k}", 0, "solved", 9.0, 1.0), ("y", "a", f"s{k}", 0, "solved", 10.0, 2.0)]
+    rows += [("x", "b", "t", 0, "solved", 11.0, 1.0), ("y", "b", "t", 0, "solved", 10.0, 2.0)]
+    r = compare(scene_values(_runs(rows)), "x", "y", boot=500)
+    assert (r["scenes"], r["suites"], r["wins"], r["ties"], r["losses"]) == (10, 2, 9, 0, 1)
+    assert r["median_ratio"] == pytest.approx(1.0)
+    assert r["time_median_ratio"] == pytest.approx(0.5) and r["time_ci_low"] == r["time_ci_high"] == 0.5
+    assert r["ci_low"] <= r["median_ratio"] <= r["ci_high"]
+
+
+def test_pairs_use_only_scenes_both_solve_and_seeds_are_medians():
+    rows = [("x", "a", "s0", 0, "solved", 10.0, 1.0), ("x", "a", "s0", 1, "solved", 12.0, 1.0),
+            ("x", "a", "s0", 2, "failed", None, 5.0), ("y", "a", "s0", 0, "solved", 11.0, 1.0),
+            ("x", "a", "s1", 0, "solved", 5.0, 1.0), ("y", "a", "s1", 0, "timeout", None, 1.0)]
+    t = paired_table(_runs(rows), boot=0)
+    xy = t[(t["planner_a"] == "x") & (t["planner_b"] == "y")].iloc[0]
+    assert xy["scenes"] == 1 and xy["ties"] == 1 and xy["median_ratio"] == pytest.approx(11.0 / 11.0)
+    assert len(t) == 2  # both orders
+
+
+@settings(max_examples=20)
+@given(st.lists(st.floats(0.8, 1.25), min_size=3, max_size=30), st.integers(0, 2**31))
+def test_the_bootstrap_interval_holds_the_median(ratios, seed):
+    rows = []
+    for k, r in enumerate(ratios):
+        rows += [("x", "a" if k % 2 else "b", f"s{k}", 0, "solved", 10.0 * r, 1.0),
+                 ("y", "a" if k % 2 else "b", f"s{k}", 0, "solved", 10.0, 1.0)]
+    r = compare(scene_values(_runs(rows)), "x", "y", boot=200, seed=seed)
+    assert r["ci_low"] - 1e-12 <= r["median_ratio"] <= r["ci_high"] + 1e-12
+    assert r["wins"] + r["ties"] + r["losses"] == len(ratios)
+
+
+def test_best_known_only_ever_gets_shorter(tmp_path):
+    f = tmp_path / "best.json"
+    first = _runs([("x", "a", "s0", 0, "solved", 10.0, 1.0), ("y", "a", "s0", 0, "solved", 12.0, 1.0)])
+    refresh(f, [first], {"a/s0": 1.0}, "note")
+    worse = _runs([("z", "a", "s0", 3, "solved", 11.0, 1.0)])
+    best = refresh(f, [worse], {"a/s0": 1.0}, "note")
+    assert best["a/s0"]["length"]["value"] == 10.0 and best["a/s0"]["length"]["label"] == "x"
+    better = _runs([("z", "a", "s0", 3, "solved", 9.5, 1.0), ("z", "a", "s1", 3, "failed", None, 1.0)])
+    best = refresh(f, [better], {"a/s0": 1.0}, "note")
+    assert best["a/s0"]["length"] == {"value": 9.5, "suite": "a", "scene": "s0", "label": "z", "seed": 3,
+                                      "budget": 1.0, "study": "t"}
+    assert "a/s1" not in best and json.loads(f.read_text())["note"] == "note"
