@@ -94,7 +94,6 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
     >>> evaluate(Path([line(s.start, 7.0)]), s).problems
     ('does not reach the goal (off by 1 m, 0 deg)',)
     """
-    problems: list[str] = []
     if not path:
         return Metrics(0.0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, False, None, None, math.inf, math.pi, math.inf,
                        math.pi, 0.0, 0.0, False, ("empty path",))
@@ -103,33 +102,15 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
     frame = local_frame(scene)  # checked in the frame it is planned in: the scene centred on the origin
     path, scene = frame.path_to_local(path), frame.scene(scene)
     checker = CollisionChecker.of(scene)
-    length = path.length
-    max_k = path.max_curvature
-    turning = path.total_turning
-    kmax = scene.vehicle.max_curvature
-    if max_k > kmax * (1 + CURVATURE_RTOL):
-        problems.append(f"curvature {max_k:.6g} exceeds 1/R = {kmax:.6g}")
-    if not scene.vehicle.can_reverse and path.cusps + sum(p.direction < 0 for p in path.moving()):
-        problems.append("the vehicle cannot reverse but the path does")
-
-    junctions = path.junction_errors()
-    gap = max((g for _, g, _ in junctions), default=0.0)
-    hgap = max((h for _, _, h in junctions), default=0.0)
+    length, max_k, turning = path.length, path.max_curvature, path.total_turning
+    problems = _kinematic_problems(path, scene, gap_floor)
+    s_err, s_herr = path.start.distance(scene.start), path.start.heading_error(scene.start)
+    g_err, g_herr = path.end.distance(scene.goal), path.end.heading_error(scene.goal)
     pos_tol = position_tolerance(scene)
-    if gap > max(pos_tol * 1e-2, gap_floor):
-        problems.append(f"path is not continuous: gap {gap:.3g} at a junction")
-    if hgap > JUNCTION_HEADING_TOLERANCE:
-        problems.append(f"heading jumps by {math.degrees(hgap):.4g} deg at a junction")
-
-    s_err = path.start.distance(scene.start)
-    s_herr = path.start.heading_error(scene.start)
-    g_err = path.end.distance(scene.goal)
-    g_herr = path.end.heading_error(scene.goal)
     if s_err > pos_tol or s_herr > HEADING_TOLERANCE:
         problems.append(f"does not start at the start (off by {s_err:.3g} m, {math.degrees(s_herr):.3g} deg)")
     if g_err > pos_tol or g_herr > HEADING_TOLERANCE:
         problems.append(f"does not reach the goal (off by {g_err:.3g} m, {math.degrees(g_herr):.3g} deg)")
-
     try:
         checker.sweep_size(path)  # refuses, before allocating, a sweep too large to check
     except SweepTooLarge as exc:
@@ -140,20 +121,15 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
         hit = checker.first_collision(path)
         if hit is not None:
             problems.append(f"collides with {hit.what} at s = {hit.s:.3f} m")
+    junctions = path.junction_errors()
+    gap = max((g for _, g, _ in junctions), default=0.0)
+    hgap = max((h for _, _, h in junctions), default=0.0)
 
-    # clearance is sampled (a metric, not the verdict): a quarter of the vehicle, at most MAX_CLEARANCE_SAMPLES
-    step = clearance_step or max(0.25 * vehicle_size(scene.vehicle), length / MAX_CLEARANCE_SAMPLES)
-    samples = path.sample(step) if with_clearance else np.zeros((0, 4))
-    clear = checker.clearances(samples[:, :3]) if len(samples) else np.full(1, np.nan)
+    clear = _clearances(path, checker, clearance_step, with_clearance)
     return Metrics(
-        length=length,
-        cusps=path.cusps,
-        max_curvature=max_k,
-        normalized_curvature=turning,
-        aol=turning / length if length > 0 else 0.0,
-        min_clearance=float(clear.min()),
-        mean_clearance=float(clear.mean()),
-        collision_free=hit is None,
+        length=length, cusps=path.cusps, max_curvature=max_k, normalized_curvature=turning,
+        aol=turning / length if length > 0 else 0.0, min_clearance=float(clear.min()),
+        mean_clearance=float(clear.mean()), collision_free=hit is None,
         first_collision_s=None if hit is None else hit.s,
         first_collision_what=None if hit is None else hit.what,
         start_position_error=s_err,
@@ -165,6 +141,33 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
         valid=not problems,
         problems=tuple(problems),
     )
+
+
+def _clearances(path: Path, checker, step: float | None, wanted: bool) -> np.ndarray:
+    """Footprint clearances sampled along the path (a metric, not the verdict): every quarter of the vehicle, at
+    most MAX_CLEARANCE_SAMPLES; NaN where not wanted."""
+    step = step or max(0.25 * vehicle_size(checker.vehicle), path.length / MAX_CLEARANCE_SAMPLES)
+    samples = path.sample(step) if wanted else np.zeros((0, 4))
+    return checker.clearances(samples[:, :3]) if len(samples) else np.full(1, np.nan)
+
+
+def _kinematic_problems(path: Path, scene: Scene, gap_floor: float) -> list[str]:
+    """What makes the path undrivable for the vehicle: curvature beyond 1/R, reversing where it cannot, gaps and
+    heading jumps at the junctions."""
+    problems = []
+    max_k, kmax = path.max_curvature, scene.vehicle.max_curvature
+    if max_k > kmax * (1 + CURVATURE_RTOL):
+        problems.append(f"curvature {max_k:.6g} exceeds 1/R = {kmax:.6g}")
+    if not scene.vehicle.can_reverse and path.cusps + sum(p.direction < 0 for p in path.moving()):
+        problems.append("the vehicle cannot reverse but the path does")
+    junctions = path.junction_errors()
+    gap = max((g for _, g, _ in junctions), default=0.0)
+    hgap = max((h for _, _, h in junctions), default=0.0)
+    if gap > max(position_tolerance(scene) * 1e-2, gap_floor):
+        problems.append(f"path is not continuous: gap {gap:.3g} at a junction")
+    if hgap > JUNCTION_HEADING_TOLERANCE:
+        problems.append(f"heading jumps by {math.degrees(hgap):.4g} deg at a junction")
+    return problems
 
 
 def validate(path: Path, scene: Scene) -> tuple[bool, tuple[str, ...]]:

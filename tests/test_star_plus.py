@@ -150,7 +150,7 @@ def test_time_limit_is_honoured():
 
 
 def test_route_length_is_the_straight_line_in_the_open_and_inf_inside_an_offset():
-    from starplanner.plus.planner import route_length
+    from starplanner.plus.guides import route_length
 
     s = empty_scene(start=(2, 2, 0), goal=(10, 8, 1.0))
     assert route_length(s) == pytest.approx(10.0, abs=1e-9)  # a 6-8-10 triangle

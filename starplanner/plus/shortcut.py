@@ -32,11 +32,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
 
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path, Primitive, cusps_of, first_direction, last_direction
 from starplanner.planner import NEVER, Termination
+from starplanner.plus.connections import _ChordTest, _cusps_guess, _prefiltered, _ranked_connections
 from starplanner.scene import Pose, wrap_angle
 from starplanner.steering import Steer
 
@@ -56,6 +56,21 @@ class ShortcutStats:
     words: int = 0  # exact words built
     sweeps: int = 0  # collision sweeps run
     out_of_budget: bool = False
+
+
+@dataclass(frozen=True)
+class Extra:
+    """Nodes added to a guide's DAG beside its own poses: `gates` (poses on a gap's axis, `gates.gate_nodes`,
+    placed by their arc length along the guide; no edge of their own), `heads` (poses with a known free path from
+    the start: a start funnel, `funnel.funnel`) and `tails` (poses with a known free path to the goal: a goal
+    funnel). A head or tail is (pose, primitives)."""
+
+    gates: tuple[GuideNode, ...] = ()
+    heads: tuple[tuple[Pose, tuple[Primitive, ...]], ...] = ()
+    tails: tuple[tuple[Pose, tuple[Primitive, ...]], ...] = ()
+
+
+NO_EXTRA = Extra()
 
 
 @dataclass(frozen=True)
@@ -119,9 +134,11 @@ def guide_pieces(guide: Path, nodes: list[GuideNode]) -> list[list[Primitive]]:
     return out
 
 
-def _guide_graph(guide: Path, start: Pose, goal: Pose, steer: Steer, opts: ShortcutOptions):
-    """The DAG's nodes (the guide's poses, with reversed twins where `flip` applies), the guide's pieces between
-    consecutive nodes, whether each may be driven, and the node each piece leaves (`own`)."""
+def _guide_graph(guide: Path, start: Pose, goal: Pose, steer: Steer, opts: ShortcutOptions, guide_free: bool,
+                 extra: Extra):
+    """The DAG's nodes (the guide's poses, with reversed twins where `flip` applies, and the `extra` nodes) and,
+    per node, the fixed edges into it: (predecessor, primitives, known free) for the guide's own pieces and the
+    funnels' paths."""
     nodes = sample_guide(guide, opts.step, opts.max_nodes)
     flip = opts.flip and steer.reverse and len(nodes) > 2 and _faces_away([GuideNode(0.0, start), *nodes[1:-1],
                                                                           GuideNode(guide.length, goal)])
@@ -133,7 +150,7 @@ def _guide_graph(guide: Path, start: Pose, goal: Pose, steer: Steer, opts: Short
     nodes[-1] = GuideNode(nodes[-1].s, goal)
     pieces = guide_pieces(guide, nodes)
     k_max = (1.0 + 1e-9) / steer.radius  # a guide planned for a smaller radius gives no pieces we may drive
-    usable = [all(abs(p.curvature) <= k_max for p in piece) for piece in pieces]
+    usable = [all(abs(p.curvature) <= k_max for p in piece) and _continuous(piece) for piece in pieces]
     tol = 1e-9 * steer.radius  # a guide that starts (ends) with another heading (PS) gives no first (last) piece
     if usable and (guide.start.distance(start) > tol or guide.start.heading_error(start) > 1e-9):
         usable[0] = False
@@ -143,7 +160,54 @@ def _guide_graph(guide: Path, start: Pose, goal: Pose, steer: Steer, opts: Short
     own = list(range(-1, len(nodes) - 1))
     if flip and len(nodes) > 2:
         nodes, pieces, usable, own = _with_flipped(nodes, pieces, usable)
-    return nodes, pieces, usable, own
+    fixed = [[] if own[j] < 0 or not usable[j - 1] else [(own[j], pieces[j - 1], guide_free)]
+             for j in range(len(nodes))]
+    return _with_extra(nodes, fixed, extra)
+
+
+def _continuous(prims: list[Primitive]) -> bool:
+    """Whether consecutive primitives join without a jump of position or heading (a PA polyline's do not: such a
+    guide gives poses, never pieces)."""
+    tol = 1e-9
+    for a, b in zip(prims, prims[1:], strict=False):
+        e = a.end
+        if e.distance(b.start) > tol * max(1.0, a.length) or e.heading_error(b.start) > tol:
+            return False
+    return True
+
+
+def _with_extra(nodes: list[GuideNode], fixed: list[list], extra: Extra):
+    """The nodes with the extra ones inserted (heads right after the start, gates by arc length, tails right
+    before the goal) and the fixed edges renumbered, the heads' from the start and the tails' into the goal."""
+    if not (extra.gates or extra.heads or extra.tails):
+        return nodes, fixed
+    tagged = [(0, -1.0, 0, k) for k in range(1)]  # (rank, s, order, index): the start first
+    tagged += [(1, 0.0, i, ("head", i)) for i in range(len(extra.heads))]
+    tagged += [(2, nd.s, 2 * k + 1, k) for k, nd in enumerate(nodes[1:-1], start=1)]
+    end = nodes[-1].s
+    tagged += [(2, min(max(g.s, 0.0), end), 2 * i + 2, ("gate", i)) for i, g in enumerate(extra.gates)]
+    tagged += [(3, 0.0, i, ("tail", i)) for i in range(len(extra.tails))]
+    tagged += [(4, 0.0, 0, len(nodes) - 1)]
+    tagged.sort(key=lambda t: t[:3])
+    where = {key: j for j, (*_, key) in enumerate(tagged)}
+    out_nodes, out_fixed = [], []
+    for *_, key in tagged:
+        if isinstance(key, int):
+            out_nodes.append(nodes[key])
+            out_fixed.append([(where[i], prims, known) for i, prims, known in fixed[key]])
+        elif key[0] == "head":
+            pose, prims = extra.heads[key[1]]
+            out_nodes.append(GuideNode(0.0, pose))
+            out_fixed.append([(0, list(prims), True)])
+        elif key[0] == "gate":
+            out_nodes.append(extra.gates[key[1]])
+            out_fixed.append([])
+        else:
+            out_nodes.append(GuideNode(end, extra.tails[key[1]][0]))
+            out_fixed.append([])
+    goal = len(out_nodes) - 1
+    out_fixed[goal] += [(where[("tail", i)], list(prims), True) for i, (_, prims) in enumerate(extra.tails)]
+    return out_nodes, out_fixed
 
 
 def _chain(back, n: int, start: Pose) -> Path:
@@ -159,16 +223,17 @@ def _chain(back, n: int, start: Pose) -> Path:
 
 
 def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, steer: Steer,
-             opts: ShortcutOptions, guide_free: bool) -> tuple[Path | None, ShortcutStats]:
+             opts: ShortcutOptions, guide_free: bool, extra: Extra = NO_EXTRA) -> tuple[Path | None, ShortcutStats]:
     """The cheapest chain of free guide pieces and exact connections from start to goal (see the module).
 
     `guide_free`: the guide is known to pass the shared sweep (its pieces need no check). The guide must run
     from `start`'s point to `goal`'s (its first and last nodes are replaced by them exactly); where its heading
     there is another (PS, planned without the end headings), its first (last) piece is not used, only exact
-    connections from the start (to the goal). None when no chain is free.
+    connections from the start (to the goal). `extra`: more nodes (gates, funnels; `Extra`). None when no chain
+    is free.
     """
     stats = ShortcutStats()
-    nodes, pieces, usable, own = _guide_graph(guide, start, goal, steer, opts)
+    nodes, fixed = _guide_graph(guide, start, goal, steer, opts, guide_free, extra)
     n = len(nodes)
     stats.nodes = n
     xy = np.array([[nd.pose.x, nd.pose.y] for nd in nodes])
@@ -176,58 +241,86 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     arrive = [0] * n
     back: list[tuple[int, list[Primitive]] | None] = [None] * n
     cost[0] = 0.0
-    sample_step = 0.5 * min(checker.vehicle.length, checker.vehicle.width)
-    gain = 1e-4 * checker.vehicle.turning_radius  # smaller gains are not worth a word and a sweep
-    chords = _ChordTest(checker, xy)
-    # the shortest word may buy length with cusps that cost more than they save: the forward-only (Dubins)
-    # connection is then the cheaper one (what PC's end maneuvers give a start facing the wrong way)
-    forward = Steer(steer.radius, reverse=False) if steer.reverse and opts.cusp_cost > 0 else None
+    dp = _Pass(checker, steer, opts, stats, nodes, xy, cost, arrive, back)
     for j in range(1, n):
-        over = opts.stop()
-        stats.out_of_budget |= over
-        # the guide's own piece from j - 1 (a zero-length link where the guide has the same pose twice)
-        via_guide = math.inf
-        p_own = own[j]
-        piece = pieces[j - 1]
-        if p_own >= 0 and math.isfinite(cost[p_own]) and usable[j - 1]:
-            via_guide = cost[p_own] + _cost(piece, arrive[p_own], opts.cusp_cost)
-        bound = via_guide
-        taken = False
-        if not over:
-            sweeps_left, batch = opts.max_checks, 3 * opts.max_checks
-            # a node the guide cannot reach (no usable piece into it) gets one batch, the goal excepted: the
-            # search for a connection that beats its own piece is what the further batches are for
-            m_words = opts.max_words if math.isfinite(bound) or j == n - 1 else batch
-            ranked = _ranked_connections(j, nodes, xy, cost, steer, bound, m_words, stats, gain, chords,
-                                         lambda i, pj=nodes[j].pose: opts.cusp_cost * _cusps_guess(
-                                             nodes[i].pose, pj, arrive[i]))
-            for k in range(0, len(ranked), batch):  # cheapest first, a batch of words at a time
-                words = []
-                for _exact, i in ranked[k:k + batch]:
-                    stats.words += 1
-                    w = list(steer.path(nodes[i].pose, nodes[j].pose).primitives)
-                    c = cost[i] + _cost(w, arrive[i], opts.cusp_cost)
-                    if forward is not None and c > cost[i] + _cost(w, 0, 0.0) + gain:
-                        w, c = _forward_instead(forward, nodes[i].pose, nodes[j].pose, w, c, cost[i], arrive[i],
-                                                opts.cusp_cost)
-                    if c < bound - gain:
-                        words.append((c, i, w))
-                words.sort(key=lambda t: (t[0], t[1]))
-                for c, i, w in _prefiltered(words, checker, sample_step):
-                    if sweeps_left == 0:
-                        break
-                    sweeps_left -= 1
-                    if _free(checker, w, stats):
-                        _take(j, i, w, c, cost, arrive, back)
-                        taken = True
-                        break
-                if taken or sweeps_left == 0:
-                    break
-        if not taken and math.isfinite(via_guide) and (not piece or guide_free or _free(checker, piece, stats)):
-            _take(j, p_own, piece, via_guide, cost, arrive, back)
+        dp.node(j, fixed[j])
     if not math.isfinite(cost[-1]):
         return None, stats
     return _chain(back, n, start), stats
+
+
+@dataclass
+class _Pass:
+    """One DP pass over the DAG: what every node's step shares."""
+
+    checker: CollisionChecker
+    steer: Steer
+    opts: ShortcutOptions
+    stats: ShortcutStats
+    nodes: list[GuideNode]
+    xy: np.ndarray
+    cost: np.ndarray
+    arrive: list[int]
+    back: list
+
+    def __post_init__(self) -> None:
+        v = self.checker.vehicle
+        self.sample_step = 0.5 * min(v.length, v.width)
+        self.gain = 1e-4 * v.turning_radius  # smaller gains are not worth a word and a sweep
+        self.chords = _ChordTest(self.checker, self.xy)
+        # the shortest word may buy length with cusps that cost more than they save: the forward-only (Dubins)
+        # connection is then the cheaper one (what PC's end maneuvers give a start facing the wrong way)
+        self.forward = Steer(self.steer.radius, reverse=False) if self.steer.reverse and self.opts.cusp_cost > 0 \
+            else None
+
+    def node(self, j: int, fixed: list) -> None:
+        """Node j's best incoming edge: a word that beats its fixed edges (the guide's piece, a funnel's path)
+        and is free, else the cheapest free fixed edge."""
+        opts, cost, arrive, stats = self.opts, self.cost, self.arrive, self.stats
+        over = opts.stop()
+        stats.out_of_budget |= over
+        options = sorted(((cost[i] + _cost(prims, arrive[i], opts.cusp_cost), i, prims, known)
+                          for i, prims, known in fixed if math.isfinite(cost[i])), key=lambda t: (t[0], t[1]))
+        bound = options[0][0] if options else math.inf
+        if not over and self._word(j, bound, math.isfinite(bound) or j == len(self.nodes) - 1):
+            return
+        for c, i, prims, known in options:
+            if not prims or known or _free(self.checker, prims, stats):
+                _take(j, i, prims, c, cost, arrive, self.back)
+                return
+
+    def _word(self, j: int, bound: float, full: bool) -> bool:
+        """Take the cheapest free word into j that beats `bound`; whether one was taken. A node no fixed edge
+        reaches gets one batch of words (`full` False), the goal excepted: the further batches are for beating an
+        edge it has."""
+        opts, nodes, cost, arrive, stats = self.opts, self.nodes, self.cost, self.arrive, self.stats
+        sweeps_left, batch = opts.max_checks, 3 * opts.max_checks
+        m_words = opts.max_words if full else batch
+        ranked = _ranked_connections(j, nodes, self.xy, cost, self.steer, bound, m_words, stats, self.gain,
+                                     self.chords, lambda i, pj=nodes[j].pose: opts.cusp_cost * _cusps_guess(
+                                         nodes[i].pose, pj, arrive[i]))
+        for k in range(0, len(ranked), batch):  # cheapest first, a batch of words at a time
+            words = []
+            for _exact, i in ranked[k:k + batch]:
+                stats.words += 1
+                w = list(self.steer.path(nodes[i].pose, nodes[j].pose).primitives)
+                c = cost[i] + _cost(w, arrive[i], opts.cusp_cost)
+                if self.forward is not None and c > cost[i] + _cost(w, 0, 0.0) + self.gain:
+                    w, c = _forward_instead(self.forward, nodes[i].pose, nodes[j].pose, w, c, cost[i], arrive[i],
+                                            opts.cusp_cost)
+                if c < bound - self.gain:
+                    words.append((c, i, w))
+            words.sort(key=lambda t: (t[0], t[1]))
+            for c, i, w in _prefiltered(words, self.checker, self.sample_step):
+                if sweeps_left == 0:
+                    break
+                sweeps_left -= 1
+                if _free(self.checker, w, stats):
+                    _take(j, i, w, c, cost, arrive, self.back)
+                    return True
+            if sweeps_left == 0:
+                break
+        return False
 
 
 def _forward_instead(forward: Steer, a: Pose, b: Pose, w, c: float, base: float, arriving: int, cusp_cost: float):
@@ -276,103 +369,6 @@ def _with_flipped(nodes, pieces, usable):
         own[j] = 2 * (k - 1)
         new_pieces[j - 1], new_usable[j - 1] = [_flipped(p) for p in pieces[k - 1]], usable[k - 1]
     return out, new_pieces, new_usable, own
-
-
-def _cusps_guess(a: Pose, b: Pose, arriving: int) -> int:
-    """A guess, never a verdict, of the cusps a connection a -> b costs: it leaves a in the direction b lies
-    in along a's heading (a cusp if the vehicle arrived at a the other way) and reaches b in the direction b
-    lies in along b's heading (one more where the two differ). Used to rank words before building them."""
-    dx, dy = b.x - a.x, b.y - a.y
-    d0 = dx * math.cos(a.theta) + dy * math.sin(a.theta)
-    d1 = dx * math.cos(b.theta) + dy * math.sin(b.theta)
-    s0 = (d0 > 0) - (d0 < 0)
-    s1 = (d1 > 0) - (d1 < 0)
-    return int(bool(arriving and s0 and s0 != arriving)) + int(bool(s0 and s1 and s0 != s1))
-
-
-def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, stats: ShortcutStats,
-                        gain: float, chords: _ChordTest, guess):
-    """The m predecessors i < j with the lowest cost[i] + exact length + guessed cusp cost (`guess(i)`, see
-    `_cusps_guess`) below `bound`: in order of the Euclidean lower bound, stopping once that bound passes the
-    m-th best value. A connection must beat `bound` by at least `gain` (a guide that is already shortest there
-    is not rebuilt). Of predecessors with the same value (within `gain`) only the latest is kept."""
-    ok = np.flatnonzero(np.isfinite(cost[:j]))
-    lb = cost[ok] + np.hypot(*(xy[ok] - xy[j]).T)
-    near = lb < bound - gain  # only these can beat the guide
-    ok, lb = ok[near], lb[near]
-    if len(ok) > 1:
-        clear = chords.clear(ok, xy, j, keep_last=bool(ok[-1] == j - 1))
-        ok, lb = ok[clear], lb[clear]
-    if len(ok) == 0:
-        return []
-    order = np.argsort(lb, kind="stable")
-    best: list[tuple[float, int]] = []
-    for o in order.tolist():
-        b = float(lb[o])
-        limit = min(bound, best[-1][0]) if len(best) >= m else bound - gain
-        if b >= limit:
-            break
-        i = int(ok[o])
-        stats.distances += 1
-        e = float(cost[i]) + steer.length(nodes[i].pose, nodes[j].pose) + guess(i)
-        if e < limit:
-            # equal costs (within `gain`) are one connection seen from several nodes of a straight or an arc
-            # it contains: keep the latest node only, so that the m words built are m different connections
-            twin = next((k for k, (e2, _) in enumerate(best) if abs(e2 - e) <= gain), None)
-            if twin is not None:
-                if i > best[twin][1]:
-                    best[twin] = (min(e, best[twin][0]), i)
-                continue
-            best.append((e, i))
-            best.sort()
-            del best[m:]
-    return best
-
-
-class _ChordTest:
-    """A ranking heuristic, never a verdict: a connection whose chord (tracking point, start to end) passes
-    within the body's inner radius of an obstacle or the bounds almost always collides, so it is not even
-    built. Where an end itself lies closer than that (a goal in a bay), the chord need only keep that end's
-    clearance. The node's immediate predecessor is always kept (the guide's own piece never depends on this)."""
-
-    def __init__(self, checker: CollisionChecker, xy: np.ndarray):
-        v = checker.vehicle
-        self.r = 0.5 * min(v.length, v.width)
-        obs = list(checker.world.obstacles)
-        self.union = shapely.union_all(obs) if obs else None
-        self.ends = np.full(len(xy), self.r)
-        if self.union is not None:
-            shapely.prepare(self.union)
-            self.ends = np.minimum(self.r, shapely.distance(shapely.points(xy), self.union))
-
-    def clear(self, idx: np.ndarray, xy: np.ndarray, j: int, keep_last: bool) -> np.ndarray:
-        keep = np.ones(len(idx), bool)
-        if self.union is None:
-            return keep
-        starts = xy[idx]
-        segs = shapely.linestrings(np.stack([starts, np.broadcast_to(xy[j], starts.shape)], axis=1))
-        need = np.minimum(self.ends[idx], self.ends[j]) * (1.0 - 1e-9)
-        keep = shapely.distance(segs, self.union) >= need
-        keep[-1] |= keep_last
-        return keep
-
-
-def _prefiltered(words, checker: CollisionChecker, step: float):
-    """The candidates whose sampled poses are all valid (one vectorised call for all of them), in order.
-    A necessary condition only: each survivor is still swept before it is taken."""
-    if not words:
-        return []
-    samples = [Path(w).sample(step)[:, :3] if w else np.zeros((0, 3)) for _, _, w in words]
-    sizes = [len(s) for s in samples]
-    if sum(sizes) == 0:
-        return words
-    valid = checker.poses_valid(np.vstack([s for s in samples if len(s)]))
-    out, k = [], 0
-    for wd, size in zip(words, sizes, strict=True):
-        if valid[k:k + size].all():
-            out.append(wd)
-        k += size
-    return out
 
 
 def _free(checker: CollisionChecker, prims: list[Primitive], stats: ShortcutStats) -> bool:

@@ -1,0 +1,117 @@
+"""Guides for star-plus: the paper's stages run for the car and for narrower stand-in discs, as paths to shorten.
+
+A *level* runs stages 1-3 (offsets, visibility, PA) for a disc of radius d and a turning radius: the paper's own
+(the car's circumradius, R), half the car's width plus a margin (a gap narrower than the paper's 2z but wider
+than the body opens), and that with R / 8 (PS then fits where R's fillets do not). A level's guide is PS (PA
+filleted, stage 4) where the fillets fit, else PA itself as a polyline, whose poses the shortening uses but never
+its pieces (they kink); the paper's level also has its PC (`plan_pipeline`), planned only when it is needed.
+Every guide is planned for a body that is not the car, so nothing of it is trusted unchecked.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from starplanner.path import Path, line
+from starplanner.scene import Pose, Scene, Vehicle
+from starplanner.star.candidates import CornerSource
+from starplanner.star.fillet import FilletError, heading, smooth
+from starplanner.star.offset import offset_environment
+from starplanner.star.orientation import d_min_at
+from starplanner.star.presets import STAR
+
+
+@dataclass(frozen=True)
+class GuideLevel:
+    """One way of running the paper's stages: the disc radius d and turning radius used for its offsets."""
+
+    label: str
+    d: float | None  # None: the vehicle's own circumradius (the paper)
+    radius_scale: float = 1.0
+
+
+@dataclass(frozen=True)
+class Guide:
+    label: str
+    path: Path | None  # None: neither PS nor PA (a level with no route)
+    free: bool  # known to pass the shared sweep
+    pa_length: float
+    poses_only: bool = False  # PA as a polyline: its poses serve, its pieces never
+    pc: Callable[[], Path | None] | None = None  # the level's PC, planned where the guide gives no chain
+
+
+def levels(vehicle: Vehicle, margin: float) -> list[GuideLevel]:
+    """The paper's level, the half-width level and the half-width level with R / 8."""
+    half = 0.5 * vehicle.width * (1.0 + 2.0 * margin)
+    return [GuideLevel("pc", None), GuideLevel("pc-halfwidth", half), GuideLevel("pc-halfwidth-small-R", half, 0.125)]
+
+
+def guide_scene(scene: Scene, level: GuideLevel) -> Scene:
+    """The scene with the level's stand-in body: a square whose circumradius is d (the offsets of a disc of
+    radius d), turning radius scaled."""
+    if level.d is None:
+        return scene
+    v = scene.vehicle
+    side = math.sqrt(2.0) * level.d
+    return scene.stand_in(Vehicle(side, side, v.turning_radius * level.radius_scale, v.can_reverse))
+
+
+def route(scene: Scene, mitre_limit: float | None = STAR.mitre_limit) -> tuple[CornerSource | None, float]:
+    """Stages 1-3 only: the corners searched and the length of the shortest straight-line path PA among the
+    scene's offset polygons (inf when there is none, or an end lies inside one). A path that follows the route
+    those offsets leave is no shorter than PA. The corners are handed on to `plan_pipeline`, which then reuses
+    stages 1-2 and this PA instead of computing them again."""
+    env = offset_environment(scene, mitre_limit)
+    if env.free.is_empty:
+        return None, math.inf
+    src = CornerSource(env, reduced=True)  # the bendable corners and segment test `star`'s exact PA search uses
+    s, g = scene.start, scene.goal
+    sp, _, _ = src.exact_pa((s.x, s.y), (g.x, g.y))
+    return src, (sp.length if sp.found else math.inf)
+
+
+def route_length(scene: Scene, mitre_limit: float | None = STAR.mitre_limit) -> float:
+    """The length of PA among the scene's offset polygons (`route`)."""
+    return route(scene, mitre_limit)[1]
+
+
+def no_pa(scene: Scene, corners: CornerSource | None) -> str:
+    """Why stages 1-3 give no PA (the pipeline's reasons, without running the rest of it)."""
+    if corners is None:
+        return "the offset polygons leave no free space"
+    for label, p in (("start", scene.start), ("goal", scene.goal)):
+        if d_min_at((p.x, p.y), corners.env) <= 0:
+            return f"the {label} lies inside an offset polygon (closer than z to an obstacle)"
+    return "no collision-free straight-line path between start and goal among the offset polygons"
+
+
+def ps_guide(scene: Scene, corners: CornerSource) -> Path | None:
+    """Stages 3-4 only: PS, PA (found by `route`) filleted with the scene's turning radius (eq. 5's R), as a
+    guide from the start's point to the goal's with PA's headings there; None where the fillets do not fit."""
+    pts = _pa_points(scene, corners)
+    if pts is None:
+        return None
+    try:
+        ps = smooth(pts, scene.vehicle.turning_radius)
+    except FilletError:
+        return None
+    prims = [p for p in ps.primitives if p.length > 0]
+    return Path(prims) if prims else None
+
+
+def pa_guide(scene: Scene, corners: CornerSource) -> Path | None:
+    """PA as a polyline of lines (each with its segment's heading; the headings jump at the vertices)."""
+    pts = _pa_points(scene, corners)
+    if pts is None:
+        return None
+    prims = [line(Pose(float(a[0]), float(a[1]), heading(b - a)), float(math.hypot(*(b - a))))
+             for a, b in zip(pts, pts[1:], strict=False) if math.hypot(*(b - a)) > 0]
+    return Path(prims) if prims else None
+
+
+def _pa_points(scene: Scene, corners: CornerSource):
+    s, g = scene.start, scene.goal
+    sp, nodes, _ = corners.exact_pa((s.x, s.y), (g.x, g.y))
+    return nodes[list(sp.nodes)] if sp.found else None
