@@ -12,10 +12,14 @@ A single check is bounded: a motion whose sweep would need more than `max_hulls`
 times smaller than its turning radius, where the sweep tolerance, a thousandth of the car, asks for about
 2 pi / sqrt(2 tol / R) hulls a turn) is refused, i.e. treated as colliding, and counted; after the
 termination condition `stop` every motion is refused at once, so a planner's loop sees it promptly.
+
+`ompl_validator_class()` is the `ompl.base.MotionValidator` around a `MotionCheck` that the OMPL baselines give
+their space information.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass
@@ -23,7 +27,7 @@ from dataclasses import dataclass
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path
 from starplanner.planner import NEVER, Termination
-from starplanner.scene import Pose
+from starplanner.scene import Pose, wrap_angle
 from starplanner.steering import SPACES, motion_path
 
 GRID_AFTER = 128  # motions checked before the checker's occupancy grid is built (about 10 ms, which pays for
@@ -133,3 +137,45 @@ class MotionCheck:
             return ok
         finally:
             self.stats.seconds += time.perf_counter() - t0
+
+
+@functools.cache
+def ompl_validator_class():
+    """`ompl.base.MotionValidator` subclass around a `MotionCheck` (built on first use: OMPL is optional).
+
+    OMPL 2.0's nanobind trampoline forwards only `checkMotion(s1, s2)` to Python: its C++
+    `checkMotion(s1, s2, lastValid)`, which KPIECE, LBKPIECE and RRT-Connect-style planners call, calls the
+    two-argument one and leaves `lastValid` as the caller set it (the planners then discard the valid prefix:
+    slower, never wrong). Newer bindings look up `checkMotionWithLastValid(s1, s2, state) -> (valid,
+    fraction)` and write the state through the reference; both are provided, so a later wheel uses them."""
+    from ompl import base as ob
+
+    class SweptMotionValidator(ob.MotionValidator):
+        def __init__(self, si, motions: MotionCheck):
+            super().__init__(si)
+            self.motions = motions
+            self.si = si  # keep the space information alive as long as the validator
+
+        @staticmethod
+        def _pose(s) -> Pose:
+            return Pose(s.getX(), s.getY(), s.getYaw())
+
+        def checkMotion(self, s1, s2, lastValid=None):  # noqa: N802 (OMPL's name)
+            if lastValid is None:
+                return self.motions.check(self._pose(s1), self._pose(s2))
+            ok, frac = self.checkMotionWithLastValid(s1, s2, lastValid[0] if lastValid else None)
+            if isinstance(lastValid, list):
+                lastValid[1:] = [frac]
+            return ok
+
+        def checkMotionWithLastValid(self, s1, s2, state):  # noqa: N802
+            ok, frac, last = self.motions.first_invalid(self._pose(s1), self._pose(s2))
+            if not ok and state is not None:
+                # the pose where the sweep first touches, checked free by `first_invalid` (else the start)
+                p = last or self._pose(s1)
+                state.setX(p.x)
+                state.setY(p.y)
+                state.setYaw(wrap_angle(p.theta))
+            return ok, frac
+
+    return SweptMotionValidator

@@ -167,7 +167,7 @@ def test_last_valid_fraction_and_state():
     assert not ok and frac == pytest.approx(6.5 / 14, abs=2e-3) and last.x == pytest.approx(8.5, abs=2e-3)
     assert check.first_invalid(Pose(2, 10, 0), Pose(7, 10, 0)) == (True, 1.0, Pose(7, 10, 0))
     # the validator class, called as the newer bindings call it
-    from starplanner.baselines.ompl_planners import _validator_class
+    from starplanner.motion import ompl_validator_class
 
     space = ob.ReedsSheppStateSpace(1.0)
     b = ob.RealVectorBounds(2)
@@ -178,7 +178,7 @@ def test_last_valid_fraction_and_state():
     si.setStateValidityChecker(lambda s: CollisionChecker.of(scene).pose_valid(Pose(s.getX(), s.getY(),
                                                                                      s.getYaw())))
     si.setup()
-    mv = _validator_class()(si, check)
+    mv = ompl_validator_class()(si, check)
     s1, s2, lv = si.allocState(), si.allocState(), si.allocState()
     for st, (x, y) in ((s1, (2, 10)), (s2, (16, 10))):
         st.setX(x)

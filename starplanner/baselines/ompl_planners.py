@@ -23,13 +23,12 @@ driving, so the metrics show it and the validator rejects them for a vehicle tha
 
 from __future__ import annotations
 
-import functools
 import time
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 from starplanner.collision import CollisionChecker, sampling_margin
-from starplanner.motion import MotionCheck
+from starplanner.motion import MotionCheck, ompl_validator_class
 from starplanner.params import choice, flag, integer, number
 from starplanner.path import Path, Primitive
 from starplanner.planner import Planner, PlanResult, Termination, failed, solved, timed_out
@@ -170,7 +169,7 @@ class OMPLPlanner(Planner):
         ss.setStateValidityChecker(self._validity(prob, scene, stop))
         if batched:
             prob.motions = MotionCheck(checker, R, self.space, symmetric, stop=stop)
-            si.setMotionValidator(_validator_class()(si, prob.motions))
+            si.setMotionValidator(ompl_validator_class()(si, prob.motions))
         else:
             si.setStateValidityCheckingResolution(min(1.0, res / space.getMaximumExtent()))
         start, goal = si.allocState(), si.allocState()
@@ -323,48 +322,6 @@ def _counting(polls: list[int], stop: int, deadline: float):
         return polls[0] > stop or time.perf_counter() > deadline
 
     return done
-
-
-@functools.cache
-def _validator_class():
-    """`ompl.base.MotionValidator` subclass around a `MotionCheck` (built on first use: OMPL is optional).
-
-    OMPL 2.0's nanobind trampoline forwards only `checkMotion(s1, s2)` to Python: its C++
-    `checkMotion(s1, s2, lastValid)`, which KPIECE, LBKPIECE and RRT-Connect-style planners call, calls the
-    two-argument one and leaves `lastValid` as the caller set it (the planners then discard the valid prefix:
-    slower, never wrong). Newer bindings look up `checkMotionWithLastValid(s1, s2, state) -> (valid,
-    fraction)` and write the state through the reference; both are provided, so a later wheel uses them."""
-    from ompl import base as ob
-
-    class SweptMotionValidator(ob.MotionValidator):
-        def __init__(self, si, motions: MotionCheck):
-            super().__init__(si)
-            self.motions = motions
-            self.si = si  # keep the space information alive as long as the validator
-
-        @staticmethod
-        def _pose(s) -> Pose:
-            return Pose(s.getX(), s.getY(), s.getYaw())
-
-        def checkMotion(self, s1, s2, lastValid=None):  # noqa: N802 (OMPL's name)
-            if lastValid is None:
-                return self.motions.check(self._pose(s1), self._pose(s2))
-            ok, frac = self.checkMotionWithLastValid(s1, s2, lastValid[0] if lastValid else None)
-            if isinstance(lastValid, list):
-                lastValid[1:] = [frac]
-            return ok
-
-        def checkMotionWithLastValid(self, s1, s2, state):  # noqa: N802
-            ok, frac, last = self.motions.first_invalid(self._pose(s1), self._pose(s2))
-            if not ok and state is not None:
-                # the pose where the sweep first touches, checked free by `first_invalid` (else the start)
-                p = last or self._pose(s1)
-                state.setX(p.x)
-                state.setY(p.y)
-                state.setYaw(wrap_angle(p.theta))
-            return ok, frac
-
-    return SweptMotionValidator
 
 
 def _states(path) -> list[tuple[float, float, float]]:
