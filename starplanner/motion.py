@@ -154,7 +154,8 @@ def ompl_validator_class():
         def __init__(self, si, motions: MotionCheck):
             super().__init__(si)
             self.motions = motions
-            self.si = si  # keep the space information alive as long as the validator
+            self.si = si  # keep the space information alive as long as the validator: a cycle through C++
+            # (si holds the validator), broken by clearing __dict__ once the run is over (`ompl_budget.release`)
 
         @staticmethod
         def _pose(s) -> Pose:

@@ -210,16 +210,18 @@ def test_batched_and_per_state_both_solve_with_valid_paths():
     assert r.stats["margin_m"] > 0  # per-state grows the footprint; batched needs no margin
 
 
-def test_same_seed_and_iteration_budget_give_the_same_path():
-    # an anytime planner under a budget that does not depend on the machine's load: same seed, same path
+@pytest.mark.parametrize("name", ["ompl-rrtstar-rs", "ompl-bitstar-rs"])
+def test_same_seed_and_iteration_budget_give_the_same_path(name):
+    # an anytime planner under a budget that does not depend on the machine's load: same seed, same path and
+    # the same improvements (BIT* is stopped and resumed at each)
     from conftest import ROOT
 
     from starplanner import load_scene
 
     scene = load_scene(ROOT / "examples" / "example.json")
-    runs = [get_planner("ompl-rrtstar-rs", iterations=400, slices=2).plan(scene, seed=4, time_limit=60)
-            for _ in range(2)]
-    other = get_planner("ompl-rrtstar-rs", iterations=400, slices=2).plan(scene, seed=5, time_limit=60)
+    runs = [get_planner(name, iterations=400).plan(scene, seed=4, time_limit=60) for _ in range(2)]
+    other = get_planner(name, iterations=400).plan(scene, seed=5, time_limit=60)
     assert runs[0].solved, runs[0].reason
     assert runs[0].stats["budget_ended_by"] == "iterations" and runs[0].stats["iterations"] >= 400
     assert runs[0].path == runs[1].path and runs[0].path != other.path
+    assert [c for _, c in runs[0].convergence] == [c for _, c in runs[1].convergence]

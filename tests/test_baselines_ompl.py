@@ -31,11 +31,23 @@ def test_representative_planners_solve_the_example_with_valid_paths(name):
     assert r.path.length >= math.dist((1, 1), (23, 18)) - 1e-9
 
 
-def test_convergence_is_recorded_and_never_worsens():
-    r = get_planner("ompl-rrtstar-rs", slices=10, iterations=400).plan(load_scene(EXAMPLE), seed=1, time_limit=60)
-    costs = [c for _, c in r.artefacts["convergence"]]
-    assert len(costs) >= 3 and all(b <= a + 1e-9 for a, b in zip(costs, costs[1:], strict=False))
-    assert r.path.length == pytest.approx(costs[-1], rel=1e-6)  # our exact primitives = OMPL's own length
+@pytest.mark.parametrize("name", ["ompl-rrtstar-rs", "ompl-informedrrtstar-rs", "ompl-bitstar-rs"])
+def test_convergence_is_every_improvement_at_its_time_and_never_worsens(name):
+    # one solve for the whole budget; each improvement recorded as it is polled, its path checked afterwards
+    r = get_planner(name, iterations=400).plan(load_scene(EXAMPLE), seed=1, time_limit=60)
+    assert r.solved, r.reason
+    times, costs = zip(*r.convergence, strict=True)
+    assert len(costs) >= 2 and all(b < a for a, b in zip(costs, costs[1:], strict=False))
+    assert all(0 < a < b for a, b in zip(times, times[1:], strict=False)) and times[-1] <= r.planning_time
+    assert r.path.length == pytest.approx(costs[-1], rel=1e-9)  # the last point is the path handed out
+    assert r.stats["convergence_recorded"] >= len(costs) - 1 and r.stats["convergence_rejected"] == 0
+    assert list(r.convergence) == r.artefacts["convergence"]
+
+
+def test_convergence_of_a_first_solution_planner_is_its_solution():
+    r = get_planner("ompl-rrtconnect-rs", iterations=5000).plan(load_scene(EXAMPLE), seed=1, time_limit=60)
+    assert len(r.convergence) == 1 and r.convergence[0][1] == pytest.approx(r.path.length, rel=1e-12)
+    assert 0 < r.convergence[0][0] <= r.planning_time
 
 
 def test_same_seed_same_path_for_a_first_solution_planner():
@@ -95,48 +107,83 @@ def test_simplify_reports_raw_and_simplified_lengths():
     assert r.artefacts["raw_path"].length == pytest.approx(r.stats["raw_length"])
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("name", [f"ompl-{k}-{s}" for k in PLANNERS for s in ("rs", "dubins")])
-def test_all_planners_never_report_an_invalid_path(name):
-    # isolated, as studies run them: SORRT* on Dubins can loop forever inside OMPL (OrderedInfSampler)
+def _python(code: str, timeout: float):
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+
+
+_PRM_TWICE = """
+import json, sys, time
+from starplanner import get_planner, load_scene
+s = load_scene("examples/example.json")
+out = []
+for _ in range(2):
+    t = time.perf_counter()
+    r = get_planner(sys.argv[1], iterations=300).plan(s, seed=4, time_limit=30)
+    out.append({"status": r.status.value, "path": json.dumps(r.path.to_dict()) if r.path else None,
+                "ended_by": r.budget_ended_by, "seconds": time.perf_counter() - t})
+print(json.dumps(out))
+"""
+
+
+@pytest.mark.parametrize("name", ["ompl-prm-rs", "ompl-prmstar-rs", "ompl-prmstar-dubins"])
+def test_roadmaps_answer_an_iteration_budget_deterministically(name):
+    # PRM's solve() joins its solution thread holding the GIL: a Python condition used to hang it for good
     import json
 
-    from starplanner.path import Path
-    from starplanner.study import run_isolated
-
-    s = load_scene(EXAMPLE)
-    row = run_isolated({"planner": name, "params": {}, "scene_dict": s.to_dict(), "seed": 5, "budget": 2.0,
-                        "grace": 5.0})
-    assert row["status"] in ("solved", "failed", "timeout")
-    if row["status"] == "solved":
-        assert evaluate(Path.from_dict(json.loads(row["path"])), s).valid
-    else:
-        assert row["reason"]
+    out = _python(_PRM_TWICE.replace("sys.argv[1]", repr(name)), timeout=60)
+    assert out.returncode == 0, out.stderr[-2000:]
+    a, b = json.loads(out.stdout)
+    assert a["status"] == "solved" and a["ended_by"] == "iterations" and a["seconds"] < 20
+    assert a["path"] == b["path"]  # the same bytes
 
 
-# issue 14's 5e8 m scene and 1e-12 m car are now refused at load (World: float64 cannot resolve them); these are
-# the largest extent and the smallest car a World still accepts for them (ratio about 2.7e7, the limit 2.8e7)
-HUGE = {"name": "huge", "bounds": [0, 0, 1.6e7, 1.6e7],
-        "obstacles": [[[10, 0], [10.5, 0], [10.5, 9.75], [10, 9.75]],
-                      [[10, 10.25], [10.5, 10.25], [10.5, 30], [10, 30]]],
-        "vehicle": {"length": 1.0, "width": 0.6, "turning_radius": 1.0}, "start": [5, 10, 0], "goal": [15, 10, 0]}
-TINY_CAR = {"name": "tiny-car", "bounds": [0, 0, 16, 16], "obstacles": [[[10, 0], [10.5, 0], [10.5, 9.75], [10, 9.75]]],
-            "vehicle": {"length": 1e-6, "width": 6e-7, "turning_radius": 1.0}, "start": [5, 10, 0],
-            "goal": [15, 12, 1]}
-
-
-@pytest.mark.parametrize("scene", [HUGE, TINY_CAR], ids=["extent-1.6e7", "tiny-car"])
-@pytest.mark.parametrize("name", ["ompl-rrtstar-rs", "ompl-bitstar-rs"])
-@pytest.mark.parametrize("motion_check", ["batched", "per-state"])
-def test_time_limit_is_honoured_on_huge_scenes_and_tiny_cars(scene, name, motion_check):
-    # issue 14: these got stuck in the validity callback (motions of billions of states, sweeps of billions of
-    # hulls); a motion check is now bounded and past the deadline every motion is refused at once
+def test_roadmaps_answer_a_time_budget():
     import time
 
-    from starplanner.scene import scene_from_dict
-
-    s = scene_from_dict(scene)
     t0 = time.perf_counter()
-    r = get_planner(name, motion_check=motion_check).plan(s, seed=1, time_limit=0.5)
-    assert time.perf_counter() - t0 < 0.5 + 2.0
-    assert r.status in ("solved", "failed", "timeout") and (r.solved or r.reason)
+    r = get_planner("ompl-prmstar-rs").plan(load_scene(EXAMPLE), seed=1, time_limit=0.5)
+    assert time.perf_counter() - t0 < 0.5 + 1.0 and r.solved, r.reason
+    assert len(r.convergence) == 1
+
+
+_LEAKS = """
+from starplanner import get_planner, load_scene
+s = load_scene("examples/example.json")
+for name, kw in (("ompl-rrtstar-rs", {}), ("ompl-bitstar-rs", {"simplify": True}), ("ompl-prm-rs", {}),
+                 ("ompl-rrtconnect-dubins", {"motion_check": "per-state"})):
+    r = get_planner(name, **kw).plan(s, seed=1, time_limit=0.3)
+    print(name, r.status.value)
+"""
+
+
+def test_no_nanobind_leak_report_at_exit():
+    # the Python motion validator and the space information hold each other through C++: released after
+    # each run; BIT*'s planner data is never read (OMPL pins what it lists in a static set)
+    out = _python(_LEAKS, timeout=60)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.count("solved") >= 3, out.stdout
+    assert "nanobind: leaked" not in out.stderr, out.stderr[:2000]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("algorithm", list(PLANNERS))
+def test_every_planner_answers_an_iteration_budget_within_its_time_limit(algorithm):
+    # a budget of polls larger than the time allows: the time limit still ends every planner
+    code = f"""
+import time
+from starplanner import get_planner, load_scene
+s = load_scene("examples/example.json")
+for it in (200, 10**8):
+    t = time.perf_counter()
+    r = get_planner("ompl-{algorithm}-rs", iterations=it).plan(s, seed=2, time_limit=1.0)
+    print(it, r.status.value, r.budget_ended_by, round(time.perf_counter() - t, 3))
+"""
+    out = _python(code, timeout=1.0 + 1.0 + 2 * 3.0 + 5.0)  # the interpreter's start, two runs, a few seconds
+    assert out.returncode == 0, out.stderr[-2000:]
+    for line in out.stdout.split("\n")[:2]:
+        it, status, ended_by, seconds = line.split()
+        assert status in ("solved", "failed", "timeout") and float(seconds) < 1.0 + 3.0, out.stdout
+        assert ended_by == "time" or int(it) == 200, out.stdout

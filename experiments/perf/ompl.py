@@ -85,7 +85,7 @@ def rrtstar_iterations(budget=1.0, repeat=3, scene_name="medium-0") -> pd.DataFr
     rows = []
     for mode in MODES:
         for seed in range(repeat):
-            r = get_planner("ompl-rrtstar-rs", motion_check=mode, iterations=10**9, slices=1).plan(
+            r = get_planner("ompl-rrtstar-rs", motion_check=mode, iterations=10**9).plan(
                 fresh_world(s), seed=seed, time_limit=budget)
             rows.append({"motion_check": mode, "seed": seed, "iterations": r.stats.get("iterations"),
                          "ompl_s": r.stats.get("ompl_time"),
@@ -127,7 +127,7 @@ def anytime_lengths(scenes=ANYTIME_SCENES, seeds=(0, 1), checkpoints=CHECKPOINTS
             runs.append(("ompl-rrtstar-rs", "per-state", long_budget))
         for name, mode, b in runs:
             for seed in seeds:
-                r = get_planner(name, motion_check=mode, slices=max(30, int(b / 0.05))).plan(
+                r = get_planner(name, motion_check=mode).plan(
                     fresh_world(s), seed=seed, time_limit=b)
                 conv = r.artefacts.get("convergence") or []
                 row = {"scene": sname, "planner": name, "motion_check": mode, "budget_s": b, "seed": seed}

@@ -47,7 +47,7 @@ def time_to_quality(scenes=ANYTIME_SCENES, budget=10.0, seeds=(0, 1)) -> pd.Data
                      "best_length": h.path.length if h.solved else math.nan, "star_length": target})
         for name in ANYTIME_PLANNERS:
             for seed in seeds:
-                r = get_planner(name, slices=100).plan(fresh_world(s), seed=seed, time_limit=budget)
+                r = get_planner(name).plan(fresh_world(s), seed=seed, time_limit=budget)
                 conv = r.artefacts.get("convergence") or []
                 hit = next((t for t, c in conv if c <= target + 1e-9), math.nan)
                 rows.append({"scene": sname, "planner": name, "seed": seed, "time_to_star_length_s": hit,

@@ -10,11 +10,19 @@ Registered as `ompl-<planner>-<rs|dubins>`. What is held to the shared model:
 - the objective is path length; the seed is honoured (`RNG.setSeed` before the objects are built). The budget
   is the time limit `plan` passes (`default_time_limit` when none), or, for runs that must not depend on the
   machine's load, `iterations`: a count of the planner's termination-condition polls (about one per
-  iteration of its main loop), under which the same seed gives the same path; the time limit still caps it;
+  iteration of its main loop; for PRM and PRM*, one per roadmap milestone, see `ompl_budget`), under which the
+  same seed gives the same path; the time limit still caps it. Every planner is solved once for the budget;
 - the solution is copied out of OMPL at once (its path is a reference into the problem definition) and turned
   into exact primitives: between consecutive states, the same Reeds-Shepp / Dubins curve OMPL interpolates;
-- approximate solutions are failures with the distance to the goal as the reason;
-- anytime planners are solved in slices and the best cost after each slice is recorded as convergence.
+- approximate solutions are failures with the distance to the goal as the reason (PRM's path extracted after
+  an iteration budget is stored as approximate with difference 0: it is a solution when it ends at the goal);
+- convergence: RRT*, Informed RRT* and SORRT* (`TRACED`) record every improvement of their best cost as it is
+  polled, with its path traced out of the planner data; BIT* (`STOPPING`) stops at each improvement to copy it.
+  After the solve each is checked by the shared validator and only accepted ones are kept, as (seconds since
+  `_solve` began, exact length). Other planners record their final solution at the time the solve returned
+  (AORRTC: when its cost was first polled);
+- after each run the cycle between our Python motion validator and the space information is broken
+  (`ompl_budget.release`), which nanobind would otherwise report as leaked at exit.
 
 Dubins spaces use the symmetric variant for the optimal and the bidirectional planners (what they need); OMPL may
 traverse a Dubins curve backwards between two states, i.e. drive in reverse. Such pieces are kept as reverse
@@ -23,15 +31,18 @@ driving, so the metrics show it and the validator rejects them for a vehicle tha
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
+from starplanner.baselines import ompl_budget
+from starplanner.baselines.ompl_budget import Poll, path_states
 from starplanner.collision import CollisionChecker, sampling_margin
 from starplanner.motion import MotionCheck, ompl_validator_class
 from starplanner.params import choice, flag, integer, number
 from starplanner.path import Path, Primitive
-from starplanner.planner import Planner, PlanResult, Termination, failed, solved, timed_out
+from starplanner.planner import MAX_TIME_LIMIT, Planner, PlanResult, Termination, failed, solved, timed_out
 from starplanner.registry import register
 from starplanner.scene import Pose, Scene, wrap_angle
 from starplanner.steering import motion_path
@@ -52,9 +63,14 @@ PLANNERS = {
     "bkpiece1": ("BKPIECE1", False, "Bidirectional KPIECE, first solution"),
     "lbkpiece1": ("LBKPIECE1", False, "Lazy bidirectional KPIECE, first solution"),
 }
-# Anytime planners that keep their data across solve() calls, so solving in slices records convergence.
-# AORRTC is anytime too, but a second solve() on it crashes the interpreter: it is solved once.
-SLICED = {"rrtstar", "informedrrtstar", "sorrtstar", "bitstar", "prmstar", "prm"}
+# Anytime planners whose best cost is bound (`bestCost()`) and whose best path can be traced in their planner
+# data: each improvement is recorded with its path. AORRTC has a bestCost but no traceable goal vertex. BIT* is
+# stopped at each improvement instead (its planner data must not be read, see `ompl_budget.stop_on_improvements`).
+TRACED = {"rrtstar", "informedrrtstar", "sorrtstar"}
+WITH_BEST_COST = TRACED | {"aorrtc"}
+STOPPING = {"bitstar"}
+# Roadmaps: OMPL's solve() runs a solution thread that a Python condition deadlocks (see ompl_budget).
+ROADMAPS = {"prm", "prmstar"}
 # Bidirectional planners grow a tree from the goal and use its motions in the opposite direction, which is
 # only right on a symmetric space: on asymmetric Dubins they return colliding paths (seen in the tests).
 BIDIRECTIONAL = {"rrtconnect", "bkpiece1", "lbkpiece1", "bfmt", "aorrtc"}
@@ -70,7 +86,8 @@ def _quiet():
 
 @dataclass
 class _Problem:
-    """One OMPL problem as built for a scene: the SimpleSetup and what it holds, and our checks' counters."""
+    """One OMPL problem as built for a scene: the SimpleSetup and what it holds, and our checks' counters.
+    `stop` is what the checks honour."""
 
     ss: Any
     si: Any
@@ -82,8 +99,22 @@ class _Problem:
     batched: bool
     res: float
     grow: float
-    motions: MotionCheck | None
+    stop: Termination
+    goal: tuple[float, float, float]
+    motions: MotionCheck | None = None
+    validator: Any = None
     timing: dict = field(default_factory=lambda: {"states": 0, "state_s": 0.0})
+
+
+@dataclass
+class _Run:
+    """What a solve left: the poll (its count and records), when it ended (seconds since `_solve` began) and how
+    long it took."""
+
+    poll: Poll
+    t0: float  # time.perf_counter() when `_solve` began
+    t_end: float
+    seconds: float
 
 
 class OMPLPlanner(Planner):
@@ -97,8 +128,6 @@ class OMPLPlanner(Planner):
         number("resolution", None, "per-state checks: spacing in metres (none: a tenth of the car's width)",
                low=0.0, low_open=True, high=1e4, optional=True),
         flag("simplify", False, "OMPL's path simplifier after solve (within the time limit)"),
-        integer("slices", 40, "anytime planners: solve() calls the budget is split into (convergence samples)",
-                low=1, high=10_000),
         number("range", None, "the planner's range (OMPL's setRange), metres (none: OMPL's default)", low=0.0,
                low_open=True, high=1e6, optional=True),
         number("margin", "auto", "per-state checks: footprint growth in metres (auto: covers the sweep)",
@@ -116,6 +145,7 @@ class OMPLPlanner(Planner):
     def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
         from ompl import util as ou
 
+        t0 = time.perf_counter()
         _quiet()
         if self.space == "rs" and not scene.vehicle.can_reverse:
             return failed("Reeds-Shepp paths reverse and the vehicle cannot reverse; use the dubins space")
@@ -125,15 +155,18 @@ class OMPLPlanner(Planner):
         if seed is not None:
             # before any OMPL object draws random numbers; OMPL ignores a zero seed, so seed s is s + 1
             ou.RNG.setSeed(int(seed) % 0xFFFFFFFF + 1)
-        budget = float(stop.remaining())
-        prob = self._problem(scene, stop)
-        t0 = time.perf_counter()
-        convergence, polls = self._run(prob, budget, stop)
-        return self._result(prob, scene, convergence, polls, budget, time.perf_counter() - t0)
+        deadline = stop.deadline if stop.deadline is not None else t0 + MAX_TIME_LIMIT
+        budget = max(deadline - time.perf_counter(), 0.0)
+        prob = self._problem(scene, Termination.until(deadline))
+        try:
+            run = self._run(prob, t0)
+            return self._result(prob, scene, run, budget)
+        finally:
+            ompl_budget.release(prob.validator)
 
     def _problem(self, scene: Scene, stop: Termination) -> _Problem:
-        """The state space (symmetric Dubins where the planner needs it), bounds, validity and motion checks, start
-        and goal, the path-length objective and the planner."""
+        """The state space (symmetric Dubins where the planner needs it), bounds, validity and motion checks
+        (honouring `stop`), start and goal, the path-length objective and the planner."""
         from ompl import base as ob
         from ompl import geometric as og
 
@@ -165,18 +198,20 @@ class OMPLPlanner(Planner):
         else:
             grow = float(self.margin)
         si = ss.getSpaceInformation()
-        prob = _Problem(ss, si, space, ss.getProblemDefinition(), None, checker, symmetric, batched, res, grow, None)
-        ss.setStateValidityChecker(self._validity(prob, scene, stop))
-        if batched:
-            prob.motions = MotionCheck(checker, R, self.space, symmetric, stop=stop)
-            si.setMotionValidator(ompl_validator_class()(si, prob.motions))
-        else:
-            si.setStateValidityCheckingResolution(min(1.0, res / space.getMaximumExtent()))
         start, goal = si.allocState(), si.allocState()
         for st, pose in ((start, scene.start), (goal, scene.goal)):
             st.setX(pose.x)
             st.setY(pose.y)
             st.setYaw(wrap_angle(pose.theta))  # OMPL's yaw bounds are [-pi, pi): pi itself is "invalid"
+        prob = _Problem(ss, si, space, ss.getProblemDefinition(), None, checker, symmetric, batched, res, grow, stop,
+                        (goal.getX(), goal.getY(), goal.getYaw()))
+        ss.setStateValidityChecker(self._validity(prob, scene, stop))
+        if batched:
+            prob.motions = MotionCheck(checker, R, self.space, symmetric, stop=stop)
+            prob.validator = ompl_validator_class()(si, prob.motions)
+            si.setMotionValidator(prob.validator)
+        else:
+            si.setStateValidityCheckingResolution(min(1.0, res / space.getMaximumExtent()))
         ss.setStartAndGoalStates(start, goal)
         ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
         prob.planner = getattr(og, PLANNERS[self.algorithm][0])(si)
@@ -188,7 +223,7 @@ class OMPLPlanner(Planner):
     @staticmethod
     def _validity(prob: _Problem, scene: Scene, stop: Termination):
         """The state validity checker: the shared footprint check (grown by `prob.grow` for per-state motion
-        checks), timed into `prob.timing`."""
+        checks), timed into `prob.timing`. It holds no OMPL object (no cycle through C++)."""
         xmin, ymin, xmax, ymax = scene.bounds
         pose_valid, grow, timing, batched = prob.checker.pose_valid, prob.grow, prob.timing, prob.batched
         ends = [(scene.start.x, scene.start.y, scene.start.theta), (scene.goal.x, scene.goal.y, scene.goal.theta)]
@@ -217,90 +252,101 @@ class OMPLPlanner(Planner):
 
         return valid
 
-    def _run(self, prob: _Problem, budget: float, stop: Termination) -> tuple[list[tuple[float, float]], list[int]]:
-        """Solve within the budget: in slices for the anytime planners (the best cost after each is the
-        convergence), or in termination-condition polls with `iterations`."""
+    def _run(self, prob: _Problem, t0: float) -> _Run:
+        """Solve once within `prob.stop`: under a `Poll` (counting with `iterations`, recording improvements
+        where there is a best cost; BIT* stopping at each); PRM and PRM*, which a Python condition deadlocks,
+        under OMPL's timed condition or, with `iterations`, `ompl_budget.roadmap_iterations`."""
         from ompl import base as ob
 
-        ss, pdef = prob.ss, prob.pdef
-        convergence: list[tuple[float, float]] = []
-        polls = [0]
-        t0 = time.perf_counter()
-        deadline = stop.deadline if stop.deadline is not None else t0 + budget
-        sliced = self.algorithm in SLICED and self.slices > 1
+        t = time.perf_counter()
+        watch = self.algorithm in WITH_BEST_COST
+        poll = Poll(prob.stop.deadline, self.iterations, prob.planner if watch else None, prob.si, t0,
+                    trace=self.algorithm in TRACED)
+        try:
+            if self.algorithm in ROADMAPS and self.iterations is not None:
+                ompl_budget.roadmap_iterations(prob.ss, prob.planner, poll)
+            elif self.algorithm in ROADMAPS:
+                prob.ss.solve(ob.timedPlannerTerminationCondition(prob.stop.remaining()))
+            elif self.algorithm in STOPPING:
+                ompl_budget.stop_on_improvements(prob.ss, prob.planner, poll)
+            else:
+                prob.ss.solve(poll.condition())
+        finally:
+            poll.release()
+        end = time.perf_counter()
+        return _Run(poll, t0, end - t0, end - t)
 
-        def record() -> None:
-            if pdef.hasExactSolution():
-                convergence.append((time.perf_counter() - t0, float(pdef.getSolutionPath().length())))
-
-        if self.iterations is not None:
-            # a budget in termination-condition polls, independent of the machine's load; the time limit
-            # still caps it (the result says which of the two ended the run)
-            per_slice = max(1, self.iterations // self.slices) if sliced else self.iterations
-            while polls[0] < self.iterations and time.perf_counter() < deadline:
-                ss.solve(ob.PlannerTerminationCondition(_counting(polls, min(self.iterations, polls[0] + per_slice),
-                                                                  deadline)))
-                record()
-                if not sliced:
-                    break
-        elif sliced:
-            dt = budget / self.slices
-            while True:
-                left = budget - (time.perf_counter() - t0)
-                if left <= 1e-3:
-                    break
-                ss.solve(min(dt, left))
-                record()
-        else:
-            ss.solve(budget)
-            record()
-        return convergence, polls
-
-    def _result(self, prob: _Problem, scene: Scene, convergence, polls, budget: float, elapsed: float) -> PlanResult:
-        """The solution copied out of OMPL at once, as the exact curves OMPL interpolates, or why there is none."""
+    def _result(self, prob: _Problem, scene: Scene, run: _Run, budget: float) -> PlanResult:
+        """The solution copied out of OMPL at once, as the exact curves OMPL interpolates, with the checked
+        convergence; or why there is none."""
         from ompl import geometric as og
 
-        pdef, motions = prob.pdef, prob.motions
-        stats = {"ompl_time": elapsed, "resolution_m": None if prob.batched else prob.res, "margin_m": prob.grow,
-                 "symmetric": prob.symmetric, "motion_check": self.motion_check,
+        extra: dict = {}
+        kw = {"stats": extra, "artefacts": {}}
+        if self.iterations is not None:
+            extra["iterations"] = run.poll.polls
+            kw["budget_ended_by"] = extra["budget_ended_by"] = ("iterations" if run.poll.polls >= self.iterations
+                                                                else "time")
+        raw, gap = self._solution(prob, extra)
+        if raw is None:
+            kw["stats"] = self._stats(prob, run) | extra
+            if gap is not None:
+                return failed(f"only an approximate solution, {gap:.3g} from the goal", **kw)
+            within = f"{self.iterations} iterations" if kw.get("budget_ended_by") == "iterations" else f"{budget:g} s"
+            motions = prob.motions
+            if motions is not None and motions.stats.refused and not motions.stats.motions - motions.stats.refused:
+                within += " (every motion refused: its sweep would need too many hulls for this vehicle)"
+            return timed_out(f"no solution within {within}", **kw)
+        exact = functools.partial(self._exact, R=scene.vehicle.turning_radius, symmetric=prob.symmetric)
+        path = exact(raw)
+        extra["raw_length"] = path.length
+        convergence = ompl_budget.convergence(run.poll, path, run.t_end, exact, scene, extra)
+        if self.simplify:
+            kw["artefacts"]["raw_path"] = path
+            prob.ss.simplifySolution(max(0.1, 0.1 * budget))
+            path = exact(path_states(og.PathGeometric(prob.ss.getSolutionPath())))
+            extra["simplified_length"] = path.length
+        kw["stats"] = self._stats(prob, run) | extra
+        kw["artefacts"]["convergence"] = convergence
+        kw["convergence"] = tuple(convergence)
+        sizer = prob.motions or MotionCheck(prob.checker, scene.vehicle.turning_radius, self.space, prob.symmetric)
+        if sizer.hulls(path) > sizer.max_hulls * max(1, len(raw)):
+            # the per-state check accepted a path whose sweep the validator could not afford to build
+            return failed("the path's sweep would need too many hulls for this vehicle (car tiny against R)", **kw)
+        return solved(path, **kw)
+
+    def _solution(self, prob: _Problem, stats: dict) -> tuple[list[tuple[float, float, float]] | None, float | None]:
+        """(the solution's states, None); (None, distance to the goal) for an approximate one; (None, None)
+        without any. A roadmap's path extracted after an iteration budget is approximate with difference 0:
+        a solution when it ends at the goal state."""
+        from ompl import geometric as og
+
+        pdef = prob.pdef
+        if not pdef.hasSolution():
+            return None, None
+        # Copy to Python numbers now: the solution path is a reference into pdef (see DEVELOPERS.md).
+        raw = path_states(og.PathGeometric(prob.ss.getSolutionPath()))
+        stats["raw_length_ompl"] = float(pdef.getSolutionPath().length())
+        stats["raw_states"] = len(raw)
+        if pdef.hasExactSolution():
+            return raw, None
+        gap = float(pdef.getSolutionDifference())
+        if self.algorithm in ROADMAPS and gap == 0 and raw and raw[-1] == prob.goal:
+            return raw, None
+        return None, gap
+
+    @staticmethod
+    def _stats(prob: _Problem, run: _Run) -> dict:
+        motions = prob.motions
+        stats = {"ompl_time": run.seconds, "resolution_m": None if prob.batched else prob.res, "margin_m": prob.grow,
+                 "symmetric": prob.symmetric, "motion_check": "batched" if prob.batched else "per-state",
                  "states_checked": prob.timing["states"], "state_check_s": prob.timing["state_s"]}
         if motions is not None:
             stats.update(motions.stats.as_dict())
         else:
             stats["ompl_checked_motions"] = int(prob.si.getMotionValidator().getCheckedMotionCount())
         stats["collision_check_s"] = prob.timing["state_s"] + (motions.stats.seconds if motions is not None else 0.0)
-        ended_by = None
-        if self.iterations is not None:
-            stats["iterations"] = polls[0]
-            ended_by = stats["budget_ended_by"] = "iterations" if polls[0] >= self.iterations else "time"
-        kw = {"stats": stats, "artefacts": {"convergence": convergence}, "convergence": tuple(convergence),
-              "budget_ended_by": ended_by}
-        if not pdef.hasSolution():
-            within = f"{self.iterations} iterations" if ended_by == "iterations" else f"{budget:g} s"
-            if motions is not None and motions.stats.refused and not motions.stats.motions - motions.stats.refused:
-                within += " (every motion refused: its sweep would need too many hulls for this vehicle)"
-            return timed_out(f"no solution within {within}", **kw)
-        if not pdef.hasExactSolution():
-            gap = float(pdef.getSolutionDifference())
-            return failed(f"only an approximate solution, {gap:.3g} from the goal", **kw)
-        R = scene.vehicle.turning_radius
-        # Copy to Python numbers now: the solution path is a reference into pdef (see DEVELOPERS.md).
-        raw = _states(og.PathGeometric(prob.ss.getSolutionPath()))
-        stats["raw_length_ompl"] = float(pdef.getSolutionPath().length())
-        stats["raw_states"] = len(raw)
-        path = self._exact(raw, R, prob.symmetric)
-        stats["raw_length"] = path.length
-        if self.simplify:
-            prob.ss.simplifySolution(max(0.1, 0.1 * budget))
-            simp = _states(og.PathGeometric(prob.ss.getSolutionPath()))
-            kw["artefacts"]["raw_path"] = path
-            path = self._exact(simp, R, prob.symmetric)
-            stats["simplified_length"] = path.length
-        sizer = motions or MotionCheck(prob.checker, R, self.space, prob.symmetric)
-        if sizer.hulls(path) > sizer.max_hulls * max(1, len(raw)):
-            # the per-state check accepted a path whose sweep the validator could not afford to build
-            return failed("the path's sweep would need too many hulls for this vehicle (car tiny against R)", **kw)
-        return solved(path, **kw)
+        return stats
 
     def _exact(self, states: list[tuple[float, float, float]], R: float, symmetric: bool) -> Path:
         """The curve OMPL interpolates between consecutive states, as exact primitives (the same curves the
@@ -311,25 +357,6 @@ class OMPLPlanner(Planner):
             seg = motion_path(a, b, R, self.space, symmetric)
             prims += [p for p in seg.primitives if p.length > 0]
         return Path(prims or [Primitive(poses[0], 0.0)])
-
-
-def _counting(polls: list[int], stop: int, deadline: float):
-    """A termination condition for OMPL: true once it has been polled `stop` times in all (or at the
-    deadline, the time cap). Polls are counted in `polls[0]` across slices."""
-
-    def done() -> bool:
-        polls[0] += 1
-        return polls[0] > stop or time.perf_counter() > deadline
-
-    return done
-
-
-def _states(path) -> list[tuple[float, float, float]]:
-    out = []
-    for i in range(path.getStateCount()):
-        s = path.getState(i)
-        out.append((float(s.getX()), float(s.getY()), float(s.getYaw())))
-    return out
 
 
 def _register_all() -> None:
