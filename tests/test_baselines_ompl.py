@@ -102,9 +102,45 @@ def test_bad_parameters_are_refused():
 def test_simplify_reports_raw_and_simplified_lengths():
     r = get_planner("ompl-rrtconnect-rs", simplify=True, iterations=5000).plan(load_scene(EXAMPLE), seed=2,
                                                                             time_limit=60)
-    assert r.solved
-    assert r.stats["simplified_length"] <= r.stats["raw_length"] + 1e-9
+    assert r.solved and r.stats["simplify_result"] == "simplified"
+    assert r.path.length == r.stats["simplified_length"] <= r.stats["raw_length"] + 1e-9
     assert r.artefacts["raw_path"].length == pytest.approx(r.stats["raw_length"])
+    assert r.convergence[-1] == (pytest.approx(r.convergence[-1][0]), r.path.length)  # the simplified path, last
+
+
+@pytest.mark.parametrize("name,kw,time_limit,at_least", [
+    ("ompl-rrtconnect-rs", {"iterations": 5000}, 60, 8),
+    ("ompl-rrtconnect-dubins", {"iterations": 5000}, 60, 8),
+    # per-state checks under a time budget: the simplifier often runs out of time (and has made longer paths)
+    ("ompl-kpiece1-rs", {"motion_check": "per-state"}, 0.3, 0)])
+def test_simplified_path_is_never_longer_than_the_raw_one_nor_invalid(name, kw, time_limit, at_least):
+    s = load_scene(EXAMPLE)
+    verdicts = []
+    for seed in range(10):
+        r = get_planner(name, simplify=True, **kw).plan(s, seed=seed, time_limit=time_limit)
+        if not r.solved:
+            assert not r.validator_rejected, r.reason
+            continue
+        assert r.path.length <= r.stats["raw_length"] + 1e-9
+        assert evaluate(r.path, s).valid
+        verdicts.append(r.stats["simplify_result"])
+        assert r.stats["simplify_result"] == "simplified" or r.path.length == r.stats["raw_length"]
+    assert verdicts.count("simplified") >= at_least, verdicts
+
+
+def test_simplification_is_inside_the_time_limit():
+    # the solve gets the budget minus the reserve (a fifth, at least 0.05 s); post-processing is planning time
+    import time
+
+    from starplanner.baselines.ompl_budget import simplify_reserve
+
+    assert simplify_reserve(5.0) == 1.0 and simplify_reserve(0.1) == 0.05 and simplify_reserve(0.04) == 0.02
+    t0 = time.perf_counter()
+    r = get_planner("ompl-rrtstar-rs", simplify=True).plan(load_scene(EXAMPLE), seed=3, time_limit=1.0)
+    wall = time.perf_counter() - t0
+    assert r.solved and r.stats["ompl_time"] < 0.8 + 0.05  # the solve ended at the budget minus 0.2 s
+    assert r.planning_time <= wall < 1.0 + 0.5
+    assert r.path.length <= r.stats["raw_length"] + 1e-9
 
 
 def _python(code: str, timeout: float):

@@ -11,6 +11,8 @@
   expanded in this thread under a `Poll`, between two solve() calls whose C++ condition is already true (the
   first adds the start and goal, the second extracts the path, stored as approximate with difference 0).
   With a time budget PRM runs under OMPL's own timed condition (C++, safe for its thread).
+- `simplify_reserve`, `simplify`: OMPL's path simplifier on a copy of the solution, within a reserve kept out of
+  the solve, kept only if valid and not longer;
 - `convergence`: the recorded improvements, kept only where the shared validator accepts the exact path
   (checked after the solve, outside its time).
 - `release`: breaks the reference cycles through C++ (the Python motion validator holds the space
@@ -26,8 +28,24 @@ from typing import Any
 
 from starplanner.metrics import validate
 
+#: What a simplification is given when `simplify` is set: this share of the budget, at least SIMPLIFY_MIN_S
+#: seconds, never more than half the budget; the solve gets the rest.
+SIMPLIFY_SHARE, SIMPLIFY_MIN_S = 0.2, 0.05
+#: With an iteration budget the simplification is bounded by polls of its condition too (so the same seed gives
+#: the same simplified path); the reserve's time still caps it.
+SIMPLIFY_POLLS = 200
 #: Polls per roadmap expansion under an iteration budget; growth gets twice as many (PRM's own 2:1 split).
 ROADMAP_STEP = 30
+
+
+def simplify_reserve(budget: float) -> float:
+    """Seconds kept out of the solve for the simplification: max(SIMPLIFY_SHARE * budget, SIMPLIFY_MIN_S),
+    at most half the budget.
+
+    >>> simplify_reserve(5.0), simplify_reserve(0.1), simplify_reserve(0.06)
+    (1.0, 0.05, 0.03)
+    """
+    return min(0.5 * budget, max(SIMPLIFY_SHARE * budget, SIMPLIFY_MIN_S))
 
 
 def _xyz(s) -> tuple[float, float, float]:
@@ -176,6 +194,31 @@ def convergence(poll: Poll, final, t_end: float, exact, scene, stats: dict) -> l
                   "convergence_rejected": rejected, "convergence_record_s": poll.record_s,
                   "convergence_check_s": time.perf_counter() - t})
     return out
+
+
+def simplify(ss, deadline: float, polls: int | None, raw, exact, scene, stats: dict):
+    """OMPL's simplifier (SimpleSetup's, which knows the goal) on a copy of the solution path, until `deadline` or
+    `polls` polls of its condition (the problem's own solution is left untouched); the simplified exact path
+    (`exact(states)`) if the shared validator accepts it and it is not longer than `raw`, else `raw`. `stats` gets
+    both lengths and the verdict (`simplify_result`)."""
+    from ompl import geometric as og
+
+    t = time.perf_counter()
+    path = og.PathGeometric(ss.getSolutionPath())
+    poll = Poll(deadline, polls)
+    ss.getPathSimplifier().simplify(path, poll.condition(), False)
+    states = path_states(path)
+    simp = exact(states)
+    ok, problems = validate(simp, scene)
+    if not ok:
+        verdict = "kept the raw path: the simplified one is invalid (" + "; ".join(problems) + ")"
+    elif simp.length > raw.length:
+        verdict = "kept the raw path: the simplified one is longer"
+    else:
+        verdict = "simplified"
+    stats.update({"simplified_length": simp.length, "simplified_states": len(states), "simplify_result": verdict,
+                  "simplify_s": time.perf_counter() - t})
+    return simp if verdict == "simplified" else raw
 
 
 def release(validator, poll: Poll | None = None) -> None:

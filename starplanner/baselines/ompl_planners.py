@@ -12,6 +12,10 @@ Registered as `ompl-<planner>-<rs|dubins>`. What is held to the shared model:
   machine's load, `iterations`: a count of the planner's termination-condition polls (about one per
   iteration of its main loop; for PRM and PRM*, one per roadmap milestone, see `ompl_budget`), under which the
   same seed gives the same path; the time limit still caps it. Every planner is solved once for the budget;
+- `simplify`: the solve gets the budget minus a reserve (`ompl_budget.simplify_reserve`: a fifth of it, at least
+  0.05 s, at most half) and OMPL's simplifier works on a copy of the solution within the reserve, with the motion
+  check's deadline moved to the budget's end. The simplified path is kept only if the shared validator accepts
+  it and it is not longer than the raw one; stats say which (`simplify_result`);
 - the solution is copied out of OMPL at once (its path is a reference into the problem definition) and turned
   into exact primitives: between consecutive states, the same Reeds-Shepp / Dubins curve OMPL interpolates;
 - approximate solutions are failures with the distance to the goal as the reason (PRM's path extracted after
@@ -87,7 +91,7 @@ def _quiet():
 @dataclass
 class _Problem:
     """One OMPL problem as built for a scene: the SimpleSetup and what it holds, and our checks' counters.
-    `stop` is what the checks honour."""
+    `stop` is what the checks honour (the solve's deadline, then the simplification's)."""
 
     ss: Any
     si: Any
@@ -127,7 +131,8 @@ class OMPLPlanner(Planner):
     parameters = (
         number("resolution", None, "per-state checks: spacing in metres (none: a tenth of the car's width)",
                low=0.0, low_open=True, high=1e4, optional=True),
-        flag("simplify", False, "OMPL's path simplifier after solve (within the time limit)"),
+        flag("simplify", False, "OMPL's path simplifier on a copy of the solution, within a fifth of the budget "
+                                "(at least 0.05 s); kept only if valid and not longer"),
         number("range", None, "the planner's range (OMPL's setRange), metres (none: OMPL's default)", low=0.0,
                low_open=True, high=1e6, optional=True),
         number("margin", "auto", "per-state checks: footprint growth in metres (auto: covers the sweep)",
@@ -157,10 +162,11 @@ class OMPLPlanner(Planner):
             ou.RNG.setSeed(int(seed) % 0xFFFFFFFF + 1)
         deadline = stop.deadline if stop.deadline is not None else t0 + MAX_TIME_LIMIT
         budget = max(deadline - time.perf_counter(), 0.0)
-        prob = self._problem(scene, Termination.until(deadline))
+        reserve = ompl_budget.simplify_reserve(budget) if self.simplify else 0.0
+        prob = self._problem(scene, Termination.until(deadline - reserve))
         try:
             run = self._run(prob, t0)
-            return self._result(prob, scene, run, budget)
+            return self._result(prob, scene, run, deadline, budget)
         finally:
             ompl_budget.release(prob.validator)
 
@@ -276,11 +282,9 @@ class OMPLPlanner(Planner):
         end = time.perf_counter()
         return _Run(poll, t0, end - t0, end - t)
 
-    def _result(self, prob: _Problem, scene: Scene, run: _Run, budget: float) -> PlanResult:
-        """The solution copied out of OMPL at once, as the exact curves OMPL interpolates, with the checked
-        convergence; or why there is none."""
-        from ompl import geometric as og
-
+    def _result(self, prob: _Problem, scene: Scene, run: _Run, deadline: float, budget: float) -> PlanResult:
+        """The solution copied out of OMPL at once, as the exact curves OMPL interpolates (simplified within the
+        reserve, up to `deadline`, if asked), with the checked convergence; or why there is none."""
         extra: dict = {}
         kw = {"stats": extra, "artefacts": {}}
         if self.iterations is not None:
@@ -303,9 +307,11 @@ class OMPLPlanner(Planner):
         convergence = ompl_budget.convergence(run.poll, path, run.t_end, exact, scene, extra)
         if self.simplify:
             kw["artefacts"]["raw_path"] = path
-            prob.ss.simplifySolution(max(0.1, 0.1 * budget))
-            path = exact(path_states(og.PathGeometric(prob.ss.getSolutionPath())))
-            extra["simplified_length"] = path.length
+            prob.stop.deadline = deadline  # the checks now honour the simplification's deadline, not the solve's
+            polls = ompl_budget.SIMPLIFY_POLLS if self.iterations is not None else None
+            path = ompl_budget.simplify(prob.ss, deadline, polls, path, exact, scene, extra)
+            if convergence and path.length < convergence[-1][1]:
+                convergence.append((time.perf_counter() - run.t0, path.length))
         kw["stats"] = self._stats(prob, run) | extra
         kw["artefacts"]["convergence"] = convergence
         kw["convergence"] = tuple(convergence)
