@@ -132,6 +132,34 @@ def test_the_swept_curve_is_the_one_ompl_interpolates(space, symmetric):
     assert differ <= (9 if space == "rs" else 0), differ
 
 
+@pytest.mark.parametrize("R", [1.0, 1.95])
+def test_near_coincident_states_on_the_forward_only_space_as_ompl(R):
+    """b a hair behind a: OMPL's forward-only Dubins space drives a forward straight of that length (then snaps to
+    b) below 1e-6 R, a full loop above; motion_path does the same, and never drives backwards."""
+    from ompl import base as ob
+
+    sp = ob.DubinsStateSpace(R, False)
+    s1, s2, mid = sp.allocState(), sp.allocState(), sp.allocState()
+    for th in (0.0, 0.7, -2.5):
+        for d in (1e-9 * R, 5e-7 * R, 0.99e-6 * R, 1.01e-6 * R, 1e-4 * R):
+            a = Pose(5.0, 5.0, th)
+            b = Pose(5.0 - d * math.cos(th), 5.0 - d * math.sin(th), th)
+            for st, p in ((s1, a), (s2, b)):
+                st.setX(p.x)
+                st.setY(p.y)
+                st.setYaw(p.theta)
+            path = motion_path(a, b, R, "dubins", False)
+            assert path.length == pytest.approx(sp.distance(s1, s2), rel=1e-6)
+            assert all(p.direction == 1 for p in path.primitives)
+            if d < 1e-6 * R:
+                assert len(path.primitives) == 1 and not path.primitives[0].is_arc
+                sp.interpolate(s1, s2, 0.5, mid)  # ahead of a, by d / 2, as our straight
+                assert (mid.getX() - a.x) * math.cos(th) + (mid.getY() - a.y) * math.sin(th) == pytest.approx(
+                    d / 2, rel=1e-6)
+            else:
+                assert path.length > 2 * math.pi * R - 1e-9
+
+
 def _pose_at(path, t):
     s = t * path.length
     for p in path.primitives:

@@ -164,7 +164,7 @@ print(json.dumps(out))
 """
 
 
-@pytest.mark.parametrize("name", ["ompl-prm-rs", "ompl-prmstar-rs", "ompl-prmstar-dubins"])
+@pytest.mark.parametrize("name", ["ompl-prm-rs", "ompl-prmstar-rs", "ompl-prm-dubins"])
 def test_roadmaps_answer_an_iteration_budget_deterministically(name):
     # PRM's solve() joins its solution thread holding the GIL: a Python condition used to hang it for good
     import json
@@ -223,3 +223,73 @@ for it in (200, 10**8):
         it, status, ended_by, seconds = line.split()
         assert status in ("solved", "failed", "timeout") and float(seconds) < 1.0 + 3.0, out.stdout
         assert ended_by == "time" or int(it) == 200, out.stdout
+
+
+def test_forward_only_vehicles_plan_forward_on_the_dubins_space():
+    fwd = Vehicle(1.0, 0.6, 1.0, can_reverse=False)
+    s = Scene.build("fwd", (0, 0, 20, 20), (shapely.box(8, 0, 9, 12),), fwd, Pose(2, 2, 0), Pose(15, 10, 0))
+    for name in ("ompl-rrtconnect-dubins", "ompl-bfmt-dubins", "ompl-prm-dubins", "ompl-aorrtc-dubins"):
+        r = get_planner(name).plan(s, seed=1, time_limit=5)
+        assert r.status == "failed" and "needs a symmetric space" in r.reason and "cannot reverse" in r.reason
+        assert r.planning_time < 0.5  # at once
+    r = get_planner("ompl-bitstar-dubins", iterations=2000).plan(s, seed=1, time_limit=60)
+    assert r.solved and not r.stats["symmetric"] and all(p.direction == 1 for p in r.path.primitives)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_tiny_forward_only_car_gets_no_reverse_pieces_from_rrtstar(seed):
+    # RRT* ran on the symmetric Dubins space, whose curves OMPL drives backwards: every path was rejected
+    # ("cannot reverse"). 20 x 8 cm, R = 1.95 m
+    car = Vehicle(0.20, 0.08, 1.95, can_reverse=False)
+    s = Scene.build("tiny-fwd", (0, 0, 12, 10), (shapely.box(5, 3, 6, 7), shapely.box(8.5, 0, 9, 2.5)), car,
+                    Pose(1, 5, 0), Pose(11, 5, math.pi / 2))
+    r = get_planner("ompl-rrtstar-dubins", iterations=700).plan(s, seed=seed, time_limit=60)
+    assert r.solved, r.reason
+    assert not r.stats["symmetric"] and all(p.direction == 1 for p in r.path.primitives)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", [f"ompl-{k}-{s}" for k in PLANNERS for s in ("rs", "dubins")])
+def test_all_planners_never_report_an_invalid_path(name):
+    # isolated, as studies run them: SORRT* on Dubins can loop forever inside OMPL (OrderedInfSampler)
+    import json
+
+    from starplanner.path import Path
+    from starplanner.study import run_isolated
+
+    s = load_scene(EXAMPLE)
+    row = run_isolated({"planner": name, "params": {}, "scene_dict": s.to_dict(), "seed": 5, "budget": 2.0,
+                        "grace": 5.0})
+    assert row["status"] in ("solved", "failed", "timeout")
+    if row["status"] == "solved":
+        assert evaluate(Path.from_dict(json.loads(row["path"])), s).valid
+    else:
+        assert row["reason"]
+
+
+# issue 14's 5e8 m scene and 1e-12 m car are now refused at load (World: float64 cannot resolve them); these are
+# the largest extent and the smallest car a World still accepts for them (ratio about 2.7e7, the limit 2.8e7)
+HUGE = {"name": "huge", "bounds": [0, 0, 1.6e7, 1.6e7],
+        "obstacles": [[[10, 0], [10.5, 0], [10.5, 9.75], [10, 9.75]],
+                      [[10, 10.25], [10.5, 10.25], [10.5, 30], [10, 30]]],
+        "vehicle": {"length": 1.0, "width": 0.6, "turning_radius": 1.0}, "start": [5, 10, 0], "goal": [15, 10, 0]}
+TINY_CAR = {"name": "tiny-car", "bounds": [0, 0, 16, 16], "obstacles": [[[10, 0], [10.5, 0], [10.5, 9.75], [10, 9.75]]],
+            "vehicle": {"length": 1e-6, "width": 6e-7, "turning_radius": 1.0}, "start": [5, 10, 0],
+            "goal": [15, 12, 1]}
+
+
+@pytest.mark.parametrize("scene", [HUGE, TINY_CAR], ids=["extent-1.6e7", "tiny-car"])
+@pytest.mark.parametrize("name", ["ompl-rrtstar-rs", "ompl-bitstar-rs"])
+@pytest.mark.parametrize("motion_check", ["batched", "per-state"])
+def test_time_limit_is_honoured_on_huge_scenes_and_tiny_cars(scene, name, motion_check):
+    # issue 14: these got stuck in the validity callback (motions of billions of states, sweeps of billions of
+    # hulls); a motion check is now bounded and past the deadline every motion is refused at once
+    import time
+
+    from starplanner.scene import scene_from_dict
+
+    s = scene_from_dict(scene)
+    t0 = time.perf_counter()
+    r = get_planner(name, motion_check=motion_check).plan(s, seed=1, time_limit=0.5)
+    assert time.perf_counter() - t0 < 0.5 + 2.0
+    assert r.status in ("solved", "failed", "timeout") and (r.solved or r.reason)

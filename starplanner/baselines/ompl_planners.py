@@ -28,9 +28,10 @@ Registered as `ompl-<planner>-<rs|dubins>`. What is held to the shared model:
 - after each run the cycle between our Python motion validator and the space information is broken
   (`ompl_budget.release`), which nanobind would otherwise report as leaked at exit.
 
-Dubins spaces use the symmetric variant for the optimal and the bidirectional planners (what they need); OMPL may
-traverse a Dubins curve backwards between two states, i.e. drive in reverse. Such pieces are kept as reverse
-driving, so the metrics show it and the validator rejects them for a vehicle that cannot reverse.
+Dubins spaces: OMPL's symmetric variant may traverse a Dubins curve backwards between two states, i.e. drive in
+reverse. For a vehicle that can reverse the optimal planners and those that need symmetry (`SYMMETRIC_ONLY`) get
+it, and such pieces are kept as reverse driving. For a vehicle that cannot, every planner runs on the forward-only
+space, and those that need symmetry fail at once.
 """
 
 from __future__ import annotations
@@ -75,9 +76,10 @@ WITH_BEST_COST = TRACED | {"aorrtc"}
 STOPPING = {"bitstar"}
 # Roadmaps: OMPL's solve() runs a solution thread that a Python condition deadlocks (see ompl_budget).
 ROADMAPS = {"prm", "prmstar"}
-# Bidirectional planners grow a tree from the goal and use its motions in the opposite direction, which is
-# only right on a symmetric space: on asymmetric Dubins they return colliding paths (seen in the tests).
+# Bidirectional planners grow a tree from the goal and use its motions in the opposite direction, and roadmaps
+# use each edge both ways: only right on a symmetric space (on asymmetric Dubins they return colliding paths).
 BIDIRECTIONAL = {"rrtconnect", "bkpiece1", "lbkpiece1", "bfmt", "aorrtc"}
+SYMMETRIC_ONLY = BIDIRECTIONAL | ROADMAPS
 MOTION_CHECKS = ("batched", "per-state")
 MAX_STATES_PER_MOTION = 100_000
 
@@ -154,6 +156,9 @@ class OMPLPlanner(Planner):
         _quiet()
         if self.space == "rs" and not scene.vehicle.can_reverse:
             return failed("Reeds-Shepp paths reverse and the vehicle cannot reverse; use the dubins space")
+        if self.space == "dubins" and not scene.vehicle.can_reverse and self.algorithm in SYMMETRIC_ONLY:
+            return failed(f"{PLANNERS[self.algorithm][0]} needs a symmetric space, which drives in reverse; this "
+                          "vehicle cannot reverse")
         if scene.start.distance(scene.goal) == 0 and scene.start.heading_error(scene.goal) == 0:
             # OMPL does not notice a start that is already the goal and wanders off: answer it here
             return solved(Path([Primitive(scene.start, 0.0)]), stats={"trivial": True})
@@ -171,14 +176,14 @@ class OMPLPlanner(Planner):
             ompl_budget.release(prob.validator)
 
     def _problem(self, scene: Scene, stop: Termination) -> _Problem:
-        """The state space (symmetric Dubins where the planner needs it), bounds, validity and motion checks
-        (honouring `stop`), start and goal, the path-length objective and the planner."""
+        """The state space (symmetric Dubins where the planner needs it and the vehicle may reverse), bounds,
+        validity and motion checks (honouring `stop`), start and goal, the path-length objective and the planner."""
         from ompl import base as ob
         from ompl import geometric as og
 
         v = scene.vehicle
         R = v.turning_radius
-        symmetric = self.space == "dubins" and (self.optimal or self.algorithm in BIDIRECTIONAL)
+        symmetric = self.space == "dubins" and v.can_reverse and (self.optimal or self.algorithm in SYMMETRIC_ONLY)
         space = ob.ReedsSheppStateSpace(R) if self.space == "rs" else ob.DubinsStateSpace(R, symmetric)
         bounds = ob.RealVectorBounds(2)
         xmin, ymin, xmax, ymax = scene.bounds
@@ -223,6 +228,10 @@ class OMPLPlanner(Planner):
         prob.planner = getattr(og, PLANNERS[self.algorithm][0])(si)
         if self.range is not None and hasattr(prob.planner, "setRange"):
             prob.planner.setRange(float(self.range))
+        if self.space == "dubins" and not symmetric and hasattr(prob.planner, "setDelayCC"):
+            # RRT* without delayed collision checks reuses a neighbour's verdict for the motion the other way
+            # round when it rewires: wrong on the forward-only space (OMPL's default is delayed: kept so)
+            prob.planner.setDelayCC(True)
         ss.setPlanner(prob.planner)
         return prob
 
