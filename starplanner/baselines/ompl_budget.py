@@ -10,13 +10,14 @@
   that it joins while holding the GIL, so a Python condition deadlocks it; instead the roadmap is grown and
   expanded in this thread under a `Poll`, between two solve() calls whose C++ condition is already true (the
   first adds the start and goal, the second extracts the path, stored as approximate with difference 0).
-  With a time budget PRM runs under OMPL's own timed condition (C++, safe for its thread).
+  With a time budget PRM runs under OMPL's own timed condition (C++, safe for its thread);
 - `simplify_reserve`, `simplify`: OMPL's path simplifier on a copy of the solution, within a reserve kept out of
   the solve, kept only if valid and not longer;
 - `convergence`: the recorded improvements, kept only where the shared validator accepts the exact path
-  (checked after the solve, outside its time).
+  (checked after the solve, outside its time);
 - `release`: breaks the reference cycles through C++ (the Python motion validator holds the space
-  information, which holds the validator), which nanobind otherwise reports as leaks at exit.
+  information, which holds the validator), which nanobind otherwise reports as leaks at exit. Nothing here
+  keeps an OMPL object beyond a run.
 """
 
 from __future__ import annotations
