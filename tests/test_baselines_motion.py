@@ -132,6 +132,34 @@ def test_the_swept_curve_is_the_one_ompl_interpolates(space, symmetric):
     assert differ <= (9 if space == "rs" else 0), differ
 
 
+@pytest.mark.parametrize("R", [1.0, 1.95])
+def test_near_coincident_states_on_the_forward_only_space_as_ompl(R):
+    """b a hair behind a: OMPL's forward-only Dubins space drives a forward straight of that length (then snaps to
+    b) below 1e-6 R, a full loop above; motion_path does the same, and never drives backwards."""
+    from ompl import base as ob
+
+    sp = ob.DubinsStateSpace(R, False)
+    s1, s2, mid = sp.allocState(), sp.allocState(), sp.allocState()
+    for th in (0.0, 0.7, -2.5):
+        for d in (1e-9 * R, 5e-7 * R, 0.99e-6 * R, 1.01e-6 * R, 1e-4 * R):
+            a = Pose(5.0, 5.0, th)
+            b = Pose(5.0 - d * math.cos(th), 5.0 - d * math.sin(th), th)
+            for st, p in ((s1, a), (s2, b)):
+                st.setX(p.x)
+                st.setY(p.y)
+                st.setYaw(p.theta)
+            path = motion_path(a, b, R, "dubins", False)
+            assert path.length == pytest.approx(sp.distance(s1, s2), rel=1e-6)
+            assert all(p.direction == 1 for p in path.primitives)
+            if d < 1e-6 * R:
+                assert len(path.primitives) == 1 and not path.primitives[0].is_arc
+                sp.interpolate(s1, s2, 0.5, mid)  # ahead of a, by d / 2, as our straight
+                assert (mid.getX() - a.x) * math.cos(th) + (mid.getY() - a.y) * math.sin(th) == pytest.approx(
+                    d / 2, rel=1e-6)
+            else:
+                assert path.length > 2 * math.pi * R - 1e-9
+
+
 def _pose_at(path, t):
     s = t * path.length
     for p in path.primitives:
@@ -167,7 +195,7 @@ def test_last_valid_fraction_and_state():
     assert not ok and frac == pytest.approx(6.5 / 14, abs=2e-3) and last.x == pytest.approx(8.5, abs=2e-3)
     assert check.first_invalid(Pose(2, 10, 0), Pose(7, 10, 0)) == (True, 1.0, Pose(7, 10, 0))
     # the validator class, called as the newer bindings call it
-    from starplanner.baselines.ompl_planners import _validator_class
+    from starplanner.motion import ompl_validator_class
 
     space = ob.ReedsSheppStateSpace(1.0)
     b = ob.RealVectorBounds(2)
@@ -178,7 +206,7 @@ def test_last_valid_fraction_and_state():
     si.setStateValidityChecker(lambda s: CollisionChecker.of(scene).pose_valid(Pose(s.getX(), s.getY(),
                                                                                      s.getYaw())))
     si.setup()
-    mv = _validator_class()(si, check)
+    mv = ompl_validator_class()(si, check)
     s1, s2, lv = si.allocState(), si.allocState(), si.allocState()
     for st, (x, y) in ((s1, (2, 10)), (s2, (16, 10))):
         st.setX(x)
@@ -210,16 +238,18 @@ def test_batched_and_per_state_both_solve_with_valid_paths():
     assert r.stats["margin_m"] > 0  # per-state grows the footprint; batched needs no margin
 
 
-def test_same_seed_and_iteration_budget_give_the_same_path():
-    # an anytime planner under a budget that does not depend on the machine's load: same seed, same path
+@pytest.mark.parametrize("name", ["ompl-rrtstar-rs", "ompl-bitstar-rs"])
+def test_same_seed_and_iteration_budget_give_the_same_path(name):
+    # an anytime planner under a budget that does not depend on the machine's load: same seed, same path and
+    # the same improvements (BIT* is stopped and resumed at each)
     from conftest import ROOT
 
     from starplanner import load_scene
 
     scene = load_scene(ROOT / "examples" / "example.json")
-    runs = [get_planner("ompl-rrtstar-rs", iterations=400, slices=2).plan(scene, seed=4, time_limit=60)
-            for _ in range(2)]
-    other = get_planner("ompl-rrtstar-rs", iterations=400, slices=2).plan(scene, seed=5, time_limit=60)
+    runs = [get_planner(name, iterations=400).plan(scene, seed=4, time_limit=60) for _ in range(2)]
+    other = get_planner(name, iterations=400).plan(scene, seed=5, time_limit=60)
     assert runs[0].solved, runs[0].reason
     assert runs[0].stats["budget_ended_by"] == "iterations" and runs[0].stats["iterations"] >= 400
     assert runs[0].path == runs[1].path and runs[0].path != other.path
+    assert [c for _, c in runs[0].convergence] == [c for _, c in runs[1].convergence]

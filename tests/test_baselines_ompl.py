@@ -31,11 +31,23 @@ def test_representative_planners_solve_the_example_with_valid_paths(name):
     assert r.path.length >= math.dist((1, 1), (23, 18)) - 1e-9
 
 
-def test_convergence_is_recorded_and_never_worsens():
-    r = get_planner("ompl-rrtstar-rs", slices=10, iterations=400).plan(load_scene(EXAMPLE), seed=1, time_limit=60)
-    costs = [c for _, c in r.artefacts["convergence"]]
-    assert len(costs) >= 3 and all(b <= a + 1e-9 for a, b in zip(costs, costs[1:], strict=False))
-    assert r.path.length == pytest.approx(costs[-1], rel=1e-6)  # our exact primitives = OMPL's own length
+@pytest.mark.parametrize("name", ["ompl-rrtstar-rs", "ompl-informedrrtstar-rs", "ompl-bitstar-rs"])
+def test_convergence_is_every_improvement_at_its_time_and_never_worsens(name):
+    # one solve for the whole budget; each improvement recorded as it is polled, its path checked afterwards
+    r = get_planner(name, iterations=400).plan(load_scene(EXAMPLE), seed=1, time_limit=60)
+    assert r.solved, r.reason
+    times, costs = zip(*r.convergence, strict=True)
+    assert len(costs) >= 2 and all(b < a for a, b in zip(costs, costs[1:], strict=False))
+    assert all(0 < a < b for a, b in zip(times, times[1:], strict=False)) and times[-1] <= r.planning_time
+    assert r.path.length == pytest.approx(costs[-1], rel=1e-9)  # the last point is the path handed out
+    assert r.stats["convergence_recorded"] >= len(costs) - 1 and r.stats["convergence_rejected"] == 0
+    assert list(r.convergence) == r.artefacts["convergence"]
+
+
+def test_convergence_of_a_first_solution_planner_is_its_solution():
+    r = get_planner("ompl-rrtconnect-rs", iterations=5000).plan(load_scene(EXAMPLE), seed=1, time_limit=60)
+    assert len(r.convergence) == 1 and r.convergence[0][1] == pytest.approx(r.path.length, rel=1e-12)
+    assert 0 < r.convergence[0][0] <= r.planning_time
 
 
 def test_same_seed_same_path_for_a_first_solution_planner():
@@ -90,9 +102,150 @@ def test_bad_parameters_are_refused():
 def test_simplify_reports_raw_and_simplified_lengths():
     r = get_planner("ompl-rrtconnect-rs", simplify=True, iterations=5000).plan(load_scene(EXAMPLE), seed=2,
                                                                             time_limit=60)
-    assert r.solved
-    assert r.stats["simplified_length"] <= r.stats["raw_length"] + 1e-9
+    assert r.solved and r.stats["simplify_result"] == "simplified"
+    assert r.path.length == r.stats["simplified_length"] <= r.stats["raw_length"] + 1e-9
     assert r.artefacts["raw_path"].length == pytest.approx(r.stats["raw_length"])
+    assert r.convergence[-1] == (pytest.approx(r.convergence[-1][0]), r.path.length)  # the simplified path, last
+
+
+@pytest.mark.parametrize("name,kw,time_limit,at_least", [
+    ("ompl-rrtconnect-rs", {"iterations": 5000}, 60, 8),
+    ("ompl-rrtconnect-dubins", {"iterations": 5000}, 60, 8),
+    # per-state checks under a time budget: the simplifier often runs out of time (and has made longer paths)
+    ("ompl-kpiece1-rs", {"motion_check": "per-state"}, 0.3, 0)])
+def test_simplified_path_is_never_longer_than_the_raw_one_nor_invalid(name, kw, time_limit, at_least):
+    s = load_scene(EXAMPLE)
+    verdicts = []
+    for seed in range(10):
+        r = get_planner(name, simplify=True, **kw).plan(s, seed=seed, time_limit=time_limit)
+        if not r.solved:
+            assert not r.validator_rejected, r.reason
+            continue
+        assert r.path.length <= r.stats["raw_length"] + 1e-9
+        assert evaluate(r.path, s).valid
+        verdicts.append(r.stats["simplify_result"])
+        assert r.stats["simplify_result"] == "simplified" or r.path.length == r.stats["raw_length"]
+    assert verdicts.count("simplified") >= at_least, verdicts
+
+
+def test_simplification_is_inside_the_time_limit():
+    # the solve gets the budget minus the reserve (a fifth, at least 0.05 s); post-processing is planning time
+    import time
+
+    from starplanner.baselines.ompl_budget import simplify_reserve
+
+    assert simplify_reserve(5.0) == 1.0 and simplify_reserve(0.1) == 0.05 and simplify_reserve(0.04) == 0.02
+    t0 = time.perf_counter()
+    r = get_planner("ompl-rrtstar-rs", simplify=True).plan(load_scene(EXAMPLE), seed=3, time_limit=1.0)
+    wall = time.perf_counter() - t0
+    assert r.solved and r.stats["ompl_time"] < 0.8 + 0.05  # the solve ended at the budget minus 0.2 s
+    assert r.planning_time <= wall < 1.0 + 0.5
+    assert r.path.length <= r.stats["raw_length"] + 1e-9
+
+
+def _python(code: str, timeout: float):
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+
+
+_PRM_TWICE = """
+import json, sys, time
+from starplanner import get_planner, load_scene
+s = load_scene("examples/example.json")
+out = []
+for _ in range(2):
+    t = time.perf_counter()
+    r = get_planner(sys.argv[1], iterations=300).plan(s, seed=4, time_limit=30)
+    out.append({"status": r.status.value, "path": json.dumps(r.path.to_dict()) if r.path else None,
+                "ended_by": r.budget_ended_by, "seconds": time.perf_counter() - t})
+print(json.dumps(out))
+"""
+
+
+@pytest.mark.parametrize("name", ["ompl-prm-rs", "ompl-prmstar-rs", "ompl-prm-dubins"])
+def test_roadmaps_answer_an_iteration_budget_deterministically(name):
+    # PRM's solve() joins its solution thread holding the GIL: a Python condition used to hang it for good
+    import json
+
+    out = _python(_PRM_TWICE.replace("sys.argv[1]", repr(name)), timeout=60)
+    assert out.returncode == 0, out.stderr[-2000:]
+    a, b = json.loads(out.stdout)
+    assert a["status"] == "solved" and a["ended_by"] == "iterations" and a["seconds"] < 20
+    assert a["path"] == b["path"]  # the same bytes
+
+
+def test_roadmaps_answer_a_time_budget():
+    import time
+
+    t0 = time.perf_counter()
+    r = get_planner("ompl-prmstar-rs").plan(load_scene(EXAMPLE), seed=1, time_limit=0.5)
+    assert time.perf_counter() - t0 < 0.5 + 1.0 and r.solved, r.reason
+    assert len(r.convergence) == 1
+
+
+_LEAKS = """
+from starplanner import get_planner, load_scene
+s = load_scene("examples/example.json")
+for name, kw in (("ompl-rrtstar-rs", {}), ("ompl-bitstar-rs", {"simplify": True}), ("ompl-prm-rs", {}),
+                 ("ompl-rrtconnect-dubins", {"motion_check": "per-state"})):
+    r = get_planner(name, **kw).plan(s, seed=1, time_limit=0.3)
+    print(name, r.status.value)
+"""
+
+
+def test_no_nanobind_leak_report_at_exit():
+    # the Python motion validator and the space information hold each other through C++: released after
+    # each run; BIT*'s planner data is never read (OMPL pins what it lists in a static set)
+    out = _python(_LEAKS, timeout=60)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.count("solved") >= 3, out.stdout
+    assert "nanobind: leaked" not in out.stderr, out.stderr[:2000]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("algorithm", list(PLANNERS))
+def test_every_planner_answers_an_iteration_budget_within_its_time_limit(algorithm):
+    # a budget of polls larger than the time allows: the time limit still ends every planner
+    code = f"""
+import time
+from starplanner import get_planner, load_scene
+s = load_scene("examples/example.json")
+for it in (200, 10**8):
+    t = time.perf_counter()
+    r = get_planner("ompl-{algorithm}-rs", iterations=it).plan(s, seed=2, time_limit=1.0)
+    print(it, r.status.value, r.budget_ended_by, round(time.perf_counter() - t, 3))
+"""
+    out = _python(code, timeout=1.0 + 1.0 + 2 * 3.0 + 5.0)  # the interpreter's start, two runs, a few seconds
+    assert out.returncode == 0, out.stderr[-2000:]
+    for line in out.stdout.split("\n")[:2]:
+        it, status, ended_by, seconds = line.split()
+        assert status in ("solved", "failed", "timeout") and float(seconds) < 1.0 + 3.0, out.stdout
+        assert ended_by == "time" or int(it) == 200, out.stdout
+
+
+def test_forward_only_vehicles_plan_forward_on_the_dubins_space():
+    fwd = Vehicle(1.0, 0.6, 1.0, can_reverse=False)
+    s = Scene.build("fwd", (0, 0, 20, 20), (shapely.box(8, 0, 9, 12),), fwd, Pose(2, 2, 0), Pose(15, 10, 0))
+    for name in ("ompl-rrtconnect-dubins", "ompl-bfmt-dubins", "ompl-prm-dubins", "ompl-aorrtc-dubins"):
+        r = get_planner(name).plan(s, seed=1, time_limit=5)
+        assert r.status == "failed" and "needs a symmetric space" in r.reason and "cannot reverse" in r.reason
+        assert r.planning_time < 0.5  # at once
+    r = get_planner("ompl-bitstar-dubins", iterations=2000).plan(s, seed=1, time_limit=60)
+    assert r.solved and not r.stats["symmetric"] and all(p.direction == 1 for p in r.path.primitives)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_tiny_forward_only_car_gets_no_reverse_pieces_from_rrtstar(seed):
+    # RRT* ran on the symmetric Dubins space, whose curves OMPL drives backwards: every path was rejected
+    # ("cannot reverse"). 20 x 8 cm, R = 1.95 m
+    car = Vehicle(0.20, 0.08, 1.95, can_reverse=False)
+    s = Scene.build("tiny-fwd", (0, 0, 12, 10), (shapely.box(5, 3, 6, 7), shapely.box(8.5, 0, 9, 2.5)), car,
+                    Pose(1, 5, 0), Pose(11, 5, math.pi / 2))
+    r = get_planner("ompl-rrtstar-dubins", iterations=700).plan(s, seed=seed, time_limit=60)
+    assert r.solved, r.reason
+    assert not r.stats["symmetric"] and all(p.direction == 1 for p in r.path.primitives)
 
 
 @pytest.mark.slow
