@@ -1,8 +1,8 @@
 """Guides for star-plus: the paper's stages run for the car and for narrower stand-in discs, as paths to shorten.
 
 A *level* runs stages 1-3 (offsets, visibility, PA) for a disc of radius d and a turning radius: the paper's own
-(the car's circumradius, R), half the car's width plus a margin (a gap narrower than the paper's 2z but wider
-than the body opens), and that with R / 8 (PS then fits where R's fillets do not). A level's guide is PS (PA
+(the car's circumradius, R), and half the car's width plus a margin with R / 8 (a gap narrower than the paper's
+2z but wider than the body opens; eq. 5's fillet term at R would close it again). A level's guide is PS (PA
 filleted, stage 4) where the fillets fit, else PA itself as a polyline, whose poses the shortening uses but never
 its pieces (they kink); the paper's level also has its PC (`plan_pipeline`), planned only when it is needed.
 Every guide is planned for a body that is not the car, so nothing of it is trusted unchecked.
@@ -43,9 +43,10 @@ class Guide:
 
 
 def levels(vehicle: Vehicle, margin: float) -> list[GuideLevel]:
-    """The paper's level, the half-width level and the half-width level with R / 8."""
+    """The paper's level and the half-width level with R / 8 (eq. 5's fillet term R (1 - sin alpha) at the full R
+    would close again the gaps the half width opens; a guide's poses need no fillet of radius R)."""
     half = 0.5 * vehicle.width * (1.0 + 2.0 * margin)
-    return [GuideLevel("pc", None), GuideLevel("pc-halfwidth", half), GuideLevel("pc-halfwidth-small-R", half, 0.125)]
+    return [GuideLevel("pc", None), GuideLevel("pc-halfwidth-small-R", half, 0.125)]
 
 
 def guide_scene(scene: Scene, level: GuideLevel) -> Scene:

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from starplanner.collision import CollisionChecker, sampling_margin
-from starplanner.grid import Grid, free_cells, grid_distances
+from starplanner.grid import Grid, GridTooLarge, free_cells, grid_distances
 from starplanner.path import Path, Primitive
 from starplanner.planner import NEVER, Termination
 from starplanner.scene import Pose, Scene, wrap_angle
@@ -85,7 +85,10 @@ def lattice_search(scene: Scene, checker: CollisionChecker, steer: Steer, opts: 
     R = v.turning_radius
     res = min(0.5 * R, 0.5 * min(v.length, v.width))
     step = 1.5 * res * math.sqrt(2.0)
-    at = distance_grid(scene, res, v.inner_radius, opts.stop)
+    try:
+        at = distance_grid(scene, res, v.inner_radius, opts.stop)
+    except GridTooLarge as exc:
+        return None, {"expansions": 0, "reason": f"lattice search: {exc}"}
     if at is None:
         return None, {"expansions": 0, "reason": "lattice search: time budget spent (the distance grid)"}
     s, goal = scene.start, scene.goal

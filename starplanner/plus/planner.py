@@ -6,10 +6,10 @@ with exact local connections, the shared footprint sweep judging every piece. In
 1. **Direct.** The obstacle-free shortest Reeds-Shepp path (Dubins if the vehicle cannot reverse); when the
    sweep finds it free it is optimal and is returned at once.
 2. **Guides** (`guides.py`). The paper's stages 1-3 give PA, for the car's disc (eqs. 1-5) and for a disc of half
-   the body's width plus `margin` (where its PA is shorter by at least `route_gain` * R, or the paper's offsets
-   give none: a gap narrower than 2z, a goal closer than z to an obstacle); where still nothing works, also with
-   R / 8. A level's guide is PS (stage 4) where its fillets fit, else PA as a polyline (its poses, not its pieces),
-   and, where that gives no chain, the pipeline's PC (stages 5-6, with reverse legs where the car can reverse).
+   the body's width plus `margin` with R / 8 (where its PA is shorter by at least `route_gain` * R, or the paper's
+   offsets give none: a gap narrower than 2z, a goal closer than z to an obstacle). A level's guide is PS (stage
+   4) where its fillets fit, else PA as a polyline (its poses, not its pieces), and, where that gives no chain,
+   the pipeline's PC (stages 5-6, with reverse legs where the car can reverse).
 3. **Shortening** (`shortcut.py`): the guide's poses (every `step` * R; with `flip`, where an end faces away from
    the guide, each also reversed) and, where the guide passes a place narrower than the body's turn, *gate* poses
    on that gap's axis before, in and after it (`gates.py`) are the nodes of a DAG whose edges are the guide's own
@@ -18,10 +18,12 @@ with exact local connections, the shared footprint sweep judging every piece. In
    than the cheapest option so far (a path along its route is no shorter than its PA), so a route through a gap
    is tried beside the paper's route round it and the cheaper kept.
 4. **Funnels** (`funnel.py`): where the start or the goal is tight (its footprint within half a width of an
-   obstacle: a bay, a slot, a dead end), a small search in a window around it finds poses out of the tight spot
-   with their exact free paths (`funnel_expansions`), and the guide is shortened again with them as extra nodes.
+   obstacle: a bay, a slot, a dead end) and the guide alone gave no path of fewer than two cusps, a small search in
+   a window around it finds poses out of the tight spot with their exact free paths (`funnel_expansions`), and the
+   guide is shortened again with them as extra nodes.
 5. **Lattice** (`lattice.py`): where nothing else gave a path, a bounded search with the exact footprint
-   (`lattice_expansions`), then shortened the same way.
+   (`lattice_expansions`), then shortened the same way; and where that too fails, `star-reverse`'s own pipeline
+   with its centring moves, shortened: star-plus is never weaker than the paper's planner.
 6. **Refinement**: the winner shortened again (`refine_passes` passes, nodes every `refine_step` * R, 0.7 times
    that on a second pass, half that after the smallest offsets or the lattice, whose guides wander more).
 7. **Anytime** (`anytime`, off by default): the rest of the time limit (or `rounds` rounds) spent improving the
@@ -243,10 +245,10 @@ class StarPlusPlanner(Planner):
         number("step", 1.0, "node spacing along a guide, in turning radii", low=0.0, low_open=True, high=100.0),
         integer("max_checks", 2, "sweeps of connections per DAG node", low=1, high=1000),
         integer("k_paths", 3, "PA candidates per pipeline run", low=1, high=100),
-        number("margin", 0.05, "added to the half width for the smaller offsets, as a fraction of the width",
+        number("margin", 0.01, "added to the half width for the smaller offsets, as a fraction of the width",
                low=0.0, high=1.0),
         flag("gates", True, "poses on a gap's axis where a guide passes a place narrower than the body's turn"),
-        integer("funnel_expansions", 120, "expansions of a funnel search at a tight end (0: none)", low=0,
+        integer("funnel_expansions", 100, "expansions of a funnel search at a tight end (0: none)", low=0,
                 high=100_000),
         flag("lattice", True, "the bounded lattice search where nothing else gives a path"),
         integer("lattice_expansions", 5_000, "most lattice expansions", low=1, high=1_000_000),
@@ -277,17 +279,17 @@ class StarPlusPlanner(Planner):
         call.reasons.append("the obstacle-free Reeds-Shepp path collides" if v.can_reverse
                             else "the obstacle-free Dubins path collides")
         lv = levels(v, self.margin)
-        guides = call.guides(lv[:2])
+        guides = call.guides(lv)
         call.shorten(guides)
-        if not any(c.source != "pc-unshortened" for c in call.cands) and not stop():
-            more = call.guides(lv[2:])  # the smallest offsets only where nothing else worked
-            call.shorten(more)
-            guides += more
         tight = _tight(scene)
-        if self.funnel_expansions and any(tight) and not stop():
-            call.funnels(guides, tight)
+        shortened = [c for c in call.cands if c.source != "pc-unshortened"]
+        if self.funnel_expansions and any(tight) and not stop() and \
+                (not shortened or min(shortened, key=lambda c: c.cost).path.cusps >= 2):
+            call.funnels(guides, tight)  # a tight end that the guide alone did not manage in one cusp
         if not call.cands and self.lattice and not stop():
             self._lattice(call)
+        if not call.cands and not stop():
+            self._star_fallback(call)
         best = call.best
         if best is None:
             reason = "; ".join(call.reasons)
@@ -316,6 +318,20 @@ class StarPlusPlanner(Planner):
         call.stats["shortcut_lattice"] = vars(st)
         call.add(short if short is not None else (guide if free else None), "lattice")
 
+    def _star_fallback(self, call: _Call) -> None:
+        """Where star-plus's own phases found nothing: `star-reverse`'s full pipeline with its centring moves (an
+        end touching an obstacle, a thin strip), so star-plus is never weaker than the paper's planner; its PC is
+        checked against the real footprint by the pipeline, then shortened."""
+        scene = call.scene
+        call.stats["phases"].append("star")
+        legs = REVERSE_LEGS if scene.vehicle.can_reverse else PAPER_LEGS
+        res = plan_pipeline(scene, STAR, stop=call.stop, legs=legs)
+        if res.path is None:
+            call.reasons.append(f"star: {res.reason}")
+            return
+        short, _ = shortcut(res.path, scene.start, scene.goal, scene.checker, call.steer, call.opts, guide_free=True)
+        call.add(short if short is not None else res.path, "star")
+
     def _anytime(self, call: _Call, guides: list[Guide], lv: list[GuideLevel]) -> Option:
         """Rounds until the time limit (or `rounds`): first funnels at both ends and every level's guide, then
         refinement passes with denser nodes, more words and more sweeps a node. Never a worse answer."""
@@ -323,7 +339,7 @@ class StarPlusPlanner(Planner):
         while not call.stop() and (self.rounds is None or k < self.rounds):
             k += 1
             if k == 1:
-                rest = call.guides(lv[2:]) if len(guides) < 3 else []
+                rest = [] if len(guides) == len(lv) else call.guides(lv[len(guides):])
                 call.shorten(guides + rest)
                 if self.funnel_expansions:
                     call.funnels(guides + rest, (True, True))
