@@ -1,11 +1,12 @@
 """Guides for star-plus: the paper's stages run for the car and for narrower stand-in discs, as paths to shorten.
 
 A *level* runs stages 1-3 (offsets, visibility, PA) for a disc of radius d and a turning radius: the paper's own
-(the car's circumradius, R), and half the car's width plus a margin with R / 8 (a gap narrower than the paper's
-2z but wider than the body opens; eq. 5's fillet term at R would close it again). A level's guide is PS (PA
-filleted, stage 4) where the fillets fit, else PA itself as a polyline, whose poses the shortening uses but never
-its pieces (they kink); the paper's level also has its PC (`plan_pipeline`), planned only when it is needed.
-Every guide is planned for a body that is not the car, so nothing of it is trusted unchecked.
+(the car's circumradius, R), half the car's width plus a margin with R (a gap narrower than the paper's 2z but
+wider than the body opens), and the same with R / 8 (eq. 5's fillet term at R closes many such gaps again); a
+fallback level has a wider margin. A level's guide is PS (PA filleted, stage 4) where the fillets fit, else PA
+itself as a polyline, whose poses the shortening uses but never its pieces (they kink); the paper's level also
+has its PC (`plan_pipeline`), planned only when it is needed. Every guide is planned for a body that is not the
+car, so nothing of it is trusted unchecked.
 """
 
 from __future__ import annotations
@@ -43,10 +44,21 @@ class Guide:
 
 
 def levels(vehicle: Vehicle, margin: float) -> list[GuideLevel]:
-    """The paper's level and the half-width level with R / 8 (eq. 5's fillet term R (1 - sin alpha) at the full R
-    would close again the gaps the half width opens; a guide's poses need no fillet of radius R)."""
+    """The paper's level, the half-width level (its PS turns with R) and the half-width level
+    with R / 8 (eq. 5's fillet term R (1 - sin alpha) at the full R closes again many of the gaps the half width
+    opens; a guide's poses need no fillet of radius R)."""
     half = 0.5 * vehicle.width * (1.0 + 2.0 * margin)
-    return [GuideLevel("pc", None), GuideLevel("pc-halfwidth-small-R", half, 0.125)]
+    return [GuideLevel("pc", None), GuideLevel("pc-halfwidth", half),
+            GuideLevel("pc-halfwidth-small-R", half, 0.125)]
+
+
+WIDE = 5.0  # the fallback level's margin, in `margin`s
+
+
+def wide_level(vehicle: Vehicle, margin: float) -> GuideLevel:
+    """The fallback level: the half width plus `WIDE` times the margin, with R / 8, for where the guides that
+    hug the obstacles closer give no free chain (a guide with more room round a rack's corners)."""
+    return GuideLevel("pc-halfwidth-wide", 0.5 * vehicle.width * (1.0 + 2.0 * WIDE * margin), 0.125)
 
 
 def guide_scene(scene: Scene, level: GuideLevel) -> Scene:
@@ -107,9 +119,13 @@ def pa_guide(scene: Scene, corners: CornerSource) -> Path | None:
     pts = _pa_points(scene, corners)
     if pts is None:
         return None
-    prims = [line(Pose(float(a[0]), float(a[1]), heading(b - a)), float(math.hypot(*(b - a))))
-             for a, b in zip(pts, pts[1:], strict=False) if math.hypot(*(b - a)) > 0]
-    return Path(prims) if prims else None
+    path = _polyline(pts)
+    return path if path else None
+
+
+def _polyline(pts) -> Path:
+    return Path([line(Pose(float(a[0]), float(a[1]), heading(b - a)), float(math.hypot(*(b - a))))
+                 for a, b in zip(pts, pts[1:], strict=False) if math.hypot(*(b - a)) > 0])
 
 
 def _pa_points(scene: Scene, corners: CornerSource):

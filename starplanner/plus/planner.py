@@ -6,29 +6,33 @@ with exact local connections, the shared footprint sweep judging every piece. In
 1. **Direct.** The obstacle-free shortest Reeds-Shepp path (Dubins if the vehicle cannot reverse); when the
    sweep finds it free it is optimal and is returned at once.
 2. **Guides** (`guides.py`). The paper's stages 1-3 give PA, for the car's disc (eqs. 1-5) and for a disc of half
-   the body's width plus `margin` with R / 8 (where its PA is shorter by at least `route_gain` * R, or the paper's
-   offsets give none: a gap narrower than 2z, a goal closer than z to an obstacle). A level's guide is PS (stage
-   4) where its fillets fit, else PA as a polyline (its poses, not its pieces), and, where that gives no chain,
-   the pipeline's PC (stages 5-6, with reverse legs where the car can reverse).
+   the body's width plus `margin`, with R and with R / 8 (a stand-in level only where its PA is shorter by at
+   least `route_gain` * R than the paper level's, or that gave none: a gap narrower than 2z, a goal closer than
+   z to an obstacle). A level's guide is PS (stage 4) where its fillets fit, else PA as a polyline (its poses,
+   not its pieces), and, where that gives no chain, the pipeline's PC (stages 5-6, with reverse legs where the
+   car can reverse). Where no guide gives a chain, one more level with five times the margin (more room round
+   corners) is tried.
 3. **Shortening** (`shortcut.py`): the guide's poses (every `step` * R; with `flip`, where an end faces away from
    the guide, each also reversed) and, where the guide passes a place narrower than the body's turn, *gate* poses
    on that gap's axis before, in and after it (`gates.py`) are the nodes of a DAG whose edges are the guide's own
    pieces and exact Reeds-Shepp / Dubins connections, each kept only where the shared sweep finds it free; the
    cheapest chain is the option. Guides are shortened in order of their PA, the next only while its PA is shorter
    than the cheapest option so far (a path along its route is no shorter than its PA), so a route through a gap
-   is tried beside the paper's route round it and the cheaper kept.
+   is tried beside the paper's route round it and the cheaper kept. The best option is then refined
+   (`refine_passes` passes, nodes every `refine_step` * R, 0.7 times that on a second pass, half that after the
+   smallest offsets or the lattice, whose guides wander more).
 4. **Funnels** (`funnel.py`): where the start or the goal is tight (its footprint within half a width of an
-   obstacle: a bay, a slot, a dead end) and the guide alone gave no path of fewer than two cusps, a small search in
-   a window around it finds poses out of the tight spot with their exact free paths (`funnel_expansions`), and the
-   guide is shortened again with them as extra nodes.
-5. **Lattice** (`lattice.py`): where nothing else gave a path, a bounded search with the exact footprint
-   (`lattice_expansions`), then shortened the same way; and where that too fails, `star-reverse`'s own pipeline
-   with its centring moves, shortened: star-plus is never weaker than the paper's planner.
-6. **Refinement**: the winner shortened again (`refine_passes` passes, nodes every `refine_step` * R, 0.7 times
-   that on a second pass, half that after the smallest offsets or the lattice, whose guides wander more).
-7. **Anytime** (`anytime`, off by default): the rest of the time limit (or `rounds` rounds) spent improving the
-   answer: funnels at both ends and every level's guide, then refinement passes with ever denser nodes, more
-   words and more sweeps a node; never a worse answer; every improvement recorded as (seconds, length) in
+   obstacle: a bay, a slot, a dead end) and the guides alone gave no path of fewer than two cusps, a small search
+   in a window around it finds poses out of the tight spot with their exact free paths (`funnel_expansions`), and
+   the guides are shortened again with them as extra nodes.
+5. **Lattice** (`lattice.py`): where nothing else gave a path, or the best costs more than `DETOUR` times the
+   shortest PA (a route the car follows poorly: a forward-only car facing away), a bounded search with the exact
+   footprint (`lattice_expansions`, a fifth of them where it can only improve an answer), then shortened the same
+   way; where that too fails, `star-reverse`'s own pipeline with its centring moves, shortened: star-plus is
+   never weaker than the paper's planner. A new best is refined as in step 3.
+6. **Anytime** (`anytime`, off by default): the rest of the time limit (or `rounds` rounds) spent improving the
+   answer: the skipped levels, funnels at both ends, then refinement passes with ever denser nodes, more words
+   and more sweeps a node; never a worse answer; every improvement recorded as (seconds, length) in
    `PlanResult.convergence`, as the OMPL planners record theirs.
 
 Candidates are ranked by length + `cusp_cost` * R per cusp. The default 1.0 (one turning radius per cusp) is about
@@ -57,7 +61,17 @@ from starplanner.path import Path
 from starplanner.planner import Planner, PlanResult, Termination, failed, solved, timed_out
 from starplanner.plus.funnel import FunnelOptions, funnel
 from starplanner.plus.gates import gate_nodes
-from starplanner.plus.guides import Guide, GuideLevel, guide_scene, levels, no_pa, pa_guide, ps_guide, route
+from starplanner.plus.guides import (
+    Guide,
+    GuideLevel,
+    guide_scene,
+    levels,
+    no_pa,
+    pa_guide,
+    ps_guide,
+    route,
+    wide_level,
+)
 from starplanner.plus.lattice import LatticeOptions, lattice_search
 from starplanner.plus.reverse import REVERSE_LEGS
 from starplanner.plus.shortcut import Extra, ShortcutOptions, shortcut
@@ -70,6 +84,7 @@ from starplanner.star.presets import STAR
 from starplanner.steering import Steer
 
 OPEN_CLEARANCE = 0.5  # body widths: an end whose footprint is closer to an obstacle is tight (funnels)
+DETOUR = 1.25  # the lattice also runs where the best option costs more than this times the shortest PA
 
 
 @dataclass(frozen=True)
@@ -98,6 +113,8 @@ class _Call:
     artefacts: dict = field(default_factory=dict)
     reasons: list[str] = field(default_factory=list)
     convergence: list[tuple[float, float]] = field(default_factory=list)
+    skipped: list[GuideLevel] = field(default_factory=list)  # levels `guides` left for the anytime rounds
+    refined: list[Option] = field(default_factory=list)  # options already refined
 
     @property
     def best(self) -> Option | None:
@@ -114,19 +131,24 @@ class _Call:
 
     # -- guides ---------------------------------------------------------------------------------------------
 
-    def guides(self, lvls: list[GuideLevel]) -> list[Guide]:
-        """For each level (skipping a stand-in level whose PA is not shorter by `route_gain` * R than a guide's
-        already found): PS, else PA as a polyline, with the level's PC planned only when it is needed."""
+    def guides(self, lvls: list[GuideLevel], skip: bool = True) -> list[Guide]:
+        """For each level (with `skip`, a stand-in level whose PA is not shorter by `route_gain` * R than the
+        paper level's is left for the anytime rounds, `self.skipped`): PS, else PA as a polyline, with the level's
+        PC planned only when it is needed."""
         out: list[Guide] = []
         p, R = self.planner, self.scene.vehicle.turning_radius
+        paper = math.inf
         for level in lvls:
             if self.stop():
                 break
             t_phase = time.perf_counter()
             g_scene = guide_scene(self.scene, level)
             corners, pa_len = route(g_scene, STAR.mitre_limit)
-            if out and pa_len >= min(g.pa_length for g in out) - p.route_gain * R:
+            if level.d is None:
+                paper = pa_len
+            elif skip and pa_len >= paper - p.route_gain * R:
                 self.stats["phases"].append(f"{level.label} (skipped: its PA is not shorter by route_gain * R)")
+                self.skipped.append(level)
                 continue
             self.stats["phases"].append(level.label)
             if not math.isfinite(pa_len):
@@ -222,6 +244,11 @@ class _Call:
         return best
 
 
+def _detour(best: Option | None, guides: list[Guide]) -> bool:
+    """Whether the best option costs more than `DETOUR` times the shortest PA of the guides (or there is none)."""
+    return best is None or best.cost > DETOUR * min((g.pa_length for g in guides), default=math.inf)
+
+
 def _tight(scene: Scene) -> tuple[bool, bool]:
     """Whether the start and the goal are tight: the footprint within OPEN_CLEARANCE widths of an obstacle."""
     c = scene.checker.clearances(np.array([[p.x, p.y, p.theta] for p in (scene.start, scene.goal)]))
@@ -281,33 +308,46 @@ class StarPlusPlanner(Planner):
         lv = levels(v, self.margin)
         guides = call.guides(lv)
         call.shorten(guides)
+        self._refine(call)
+        if not call.cands and not stop():
+            guides += call.guides([wide_level(v, self.margin)], skip=False)
+            call.shorten(guides)
         tight = _tight(scene)
         shortened = [c for c in call.cands if c.source != "pc-unshortened"]
         if self.funnel_expansions and any(tight) and not stop() and \
                 (not shortened or min(shortened, key=lambda c: c.cost).path.cusps >= 2):
             call.funnels(guides, tight)  # a tight end that the guide alone did not manage in one cusp
-        if not call.cands and self.lattice and not stop():
-            self._lattice(call)
+        if self.lattice and not stop() and (not call.cands or _detour(call.best, guides)):
+            # nothing yet, or a route the car follows poorly: a search of its own (a fifth of the expansions
+            # where it can only improve an answer)
+            self._lattice(call, self.lattice_expansions if not call.cands else self.lattice_expansions // 5)
         if not call.cands and not stop():
             self._star_fallback(call)
-        best = call.best
+        best = self._refine(call)
         if best is None:
             reason = "; ".join(call.reasons)
             kw = {"stats": call.stats, "artefacts": call.artefacts}
             return timed_out("time limit reached: " + reason, **kw) if stop() else failed(reason, **kw)
-        if self.refine:
-            best = call.refine(best, self.refine_passes, self.refine_step)
         if self.anytime:
-            best = self._anytime(call, guides, lv)
+            best = self._anytime(call, guides)
         call.stats["words"] = steer.words_built
         call.artefacts["star-plus"] = {"source": best.source, "candidates": [(c.source, c.cost) for c in call.cands]}
         return solved(best.path, stats=call.stats, artefacts=call.artefacts, source=best.source,
                       convergence=tuple(call.convergence))
 
-    def _lattice(self, call: _Call) -> None:
+    def _refine(self, call: _Call) -> Option | None:
+        """The best option after `refine_passes` passes (once per option: a refined one is not refined again)."""
+        best = call.best
+        if best is None or not self.refine or any(best is r for r in call.refined):
+            return best
+        best = call.refine(best, self.refine_passes, self.refine_step)
+        call.refined.append(best)
+        return best
+
+    def _lattice(self, call: _Call, expansions: int) -> None:
         scene = call.scene
         call.stats["phases"].append("lattice")
-        lo = LatticeOptions(cusp_cost=call.cusp_m, max_expansions=self.lattice_expansions, stop=call.stop)
+        lo = LatticeOptions(cusp_cost=call.cusp_m, max_expansions=expansions, stop=call.stop)
         guide, lst = lattice_search(scene, scene.checker, call.steer, lo)
         call.stats["lattice"] = lst
         if guide is None:
@@ -332,14 +372,14 @@ class StarPlusPlanner(Planner):
         short, _ = shortcut(res.path, scene.start, scene.goal, scene.checker, call.steer, call.opts, guide_free=True)
         call.add(short if short is not None else res.path, "star")
 
-    def _anytime(self, call: _Call, guides: list[Guide], lv: list[GuideLevel]) -> Option:
+    def _anytime(self, call: _Call, guides: list[Guide]) -> Option:
         """Rounds until the time limit (or `rounds`): first funnels at both ends and every level's guide, then
         refinement passes with denser nodes, more words and more sweeps a node. Never a worse answer."""
         k = 0
         while not call.stop() and (self.rounds is None or k < self.rounds):
             k += 1
             if k == 1:
-                rest = [] if len(guides) == len(lv) else call.guides(lv[len(guides):])
+                rest = call.guides(call.skipped, skip=False)
                 call.shorten(guides + rest)
                 if self.funnel_expansions:
                     call.funnels(guides + rest, (True, True))

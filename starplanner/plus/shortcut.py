@@ -150,12 +150,11 @@ def _guide_graph(guide: Path, start: Pose, goal: Pose, steer: Steer, opts: Short
     nodes[-1] = GuideNode(nodes[-1].s, goal)
     pieces = guide_pieces(guide, nodes)
     k_max = (1.0 + 1e-9) / steer.radius  # a guide planned for a smaller radius gives no pieces we may drive
-    usable = [all(abs(p.curvature) <= k_max for p in piece) and _continuous(piece) for piece in pieces]
-    tol = 1e-9 * steer.radius  # a guide that starts (ends) with another heading (PS) gives no first (last) piece
-    if usable and (guide.start.distance(start) > tol or guide.start.heading_error(start) > 1e-9):
-        usable[0] = False
-    if usable and (guide.end.distance(goal) > tol or guide.end.heading_error(goal) > 1e-9):
-        usable[-1] = False
+    # a piece serves only where it runs, without a jump, from its first node's pose to its second's: a guide that
+    # starts (ends) with another heading than the start's (goal's) gives no first (last) piece, and a PA
+    # polyline's vertex, two nodes at one point with two headings, gives an empty piece that must not join them
+    usable = [bool(piece) and all(abs(p.curvature) <= k_max for p in piece) and _continuous(piece)
+              and _joins(piece, nodes[k].pose, nodes[k + 1].pose, steer.radius) for k, piece in enumerate(pieces)]
     # own[j]: the node the guide's piece into j leaves (-1: none)
     own = list(range(-1, len(nodes) - 1))
     if flip and len(nodes) > 2:
@@ -174,6 +173,13 @@ def _continuous(prims: list[Primitive]) -> bool:
         if e.distance(b.start) > tol * max(1.0, a.length) or e.heading_error(b.start) > tol:
             return False
     return True
+
+
+def _joins(piece: list[Primitive], a: Pose, b: Pose, radius: float) -> bool:
+    """Whether the piece starts at pose a and ends at pose b (position to 1e-9 R, heading to 1e-9 rad)."""
+    tol = 1e-9 * radius
+    s, e = piece[0].start, piece[-1].end
+    return s.distance(a) <= tol and s.heading_error(a) <= 1e-9 and e.distance(b) <= tol and e.heading_error(b) <= 1e-9
 
 
 def _with_extra(nodes: list[GuideNode], fixed: list[list], extra: Extra):

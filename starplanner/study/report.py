@@ -11,6 +11,7 @@ import pandas as pd
 from starplanner.lower_bound import lower_bound
 from starplanner.planner import SOLVED
 from starplanner.scene import scene_from_dict
+from starplanner.study.anytime import CHECKPOINTS, quality_table
 from starplanner.study.arena import export_planner_arena
 from starplanner.study.best import best_costs, best_lengths, candidates
 from starplanner.study.headline import best_table, reference_table, solved_table
@@ -87,6 +88,24 @@ def add_lower_bounds(df: pd.DataFrame, bounds: dict[str, float]) -> pd.DataFrame
     return df
 
 
+def _quality(df: pd.DataFrame, groups: dict[str, list[str]], reference: str, best: dict[str, float],
+             radius: dict[str, float], out: Path, boot: int) -> list[Path]:
+    """`quality.md`: time to quality per group (`anytime.quality_table`) at the checkpoints within the study's
+    largest budget, where some run recorded its convergence; nothing otherwise."""
+    checkpoints = [t for t in CHECKPOINTS if t <= float(df["budget"].max()) + 1e-9]
+    if not checkpoints or not df["convergence"].notna().any():
+        return []
+    lines = ["Time to quality: every run as if stopped at t (its shortest validated path by then; "
+             "`starplanner.study.anytime`).", ""]
+    for group, suites in groups.items():
+        g = df[df["suite"].isin(suites)]
+        if len(g):
+            lines += [f"## {group}", "", markdown_table(quality_table(g, best, radius, reference, checkpoints, boot),
+                                                        ".3g")]
+    (out / "quality.md").write_text("\n".join(lines))
+    return [out / "quality.md"]
+
+
 def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict[str, list[str]] | None = None,
            reference: str | None = None, best: dict[str, dict] | None = None, apart: tuple[str, ...] = ("direct",),
            max_scenes: int = 60, boot: int = BOOTSTRAP) -> tuple[pd.DataFrame, list]:
@@ -97,6 +116,7 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict
     - `headline.md`: per group of suites (`groups`, default the headline suites): the share solved, the
       `reference` planner (default the first label) against every other, paired, and the ratios to best-known
       lengths (`best`: a best-known file's entries, merged with this table's own best runs);
+    - `quality.md`: time to quality at 0.1, 0.3, 1 and 3 s where runs recorded their convergence (`anytime.py`);
     - path overlays, box plots, convergence plots and `planner_arena.db`.
     `scenes`: scene hash -> scene file form."""
     df = df if "label" in df else df.assign(label=df["planner"])
@@ -126,6 +146,7 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict
                   markdown_table(best_table(g, best_lengths(entries), best_costs(entries), radius), ".3g")]
     (out / "headline.md").write_text("\n".join(lines))
     files.append(out / "headline.md")
+    files += _quality(df, groups, reference, best_lengths(entries), radius, out, boot)
     files += plot_overlays(df, scenes, out, max_scenes)
     files += plot_boxes(df, out)
     files += plot_convergence(df, out)

@@ -1,0 +1,99 @@
+"""`star-plus` where planning is hard: gaps entered at an angle, forward-only cars, racks, and the anytime mode.
+
+The scenes are the hard suites star-plus was developed on (never the held-out ones); the numbers asserted are
+fixed by geometry: a path shorter than the paper level's PA cannot have gone round the wall, a path from a
+deterministic planner is the same bytes twice, an anytime answer never costs more than the one-shot answer.
+"""
+
+import json
+import math
+
+import pytest
+
+from experiments.scenes.suites import suite
+from starplanner import get_planner
+from starplanner.path import Path, line
+from starplanner.plus.guides import route_length
+from starplanner.plus.shortcut import NO_EXTRA, ShortcutOptions, _guide_graph
+from starplanner.scene import Pose
+from starplanner.steering import Steer
+
+
+def _scene(suite_name: str, name: str):
+    return next(s for s in suite(suite_name) if s.name == name)
+
+
+def _bytes(result) -> str:
+    return json.dumps(result.path.to_dict())
+
+
+def test_a_polyline_guide_never_joins_its_vertex_headings_by_an_empty_piece():
+    # PA as a polyline turns 90 degrees at (5, 0): the two nodes there share a point, not a heading, so no fixed
+    # edge may join them (an empty piece would be a heading jump the validator rejects)
+    guide = Path([line(Pose(0, 0, 0), 5.0), line(Pose(5, 0, math.pi / 2), 5.0)])
+    opts = ShortcutOptions(step=0.5, cusp_cost=1.0)
+    nodes, fixed = _guide_graph(guide, guide.start, guide.end, Steer(1.0), opts, False, NO_EXTRA)
+    assert sum(1 for nd in nodes if nd.pose.distance(Pose(5, 0, 0)) < 1e-12) == 2
+    edges = [(i, j, prims) for j, into in enumerate(fixed) for i, prims, _ in into]
+    assert edges
+    for i, j, prims in edges:
+        assert prims, (i, j)
+        assert prims[0].start.distance(nodes[i].pose) < 1e-9 and prims[0].start.heading_error(nodes[i].pose) < 1e-9
+        assert prims[-1].end.distance(nodes[j].pose) < 1e-9 and prims[-1].end.heading_error(nodes[j].pose) < 1e-9
+
+
+@pytest.mark.parametrize("name", ["gap-diag45-small-0.9m", "gap-diag30-small-0.7m", "gap-diag60-small-1m"])
+def test_a_gap_entered_at_an_angle_is_driven_through(name):
+    # the gap is narrower than the paper's 2z: the paper level's PA goes round the wall, and a path shorter than
+    # that PA cannot have gone round
+    s = _scene("hard-diagonal", name)
+    round_the_wall = route_length(s)
+    r = get_planner("star-plus").plan(s)
+    assert r.solved, r.reason
+    assert r.path.length < round_the_wall, (r.path.length, round_the_wall)
+
+
+@pytest.mark.parametrize("name", ["forward-car-0", "forward-car-1"])
+def test_a_forward_only_car_facing_away_gets_the_lattice_where_the_guides_detour(name):
+    # the car cannot reverse and faces away from its route: the guides' best costs more than DETOUR times their
+    # PA (DETOUR), so the lattice runs too and its shorter answer is taken
+    s = _scene("hard-forward", name)
+    guides_only = get_planner("star-plus", lattice=False).plan(s)
+    r = get_planner("star-plus").plan(s)
+    assert r.solved and guides_only.solved and r.path.cusps == 0, r.reason
+    assert "lattice" in r.stats["phases"] and r.source == "lattice"
+    assert r.path.length < 0.9 * guides_only.path.length, (r.path.length, guides_only.path.length)
+
+
+def test_a_rack_slot_the_close_guides_miss_is_found_with_more_room():
+    s = _scene("hard-racks", "racks-small-x1.05-0")
+    r = get_planner("star-plus").plan(s)
+    assert r.solved, r.reason
+
+
+@pytest.mark.parametrize("suite_name,name", [("hard-bays", "bay-small-0.8m-reverse"),
+                                             ("hard-diagonal", "gap-diag45-small-0.8m")])
+def test_anytime_rounds_are_deterministic_and_never_worse(suite_name, name):
+    s = _scene(suite_name, name)
+    R = s.vehicle.turning_radius
+    once = get_planner("star-plus").plan(s)
+    a = get_planner("star-plus", anytime=True, rounds=3).plan(s)
+    b = get_planner("star-plus", anytime=True, rounds=3).plan(s)
+    assert a.solved and once.solved
+    assert _bytes(a) == _bytes(b)  # counted rounds: the same bytes whatever the machine's speed
+    assert a.path.length + R * a.path.cusps <= once.path.length + R * once.path.cusps + 1e-9
+    times = [t for t, _ in a.convergence]
+    lengths = [x for _, x in a.convergence]
+    assert times == sorted(times) and a.convergence[-1][1] == pytest.approx(a.path.length)
+    assert len(lengths) >= 1 and a.stats["anytime_rounds"] == 3
+
+
+def test_where_star_solves_star_plus_solves_and_is_no_costlier():
+    for s in suite("narrow"):
+        star = get_planner("star").plan(s)
+        if not star.solved:
+            continue
+        plus = get_planner("star-plus").plan(s)
+        R = s.vehicle.turning_radius
+        assert plus.solved, (s.name, plus.reason)
+        assert plus.path.length + R * plus.path.cusps <= star.path.length + R * star.path.cusps + 1e-6, s.name
