@@ -25,9 +25,11 @@ def groups(suites: list[str]) -> dict[str, list[str]]:
     return {k: v for k, v in out.items() if v}
 
 
-def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int = 60) -> tuple[pd.DataFrame, list]:
-    """The generic report with the built-in groups, reference and best-known lengths."""
+def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int = 60,
+           reference: str | None = None) -> tuple[pd.DataFrame, list]:
+    """The generic report with the built-in groups, reference (the config's, else star-plus) and best-known
+    lengths."""
     labels = set(df["label"]) if "label" in df else set(df["planner"])
-    reference = REFERENCE if REFERENCE in labels else None
+    reference = reference or (REFERENCE if REFERENCE in labels else None)
     return generic.report(df, scenes, out, groups=groups(sorted(set(df["suite"]))), reference=reference,
                           best=load(BEST_KNOWN), max_scenes=max_scenes)

@@ -40,6 +40,7 @@ STUDIES = {"compare": "Comparative study: every planner on the scene suites (tab
            "perf": "Performance: shortest-path stage vs peers, star stages, time to equal quality, checker",
            "plus": "Beyond the paper: star-plus against star, star-reverse and Hybrid A* (figure, table per suite)",
            "suites": "Every scene suite and its scenes, direct path free or not ([--csv] [--export DIR])",
+           "anytime": "Time to quality: star-plus's anytime mode against OMPL's anytime planners (quality.md)",
            "best-known": "Long anytime runs and the best-known length of every hard/held-out scene (best_known.json)"}
 
 
@@ -122,7 +123,7 @@ def compare_main(argv: list[str]) -> int:
     if args.workers is not None and args.workers < 1:
         print("error: --workers must be >= 1", file=sys.stderr)
         return 2
-    out = args.out or (DEFAULT_OUT / ("compare-quick" if args.quick else "compare"))
+    out = args.out or (DEFAULT_OUT / (cfg.name + ("-quick" if args.quick else "")))
     t0 = time.perf_counter()
     specs = expand(cfg, suite)
     print(f"{cfg.name}: {len(specs)} runs ({len(cfg.planners)} planners, {len({s.scene for s in specs})} scenes, "
@@ -138,7 +139,7 @@ def compare_main(argv: list[str]) -> int:
     from starplanner.study.spec import scene_sha
 
     scenes = {scene_sha(s.scene_dict): s.scene_dict for s in specs}
-    summ, files = report(df, scenes, out)
+    summ, files = report(df, scenes, out, reference=cfg.reference)
     print(f"{len(df)} runs in {time.perf_counter() - t0:.0f} s; solved {int((df['status'] == SOLVED).sum())}")
     cols = ["suite", "planner", "success_%", "time_median_s", "length_ratio_median", "cusps_median"]
     if summ["suite"].nunique() > 6 and (summ["planner"] == "star-plus").any():
@@ -203,6 +204,8 @@ def main(argv: list[str] | None = None) -> int:
         return plus_main(argv[1:])
     if argv and argv[0] == "compare":
         return compare_main(argv[1:])
+    if argv and argv[0] == "anytime":  # a comparative study with its own config
+        return compare_main(["--config", str(CONFIGS / "anytime.yaml"), *argv[1:]])
     if argv and argv[0] == "perf":
         return perf_main(argv[1:])
     if argv and argv[0] == "suites":

@@ -263,7 +263,8 @@ def test_yaml_errors_are_one_line(tmp_path, capsys):
 
 @pytest.mark.parametrize("field,value", [("seeds", ["a"]), ("seeds", [True]), ("budgets", [float("nan")]),
                                          ("budgets", [-1]), ("budgets", [float("inf")]), ("budgets", ["2"]),
-                                         ("scenes_per_suite", 0), ("planners", [{"name": "star", "params": 3}])])
+                                         ("scenes_per_suite", 0), ("planners", [{"name": "star", "params": 3}]),
+                                         ("reference", "star-plux")])
 def test_bad_study_config_fields_name_the_field(tmp_path, field, value):
     import yaml
 

@@ -26,6 +26,9 @@ def test_a_run_has_at_t_its_last_improvement_before_t():
     a, o = rows.iloc[0], rows.iloc[1]
     assert [length_at(a, t) for t in (0.01, 0.1, 0.3, 1.0, 2.9, 3.0)] == [math.inf, 14.0, 12.0, 12.0, 10.5, 10.0]
     assert [length_at(o, t) for t in (0.1, 0.25, 3.0)] == [math.inf, 11.0, 11.0]
+    # a planner ranking by length + cusps may answer longer later (a cusp traded for length): the last counts
+    cheaper = _runs([("plus", "s0", "solved", 11.0, 3.0, [[0.1, 10.0], [0.2, 11.0]])]).iloc[0]
+    assert length_at(cheaper, 0.15) == 10.0 and length_at(cheaper, 0.3) == 11.0
 
 
 def test_a_failed_run_never_counts_and_cut_tables_stay_results_tables():

@@ -5,6 +5,7 @@ description: "Every planner, raw and post-processed, on the scenes that need pla
 # the same time limit.
 planners:
   - {name: star-plus}
+  - {name: star-plus, params: {anytime: true}, label: star-plus-anytime}
   - {name: star}
   - {name: star-paper}
   - {name: star-reverse}
@@ -21,6 +22,7 @@ planners:
   - {name: ompl-rrtstar-dubins}
   - {name: ompl-bitstar-dubins, suites: [hard-forward]}
   - {name: reeds-shepp, suites: [direct]}
+reference: star-plus
 suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter,
          hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter,
          narrow, paper, random-sparse, random-medium, random-dense, nonconvex, parking, bugtrap, warehouse, reverse,

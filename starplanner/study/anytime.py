@@ -1,11 +1,12 @@
 """Time to quality: a study's results as if every run had been stopped at a checkpoint t.
 
-A run's answer at t is the shortest path it had by then: for a run that records its convergence (the time and
-length of every validated improvement: OMPL's anytime planners, star-plus), the least length sampled at or
-before t, and its final length where it ended by t; for any other run, its final path where it ended by t, else
-nothing. `cut_at` turns the results table into that table, so the headline tables (`headline.py`) apply to it
-unchanged: the share solved by t, the paired ratios against a reference at t, the lengths over the best-known
-ones at t. Cusps are not known for the intermediate answers (the samples hold lengths), so the cut table has none.
+A run's answer at t is the path it would have returned then: its final path where it ended by t; else, for a run
+that records its convergence (the time and length of every validated improvement of its best answer: OMPL's anytime
+planners, star-plus), the last length sampled at or before t (the last, not the least: star-plus ranks by length
+plus cusps, so its best can get longer while it gets cheaper); else nothing. `cut_at` turns the results table into
+that table, so the headline tables (`headline.py`) apply to it unchanged: the share solved by t, the paired ratios
+against a reference at t, the lengths over the best-known ones at t. Cusps are not known for the intermediate
+answers (the samples hold lengths), so the cut table has none.
 """
 
 from __future__ import annotations
@@ -24,14 +25,13 @@ CHECKPOINTS = (0.1, 0.3, 1.0, 3.0)
 
 
 def length_at(row: pd.Series, t: float) -> float:
-    """The run's shortest length by time t (inf where it had none; see the module)."""
-    best = math.inf
+    """The length of the run's answer at time t (inf where it had none; see the module)."""
+    if row["status"] == SOLVED and float(row["planning_time"]) <= t and math.isfinite(float(row["length"])):
+        return float(row["length"])
     samples = row.get("convergence")
     if isinstance(samples, str) and samples:
-        best = min((float(c) for s, c in json.loads(samples) if float(s) <= t), default=math.inf)
-    if row["status"] == SOLVED and float(row["planning_time"]) <= t and math.isfinite(float(row["length"])):
-        best = min(best, float(row["length"]))
-    return best
+        return next((float(c) for s, c in reversed(json.loads(samples)) if float(s) <= t), math.inf)
+    return math.inf
 
 
 def cut_at(df: pd.DataFrame, t: float) -> pd.DataFrame:

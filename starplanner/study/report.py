@@ -95,7 +95,7 @@ def _quality(df: pd.DataFrame, groups: dict[str, list[str]], reference: str, bes
     checkpoints = [t for t in CHECKPOINTS if t <= float(df["budget"].max()) + 1e-9]
     if not checkpoints or not df["convergence"].notna().any():
         return []
-    lines = ["Time to quality: every run as if stopped at t (its shortest validated path by then; "
+    lines = ["Time to quality: every run as if stopped at t (the validated path it had then; "
              "`starplanner.study.anytime`).", ""]
     for group, suites in groups.items():
         g = df[df["suite"].isin(suites)]

@@ -2,13 +2,13 @@
 table's columns.
 
 A config is a plain mapping (YAML or JSON; `experiments/configs/compare.yaml` is the built-in study): `planners`
-(names, or `{name, params, label, suites}`: `label` names the entry in the tables, `suites` restricts it to
-some), the scenes as built-in `suites` (named, resolved by the caller's suite source:
-`experiments.scenes.suites.suite`) and/or `scenes` (scene files or globs, relative to the config file; a file's
-suite is its folder's name), `seeds`, `budgets` (seconds), `scenes_per_suite` (a count, or per suite with a
-`default`; 3 without), `suite_budgets` (per suite, planner-name substring -> seconds) and `plugins` (modules or
-files that register planners). Every field is checked before anything runs (`fields.study_field_problem`, then
-every planner's declared parameters).
+(names, or `{name, params, label, suites}`: `label` names the entry in the tables, `suites` restricts it to some),
+the scenes as built-in `suites` (named, resolved by the caller's suite source: `experiments.scenes.suites.suite`)
+and/or `scenes` (scene files or globs, relative to the config file; a file's suite is its folder's name), `seeds`,
+`budgets` (seconds), `scenes_per_suite` (a count, or per suite with a `default`; 3 without), `suite_budgets` (per
+suite, planner-name substring -> seconds), `plugins` (modules or files that register planners) and `reference` (the
+label the report compares every other planner with). Every field is checked before anything runs
+(`fields.study_field_problem`, then every planner's declared parameters).
 """
 
 from __future__ import annotations
@@ -105,10 +105,11 @@ class StudyConfig:
     suite_budgets: dict[str, dict[str, float]] = field(default_factory=dict)
     plugins: list[str] = field(default_factory=list)
     scenes: list[str] = field(default_factory=list)  # scene files, resolved (absolute paths)
+    reference: str | None = None  # the label the report compares every other with (default: the report's choice)
 
 
 KEYS = {"name", "description", "planners", "suites", "scenes", "scenes_per_suite", "seeds", "budgets", "metrics",
-        "suite_budgets", "plugins", "quick"}
+        "suite_budgets", "plugins", "reference", "quick"}
 
 
 def scene_files(patterns: list[str], base: Path | None = None) -> list[str]:
@@ -164,6 +165,10 @@ def study_config(d: dict, source: str = "study", base: Path | None = None,
         scenes = scene_files([str(s) for s in d.get("scenes") or []], base)
     except ValueError as exc:
         raise ValueError(f"{source}: {exc}") from None
+    ref = d.get("reference")
+    if ref is not None and ref not in [planner_label(p) for p in planners]:
+        raise ValueError(f"{source}: reference {ref!r} is not a planner label; labels: "
+                         f"{', '.join(planner_label(p) for p in planners)}")
     suites = list(d.get("suites") or [])
     if suites and known_suites is None:
         raise ValueError(f"{source}: built-in suites ({', '.join(suites)}) need the repository's experiments "
@@ -178,7 +183,7 @@ def study_config(d: dict, source: str = "study", base: Path | None = None,
                        list(d.get("metrics", METRIC_COLUMNS)),
                        {str(k): {str(a): float(b) for a, b in v.items()}
                         for k, v in (d.get("suite_budgets") or {}).items()},
-                       list(d.get("plugins") or []), scenes)
+                       list(d.get("plugins") or []), scenes, ref)
 
 
 def load_study_config(path: Path, quick: bool = False, known_suites: Collection[str] | None = None

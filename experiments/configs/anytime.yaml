@@ -1,0 +1,24 @@
+name: anytime
+description: "Time to quality: star-plus's anytime mode against OMPL's anytime planners, 3 s each, on held-out and hard scenes"
+# Every run gets 3 s and records its convergence (each validated improvement); `quality.md` reads each run as if it
+# had been stopped at 0.1, 0.3, 1 and 3 s. Hybrid A* and star-plus (one-shot) are there as single points in time.
+# hard-forward is left out: the Reeds-Shepp planners refuse a forward-only car.
+planners:
+  - {name: star-plus, params: {anytime: true}, label: star-plus-anytime}
+  - {name: star-plus}
+  - {name: ompl-bitstar-rs}
+  - {name: ompl-informedrrtstar-rs}
+  - {name: ompl-rrtstar-rs}
+  - {name: hybrid-astar+shortcut}
+reference: star-plus-anytime
+suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter,
+         hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-racks, hard-clutter, narrow]
+scenes_per_suite: {default: 6}
+seeds: [0, 1]
+budgets: [3.0]
+quick:
+  planners: [{name: star-plus, params: {anytime: true}, label: star-plus-anytime}, {name: ompl-bitstar-rs}]
+  suites: [heldout-gaps, hard-bays]
+  scenes_per_suite: {default: 2}
+  seeds: [0]
+  budgets: [1.0]
