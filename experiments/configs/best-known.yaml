@@ -12,5 +12,5 @@ planners:
 suites: [hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter,
          heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, narrow]
 scenes_per_suite: 100
-seeds: [0, 1]
+seeds: [0]  # one seed: 30 s runs on 2 cores (the default study adds its own 3 seeds at 2 s)
 budgets: [30.0]

@@ -153,8 +153,9 @@ def _expand(pose: Pose, motions, checker: CollisionChecker, grow: float):
         world.append(np.column_stack([pose.x + c * smp[:, 0] - s * smp[:, 1], pose.y + s * smp[:, 0] + c * smp[:, 1],
                                       pose.theta + smp[:, 2]]))
     m = len(world[0])
-    if checker.poses_valid(np.array([[pose.x, pose.y, pose.theta]]), grow)[0]:
-        ok = checker.poses_valid(np.vstack(world), grow).reshape(len(motions), m).all(axis=1)
+    valid = checker.poses_valid(np.vstack([np.array([[pose.x, pose.y, pose.theta]]), *world]), grow)  # one call
+    if valid[0]:
+        ok = valid[1:].reshape(len(motions), m).all(axis=1)
     else:  # a node closer than the margin to an obstacle (a start in a bay): exact sweeps
         ok = [checker.first_collision(Path([Primitive(pose, length, k, d)])) is None for d, k, length, _ in motions]
     done = set()

@@ -27,7 +27,7 @@ with exact local connections, the shared footprint sweep judging every piece. In
    the guides are shortened again with them as extra nodes.
 5. **Lattice** (`lattice.py`): where nothing else gave a path, or the best costs more than `DETOUR` times the
    shortest PA (a route the car follows poorly: a forward-only car facing away), a bounded search with the exact
-   footprint (`lattice_expansions`, a fifth of them where it can only improve an answer), then shortened the same
+   footprint (`lattice_expansions`, a 25th of them where it can only improve an answer), then shortened the same
    way; where that too fails, `star-reverse`'s own pipeline with its centring moves, shortened: star-plus is
    never weaker than the paper's planner. A new best is refined as in step 3.
 6. **Anytime** (`anytime`, off by default): the rest of the time limit (or `rounds` rounds) spent improving the
@@ -318,9 +318,9 @@ class StarPlusPlanner(Planner):
                 (not shortened or min(shortened, key=lambda c: c.cost).path.cusps >= 2):
             call.funnels(guides, tight)  # a tight end that the guide alone did not manage in one cusp
         if self.lattice and not stop() and (not call.cands or _detour(call.best, guides)):
-            # nothing yet, or a route the car follows poorly: a search of its own (a fifth of the expansions
+            # nothing yet, or a route the car follows poorly: a search of its own (a 25th of the expansions
             # where it can only improve an answer)
-            self._lattice(call, self.lattice_expansions if not call.cands else self.lattice_expansions // 5)
+            self._lattice(call, self.lattice_expansions if not call.cands else self.lattice_expansions // 25)
         if not call.cands and not stop():
             self._star_fallback(call)
         best = self._refine(call)
