@@ -42,6 +42,27 @@ def test_fig10_parameters_table(out):
     assert "138.75" in notes and "139.886" in notes
 
 
+def test_fig10_panels_differ_at_the_d_mins_drawn(out):
+    from experiments.figures.comparisons import fig10_d_mins
+    from starplanner.star.orientation import star_parameters
+
+    ti, tp = math.radians(-90), math.radians(109.544)
+    d_mins = [d for d, _ in fig10_d_mins(ti, tp, 1.0, 0.82)]
+    assert d_mins[0] == 0.82 and len(d_mins) == 2
+    for d in d_mins:  # the paper's 2^n arcs against the fewest that fit: never the same maneuver
+        paper, minimal = (star_parameters(ti, tp, d, 1.0, rule) for rule in ("paper", "minimal"))
+        assert paper.arcs == 2**paper.n and minimal.arcs < paper.arcs
+    drawn = pd.read_csv(out / "fig10_drawn.csv")
+    shown = drawn[~drawn["why drawn"].str.startswith("not drawn")]
+    assert sorted(shown["d_min_m"].unique()) == pytest.approx(sorted(d_mins))
+    for _, g in shown.groupby("d_min_m"):
+        arcs = g.set_index("rule")["arcs"]
+        assert arcs["paper"] != arcs["minimal"]
+    assert (shown["min_clearance_on_scene_m"].dropna() > 0).all()  # drawn on the scene: the body stays clear
+    planner = drawn[drawn["why drawn"].str.startswith("not drawn")].set_index("rule")["arcs"]
+    assert planner["paper"] == planner["minimal"] == 4  # why the planner's own d_min is not drawn
+
+
 def test_figA2_labels_table(out):
     df = pd.read_csv(out / "figA2_labels.csv")
     assert len(df) == 25 and df["point"].tolist() == list(range(1, 26))

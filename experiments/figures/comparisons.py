@@ -1,6 +1,6 @@
 """Figures that set two things side by side: fig. 10 (the Star maneuver of fig. 9 under the paper's rule and the
-minimal one, with its parameter table), several planners on one scene, and (beyond the paper) legs of PS driven
-in reverse against the paper's planner."""
+minimal one, at two d_mins where they differ, with its parameter tables), several planners on one scene, and
+(beyond the paper) legs of PS driven in reverse against the paper's planner."""
 
 from __future__ import annotations
 
@@ -13,94 +13,178 @@ import numpy as np
 import pandas as pd
 from matplotlib.lines import Line2D
 from matplotlib.patches import Arc as MplArc
-from matplotlib.patches import Circle
+from matplotlib.patches import Circle, Patch
 
 from experiments.figures.common import OFFSET_STYLE, Report, path_legend, plan_checked, report_figure, report_table
 from starplanner import get_planner, load_scene
 from starplanner.metrics import evaluate
 from starplanner.path import Path
-from starplanner.plot import draw_path, draw_polygon, draw_scene
-from starplanner.star.orientation import star_parameters
+from starplanner.plot import FORWARD_COLOR, REVERSE_COLOR, draw_path, draw_polygon, draw_scene
+from starplanner.star.orientation import star_maneuver, star_parameters
 
 # -- fig. 10: the Star maneuver ----------------------------------------------------------------------
 
-def _draw_star(ax, scene, result, title):
-    art = result.artefacts["star"]
-    st = art.start.star
-    P = np.array([scene.start.x, scene.start.y])
-    for poly in art.env.merged:
-        draw_polygon(ax, poly, **OFFSET_STYLE)
-    draw_scene(ax, scene, show_poses=False, label_obstacles=False)
-    n_prims = 1 + st.arcs
-    draw_path(ax, Path(result.path.primitives[:n_prims + 2]), scene, step=0.002, lw=2.2)
-    ax.add_patch(Circle(P, st.d_min, fill=False, ls="--", color="#777777", lw=1))
-    ax.add_patch(Circle(P, st.r_min, fill=False, ls="-.", color="#b5179e", lw=1))
-    u = np.array([math.cos(st.theta_path), math.sin(st.theta_path)])
-    ax.annotate("", xy=P + 0.95 * u, xytext=P, zorder=2,
-                arrowprops={"arrowstyle": "->", "color": "#444", "lw": 1.0, "ls": ":"})
-    ax.text(*(P + 0.8 * u + [0.04, 0.0]), f"θ_path = {math.degrees(st.theta_path):.3f}°", fontsize=8)
-    ui = np.array([math.cos(st.theta_i), math.sin(st.theta_i)])
-    ax.annotate("", xy=P + 0.3 * ui, xytext=P, zorder=2, arrowprops={"arrowstyle": "->", "color": "#2a9d3a", "lw": 1})
-    ax.text(*(P + 0.55 * ui + [0.04, 0.0]), f"θ_i = {math.degrees(st.theta_i):.0f}°", fontsize=8, color="#2a9d3a")
-    a0, a1 = sorted((math.degrees(st.theta_i), math.degrees(st.theta_i) + st.sense * math.degrees(st.beta)))
-    ax.add_patch(MplArc(P, 0.5, 0.5, theta1=a0, theta2=a1, color="#444", lw=0.8, zorder=2))
+D_MIN_STYLE = {"fill": False, "ls": ":", "color": "#1d3557", "lw": 1.3}  # the d_min a panel is drawn with
+PLANNER_D_MIN_STYLE = {"fill": False, "ls": "--", "color": "#777777", "lw": 1.0}  # the planner's, on the scene
+R_MIN_STYLE = {"fill": False, "ls": "-.", "color": "#b5179e", "lw": 1.0}
+
+
+def contrast_d_min(beta: float, R: float) -> float:
+    """The d_min (to 0.01 m) where the two Star rules differ most for a turn of `beta`: the middle of the
+    interval in which the minimal rule needs 5 arcs and the paper's rule 2^3 = 8 (three more). One arc turns the
+    heading by at most pi - alpha_min = 2 atan(d_min / R), so k arcs suffice from d_min = R tan(beta / 2k)."""
+    lo, hi = R * math.tan(beta / 10), R * math.tan(beta / 8)
+    return round(0.5 * (lo + hi), 2)
+
+
+def fig10_d_mins(theta_i: float, theta_path: float, R: float, dm_paper: float) -> list[tuple[float, str]]:
+    """The d_mins fig. 10 draws, each with why: the paper's d_min at fig. 9's start (the paper's fig. 10, where
+    the rules differ by one arc) and `contrast_d_min` (a tighter start, where they differ by three)."""
+    beta = star_parameters(theta_i, theta_path, 1.0, R).beta
+    return [(dm_paper, "the paper's d_min at fig. 9's start (to the wall)"),
+            (contrast_d_min(beta, R), "a tighter start, no scene, where the rules differ most")]
+
+
+def _draw_maneuver(ax, P, p, half, scene=None, env=None, planner_d_min=None):
+    """One panel of fig. 10: the Star maneuver of `p` about P (a square `2 half` wide), its d_min and r_min
+    circles, theta_i, theta_path and beta; with `scene`, the scene and `env`'s offset polygons underneath."""
+    if scene is not None:
+        for poly in env.merged:
+            draw_polygon(ax, poly, **OFFSET_STYLE)
+        draw_scene(ax, scene, show_poses=False, label_obstacles=False)
+    draw_path(ax, star_maneuver(P, p), None, step=0.002, lw=2.2)
+    ax.add_patch(Circle(P, p.d_min, **D_MIN_STYLE))
+    ax.add_patch(Circle(P, p.r_min, **R_MIN_STYLE))
+    if planner_d_min is not None:
+        ax.add_patch(Circle(P, planner_d_min, **PLANNER_D_MIN_STYLE))
+    ax.plot(*P, "k+", ms=9, zorder=6)
+    inner = max(p.r_min, planner_d_min or 0.0)  # beta is marked where no path runs: beyond r_min (and the
+    rb = 0.5 * (inner + p.d_min) if p.d_min - inner > 0.25 * half else p.d_min + 0.07 * half  # planner's d_min)
+    u = np.array([math.cos(p.theta_path), math.sin(p.theta_path)])
+    tip = P + max(0.72 * half, rb + 0.1 * half) * u  # the label beyond beta's arc
+    ax.annotate("", xy=tip, xytext=P, zorder=3, arrowprops={"arrowstyle": "->", "color": "#444", "lw": 1.0, "ls": ":"})
+    ax.annotate(f"θ_path = {math.degrees(p.theta_path):.3f}°", tip, textcoords="offset points",
+                xytext=(-4, 2), ha="right", va="bottom", fontsize=8, color="#444", zorder=8,
+                bbox={"fc": "white", "ec": "none", "alpha": 0.85, "pad": 1})
+    ui = np.array([math.cos(p.theta_i), math.sin(p.theta_i)])
+    ax.annotate("", xy=P + rb * ui, xytext=P, zorder=3, arrowprops={"arrowstyle": "->", "color": "#2a9d3a", "lw": 1})
+    a0, a1 = sorted((math.degrees(p.theta_i), math.degrees(p.theta_i) + p.sense * math.degrees(p.beta)))
+    ax.add_patch(MplArc(P, 2 * rb, 2 * rb, theta1=a0, theta2=a1, color="#444", lw=1.0, zorder=3))  # outside r_min
     mid = math.radians(0.5 * (a0 + a1))
-    ax.text(P[0] + 0.29 * math.cos(mid), P[1] + 0.29 * math.sin(mid), "β", fontsize=9, color="#444")
-    ax.text(P[0] - 0.95, P[1] + 0.92,
-            f"β = {math.degrees(st.beta):.3f}°\nα = {math.degrees(st.alpha):.3f}°\n"
-            f"α_min = {math.degrees(st.alpha_min):.3f}°\nd_min = {st.d_min:.3f} m\n"
-            f"r_min = {st.r_min:.3f} m\narcs = {st.arcs}" + (f", n = {st.n}" if st.n is not None else ""),
-            fontsize=8, va="top", bbox={"fc": "white", "ec": "#999", "alpha": 0.9})
-    ax.set_xlim(P[0] - 1.0, P[0] + 1.0)
-    ax.set_ylim(P[1] - 1.0, P[1] + 1.0)
-    ax.set_title(title, fontsize=10)
-    path_legend(ax, [Line2D([], [], color="#777777", ls="--", label="d_min circle"),
-                     Line2D([], [], color="#b5179e", ls="-.", label="r_min circle")])
+    ax.annotate("β", P + rb * np.array([math.cos(mid), math.sin(mid)]), textcoords="offset points",
+                xytext=(8 * math.cos(mid), 8 * math.sin(mid)), fontsize=10, color="#444", ha="center",
+                va="center", zorder=8)
+    ax.set_aspect("equal")
+    ax.set_xlim(P[0] - half, P[0] + half)
+    ax.set_ylim(P[1] - half, P[1] + half)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.tick_params(labelsize=8)
+
+
+def _fig10_legend(fig, planner_d_min, show_scene):
+    handles = [Line2D([], [], color=FORWARD_COLOR, lw=2, label="forward arc"),
+               Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="reverse arc"),
+               Line2D([], [], color="k", marker="D", ls="", label="cusp"),
+               Line2D([], [], color=D_MIN_STYLE["color"], ls=":", label="d_min circle (the panel's d_min)"),
+               Line2D([], [], color=R_MIN_STYLE["color"], ls="-.", label="r_min circle (eq. 9)"),
+               Line2D([], [], color="#444", ls=":", label="θ_path (PS leaves the start)"),
+               Line2D([], [], color="#2a9d3a", label="θ_i (start heading)")]
+    if show_scene:
+        handles += [Line2D([], [], color=PLANNER_D_MIN_STYLE["color"], ls="--",
+                           label=f"planner's d_min = {planner_d_min:.3f} m (both rules: 4 arcs)"),
+                    Patch(facecolor=OFFSET_STYLE["facecolor"], edgecolor=OFFSET_STYLE["edgecolor"],
+                          label="offset polygon (eq. 5)"),
+                    Patch(facecolor="#7a7a7a", edgecolor="#333333", label="obstacle"),
+                    Line2D([], [], color="k", lw=1.2, label="workspace wall")]
+    fig.legend(handles=handles, loc="outside lower center", ncol=4, fontsize=8, frameon=False)
 
 
 def star_detail(cfg: dict, out: FilePath) -> Report:
-    """Fig. 10: the start maneuver of fig. 9 enlarged, paper rule beside minimal rule, and the parameter table.
+    """Fig. 10: the start maneuver of fig. 9 enlarged, paper rule beside minimal rule, and the parameter tables.
 
-    d_min two ways: as the paper defines it (to the nearest obstacle or the real workspace limit,
-    `orientation.d_min_paper`) and as the planner measures it (to the offset polygons and the workspace shrunk by
-    d, so that the body stays clear); the table gives the n each one yields under eqs. 6-9.
+    The figure draws the maneuver of eqs. 6-9 under both rules (columns) at two d_mins where the rules differ
+    (rows, `fig10_d_mins`): the paper's d_min at fig. 9's start, on the scene, and a tighter one. On the planner's
+    own d_min (to the offset polygons and the workspace shrunk by d, so that the body stays clear) both rules
+    give the same four arcs, so the planners' paths would show two identical panels; their numbers are in the
+    parameter table, which gives the n each d_min yields.
 
     Parameters
     ----------
     cfg : dict
-        The experiment's config: name, scene_path, planners (label -> {name, params}, one panel each) and paper
-        (the values printed for fig. 10).
+        The experiment's config: name, scene_path, planners (label -> {name, params}; their rules are the
+        columns) and paper (the values printed for fig. 10).
     out : pathlib.Path
-        The folder: `<name>.png/.pdf` and `<name>_parameters.csv/.md`.
+        The folder: `<name>.png/.pdf`, `<name>_parameters.csv/.md` (the paper's numbers against eqs. 6-9 and
+        the planners') and `<name>_drawn.csv/.md` (each panel's d_min, why it is drawn and its maneuver).
 
     Returns
     -------
     Report
-        The files; per planner its arcs, alpha, r_min, n and both d_min.
+        The files; per planner its arcs, alpha, r_min, n and both d_min; per panel its arcs.
     """
     from starplanner.star.orientation import d_min_paper
 
     rep = Report()
     scene = load_scene(cfg["scene_path"])
     results = {label: plan_checked(scene, spec) for label, spec in cfg["planners"].items()}
-    first = next(iter(results.values())).artefacts["star"].start  # where the maneuver is made (after a centring
-    move = first.centring  # move, if the planner made one)
-    P = (scene.start.x + move * math.cos(scene.start.theta), scene.start.y + move * math.sin(scene.start.theta))
+    art = next(iter(results.values())).artefacts["star"]
+    first = art.start  # where the maneuver is made (after a centring move, if the planner made one)
+    move = first.centring
+    P = np.array([scene.start.x + move * math.cos(scene.start.theta),
+                  scene.start.y + move * math.sin(scene.start.theta)])
     dm_paper = d_min_paper(P, scene)
-    fig, axes = plt.subplots(1, len(results), figsize=(6.2 * len(results), 6.4))
-    for ax, (label, r) in zip(np.atleast_1d(axes), results.items(), strict=True):
-        st = r.artefacts["star"].start.star
-        _draw_star(ax, scene, r, f"{label} rule: {st.arcs} arcs, {st.cusps} cusps")
-        ax.add_patch(Circle(P, dm_paper, fill=False, ls=":", color="#1d3557", lw=1.2))
-        handles = ax.get_legend().legend_handles
-        for h in handles:
-            if h.get_label() == "d_min circle":
-                h.set_label(f"planner's d_min = {st.d_min:.3f} m")
-        ax.legend(handles=[*handles, Line2D([], [], color="#1d3557", ls=":",
-                                            label=f"paper's d_min = {dm_paper:.3f} m")],
-                  loc="best", fontsize=8, framealpha=0.9)
-    fig.suptitle("Fig. 10: initial orientation maneuver (Star method) of fig. 9", fontsize=12)
+    st0 = first.star
+    rules = {label: r.artefacts["star"].start.star.rule for label, r in results.items()}
+    d_mins = fig10_d_mins(st0.theta_i, st0.theta_path, st0.R, dm_paper)
+    fig, grid = plt.subplots(len(d_mins), len(rules), figsize=(5.4 * len(rules), 5.5 * len(d_mins) + 1.2),
+                             layout="constrained", squeeze=False)
+    rows = []
+    for axes, (dm, why) in zip(grid, d_mins, strict=True):
+        on_scene = dm == dm_paper
+        arcs = {}
+        for ax, rule in zip(axes, rules.values(), strict=True):
+            p = star_parameters(st0.theta_i, st0.theta_path, dm, st0.R, rule)
+            maneuver = star_maneuver(P, p)
+            clearance = math.nan
+            if on_scene:  # drawn on the scene: the body must stay clear of it, as on every path drawn here
+                m = evaluate(maneuver, scene)
+                assert m.collision_free, f"{rule} rule at d_min {dm}: {m.first_collision_what}"
+                clearance = m.min_clearance
+            half = 1.0 if on_scene else 1.35 * dm
+            _draw_maneuver(ax, P, p, half, scene if on_scene else None, art.env,
+                           st0.d_min if on_scene else None)
+            head = f"paper rule (2^n arcs), n = {p.n}" if rule == "paper" else "minimal rule (fewest arcs)"
+            ax.set_title(f"{head}, d_min = {dm:.2f} m: {p.arcs} arcs, {p.cusps} cusps\nα_min = "
+                         f"{math.degrees(p.alpha_min):.3f}°, α = {math.degrees(p.alpha):.3f}°, r_min = {p.r_min:.3f} m,"
+                         f" {maneuver.length:.3f} m long", fontsize=10)
+            arcs[rule] = p.arcs
+            rows.append({"d_min_m": dm, "why drawn": why, "rule": rule, "n": p.n, "arcs": p.arcs,
+                         "cusps": p.cusps, "alpha_min_deg": math.degrees(p.alpha_min),
+                         "alpha_deg": math.degrees(p.alpha), "r_min_m": p.r_min, "maneuver_length_m": maneuver.length,
+                         "min_clearance_on_scene_m": clearance})
+        rep.numbers[f"drawn at d_min {dm:.3f} m: arcs"] = " / ".join(f"{r} {a}" for r, a in arcs.items())
+    _fig10_legend(fig, st0.d_min, any(dm == dm_paper for dm, _ in d_mins))
+    (_, w1), (_, w2) = d_mins[0], d_mins[-1]
+    fig.suptitle(f"Fig. 10: the Star maneuver at fig. 9's start, θ_i = {math.degrees(st0.theta_i):.0f}° to θ_path = "
+                 f"{math.degrees(st0.theta_path):.3f}° (β = {math.degrees(st0.beta):.3f}°, R = {st0.R:g} m)\n"
+                 f"top: {w1}; bottom: {w2}", fontsize=11)
     report_figure(fig, out, cfg["name"], rep)
+    for rule in rules.values():  # the planner's own d_min, not drawn: both rules agree there
+        p = star_parameters(st0.theta_i, st0.theta_path, st0.d_min, st0.R, rule)
+        rows.append({"d_min_m": st0.d_min, "why drawn": "not drawn: the planner's d_min (to the offset polygon and "
+                     "the shrunk wall), where both rules give the same maneuver", "rule": rule, "n": p.n,
+                     "arcs": p.arcs, "cusps": p.cusps, "alpha_min_deg": math.degrees(p.alpha_min),
+                     "alpha_deg": math.degrees(p.alpha), "r_min_m": p.r_min,
+                     "maneuver_length_m": star_maneuver(P, p).length, "min_clearance_on_scene_m": math.nan})
+    report_table(pd.DataFrame(rows), out, f"{cfg['name']}_drawn", rep, [
+        "The maneuvers fig. 10 draws: eqs. 6-9 (orientation.star_parameters, then star_maneuver) at fig. 9's start"
+        " pose and theta_path, under the paper's rule (2^n arcs) and the minimal rule (the fewest arcs that fit), "
+        "at two d_mins where the rules differ. On the planner's own d_min both give four arcs, so the planners' "
+        "paths would be two identical panels; fig10_parameters.md has the planners' measured numbers.",
+        "min_clearance_on_scene_m: the body's smallest clearance to fig. 9's scene along the maneuver (shared "
+        "collision model), for the panels drawn on the scene; the tighter d_min is drawn without a scene.",
+    ])
     df, notes = _star_parameters_table(cfg["paper"], results, dm_paper, rep)
     report_table(df, out, f"{cfg['name']}_parameters", rep, notes)
     return rep
