@@ -22,6 +22,11 @@ FORWARD_COLOR = OKABE_ITO["blue"]
 REVERSE_COLOR = OKABE_ITO["vermillion"]
 START_COLOR = OKABE_ITO["bluish green"]
 GOAL_COLOR = OKABE_ITO["reddish purple"]
+# the star planners' offset polygons (C-obstacles, eqs. 1-5): translucent orange, as in the paper's figures
+OFFSET_STYLE = {"facecolor": "#f4a23a22", "edgecolor": "#e08a00", "linewidth": 1.3, "zorder": 1}
+# a path the planner gave up on or the validator refused: black, dotted, under the drawn path
+REJECTED_STYLE = {"color_fwd": "#000000", "color_rev": "#000000", "lw": 1.4, "alpha": 0.85, "zorder": 3,
+                  "cusp_size": 3.5}
 
 # One colour per planner, the same in every figure: fixed for the planners a study compares (Okabe-Ito's eight,
 # then Paul Tol's colour-blind-safe "muted" indigo, wine and olive, and a mid grey), otherwise picked from the
@@ -77,19 +82,74 @@ def _clip_arrow(pose: Pose, scale: float, bounds) -> float:
     return max(t, 0.0)
 
 
-def draw_pose(ax, pose: Pose, color: str, label: str | None = None, scale: float = 1.0, bounds=None) -> None:
-    """A dot and a heading arrow of length `scale`, shortened so that its tip stays inside `bounds`."""
+# where a pose's label may go, in order of preference: offset (points) from the pose and the text's alignment
+_LABEL_SPOTS = (((6, -4), "left", "top"), ((6, 4), "left", "bottom"), ((-6, 4), "right", "bottom"),
+                ((-6, -4), "right", "top"), ((9, 0), "left", "center"), ((-9, 0), "right", "center"),
+                ((0, -9), "center", "top"), ((0, 9), "center", "bottom"))
+
+
+def _points_per_unit(ax) -> float:
+    """Points per data unit along x of `ax` as it is now (its limits set; the layout may still change a little)."""
+    (x0, _), (x1, _) = ax.transData.transform([(0.0, 0.0), (1.0, 0.0)])
+    return max(abs(x1 - x0) * 72.0 / ax.figure.dpi, 1e-12)
+
+
+def _label_spot(ax, pose: Pose, text: str, fontsize: float, scene: Scene | None, avoid=()):
+    """The first of `_LABEL_SPOTS` whose text box (estimated, with a margin) stays inside the workspace, off
+    every obstacle and the walls, and clear of `avoid` (shapely geometries: arrows, other labels); the first
+    one off obstacles and walls if none is clear of all, else the default. Returns (offset, ha, va, box)."""
+    import shapely
+    from shapely.geometry import box as make_box
+
+    ppu = _points_per_unit(ax)
+    w, h = 1.2 * 0.6 * fontsize * len(text) / ppu, 1.15 * fontsize / ppu
+    walls = obstacles = None
+    if scene is not None:
+        x0, y0, x1, y1 = scene.bounds
+        m = 2.0 / ppu  # the wall's line width
+        walls = make_box(x0 + m, y0 + m, x1 - m, y1 - m)
+        obstacles = shapely.union_all(list(scene.obstacles)) if scene.obstacles else None
+    fallback = None
+    for (dx, dy), ha, va in _LABEL_SPOTS:
+        ax_ = pose.x + dx / ppu
+        ay = pose.y + dy / ppu
+        left = ax_ - (w if ha == "right" else w / 2 if ha == "center" else 0.0)
+        bottom = ay - (h if va == "top" else h / 2 if va == "center" else 0.0)
+        b = make_box(left, bottom, left + w, bottom + h)
+        if walls is not None and (not walls.contains(b) or (obstacles is not None and b.intersects(obstacles))):
+            continue
+        if fallback is None:
+            fallback = ((dx, dy), ha, va, b)
+        if not any(b.intersects(g) for g in avoid):
+            return (dx, dy), ha, va, b
+    return fallback or (_LABEL_SPOTS[0][0], _LABEL_SPOTS[0][1], _LABEL_SPOTS[0][2], None)
+
+
+def draw_pose(ax, pose: Pose, color: str, label: str | None = None, scale: float = 1.0, bounds=None,
+              scene: Scene | None = None, avoid=()):
+    """A dot and a heading arrow of length `scale`, shortened so that its tip stays inside `bounds`; `label`
+    where it falls on no obstacle or wall of `scene` and clear of `avoid` (shapely geometries). Returns the
+    label's estimated box (a shapely geometry, or None)."""
+    from shapely.geometry import LineString
+
     if bounds is not None:
         scale = _clip_arrow(pose, scale, bounds)
     ax.plot(pose.x, pose.y, "o", color=color, ms=5, zorder=6)
-    ax.annotate("", xy=(pose.x + scale * math.cos(pose.theta), pose.y + scale * math.sin(pose.theta)),
-                xytext=(pose.x, pose.y), arrowprops={"arrowstyle": "->", "color": color, "lw": 1.8}, zorder=6)
-    if label:
-        ax.annotate(label, (pose.x, pose.y), textcoords="offset points", xytext=(6, -12), color=color,
-                    fontsize=9, zorder=6)
+    tip = (pose.x + scale * math.cos(pose.theta), pose.y + scale * math.sin(pose.theta))
+    ax.annotate("", xy=tip, xytext=(pose.x, pose.y), arrowprops={"arrowstyle": "->", "color": color, "lw": 1.8},
+                zorder=6)
+    if not label:
+        return None
+    arrow = LineString([(pose.x, pose.y), tip]) if scale > 0 else None
+    offset, ha, va, box = _label_spot(ax, pose, label, 9, scene, [*avoid, *([arrow] if arrow else [])])
+    ax.annotate(label, (pose.x, pose.y), textcoords="offset points", xytext=offset, ha=ha, va=va, color=color,
+                fontsize=9, zorder=6)
+    return box
 
 
 def draw_scene(ax, scene: Scene, *, show_poses: bool = True, label_obstacles: bool = True) -> None:
+    """The workspace, its obstacles (numbered with `label_obstacles`) and, with `show_poses`, start and goal
+    (footprint, heading arrow, a label placed off obstacles and walls); equal axes in metres."""
     xmin, ymin, xmax, ymax = scene.bounds
     ax.plot([xmin, xmax, xmax, xmin, xmin], [ymin, ymin, ymax, ymax, ymin], color="k", lw=1.2)
     for i, o in enumerate(scene.obstacles):
@@ -97,25 +157,31 @@ def draw_scene(ax, scene: Scene, *, show_poses: bool = True, label_obstacles: bo
         c = o.representative_point()
         if label_obstacles and len(scene.obstacles) <= 30:
             ax.annotate(str(i), (c.x, c.y), color="white", fontsize=7, ha="center", va="center", zorder=3)
-    if show_poses:
-        scale = 1.2 * scene.vehicle.length
-        draw_pose(ax, scene.start, START_COLOR, "start", scale, scene.bounds)
-        draw_pose(ax, scene.goal, GOAL_COLOR, "goal", scale, scene.bounds)
-        for pose, color in ((scene.start, START_COLOR), (scene.goal, GOAL_COLOR)):
-            c = footprint_corners(scene.vehicle, np.array([[pose.x, pose.y, pose.theta]]))[0]
-            ax.add_patch(MplPolygon(c, closed=True, fill=False, edgecolor=color, lw=1.2, zorder=5))
     ax.set_aspect("equal")
     label_axes(ax)
     pad = 0.02 * scene.extent
     ax.set_xlim(xmin - pad, xmax + pad)
     ax.set_ylim(ymin - pad, ymax + pad)
+    if show_poses:  # after the limits: the labels are placed by their size in data units
+        from shapely.geometry import Polygon as ShapelyPolygon
+
+        scale = 1.2 * scene.vehicle.length
+        corners = {}
+        for pose, color in ((scene.start, START_COLOR), (scene.goal, GOAL_COLOR)):
+            c = footprint_corners(scene.vehicle, np.array([[pose.x, pose.y, pose.theta]]))[0]
+            ax.add_patch(MplPolygon(c, closed=True, fill=False, edgecolor=color, lw=1.2, zorder=5))
+            corners[color] = ShapelyPolygon(c)
+        start_box = draw_pose(ax, scene.start, START_COLOR, "start", scale, scene.bounds, scene)
+        draw_pose(ax, scene.goal, GOAL_COLOR, "goal", scale, scene.bounds, scene,
+                  avoid=[b for b in (start_box, corners[START_COLOR]) if b is not None])
 
 
 def draw_path(ax, path: Path, scene: Scene | None = None, *, step: float | None = None,
               footprints: int = 0, color_fwd: str = FORWARD_COLOR, color_rev: str = REVERSE_COLOR,
               lw: float = 2.0, label: str | None = None, alpha: float = 1.0, zorder: int = 4,
-              cusp_size: float = 5) -> None:
-    """Forward pieces solid, reverse pieces dashed in another colour, cusps as black diamonds."""
+              cusp_size: float = 5, ls: str | None = None) -> None:
+    """Forward pieces solid, reverse pieces dashed in another colour (`ls`: one line style for both), cusps as
+    black diamonds."""
     step = step or max(path.length / 400.0, 1e-3)
     labelled = False
     for prim in path.primitives:
@@ -124,7 +190,8 @@ def draw_path(ax, path: Path, scene: Scene | None = None, *, step: float | None 
         n = max(2, math.ceil(prim.length / step) + 1)
         xy = prim.pose_at(np.linspace(0, prim.length, n))
         fwd = prim.direction > 0
-        ax.plot(xy[:, 0], xy[:, 1], color=color_fwd if fwd else color_rev, lw=lw, ls="-" if fwd else "--",
+        style = ls or ("-" if fwd else "--")
+        ax.plot(xy[:, 0], xy[:, 1], color=color_fwd if fwd else color_rev, lw=lw, ls=style,
                 alpha=alpha, zorder=zorder, label=None if labelled else label)
         labelled = True
     moving = path.moving()
@@ -172,11 +239,50 @@ def cusp_clusters(path: Path, scene: Scene, min_cusps: int = 3, max_fraction: fl
     return boxes
 
 
-def draw_zoom(ax, scene: Scene, path: Path, box, label: str, host=None) -> None:
+def _geometries(offsets) -> list:
+    """`offsets` as a list of shapely geometries: one geometry, an iterable of them, or None."""
+    if offsets is None:
+        return []
+    if hasattr(offsets, "geom_type"):
+        return [] if offsets.is_empty else [offsets]
+    return [g for g in offsets if not g.is_empty]
+
+
+def _first_collision(rejected: Path, scene: Scene) -> tuple[float, float] | None:
+    """(x, y) where `rejected` first collides in `scene` (the shared collision model), or None."""
+    from starplanner.metrics import evaluate
+
+    s = evaluate(rejected, scene, with_clearance=False).first_collision_s
+    if s is None:
+        return None
+    for prim in rejected.primitives:
+        if s <= prim.length or prim is rejected.primitives[-1]:
+            x, y = prim.pose_at(min(max(s, 0.0), prim.length))[:2]
+            return float(x), float(y)
+        s -= prim.length
+    return None
+
+
+def _draw_layers(ax, scene: Scene, path: Path | None, rejected: Path | None, offsets: list, *,
+                 footprints: int = 0, step: float | None = None, cusp_size: float = 5, hit=None) -> None:
+    """What plot_scene and its zooms draw over the scene: offsets, the rejected path (and its first collision),
+    then the path."""
+    for g in offsets:
+        draw_polygon(ax, g, **OFFSET_STYLE)
+    if rejected is not None and rejected:
+        draw_path(ax, rejected, scene, step=step, ls=":", **{**REJECTED_STYLE, "cusp_size": 0.7 * cusp_size})
+        if hit is not None:
+            ax.plot(*hit, "X", color="#000000", ms=1.8 * cusp_size, markeredgecolor="white", zorder=7, ls="")
+    if path is not None and path:
+        draw_path(ax, path, scene, footprints=footprints, step=step, cusp_size=cusp_size)
+
+
+def draw_zoom(ax, scene: Scene, path: Path | None, box, label: str, host=None, *, rejected: Path | None = None,
+              offsets=None, hit=None) -> None:
     """`ax` shows the square around `box` of the scene and path (a zoom), and `host` marks it with `label`."""
     draw_scene(ax, scene, show_poses=False, label_obstacles=False)
     side = max(box[2] - box[0], box[3] - box[1])
-    draw_path(ax, path, scene, step=side / 300.0, cusp_size=3)
+    _draw_layers(ax, scene, path, rejected, _geometries(offsets), step=side / 300.0, cusp_size=3, hit=hit)
     mx, my = (box[0] + box[2]) / 2, (box[1] + box[3]) / 2
     ax.set_xlim(mx - side / 2, mx + side / 2)
     ax.set_ylim(my - side / 2, my + side / 2)
@@ -214,29 +320,51 @@ def path_legend_handles(path: Path | None, scene: Scene | None = None) -> list:
 
 
 def plot_scene(scene: Scene, path: Path | None = None, out: str | FilePath | None = None,
-               title: str | None = None, footprints: int = 12):
+               title: str | None = None, footprints: int = 12, *, rejected: Path | None = None, offsets=None):
     """The scene (and path) with axes in metres, a legend outside the axes listing only what is drawn, and
     zooms (up to two, right of the scene) where cusps cluster. `title` defaults to the scene name (the CLI gives
-    planner, length, cusps and time)."""
+    planner, length, cusps and time).
+
+    For a run that failed: `rejected` is a path the planner gave up on or the validator refused
+    (`PlanResult.rejected_path`), drawn black and dotted with its first collision marked (X); `offsets` is
+    geometry to draw under everything as the planner's offset polygons (C-obstacles): a shapely Polygon or
+    MultiPolygon, or an iterable of them, such as `result.artefacts["star"].env.merged`, in the scene's frame.
+    Both are in the legend when drawn."""
     w = max(scene.bounds[2] - scene.bounds[0], 1e-9)
     h = scene.bounds[3] - scene.bounds[1]
-    boxes = cusp_clusters(path, scene) if path is not None and path else []
+    has_path = path is not None and bool(path)
+    has_rejected = rejected is not None and bool(rejected)
+    geoms = _geometries(offsets)
+    hit = _first_collision(rejected, scene) if has_rejected else None
+    boxes = cusp_clusters(path, scene) if has_path else cusp_clusters(rejected, scene) if has_rejected else []
     height = min(8 * h / w, 10) + 0.8
     if boxes:  # zooms in a column right of the scene, under the legend
         fig = plt.figure(figsize=(8 + 0.3 * height, height))
         gs = fig.add_gridspec(3, 2, width_ratios=[8, 0.3 * height], height_ratios=[1.25, 1, 1], hspace=0.6)
         ax = fig.add_subplot(gs[:, 0])
         for i, box in enumerate(boxes):
-            draw_zoom(fig.add_subplot(gs[i + 1, 1]), scene, path, box, "AB"[i], host=ax)
+            draw_zoom(fig.add_subplot(gs[i + 1, 1]), scene, path if has_path else None, box, "AB"[i], host=ax,
+                      rejected=rejected, offsets=geoms, hit=hit)
     else:
         fig, ax = plt.subplots(figsize=(8, height))
     draw_scene(ax, scene)
-    if path is not None and path:
-        draw_path(ax, path, scene, footprints=footprints)
+    _draw_layers(ax, scene, path, rejected, geoms, footprints=footprints, hit=hit)
     handles = path_legend_handles(path, scene)
-    if footprints and path is not None and path:
+    if footprints and has_path:
         handles.append(MplPolygon(np.zeros((3, 2)), closed=True, fill=False, edgecolor="#555555", lw=0.6,
                                   label="footprint"))
+    if has_rejected:
+        from matplotlib.lines import Line2D
+
+        handles.append(Line2D([], [], color=REJECTED_STYLE["color_fwd"], lw=REJECTED_STYLE["lw"], ls=":",
+                              label=f"rejected path ({rejected.length:.2f} m)"))
+        if hit is not None:
+            handles.append(Line2D([], [], color="#000000", marker="X", ls="", markeredgecolor="white", ms=9,
+                                  label="its first collision"))
+    if geoms:
+        handles.append(MplPolygon(np.zeros((3, 2)), closed=True, facecolor=OFFSET_STYLE["facecolor"],
+                                  edgecolor=OFFSET_STYLE["edgecolor"], lw=OFFSET_STYLE["linewidth"],
+                                  label="offset polygons"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=9,
               frameon=False)
     ax.set_title(title or scene.name, fontsize=11)

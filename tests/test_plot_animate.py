@@ -4,6 +4,7 @@ one stable colour per planner) and animations with frames."""
 import json
 import math
 
+import matplotlib.colors
 import pytest
 from conftest import empty_scene
 from PIL import Image
@@ -65,6 +66,48 @@ def test_a_turn_on_the_spot_gets_a_zoom_and_a_plain_path_none():
     fig = plot_scene(scene, shuffle)
     assert len(fig.axes) == 2  # the scene and one zoom
     assert fig.axes[0].get_xlabel() == "x (m)" and fig.axes[0].get_ylabel() == "y (m)"
+
+
+def test_a_failure_plot_draws_the_rejected_path_and_the_offsets(tmp_path):
+    from shapely.geometry import box
+
+    from starplanner.plot import OFFSET_STYLE
+
+    wall = box(8, 0, 9, 14)
+    scene = empty_scene(start=(2, 8, 0), goal=(16, 8, 0), obstacles=[wall])
+    rejected = Path((Primitive(scene.start, 14.0, 0.0, 1),))  # straight through the wall
+    offsets = [wall.buffer(1.2, join_style="mitre")]
+    fig = plot_scene(scene, None, rejected=rejected, offsets=offsets)
+    ax = fig.axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == ["start (heading)", "goal (heading)", "rejected path (14.00 m)", "its first collision",
+                      "offset polygons"]
+    assert any(ln.get_linestyle() == ":" and ln.get_color() == "#000000" and len(ln.get_xdata()) > 2
+               for ln in ax.get_lines())  # the rejected path, dotted
+    hit = [ln for ln in ax.get_lines() if ln.get_marker() == "X"]
+    assert len(hit) == 1 and 6.5 < hit[0].get_xdata()[0] < 8.1  # where the body first touches the wall
+    edge = OFFSET_STYLE["edgecolor"]
+    assert any(getattr(p, "get_edgecolor", None) and matplotlib.colors.to_hex(p.get_edgecolor()) == edge
+               for p in ax.patches)
+    # neither given: the plain plot of before, nothing of a failure in the legend
+    plain = plot_scene(scene, None)
+    assert [t.get_text() for t in plain.axes[0].get_legend().get_texts()] == ["start (heading)", "goal (heading)"]
+    plot_scene(scene, None, tmp_path / "f.png", rejected=rejected, offsets=offsets[0])  # one geometry also does
+    assert (tmp_path / "f.png").stat().st_size > 5000
+
+
+def test_pose_labels_stay_off_obstacles_and_walls():
+    from shapely.geometry import box
+
+    from starplanner.plot import _label_spot
+
+    floor = box(0, 0, 20, 0.6)  # a kerb right under the goal, as in a parallel slot
+    scene = empty_scene(start=(2, 8, 0), goal=(10, 1.2, 0), obstacles=[floor])
+    fig = plot_scene(scene, None)
+    ax = fig.axes[0]
+    for pose in (scene.start, scene.goal):
+        _, _, _, b = _label_spot(ax, pose, "goal", 9, scene)
+        assert b is not None and not b.intersects(floor) and box(*scene.bounds).contains(b)
 
 
 def test_planner_colours_are_stable_and_distinct_for_the_study():

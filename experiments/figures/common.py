@@ -13,10 +13,8 @@ from matplotlib.lines import Line2D
 
 from starplanner import get_planner
 from starplanner.metrics import evaluate
-from starplanner.plot import FORWARD_COLOR, REVERSE_COLOR
+from starplanner.plot import FORWARD_COLOR, OFFSET_STYLE, REVERSE_COLOR  # noqa: F401 (OFFSET_STYLE: the figures')
 from starplanner.tables import save_figure, write_table
-
-OFFSET_STYLE = {"facecolor": "#f4a23a22", "edgecolor": "#e08a00", "linewidth": 1.3, "zorder": 1}
 
 
 @dataclass
