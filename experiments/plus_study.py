@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import json
 import math
-import textwrap
 import time
 from pathlib import Path as FilePath
 
@@ -27,14 +26,24 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from experiments.figures.common import Report, path_legend, report_figure, report_table
+from experiments.figures.common import OFFSET_STYLE, Report, place_notes, report_figure, report_table
 from experiments.scenes.suites import suite
 from starplanner import get_planner
 from starplanner.files import read_mapping
 from starplanner.lower_bound import lower_bound
 from starplanner.metrics import evaluate
 from starplanner.planner import SOLVED
-from starplanner.plot import draw_path, draw_scene
+from starplanner.plot import (
+    FORWARD_COLOR,
+    GOAL_COLOR,
+    REVERSE_COLOR,
+    START_COLOR,
+    draw_path,
+    draw_polygon,
+    draw_scene,
+    format_time,
+    path_outline,
+)
 
 HERE = FilePath(__file__).resolve().parent
 PLANNERS = ("star", "star-reverse", "star-plus", "hybrid-astar")
@@ -122,26 +131,58 @@ def summarise(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def figure(out: FilePath, rep: Report) -> None:
-    fig, axes = plt.subplots(2, len(EXAMPLES), figsize=(6.0 * len(EXAMPLES), 7.0), squeeze=False)
+    """`plus.png`: star (top) beside star-plus (bottom) on EXAMPLES, one column a scene; where star fails its
+    offset polygons are drawn (what it failed on) with its reason in the panel. One legend for all panels."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    from matplotlib.patches import Polygon as MplPolygon
+
+    fig, axes = plt.subplots(2, len(EXAMPLES), figsize=(6.0 * len(EXAMPLES), 7.4), squeeze=False,
+                             layout="constrained")
+    drawn = {"forward": False, "reverse": False, "cusp": False, "offsets": False, "footprint": False}
+    notes = []
     for j, (su, name, what) in enumerate(EXAMPLES):
         scene = next(s for s in suite(su, 100) if s.name == name)
         for i, pname in enumerate(("star", "star-plus")):
             ax = axes[i, j]
             r = get_planner(pname).plan(scene)
-            draw_scene(ax, scene, label_obstacles=False)
+            env = getattr(r.artefacts.get("star"), "env", None)
+            if not r.solved and env is not None:  # what the paper's planner failed on
+                for poly in env.merged:
+                    draw_polygon(ax, poly, **OFFSET_STYLE)
+                drawn["offsets"] = True
+            draw_scene(ax, scene, label_obstacles=False, avoid=[path_outline(r.path)])
+            if su == "tight" and name == "parallel-2.2":
+                ax.set_xlim(0, 14)
             if r.solved:
                 m = evaluate(r.path, scene)
                 assert m.valid, m.problems  # as every figure here: a drawn path is checked once more
                 draw_path(ax, r.path, scene, footprints=14)
-                title = f"{pname}: {r.path.length:.2f} m, {r.path.cusps} cusps, {1e3 * r.planning_time:.0f} ms"
+                dirs = {p.direction for p in r.path.primitives if p.length > 0}
+                drawn["forward"] |= 1 in dirs
+                drawn["reverse"] |= -1 in dirs
+                drawn["cusp"] |= r.path.cusps > 0
+                drawn["footprint"] = True
+                cusps = f"{r.path.cusps} cusp" + ("" if r.path.cusps == 1 else "s")
+                result = f"{pname}: {r.path.length:.2f} m, {cusps}, {format_time(r.planning_time)}"
             else:
-                title = f"{pname}: {r.status}\n" + textwrap.fill(r.reason or "", 70, max_lines=2)
-            ax.set_title(f"{what}\n{title}" if i == 0 else title, fontsize=9)
-            if su == "tight" and name == "parallel-2.2":
-                ax.set_xlim(0, 14)
-    path_legend(axes[0, 0])
-    fig.suptitle("Beyond the paper: star (top) and star-plus (bottom)", fontsize=11)
-    fig.tight_layout()
+                result = f"{pname}: {r.status} after {format_time(r.planning_time)}"
+                notes.append((ax, scene, r.reason or "no reason given", list(env.merged) if env else []))
+            ax.set_title(f"{what}\n{result}", fontsize=10)
+    handles = [Line2D([], [], color=START_COLOR, marker="o", lw=1.8, label="start (heading)"),
+               Line2D([], [], color=GOAL_COLOR, marker="o", lw=1.8, label="goal (heading)")]
+    handles += [h for h, shown in (
+        (Line2D([], [], color=FORWARD_COLOR, lw=2, label="forward"), drawn["forward"]),
+        (Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="reverse"), drawn["reverse"]),
+        (Line2D([], [], color="k", marker="D", ls="", label="cusp"), drawn["cusp"]),
+        (MplPolygon(np.zeros((3, 2)), closed=True, fill=False, edgecolor="#555555", lw=0.6, label="footprint"),
+         drawn["footprint"]),
+        (Patch(facecolor=OFFSET_STYLE["facecolor"], edgecolor=OFFSET_STYLE["edgecolor"],
+               label="star's offset polygons (where it failed)"), drawn["offsets"])) if shown]
+    handles.append(Patch(facecolor="#7a7a7a", edgecolor="#333333", label="obstacle"))
+    fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), fontsize=9, frameon=False)
+    fig.suptitle("Beyond the paper: star (top row) and star-plus (bottom row) on three scenes", fontsize=12)
+    place_notes(fig, notes)
     report_figure(fig, out, "plus", rep)
 
 

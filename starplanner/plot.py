@@ -10,6 +10,8 @@ from pathlib import Path as FilePath
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Polygon as MplPolygon
+from matplotlib.text import Annotation
+from matplotlib.transforms import IdentityTransform
 
 from starplanner.collision import footprint_corners
 from starplanner.path import Path
@@ -42,6 +44,54 @@ _FALLBACK = ["#CC6677", "#DDCC77", "#117733", "#88CCEE", "#44AA99", "#AA4499", "
 def planner_color(name: str) -> str:
     """The colour of planner `name` in every figure (a fixed, colour-blind-safe mapping)."""
     return _PLANNER_COLORS.get(name) or _FALLBACK[zlib.crc32(name.encode()) % len(_FALLBACK)]
+
+
+def format_time(seconds: float) -> str:
+    """A planning time as a reader wants it: "0.43 ms", "3.8 ms", "76 ms", "1.24 s", "15.0 s"."""
+    if not math.isfinite(seconds):
+        return "n/a"
+    ms = 1e3 * seconds
+    if ms < 1.0:
+        return f"{ms:.2g} ms"
+    if ms < 10.0:
+        return f"{ms:.1f} ms"
+    if ms < 1000.0:
+        return f"{ms:.0f} ms"
+    return f"{seconds:.3g} s" if seconds < 10 else f"{seconds:.1f} s"
+
+
+def free_spot(ax, scene: Scene | None, width_pt: float, height_pt: float, candidates, avoid=(), strict=False):
+    """The first of `candidates` ((x, y, ha, va) in axes fractions) where a box of the given size in points stays
+    inside `scene`'s workspace, off its obstacles and clear of `avoid` (shapely geometries), and clear of start
+    and goal; the first inside and off the obstacles if none is clear of all; else the first (with `strict`,
+    None instead of either fallback). For notes inside a panel that must not cover what it shows: call it once
+    the figure's layout is final (after a draw), when a point's size in data units is known."""
+    import shapely
+    from shapely.geometry import box as make_box
+
+    ppu = _points_per_unit(ax)
+    w, h = width_pt / ppu, height_pt / ppu
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    obstacles = shapely.union_all(list(scene.obstacles)) if scene is not None and scene.obstacles else None
+    inside = None
+    if scene is not None:
+        m = 3.0 / ppu
+        inside = make_box(scene.bounds[0] + m, scene.bounds[1] + m, scene.bounds[2] - m, scene.bounds[3] - m)
+        reach = 1.2 * scene.vehicle.length + 10.0 / ppu  # a pose's footprint, arrow and label
+        avoid = [*avoid, *(shapely.Point(p.x, p.y).buffer(reach) for p in (scene.start, scene.goal))]
+    fallback = None
+    for fx, fy, ha, va in candidates:
+        x, y = x0 + fx * (x1 - x0), y0 + fy * (y1 - y0)
+        left = x - (w if ha == "right" else w / 2 if ha == "center" else 0.0)
+        bottom = y - (h if va == "top" else h / 2 if va == "center" else 0.0)
+        b = make_box(left, bottom, left + w, bottom + h)
+        if (inside is not None and not inside.contains(b)) or (obstacles is not None and b.intersects(obstacles)):
+            continue
+        if fallback is None:
+            fallback = (fx, fy, ha, va)
+        if not any(b.intersects(g) for g in avoid):
+            return fx, fy, ha, va
+    return None if strict else fallback or candidates[0]
 
 
 @functools.cache
@@ -82,25 +132,34 @@ def _clip_arrow(pose: Pose, scale: float, bounds) -> float:
     return max(t, 0.0)
 
 
-# where a pose's label may go, in order of preference: offset (points) from the pose and the text's alignment
-_LABEL_SPOTS = (((6, -4), "left", "top"), ((6, 4), "left", "bottom"), ((-6, 4), "right", "bottom"),
-                ((-6, -4), "right", "top"), ((9, 0), "left", "center"), ((-9, 0), "right", "center"),
-                ((0, -9), "center", "top"), ((0, 9), "center", "bottom"))
+# where a pose's label may go, in order of preference: offset (points) from the pose and the text's alignment; first
+# next to the pose, then farther out (with a leader line) for poses in bays and corridors too narrow for a label
+_NEAR_SPOTS = (((6, -4), "left", "top"), ((6, 4), "left", "bottom"), ((-6, 4), "right", "bottom"),
+               ((-6, -4), "right", "top"), ((9, 0), "left", "center"), ((-9, 0), "right", "center"),
+               ((0, -9), "center", "top"), ((0, 9), "center", "bottom"))
+_DIRECTIONS = ((0, -1), (0, 1), (1, 0), (-1, 0), (0.7, -0.7), (-0.7, -0.7), (0.7, 0.7), (-0.7, 0.7))
+_LABEL_SPOTS = _NEAR_SPOTS + tuple(
+    ((r * dx, r * dy), "left" if dx > 0 else "right" if dx < 0 else "center",
+     "bottom" if dy > 0 else "top" if dy < 0 else "center")
+    for r in (18, 30, 45, 60, 80, 100) for dx, dy in _DIRECTIONS)
+LEADER = 12.0  # points: a label farther from its point than this gets a leader line
 
 
 def _points_per_unit(ax) -> float:
-    """Points per data unit along x of `ax` as it is now (its limits set; the layout may still change a little)."""
+    """Points per data unit along x of `ax` as it is now (final once the figure's layout is)."""
     (x0, _), (x1, _) = ax.transData.transform([(0.0, 0.0), (1.0, 0.0)])
     return max(abs(x1 - x0) * 72.0 / ax.figure.dpi, 1e-12)
 
 
-def _label_spot(ax, pose: Pose, text: str, fontsize: float, scene: Scene | None, avoid=()):
-    """The first of `_LABEL_SPOTS` whose text box (estimated, with a margin) stays inside the workspace, off
-    every obstacle and the walls, and clear of `avoid` (shapely geometries: arrows, other labels); the first
-    one off obstacles and walls if none is clear of all, else the default. Returns (offset, ha, va, box)."""
+def _label_spot(ax, pose, text: str, fontsize: float, scene: Scene | None, avoid=()):
+    """The first of `_LABEL_SPOTS` around `pose` (a Pose or (x, y)) whose text box (estimated, with a margin)
+    stays inside the workspace, off every obstacle and the walls, and clear of `avoid` (shapely geometries:
+    arrows, other labels); the first one off obstacles and walls if none is clear of all, else the default.
+    Returns (offset in points, ha, va, box)."""
     import shapely
     from shapely.geometry import box as make_box
 
+    px, py = (pose.x, pose.y) if isinstance(pose, Pose) else (float(pose[0]), float(pose[1]))
     ppu = _points_per_unit(ax)
     w, h = 1.2 * 0.6 * fontsize * len(text) / ppu, 1.15 * fontsize / ppu
     walls = obstacles = None
@@ -111,8 +170,8 @@ def _label_spot(ax, pose: Pose, text: str, fontsize: float, scene: Scene | None,
         obstacles = shapely.union_all(list(scene.obstacles)) if scene.obstacles else None
     fallback = None
     for (dx, dy), ha, va in _LABEL_SPOTS:
-        ax_ = pose.x + dx / ppu
-        ay = pose.y + dy / ppu
+        ax_ = px + dx / ppu
+        ay = py + dy / ppu
         left = ax_ - (w if ha == "right" else w / 2 if ha == "center" else 0.0)
         bottom = ay - (h if va == "top" else h / 2 if va == "center" else 0.0)
         b = make_box(left, bottom, left + w, bottom + h)
@@ -125,11 +184,40 @@ def _label_spot(ax, pose: Pose, text: str, fontsize: float, scene: Scene | None,
     return fallback or (_LABEL_SPOTS[0][0], _LABEL_SPOTS[0][1], _LABEL_SPOTS[0][2], None)
 
 
+class PlacedLabel(Annotation):
+    """A label of the point `xy` that picks its spot (`_label_spot`: off obstacles and walls, clear of `avoid`
+    and of the labels `after`) each time it is drawn, when the layout is final and a point's size in data units
+    known; with a thin leader line back to `xy` when it lands farther than `LEADER` points (out of a bay)."""
+
+    def __init__(self, ax, xy, text: str, scene: Scene | None, avoid=(), after=(), fontsize: float = 9, **kw):
+        super().__init__(text, xy, xytext=(0, 0), textcoords="offset points", fontsize=fontsize,
+                         arrowprops={"arrowstyle": "-", "color": kw.get("color", "k"), "lw": 0.7, "alpha": 0.8,
+                                     "shrinkA": 2, "shrinkB": 3}, **kw)
+        self._scene, self._avoid, self._after = scene, [g for g in avoid if g is not None], list(after)
+        self.box = None
+        self.set_transform(IdentityTransform())
+        ax.add_artist(self)
+        self.place()  # a first guess (and the spot of a figure never drawn)
+
+    def place(self) -> None:
+        avoid = [*self._avoid, *(o.box for o in self._after if o.box is not None)]
+        offset, ha, va, self.box = _label_spot(self.axes, self.xy, self.get_text(), self.get_fontsize(),
+                                               self._scene, avoid)
+        self.xyann = offset
+        self.set_horizontalalignment(ha)
+        self.set_verticalalignment(va)
+        self.arrow_patch.set_visible(math.hypot(*offset) > LEADER)
+
+    def draw(self, renderer):
+        self.place()
+        super().draw(renderer)
+
+
 def draw_pose(ax, pose: Pose, color: str, label: str | None = None, scale: float = 1.0, bounds=None,
-              scene: Scene | None = None, avoid=()):
+              scene: Scene | None = None, avoid=(), after=()):
     """A dot and a heading arrow of length `scale`, shortened so that its tip stays inside `bounds`; `label`
-    where it falls on no obstacle or wall of `scene` and clear of `avoid` (shapely geometries). Returns the
-    label's estimated box (a shapely geometry, or None)."""
+    where it falls on no obstacle or wall of `scene` and clear of `avoid` (shapely geometries) and of the
+    labels `after`. Returns the label (a `PlacedLabel`), or None."""
     from shapely.geometry import LineString
 
     if bounds is not None:
@@ -141,15 +229,23 @@ def draw_pose(ax, pose: Pose, color: str, label: str | None = None, scale: float
     if not label:
         return None
     arrow = LineString([(pose.x, pose.y), tip]) if scale > 0 else None
-    offset, ha, va, box = _label_spot(ax, pose, label, 9, scene, [*avoid, *([arrow] if arrow else [])])
-    ax.annotate(label, (pose.x, pose.y), textcoords="offset points", xytext=offset, ha=ha, va=va, color=color,
-                fontsize=9, zorder=6)
-    return box
+    return PlacedLabel(ax, (pose.x, pose.y), label, scene, [*avoid, arrow], after, color=color, zorder=6)
 
 
-def draw_scene(ax, scene: Scene, *, show_poses: bool = True, label_obstacles: bool = True) -> None:
+def path_outline(path: Path | None):
+    """`path`'s trace as a shapely geometry (for labels to keep clear of), or None."""
+    from shapely.geometry import LineString
+
+    if path is None or not path or path.length <= 0:
+        return None
+    xy = path.sample(max(path.length / 200.0, 1e-6))[:, :2]
+    return LineString(xy) if len(xy) > 1 else None
+
+
+def draw_scene(ax, scene: Scene, *, show_poses: bool = True, label_obstacles: bool = True, avoid=()) -> None:
     """The workspace, its obstacles (numbered with `label_obstacles`) and, with `show_poses`, start and goal
-    (footprint, heading arrow, a label placed off obstacles and walls); equal axes in metres."""
+    (footprint, heading arrow, a label placed off obstacles and walls and, where it can, clear of `avoid`:
+    shapely geometries such as `path_outline` of the path to be drawn); equal axes in metres."""
     xmin, ymin, xmax, ymax = scene.bounds
     ax.plot([xmin, xmax, xmax, xmin, xmin], [ymin, ymin, ymax, ymax, ymin], color="k", lw=1.2)
     for i, o in enumerate(scene.obstacles):
@@ -171,9 +267,11 @@ def draw_scene(ax, scene: Scene, *, show_poses: bool = True, label_obstacles: bo
             c = footprint_corners(scene.vehicle, np.array([[pose.x, pose.y, pose.theta]]))[0]
             ax.add_patch(MplPolygon(c, closed=True, fill=False, edgecolor=color, lw=1.2, zorder=5))
             corners[color] = ShapelyPolygon(c)
-        start_box = draw_pose(ax, scene.start, START_COLOR, "start", scale, scene.bounds, scene)
+        avoid = [g for g in avoid if g is not None]
+        start = draw_pose(ax, scene.start, START_COLOR, "start", scale, scene.bounds, scene,
+                          avoid=[*avoid, corners[START_COLOR]])
         draw_pose(ax, scene.goal, GOAL_COLOR, "goal", scale, scene.bounds, scene,
-                  avoid=[b for b in (start_box, corners[START_COLOR]) if b is not None])
+                  avoid=[*avoid, corners[START_COLOR], corners[GOAL_COLOR]], after=[start])
 
 
 def draw_path(ax, path: Path, scene: Scene | None = None, *, step: float | None = None,
@@ -292,11 +390,13 @@ def draw_zoom(ax, scene: Scene, path: Path | None, box, label: str, host=None, *
     ax.set_title(f"{label} ({side:.2g} m wide)", fontsize=9)
     if host is not None:
         from matplotlib.patches import Rectangle
+        from shapely.geometry import box as shapely_box
 
         host.add_patch(Rectangle((mx - side / 2, my - side / 2), side, side, fill=False, edgecolor="k", lw=1.0,
                                  ls=":", zorder=7))
-        host.annotate(label, (mx + side / 2, my + side / 2), textcoords="offset points", xytext=(2, 2),
-                      fontsize=9, fontweight="bold", zorder=7)
+        corner = (mx + side / 2, my + side / 2)
+        square = shapely_box(mx - side / 2, my - side / 2, mx + side / 2, my + side / 2)
+        PlacedLabel(host, corner, label, scene, [square], fontweight="bold", zorder=7)
 
 
 def path_legend_handles(path: Path | None, scene: Scene | None = None) -> list:
@@ -347,7 +447,7 @@ def plot_scene(scene: Scene, path: Path | None = None, out: str | FilePath | Non
                       rejected=rejected, offsets=geoms, hit=hit)
     else:
         fig, ax = plt.subplots(figsize=(8, height))
-    draw_scene(ax, scene)
+    draw_scene(ax, scene, avoid=[path_outline(path), path_outline(rejected)])
     _draw_layers(ax, scene, path, rejected, geoms, footprints=footprints, hit=hit)
     handles = path_legend_handles(path, scene)
     if footprints and has_path:

@@ -99,15 +99,20 @@ def test_a_failure_plot_draws_the_rejected_path_and_the_offsets(tmp_path):
 def test_pose_labels_stay_off_obstacles_and_walls():
     from shapely.geometry import box
 
-    from starplanner.plot import _label_spot
+    from starplanner.plot import PlacedLabel
 
-    floor = box(0, 0, 20, 0.6)  # a kerb right under the goal, as in a parallel slot
-    scene = empty_scene(start=(2, 8, 0), goal=(10, 1.2, 0), obstacles=[floor])
+    kerb = box(0, 0, 20, 0.6)  # right under the goal, as in a parallel slot
+    bay = [box(8, 12, 9.4, 20), box(10.6, 12, 12, 20)]  # a bay 1.2 m wide, too narrow for the label "start"
+    scene = empty_scene(start=(10, 18, -math.pi / 2), goal=(10, 1.2, 0), obstacles=[kerb, *bay])
     fig = plot_scene(scene, None)
-    ax = fig.axes[0]
-    for pose in (scene.start, scene.goal):
-        _, _, _, b = _label_spot(ax, pose, "goal", 9, scene)
-        assert b is not None and not b.intersects(floor) and box(*scene.bounds).contains(b)
+    fig.canvas.draw()  # the labels pick their spots when drawn, once the layout is final
+    labels = [t for t in fig.axes[0].texts if isinstance(t, PlacedLabel)]
+    assert sorted(t.get_text() for t in labels) == ["goal", "start"]
+    for t in labels:
+        assert t.box is not None and box(*scene.bounds).contains(t.box)
+        assert not any(t.box.intersects(o) for o in scene.obstacles), t.get_text()
+    start = next(t for t in labels if t.get_text() == "start")
+    assert start.arrow_patch.get_visible()  # moved out of the bay: a leader line back to the start
 
 
 def test_planner_colours_are_stable_and_distinct_for_the_study():

@@ -1,8 +1,10 @@
 """What every figure and table function of the experiments shares: the `Report` it returns, saving figures and
-tables into it, the checked plan, the path legend and the offset polygons' style."""
+tables into it, the checked plan, the path legend, the offset polygons' style and notes placed inside a panel where
+they cover nothing drawn."""
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path as FilePath
@@ -13,7 +15,7 @@ from matplotlib.lines import Line2D
 
 from starplanner import get_planner
 from starplanner.metrics import evaluate
-from starplanner.plot import FORWARD_COLOR, OFFSET_STYLE, REVERSE_COLOR  # noqa: F401 (OFFSET_STYLE: the figures')
+from starplanner.plot import FORWARD_COLOR, OFFSET_STYLE, REVERSE_COLOR, free_spot  # noqa: F401 (OFFSET_STYLE)
 from starplanner.tables import save_figure, write_table
 
 
@@ -114,3 +116,34 @@ def path_legend(ax, extra=()) -> None:
         (Line2D([], [], color="k", marker="D", ls="", label="cusp"), any(m == "D" for _, _, m in drawn)))
         if shown] + list(extra)
     ax.legend(handles=handles, loc="best", fontsize=8, framealpha=0.9)
+
+
+NOTE_SPOTS = tuple((fx, fy, ha, va) for fy, va in ((0.94, "top"), (0.8, "top"), (0.06, "bottom"), (0.2, "bottom"),
+                                                   (0.5, "center"))
+                    for fx, ha in ((0.04, "left"), (0.96, "right"), (0.5, "center")))
+
+
+def place_notes(fig, notes) -> None:
+    """Each (ax, scene, text, avoid) of `notes` (why a planner failed, say) inside its panel, wrapped to the first
+    width (and font size) that finds a spot covering no obstacle, wall, pose or `avoid` (offset polygons, say),
+    else none but `avoid`. Call it last, before saving: it measures the text as drawn, once the layout is final."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    style = {"fontsize": 8, "zorder": 9, "multialignment": "left",
+             "bbox": {"boxstyle": "round", "fc": "white", "ec": "#999999", "alpha": 0.95}}
+    for ax, scene, text, avoid in notes:
+        tries = [(width, 8) for width in (40, 30, 55, 48, 22)] + [(width, 7) for width in (64, 55, 40)]
+        tries = [(w, f, avoid, True) for w, f in tries] + [(w, f, (), True) for w, f in tries]  # then over `avoid`
+        for width, font, keep_off, strict in [*tries, (40, 8, (), False)]:  # the last: the least bad spot
+            t = ax.text(0, 0, textwrap.fill(text, width, break_on_hyphens=False), transform=ax.transAxes,
+                        **{**style, "fontsize": font})
+            bb = t.get_window_extent(renderer)
+            size = (bb.width * 72 / fig.dpi + 10, bb.height * 72 / fig.dpi + 10)  # with the box's padding
+            spot = free_spot(ax, scene, *size, NOTE_SPOTS, keep_off, strict=strict)
+            if spot is not None:
+                fx, fy, ha, va = spot
+                t.set_position((fx, fy))
+                t.set_ha(ha)
+                t.set_va(va)
+                break
+            t.remove()

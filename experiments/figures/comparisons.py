@@ -5,7 +5,6 @@ minimal one, at two d_mins where they differ, with its parameter tables), severa
 from __future__ import annotations
 
 import math
-import textwrap
 from pathlib import Path as FilePath
 
 import matplotlib.pyplot as plt
@@ -13,13 +12,31 @@ import numpy as np
 import pandas as pd
 from matplotlib.lines import Line2D
 from matplotlib.patches import Arc as MplArc
-from matplotlib.patches import Circle, Patch
+from matplotlib.patches import Circle, Patch, Rectangle
+from matplotlib.patches import Polygon as MplPolygon
 
-from experiments.figures.common import OFFSET_STYLE, Report, path_legend, plan_checked, report_figure, report_table
+from experiments.figures.common import (
+    OFFSET_STYLE,
+    Report,
+    path_legend,
+    place_notes,
+    plan_checked,
+    report_figure,
+    report_table,
+)
 from starplanner import get_planner, load_scene
 from starplanner.metrics import evaluate
 from starplanner.path import Path
-from starplanner.plot import FORWARD_COLOR, REVERSE_COLOR, draw_path, draw_polygon, draw_scene
+from starplanner.plot import (
+    FORWARD_COLOR,
+    GOAL_COLOR,
+    REVERSE_COLOR,
+    START_COLOR,
+    draw_path,
+    draw_polygon,
+    draw_scene,
+    path_outline,
+)
 from starplanner.star.orientation import star_maneuver, star_parameters
 
 # -- fig. 10: the Star maneuver ----------------------------------------------------------------------
@@ -317,15 +334,19 @@ def _draw_reverse_panel(ax, scene, result, title):
     if art.env is not None:
         for poly in art.env.merged:
             draw_polygon(ax, poly, **OFFSET_STYLE)
-    draw_scene(ax, scene, label_obstacles=False)
+    draw_scene(ax, scene, label_obstacles=False, avoid=[path_outline(result.path)])
     if result.solved:
         draw_path(ax, result.path, scene, footprints=14)
-        if art.reversal is not None:
-            q, prm = art.reversal.point, art.reversal.params
-            ax.plot(*q, marker="*", ms=12, color="#b5179e", zorder=7, ls="")
-            ax.add_patch(Circle(q, prm.r_min, fill=False, ls="-.", color="#b5179e", lw=1, zorder=6))
-            ax.add_patch(Circle(q, prm.d_min, fill=False, ls="--", color="#777777", lw=0.8, zorder=6))
-    ax.set_title(title, fontsize=9)
+        _draw_reversal(ax, art)
+    ax.set_title(title, fontsize=10)
+
+
+def _draw_reversal(ax, art, ms: float = 12):
+    if art.reversal is not None:
+        q, prm = art.reversal.point, art.reversal.params
+        ax.plot(*q, marker="*", ms=ms, color="#b5179e", zorder=7, ls="")
+        ax.add_patch(Circle(q, prm.r_min, fill=False, ls="-.", color="#b5179e", lw=1, zorder=6))
+        ax.add_patch(Circle(q, prm.d_min, fill=False, ls="--", color="#777777", lw=0.8, zorder=6))
 
 
 def reverse_legs(cfg: dict, out: FilePath) -> Report:
@@ -384,24 +405,78 @@ def reverse_legs(cfg: dict, out: FilePath) -> Report:
 
 
 def _reverse_examples(examples: list, run, out: FilePath, stem: str, rep: Report) -> None:
-    """The example panels: the paper's planner (top) and the reverse-leg option (bottom), one column a scene."""
-    fig, axes = plt.subplots(2, len(examples), figsize=(6.0 * len(examples), 7.4), squeeze=False)
-    for j, scene in enumerate(examples):
-        for i, (label, r) in enumerate(run(scene).items()):
+    """The example panels: the paper's planner (top) and the reverse-leg option (bottom), one column a scene;
+    under them a zoom of every place where cusps cluster (a turn on the spot), marked A, B, ... in its panel; a
+    failed run's reason inside its panel; one legend for the figure."""
+    from starplanner.plot import cusp_clusters, cusp_points, draw_zoom, format_time
+
+    ncol = len(examples)
+    runs = [run(scene) for scene in examples]
+    zooms = []  # (row, column, box) of every cusp cluster
+    for j, (scene, results) in enumerate(zip(examples, runs, strict=True)):
+        for i, r in enumerate(results.values()):
+            if r.solved:
+                zooms += [(i, j, box) for box in cusp_clusters(r.path, scene)]
+    fig = plt.figure(figsize=(6.0 * ncol, 8.0 + (4.8 if zooms else 0.0)), layout="constrained")
+    gs = fig.add_gridspec(3 if zooms else 2, ncol, height_ratios=[1, 1, 1.2] if zooms else [1, 1])
+    axes = [[fig.add_subplot(gs[i, j]) for j in range(ncol)] for i in range(2)]
+    notes, shown = [], {"reverse": False, "reversal": False, "offsets": False}
+    for j, (scene, results) in enumerate(zip(examples, runs, strict=True)):
+        for i, (label, r) in enumerate(results.items()):
+            ax = axes[i][j]
+            art = r.artefacts["star"]
             if r.solved:
                 m = evaluate(r.path, scene)
                 assert m.valid, m.problems  # as every figure here: a drawn path is checked once more
-                legs = r.artefacts["star"].legs.label
-                title = f"{scene.name}, {label}: {r.path.length:.2f} m, {r.path.cusps} cusps ({legs})"
+                cusps = f"{r.path.cusps} cusp" + ("" if r.path.cusps == 1 else "s")
+                title = f"{scene.name}, {label}: {r.path.length:.2f} m, {cusps}\n{art.legs.label} legs, planned in " \
+                        f"{format_time(r.planning_time)}"
+                shown["reverse"] |= any(p.direction < 0 for p in r.path.primitives if p.length > 0)
+                shown["reversal"] |= art.reversal is not None
             else:
-                title = f"{scene.name}, {label}: {r.status}\n" + textwrap.fill(r.reason, 70, max_lines=2)
-            _draw_reverse_panel(axes[i, j], scene, r, title)
-    path_legend(axes[0, 0], [Line2D([], [], color="#b5179e", marker="*", ls="", label="reversal point Q"),
-                             Line2D([], [], color="#b5179e", ls="-.", label="r_min circle"),
-                             Line2D([], [], color="#777777", ls="--", label="d_min circle")])
-    fig.suptitle("Beyond the paper: driving a leg of PS in reverse (bottom) against turning round on the spot "
-                 "with the Star maneuver (top)", fontsize=11)
-    fig.tight_layout()
+                title = f"{scene.name}, {label}: {r.status}\nafter {format_time(r.planning_time)} (why: in the panel)"
+                notes.append((ax, scene, r.reason, list(art.env.merged) if art.env is not None else []))
+            shown["offsets"] |= art.env is not None
+            _draw_reverse_panel(ax, scene, r, title)
+    if zooms:
+        zgs = gs[2, :].subgridspec(1, max(ncol, len(zooms)))
+        for k, (i, j, box) in enumerate(zooms):
+            scene, (label, r) = examples[j], list(runs[j].items())[i]
+            zax = fig.add_subplot(zgs[0, k])
+            tag = chr(ord("A") + k)
+            art = r.artefacts["star"]
+            draw_zoom(zax, scene, r.path, box, tag, host=axes[i][j],
+                      offsets=list(art.env.merged) if art.env is not None else None)
+            _draw_reversal(zax, art, ms=9)
+            pts = cusp_points(r.path)
+            inside = int(((pts[:, 0] >= box[0]) & (pts[:, 0] <= box[2]) & (pts[:, 1] >= box[1])
+                          & (pts[:, 1] <= box[3])).sum())
+            side = zax.get_xlim()[1] - zax.get_xlim()[0]
+            zax.set_title(f"{tag}: {scene.name}, {label}\n{inside} cusps in a square {side:.2g} m wide", fontsize=10)
+            zax.tick_params(labelsize=8)
+            zax.set_xlabel("x (m)", fontsize=9)
+            zax.set_ylabel("y (m)", fontsize=9)
+    handles = [Line2D([], [], color=START_COLOR, marker="o", lw=1.8, label="start (heading)"),
+               Line2D([], [], color=GOAL_COLOR, marker="o", lw=1.8, label="goal (heading)"),
+               Line2D([], [], color=FORWARD_COLOR, lw=2, label="forward")]
+    if shown["reverse"]:
+        handles.append(Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="reverse"))
+    handles += [Line2D([], [], color="k", marker="D", ls="", label="cusp"),
+                MplPolygon(np.zeros((3, 2)), closed=True, fill=False, edgecolor="#555555", lw=0.6, label="footprint")]
+    if shown["reversal"]:
+        handles += [Line2D([], [], color="#b5179e", marker="*", ls="", ms=10, label="reversal point Q"),
+                    Line2D([], [], color="#b5179e", ls="-.", label="r_min circle at Q"),
+                    Line2D([], [], color="#777777", ls="--", label="d_min circle at Q")]
+    if shown["offsets"]:
+        handles.append(Patch(facecolor=OFFSET_STYLE["facecolor"], edgecolor=OFFSET_STYLE["edgecolor"],
+                             label="offset polygons"))
+    handles.append(Patch(facecolor="#7a7a7a", edgecolor="#333333", label="obstacle"))
+    if zooms:
+        handles.append(Rectangle((0, 0), 1, 1, fill=False, edgecolor="k", ls=":", label="zoomed (A, B, ...)"))
+    fig.legend(handles=handles, loc="outside lower center", ncol=min(len(handles), 7), fontsize=9, frameon=False)
+    fig.suptitle("Beyond the paper: driving a leg of PS in reverse (bottom row, star-reverse) against turning round "
+                 "on the spot with the Star maneuver (top row, star)", fontsize=12)
+    place_notes(fig, notes)
     report_figure(fig, out, stem, rep)
 
 
