@@ -18,7 +18,6 @@ from matplotlib.patches import Polygon as MplPolygon
 from experiments.figures.common import (
     OFFSET_STYLE,
     Report,
-    path_legend,
     place_notes,
     plan_checked,
     report_figure,
@@ -271,7 +270,8 @@ def _star_parameters_table(printed: dict, results: dict, dm_paper: float, rep: R
 
 
 def side_by_side(cfg: dict, out: FilePath) -> Report:
-    """One scene, several planners, one panel each (their paths validated by the shared checker).
+    """One scene, several planners, one panel each (their paths validated by the shared checker), one legend
+    for all under them, and a zoom of every place where a path's cusps cluster (a turn on the spot).
 
     Parameters
     ----------
@@ -286,29 +286,60 @@ def side_by_side(cfg: dict, out: FilePath) -> Report:
     Report
         The files; each panel's title.
     """
+    from starplanner.plot import cusp_clusters, draw_zoom, format_time
+
     rep = Report()
     scene = load_scene(cfg["scene_path"])
     specs = cfg["planners"]
-    fig, axes = plt.subplots(1, len(specs), figsize=(7.5 * len(specs), 6.5))
-    rows = []
-    for ax, (label, spec) in zip(np.atleast_1d(axes), specs.items(), strict=True):
+    results = {}
+    for label, spec in specs.items():
         planner = get_planner(spec["name"], **spec.get("params", {}))
-        r = planner.plan(scene, time_limit=spec.get("time_limit"), seed=spec.get("seed"))
-        draw_scene(ax, scene, label_obstacles=False)
+        results[label] = planner.plan(scene, time_limit=spec.get("time_limit"), seed=spec.get("seed"))
+    zooms = [(k, box) for k, r in enumerate(results.values()) if r.solved for box in cusp_clusters(r.path, scene)]
+    n = len(specs)
+    fig = plt.figure(figsize=(7.0 * n + (4.4 if zooms else 0.0), 6.6), layout="constrained")
+    gs = fig.add_gridspec(1, n + (1 if zooms else 0), width_ratios=[1] * n + ([0.62] if zooms else []))
+    axes = [fig.add_subplot(gs[0, k]) for k in range(n)]
+    rows, notes, dirs, cusps = [], [], set(), False
+    for ax, (label, r) in zip(axes, results.items(), strict=True):
+        draw_scene(ax, scene, label_obstacles=False, avoid=[path_outline(r.path)])
         if r.solved:
             m = evaluate(r.path, scene)
             assert m.valid, m.problems
             draw_path(ax, r.path, scene, footprints=cfg.get("footprints", 10))
-            title = f"{label}: {m.length:.2f} m, {m.cusps} cusps, {r.planning_time:.2f} s"
+            dirs |= {p.direction for p in r.path.primitives if p.length > 0}
+            cusps |= m.cusps > 0
+            title = f"{label}\n{m.length:.2f} m, {m.cusps} cusps, planned in {format_time(r.planning_time)}"
             rows.append({"planner": label, "status": r.status, "length_m": m.length, "cusps": m.cusps,
                          "time_s": r.planning_time, "min_clearance_m": m.min_clearance})
         else:
-            title = f"{label}: {r.status} ({r.reason[:60]})"
+            title = f"{label}\n{r.status} after {format_time(r.planning_time)} (why: in the panel)"
+            notes.append((ax, scene, r.reason or "no reason given", []))
             rows.append({"planner": label, "status": r.status})
-        ax.set_title(title, fontsize=10)
-        path_legend(ax)
-        rep.numbers[label] = title.split(": ", 1)[1]
+        ax.set_title(title, fontsize=11)
+        rep.numbers[label] = title.split("\n", 1)[1]
+    if zooms:
+        zgs = gs[0, n].subgridspec(len(zooms), 1)
+        for z, (k, box) in enumerate(zooms):
+            label, r = list(results.items())[k]
+            tag = chr(ord("A") + z)
+            zax = fig.add_subplot(zgs[z, 0])
+            draw_zoom(zax, scene, r.path, box, tag, host=axes[k])
+            zax.set_title(f"{tag}: {label} ({zax.get_xlim()[1] - zax.get_xlim()[0]:.2g} m wide)", fontsize=10)
+    handles = [Line2D([], [], color=START_COLOR, marker="o", lw=1.8, label="start (heading)"),
+               Line2D([], [], color=GOAL_COLOR, marker="o", lw=1.8, label="goal (heading)")]
+    handles += [h for h, shown in (
+        (Line2D([], [], color=FORWARD_COLOR, lw=2, label="forward"), 1 in dirs),
+        (Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="reverse"), -1 in dirs),
+        (Line2D([], [], color="k", marker="D", ls="", label="cusp"), cusps),
+        (MplPolygon(np.zeros((3, 2)), closed=True, fill=False, edgecolor="#555555", lw=0.6, label="footprint"),
+         bool(dirs) and cfg.get("footprints", 10) > 0),
+        (Rectangle((0, 0), 1, 1, fill=False, edgecolor="k", ls=":", label="zoomed (A, B, ...)"), bool(zooms)))
+        if shown]
+    handles.append(Patch(facecolor="#7a7a7a", edgecolor="#333333", label="obstacle"))
+    fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), fontsize=10, frameon=False)
     fig.suptitle(cfg.get("title", scene.name), fontsize=12)
+    place_notes(fig, notes)
     report_figure(fig, out, cfg["name"], rep)
     report_table(pd.DataFrame(rows), out, f"{cfg['name']}_table", rep)
     return rep
