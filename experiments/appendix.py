@@ -25,9 +25,9 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Arc as MplArc
 from matplotlib.patches import Circle
 
-from experiments.figures.common import OFFSET_STYLE, Report, path_legend, report_figure, report_table
+from experiments.figures.common import OFFSET_STYLE, Report, report_figure, report_table
 from starplanner import load_scene
-from starplanner.plot import draw_path, draw_polygon, draw_scene
+from starplanner.plot import FORWARD_COLOR, REVERSE_COLOR, draw_path, draw_polygon, draw_scene
 from starplanner.star.offset import offset_environment
 from starplanner.star.orientation import star_maneuver, star_parameters
 from starplanner.star.shortest import ShortestPath, TahaStep, dijkstra, taha
@@ -317,7 +317,8 @@ def _draw_a1(scene, env, g, owner, trace, out, rep) -> None:
 
 
 def _mark_alpha(ax, P, p, prim0_end, first_start):
-    """Mark alpha at P: the angle between the rays to the first arc's two ends."""
+    """Mark alpha at P: the angle between the rays to the first arc's two ends, its value outside the r_min
+    circle (where no path runs) with a thin line back to the angle."""
     a0 = math.degrees(math.atan2(*(first_start - P)[::-1]))
     a1 = math.degrees(math.atan2(*(prim0_end - P)[::-1]))
     lo, hi = (a0, a1) if (a1 - a0) % 360 <= 180 else (a1, a0)
@@ -326,9 +327,11 @@ def _mark_alpha(ax, P, p, prim0_end, first_start):
     for q in (first_start, prim0_end):
         ax.plot(*np.stack([P, q]).T, color="#d62828", lw=0.8, ls=":", zorder=5)
     mid = math.radians(lo + ((hi - lo) % 360) / 2)
-    ax.text(P[0] + 1.25 * r * math.cos(mid), P[1] + 1.25 * r * math.sin(mid),
-            f"α_{p.n} = {math.degrees(p.alpha):.3f}°", color="#d62828", fontsize=9, ha="center", va="center",
-            zorder=8, bbox={"fc": "white", "ec": "none", "alpha": 0.8})
+    u = np.array([math.cos(mid), math.sin(mid)])
+    at = P + 0.5 * (p.r_min + p.d_min) * u  # between the r_min and d_min circles: clear of every arc
+    ax.annotate(f"α_{p.n} = {math.degrees(p.alpha):.3f}°", P + r * u, xytext=at, color="#d62828", fontsize=9,
+                ha="center", va="center", zorder=8, bbox={"fc": "white", "ec": "#d62828", "alpha": 0.9, "lw": 0.6},
+                arrowprops={"arrowstyle": "-", "color": "#d62828", "lw": 0.7, "shrinkA": 0, "shrinkB": 2})
 
 
 def reorientation(cfg: dict, out: FilePath) -> Report:
@@ -338,7 +341,7 @@ def reorientation(cfg: dict, out: FilePath) -> Report:
     a3 = cfg.get("figA3", FIG_A3)
     ti, tp, R = math.radians(a3["theta_i"]), math.radians(a3["theta_path"]), float(a3["R"])
     ns = cfg.get("ns", [1, 2])
-    fig, axes = plt.subplots(1, len(ns), figsize=(6.2 * len(ns), 6.4))
+    fig, axes = plt.subplots(1, len(ns), figsize=(6.2 * len(ns), 6.9), layout="constrained")
     P = np.zeros(2)
     rows = []
     for ax, n in zip(np.atleast_1d(axes), ns, strict=True):
@@ -363,15 +366,22 @@ def reorientation(cfg: dict, out: FilePath) -> Report:
         m = 1.15 * d_min
         ax.set_xlim(-m, m)
         ax.set_ylim(-m, m)
+        ax.set_xlabel("x from the start (m)")
+        ax.set_ylabel("y from the start (m)")
         ax.set_title(f"n = {n}: {p.arcs} arcs, {p.cusps} cusps; d_min = {d_min:.3f} m in [{lo:.3f}, {hi:.3f}) m\n"
                      f"α_{n} = {math.degrees(p.alpha):.3f}°, r_min = {p.r_min:.3f} m", fontsize=10)
-        path_legend(ax, [Line2D([], [], color="#2a9d3a", ls="--", label="free circle (radius d_min)"),
-                         Line2D([], [], color="#b5179e", ls="-.", label="r_min circle")])
         rows.append({"n": n, "d_min_m": d_min, "d_min from_m": lo, "d_min below_m": hi,
                      "alpha_n_deg": math.degrees(p.alpha), "r_min_m": p.r_min, "arcs": p.arcs, "cusps": p.cusps,
                      "maneuver_length_m": path.length})
         rep.numbers[f"n = {n}"] = (f"d_min {d_min:.3f} m, alpha {math.degrees(p.alpha):.3f} deg, r_min "
                                    f"{p.r_min:.4f} m, {p.arcs} arcs")
+    fig.legend(handles=[Line2D([], [], color=FORWARD_COLOR, lw=2, label="forward arc"),
+                        Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="reverse arc"),
+                        Line2D([], [], color="k", marker="D", ls="", label="cusp"),
+                        Line2D([], [], color="#2a9d3a", ls="--", label="free circle (radius d_min)"),
+                        Line2D([], [], color="#b5179e", ls="-.", label="r_min circle (eq. 9)"),
+                        Line2D([], [], color="#d62828", lw=1.4, label="α_n (eq. 7) at the start")],
+               loc="outside lower center", ncol=6, fontsize=9, frameon=False)
     fig.suptitle(f"Fig. A3: reorientation from θ_i = {a3['theta_i']:g}° to θ_path = {a3['theta_path']:g}° "
                  f"(β = {math.degrees(beta):g}°, R = {R:g} m)", fontsize=12)
     report_figure(fig, out, cfg["name"], rep)
