@@ -312,6 +312,12 @@ def cusp_points(path: Path) -> np.ndarray:
     return np.asarray(pts, float).reshape(-1, 2)
 
 
+def cusp_count(path: Path, box) -> int:
+    """How many of `path`'s cusps lie in `box` (xmin, ymin, xmax, ymax)."""
+    pts = cusp_points(path)
+    return int(((pts[:, 0] >= box[0]) & (pts[:, 0] <= box[2]) & (pts[:, 1] >= box[1]) & (pts[:, 1] <= box[3])).sum())
+
+
 def cusp_clusters(path: Path, scene: Scene, min_cusps: int = 3, max_fraction: float = 0.15,
                   limit: int = 2) -> list[tuple[float, float, float, float]]:
     """Boxes (xmin, ymin, xmax, ymax) around up to `limit` groups of at least `min_cusps` cusps lying within two

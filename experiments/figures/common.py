@@ -12,10 +12,11 @@ from typing import Any
 
 import pandas as pd
 from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
 from starplanner import get_planner
 from starplanner.metrics import evaluate
-from starplanner.plot import FORWARD_COLOR, OFFSET_STYLE, REVERSE_COLOR, free_spot  # noqa: F401 (OFFSET_STYLE)
+from starplanner.plot import FORWARD_COLOR, GOAL_COLOR, OFFSET_STYLE, REVERSE_COLOR, START_COLOR, free_spot
 from starplanner.tables import save_figure, write_table
 
 
@@ -147,3 +148,22 @@ def place_notes(fig, notes) -> None:
                 t.set_va(va)
                 break
             t.remove()
+
+
+def scene_handles(poses: bool = True, offsets: str | None = None) -> list:
+    """Legend entries for what `draw_scene` draws (start and goal with `poses`, obstacles) and, with `offsets`
+    (its label), the offset polygons."""
+    handles = []
+    if poses:
+        handles += [Line2D([], [], color=START_COLOR, marker="o", lw=1.8, label="start (heading)"),
+                    Line2D([], [], color=GOAL_COLOR, marker="o", lw=1.8, label="goal (heading)")]
+    if offsets:
+        handles.append(Patch(facecolor=OFFSET_STYLE["facecolor"], edgecolor=OFFSET_STYLE["edgecolor"],
+                             lw=OFFSET_STYLE["linewidth"], label=offsets))
+    return handles + [Patch(facecolor="#7a7a7a", edgecolor="#333333", label="obstacle")]
+
+
+def legend_below(fig, handles, ncol: int | None = None, fontsize: float = 9) -> None:
+    """One legend for `fig` under its panels, outside every axes (the figure's layout must be "constrained")."""
+    fig.legend(handles=handles, loc="outside lower center", ncol=ncol or min(len(handles), 6), fontsize=fontsize,
+               frameon=False)

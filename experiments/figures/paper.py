@@ -8,14 +8,36 @@ import math
 from pathlib import Path as FilePath
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 from matplotlib.lines import Line2D
+from matplotlib.patches import Polygon as MplPolygon
+from matplotlib.patches import Rectangle
+from shapely.geometry import LineString
 
-from experiments.figures.common import OFFSET_STYLE, Report, path_legend, plan_checked, report_figure, report_table
+from experiments.figures.common import (
+    OFFSET_STYLE,
+    Report,
+    legend_below,
+    plan_checked,
+    report_figure,
+    report_table,
+    scene_handles,
+)
 from starplanner import load_scene
 from starplanner.metrics import evaluate
 from starplanner.path import Path
-from starplanner.plot import draw_path, draw_polygon, draw_scene
+from starplanner.plot import (
+    FORWARD_COLOR,
+    REVERSE_COLOR,
+    cusp_clusters,
+    cusp_count,
+    draw_path,
+    draw_polygon,
+    draw_scene,
+    draw_zoom,
+    path_outline,
+)
 from starplanner.star.offset import offset_environment
 from starplanner.star.shortest import dijkstra, taha
 from starplanner.star.visibility import paper_graph
@@ -40,7 +62,7 @@ def offsets(cfg: dict, out: FilePath) -> Report:
     rep = Report()
     scene = load_scene(cfg["scene_path"])
     env = offset_environment(scene, cfg.get("mitre_limit"))
-    fig, ax = plt.subplots(figsize=(9, 7.5))
+    fig, ax = plt.subplots(figsize=(9, 7.9), layout="constrained")
     draw_scene(ax, scene, show_poses=False, label_obstacles=False)
     rows = []
     for op in env.polygons:
@@ -53,7 +75,7 @@ def offsets(cfg: dict, out: FilePath) -> Report:
                      "sharpest_vertex_deg": math.degrees(2 * op.alpha), "alpha_deg": math.degrees(op.alpha),
                      "z_eq5_m": op.z_eq5, "z_used_m": op.z})
     ax.set_title(f"Fig. 3: offset polygons (R = {env.R:g} m, d = {env.d:.4f} m)")
-    ax.legend(handles=[Line2D([], [], color="#e08a00", lw=1.5, label="offset polygon (eq. 5)")], loc="upper left")
+    legend_below(fig, scene_handles(poses=False, offsets="offset polygon (eq. 5)"))
     report_figure(fig, out, cfg["name"], rep)
     report_table(pd.DataFrame(rows), out, f"{cfg['name']}_offsets", rep,
                   [f"d = sqrt(L^2 + W^2) / 2 = {env.d:.6f} m (eq. 1); z = R - R sin(alpha) + d sin(alpha) (eq. 5);"
@@ -86,15 +108,16 @@ def preliminary_path(cfg: dict, out: FilePath) -> Report:
     M = g.matrix()
     t = taha(M, "paper")
     best = dijkstra(g.adjacency(), g.start, g.goal)
-    fig, ax = plt.subplots(figsize=(9, 7.5))
-    draw_scene(ax, scene, show_poses=not cfg.get("labels"), label_obstacles=False)
+    pa = g.nodes[list(t.nodes)]
+    fig, ax = plt.subplots(figsize=(9, 7.9), layout="constrained")
+    draw_scene(ax, scene, show_poses=not cfg.get("labels"), label_obstacles=False,
+               avoid=[LineString(pa)] if len(pa) > 1 else [])
     for op in env.polygons:
         draw_polygon(ax, op.polygon, **OFFSET_STYLE)
     for i, j in g.edges:
         if cfg.get("labels"):
             ax.plot(*g.nodes[[i, j]].T, color="#bbbbbb", lw=0.4, zorder=1)
-    pa = g.nodes[list(t.nodes)]
-    ax.plot(pa[:, 0], pa[:, 1], "-o", color="#111111", lw=2, ms=4, zorder=6, label="PA (Taha's algorithm)")
+    ax.plot(pa[:, 0], pa[:, 1], "-o", color="#111111", lw=2, ms=4, zorder=6)
     if cfg.get("labels"):
         for k, (x, y) in enumerate(g.nodes):
             ax.annotate(str(k + 1), (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7, zorder=8,
@@ -102,7 +125,13 @@ def preliminary_path(cfg: dict, out: FilePath) -> Report:
         ax.set_title(f"Fig. A2: shortest path between S (1) and T ({len(g.nodes)}); K = {len(g.nodes)} points")
     else:
         ax.set_title(f"Fig. 4: preliminary shortest path PA, length {t.length:.3f} m")
-    ax.legend(loc="upper left", fontsize=8)
+    handles = [Line2D([], [], color="#111111", marker="o", ms=4, lw=2, label="PA (Taha's algorithm)"),
+               *scene_handles(poses=not cfg.get("labels"), offsets="offset polygons")]
+    if cfg.get("labels"):
+        handles[1:1] = [Line2D([], [], color="#bbbbbb", lw=0.8, label="visibility graph edges"),
+                        Line2D([], [], color="#003c8f", marker="$7$", ls="", label="offset vertex (its number)"),
+                        Line2D([], [], color="#8e2ab3", marker="$1$", ls="", label="start (1) and target (K)")]
+    legend_below(fig, handles)
     report_figure(fig, out, cfg["name"], rep)
     rep.numbers.update({"K": len(g.nodes), "PA length (Taha)": round(t.length, 4),
                         "PA length (Dijkstra)": round(best.length, 4),
@@ -148,19 +177,57 @@ def pipeline(cfg: dict, out: FilePath) -> Report:
     scene = load_scene(cfg["scene_path"])
     result = plan_checked(scene, cfg["planner"])
     art = result.artefacts["star"]
-    fig, ax = plt.subplots(figsize=(9, 7.5))
-    draw_scene(ax, scene, label_obstacles=False)
-    for poly in art.env.merged:
-        draw_polygon(ax, poly, **OFFSET_STYLE)
     pa = art.pa_points
-    ax.plot(pa[:, 0], pa[:, 1], ":", color="#555555", lw=1.5, zorder=3, alpha=cfg.get("pa_alpha", 0.9))
-    if cfg.get("show_ps", True):
-        draw_path(ax, Path(art.ps.primitives), color_fwd="#2a9d3a", lw=1.0, zorder=3, alpha=0.8)
-    draw_path(ax, result.path, scene, footprints=cfg.get("footprints", 0))
-    extra = [Line2D([], [], color="#555555", ls=":", label="PA"), Line2D([], [], color="#e08a00", label="offsets")]
-    if cfg.get("show_ps", True):
-        extra.append(Line2D([], [], color="#2a9d3a", lw=1, label="PS"))
-    path_legend(ax, extra)
+    boxes = cusp_clusters(result.path, scene)  # a turn on the spot: zoomed beside the scene
+    fig = plt.figure(figsize=(9 + (4.6 if boxes else 0.0), 8.0), layout="constrained")
+    gs = fig.add_gridspec(1, 2 if boxes else 1, width_ratios=[9, 4.6] if boxes else [1])
+    ax = fig.add_subplot(gs[0, 0])
+    side_gs = gs[0, 1].subgridspec(len(boxes) + 1, 1, height_ratios=[1] * len(boxes) + [0.5]) if boxes else None
+    show_ps = cfg.get("show_ps", True)
+
+    def stages(a, zoom: bool = False):
+        for poly in art.env.merged:
+            draw_polygon(a, poly, **OFFSET_STYLE)
+        a.plot(pa[:, 0], pa[:, 1], ":", color="#555555", lw=1.5, zorder=3, alpha=cfg.get("pa_alpha", 0.9))
+        if show_ps:
+            draw_path(a, Path(art.ps.primitives), color_fwd="#2a9d3a", lw=1.0, zorder=3, alpha=0.8)
+        draw_path(a, result.path, scene, footprints=0 if zoom else cfg.get("footprints", 0),
+                  step=0.002 if zoom else None, cusp_size=4 if zoom else 5)
+
+    draw_scene(ax, scene, label_obstacles=False, avoid=[path_outline(result.path), LineString(pa)])
+    stages(ax)
+    for k, box in enumerate(boxes):
+        zax = fig.add_subplot(side_gs[k, 0])
+        tag = chr(ord("A") + k)
+        draw_zoom(zax, scene, None, box, tag, host=ax)
+        stages(zax, zoom=True)
+        side = zax.get_xlim()[1] - zax.get_xlim()[0]
+        zax.set_title(f"{tag}: {cusp_count(result.path, box)} cusps, a square {side:.2g} m wide", fontsize=10)
+        zax.tick_params(labelsize=8)
+        zax.set_xlabel("x (m)", fontsize=9)
+        zax.set_ylabel("y (m)", fontsize=9)
+    dirs = {p.direction for p in result.path.primitives if p.length > 0}
+    handles = [*scene_handles(poses=True, offsets="offset polygons")[:2],
+               Line2D([], [], color="#555555", ls=":", lw=1.5, label="PA")]
+    if show_ps:
+        handles.append(Line2D([], [], color="#2a9d3a", lw=1, label="PS"))
+    handles.append(Line2D([], [], color=FORWARD_COLOR, lw=2, label="PC, forward"))
+    if -1 in dirs:
+        handles.append(Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="PC, reverse"))
+    if result.path.cusps:
+        handles.append(Line2D([], [], color="k", marker="D", ls="", label="cusp"))
+    if cfg.get("footprints", 0):
+        handles.append(MplPolygon(np.zeros((3, 2)), closed=True, fill=False, edgecolor="#555555", lw=0.6,
+                                  label="footprint"))
+    handles += scene_handles(poses=False, offsets="offset polygons")
+    if boxes:
+        handles.append(Rectangle((0, 0), 1, 1, fill=False, edgecolor="k", ls=":", label="zoomed (A)"))
+    if boxes:  # the legend under the zooms, beside the scene
+        lax = fig.add_subplot(side_gs[-1, 0])
+        lax.axis("off")
+        lax.legend(handles=handles, loc="upper center", ncol=2, fontsize=9, frameon=False)
+    else:
+        legend_below(fig, handles, ncol=min(len(handles), 6))
     m = evaluate(result.path, scene)
     ax.set_title(cfg.get("title", scene.name) + f"\nPC: {m.length:.3f} m, {m.cusps} cusps; "
                  f"start: {art.start.kind}, goal: {art.goal.kind}")
