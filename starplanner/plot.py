@@ -30,15 +30,19 @@ OFFSET_STYLE = {"facecolor": "#f4a23a22", "edgecolor": "#e08a00", "linewidth": 1
 REJECTED_STYLE = {"color_fwd": "#000000", "color_rev": "#000000", "lw": 1.4, "alpha": 0.85, "zorder": 3,
                   "cusp_size": 3.5}
 
-# One colour per planner, the same in every figure: fixed for the planners a study compares (Okabe-Ito's eight,
-# then Paul Tol's colour-blind-safe "muted" indigo, wine and olive, and a mid grey), otherwise picked from the
-# rest of Tol's muted palette by a hash of the name (stable across runs, unlike Python's hash()).
+# One colour per planner, the same in every figure: fixed (and distinct) for the 17 planners the study compares
+# (Okabe-Ito's eight, then Paul Tol's colour-blind-safe "muted" palette, a post-processed variant in a colour near
+# its planner's, and two greys), otherwise picked from a few more of Tol's colours by a hash of the name (stable
+# across runs, unlike Python's hash()).
 _PLANNER_COLORS = {
     "star": "#0072B2", "star-paper": "#56B4E9", "star-reverse": "#009E73", "hybrid-astar": "#E69F00",
     "laumond": "#CC79A7", "reeds-shepp": "#000000", "ompl-rrtstar-rs": "#D55E00", "ompl-rrtconnect-rs": "#332288",
     "ompl-informedrrtstar-rs": "#882255", "ompl-bitstar-rs": "#999933", "ompl-rrtstar-dubins": "#7F7F7F",
+    "star-plus": "#CC6677", "hybrid-astar+shortcut": "#DDCC77", "ompl-bitstar-rs+simplify": "#117733",
+    "ompl-rrtconnect-rs+simplify": "#88CCEE", "ompl-rrtconnect-rs+shortcut": "#AA4499",
+    "ompl-bitstar-dubins": "#44AA99",
 }
-_FALLBACK = ["#CC6677", "#DDCC77", "#117733", "#88CCEE", "#44AA99", "#AA4499", "#F0E442", "#595959"]
+_FALLBACK = ["#6699CC", "#EE99AA", "#EECC66", "#994455", "#997700", "#004488", "#F0E442", "#595959"]
 
 
 def planner_color(name: str) -> str:
@@ -58,6 +62,38 @@ def format_time(seconds: float) -> str:
     if ms < 1000.0:
         return f"{ms:.0f} ms"
     return f"{seconds:.3g} s" if seconds < 10 else f"{seconds:.1f} s"
+
+
+def plain_number(v: float) -> str:
+    """A tick value as a plain number: 0.001, 0.02, 0.5, 3, 60, 2000 (never 6x10^1)."""
+    if v <= 0 or not math.isfinite(v):
+        return f"{v:g}"
+    if v >= 1:
+        return f"{v:.0f}" if abs(v - round(v)) < 1e-9 * v else f"{v:.3g}"
+    digits = 2 - math.floor(math.log10(v) + 1e-12)  # three significant digits, zeros dropped
+    return f"{v:.{digits}f}".rstrip("0").rstrip(".")
+
+
+def plain_log_axis(ax, which: str = "both") -> None:
+    """Log axes of `ax` ("x", "y" or "both") labelled with plain numbers: decades (0.01, 0.1, 1, 10, 100) and,
+    where fewer than three decades are in view at draw time, 2 and 5 times them too."""
+    from matplotlib.ticker import FuncFormatter
+
+    for name in ("x", "y") if which == "both" else (which,):
+        axis = getattr(ax, f"{name}axis")
+        if axis.get_scale() != "log":
+            continue
+
+        def minor(v, _pos, axis=axis):
+            lo, hi = sorted(axis.get_view_interval())
+            lead = round(v / 10 ** math.floor(math.log10(v) + 1e-12)) if v > 0 else 0
+            if lo <= 0 or lead not in (2, 5):
+                return ""
+            decades = math.floor(math.log10(hi) + 1e-9) - math.ceil(math.log10(lo) - 1e-9) + 1
+            return plain_number(v) if decades < 3 else ""
+
+        axis.set_major_formatter(FuncFormatter(lambda v, _pos: plain_number(v)))
+        axis.set_minor_formatter(FuncFormatter(minor))
 
 
 def free_spot(ax, scene: Scene | None, width_pt: float, height_pt: float, candidates, avoid=(), strict=False):

@@ -116,8 +116,11 @@ def test_pose_labels_stay_off_obstacles_and_walls():
 
 
 def test_planner_colours_are_stable_and_distinct_for_the_study():
-    study = ["star", "star-paper", "star-reverse", "hybrid-astar", "laumond", "reeds-shepp", "ompl-rrtstar-rs",
-             "ompl-informedrrtstar-rs", "ompl-bitstar-rs", "ompl-rrtconnect-rs", "ompl-rrtstar-dubins"]
+    from experiments.run import CONFIGS
+    from starplanner.files import read_mapping
+
+    study = [p.get("label", p["name"]) for p in read_mapping(CONFIGS / "compare.yaml", ValueError)["planners"]]
+    assert len(study) >= 17 and "star-plus" in study
     colours = [planner_color(n) for n in study]
     assert len(set(colours)) == len(study)
     assert planner_color("some-new-planner") == planner_color("some-new-planner")
@@ -184,3 +187,35 @@ def test_the_cli_frame_limit_is_the_animations_cap():
 
     assert cli.MAX_FRAMES == animate.MAX_FRAMES
     assert cli.main(["animate", "x.json", "p.json", "--out", "a.gif", "--frames", str(animate.MAX_FRAMES + 1)]) == 2
+
+
+def test_log_axes_read_as_plain_numbers_and_times_keep_their_precision(tmp_path, monkeypatch):
+    import matplotlib.figure
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    from experiments.perf.shortest_path import plot_shortest_path_stage
+    from starplanner.plot import format_time, plain_log_axis, plain_number
+
+    assert [plain_number(v) for v in (0.001, 0.25, 1, 60, 2000)] == ["0.001", "0.25", "1", "60", "2000"]
+    assert [format_time(t) for t in (0.00043, 0.0038, 0.076, 1.2449, 15.04)] == \
+        ["0.43 ms", "3.8 ms", "76 ms", "1.24 s", "15.0 s"]
+    fig, ax = plt.subplots()
+    ax.loglog([45, 2100], [0.0015, 12.0])
+    plain_log_axis(ax)
+    fig.canvas.draw()
+    xs = [t.get_text() for t in ax.get_xticklabels(minor=True) + ax.get_xticklabels() if t.get_text()]
+    ys = [t.get_text() for t in ax.get_yticklabels() if t.get_text()]
+    assert "100" in xs and "1000" in xs and "50" in xs  # under three decades: 2 and 5 times them too
+    assert "0.01" in ys and "10" in ys and not any("10^" in t or "$" in t or "times" in t for t in xs + ys)
+    plt.close(fig)
+    saved = []  # the perf plot's figure, as it is saved
+    real_save = matplotlib.figure.Figure.savefig
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda self, *a, **k: (saved.append(self),
+                                                                                     real_save(self, *a, **k)))
+    sp = pd.DataFrame({"method": ["ours (lazy A*)"] * 2 + ["brute force"] * 2, "vertices": [50, 400] * 2,
+                       "total_s": [0.002, 0.008, 0.01, 1.6]})
+    plot_shortest_path_stage(sp, tmp_path)
+    ax = saved[0].axes[0]
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["brute force", "ours (lazy A*)"]
+    assert "(s)" in ax.get_ylabel() and ax.get_xlabel()

@@ -156,24 +156,34 @@ def plot_anytime_lengths(al: pd.DataFrame, out: Path) -> list[Path]:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+
+    from starplanner.plot import plain_log_axis, planner_color
 
     cols = [c for c in al.columns if c.startswith("length_at_")]
     ts = [float(c[len("length_at_"):-1]) for c in cols]
     scenes = list(dict.fromkeys(al["scene"]))
-    fig, axes = plt.subplots(1, len(scenes), figsize=(4.5 * len(scenes), 4), squeeze=False)
+    fig, axes = plt.subplots(1, len(scenes), figsize=(4.5 * len(scenes), 4.3), squeeze=False, layout="constrained")
+    shown = {}
     for ax, sc in zip(axes[0], scenes, strict=True):
         g = al[al["scene"] == sc]
         for (planner, mode, b), gg in g.groupby(["planner", "motion_check", "budget_s"]):
             m = gg[cols].median()
             keep = [(t, v) for t, v in zip(ts, m.values, strict=True) if t <= b and np.isfinite(v)]
-            if keep:
-                ax.semilogx(*zip(*keep, strict=True), "o-" if mode == "batched" else "s--",
-                            label=f"{planner.split('-')[1]} {mode}" + (f" {b:g}s" if b > max(CHECKPOINTS) else ""))
+            if not keep:
+                continue
+            long = b > max(CHECKPOINTS)
+            style = {"color": planner_color(planner), "marker": "o" if mode == "batched" else "s",
+                     "ls": "-" if mode == "batched" else ":" if long else "--", "mfc": "white" if long else None}
+            ax.semilogx(*zip(*keep, strict=True), **style)
+            label = f"{planner.split('-')[1]}, {mode} checks" + (f", {b:g} s budget" if long else "")
+            shown.setdefault(label, Line2D([], [], label=label, **style))
         ax.set_title(sc)
         ax.set_xlabel("planning time (s)")
         ax.grid(alpha=0.3, which="both")
-    axes[0][0].set_ylabel("path length reached (median over seeds)")
-    axes[0][-1].legend(fontsize=7)
+        plain_log_axis(ax, "x")
+    axes[0][0].set_ylabel("path length reached (m), median over seeds")
+    fig.legend(handles=list(shown.values()), loc="outside lower center", ncol=len(shown), fontsize=9, frameon=False)
     f = out / "ompl_anytime_lengths.png"
     fig.savefig(f, dpi=110, bbox_inches="tight")
     plt.close(fig)

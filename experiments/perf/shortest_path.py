@@ -258,13 +258,19 @@ def plot_shortest_path_stage(sp: pd.DataFrame, out: Path) -> list[Path]:
     """
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    from starplanner.plot import OKABE_ITO, plain_log_axis
+
+    styles = {"ours (lazy A*)": (OKABE_ITO["blue"], "o", "-"), "ours (full graph)": (OKABE_ITO["sky blue"], "s", "-"),
+              "extremitypathfinder": (OKABE_ITO["orange"], "^", "--"), "brute force": (OKABE_ITO["black"], "D", ":")}
+    fig, ax = plt.subplots(figsize=(7.2, 4.5), layout="constrained")
     for method, g in sp.groupby("method"):
         m = g.groupby("vertices")["total_s"].median()
-        ax.loglog(m.index, m.values, "o-", label=method)
-    ax.set_xlabel("obstacle vertices")
-    ax.set_ylabel("build + one query (s)")
-    ax.set_title("shortest path stage")
+        colour, marker, ls = styles.get(method, (OKABE_ITO["reddish purple"], "v", "-."))
+        ax.loglog(m.index, m.values, marker=marker, ls=ls, color=colour, label=method)
+    ax.set_xlabel("obstacle vertices in the map")
+    ax.set_ylabel("build + one query (s), median over seeds")
+    ax.set_title("shortest path stage: time against map size")
     ax.grid(alpha=0.3, which="both")
-    ax.legend()
+    plain_log_axis(ax)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=9, frameon=False)
     return save_figure(fig, out, "shortest_path_stage", dpi=120)

@@ -147,11 +147,14 @@ def plot_time_against_size(rt: pd.DataFrame, out: Path) -> list[Path]:
     """
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    from starplanner.plot import plain_log_axis, planner_color
+
+    fig, ax = plt.subplots(figsize=(6.5, 4.5), layout="constrained")
     ok = rt[rt["status"] == SOLVED]
-    ax.loglog(ok["vertices"], ok["ms"], "o", alpha=0.6)
-    ax.set_xlabel("obstacle vertices")
-    ax.set_ylabel("star planner time (ms)")
+    ax.loglog(ok["vertices"], ok["ms"], "o", alpha=0.6, color=planner_color("star"))
+    ax.set_xlabel("obstacle vertices in the scene")
+    ax.set_ylabel("star planner time (ms), one point a solved scene")
     ax.set_title("star planner: time against map size")
     ax.grid(alpha=0.3, which="both")
+    plain_log_axis(ax)
     return save_figure(fig, out, "star_vs_vertices", dpi=120)

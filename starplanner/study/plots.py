@@ -13,7 +13,7 @@ from matplotlib.lines import Line2D
 
 from starplanner.path import Path as SPath
 from starplanner.planner import SOLVED
-from starplanner.plot import draw_path, draw_scene, planner_color
+from starplanner.plot import draw_path, draw_scene, path_outline, plain_log_axis, planner_color
 from starplanner.scene import scene_from_dict
 from starplanner.tables import save_figure
 
@@ -36,12 +36,12 @@ def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scen
         scene = scene_from_dict(scenes[sha])
         name = scene.name
         fig, ax = plt.subplots(figsize=(8, 6.5))
-        draw_scene(ax, scene)
         g = sub[sub["scene_sha"] == sha].sort_values(["budget", "seed"], ascending=[False, True])
+        drawn = [(planner, pg.iloc[0], SPath.from_dict(json.loads(pg.iloc[0]["path"])))
+                 for planner, pg in g.groupby("label")]
+        draw_scene(ax, scene, avoid=[path_outline(path) for _, _, path in drawn])  # labels off the paths if room
         handles = []
-        for planner, pg in g.groupby("label"):
-            row = pg.iloc[0]
-            path = SPath.from_dict(json.loads(row["path"]))
+        for planner, row, path in drawn:
             color = planner_color(planner)
             draw_path(ax, path, color_fwd=color, color_rev=color, lw=1.8, alpha=0.9, cusp_size=3.5)
             handles.append(Line2D([], [], color=color, lw=2, label=f"{planner}: {path.length:.2f} m, "
@@ -75,6 +75,7 @@ def plot_boxes(df: pd.DataFrame, out: Path) -> list[Path]:
         ax.set_ylabel(label)
         if log:
             ax.set_yscale("log")
+            plain_log_axis(ax, "y")
         ax.set_title(f"{label}, solved runs, all suites")
         ax.grid(alpha=0.3)
         _save_png(fig, out / f"box_{col}.png", files)
@@ -108,6 +109,7 @@ def plot_convergence(df: pd.DataFrame, out: Path, max_scenes: int = 12) -> list[
         lb = df[df["scene"] == name]["lower_bound"].iloc[0]
         ax.axhline(lb, color="k", ls=":", lw=1, label="lower bound")
         ax.set_xscale("log")
+        plain_log_axis(ax, "x")
         ax.set_xlabel("time (s)")
         ax.set_ylabel("best path length (m)")
         ax.set_title(f"anytime convergence: {name}")
