@@ -108,7 +108,7 @@ def free_spot(ax, scene: Scene | None, width_pt: float, height_pt: float, candid
     ppu = _points_per_unit(ax)
     w, h = width_pt / ppu, height_pt / ppu
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
-    obstacles = shapely.union_all(list(scene.obstacles)) if scene is not None and scene.obstacles else None
+    obstacles = _obstacle_union(scene)
     inside = None
     if scene is not None:
         m = 3.0 / ppu
@@ -187,23 +187,35 @@ def _points_per_unit(ax) -> float:
     return max(abs(x1 - x0) * 72.0 / ax.figure.dpi, 1e-12)
 
 
+def _obstacle_union(scene: Scene | None):
+    """All of `scene`'s obstacles as one geometry (None without any), computed once per scene."""
+    import shapely
+
+    if scene is None or not scene.obstacles:
+        return None
+    union = scene.__dict__.get("_plot_obstacle_union")
+    if union is None:
+        union = shapely.union_all(list(scene.obstacles))
+        object.__setattr__(scene, "_plot_obstacle_union", union)  # a memo, not a field (scenes are immutable)
+    return union
+
+
 def _label_spot(ax, pose, text: str, fontsize: float, scene: Scene | None, avoid=()):
     """The first of `_LABEL_SPOTS` around `pose` (a Pose or (x, y)) whose text box (estimated, with a margin)
     stays inside the workspace, off every obstacle and the walls, and clear of `avoid` (shapely geometries:
     arrows, other labels); the first one off obstacles and walls if none is clear of all, else the default.
     Returns (offset in points, ha, va, box)."""
-    import shapely
     from shapely.geometry import box as make_box
 
     px, py = (pose.x, pose.y) if isinstance(pose, Pose) else (float(pose[0]), float(pose[1]))
     ppu = _points_per_unit(ax)
     w, h = 1.2 * 0.6 * fontsize * len(text) / ppu, 1.15 * fontsize / ppu
-    walls = obstacles = None
+    walls = None
+    obstacles = _obstacle_union(scene)
     if scene is not None:
         x0, y0, x1, y1 = scene.bounds
         m = 2.0 / ppu  # the wall's line width
         walls = make_box(x0 + m, y0 + m, x1 - m, y1 - m)
-        obstacles = shapely.union_all(list(scene.obstacles)) if scene.obstacles else None
     fallback = None
     for (dx, dy), ha, va in _LABEL_SPOTS:
         ax_ = px + dx / ppu
