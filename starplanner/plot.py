@@ -400,6 +400,23 @@ def _geometries(offsets) -> list:
     return [g for g in offsets if not g.is_empty]
 
 
+def star_offsets(result, scene: Scene) -> list:
+    """The offset polygons a star planner's run built (`result.artefacts["star"].env.merged`), in `scene`'s frame
+    (the planners plan, and keep their artefacts, in a frame centred on the scene: `starplanner.frame`), for
+    `plot_scene(..., offsets=)`; [] for other planners or a run that built none."""
+    import shapely
+
+    from starplanner.frame import local_frame
+
+    env = getattr(getattr(result, "artefacts", {}).get("star"), "env", None)
+    if env is None:
+        return []
+    frame = local_frame(scene)
+    if frame.is_identity:
+        return list(env.merged)
+    return [shapely.transform(g, lambda c: c + np.array([frame.dx, frame.dy])) for g in env.merged]
+
+
 def _first_collision(rejected: Path, scene: Scene) -> tuple[float, float] | None:
     """(x, y) where `rejected` first collides in `scene` (the shared collision model), or None."""
     from starplanner.metrics import evaluate
@@ -482,8 +499,9 @@ def plot_scene(scene: Scene, path: Path | None = None, out: str | FilePath | Non
     For a run that failed: `rejected` is a path the planner gave up on or the validator refused
     (`PlanResult.rejected_path`), drawn black and dotted with its first collision marked (X); `offsets` is
     geometry to draw under everything as the planner's offset polygons (C-obstacles): a shapely Polygon or
-    MultiPolygon, or an iterable of them, such as `result.artefacts["star"].env.merged`, in the scene's frame.
-    Both are in the legend when drawn."""
+    MultiPolygon, or an iterable of them, in the scene's frame: `star_offsets(result, scene)` gives a star
+    planner's (`result.artefacts["star"].env.merged` is in the planning frame, which differs for a scene far
+    from the origin). Both are in the legend when drawn."""
     w = max(scene.bounds[2] - scene.bounds[0], 1e-9)
     h = scene.bounds[3] - scene.bounds[1]
     has_path = path is not None and bool(path)

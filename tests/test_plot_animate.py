@@ -96,6 +96,21 @@ def test_a_failure_plot_draws_the_rejected_path_and_the_offsets(tmp_path):
     assert (tmp_path / "f.png").stat().st_size > 5000
 
 
+def test_star_offsets_are_drawn_where_the_scene_is():
+    from shapely.geometry import box
+
+    from starplanner.plot import star_offsets
+    from starplanner.registry import get_planner
+
+    far = 1e4  # planned in a frame centred on the scene; the offsets come back to the scene's own
+    scene = empty_scene(start=(far + 2, far + 8, 0), goal=(far + 16, far + 8, 0), bounds=(far, far, far + 20, far + 20),
+                        obstacles=[box(far + 8, far + 6, far + 9, far + 10)])
+    result = get_planner("star").plan(scene)
+    offsets = star_offsets(result, scene)
+    assert len(offsets) == 1 and offsets[0].contains(scene.obstacles[0])
+    assert star_offsets(get_planner("reeds-shepp").plan(scene), scene) == []
+
+
 def test_pose_labels_stay_off_obstacles_and_walls():
     from shapely.geometry import box
 
