@@ -10,6 +10,8 @@ from pathlib import Path as FilePath
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Polygon as MplPolygon
+from matplotlib.text import Annotation
+from matplotlib.transforms import IdentityTransform
 
 from starplanner.collision import footprint_corners
 from starplanner.path import Path
@@ -22,21 +24,110 @@ FORWARD_COLOR = OKABE_ITO["blue"]
 REVERSE_COLOR = OKABE_ITO["vermillion"]
 START_COLOR = OKABE_ITO["bluish green"]
 GOAL_COLOR = OKABE_ITO["reddish purple"]
+# the star planners' offset polygons (C-obstacles, eqs. 1-5): translucent orange, as in the paper's figures
+OFFSET_STYLE = {"facecolor": "#f4a23a22", "edgecolor": "#e08a00", "linewidth": 1.3, "zorder": 1}
+# a path the planner gave up on or the validator refused: black, dotted, under the drawn path
+REJECTED_STYLE = {"color_fwd": "#000000", "color_rev": "#000000", "lw": 1.4, "alpha": 0.85, "zorder": 3,
+                  "cusp_size": 3.5}
 
-# One colour per planner, the same in every figure: fixed for the planners a study compares (Okabe-Ito's eight,
-# then Paul Tol's colour-blind-safe "muted" indigo, wine and olive, and a mid grey), otherwise picked from the
-# rest of Tol's muted palette by a hash of the name (stable across runs, unlike Python's hash()).
+# One colour per planner, the same in every figure: fixed (and distinct) for the 17 planners the study compares
+# (Okabe-Ito's eight, then Paul Tol's colour-blind-safe "muted" palette, a post-processed variant in a colour near
+# its planner's, and two greys), otherwise picked from a few more of Tol's colours by a hash of the name (stable
+# across runs, unlike Python's hash()).
 _PLANNER_COLORS = {
     "star": "#0072B2", "star-paper": "#56B4E9", "star-reverse": "#009E73", "hybrid-astar": "#E69F00",
     "laumond": "#CC79A7", "reeds-shepp": "#000000", "ompl-rrtstar-rs": "#D55E00", "ompl-rrtconnect-rs": "#332288",
     "ompl-informedrrtstar-rs": "#882255", "ompl-bitstar-rs": "#999933", "ompl-rrtstar-dubins": "#7F7F7F",
+    "star-plus": "#CC6677", "hybrid-astar+shortcut": "#DDCC77", "ompl-bitstar-rs+simplify": "#117733",
+    "ompl-rrtconnect-rs+simplify": "#88CCEE", "ompl-rrtconnect-rs+shortcut": "#AA4499",
+    "ompl-bitstar-dubins": "#44AA99",
 }
-_FALLBACK = ["#CC6677", "#DDCC77", "#117733", "#88CCEE", "#44AA99", "#AA4499", "#F0E442", "#595959"]
+_FALLBACK = ["#6699CC", "#EE99AA", "#EECC66", "#994455", "#997700", "#004488", "#F0E442", "#595959"]
 
 
 def planner_color(name: str) -> str:
     """The colour of planner `name` in every figure (a fixed, colour-blind-safe mapping)."""
     return _PLANNER_COLORS.get(name) or _FALLBACK[zlib.crc32(name.encode()) % len(_FALLBACK)]
+
+
+def format_time(seconds: float) -> str:
+    """A planning time as a reader wants it: "0.43 ms", "3.8 ms", "76 ms", "1.24 s", "15.0 s"."""
+    if not math.isfinite(seconds):
+        return "n/a"
+    ms = 1e3 * seconds
+    if ms < 1.0:
+        return f"{ms:.2g} ms"
+    if ms < 10.0:
+        return f"{ms:.1f} ms"
+    if ms < 1000.0:
+        return f"{ms:.0f} ms"
+    return f"{seconds:.3g} s" if seconds < 10 else f"{seconds:.1f} s"
+
+
+def plain_number(v: float) -> str:
+    """A tick value as a plain number: 0.001, 0.02, 0.5, 3, 60, 2000 (never 6x10^1)."""
+    if v <= 0 or not math.isfinite(v):
+        return f"{v:g}"
+    if v >= 1:
+        return f"{v:.0f}" if abs(v - round(v)) < 1e-9 * v else f"{v:.3g}"
+    digits = 2 - math.floor(math.log10(v) + 1e-12)  # three significant digits, zeros dropped
+    return f"{v:.{digits}f}".rstrip("0").rstrip(".")
+
+
+def plain_log_axis(ax, which: str = "both") -> None:
+    """Log axes of `ax` ("x", "y" or "both") labelled with plain numbers: decades (0.01, 0.1, 1, 10, 100) and,
+    where fewer than three decades are in view at draw time, 2 and 5 times them too."""
+    from matplotlib.ticker import FuncFormatter
+
+    for name in ("x", "y") if which == "both" else (which,):
+        axis = getattr(ax, f"{name}axis")
+        if axis.get_scale() != "log":
+            continue
+
+        def minor(v, _pos, axis=axis):
+            lo, hi = sorted(axis.get_view_interval())
+            lead = round(v / 10 ** math.floor(math.log10(v) + 1e-12)) if v > 0 else 0
+            if lo <= 0 or lead not in (2, 5):
+                return ""
+            decades = math.floor(math.log10(hi) + 1e-9) - math.ceil(math.log10(lo) - 1e-9) + 1
+            return plain_number(v) if decades < 3 else ""
+
+        axis.set_major_formatter(FuncFormatter(lambda v, _pos: plain_number(v)))
+        axis.set_minor_formatter(FuncFormatter(minor))
+
+
+def free_spot(ax, scene: Scene | None, width_pt: float, height_pt: float, candidates, avoid=(), strict=False):
+    """The first of `candidates` ((x, y, ha, va) in axes fractions) where a box of the given size in points stays
+    inside `scene`'s workspace, off its obstacles and clear of `avoid` (shapely geometries), and clear of start
+    and goal; the first inside and off the obstacles if none is clear of all; else the first (with `strict`,
+    None instead of either fallback). For notes inside a panel that must not cover what it shows: call it once
+    the figure's layout is final (after a draw), when a point's size in data units is known."""
+    import shapely
+    from shapely.geometry import box as make_box
+
+    ppu = _points_per_unit(ax)
+    w, h = width_pt / ppu, height_pt / ppu
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    obstacles = _obstacle_union(scene)
+    inside = None
+    if scene is not None:
+        m = 3.0 / ppu
+        inside = make_box(scene.bounds[0] + m, scene.bounds[1] + m, scene.bounds[2] - m, scene.bounds[3] - m)
+        reach = 1.2 * scene.vehicle.length + 10.0 / ppu  # a pose's footprint, arrow and label
+        avoid = [*avoid, *(shapely.Point(p.x, p.y).buffer(reach) for p in (scene.start, scene.goal))]
+    fallback = None
+    for fx, fy, ha, va in candidates:
+        x, y = x0 + fx * (x1 - x0), y0 + fy * (y1 - y0)
+        left = x - (w if ha == "right" else w / 2 if ha == "center" else 0.0)
+        bottom = y - (h if va == "top" else h / 2 if va == "center" else 0.0)
+        b = make_box(left, bottom, left + w, bottom + h)
+        if (inside is not None and not inside.contains(b)) or (obstacles is not None and b.intersects(obstacles)):
+            continue
+        if fallback is None:
+            fallback = (fx, fy, ha, va)
+        if not any(b.intersects(g) for g in avoid):
+            return fx, fy, ha, va
+    return None if strict else fallback or candidates[0]
 
 
 @functools.cache
@@ -77,19 +168,132 @@ def _clip_arrow(pose: Pose, scale: float, bounds) -> float:
     return max(t, 0.0)
 
 
-def draw_pose(ax, pose: Pose, color: str, label: str | None = None, scale: float = 1.0, bounds=None) -> None:
-    """A dot and a heading arrow of length `scale`, shortened so that its tip stays inside `bounds`."""
+# where a pose's label may go, in order of preference: offset (points) from the pose and the text's alignment; first
+# next to the pose, then farther out (with a leader line) for poses in bays and corridors too narrow for a label
+_NEAR_SPOTS = (((6, -4), "left", "top"), ((6, 4), "left", "bottom"), ((-6, 4), "right", "bottom"),
+               ((-6, -4), "right", "top"), ((9, 0), "left", "center"), ((-9, 0), "right", "center"),
+               ((0, -9), "center", "top"), ((0, 9), "center", "bottom"))
+_DIRECTIONS = ((0, -1), (0, 1), (1, 0), (-1, 0), (0.7, -0.7), (-0.7, -0.7), (0.7, 0.7), (-0.7, 0.7))
+_LABEL_SPOTS = _NEAR_SPOTS + tuple(
+    ((r * dx, r * dy), "left" if dx > 0 else "right" if dx < 0 else "center",
+     "bottom" if dy > 0 else "top" if dy < 0 else "center")
+    for r in (18, 30, 45, 60, 80, 100) for dx, dy in _DIRECTIONS)
+LEADER = 12.0  # points: a label farther from its point than this gets a leader line
+
+
+def _points_per_unit(ax) -> float:
+    """Points per data unit along x of `ax` as it is now (final once the figure's layout is)."""
+    (x0, _), (x1, _) = ax.transData.transform([(0.0, 0.0), (1.0, 0.0)])
+    return max(abs(x1 - x0) * 72.0 / ax.figure.dpi, 1e-12)
+
+
+def _obstacle_union(scene: Scene | None):
+    """All of `scene`'s obstacles as one geometry (None without any), computed once per scene."""
+    import shapely
+
+    if scene is None or not scene.obstacles:
+        return None
+    union = scene.__dict__.get("_plot_obstacle_union")
+    if union is None:
+        union = shapely.union_all(list(scene.obstacles))
+        object.__setattr__(scene, "_plot_obstacle_union", union)  # a memo, not a field (scenes are immutable)
+    return union
+
+
+def _label_spot(ax, pose, text: str, fontsize: float, scene: Scene | None, avoid=()):
+    """The first of `_LABEL_SPOTS` around `pose` (a Pose or (x, y)) whose text box (estimated, with a margin)
+    stays inside the workspace, off every obstacle and the walls, and clear of `avoid` (shapely geometries:
+    arrows, other labels); the first one off obstacles and walls if none is clear of all, else the default.
+    Returns (offset in points, ha, va, box)."""
+    from shapely.geometry import box as make_box
+
+    px, py = (pose.x, pose.y) if isinstance(pose, Pose) else (float(pose[0]), float(pose[1]))
+    ppu = _points_per_unit(ax)
+    w, h = 1.2 * 0.6 * fontsize * len(text) / ppu, 1.15 * fontsize / ppu
+    walls = None
+    obstacles = _obstacle_union(scene)
+    if scene is not None:
+        x0, y0, x1, y1 = scene.bounds
+        m = 2.0 / ppu  # the wall's line width
+        walls = make_box(x0 + m, y0 + m, x1 - m, y1 - m)
+    fallback = None
+    for (dx, dy), ha, va in _LABEL_SPOTS:
+        ax_ = px + dx / ppu
+        ay = py + dy / ppu
+        left = ax_ - (w if ha == "right" else w / 2 if ha == "center" else 0.0)
+        bottom = ay - (h if va == "top" else h / 2 if va == "center" else 0.0)
+        b = make_box(left, bottom, left + w, bottom + h)
+        if walls is not None and (not walls.contains(b) or (obstacles is not None and b.intersects(obstacles))):
+            continue
+        if fallback is None:
+            fallback = ((dx, dy), ha, va, b)
+        if not any(b.intersects(g) for g in avoid):
+            return (dx, dy), ha, va, b
+    return fallback or (_LABEL_SPOTS[0][0], _LABEL_SPOTS[0][1], _LABEL_SPOTS[0][2], None)
+
+
+class PlacedLabel(Annotation):
+    """A label of the point `xy` that picks its spot (`_label_spot`: off obstacles and walls, clear of `avoid`
+    and of the labels `after`) each time it is drawn, when the layout is final and a point's size in data units
+    known; with a thin leader line back to `xy` when it lands farther than `LEADER` points (out of a bay)."""
+
+    def __init__(self, ax, xy, text: str, scene: Scene | None, avoid=(), after=(), fontsize: float = 9, **kw):
+        super().__init__(text, xy, xytext=(0, 0), textcoords="offset points", fontsize=fontsize,
+                         arrowprops={"arrowstyle": "-", "color": kw.get("color", "k"), "lw": 0.7, "alpha": 0.8,
+                                     "shrinkA": 2, "shrinkB": 3}, **kw)
+        self._scene, self._avoid, self._after = scene, [g for g in avoid if g is not None], list(after)
+        self.box = None
+        self.set_transform(IdentityTransform())
+        ax.add_artist(self)
+        self.place()  # a first guess (and the spot of a figure never drawn)
+
+    def place(self) -> None:
+        avoid = [*self._avoid, *(o.box for o in self._after if o.box is not None)]
+        offset, ha, va, self.box = _label_spot(self.axes, self.xy, self.get_text(), self.get_fontsize(),
+                                               self._scene, avoid)
+        self.xyann = offset
+        self.set_horizontalalignment(ha)
+        self.set_verticalalignment(va)
+        self.arrow_patch.set_visible(math.hypot(*offset) > LEADER)
+
+    def draw(self, renderer):
+        self.place()
+        super().draw(renderer)
+
+
+def draw_pose(ax, pose: Pose, color: str, label: str | None = None, scale: float = 1.0, bounds=None,
+              scene: Scene | None = None, avoid=(), after=()):
+    """A dot and a heading arrow of length `scale`, shortened so that its tip stays inside `bounds`; `label`
+    where it falls on no obstacle or wall of `scene` and clear of `avoid` (shapely geometries) and of the
+    labels `after`. Returns the label (a `PlacedLabel`), or None."""
+    from shapely.geometry import LineString
+
     if bounds is not None:
         scale = _clip_arrow(pose, scale, bounds)
     ax.plot(pose.x, pose.y, "o", color=color, ms=5, zorder=6)
-    ax.annotate("", xy=(pose.x + scale * math.cos(pose.theta), pose.y + scale * math.sin(pose.theta)),
-                xytext=(pose.x, pose.y), arrowprops={"arrowstyle": "->", "color": color, "lw": 1.8}, zorder=6)
-    if label:
-        ax.annotate(label, (pose.x, pose.y), textcoords="offset points", xytext=(6, -12), color=color,
-                    fontsize=9, zorder=6)
+    tip = (pose.x + scale * math.cos(pose.theta), pose.y + scale * math.sin(pose.theta))
+    ax.annotate("", xy=tip, xytext=(pose.x, pose.y), arrowprops={"arrowstyle": "->", "color": color, "lw": 1.8},
+                zorder=6)
+    if not label:
+        return None
+    arrow = LineString([(pose.x, pose.y), tip]) if scale > 0 else None
+    return PlacedLabel(ax, (pose.x, pose.y), label, scene, [*avoid, arrow], after, color=color, zorder=6)
 
 
-def draw_scene(ax, scene: Scene, *, show_poses: bool = True, label_obstacles: bool = True) -> None:
+def path_outline(path: Path | None):
+    """`path`'s trace as a shapely geometry (for labels to keep clear of), or None."""
+    from shapely.geometry import LineString
+
+    if path is None or not path or path.length <= 0:
+        return None
+    xy = path.sample(max(path.length / 200.0, 1e-6))[:, :2]
+    return LineString(xy) if len(xy) > 1 else None
+
+
+def draw_scene(ax, scene: Scene, *, show_poses: bool = True, label_obstacles: bool = True, avoid=()) -> None:
+    """The workspace, its obstacles (numbered with `label_obstacles`) and, with `show_poses`, start and goal
+    (footprint, heading arrow, a label placed off obstacles and walls and, where it can, clear of `avoid`:
+    shapely geometries such as `path_outline` of the path to be drawn); equal axes in metres."""
     xmin, ymin, xmax, ymax = scene.bounds
     ax.plot([xmin, xmax, xmax, xmin, xmin], [ymin, ymin, ymax, ymax, ymin], color="k", lw=1.2)
     for i, o in enumerate(scene.obstacles):
@@ -97,25 +301,33 @@ def draw_scene(ax, scene: Scene, *, show_poses: bool = True, label_obstacles: bo
         c = o.representative_point()
         if label_obstacles and len(scene.obstacles) <= 30:
             ax.annotate(str(i), (c.x, c.y), color="white", fontsize=7, ha="center", va="center", zorder=3)
-    if show_poses:
-        scale = 1.2 * scene.vehicle.length
-        draw_pose(ax, scene.start, START_COLOR, "start", scale, scene.bounds)
-        draw_pose(ax, scene.goal, GOAL_COLOR, "goal", scale, scene.bounds)
-        for pose, color in ((scene.start, START_COLOR), (scene.goal, GOAL_COLOR)):
-            c = footprint_corners(scene.vehicle, np.array([[pose.x, pose.y, pose.theta]]))[0]
-            ax.add_patch(MplPolygon(c, closed=True, fill=False, edgecolor=color, lw=1.2, zorder=5))
     ax.set_aspect("equal")
     label_axes(ax)
     pad = 0.02 * scene.extent
     ax.set_xlim(xmin - pad, xmax + pad)
     ax.set_ylim(ymin - pad, ymax + pad)
+    if show_poses:  # after the limits: the labels are placed by their size in data units
+        from shapely.geometry import Polygon as ShapelyPolygon
+
+        scale = 1.2 * scene.vehicle.length
+        corners = {}
+        for pose, color in ((scene.start, START_COLOR), (scene.goal, GOAL_COLOR)):
+            c = footprint_corners(scene.vehicle, np.array([[pose.x, pose.y, pose.theta]]))[0]
+            ax.add_patch(MplPolygon(c, closed=True, fill=False, edgecolor=color, lw=1.2, zorder=5))
+            corners[color] = ShapelyPolygon(c)
+        avoid = [g for g in avoid if g is not None]
+        start = draw_pose(ax, scene.start, START_COLOR, "start", scale, scene.bounds, scene,
+                          avoid=[*avoid, corners[START_COLOR]])
+        draw_pose(ax, scene.goal, GOAL_COLOR, "goal", scale, scene.bounds, scene,
+                  avoid=[*avoid, corners[START_COLOR], corners[GOAL_COLOR]], after=[start])
 
 
 def draw_path(ax, path: Path, scene: Scene | None = None, *, step: float | None = None,
               footprints: int = 0, color_fwd: str = FORWARD_COLOR, color_rev: str = REVERSE_COLOR,
               lw: float = 2.0, label: str | None = None, alpha: float = 1.0, zorder: int = 4,
-              cusp_size: float = 5) -> None:
-    """Forward pieces solid, reverse pieces dashed in another colour, cusps as black diamonds."""
+              cusp_size: float = 5, ls: str | None = None) -> None:
+    """Forward pieces solid, reverse pieces dashed in another colour (`ls`: one line style for both), cusps as
+    black diamonds."""
     step = step or max(path.length / 400.0, 1e-3)
     labelled = False
     for prim in path.primitives:
@@ -124,7 +336,8 @@ def draw_path(ax, path: Path, scene: Scene | None = None, *, step: float | None 
         n = max(2, math.ceil(prim.length / step) + 1)
         xy = prim.pose_at(np.linspace(0, prim.length, n))
         fwd = prim.direction > 0
-        ax.plot(xy[:, 0], xy[:, 1], color=color_fwd if fwd else color_rev, lw=lw, ls="-" if fwd else "--",
+        style = ls or ("-" if fwd else "--")
+        ax.plot(xy[:, 0], xy[:, 1], color=color_fwd if fwd else color_rev, lw=lw, ls=style,
                 alpha=alpha, zorder=zorder, label=None if labelled else label)
         labelled = True
     moving = path.moving()
@@ -145,6 +358,12 @@ def cusp_points(path: Path) -> np.ndarray:
     moving = path.moving()
     pts = [(a.end.x, a.end.y) for a, b in zip(moving, moving[1:], strict=False) if a.direction != b.direction]
     return np.asarray(pts, float).reshape(-1, 2)
+
+
+def cusp_count(path: Path, box) -> int:
+    """How many of `path`'s cusps lie in `box` (xmin, ymin, xmax, ymax)."""
+    pts = cusp_points(path)
+    return int(((pts[:, 0] >= box[0]) & (pts[:, 0] <= box[2]) & (pts[:, 1] >= box[1]) & (pts[:, 1] <= box[3])).sum())
 
 
 def cusp_clusters(path: Path, scene: Scene, min_cusps: int = 3, max_fraction: float = 0.15,
@@ -172,11 +391,67 @@ def cusp_clusters(path: Path, scene: Scene, min_cusps: int = 3, max_fraction: fl
     return boxes
 
 
-def draw_zoom(ax, scene: Scene, path: Path, box, label: str, host=None) -> None:
+def _geometries(offsets) -> list:
+    """`offsets` as a list of shapely geometries: one geometry, an iterable of them, or None."""
+    if offsets is None:
+        return []
+    if hasattr(offsets, "geom_type"):
+        return [] if offsets.is_empty else [offsets]
+    return [g for g in offsets if not g.is_empty]
+
+
+def star_offsets(result, scene: Scene) -> list:
+    """The offset polygons a star planner's run built (`result.artefacts["star"].env.merged`), in `scene`'s frame
+    (the planners plan, and keep their artefacts, in a frame centred on the scene: `starplanner.frame`), for
+    `plot_scene(..., offsets=)`; [] for other planners or a run that built none."""
+    import shapely
+
+    from starplanner.frame import local_frame
+
+    env = getattr(getattr(result, "artefacts", {}).get("star"), "env", None)
+    if env is None:
+        return []
+    frame = local_frame(scene)
+    if frame.is_identity:
+        return list(env.merged)
+    return [shapely.transform(g, lambda c: c + np.array([frame.dx, frame.dy])) for g in env.merged]
+
+
+def _first_collision(rejected: Path, scene: Scene) -> tuple[float, float] | None:
+    """(x, y) where `rejected` first collides in `scene` (the shared collision model), or None."""
+    from starplanner.metrics import evaluate
+
+    s = evaluate(rejected, scene, with_clearance=False).first_collision_s
+    if s is None:
+        return None
+    for prim in rejected.primitives:
+        if s <= prim.length or prim is rejected.primitives[-1]:
+            x, y = prim.pose_at(min(max(s, 0.0), prim.length))[:2]
+            return float(x), float(y)
+        s -= prim.length
+    return None
+
+
+def _draw_layers(ax, scene: Scene, path: Path | None, rejected: Path | None, offsets: list, *,
+                 footprints: int = 0, step: float | None = None, cusp_size: float = 5, hit=None) -> None:
+    """What plot_scene and its zooms draw over the scene: offsets, the rejected path (and its first collision),
+    then the path."""
+    for g in offsets:
+        draw_polygon(ax, g, **OFFSET_STYLE)
+    if rejected is not None and rejected:
+        draw_path(ax, rejected, scene, step=step, ls=":", **{**REJECTED_STYLE, "cusp_size": 0.7 * cusp_size})
+        if hit is not None:
+            ax.plot(*hit, "X", color="#000000", ms=1.8 * cusp_size, markeredgecolor="white", zorder=7, ls="")
+    if path is not None and path:
+        draw_path(ax, path, scene, footprints=footprints, step=step, cusp_size=cusp_size)
+
+
+def draw_zoom(ax, scene: Scene, path: Path | None, box, label: str, host=None, *, rejected: Path | None = None,
+              offsets=None, hit=None) -> None:
     """`ax` shows the square around `box` of the scene and path (a zoom), and `host` marks it with `label`."""
     draw_scene(ax, scene, show_poses=False, label_obstacles=False)
     side = max(box[2] - box[0], box[3] - box[1])
-    draw_path(ax, path, scene, step=side / 300.0, cusp_size=3)
+    _draw_layers(ax, scene, path, rejected, _geometries(offsets), step=side / 300.0, cusp_size=3, hit=hit)
     mx, my = (box[0] + box[2]) / 2, (box[1] + box[3]) / 2
     ax.set_xlim(mx - side / 2, mx + side / 2)
     ax.set_ylim(my - side / 2, my + side / 2)
@@ -186,11 +461,13 @@ def draw_zoom(ax, scene: Scene, path: Path, box, label: str, host=None) -> None:
     ax.set_title(f"{label} ({side:.2g} m wide)", fontsize=9)
     if host is not None:
         from matplotlib.patches import Rectangle
+        from shapely.geometry import box as shapely_box
 
         host.add_patch(Rectangle((mx - side / 2, my - side / 2), side, side, fill=False, edgecolor="k", lw=1.0,
                                  ls=":", zorder=7))
-        host.annotate(label, (mx + side / 2, my + side / 2), textcoords="offset points", xytext=(2, 2),
-                      fontsize=9, fontweight="bold", zorder=7)
+        corner = (mx + side / 2, my + side / 2)
+        square = shapely_box(mx - side / 2, my - side / 2, mx + side / 2, my + side / 2)
+        PlacedLabel(host, corner, label, scene, [square], fontweight="bold", zorder=7)
 
 
 def path_legend_handles(path: Path | None, scene: Scene | None = None) -> list:
@@ -214,29 +491,52 @@ def path_legend_handles(path: Path | None, scene: Scene | None = None) -> list:
 
 
 def plot_scene(scene: Scene, path: Path | None = None, out: str | FilePath | None = None,
-               title: str | None = None, footprints: int = 12):
+               title: str | None = None, footprints: int = 12, *, rejected: Path | None = None, offsets=None):
     """The scene (and path) with axes in metres, a legend outside the axes listing only what is drawn, and
     zooms (up to two, right of the scene) where cusps cluster. `title` defaults to the scene name (the CLI gives
-    planner, length, cusps and time)."""
+    planner, length, cusps and time).
+
+    For a run that failed: `rejected` is a path the planner gave up on or the validator refused
+    (`PlanResult.rejected_path`), drawn black and dotted with its first collision marked (X); `offsets` is
+    geometry to draw under everything as the planner's offset polygons (C-obstacles): a shapely Polygon or
+    MultiPolygon, or an iterable of them, in the scene's frame: `star_offsets(result, scene)` gives a star
+    planner's (`result.artefacts["star"].env.merged` is in the planning frame, which differs for a scene far
+    from the origin). Both are in the legend when drawn."""
     w = max(scene.bounds[2] - scene.bounds[0], 1e-9)
     h = scene.bounds[3] - scene.bounds[1]
-    boxes = cusp_clusters(path, scene) if path is not None and path else []
+    has_path = path is not None and bool(path)
+    has_rejected = rejected is not None and bool(rejected)
+    geoms = _geometries(offsets)
+    hit = _first_collision(rejected, scene) if has_rejected else None
+    boxes = cusp_clusters(path, scene) if has_path else cusp_clusters(rejected, scene) if has_rejected else []
     height = min(8 * h / w, 10) + 0.8
     if boxes:  # zooms in a column right of the scene, under the legend
         fig = plt.figure(figsize=(8 + 0.3 * height, height))
         gs = fig.add_gridspec(3, 2, width_ratios=[8, 0.3 * height], height_ratios=[1.25, 1, 1], hspace=0.6)
         ax = fig.add_subplot(gs[:, 0])
         for i, box in enumerate(boxes):
-            draw_zoom(fig.add_subplot(gs[i + 1, 1]), scene, path, box, "AB"[i], host=ax)
+            draw_zoom(fig.add_subplot(gs[i + 1, 1]), scene, path if has_path else None, box, "AB"[i], host=ax,
+                      rejected=rejected, offsets=geoms, hit=hit)
     else:
         fig, ax = plt.subplots(figsize=(8, height))
-    draw_scene(ax, scene)
-    if path is not None and path:
-        draw_path(ax, path, scene, footprints=footprints)
+    draw_scene(ax, scene, avoid=[path_outline(path), path_outline(rejected)])
+    _draw_layers(ax, scene, path, rejected, geoms, footprints=footprints, hit=hit)
     handles = path_legend_handles(path, scene)
-    if footprints and path is not None and path:
+    if footprints and has_path:
         handles.append(MplPolygon(np.zeros((3, 2)), closed=True, fill=False, edgecolor="#555555", lw=0.6,
                                   label="footprint"))
+    if has_rejected:
+        from matplotlib.lines import Line2D
+
+        handles.append(Line2D([], [], color=REJECTED_STYLE["color_fwd"], lw=REJECTED_STYLE["lw"], ls=":",
+                              label=f"rejected path ({rejected.length:.2f} m)"))
+        if hit is not None:
+            handles.append(Line2D([], [], color="#000000", marker="X", ls="", markeredgecolor="white", ms=9,
+                                  label="its first collision"))
+    if geoms:
+        handles.append(MplPolygon(np.zeros((3, 2)), closed=True, facecolor=OFFSET_STYLE["facecolor"],
+                                  edgecolor=OFFSET_STYLE["edgecolor"], lw=OFFSET_STYLE["linewidth"],
+                                  label="offset polygons"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=9,
               frameon=False)
     ax.set_title(title or scene.name, fontsize=11)

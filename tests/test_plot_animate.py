@@ -4,6 +4,7 @@ one stable colour per planner) and animations with frames."""
 import json
 import math
 
+import matplotlib.colors
 import pytest
 from conftest import empty_scene
 from PIL import Image
@@ -67,9 +68,74 @@ def test_a_turn_on_the_spot_gets_a_zoom_and_a_plain_path_none():
     assert fig.axes[0].get_xlabel() == "x (m)" and fig.axes[0].get_ylabel() == "y (m)"
 
 
+def test_a_failure_plot_draws_the_rejected_path_and_the_offsets(tmp_path):
+    from shapely.geometry import box
+
+    from starplanner.plot import OFFSET_STYLE
+
+    wall = box(8, 0, 9, 14)
+    scene = empty_scene(start=(2, 8, 0), goal=(16, 8, 0), obstacles=[wall])
+    rejected = Path((Primitive(scene.start, 14.0, 0.0, 1),))  # straight through the wall
+    offsets = [wall.buffer(1.2, join_style="mitre")]
+    fig = plot_scene(scene, None, rejected=rejected, offsets=offsets)
+    ax = fig.axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == ["start (heading)", "goal (heading)", "rejected path (14.00 m)", "its first collision",
+                      "offset polygons"]
+    assert any(ln.get_linestyle() == ":" and ln.get_color() == "#000000" and len(ln.get_xdata()) > 2
+               for ln in ax.get_lines())  # the rejected path, dotted
+    hit = [ln for ln in ax.get_lines() if ln.get_marker() == "X"]
+    assert len(hit) == 1 and 6.5 < hit[0].get_xdata()[0] < 8.1  # where the body first touches the wall
+    edge = OFFSET_STYLE["edgecolor"]
+    assert any(getattr(p, "get_edgecolor", None) and matplotlib.colors.to_hex(p.get_edgecolor()) == edge
+               for p in ax.patches)
+    # neither given: the plain plot of before, nothing of a failure in the legend
+    plain = plot_scene(scene, None)
+    assert [t.get_text() for t in plain.axes[0].get_legend().get_texts()] == ["start (heading)", "goal (heading)"]
+    plot_scene(scene, None, tmp_path / "f.png", rejected=rejected, offsets=offsets[0])  # one geometry also does
+    assert (tmp_path / "f.png").stat().st_size > 5000
+
+
+def test_star_offsets_are_drawn_where_the_scene_is():
+    from shapely.geometry import box
+
+    from starplanner.plot import star_offsets
+    from starplanner.registry import get_planner
+
+    far = 1e4  # planned in a frame centred on the scene; the offsets come back to the scene's own
+    scene = empty_scene(start=(far + 2, far + 8, 0), goal=(far + 16, far + 8, 0), bounds=(far, far, far + 20, far + 20),
+                        obstacles=[box(far + 8, far + 6, far + 9, far + 10)])
+    result = get_planner("star").plan(scene)
+    offsets = star_offsets(result, scene)
+    assert len(offsets) == 1 and offsets[0].contains(scene.obstacles[0])
+    assert star_offsets(get_planner("reeds-shepp").plan(scene), scene) == []
+
+
+def test_pose_labels_stay_off_obstacles_and_walls():
+    from shapely.geometry import box
+
+    from starplanner.plot import PlacedLabel
+
+    kerb = box(0, 0, 20, 0.6)  # right under the goal, as in a parallel slot
+    bay = [box(8, 12, 9.4, 20), box(10.6, 12, 12, 20)]  # a bay 1.2 m wide, too narrow for the label "start"
+    scene = empty_scene(start=(10, 18, -math.pi / 2), goal=(10, 1.2, 0), obstacles=[kerb, *bay])
+    fig = plot_scene(scene, None)
+    fig.canvas.draw()  # the labels pick their spots when drawn, once the layout is final
+    labels = [t for t in fig.axes[0].texts if isinstance(t, PlacedLabel)]
+    assert sorted(t.get_text() for t in labels) == ["goal", "start"]
+    for t in labels:
+        assert t.box is not None and box(*scene.bounds).contains(t.box)
+        assert not any(t.box.intersects(o) for o in scene.obstacles), t.get_text()
+    start = next(t for t in labels if t.get_text() == "start")
+    assert start.arrow_patch.get_visible()  # moved out of the bay: a leader line back to the start
+
+
 def test_planner_colours_are_stable_and_distinct_for_the_study():
-    study = ["star", "star-paper", "star-reverse", "hybrid-astar", "laumond", "reeds-shepp", "ompl-rrtstar-rs",
-             "ompl-informedrrtstar-rs", "ompl-bitstar-rs", "ompl-rrtconnect-rs", "ompl-rrtstar-dubins"]
+    from experiments.run import CONFIGS
+    from starplanner.files import read_mapping
+
+    study = [p.get("label", p["name"]) for p in read_mapping(CONFIGS / "compare.yaml", ValueError)["planners"]]
+    assert len(study) >= 17 and "star-plus" in study
     colours = [planner_color(n) for n in study]
     assert len(set(colours)) == len(study)
     assert planner_color("some-new-planner") == planner_color("some-new-planner")
@@ -136,3 +202,35 @@ def test_the_cli_frame_limit_is_the_animations_cap():
 
     assert cli.MAX_FRAMES == animate.MAX_FRAMES
     assert cli.main(["animate", "x.json", "p.json", "--out", "a.gif", "--frames", str(animate.MAX_FRAMES + 1)]) == 2
+
+
+def test_log_axes_read_as_plain_numbers_and_times_keep_their_precision(tmp_path, monkeypatch):
+    import matplotlib.figure
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    from experiments.perf.shortest_path import plot_shortest_path_stage
+    from starplanner.plot import format_time, plain_log_axis, plain_number
+
+    assert [plain_number(v) for v in (0.001, 0.25, 1, 60, 2000)] == ["0.001", "0.25", "1", "60", "2000"]
+    assert [format_time(t) for t in (0.00043, 0.0038, 0.076, 1.2449, 15.04)] == \
+        ["0.43 ms", "3.8 ms", "76 ms", "1.24 s", "15.0 s"]
+    fig, ax = plt.subplots()
+    ax.loglog([45, 2100], [0.0015, 12.0])
+    plain_log_axis(ax)
+    fig.canvas.draw()
+    xs = [t.get_text() for t in ax.get_xticklabels(minor=True) + ax.get_xticklabels() if t.get_text()]
+    ys = [t.get_text() for t in ax.get_yticklabels() if t.get_text()]
+    assert "100" in xs and "1000" in xs and "50" in xs  # under three decades: 2 and 5 times them too
+    assert "0.01" in ys and "10" in ys and not any("10^" in t or "$" in t or "times" in t for t in xs + ys)
+    plt.close(fig)
+    saved = []  # the perf plot's figure, as it is saved
+    real_save = matplotlib.figure.Figure.savefig
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda self, *a, **k: (saved.append(self),
+                                                                                     real_save(self, *a, **k)))
+    sp = pd.DataFrame({"method": ["ours (lazy A*)"] * 2 + ["brute force"] * 2, "vertices": [50, 400] * 2,
+                       "total_s": [0.002, 0.008, 0.01, 1.6]})
+    plot_shortest_path_stage(sp, tmp_path)
+    ax = saved[0].axes[0]
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["brute force", "ours (lazy A*)"]
+    assert "(s)" in ax.get_ylabel() and ax.get_xlabel()
