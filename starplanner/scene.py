@@ -7,8 +7,10 @@ that conversion happens here, at the file edge, and nowhere else.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import json
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import MISSING, dataclass, fields
 from pathlib import Path as FilePath
@@ -185,14 +187,25 @@ def _pose_from_file(value: Any, where: str) -> Pose:
 
 
 def _check_keys(d: Any, required: Sequence[str], optional: Sequence[str], where: str) -> None:
+    """SceneError unless `d` is a mapping with every required key and no other than the optional ones. An unknown
+    key is named first, with the known key it is most like (a typo, "start_pose" for "start"), even where a
+    required key is missing too: the typo is usually why."""
     if not isinstance(d, dict):
         raise SceneError(f"{where}: expected a mapping, got {type(d).__name__}")
     missing = [k for k in required if k not in d]
-    if missing:
-        raise SceneError(f"{where}: missing key(s) {', '.join(missing)}")
     unknown = [k for k in d if k not in required and k not in optional]
+    problems = []
     if unknown:
-        raise SceneError(f"{where}: unknown key(s) {', '.join(map(str, unknown))}")
+        free = [k for k in (*required, *optional) if k not in d]  # a typo is for a key not given otherwise
+        hints = []
+        for k in unknown:
+            close = difflib.get_close_matches(str(k), free, n=1, cutoff=0.5) if isinstance(k, str) else []
+            hints.append(f"{k} (did you mean {close[0]!r}?)" if close else str(k))
+        problems.append(f"unknown key(s) {', '.join(hints)}")
+    if missing:
+        problems.append(f"missing key(s) {', '.join(missing)}")
+    if problems:
+        raise SceneError(f"{where}: {'; '.join(problems)}")
 
 
 def scene_from_dict(d: Any, source: str = "scene") -> Scene:
@@ -207,9 +220,41 @@ def scene_from_dict(d: Any, source: str = "scene") -> Scene:
     return Scene.build(**values)
 
 
+class SceneWarning(UserWarning):
+    """Something in a scene file that is allowed but probably not meant (a heading that looks like radians)."""
+
+
+def radian_like(deg: Any) -> bool:
+    """Whether a scene file's heading (degrees) looks like radians: |value| <= 2 pi, within 1e-3 of a nonzero
+    multiple of pi/12 read as radians (1.5708, 0.7854, 3.1416, 6.2832), and not a whole number of degrees."""
+    if isinstance(deg, bool) or not isinstance(deg, (int, float)) or not math.isfinite(deg):
+        return False
+    if abs(deg) > 2 * math.pi + 1e-3 or float(deg).is_integer():  # the same 1e-3: 6.2832 is 2 pi written short
+        return False
+    k = round(deg / (math.pi / 12))
+    return k != 0 and abs(deg - k * math.pi / 12) <= 1e-3
+
+
+def _warn_radian_headings(d: Any, source: str) -> None:
+    """One SceneWarning for the headings of `d` (a scene file's mapping) that look like radians."""
+    if not isinstance(d, dict):
+        return
+    odd = [(k, d[k][2]) for k in ("start", "goal") if isinstance(d.get(k), list) and len(d[k]) == 3
+           and radian_like(d[k][2])]
+    if odd:
+        told = ", ".join(f"{k} heading {v:g} (as radians {math.degrees(v):.4g} deg)" for k, v in odd)
+        one = len(odd) == 1
+        warnings.warn(f"{source}: {told} {'looks' if one else 'look'} like radians; headings in scene files are "
+                      f"degrees, so {'it is' if one else 'they are'} read as {', '.join(f'{v:g}' for _, v in odd)} "
+                      f"deg", SceneWarning, stacklevel=3)
+
+
 def load_scene(path: str | FilePath) -> Scene:
-    """Load a scene from a .json, .yaml or .yml file."""
-    return scene_from_dict(read_data(path, SceneError), source=str(path))
+    """Load a scene from a .json, .yaml or .yml file (headings in degrees: one that looks like radians, 1.5708,
+    gives a `SceneWarning`, and is read as degrees)."""
+    data = read_data(path, SceneError)
+    _warn_radian_headings(data, str(path))
+    return scene_from_dict(data, source=str(path))
 
 
 def save_scene(scene: Scene, path: str | FilePath) -> None:

@@ -83,7 +83,11 @@ def no_pa(scene: Scene, corners: CornerSource | None) -> str:
         return "the offset polygons leave no free space"
     for label, p in (("start", scene.start), ("goal", scene.goal)):
         if d_min_at((p.x, p.y), corners.env) <= 0:
-            return f"the {label} lies inside an offset polygon (closer than z to an obstacle)"
+            wall = min(p.x - scene.bounds[0], scene.bounds[2] - p.x, p.y - scene.bounds[1], scene.bounds[3] - p.y)
+            return (f"the {label} lies {wall:.3g} m from the workspace wall, closer than d = {corners.env.d:.3g} m "
+                    f"(the vehicle's circumradius, which the star planners keep from the walls)"
+                    if wall <= corners.env.d else
+                    f"the {label} lies inside an offset polygon (closer than z to an obstacle)")
     return "no collision-free straight-line path between start and goal among the offset polygons"
 
 

@@ -210,8 +210,12 @@ def _plan_from(ctx: Setup, q: Query) -> Attempt:
                           "no collision-free straight-line path between start and goal among the offset polygons")
         for label, p in (("start", start), ("goal", goal)):
             if d_min_at((p.x, p.y), ctx.env) <= 0:
-                failure = Failure(FailureKind.END_IN_OFFSET,
-                                  f"the {label} lies inside an offset polygon (closer than z to an obstacle)")
+                wall = min(p.x - ctx.scene.bounds[0], ctx.scene.bounds[2] - p.x, p.y - ctx.scene.bounds[1],
+                           ctx.scene.bounds[3] - p.y)
+                failure = Failure(FailureKind.END_IN_OFFSET, (
+                    f"the {label} lies {wall:.3g} m from the workspace wall, closer than d = {ctx.env.d:.3g} m (the "
+                    f"vehicle's circumradius, which the star planners keep from the walls)") if wall <= ctx.env.d
+                    else f"the {label} lies inside an offset polygon (closer than z to an obstacle)")
         att.failure = failure
         return att
     # the shortest PA's reason is the informative one; say how many others were tried
