@@ -1,16 +1,25 @@
-"""Scenes from SVG drawings: every rectangle, polygon and closed path becomes an obstacle polygon.
+"""Scenes from SVG drawings: every filled rectangle, polygon and closed path becomes an obstacle polygon.
 
 Parsing and transforms are svgelements' (a maintained SVG library): group and element transforms are applied,
 curves are flattened to points. Coordinates are the drawing's user units (the viewBox's), not pixels.
 
-`benchmr=True` reproduces Bench-MR's convention (its SvgPolygonLoader): y flipped, (x, y) -> (x, -y), so its
-maps and query coordinates line up; Bench-MR also replaces non-convex polygons by their convex hulls, which
-`convex_hull=True` offers (by default polygons are kept as drawn).
+By default the scene is the drawing as it looks: its bounds are the drawing's frame (the viewBox, else the
+width and height; grown by `margin`), and y is mirrored inside the frame, y -> top + bottom - y, since SVG's y
+points down and a scene's up, so x and y are measured from the frame's lower-left corner as the drawing shows
+it. Only filled shapes are obstacles: an unfilled one (`fill="none"`, a frame drawn as a stroke) is left out, and
+the scene's note says so. Without start or goal, poses are chosen where the star planners can start (see
+`default_poses`).
+
+`benchmr=True` reproduces Bench-MR's convention (its SvgPolygonLoader) exactly as before: y flipped, (x, y) ->
+(x, -y), every shape kept, bounds the obstacles' bounding box (grown by `margin`), so its maps and query
+coordinates line up; Bench-MR also replaces non-convex polygons by their convex hulls, which `convex_hull=True`
+offers (by default polygons are kept as drawn).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path as FilePath
 
 import numpy as np
@@ -36,16 +45,32 @@ def _svg(path: str | FilePath):
     return se, doc
 
 
-def svg_polygons(path: str | FilePath, *, flip_y: bool = False) -> list[np.ndarray]:
-    """The closed shapes of an SVG file as vertex arrays in user units (each subpath of a path separately)."""
+@dataclass(frozen=True)
+class SvgShape:
+    """One closed shape of a drawing: its vertices in user units (y as drawn, pointing down), what element it
+    came from, and whether it is filled (SVG's default fill is black; `fill="none"` is unfilled)."""
+
+    index: int
+    kind: str
+    ring: np.ndarray
+    filled: bool
+
+
+def svg_shapes(path: str | FilePath) -> list[SvgShape]:
+    """The closed shapes of an SVG file, in document order (each subpath of a path separately), y as drawn."""
     se, doc = _svg(path)
     unview = ~se.Matrix(doc.viewbox_transform) if doc.viewbox_transform else se.Matrix()
-    rings: list[np.ndarray] = []
+    shapes: list[SvgShape] = []
     for el in doc.elements():
+        kind = type(el).__name__.lower()
         if isinstance(el, (se.Rect, se.Polygon, se.Polyline, se.Circle, se.Ellipse)):
+            fill = el.fill
             el = se.Path(el)
-        if not isinstance(el, se.Path):
+        elif isinstance(el, se.Path):
+            fill = el.fill
+        else:
             continue
+        filled = fill is not None and getattr(fill, "value", None) is not None
         p = el * unview
         p.reify()
         for sub in p.as_subpaths():
@@ -64,10 +89,33 @@ def svg_polygons(path: str | FilePath, *, flip_y: bool = False) -> list[np.ndarr
             if len(xy) >= 2 and np.allclose(xy[0], xy[-1]):
                 xy = xy[:-1]
             if len(xy) >= 3:
-                if flip_y:
-                    xy[:, 1] = -xy[:, 1]
-                rings.append(xy)
+                shapes.append(SvgShape(len(shapes), kind, xy, filled))
+    return shapes
+
+
+def svg_polygons(path: str | FilePath, *, flip_y: bool = False) -> list[np.ndarray]:
+    """The closed shapes of an SVG file as vertex arrays in user units (each subpath of a path separately), filled
+    or not; `flip_y`: (x, y) -> (x, -y), Bench-MR's convention."""
+    rings = []
+    for shape in svg_shapes(path):
+        xy = shape.ring.copy()
+        if flip_y:
+            xy[:, 1] = -xy[:, 1]
+        rings.append(xy)
     return rings
+
+
+def svg_frame(path: str | FilePath) -> tuple[float, float, float, float] | None:
+    """The drawing's frame (xmin, ymin, xmax, ymax) in user units, y as drawn: its viewBox, else (0, 0, width,
+    height); None when it gives neither."""
+    _, doc = _svg(path)
+    vb = doc.viewbox
+    if vb is not None and vb.width and vb.height and vb.width > 0 and vb.height > 0:
+        return (float(vb.x), float(vb.y), float(vb.x + vb.width), float(vb.y + vb.height))
+    if doc.values.get("width") is not None and doc.values.get("height") is not None and doc.width > 0 \
+            and doc.height > 0:
+        return (0.0, 0.0, float(doc.width), float(doc.height))
+    return None
 
 
 def vehicle_from_svg(path: str | FilePath, turning_radius: float) -> Vehicle:
@@ -80,22 +128,100 @@ def vehicle_from_svg(path: str | FilePath, turning_radius: float) -> Vehicle:
     return Vehicle(float(max(w, h)), float(min(w, h)), float(turning_radius))
 
 
+def _polygon(xy: np.ndarray, where: str, convex_hull: bool) -> Polygon:
+    poly = Polygon(xy)
+    if not poly.is_valid:
+        poly = shapely.make_valid(poly)
+        parts = [g for g in getattr(poly, "geoms", [poly]) if isinstance(g, Polygon) and g.area > 0]
+        if not parts:
+            raise SceneError(f"{where} is not a polygon")
+        poly = max(parts, key=lambda g: g.area)
+    if convex_hull:
+        poly = poly.convex_hull
+    poly = shapely.simplify(poly, 1e-9)
+    return make_polygon(Polygon(poly.exterior.coords), where)
+
+
+@dataclass(frozen=True)
+class SvgMap:
+    """A drawing read as a map: its obstacles (in the scene's frame), its bounds, and notes on what was left
+    out or changed (unfilled shapes, shapes beyond the frame), for the scene's note."""
+
+    obstacles: tuple[Polygon, ...]
+    bounds: tuple[float, float, float, float] | None
+    notes: tuple[str, ...]
+
+
+def svg_map(path: str | FilePath, *, benchmr: bool = False, convex_hull: bool = False,
+            margin: float = 0.0) -> SvgMap:
+    """The obstacles and bounds of a drawing (see the module docstring for the two conventions).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The SVG file.
+    benchmr : bool
+        Bench-MR's convention: y -> -y, every shape an obstacle, bounds the obstacles' bounding box.
+    convex_hull : bool
+        Replace each polygon by its convex hull (Bench-MR).
+    margin : float
+        Grow the bounds by this on every side (user units, metres in the scene).
+
+    Returns
+    -------
+    SvgMap
+        Obstacles in the scene's frame (y up), the bounds (None where neither a frame nor an obstacle gives
+        them), and the notes.
+    """
+    shapes = svg_shapes(path)
+    notes: list[str] = []
+    if benchmr:
+        kept = shapes
+        frame = None
+    else:
+        kept = [sh for sh in shapes if sh.filled]
+        left = [sh for sh in shapes if not sh.filled]
+        if left:
+            kinds = sorted({sh.kind for sh in left})
+            notes.append(f"{len(left)} unfilled shape(s) ({', '.join(kinds)}; fill none) left out: only filled "
+                         f"shapes are obstacles.")
+            if not kept:
+                raise SceneError(f"{path}: every shape is unfilled (fill=\"none\": {len(left)} shape(s)), and only "
+                                 f"filled shapes are obstacles; fill the obstacles")
+        frame = svg_frame(path)
+    obstacles = []
+    for sh in kept:
+        xy = sh.ring.copy()
+        if benchmr:
+            xy[:, 1] = -xy[:, 1]
+        elif frame is not None:
+            xy[:, 1] = frame[1] + frame[3] - xy[:, 1]  # mirrored inside the frame: the drawing's lower edge is ymin
+        else:
+            xy[:, 1] = -xy[:, 1]
+        obstacles.append(_polygon(xy, f"{path}: shape {sh.index}", convex_hull))
+    if frame is not None:
+        bounds = frame
+        outside = sum(not shapely.box(*frame).covers(o) for o in obstacles)
+        if outside:
+            notes.append(f"{outside} obstacle(s) extend beyond the drawing's frame (kept as drawn; the workspace is "
+                         f"the frame).")
+    elif obstacles:
+        bounds = shapely.union_all(obstacles).bounds
+        if not benchmr:
+            notes.append("The drawing gives no viewBox or size: the bounds are the obstacles' bounding box, y "
+                         "flipped (y -> -y).")
+    else:
+        bounds = None
+    if bounds is not None:
+        x0, y0, x1, y1 = bounds
+        bounds = (x0 - margin, y0 - margin, x1 + margin, y1 + margin)
+    return SvgMap(tuple(obstacles), bounds, tuple(notes))
+
+
 def obstacles_from_svg(path: str | FilePath, *, benchmr: bool = False, convex_hull: bool = False
                        ) -> list[Polygon]:
-    polys = []
-    for i, xy in enumerate(svg_polygons(path, flip_y=benchmr)):
-        poly = Polygon(xy)
-        if not poly.is_valid:
-            poly = shapely.make_valid(poly)
-            parts = [g for g in getattr(poly, "geoms", [poly]) if isinstance(g, Polygon) and g.area > 0]
-            if not parts:
-                raise SceneError(f"{path}: shape {i} is not a polygon")
-            poly = max(parts, key=lambda g: g.area)
-        if convex_hull:
-            poly = poly.convex_hull
-        poly = shapely.simplify(poly, 1e-9)
-        polys.append(make_polygon(Polygon(poly.exterior.coords), f"{path}: shape {i}"))
-    return polys
+    """The obstacle polygons of a drawing (`svg_map`'s), in the scene's frame."""
+    return list(svg_map(path, benchmr=benchmr, convex_hull=convex_hull).obstacles)
 
 
 def _parse_pose(text: str | None, where: str) -> Pose | None:
@@ -108,8 +234,81 @@ def _parse_pose(text: str | None, where: str) -> Pose | None:
     return Pose(x, y, math.radians(deg))
 
 
+_GRID = 120  # candidate points per side of the bounds for default poses
+
+
+def default_poses(world: World, start: Pose | None = None, goal: Pose | None = None) -> tuple[Pose, Pose]:
+    """Start and goal where missing: where the star planners can start, i.e. in the free region of the paper's
+    stage 1 (more than the offset z of eq. 5, `starplanner.star.offset`, from every obstacle, and more than d, the
+    vehicle's circumradius, from the walls), at least d/2 inside it where there is room: the start nearest the
+    lower-left corner, the goal nearest the upper-right one in the same connected piece of free space as the
+    start. Both heading 0 (along +x).
+
+    Parameters
+    ----------
+    world : World
+        The map (bounds, obstacles, vehicle).
+    start, goal : Pose, optional
+        Given poses, kept as they are.
+
+    Returns
+    -------
+    tuple of Pose
+        (start, goal).
+
+    Raises
+    ------
+    SceneError
+        One line saying why no such pose exists (the free region is empty).
+    """
+    from starplanner.star.offset import offset_environment
+    from starplanner.star.orientation import d_min_many
+
+    if start is not None and goal is not None:
+        return start, goal
+    env = offset_environment(world)  # every mitre vertex kept (star-paper's): the largest offsets
+    if env.free.is_empty:
+        zs = [p.z for p in env.polygons]
+        z = f"z = {min(zs):.3g}" + (f" to {max(zs):.3g}" if max(zs) > min(zs) + 1e-9 else "") + " m" if zs else "z"
+        raise SceneError(f"no default {'start' if start is None else 'goal'}: no point of this map is more than {z} "
+                         f"from every obstacle (eq. 5) and more than d = {env.d:.3g} m from the walls, where the "
+                         "star planners can start (a larger map, a smaller vehicle, or give --start and --goal)")
+    xmin, ymin, xmax, ymax = world.bounds
+    gx, gy = np.meshgrid(np.linspace(xmin, xmax, _GRID), np.linspace(ymin, ymax, _GRID))
+    pts = np.column_stack([gx.ravel(), gy.ravel()])
+    room = d_min_many(pts, env)
+    parts = list(getattr(env.free, "geoms", [env.free]))
+    digits = max(0, 3 - math.ceil(math.log10(world.extent)))  # three significant digits of the map's size
+
+    def nearest(corner, piece=None) -> Pose:
+        ok = room > 0
+        if piece is not None:
+            ok &= shapely.covers(piece, shapely.points(pts))
+        if not ok.any():  # a sliver the grid misses: a point inside it
+            p = (piece if piece is not None else max(parts, key=lambda g: g.area)).representative_point()
+            return Pose(float(p.x), float(p.y), 0.0)
+        roomy = ok & (room >= 0.5 * env.d)
+        pick = roomy if roomy.any() else ok
+        dist = np.hypot(pts[:, 0] - corner[0], pts[:, 1] - corner[1])
+        i = int(np.argmin(np.where(pick, dist, np.inf)))
+        x, y = (float(v) for v in pts[i])
+        rx, ry = round(x, digits), round(y, digits)  # a readable number where it keeps the room asked for
+        if d_min_many([(rx, ry)], env)[0] >= 0.5 * min(room[i], 0.5 * env.d) and (piece is None or piece.covers(
+                shapely.Point(rx, ry))):
+            x, y = rx, ry
+        return Pose(x, y, 0.0)
+
+    if start is None:
+        start = nearest((xmin, ymin))
+    if goal is None:
+        here = shapely.Point(start.x, start.y)
+        piece = next((g for g in parts if g.covers(here)), None)
+        goal = nearest((xmax, ymax), piece)
+    return start, goal
+
+
 def _first_free(world: World, corner: str) -> Pose:
-    """A free pose nearest the given corner of the bounds (used when no start or goal is given)."""
+    """A free pose nearest the given corner of the bounds (Bench-MR maps without start or goal, as before)."""
     xmin, ymin, xmax, ymax = world.bounds
     xs = np.linspace(xmin, xmax, 60)
     ys = np.linspace(ymin, ymax, 60)
@@ -129,18 +328,24 @@ def _first_free(world: World, corner: str) -> Pose:
 def scene_from_svg(path: str | FilePath, vehicle: Vehicle, *, start: Pose | None = None, goal: Pose | None = None,
                    benchmr: bool = False, convex_hull: bool = False, bounds=None, margin: float = 0.0,
                    name: str | None = None, note: str = "") -> Scene:
-    """A scene whose obstacles are the SVG's shapes. Bounds default to the obstacles' bounding box (as Bench-MR)
-    grown by `margin`; without start or goal, free poses near the lower-left and upper-right corners are used."""
-    obstacles = obstacles_from_svg(path, benchmr=benchmr, convex_hull=convex_hull)
-    if not obstacles:
+    """A scene whose obstacles are the SVG's (filled) shapes. Bounds default to the drawing's frame (Bench-MR's:
+    the obstacles' bounding box) grown by `margin`; without start or goal, `default_poses` chooses them (for
+    Bench-MR's maps, as always, the free poses nearest the lower-left and upper-right corners). What was left out
+    or chosen is said in the scene's note."""
+    m = svg_map(path, benchmr=benchmr, convex_hull=convex_hull, margin=margin)
+    if not m.obstacles and (bounds is None and m.bounds is None):
         raise SceneError(f"{path}: no obstacles found")
-    if bounds is None:
-        x0, y0, x1, y1 = shapely.union_all(obstacles).bounds
-        bounds = (x0 - margin, y0 - margin, x1 + margin, y1 + margin)
+    bounds = m.bounds if bounds is None else bounds
     name = name or FilePath(path).stem
-    world = World(tuple(bounds), tuple(obstacles), vehicle)  # probed for free poses, then the scene's own
-    if start is None or goal is None:
+    world = World(tuple(bounds), tuple(m.obstacles), vehicle)  # probed for free poses, then the scene's own
+    notes = [note] if note else []
+    notes += list(m.notes)
+    if (start is None or goal is None) and benchmr:  # Bench-MR's maps as they always were
         start = start or _first_free(world, "low")
         goal = goal or _first_free(world, "high")
-        note = (note + " " if note else "") + "Start/goal not given: the free poses nearest two corners were used."
-    return Scene.of(world, start, goal, name, note)
+        notes.append("Start/goal not given: the free poses nearest two corners were used.")
+    elif start is None or goal is None:
+        start, goal = default_poses(world, start, goal)
+        notes.append("Start/goal not given: chosen in the star planners' free region (more than z from every "
+                     "obstacle, more than d from the walls), near the lower-left and upper-right corners.")
+    return Scene.of(world, start, goal, name, " ".join(notes))
