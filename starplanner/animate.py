@@ -2,7 +2,12 @@
 
 Each frame shows the scene, the whole path faintly, the trail driven so far (forward and reverse in their
 colours), the vehicle's footprint at the current pose, and an arc-length counter. Frames are spaced evenly in
-arc length and at most `MAX_FRAMES`, so a GIF takes seconds to write and stays small.
+arc length and at most `MAX_FRAMES`, so a GIF takes seconds to write and stays small; the last pose is then held
+for one second, in at most `MAX_HOLD` more frames (a GIF gives the held frames the second between them; an MP4 at
+more than MAX_HOLD frames per second holds it MAX_HOLD frames), so no animation has more than MAX_FRAMES +
+MAX_HOLD frames whatever `fps` is. A GIF plays at most GIF_MAX_FPS frames per second (its delays are hundredths
+of a second, and viewers show shorter ones as 100 ms); a faster rate needs an MP4. A path of zero length (start and
+goal one pose) is a still: the scene with the footprint at that pose, held one second.
 """
 
 from __future__ import annotations
@@ -26,6 +31,8 @@ from starplanner.plot import (
 from starplanner.scene import Scene
 
 MAX_FRAMES = 200
+MAX_HOLD = 50  # frames holding the last pose (one second's worth at most)
+GIF_MAX_FPS = 50.0  # GIF delays are whole hundredths of a second, and viewers show delays under 20 ms as 100 ms
 
 
 def writer_for(out: str | FilePath, fps: float):
@@ -43,7 +50,14 @@ def writer_for(out: str | FilePath, fps: float):
 
 
 def _frame_arcs(length: float, frames: int) -> np.ndarray:
+    if not length > 0:  # nothing to drive: one still frame (then the hold)
+        return np.zeros(1)
     return np.linspace(0.0, length, max(2, min(frames, MAX_FRAMES)))
+
+
+def hold_frames(fps: float) -> int:
+    """Frames holding the last pose: one second's worth, at least 1 and at most MAX_HOLD."""
+    return int(min(max(1, round(fps)), MAX_HOLD))
 
 
 @dataclass
@@ -100,8 +114,10 @@ def _write(fig, tracks: Sequence[_Track], out, frames: int, fps: float) -> int:
     writer = writer_for(out, fps)
     longest = max(t.path.length for t in tracks)
     arcs = _frame_arcs(longest, frames)
-    hold = max(1, round(fps))  # the last pose held about a second so that the end is seen
+    hold = hold_frames(fps)  # the last pose held a second so that the end is seen
     seq = list(arcs) + [arcs[-1]] * hold
+    # GIF delays per frame (ms), at most GIF_MAX_FPS; the hold's frames share one second (Pillow merges equal frames)
+    durations = [1000.0 / min(fps, GIF_MAX_FPS)] * len(arcs) + [1000.0 / hold] * hold
     try:
         if FilePath(out).suffix.lower() == ".gif":
             from PIL import Image
@@ -127,7 +143,8 @@ def _write(fig, tracks: Sequence[_Track], out, frames: int, fps: float) -> int:
                         palette = last.quantize(colors=96, method=Image.Quantize.MEDIANCUT)
                     img = rgb.quantize(palette=palette, dither=Image.Dither.NONE)
                 images.append(img)
-            images[0].save(out, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
+            images[0].save(out, save_all=True, append_images=images[1:], duration=[max(1, round(t)) for t in durations],
+                           loop=0)
         else:
             with writer.saving(fig, str(out), dpi=fig.dpi):
                 for s in seq:
@@ -142,9 +159,12 @@ def _write(fig, tracks: Sequence[_Track], out, frames: int, fps: float) -> int:
 def animate_path(scene: Scene, path: Path, out: str | FilePath, *, frames: int = 120, fps: float = 20.0,
                  title: str | None = None) -> int:
     """Write an animation of the vehicle driving `path` in `scene` to `out` (.gif or .mp4); return the frame
-    count (at most MAX_FRAMES plus a one-second hold on the last pose)."""
-    if not path or path.length <= 0:
-        raise ValueError("the path has zero length: nothing to animate")
+    count (at most MAX_FRAMES, plus at most MAX_HOLD holding the last pose). A zero-length path (or an empty one,
+    standing at the start) is a still of the footprint at its pose."""
+    if not path:
+        from starplanner.path import line
+
+        path = Path([line(scene.start, 0.0)])
     w = max(scene.bounds[2] - scene.bounds[0], 1e-9)
     h = scene.bounds[3] - scene.bounds[1]
     fig, ax = plt.subplots(figsize=(8, min(5.6 * h / w, 8) + 1.0), dpi=80)
