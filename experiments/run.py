@@ -1,17 +1,17 @@
 """`python -m experiments.run NAME [--out DIR]`: reproduce a figure or table of the paper.
 
-NAME is an experiment config under experiments/configs/ (`list` shows them, `all` runs every figure).
+NAME is an experiment config under experiments/configs/ (`list` shows them, `all` runs the six paper figures,
+fig3, fig4, figA2, fig9, fig10 and fig11), or a study with options of its own (`--help` lists them).
 Unknown names and missing or malformed configs print a message listing the valid names and exit 2.
 """
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from pathlib import Path
 
-from starplanner.cli import headless
+from starplanner.cli import _Parser, headless
 from starplanner.files import read_mapping
 from starplanner.planner import SOLVED
 
@@ -34,6 +34,13 @@ def _kinds() -> dict:
 
 class ConfigError(Exception):
     pass
+
+
+def _folder(text: str) -> Path:
+    """An output folder that can be created (not a file, not in a folder this process may not write in)."""
+    from starplanner.cli.args import output_folder
+
+    return Path(output_folder(text))
 
 
 STUDIES = {"compare": "Comparative study: every planner on the scene suites (tables, plots, Planner Arena db)",
@@ -96,13 +103,13 @@ def run_one(name: str, out: Path) -> None:
 
 
 def compare_main(argv: list[str]) -> int:
-    p = argparse.ArgumentParser(prog="python -m experiments.run compare", description=STUDIES["compare"])
+    p = _Parser(prog="python -m experiments.run compare", description=STUDIES["compare"])
     p.add_argument("--config", type=Path, default=CONFIGS / "compare.yaml")
     p.add_argument("--quick", action="store_true", help="the config's short form (a few planners, 1 s budgets)")
     p.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPU count)")
     p.add_argument("--executor", choices=("local", "dask"), default="local")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (default: start a LocalCluster)")
-    p.add_argument("--out", type=Path, default=None, help="output folder (default paper_figures/compare/)")
+    p.add_argument("--out", type=_folder, default=None, help="output folder (default paper_figures/compare/)")
     p.add_argument("--resume", action="store_true", help="skip runs already in the results table")
     p.add_argument("--overwrite", action="store_true",
                    help="start again; an existing results table is kept as results-previous.parquet")
@@ -150,9 +157,9 @@ def compare_main(argv: list[str]) -> int:
 
 
 def perf_main(argv: list[str]) -> int:
-    p = argparse.ArgumentParser(prog="python -m experiments.run perf", description=STUDIES["perf"])
+    p = _Parser(prog="python -m experiments.run perf", description=STUDIES["perf"])
     p.add_argument("--quick", action="store_true", help="small sizes and short budgets (a few minutes)")
-    p.add_argument("--out", type=Path, default=None, help="output folder (default paper_figures/perf/)")
+    p.add_argument("--out", type=_folder, default=None, help="output folder (default paper_figures/perf/)")
     try:
         args = p.parse_args(argv)
     except SystemExit as exc:
@@ -173,8 +180,8 @@ def perf_main(argv: list[str]) -> int:
 
 
 def plus_main(argv: list[str]) -> int:
-    p = argparse.ArgumentParser(prog="python -m experiments.run plus", description=STUDIES["plus"])
-    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default paper_figures/)")
+    p = _Parser(prog="python -m experiments.run plus", description=STUDIES["plus"])
+    p.add_argument("--out", type=_folder, default=DEFAULT_OUT, help="output folder (default paper_figures/)")
     p.add_argument("--random", type=int, default=0, metavar="N",
                    help="instead: the off-line check of star-plus on N random scenes (validity, determinism)")
     try:
@@ -196,6 +203,30 @@ def plus_main(argv: list[str]) -> int:
     return 0
 
 
+_EPILOG = f"""\
+names:
+  list                 every experiment with its description (figures, tables, appendices, studies)
+  all                  the six paper figures: {', '.join(FIGURES)} (the others run by name)
+  fig3 ... figA3, tables, taha, reverse, benchmr_parking
+                       one figure or table each (configs in experiments/configs/NAME.yaml) [--out DIR]
+
+studies (each has its own options; `python -m experiments.run NAME --help` describes them):
+  compare [--quick] [--config FILE] [--workers N] [--executor local|dask] [--scheduler ADDR] [--out DIR]
+          [--resume | --overwrite] [--no-progress]
+                       {STUDIES['compare']}
+  plus [--random N] [--out DIR]
+                       {STUDIES['plus']}
+  perf [--quick] [--out DIR]
+                       {STUDIES['perf']}
+  suites [--csv] [--export DIR]
+                       {STUDIES['suites'].split(' ([')[0]}
+  best-known [--workers N] [--no-run] [--results FILE]... [--out DIR]
+                       {STUDIES['best-known']}
+
+a study of your own scene files: `starplanner compare SCENE... --planners A,B` (see `starplanner compare --help`)
+"""
+
+
 def main(argv: list[str] | None = None) -> int:
     headless()
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -211,9 +242,13 @@ def main(argv: list[str] | None = None) -> int:
     if argv and argv[0] == "best-known":
         from experiments.best_known import main as best_main
         return best_main(argv[1:])
-    p = argparse.ArgumentParser(prog="python -m experiments.run", description=__doc__.splitlines()[0])
-    p.add_argument("name", help="experiment name, `compare`, `all` or `list`")
-    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder (default paper_figures/)")
+    import argparse
+
+    p = _Parser(prog="python -m experiments.run", description=__doc__.splitlines()[0], epilog=_EPILOG,
+                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("name", help="an experiment (`list` shows every one), `all` (the six paper figures: "
+                                f"{', '.join(FIGURES)}), or one of the studies below")
+    p.add_argument("--out", type=_folder, default=DEFAULT_OUT, help="output folder (default paper_figures/)")
     try:
         args = p.parse_args(argv)
     except SystemExit as exc:
@@ -224,13 +259,16 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{name:10s} {load_config(name)['description']}")
             for name, desc in STUDIES.items():
                 print(f"{name:10s} {desc}")
-            print(f"{'all':10s} every figure above: {', '.join(FIGURES)}")
+            print(f"{'all':10s} the six paper figures: {', '.join(FIGURES)}")
             return 0
         names = [n for n in FIGURES if n in available()] if args.name == "all" else [args.name]
         for name in names:
             run_one(name, args.out)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # an output the pre-flight check of --out could not foresee
+        print(f"error: cannot write {exc.filename or args.out}: {exc.strerror or exc}", file=sys.stderr)
         return 2
     return 0
 

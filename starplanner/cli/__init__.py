@@ -13,6 +13,7 @@ import sys
 
 from starplanner.cli.args import (
     MAX_FRAMES,
+    MAX_HOLD,
     animation_file,
     figure_file,
     frame_count,
@@ -57,6 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--params", metavar="PLANNER", default=None,
                     help="list this planner's parameters: name, type, default, meaning and allowed values (for "
                          "plan --param)")
+    _plugin_option(pl)
     pl.set_defaults(func=cmd_planners)
 
     pp = sub.add_parser("plan", help="plan a path in a scene file",
@@ -80,6 +82,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="draw the scene and path to this figure (.png, .pdf, .svg, ...)")
     pp.add_argument("--animate", type=animation_file, default=None, metavar="ANIM",
                     help="animate the vehicle driving the path (.gif; .mp4 with ffmpeg)")
+    _plugin_option(pp)
     pp.set_defaults(func=cmd_plan)
 
     pc = sub.add_parser("check", help="score a path file and say whether it is valid")
@@ -87,8 +90,13 @@ def build_parser() -> argparse.ArgumentParser:
     pc.add_argument("path", help="path file written by `plan` (or any JSON with poses [[x, y, theta, dir], ...])")
     pc.set_defaults(func=cmd_check)
 
-    pi = sub.add_parser("import-svg", help="make a scene file from an SVG drawing of obstacles")
-    pi.add_argument("svg", help="SVG drawing; every closed shape is an obstacle")
+    pi = sub.add_parser("import-svg", help="make a scene file from an SVG drawing of obstacles",
+                        description="A scene from an SVG drawing, in the drawing's frame: bounds from its viewBox "
+                                    "(else its width and height), y mirrored inside it so the scene looks like the "
+                                    "drawing (x, y from its lower-left corner, in user units), every filled closed "
+                                    "shape an obstacle (unfilled ones, fill=\"none\", are left out, with a note). "
+                                    "--benchmr keeps Bench-MR's own convention instead.")
+    pi.add_argument("svg", help="SVG drawing; every filled closed shape is an obstacle")
     pi.add_argument("--out", type=output_file, required=True, help="scene file to write (.json, .yaml)")
     pi.add_argument("--vehicle", type=vehicle_spec, default="1.0,0.6,1.0", metavar="L,W,R",
                     help="length,width,turning radius in metres (default 1.0,0.6,1.0)")
@@ -96,13 +104,18 @@ def build_parser() -> argparse.ArgumentParser:
     pi.add_argument("--turning-radius", type=positive_float, default=4.0, metavar="M",
                     help="turning radius with --vehicle-svg, in metres (default 4.0)")
     pi.add_argument("--start", type=pose_spec, default=None, metavar="X,Y,DEG",
-                    help="start pose (default: a free pose near the lower-left corner)")
+                    help="start pose in the scene's frame (default: near the lower-left corner, where the star "
+                         "planners can start: more than z from every obstacle, more than d from the walls)")
     pi.add_argument("--goal", type=pose_spec, default=None, metavar="X,Y,DEG",
-                    help="goal pose (default: a free pose near the upper-right corner)")
-    pi.add_argument("--benchmr", action="store_true", help="Bench-MR's convention: y flipped")
+                    help="goal pose (default: as the start, near the upper-right corner, in the start's piece of "
+                         "free space)")
+    pi.add_argument("--benchmr", action="store_true",
+                    help="Bench-MR's convention: y -> -y, every shape an obstacle, bounds the obstacles' bounding "
+                         "box, default poses the free ones nearest two corners")
     pi.add_argument("--convex-hull", action="store_true", help="replace each polygon by its convex hull (Bench-MR)")
     pi.add_argument("--margin", type=nonnegative_float, default=0.0, metavar="M",
-                    help="grow the obstacles' bounding box by this, in metres (default 0)")
+                    help="grow the bounds (the drawing's frame; with --benchmr the obstacles' bounding box) by "
+                         "this on every side, in metres (default 0)")
     pi.add_argument("--name", default=None, help="scene name (default: the SVG file's name)")
     pi.set_defaults(func=cmd_import_svg)
 
@@ -118,10 +131,20 @@ def build_parser() -> argparse.ArgumentParser:
     pa.add_argument("path", help="path file written by `plan`")
     pa.add_argument("--out", type=animation_file, required=True, metavar="ANIM",
                     help="animation to write (.gif; .mp4 with ffmpeg)")
-    pa.add_argument("--frames", type=frame_count, default=120, help=f"number of frames, 2-{MAX_FRAMES} (default 120)")
-    pa.add_argument("--fps", type=positive_float, default=20.0, help="frames per second (default 20)")
+    pa.add_argument("--frames", type=frame_count, default=120,
+                    help=f"frames driving the path, 2-{MAX_FRAMES} (default 120); the last pose is then held one "
+                         f"second, in at most {MAX_HOLD} more frames")
+    pa.add_argument("--fps", type=positive_float, default=20.0,
+                    help="frames per second (default 20; a GIF plays at most 50, an MP4 any rate)")
     pa.set_defaults(func=cmd_animate)
+
     return p
+
+
+def _plugin_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--plugin", action="append", metavar="MODULE_OR_FILE",
+                   help="import this module (my_pkg.planners) or Python file (my_planner.py) first, so that the "
+                        "planners it registers can be used (repeatable)")
 
 
 def headless() -> None:
@@ -131,8 +154,30 @@ def headless() -> None:
     matplotlib.use("Agg")
 
 
+def _load_plugins(specs: list[str]) -> None:
+    """`--plugin`s, imported before anything else; a bad one is a one-line UsageError."""
+    from starplanner.registry import load_plugin
+
+    for spec in specs:
+        try:
+            load_plugin(spec)
+        except ValueError as exc:
+            raise UsageError(f"--{exc}") from None  # "--plugin SPEC: what is wrong"
+
+
+def _one_line_warnings() -> None:
+    """Warnings (a scene heading that looks like radians) as `warning: ...` on stderr, one line each."""
+    import warnings
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"warning: {message}", file=sys.stderr)
+
+    warnings.showwarning = show
+
+
 def main(argv: list[str] | None = None) -> int:
     headless()
+    _one_line_warnings()
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -144,10 +189,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     try:
+        _load_plugins(getattr(args, "plugin", None) or [])
         code = args.func(args)
     except (SceneError, UsageError, ParameterError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:
         return 0
+    except OSError as exc:  # an output no pre-flight check could foresee (the writes name their file themselves)
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
     return code

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import stat
 from pathlib import Path as FilePath
 
 MAX_FRAMES = 200  # starplanner.animate.MAX_FRAMES (not imported here: it brings matplotlib); a test ties them
+MAX_HOLD = 50  # starplanner.animate.MAX_HOLD, the frames that hold the last pose (tied by the same test)
 
 
 def _converted(text: str, convert, what: str):
@@ -45,17 +48,87 @@ def frame_count(text: str) -> int:
     return v
 
 
+def _stat(path: FilePath):
+    """`os.stat(path)`, or None where nothing is there (OSError for anything else: a name too long, a loop)."""
+    try:
+        return path.stat()
+    except (FileNotFoundError, NotADirectoryError):
+        return None
+
+
+def parent_problem(path: str | FilePath) -> str | None:
+    """Why a file or folder could not be written at `path`, as far as can be known before writing: the nearest
+    existing ancestor is a file (so the folders cannot be created), or a folder this process may not write in;
+    an existing `path` that may not be overwritten. None when nothing stands in the way.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (or folder) to be written; its missing parent folders would be created.
+
+    Returns
+    -------
+    str or None
+        The problem in a few words, naming the ancestor, or None.
+    """
+    path = FilePath(path)
+    try:
+        own = _stat(path)
+        if own is not None:
+            if not os.access(path, os.W_OK):
+                return f"{str(path)!r} may not be written (permission denied)"
+            return None
+        anc = path.parent
+        while (st := _stat(anc)) is None and anc != anc.parent:
+            anc = anc.parent
+    except OSError as exc:
+        return f"{str(path)!r}: {exc.strerror or exc}"
+    if st is None:
+        return None
+    if not stat.S_ISDIR(st.st_mode):
+        return f"{str(anc)!r} is a file, not a folder"
+    if not os.access(anc, os.W_OK | os.X_OK):
+        return f"cannot create files in {str(anc)!r} (permission denied)"
+    return None
+
+
 def _not_a_directory(text: str) -> str:
     if not text:
         raise argparse.ArgumentTypeError("empty file name")
-    if FilePath(text).is_dir() or text.endswith(("/", "\\")):
+    try:
+        is_dir = FilePath(text).is_dir()
+    except OSError as exc:
+        raise argparse.ArgumentTypeError(f"{text!r}: {exc.strerror or exc}") from None
+    if is_dir or text.endswith(("/", "\\")):
         raise argparse.ArgumentTypeError(f"{text!r} is a directory; give a file name")
+    if problem := parent_problem(text):
+        raise argparse.ArgumentTypeError(problem)
     return text
 
 
 def output_file(text: str) -> str:
-    """A file to write (JSON, YAML): not a directory; its parent folders are created when it is written."""
+    """A file to write (JSON, YAML): not a directory, where its parent folders can be created (they are created
+    when it is written)."""
     return _not_a_directory(text)
+
+
+def output_folder(text: str) -> str:
+    """A folder to write into: not a file, and creatable (its missing parents are created when written)."""
+    if not text:
+        raise argparse.ArgumentTypeError("empty folder name")
+    try:
+        st = _stat(FilePath(text))
+    except OSError as exc:
+        raise argparse.ArgumentTypeError(f"{text!r}: {exc.strerror or exc}") from None
+    if st is not None and not stat.S_ISDIR(st.st_mode):
+        raise argparse.ArgumentTypeError(f"{text!r} is a file, not a folder")
+    if st is not None:
+        if not os.access(text, os.W_OK | os.X_OK):
+            raise argparse.ArgumentTypeError(f"cannot create files in {text!r} (permission denied)")
+        return text
+    if problem := parent_problem(text):
+        raise argparse.ArgumentTypeError(problem)
+    return text
 
 
 def figure_file(text: str) -> str:
@@ -109,5 +182,6 @@ def pose_spec(text: str):
     if not all(math.isfinite(v) for v in (x, y, deg)):
         raise argparse.ArgumentTypeError(f"x, y and heading must be finite, got {text!r}")
     return Pose(x, y, math.radians(deg))
+
 
 

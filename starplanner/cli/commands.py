@@ -3,8 +3,14 @@
 from __future__ import annotations
 
 import json
+import math
+import re
+import sys
 import textwrap
+from contextlib import contextmanager
 from pathlib import Path as FilePath
+
+import numpy as np
 
 from starplanner.files import read_mapping
 from starplanner.scene import load_scene
@@ -18,8 +24,23 @@ class UsageError(Exception):
     pass
 
 
-def _make_parent(path: str) -> None:
-    FilePath(path).parent.mkdir(parents=True, exist_ok=True)
+@contextmanager
+def writing(what: str, path: str | FilePath):
+    """Write `what` to `path` inside this block: its parent folders are created first, and an OS error (a full
+    disk, a folder that refuses files, a name too long) becomes a one-line `UsageError` naming the file.
+
+    Parameters
+    ----------
+    what : str
+        What is written, for the message ("path file", "figure", ...).
+    path : str or pathlib.Path
+        Where it is written.
+    """
+    try:
+        FilePath(path).parent.mkdir(parents=True, exist_ok=True)
+        yield
+    except OSError as exc:
+        raise UsageError(f"cannot write the {what} {str(path)!r}: {exc.strerror or exc}") from None
 
 
 def default_step(vehicle) -> float:
@@ -28,16 +49,60 @@ def default_step(vehicle) -> float:
     return min(0.05, vehicle.turning_radius / 20.0, vehicle.length / 10.0)
 
 
-def _write_json(path: str, data: dict) -> None:
-    FilePath(path).parent.mkdir(parents=True, exist_ok=True)
-    FilePath(path).write_text(json.dumps(data, indent=1) + "\n")
+def _write_json(path: str, data: dict, what: str = "path file") -> None:
+    with writing(what, path):
+        FilePath(path).write_text(json.dumps(data, indent=1) + "\n")
 
 
 #: Most heading change between consecutive written poses on an arc (rad), whatever `--step` asks for.
 ARC_MAX_TURN = 0.05
+#: Most poses a path file holds (about 80 MB of JSON): a finer `--step` is refused where even the straight line
+#: from start to goal needs more, and raised for a longer path (the exact primitives are always written).
+MAX_POSES = 1_000_000
 
 
-def result_to_dict(result, scene, step: float) -> dict:
+def pose_count(path, step: float) -> float:
+    """How many poses `path.sample(step, ARC_MAX_TURN)` gives (each primitive's count and its two ends)."""
+    return sum(p.length / (step if p.curvature == 0 else min(step, ARC_MAX_TURN / abs(p.curvature))) + 2.0
+               for p in path.primitives)
+
+
+def capped_step(path, step: float, cap: int | None = None) -> float | None:
+    """`step`, or the smallest larger spacing whose poses fit in `cap`; None where none does (the arcs alone,
+    sampled every ARC_MAX_TURN of heading, need more).
+
+    Parameters
+    ----------
+    path : Path
+        The path to sample.
+    step : float
+        The spacing asked for (m).
+    cap : int, optional
+        The most poses allowed (default MAX_POSES).
+
+    Returns
+    -------
+    float or None
+        The spacing to write the poses at (m).
+    """
+    cap = MAX_POSES if cap is None else cap
+    if pose_count(path, step) <= cap:
+        return step
+    hi = max(path.length, step)
+    if pose_count(path, hi) > cap:
+        return None
+    lo = step
+    for _ in range(100):  # the count falls as the step grows: bisect to a relative 1e-9
+        if hi - lo <= 1e-9 * hi:
+            break
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if pose_count(path, mid) <= cap else (mid, hi)
+    return hi
+
+
+def result_to_dict(result, scene, step: float | None) -> dict:
+    """The path file of `result` (see the README's "Path files"); poses every `step` m (None: none written, the
+    exact primitives only)."""
     path = result.path if result.solved else None
     d = {
         "status": result.status,
@@ -47,12 +112,13 @@ def result_to_dict(result, scene, step: float) -> dict:
         "units": UNITS,
         "angle_unit": "rad",
         "planning_time_s": result.planning_time,
+        "budget_ended_by": result.budget_ended_by,
         "length": path.length if path else None,
         "cusps": path.cusps if path else None,
         "step": step,
         "arc_max_turn_rad": ARC_MAX_TURN,
         "pose_fields": POSE_FIELDS,
-        "poses": path.sample(step, ARC_MAX_TURN).tolist() if path else [],
+        "poses": path.sample(step, ARC_MAX_TURN).tolist() if path and step is not None else [],
         "primitives": path.to_dict() if path else [],
     }
     for row in d["poses"]:
@@ -93,37 +159,154 @@ def plot_title(scene, result) -> str:
         "; ", ";\n", 2)
 
 
+def _step_for_scene(args, scene) -> float:
+    """`--step`, or the vehicle's default; UsageError where even the straight line from start to goal would need
+    more than MAX_POSES poses at the step asked for (known before planning)."""
+    if args.step is None:
+        return default_step(scene.vehicle)
+    straight = scene.start.distance(scene.goal)
+    need = straight / args.step + 2.0
+    if need > MAX_POSES:
+        raise UsageError(f"--step {args.step:g}: even the straight line from start to goal ({straight:.4g} m) would "
+                         f"need {need:.3g} poses, more than a path file holds ({MAX_POSES:,}); use --step "
+                         f"{straight / (MAX_POSES - 2):.2g} or more")
+    return args.step
+
+
+def _path_file_step(result, step: float) -> float | None:
+    """The spacing the path file's poses are written at: `step`, raised (with a note on stderr) where this path
+    would need more than MAX_POSES poses; None (primitives only) where no spacing is coarse enough."""
+    if not result.solved:
+        return step
+    used = capped_step(result.path, step)
+    if used is None:
+        print(f"note: the path's arcs alone need {pose_count(result.path, result.path.length):.3g} poses, more than "
+              f"a path file holds ({MAX_POSES:,}): only the exact primitives are written", file=sys.stderr)
+    elif used != step:
+        print(f"note: poses every {step:g} m would be {pose_count(result.path, step):.3g} for this "
+              f"{result.path.length:.4g} m path, more than a path file holds ({MAX_POSES:,}): written every "
+              f"{used:.3g} m instead (the exact primitives are written too)", file=sys.stderr)
+    return used
+
+
 def cmd_plan(args) -> int:
     from starplanner.params import build_planner
 
     scene = load_scene(args.scene)
     planner = build_planner(args.planner, args.param or [])
-    step = args.step if args.step is not None else default_step(scene.vehicle)
+    step = _step_for_scene(args, scene)
     result = planner.plan(scene, time_limit=args.time_limit, seed=args.seed)
     target = f" -> {args.out}" if args.out else ""
-    if args.out:
-        _write_json(args.out, result_to_dict(result, scene, step))
+    ended = f" (budget ended by {result.budget_ended_by})" if result.budget_ended_by else ""
     if result.solved:
         print(f"{result.planner}: solved in {result.planning_time * 1e3:.1f} ms, length "
-              f"{result.path.length:.3f} m, {result.path.cusps} cusps{target}")
+              f"{result.path.length:.3f} m, {result.path.cusps} cusps{ended}{target}", flush=True)
     else:
-        print(f"{result.planner}: {result.status}: {result.reason}{target}")
+        print(f"{result.planner}: {result.status}: {result.reason}{ended}{target}", flush=True)
+    if args.out:  # the planning happened: the path file is written whatever comes after it
+        _write_json(args.out, result_to_dict(result, scene, _path_file_step(result, step)))
     if args.plot:
         from starplanner.plot import plot_scene
 
-        _make_parent(args.plot)
-        plot_scene(scene, result.path if result.solved else None, args.plot, title=plot_title(scene, result))
+        with writing("figure", args.plot):
+            plot_scene(scene, result.path if result.solved else None, args.plot, title=plot_title(scene, result))
         print(f"plot -> {args.plot}")
     if args.animate:
         if result.solved:
             from starplanner.animate import animate_path
 
-            _make_parent(args.animate)
-            frames = animate_path(scene, result.path, args.animate, title=plot_title(scene, result))
-            print(f"animation ({frames} frames) -> {args.animate}")
+            with writing("animation", args.animate):
+                frames = animate_path(scene, result.path, args.animate, title=plot_title(scene, result))
+            print(_animation_done(result.path, frames, args.animate))
         else:
             print("no animation: the planner found no path")
     return 0 if result.solved else 1
+
+
+#: The unit of each metric `check` prints ("" for counts and verdicts); angles are also given in degrees.
+METRIC_UNITS = {"length": "m", "cusps": "", "max_curvature": "1/m", "normalized_curvature": "rad", "aol": "rad/m",
+                "min_clearance": "m", "mean_clearance": "m", "collision_free": "", "first_collision_s": "m",
+                "first_collision_what": "", "start_position_error": "m", "start_heading_error": "rad",
+                "goal_position_error": "m", "goal_heading_error": "rad", "max_junction_gap": "m",
+                "max_junction_heading_gap": "rad", "valid": ""}
+_OFF_CURVE = re.compile(r"(\d+) of (\d+) poses are not on the primitives' curve")
+
+
+def metric_line(name: str, value) -> str:
+    """One metric as `check` prints it: name, value and unit (radians also in degrees)."""
+    unit = METRIC_UNITS.get(name, "")
+    if isinstance(value, float):
+        text = f"{value:.6g}" + (f" {unit}" if unit else "")
+        if unit == "rad" and math.isfinite(value):
+            text += f" ({math.degrees(value):.4g} deg)"
+        return f"{name:26s} {text}"
+    return f"{name:26s} {value}"
+
+
+def _in_radians(pf, poses: bool = True, primitives: bool = True):
+    """The path file `pf` with its headings read as degrees and converted to radians."""
+    from dataclasses import replace
+
+    from starplanner.path import Primitive
+    from starplanner.scene import Pose
+
+    p = pf.poses.copy()
+    if poses and len(p):
+        p[:, 2] = np.radians(p[:, 2])
+    prims = tuple(Primitive(Pose(q.start.x, q.start.y, math.radians(q.start.theta)), q.length, q.curvature,
+                            q.direction) for q in pf.primitives) if primitives else pf.primitives
+    return replace(pf, poses=p, primitives=prims)
+
+
+def degrees_hint(pf, scene, metrics, meta: dict) -> str | None:
+    """A hint when an invalid path file's headings look like degrees (path files give theta in radians): most
+    poses off the primitives' curve (or no primitives), and the headings beyond 2 pi in magnitude or valid once
+    converted from degrees. None otherwise.
+
+    Parameters
+    ----------
+    pf : starplanner.pathfile.PathFile
+        The path file as read.
+    scene : Scene
+        The scene it was checked in.
+    metrics : starplanner.metrics.Metrics
+        Its check (`check_path_file`).
+    meta : dict
+        The file's mapping (its `angle_unit` / `units.angle`).
+
+    Returns
+    -------
+    str or None
+        The hint, one line.
+    """
+    from starplanner.pathfile import PathFileError, check_path_file
+
+    if metrics.valid:
+        return None
+    units = meta.get("units") if isinstance(meta.get("units"), dict) else {}
+    declared = meta.get("angle_unit", units.get("angle"))
+    thetas = np.concatenate([pf.poses[:, 2] if len(pf.poses) else np.zeros(0),
+                             np.array([q.start.theta for q in pf.primitives], dtype=float)])
+    counts = [hit.groups() for hit in map(_OFF_CURVE.search, metrics.problems) if hit]
+    if pf.primitives and len(pf.poses) and not any(int(a) > int(b) / 2 for a, b in counts):
+        return None  # the poses lie on the curve: the headings agree with one another, whatever their unit
+    beyond = bool(len(thetas)) and float(np.abs(thetas).max()) > 2 * math.pi + 1e-9
+    fits = None
+    for what, kw in (("the headings", {}), ("the poses' headings", {"primitives": False}),
+                     ("the primitives' headings", {"poses": False})):
+        try:
+            if check_path_file(_in_radians(pf, **kw), scene).valid:
+                fits = what
+                break
+        except (PathFileError, ValueError):
+            continue
+    if not (beyond or fits):
+        return None
+    said = f"the file declares {declared!r}" if declared is not None else "the file declares no angle unit"
+    why = (f"read as degrees, {fits} make the path valid" if fits else
+           f"|theta| reaches {float(np.abs(thetas).max()):.4g}, beyond 2 pi")
+    return (f"headings look like degrees ({why}); path files give theta in radians, and {said}: convert with "
+            f"radians(theta)")
 
 
 def cmd_check(args) -> int:
@@ -131,15 +314,23 @@ def cmd_check(args) -> int:
 
     scene = load_scene(args.scene)
     try:
-        m = check_path_file(read_path_file(args.path), scene)  # the poses and the primitives, and their agreement
+        pf = read_path_file(args.path)
+        m = check_path_file(pf, scene)  # the poses and the primitives, and their agreement
     except PathFileError as exc:
         raise UsageError(str(exc)) from None
+    meta = read_mapping(args.path, UsageError)
     for k, v in m.as_dict().items():
-        if k == "problems":
-            continue
-        print(f"{k:26s} {v:.6g}" if isinstance(v, float) else f"{k:26s} {v}")
+        if k != "problems":
+            print(metric_line(k, v))
+    t = meta.get("planning_time_s")
+    if isinstance(t, (int, float)) and not isinstance(t, bool):
+        print(f"{'planning_time_s':26s} {t:.6g} s (from the path file)")
+    if meta.get("budget_ended_by"):
+        print(f"{'budget_ended_by':26s} {meta['budget_ended_by']} (from the path file)")
     for p in m.problems:
         print(f"problem: {p}")
+    if hint := degrees_hint(pf, scene, m, meta):
+        print(f"hint: {hint}")
     print("VALID" if m.valid else "INVALID")
     return 0 if m.valid else 1
 
@@ -149,8 +340,8 @@ def cmd_show(args) -> int:
 
     scene = load_scene(args.scene)
     path = load_path_file(args.path) if args.path else None
-    _make_parent(args.out)
-    plot_scene(scene, path, args.out, title=_path_file_title(scene, path, args.path))
+    with writing("figure", args.out):
+        plot_scene(scene, path, args.out, title=_path_file_title(scene, path, args.path))
     print(f"plot -> {args.out}")
     return 0
 
@@ -166,16 +357,31 @@ def _path_file_title(scene, path, filename: str | None) -> str:
             f"length {path.length:.2f} m, {path.cusps} cusps{time_text}")
 
 
+def _animation_done(path, frames: int, out: str) -> str:
+    """What `plan --animate` and `animate` print once the animation is written."""
+    if path is None or not path.length > 0:
+        return f"animation (a still: the path has zero length, start and goal are one pose) -> {out}"
+    return f"animation ({frames} frames) -> {out}"
+
+
 def cmd_animate(args) -> int:
-    from starplanner.animate import animate_path
+    from starplanner.animate import GIF_MAX_FPS, animate_path
 
     scene = load_scene(args.scene)
     path = load_path_file(args.path)
-    _make_parent(args.out)
-    frames = animate_path(scene, path, args.out, frames=args.frames, fps=args.fps,
-                          title=_path_file_title(scene, path, args.path))
-    print(f"animation ({frames} frames) -> {args.out}")
+    if args.fps > GIF_MAX_FPS and FilePath(args.out).suffix.lower() == ".gif":
+        print(f"note: a GIF plays at most {GIF_MAX_FPS:g} frames per second (its delays are hundredths of a second, "
+              f"and viewers show shorter ones as 100 ms): written at {GIF_MAX_FPS:g}; write an .mp4 for "
+              f"{args.fps:g}", file=sys.stderr)
+    with writing("animation", args.out):
+        frames = animate_path(scene, path, args.out, frames=args.frames, fps=args.fps,
+                              title=_path_file_title(scene, path, args.path))
+    print(_animation_done(path, frames, args.out))
     return 0
+
+
+def _pose_text(p) -> str:
+    return f"({p.x:g}, {p.y:g}, {math.degrees(p.theta):g} deg)"
 
 
 def cmd_import_svg(args) -> int:
@@ -183,12 +389,15 @@ def cmd_import_svg(args) -> int:
     from starplanner.svgimport import scene_from_svg, vehicle_from_svg
 
     vehicle = vehicle_from_svg(args.vehicle_svg, args.turning_radius) if args.vehicle_svg else args.vehicle
+    note = f"Imported from {args.svg}."
     scene = scene_from_svg(args.svg, vehicle, start=args.start, goal=args.goal, benchmr=args.benchmr,
-                           convex_hull=args.convex_hull, margin=args.margin, name=args.name,
-                           note=f"imported from {args.svg}")
-    _make_parent(args.out)
-    save_scene(scene, args.out)
-    print(f"{len(scene.obstacles)} obstacles, bounds {list(scene.bounds)} -> {args.out}")
+                           convex_hull=args.convex_hull, margin=args.margin, name=args.name, note=note)
+    if said := scene.note[len(note):].strip():  # what the import left out or chose (also in the scene's note)
+        print(f"note: {said}")
+    with writing("scene file", args.out):
+        save_scene(scene, args.out)
+    print(f"{len(scene.obstacles)} obstacles, bounds {list(scene.bounds)}, start {_pose_text(scene.start)}, goal "
+          f"{_pose_text(scene.goal)} -> {args.out}")
     return 0
 
 
