@@ -37,6 +37,8 @@ UNDER_A_FILE = [
     ["show", "{d}/s.json", "--out", "{d}/afile/x.png"],
     ["animate", "{d}/s.json", "{d}/p.json", "--out", "{d}/afile/x.gif"],
     ["import-svg", "{d}/d.svg", "--out", "{d}/afile/x.json"],
+    ["compare", "{d}/s.json", "--out", "{d}/afile/study"],
+    ["compare", "{d}/s.json", "--out", "{d}/afile"],
 ]
 
 

@@ -185,3 +185,18 @@ def pose_spec(text: str):
 
 
 
+
+def count(text: str) -> int:
+    """An integer >= 1 (seeds, workers)."""
+    v = _converted(text, int, "an integer")
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
+    return v
+
+
+def name_list(text: str) -> list[str]:
+    """Comma-separated names (planners), none empty."""
+    names = [n.strip() for n in text.split(",")]
+    if not all(names):
+        raise argparse.ArgumentTypeError(f"expected NAME[,NAME...], got {text!r}")
+    return names

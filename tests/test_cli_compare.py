@@ -1,0 +1,151 @@
+"""`starplanner compare SCENE...`: the study's runner on scene files; `--plugin` on plan, compare and planners."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from starplanner.cli import main
+from starplanner.study.spec import scene_sha
+
+ROOT = Path(__file__).resolve().parents[1]
+TOY = ROOT / "examples" / "toy_planner.py"
+
+
+@pytest.fixture
+def scenes(tmp_path, example_dict):
+    """Two scene files in two folders (two suites): the example, and the example without obstacles."""
+    (tmp_path / "walls").mkdir()
+    (tmp_path / "open").mkdir()
+    (tmp_path / "walls" / "example.json").write_text(json.dumps(example_dict))
+    example_dict.update(name="open", obstacles=[])
+    (tmp_path / "open" / "open.json").write_text(json.dumps(example_dict))
+    return tmp_path
+
+
+def _tree(folder: Path) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+
+
+def test_compare_runs_the_study_on_scene_files_and_writes_the_report(scenes, capsys):
+    out = scenes / "study"
+    argv = ["compare", str(scenes / "*" / "*.json"), "--planners", "star,reeds-shepp", "--time-limit", "2",
+            "--seeds", "2", "--workers", "2", "--out", str(out)]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert "4 runs" in captured.out and "suites: open, walls" in captured.out
+    assert "4/4 runs" in captured.err  # run_study's progress line
+    df = pd.read_parquet(out / "results.parquet")
+    assert len(df) == 4  # deterministic planners: one seed each, on 2 scenes
+    assert set(df["suite"]) == {"open", "walls"} and set(df["planner"]) == {"star", "reeds-shepp"}
+    assert set(df["budget"]) == {2.0}
+    by = df.set_index(["scene", "planner"])
+    assert by.loc[("open", "reeds-shepp"), "status"] == "solved"
+    assert by.loc[("example", "reeds-shepp"), "status"] == "failed"  # the obstacles are in the way
+    assert by.loc[("example", "star"), "status"] == "solved" and by.loc[("example", "star"), "valid"]
+    # scenes are keyed by the hash of their file form, as the built-in study's
+    files = {json.dumps(json.loads((scenes / f).read_text())) for f in ("walls/example.json", "open/open.json")}
+    assert len(set(df["scene_sha"])) == 2 and len(files) == 2
+    from starplanner.scene import load_scene
+
+    assert scene_sha(load_scene(scenes / "open" / "open.json").to_dict()) in set(df["scene_sha"])
+    for f in ("summary.md", "paired.csv", "headline.md", "box_planning_time.png", "planner_arena.db"):
+        assert (out / f).stat().st_size > 100, f
+    assert "star against every other planner" in (out / "headline.md").read_text()  # the first is the reference
+    # a second run refuses to touch the results without --resume or --overwrite; --resume adds nothing
+    before = (out / "results.parquet").read_bytes()
+    assert main(argv) == 2
+    assert "--resume" in capsys.readouterr().err and (out / "results.parquet").read_bytes() == before
+    assert main([*argv, "--resume"]) == 0
+    again = pd.read_parquet(out / "results.parquet")
+    pd.testing.assert_frame_equal(again[["run_id", "status", "length"]].sort_values("run_id", ignore_index=True),
+                                  df[["run_id", "status", "length"]].sort_values("run_id", ignore_index=True))
+
+
+def test_compare_takes_a_config_with_scenes_relative_to_it(scenes, tmp_path, monkeypatch, capsys):
+    cfg = scenes / "study.yaml"
+    cfg.write_text("name: mine\nplanners: [reeds-shepp, {name: star, params: {k_paths: 2}, label: star-k2}]\n"
+                   "scenes: ['open/*.json']\nseeds: [0]\nbudgets: [1.0]\n")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    assert main(["compare", "--config", str(cfg), "--out", "o", "--no-progress"]) == 0
+    df = pd.read_parquet(elsewhere / "o" / "results.parquet")
+    assert set(df["label"]) == {"reeds-shepp", "star-k2"} and set(df["scene"]) == {"open"}
+    assert set(df["study"]) == {"mine"} and (df["status"] == "solved").all()
+    assert "reeds-shepp against every other" in (elsewhere / "o" / "headline.md").read_text()
+    capsys.readouterr()
+
+
+def test_compare_with_a_plugin_file_runs_it_in_every_isolated_run(scenes, monkeypatch, capsys):
+    monkeypatch.chdir(scenes)
+    rel = os.path.relpath(TOY, scenes)  # a relative path: the runs must still find it
+    out = scenes / "toy"
+    assert main(["compare", "open/open.json", "--plugin", rel, "--planners", "toy-straight-or-rs,reeds-shepp",
+                 "--out", str(out), "--no-progress"]) == 0
+    df = pd.read_parquet(out / "results.parquet").set_index("planner")
+    assert df.loc["toy-straight-or-rs", "status"] == "solved", df.loc["toy-straight-or-rs", "reason"]
+    assert df.loc["toy-straight-or-rs", "length"] == pytest.approx(df.loc["reeds-shepp", "length"], rel=1e-12)
+    capsys.readouterr()
+
+
+BAD = [
+    (["compare", "{d}/open/open.json", "--planners", "star"], "at least two planners"),
+    (["compare", "{d}/open/open.json", "--planners", "star,nope"], "unknown planner 'nope'"),
+    (["compare", "{d}/open/open.json", "--planners", "star,hybrid-astr"], "did you mean 'hybrid-astar'"),
+    (["compare", "{d}/open/missing.json", "--planners", "star,reeds-shepp"], "matches no scene file"),
+    (["compare", "{d}/bad.json", "--planners", "star,reeds-shepp"], "start_pose"),
+    (["compare", "{d}/open/open.json", "--out", "{d}/afile/out"], "is a file, not a folder"),
+    (["compare", "{d}/open/open.json", "--out", "{d}/afile"], "is a file, not a folder"),
+    (["compare", "{d}/open/open.json", "--resume", "--overwrite"], "not allowed with"),
+    (["compare", "{d}/open/open.json", "--seeds", "0"], "--seeds"),
+    (["compare", "{d}/open/open.json", "--workers", "-1"], "--workers"),
+    (["compare", "{d}/open/open.json", "--time-limit", "0"], "--time-limit"),
+    (["compare", "{d}/open/open.json", "--plugin", "{d}/nope.py"], "--plugin"),
+    (["compare", "{d}/open/open.json", "--plugin", "no_such_module_here"], "No module named"),
+    (["compare", "{d}/open/open.json", "--executor", "local", "--scheduler", "tcp://127.0.0.1:1"], "--executor dask"),
+    (["compare", "--config", "{d}/missing.yaml"], "missing.yaml"),
+    (["compare"], "give scene files"),
+    (["plan", "{d}/open/open.json", "--out", "{d}/new.json", "--plugin", "{d}/nope.py"], "--plugin"),
+    (["plan", "{d}/open/open.json", "--out", "{d}/new.json", "--plugin", "{d}/broken.py"], "ZeroDivisionError"),
+    (["planners", "--plugin", "{d}/broken.py"], "ZeroDivisionError"),
+]
+
+
+@pytest.mark.parametrize(("argv", "needle"), BAD, ids=[" ".join(a[2:4]) or a[0] for a, _ in BAD])
+def test_bad_compare_input_is_one_line_exit_2_and_nothing_written(scenes, example_dict, capsys, argv, needle):
+    (scenes / "afile").write_text("x")
+    (scenes / "broken.py").write_text("1 / 0\n")
+    example_dict["start_pose"] = example_dict.pop("start")
+    (scenes / "bad.json").write_text(json.dumps(example_dict))
+    before = _tree(scenes)
+    assert main([a.format(d=scenes) for a in argv]) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], captured.err
+    assert "Traceback" not in captured.err + captured.out
+    assert _tree(scenes) == before
+
+
+def test_plan_and_planners_load_a_plugin_file(scenes, capsys):
+    assert main(["planners", "--plugin", str(TOY), "--params", "toy-straight-or-rs"]) == 0
+    assert "heading_tolerance" in capsys.readouterr().out
+    out = scenes / "toy.json"
+    assert main(["plan", str(scenes / "open" / "open.json"), "--plugin", str(TOY), "--planner",
+                 "toy-straight-or-rs", "--param", "heading_tolerance=1e-6", "--out", str(out)]) == 0
+    assert json.loads(out.read_text())["planner"] == "toy-straight-or-rs"
+
+
+def test_compare_through_the_module_entry_point(scenes):
+    """`python -m starplanner compare` (what the console script runs), with its progress line on stderr."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    done = subprocess.run([sys.executable, "-m", "starplanner", "compare", str(scenes / "open" / "open.json"),
+                           "--planners", "reeds-shepp,star", "--out", str(scenes / "o")], env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "2/2 runs" in done.stderr and "Traceback" not in done.stderr
+    assert (scenes / "o" / "headline.md").exists()
