@@ -27,6 +27,16 @@ def scenes(tmp_path, example_dict):
     return tmp_path
 
 
+@pytest.fixture
+def plugin(tmp_path):
+    """The example planner as a file of its own, under its own name (the test session imports the example as a
+    module too, and one planner name is registered once)."""
+    f = tmp_path / "plugins" / "my_planner.py"
+    f.parent.mkdir()
+    f.write_text(TOY.read_text().replace("toy-straight-or-rs", "my-straight-or-rs"))
+    return f
+
+
 def _tree(folder: Path) -> list[str]:
     return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
 
@@ -81,15 +91,15 @@ def test_compare_takes_a_config_with_scenes_relative_to_it(scenes, tmp_path, mon
     capsys.readouterr()
 
 
-def test_compare_with_a_plugin_file_runs_it_in_every_isolated_run(scenes, monkeypatch, capsys):
+def test_compare_with_a_plugin_file_runs_it_in_every_isolated_run(scenes, plugin, monkeypatch, capsys):
     monkeypatch.chdir(scenes)
-    rel = os.path.relpath(TOY, scenes)  # a relative path: the runs must still find it
+    rel = os.path.relpath(plugin, scenes)  # a relative path: the runs must still find it
     out = scenes / "toy"
-    assert main(["compare", "open/open.json", "--plugin", rel, "--planners", "toy-straight-or-rs,reeds-shepp",
+    assert main(["compare", "open/open.json", "--plugin", rel, "--planners", "my-straight-or-rs,reeds-shepp",
                  "--out", str(out), "--no-progress"]) == 0
     df = pd.read_parquet(out / "results.parquet").set_index("planner")
-    assert df.loc["toy-straight-or-rs", "status"] == "solved", df.loc["toy-straight-or-rs", "reason"]
-    assert df.loc["toy-straight-or-rs", "length"] == pytest.approx(df.loc["reeds-shepp", "length"], rel=1e-12)
+    assert df.loc["my-straight-or-rs", "status"] == "solved", df.loc["my-straight-or-rs", "reason"]
+    assert df.loc["my-straight-or-rs", "length"] == pytest.approx(df.loc["reeds-shepp", "length"], rel=1e-12)
     capsys.readouterr()
 
 

@@ -199,15 +199,36 @@ def headless() -> None:
     matplotlib.use("Agg")
 
 
+def _already_imported(spec: str) -> bool:
+    """Whether `spec` is a Python file some imported module already came from (a plugin imported by its module
+    name too: loading the file again would register its planners a second time)."""
+    from pathlib import Path
+
+    if not spec.endswith(".py"):
+        return False
+    try:
+        target = Path(spec).resolve()
+    except OSError:
+        return False
+    for mod in list(sys.modules.values()):
+        f = getattr(mod, "__file__", None)
+        if f and f.endswith(".py") and Path(f).resolve() == target:
+            return True
+    return False
+
+
 def _load_plugins(specs: list[str]) -> None:
     """`--plugin`s, imported before anything else; a bad one is a one-line UsageError."""
     from starplanner.registry import load_plugin
 
     for spec in specs:
+        if _already_imported(spec):
+            continue
         try:
             load_plugin(spec)
         except ValueError as exc:
-            raise UsageError(f"--{exc}") from None  # "--plugin SPEC: what is wrong"
+            msg = str(exc)
+            raise UsageError(f"--{msg}" if msg.startswith(f"plugin {spec}") else f"--plugin {spec}: {msg}") from None
 
 
 def _one_line_warnings() -> None:
