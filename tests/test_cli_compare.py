@@ -74,6 +74,8 @@ def test_compare_runs_the_study_on_scene_files_and_writes_the_report(scenes, cap
     again = pd.read_parquet(out / "results.parquet")
     pd.testing.assert_frame_equal(again[["run_id", "status", "length"]].sort_values("run_id", ignore_index=True),
                                   df[["run_id", "status", "length"]].sort_values("run_id", ignore_index=True))
+    assert main([*argv, "--overwrite"]) == 0  # starts again, the old table kept aside
+    assert (out / "results-previous.parquet").exists() and len(pd.read_parquet(out / "results.parquet")) == 4
 
 
 def test_compare_takes_a_config_with_scenes_relative_to_it(scenes, tmp_path, monkeypatch, capsys):

@@ -140,10 +140,11 @@ def cmd_compare(args) -> int:
     except (SceneError, ValueError) as exc:
         raise UsageError(str(exc)) from None
     out = Path(args.out)
-    try:
-        keep_results(out / "results.parquet", resume=args.resume, overwrite=False)  # only checks (never moves)
-    except StudyError as exc:
-        raise UsageError(str(exc)) from None
+    if not args.overwrite:  # results already there without --resume: refused before anything is written
+        try:
+            keep_results(out / "results.parquet", resume=args.resume, overwrite=False)  # only checks, never moves
+        except StudyError as exc:
+            raise UsageError(str(exc)) from None
     if args.scheduler:
         _check_scheduler(args.scheduler)
     scenes = {scene_sha(s.scene_dict): s.scene_dict for s in specs}
