@@ -52,7 +52,7 @@ def best_table(df: pd.DataFrame, best_length: dict[str, float], best_cost: dict[
                radius: dict[str, float]) -> pd.DataFrame:
     """Per label, over the scenes it solves that have a best-known length: ratios to best-known (see module)."""
     d = df[(df["status"] == SOLVED) & df["scene_sha"].isin(best_length)]
-    d = d.assign(cost=d["length"] + d["scene_sha"].map(radius) * d["cusps"].astype(float))
+    d = d.assign(cost=d["length"] + d["scene_sha"].map(radius).astype(float) * d["cusps"].astype(float))
     rows = []
     for label, g in d.groupby("label", sort=True):
         per = g.groupby(["suite", "scene", "scene_sha"]).agg(length=("length", "median"), cost=("cost", "median"))
@@ -66,4 +66,5 @@ def best_table(df: pd.DataFrame, best_length: dict[str, float], best_cost: dict[
                      "within_3%": 100.0 * float(np.mean(ratio <= 1.03)) if len(per) else math.nan,
                      "ratio_max": float(ratio.max()) if len(per) else math.nan,
                      "cost_within_1%": 100.0 * float(np.nanmean(cost_ratio <= 1.01)) if len(per) else math.nan})
-    return pd.DataFrame(rows).sort_values("ratio_median", kind="stable").reset_index(drop=True)
+    columns = ["planner", "scenes", "ratio_median", "within_1%", "within_3%", "ratio_max", "cost_within_1%"]
+    return pd.DataFrame(rows, columns=columns).sort_values("ratio_median", kind="stable").reset_index(drop=True)

@@ -73,7 +73,7 @@ def plot_boxes(df: pd.DataFrame, out: Path) -> list[Path]:
         ax.set_xticks(range(1, len(planners) + 1), planners, rotation=60, ha="right", fontsize=8)
         ax.set_xlabel("planner")
         ax.set_ylabel(label)
-        if log:
+        if log and any(len(d) for d in data):  # (no solved run: nothing to put on a log scale)
             ax.set_yscale("log")
         ax.set_title(f"{label}, solved runs, all suites")
         ax.grid(alpha=0.3)
