@@ -105,6 +105,20 @@ def test_compare_with_a_plugin_file_runs_it_in_every_isolated_run(scenes, plugin
     capsys.readouterr()
 
 
+def test_a_study_nothing_solves_still_writes_its_report(tmp_path, example_dict, capsys):
+    example_dict["start"] = [0.51, 10, 90]  # closer than d to the wall: neither star planner can start
+    (tmp_path / "wall").mkdir()
+    (tmp_path / "wall" / "w.json").write_text(json.dumps(example_dict))
+    out = tmp_path / "o"
+    assert main(["compare", str(tmp_path / "wall" / "w.json"), "--planners", "star,star-paper", "--out", str(out),
+                 "--no-progress"]) == 0
+    df = pd.read_parquet(out / "results.parquet")
+    assert (df["status"] == "failed").all() and df["reason"].str.contains("workspace wall").all()
+    for f in ("summary.md", "paired.csv", "headline.md", "box_planning_time.png"):
+        assert (out / f).exists(), f
+    assert "0 solved" in capsys.readouterr().out
+
+
 BAD = [
     (["compare", "{d}/open/open.json", "--planners", "star"], "at least two planners"),
     (["compare", "{d}/open/open.json", "--planners", "star,nope"], "unknown planner 'nope'"),

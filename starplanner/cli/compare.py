@@ -87,7 +87,7 @@ def build_config(args):
         d.pop("suite_budgets", None)
     if args.seeds is not None:
         d["seeds"] = list(range(args.seeds))
-    if plugins:
+    if plugins and isinstance(d.get("plugins") or [], list):  # (a config's malformed `plugins` is reported below)
         d["plugins"] = [*(d.get("plugins") or []), *plugins]
     suites = d.get("suites") or []
     known, source_fn = _suite_source(list(suites) if isinstance(suites, list) else [])
