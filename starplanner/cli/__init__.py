@@ -1,4 +1,4 @@
-"""Command line: `starplanner planners | plan | check | show | animate | import-svg`.
+"""Command line: `starplanner planners | plan | check | show | animate | import-svg | compare`.
 
 Every option is checked before any work starts: bad input (scene files, path files, options, planner
 parameters) prints one line naming the argument and exits with status 2, with nothing written and no traceback.
@@ -13,11 +13,15 @@ import sys
 
 from starplanner.cli.args import (
     MAX_FRAMES,
+    MAX_HOLD,
     animation_file,
+    count,
     figure_file,
     frame_count,
+    name_list,
     nonnegative_float,
     output_file,
+    output_folder,
     pose_spec,
     positive_float,
     seed_int,
@@ -57,6 +61,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--params", metavar="PLANNER", default=None,
                     help="list this planner's parameters: name, type, default, meaning and allowed values (for "
                          "plan --param)")
+    _plugin_option(pl)
     pl.set_defaults(func=cmd_planners)
 
     pp = sub.add_parser("plan", help="plan a path in a scene file",
@@ -80,6 +85,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="draw the scene and path to this figure (.png, .pdf, .svg, ...)")
     pp.add_argument("--animate", type=animation_file, default=None, metavar="ANIM",
                     help="animate the vehicle driving the path (.gif; .mp4 with ffmpeg)")
+    _plugin_option(pp)
     pp.set_defaults(func=cmd_plan)
 
     pc = sub.add_parser("check", help="score a path file and say whether it is valid")
@@ -87,8 +93,13 @@ def build_parser() -> argparse.ArgumentParser:
     pc.add_argument("path", help="path file written by `plan` (or any JSON with poses [[x, y, theta, dir], ...])")
     pc.set_defaults(func=cmd_check)
 
-    pi = sub.add_parser("import-svg", help="make a scene file from an SVG drawing of obstacles")
-    pi.add_argument("svg", help="SVG drawing; every closed shape is an obstacle")
+    pi = sub.add_parser("import-svg", help="make a scene file from an SVG drawing of obstacles",
+                        description="A scene from an SVG drawing, in the drawing's frame: bounds from its viewBox "
+                                    "(else its width and height), y mirrored inside it so the scene looks like the "
+                                    "drawing (x, y from its lower-left corner, in user units), every filled closed "
+                                    "shape an obstacle (unfilled ones, fill=\"none\", are left out, with a note). "
+                                    "--benchmr keeps Bench-MR's own convention instead.")
+    pi.add_argument("svg", help="SVG drawing; every filled closed shape is an obstacle")
     pi.add_argument("--out", type=output_file, required=True, help="scene file to write (.json, .yaml)")
     pi.add_argument("--vehicle", type=vehicle_spec, default="1.0,0.6,1.0", metavar="L,W,R",
                     help="length,width,turning radius in metres (default 1.0,0.6,1.0)")
@@ -96,13 +107,18 @@ def build_parser() -> argparse.ArgumentParser:
     pi.add_argument("--turning-radius", type=positive_float, default=4.0, metavar="M",
                     help="turning radius with --vehicle-svg, in metres (default 4.0)")
     pi.add_argument("--start", type=pose_spec, default=None, metavar="X,Y,DEG",
-                    help="start pose (default: a free pose near the lower-left corner)")
+                    help="start pose in the scene's frame (default: near the lower-left corner, where the star "
+                         "planners can start: more than z from every obstacle, more than d from the walls)")
     pi.add_argument("--goal", type=pose_spec, default=None, metavar="X,Y,DEG",
-                    help="goal pose (default: a free pose near the upper-right corner)")
-    pi.add_argument("--benchmr", action="store_true", help="Bench-MR's convention: y flipped")
+                    help="goal pose (default: as the start, near the upper-right corner, in the start's piece of "
+                         "free space)")
+    pi.add_argument("--benchmr", action="store_true",
+                    help="Bench-MR's convention: y -> -y, every shape an obstacle, bounds the obstacles' bounding "
+                         "box, default poses the free ones nearest two corners")
     pi.add_argument("--convex-hull", action="store_true", help="replace each polygon by its convex hull (Bench-MR)")
     pi.add_argument("--margin", type=nonnegative_float, default=0.0, metavar="M",
-                    help="grow the obstacles' bounding box by this, in metres (default 0)")
+                    help="grow the bounds (the drawing's frame; with --benchmr the obstacles' bounding box) by "
+                         "this on every side, in metres (default 0)")
     pi.add_argument("--name", default=None, help="scene name (default: the SVG file's name)")
     pi.set_defaults(func=cmd_import_svg)
 
@@ -118,10 +134,62 @@ def build_parser() -> argparse.ArgumentParser:
     pa.add_argument("path", help="path file written by `plan`")
     pa.add_argument("--out", type=animation_file, required=True, metavar="ANIM",
                     help="animation to write (.gif; .mp4 with ffmpeg)")
-    pa.add_argument("--frames", type=frame_count, default=120, help=f"number of frames, 2-{MAX_FRAMES} (default 120)")
-    pa.add_argument("--fps", type=positive_float, default=20.0, help="frames per second (default 20)")
+    pa.add_argument("--frames", type=frame_count, default=120,
+                    help=f"frames driving the path, 2-{MAX_FRAMES} (default 120); the last pose is then held one "
+                         f"second, in at most {MAX_HOLD} more frames")
+    pa.add_argument("--fps", type=positive_float, default=20.0,
+                    help="frames per second (default 20; a GIF plays at most 50, an MP4 any rate)")
     pa.set_defaults(func=cmd_animate)
+
+    _compare_parser(sub)
     return p
+
+
+def _plugin_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--plugin", action="append", metavar="MODULE_OR_FILE",
+                   help="import this module (my_pkg.planners) or Python file (my_planner.py) first, so that the "
+                        "planners it registers can be used (repeatable)")
+
+
+def _compare_parser(sub) -> None:
+    from starplanner.cli.compare import DEFAULT_OUT, DEFAULT_PLANNERS, DEFAULT_SEEDS, DEFAULT_TIME_LIMIT, cmd_compare
+
+    pc = sub.add_parser(
+        "compare", help="run planners on scene files: a comparative study (tables, paired statistics, plots)",
+        description="Every planner on every scene file, each run isolated in a child process killed from outside "
+                    "when it overruns (a crash or a hang is that run's failure), on this machine or a Dask cluster. "
+                    "Writes results.parquet after every run (--resume continues), then summary.md, paired.csv, "
+                    "headline.md (the first planner against every other, paired), plots and planner_arena.db.")
+    pc.add_argument("scenes", nargs="*", metavar="SCENE",
+                    help="scene files or quoted globs ('scenes/**/*.json'); a file's suite is its folder's name")
+    pc.add_argument("--planners", type=name_list, default=None, metavar="A,B,...",
+                    help=f"registered planner names, the reference of the paired tables first (default "
+                         f"{','.join(DEFAULT_PLANNERS)})")
+    pc.add_argument("--time-limit", type=positive_float, default=None, metavar="S",
+                    help=f"each run's budget in seconds (default {DEFAULT_TIME_LIMIT:g})")
+    pc.add_argument("--seeds", type=count, default=None, metavar="N",
+                    help=f"seeds 0..N-1 for randomised planners; deterministic ones run once (default "
+                         f"{DEFAULT_SEEDS})")
+    pc.add_argument("--workers", type=count, default=None, metavar="N",
+                    help="runs at once (default: the CPU count; with --executor dask and no --scheduler, the "
+                         "LocalCluster's workers)")
+    pc.add_argument("--executor", choices=("local", "dask"), default=None,
+                    help="local child processes (default), or a Dask cluster (--scheduler, else a LocalCluster)")
+    pc.add_argument("--scheduler", default=None, metavar="ADDR",
+                    help="a running Dask scheduler, tcp://HOST:8786 (implies --executor dask); its workers need "
+                         "only the installed starplanner")
+    pc.add_argument("--out", type=output_folder, default=DEFAULT_OUT, metavar="DIR",
+                    help=f"output folder (default ./{DEFAULT_OUT})")
+    pc.add_argument("--config", type=str, default=None, metavar="FILE",
+                    help="a study config (YAML/JSON: planners with params, scenes as files/globs relative to it, "
+                         "seeds, budgets, plugins); the options above override its fields")
+    again = pc.add_mutually_exclusive_group()
+    again.add_argument("--resume", action="store_true", help="add only the runs missing from DIR/results.parquet")
+    again.add_argument("--overwrite", action="store_true",
+                       help="start again; an existing results table is kept as results-previous.parquet")
+    pc.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
+    _plugin_option(pc)
+    pc.set_defaults(func=cmd_compare)
 
 
 def headless() -> None:
@@ -131,8 +199,51 @@ def headless() -> None:
     matplotlib.use("Agg")
 
 
+def _already_imported(spec: str) -> bool:
+    """Whether `spec` is a Python file some imported module already came from (a plugin imported by its module
+    name too: loading the file again would register its planners a second time)."""
+    from pathlib import Path
+
+    if not spec.endswith(".py"):
+        return False
+    try:
+        target = Path(spec).resolve()
+    except OSError:
+        return False
+    for mod in list(sys.modules.values()):
+        f = getattr(mod, "__file__", None)
+        if f and f.endswith(".py") and Path(f).resolve() == target:
+            return True
+    return False
+
+
+def _load_plugins(specs: list[str]) -> None:
+    """`--plugin`s, imported before anything else; a bad one is a one-line UsageError."""
+    from starplanner.registry import load_plugin
+
+    for spec in specs:
+        if _already_imported(spec):
+            continue
+        try:
+            load_plugin(spec)
+        except ValueError as exc:
+            msg = str(exc)
+            raise UsageError(f"--{msg}" if msg.startswith(f"plugin {spec}") else f"--plugin {spec}: {msg}") from None
+
+
+def _one_line_warnings() -> None:
+    """Warnings (a scene heading that looks like radians) as `warning: ...` on stderr, one line each."""
+    import warnings
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"warning: {message}", file=sys.stderr)
+
+    warnings.showwarning = show
+
+
 def main(argv: list[str] | None = None) -> int:
     headless()
+    _one_line_warnings()
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -144,10 +255,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     try:
+        _load_plugins(getattr(args, "plugin", None) or [])
         code = args.func(args)
     except (SceneError, UsageError, ParameterError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:
         return 0
+    except OSError as exc:  # an output no pre-flight check could foresee (the writes name their file themselves)
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
     return code
