@@ -107,3 +107,27 @@ def test_a_figure_that_fails_to_write_is_one_line_after_the_path_file(d, capsys,
     err = captured.err.strip().splitlines()
     assert len(err) == 1 and "cannot write the figure" in err[0] and "No space left" in err[0]
     assert "Traceback" not in captured.err
+
+
+def test_a_failed_plan_draws_the_offsets_that_stopped_it(tmp_path, capsys, monkeypatch):
+    # the goal of the slot lies inside the paper's offset polygons: star fails, and the figure shows why
+    import shapely
+
+    import starplanner.plot as plot
+    from experiments.scenes.suites import tight
+
+    scene = next(s for s in tight(10) if s.name == "parallel-2.2")
+    f = tmp_path / "slot.json"
+    f.write_text(json.dumps(scene.to_dict()))
+    seen = {}
+    real = plot.plot_scene
+
+    def spy(*args, **kw):
+        seen.update(kw)
+        return real(*args, **kw)
+
+    monkeypatch.setattr(plot, "plot_scene", spy)
+    assert main(["plan", str(f), "--planner", "star", "--plot", str(tmp_path / "slot.png")]) == 1
+    assert (tmp_path / "slot.png").stat().st_size > 0
+    goal = shapely.Point(scene.goal.x, scene.goal.y)
+    assert seen["offsets"] and any(o.buffer(1e-9).contains(goal) for o in seen["offsets"])

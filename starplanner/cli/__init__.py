@@ -27,12 +27,12 @@ from starplanner.cli.args import (
     seed_int,
     vehicle_spec,
 )
+from starplanner.cli.check import cmd_check
 from starplanner.cli.commands import (
     POSE_FIELDS,
     UNITS,
     UsageError,
     cmd_animate,
-    cmd_check,
     cmd_import_svg,
     cmd_plan,
     cmd_planners,
@@ -64,6 +64,19 @@ def build_parser() -> argparse.ArgumentParser:
     _plugin_option(pl)
     pl.set_defaults(func=cmd_planners)
 
+    _plan_parser(sub)
+    pc = sub.add_parser("check", help="score a path file and say whether it is valid")
+    pc.add_argument("scene", help="scene file (.json, .yaml)")
+    pc.add_argument("path", help="path file written by `plan` (or any JSON with poses [[x, y, theta, dir], ...])")
+    pc.set_defaults(func=cmd_check)
+
+    _import_svg_parser(sub)
+    _view_parsers(sub)
+    _compare_parser(sub)
+    return p
+
+
+def _plan_parser(sub) -> None:
     pp = sub.add_parser("plan", help="plan a path in a scene file",
                         description="Plan a path in SCENE and write it as a path file (--out), a figure (--plot) "
                                     "and/or an animation (--animate); at least one of the three is needed.")
@@ -88,11 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
     _plugin_option(pp)
     pp.set_defaults(func=cmd_plan)
 
-    pc = sub.add_parser("check", help="score a path file and say whether it is valid")
-    pc.add_argument("scene", help="scene file (.json, .yaml)")
-    pc.add_argument("path", help="path file written by `plan` (or any JSON with poses [[x, y, theta, dir], ...])")
-    pc.set_defaults(func=cmd_check)
 
+def _import_svg_parser(sub) -> None:
     pi = sub.add_parser("import-svg", help="make a scene file from an SVG drawing of obstacles",
                         description="A scene from an SVG drawing, in the drawing's frame: bounds from its viewBox "
                                     "(else its width and height), y mirrored inside it so the scene looks like the "
@@ -122,6 +132,9 @@ def build_parser() -> argparse.ArgumentParser:
     pi.add_argument("--name", default=None, help="scene name (default: the SVG file's name)")
     pi.set_defaults(func=cmd_import_svg)
 
+
+def _view_parsers(sub) -> None:
+    """`show` and `animate`."""
     ps = sub.add_parser("show", help="draw a scene (and a path)")
     ps.add_argument("scene", help="scene file (.json, .yaml)")
     ps.add_argument("--path", default=None, help="path file to draw on the scene")
@@ -140,9 +153,6 @@ def build_parser() -> argparse.ArgumentParser:
     pa.add_argument("--fps", type=positive_float, default=20.0,
                     help="frames per second (default 20; a GIF plays at most 50, an MP4 any rate)")
     pa.set_defaults(func=cmd_animate)
-
-    _compare_parser(sub)
-    return p
 
 
 def _plugin_option(p: argparse.ArgumentParser) -> None:
