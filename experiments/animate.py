@@ -29,6 +29,7 @@ def solved_paths(df, scene: str, planners: list[str] | None = None) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from starplanner.animate import MAX_FRAMES
     from starplanner.cli import _Parser, animation_file, frame_count, headless, positive_float
 
     headless()
@@ -37,7 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("scene", nargs="?", default=None, help="scene name in the table")
     p.add_argument("--out", type=animation_file, default=None, help="animation to write (.gif; .mp4 with ffmpeg)")
     p.add_argument("--planners", default=None, help="comma-separated planner names (default: every solved one)")
-    p.add_argument("--frames", type=frame_count, default=120, help="number of frames, 2-500 (default 120)")
+    p.add_argument("--frames", type=frame_count, default=120, help=f"number of frames, 2-{MAX_FRAMES} (default 120)")
     p.add_argument("--fps", type=positive_float, default=20.0, help="frames per second (default 20)")
     p.add_argument("--list", action="store_true", help="list the scenes with solved paths and their planners")
     try:

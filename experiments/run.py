@@ -109,7 +109,8 @@ def compare_main(argv: list[str]) -> int:
     p.add_argument("--quick", action="store_true", help="the config's short form (a few planners, 1 s budgets)")
     p.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPU count)")
     p.add_argument("--executor", choices=("local", "dask"), default="local")
-    p.add_argument("--scheduler", default=None, help="Dask scheduler address (default: start a LocalCluster)")
+    p.add_argument("--scheduler", default=None,
+                   help="Dask scheduler address (implies --executor dask; default: a LocalCluster)")
     p.add_argument("--out", type=_folder, default=None, help="output folder (default paper_figures/compare/)")
     p.add_argument("--resume", action="store_true", help="skip runs already in the results table")
     p.add_argument("--overwrite", action="store_true",
@@ -136,7 +137,8 @@ def compare_main(argv: list[str]) -> int:
     print(f"{cfg.name}: {len(specs)} runs ({len(cfg.planners)} planners, {len({s.scene for s in specs})} scenes, "
           f"seeds {cfg.seeds}, budgets {cfg.budgets} s) -> {out}")
     try:
-        df = run_study(cfg, out, workers=args.workers, executor=args.executor, scheduler=args.scheduler,
+        executor = "dask" if args.scheduler else args.executor  # a scheduler address means a Dask cluster
+        df = run_study(cfg, out, workers=args.workers, executor=executor, scheduler=args.scheduler,
                        resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite,
                        suite_source=suite)
     except StudyError as exc:

@@ -27,7 +27,10 @@ _LOADED = False
 def _origin(f: Any) -> tuple:
     """What a registered class is, independent of the import that made it (a module imported again, or under
     a second name, makes new objects for the same planner)."""
-    return (getattr(f, "__module__", None), getattr(f, "__qualname__", repr(f)))
+    module = sys.modules.get(getattr(f, "__module__", None) or "")
+    where = getattr(module, "__file__", None)  # a file loaded by path and imported by name: one origin
+    where = str(Path(where).resolve()) if where else getattr(f, "__module__", None)
+    return (where, getattr(f, "__qualname__", repr(f)))
 
 
 def register(name: str | None = None, cls: type | None = None, description: str | None = None):
@@ -76,6 +79,10 @@ def _load() -> None:
             warnings.warn(f"planner plugin {ep.name!r} not loaded: {exc}", stacklevel=3)
 
 
+class _NotFound(ValueError):
+    pass
+
+
 def load_plugin(spec: str) -> list[str]:
     """Import `spec`, a module name (`my_pkg.planners`) or a Python file (`./my_planner.py`), so that the planners
     it registers can be used; returns the names it registered. ValueError (one line) when it cannot be loaded."""
@@ -85,7 +92,7 @@ def load_plugin(spec: str) -> list[str]:
     try:
         if spec.endswith(".py") or path.is_file():
             if not path.is_file():
-                raise ValueError(f"plugin {spec}: no such file")
+                raise _NotFound(f"plugin {spec}: no such file")
             mod_name = f"starplanner_plugin_{path.stem}"
             if mod_name not in sys.modules:
                 loader = importlib.util.spec_from_file_location(mod_name, path)
@@ -98,9 +105,9 @@ def load_plugin(spec: str) -> list[str]:
                     raise
         else:
             importlib.import_module(spec)
-    except ValueError:
+    except _NotFound:
         raise
-    except Exception as exc:  # the plugin's own error, in one line
+    except Exception as exc:  # the plugin's own error (a ValueError too), in one line naming the plugin
         raise ValueError(f"plugin {spec}: cannot be loaded ({type(exc).__name__}: {exc})") from None
     return sorted(set(_REGISTRY) - before)
 

@@ -65,3 +65,25 @@ def test_an_unknown_name_suggests_the_closest_ones():
         registry.get_planner("star-pluss")
     with pytest.raises(KeyError, match="starplanner planners"):
         registry.get_planner("no-such-thing")
+
+
+def test_a_plugin_file_imported_by_name_and_loaded_by_path_registers_once(tmp_path, monkeypatch):
+    from starplanner.registry import load_plugin, planners
+
+    (tmp_path / "twice_plugin.py").write_text(
+        "from starplanner.planner import Planner, failed\nfrom starplanner.registry import register\n\n"
+        "@register('twice-toy')\nclass Toy(Planner):\n    def _solve(self, scene, stop, seed):\n"
+        "        return failed('a toy')\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    __import__("twice_plugin")
+    load_plugin(str(tmp_path / "twice_plugin.py"))  # the same file: no "registered twice"
+    assert planners().count("twice-toy") == 1
+
+
+def test_a_plugins_own_value_error_names_the_plugin(tmp_path):
+    from starplanner.registry import load_plugin
+
+    bad = tmp_path / "bad_plugin.py"
+    bad.write_text("raise ValueError('my own problem')\n")
+    with pytest.raises(ValueError, match=r"plugin .*bad_plugin\.py: cannot be loaded \(ValueError: my own problem"):
+        load_plugin(str(bad))

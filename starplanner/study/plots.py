@@ -29,7 +29,7 @@ def _seed_text(seed) -> str:
 def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scenes: int = 60) -> list[Path]:
     """All planners' paths drawn over each scene (each planner's first seed at the largest budget, named in the
     legend), one colour per planner (`planner_color`, the same in every figure), reverse pieces dashed. `scenes`:
-    scene hash -> scene file form."""
+    scene hash -> scene file form. Each is `paths_<suite>_<scene>.png`."""
     files = []
     sub = df[(df["status"] == SOLVED)]
     for sha in list(scenes)[:max_scenes]:
@@ -51,7 +51,9 @@ def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scen
             ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8,
                       frameon=False)
         ax.set_title(name if len(g) else f"{name}: no planner solved it")
-        _save_png(fig, out / f"paths_{name}.png", files)
+        suites = df.loc[df["scene_sha"] == sha, "suite"]
+        suite = str(suites.iloc[0]) if len(suites) else "scenes"  # two suites may share a scene name
+        _save_png(fig, out / f"paths_{suite}_{name}.png", files)
     return files
 
 
