@@ -152,47 +152,8 @@ def star_detail(cfg: dict, out: FilePath) -> Report:
     dm_paper = d_min_paper(P, scene)
     st0 = first.star
     rules = {label: r.artefacts["star"].start.star.rule for label, r in results.items()}
-    d_mins = fig10_d_mins(st0.theta_i, st0.theta_path, st0.R, dm_paper)
-    fig, grid = plt.subplots(len(d_mins), len(rules), figsize=(5.4 * len(rules), 5.5 * len(d_mins) + 1.2),
-                             layout="constrained", squeeze=False)
-    rows = []
-    for axes, (dm, why) in zip(grid, d_mins, strict=True):
-        on_scene = dm == dm_paper
-        arcs = {}
-        for ax, rule in zip(axes, rules.values(), strict=True):
-            p = star_parameters(st0.theta_i, st0.theta_path, dm, st0.R, rule)
-            maneuver = star_maneuver(P, p)
-            clearance = math.nan
-            if on_scene:  # drawn on the scene: the body must stay clear of it, as on every path drawn here
-                m = evaluate(maneuver, scene)
-                assert m.collision_free, f"{rule} rule at d_min {dm}: {m.first_collision_what}"
-                clearance = m.min_clearance
-            half = 1.0 if on_scene else 1.35 * dm
-            _draw_maneuver(ax, P, p, half, scene if on_scene else None, art.env,
-                           st0.d_min if on_scene else None)
-            head = f"paper rule (2^n arcs), n = {p.n}" if rule == "paper" else "minimal rule (fewest arcs)"
-            ax.set_title(f"{head}, d_min = {dm:.2f} m: {p.arcs} arcs, {p.cusps} cusps\nα_min = "
-                         f"{math.degrees(p.alpha_min):.3f}°, α = {math.degrees(p.alpha):.3f}°, r_min = {p.r_min:.3f} m,"
-                         f" {maneuver.length:.3f} m long", fontsize=10)
-            arcs[rule] = p.arcs
-            rows.append({"d_min_m": dm, "why drawn": why, "rule": rule, "n": p.n, "arcs": p.arcs,
-                         "cusps": p.cusps, "alpha_min_deg": math.degrees(p.alpha_min),
-                         "alpha_deg": math.degrees(p.alpha), "r_min_m": p.r_min, "maneuver_length_m": maneuver.length,
-                         "min_clearance_on_scene_m": clearance})
-        rep.numbers[f"drawn at d_min {dm:.3f} m: arcs"] = " / ".join(f"{r} {a}" for r, a in arcs.items())
-    _fig10_legend(fig, st0.d_min, any(dm == dm_paper for dm, _ in d_mins))
-    (_, w1), (_, w2) = d_mins[0], d_mins[-1]
-    fig.suptitle(f"Fig. 10: the Star maneuver at fig. 9's start, θ_i = {math.degrees(st0.theta_i):.0f}° to θ_path = "
-                 f"{math.degrees(st0.theta_path):.3f}° (β = {math.degrees(st0.beta):.3f}°, R = {st0.R:g} m)\n"
-                 f"top: {w1}; bottom: {w2}", fontsize=11)
-    report_figure(fig, out, cfg["name"], rep)
-    for rule in rules.values():  # the planner's own d_min, not drawn: both rules agree there
-        p = star_parameters(st0.theta_i, st0.theta_path, st0.d_min, st0.R, rule)
-        rows.append({"d_min_m": st0.d_min, "why drawn": "not drawn: the planner's d_min (to the offset polygon and "
-                     "the shrunk wall), where both rules give the same maneuver", "rule": rule, "n": p.n,
-                     "arcs": p.arcs, "cusps": p.cusps, "alpha_min_deg": math.degrees(p.alpha_min),
-                     "alpha_deg": math.degrees(p.alpha), "r_min_m": p.r_min,
-                     "maneuver_length_m": star_maneuver(P, p).length, "min_clearance_on_scene_m": math.nan})
+    rows = _fig10_figure(scene, art.env, P, st0, dm_paper, list(rules.values()), out, cfg["name"], rep)
+    rows += _planner_d_min_rows(P, st0, list(rules.values()))
     report_table(pd.DataFrame(rows), out, f"{cfg['name']}_drawn", rep, [
         "The maneuvers fig. 10 draws: eqs. 6-9 (orientation.star_parameters, then star_maneuver) at fig. 9's start"
         " pose and theta_path, under the paper's rule (2^n arcs) and the minimal rule (the fewest arcs that fit), "
@@ -204,6 +165,68 @@ def star_detail(cfg: dict, out: FilePath) -> Report:
     df, notes = _star_parameters_table(cfg["paper"], results, dm_paper, rep)
     report_table(df, out, f"{cfg['name']}_parameters", rep, notes)
     return rep
+
+
+def _fig10_figure(scene, env, P, st0, dm_paper: float, rules: list, out: FilePath, name: str, rep: Report
+                  ) -> list[dict]:
+    """Fig. 10 itself: one row of panels per d_min of `fig10_d_mins`, one column per rule in `rules`, the maneuver
+    about P from the planner's start parameters `st0`; the d_min `dm_paper` on `scene` (with `env`'s offset
+    polygons). Writes `<name>.png/.pdf` into `rep`, adds each row's arcs to its numbers and returns the panels'
+    rows of the `_drawn` table."""
+    d_mins = fig10_d_mins(st0.theta_i, st0.theta_path, st0.R, dm_paper)
+    fig, grid = plt.subplots(len(d_mins), len(rules), figsize=(5.4 * len(rules), 5.5 * len(d_mins) + 1.2),
+                             layout="constrained", squeeze=False)
+    rows = []
+    for axes, (dm, why) in zip(grid, d_mins, strict=True):
+        on_scene = dm == dm_paper
+        arcs = {}
+        for ax, rule in zip(axes, rules, strict=True):
+            row = _fig10_panel(ax, P, st0, dm, why, rule, scene if on_scene else None, env)
+            arcs[rule] = row["arcs"]
+            rows.append(row)
+        rep.numbers[f"drawn at d_min {dm:.3f} m: arcs"] = " / ".join(f"{r} {a}" for r, a in arcs.items())
+    _fig10_legend(fig, st0.d_min, any(dm == dm_paper for dm, _ in d_mins))
+    (_, w1), (_, w2) = d_mins[0], d_mins[-1]
+    fig.suptitle(f"Fig. 10: the Star maneuver at fig. 9's start, θ_i = {math.degrees(st0.theta_i):.0f}° to θ_path = "
+                 f"{math.degrees(st0.theta_path):.3f}° (β = {math.degrees(st0.beta):.3f}°, R = {st0.R:g} m)\n"
+                 f"top: {w1}; bottom: {w2}", fontsize=11)
+    report_figure(fig, out, name, rep)
+    return rows
+
+
+def _fig10_panel(ax, P, st0, dm: float, why: str, rule: str, scene, env) -> dict:
+    """One panel of fig. 10: the maneuver under `rule` at d_min `dm`, on `scene` (then checked collision-free, as
+    every path drawn here) or without one (None), drawn and titled. Returns its row of the `_drawn` table."""
+    p = star_parameters(st0.theta_i, st0.theta_path, dm, st0.R, rule)
+    maneuver = star_maneuver(P, p)
+    clearance = math.nan
+    if scene is not None:  # drawn on the scene: the body must stay clear of it, as on every path drawn here
+        m = evaluate(maneuver, scene)
+        assert m.collision_free, f"{rule} rule at d_min {dm}: {m.first_collision_what}"
+        clearance = m.min_clearance
+    half = 1.0 if scene is not None else 1.35 * dm
+    _draw_maneuver(ax, P, p, half, scene, env, st0.d_min if scene is not None else None)
+    head = f"paper rule (2^n arcs), n = {p.n}" if rule == "paper" else "minimal rule (fewest arcs)"
+    ax.set_title(f"{head}, d_min = {dm:.2f} m: {p.arcs} arcs, {p.cusps} cusps\nα_min = "
+                 f"{math.degrees(p.alpha_min):.3f}°, α = {math.degrees(p.alpha):.3f}°, r_min = {p.r_min:.3f} m,"
+                 f" {maneuver.length:.3f} m long", fontsize=10)
+    return {"d_min_m": dm, "why drawn": why, "rule": rule, "n": p.n, "arcs": p.arcs,
+            "cusps": p.cusps, "alpha_min_deg": math.degrees(p.alpha_min),
+            "alpha_deg": math.degrees(p.alpha), "r_min_m": p.r_min, "maneuver_length_m": maneuver.length,
+            "min_clearance_on_scene_m": clearance}
+
+
+def _planner_d_min_rows(P, st0, rules: list) -> list[dict]:
+    """The `_drawn` table's rows for the planner's own d_min, not drawn: both rules agree there."""
+    rows = []
+    for rule in rules:
+        p = star_parameters(st0.theta_i, st0.theta_path, st0.d_min, st0.R, rule)
+        rows.append({"d_min_m": st0.d_min, "why drawn": "not drawn: the planner's d_min (to the offset polygon and "
+                     "the shrunk wall), where both rules give the same maneuver", "rule": rule, "n": p.n,
+                     "arcs": p.arcs, "cusps": p.cusps, "alpha_min_deg": math.degrees(p.alpha_min),
+                     "alpha_deg": math.degrees(p.alpha), "r_min_m": p.r_min,
+                     "maneuver_length_m": star_maneuver(P, p).length, "min_clearance_on_scene_m": math.nan})
+    return rows
 
 
 def _star_parameters_table(printed: dict, results: dict, dm_paper: float, rep: Report
