@@ -183,45 +183,11 @@ def pipeline(cfg: dict, out: FilePath) -> Report:
     gs = fig.add_gridspec(1, 2 if boxes else 1, width_ratios=[9, 4.6] if boxes else [1])
     ax = fig.add_subplot(gs[0, 0])
     side_gs = gs[0, 1].subgridspec(len(boxes) + 1, 1, height_ratios=[1] * len(boxes) + [0.5]) if boxes else None
-    show_ps = cfg.get("show_ps", True)
-
-    def stages(a, zoom: bool = False):
-        for poly in art.env.merged:
-            draw_polygon(a, poly, **OFFSET_STYLE)
-        a.plot(pa[:, 0], pa[:, 1], ":", color="#555555", lw=1.5, zorder=3, alpha=cfg.get("pa_alpha", 0.9))
-        if show_ps:
-            draw_path(a, Path(art.ps.primitives), color_fwd="#2a9d3a", lw=1.0, zorder=3, alpha=0.8)
-        draw_path(a, result.path, scene, footprints=0 if zoom else cfg.get("footprints", 0),
-                  step=0.002 if zoom else None, cusp_size=4 if zoom else 5)
-
     draw_scene(ax, scene, label_obstacles=False, avoid=[path_outline(result.path), LineString(pa)])
-    stages(ax)
+    _draw_stages(ax, cfg, scene, result)
     for k, box in enumerate(boxes):
-        zax = fig.add_subplot(side_gs[k, 0])
-        tag = chr(ord("A") + k)
-        draw_zoom(zax, scene, None, box, tag, host=ax)
-        stages(zax, zoom=True)
-        side = zax.get_xlim()[1] - zax.get_xlim()[0]
-        zax.set_title(f"{tag}: {cusp_count(result.path, box)} cusps, a square {side:.2g} m wide", fontsize=10)
-        zax.tick_params(labelsize=8)
-        zax.set_xlabel("x (m)", fontsize=9)
-        zax.set_ylabel("y (m)", fontsize=9)
-    dirs = {p.direction for p in result.path.primitives if p.length > 0}
-    handles = [*scene_handles(poses=True, offsets="offset polygons")[:2],
-               Line2D([], [], color="#555555", ls=":", lw=1.5, label="PA")]
-    if show_ps:
-        handles.append(Line2D([], [], color="#2a9d3a", lw=1, label="PS"))
-    handles.append(Line2D([], [], color=FORWARD_COLOR, lw=2, label="PC, forward"))
-    if -1 in dirs:
-        handles.append(Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="PC, reverse"))
-    if result.path.cusps:
-        handles.append(Line2D([], [], color="k", marker="D", ls="", label="cusp"))
-    if cfg.get("footprints", 0):
-        handles.append(MplPolygon(np.zeros((3, 2)), closed=True, fill=False, edgecolor="#555555", lw=0.6,
-                                  label="footprint"))
-    handles += scene_handles(poses=False, offsets="offset polygons")
-    if boxes:
-        handles.append(Rectangle((0, 0), 1, 1, fill=False, edgecolor="k", ls=":", label="zoomed (A)"))
+        _draw_stage_zoom(fig.add_subplot(side_gs[k, 0]), chr(ord("A") + k), box, ax, cfg, scene, result)
+    handles = _pipeline_handles(cfg, result, zoomed=bool(boxes))
     if boxes:  # the legend under the zooms, beside the scene
         lax = fig.add_subplot(side_gs[-1, 0])
         lax.axis("off")
@@ -242,3 +208,49 @@ def pipeline(cfg: dict, out: FilePath) -> Report:
     report_table(pd.DataFrame(rows), out, f"{cfg['name']}_stages", rep)
     return rep
 
+
+def _draw_stages(a, cfg: dict, scene, result, zoom: bool = False) -> None:
+    """The pipeline's stages on `a`: offset polygons, PA (dotted), PS (with the config's `show_ps`) and PC (with
+    the config's footprints, except in a zoom)."""
+    art = result.artefacts["star"]
+    pa = art.pa_points
+    for poly in art.env.merged:
+        draw_polygon(a, poly, **OFFSET_STYLE)
+    a.plot(pa[:, 0], pa[:, 1], ":", color="#555555", lw=1.5, zorder=3, alpha=cfg.get("pa_alpha", 0.9))
+    if cfg.get("show_ps", True):
+        draw_path(a, Path(art.ps.primitives), color_fwd="#2a9d3a", lw=1.0, zorder=3, alpha=0.8)
+    draw_path(a, result.path, scene, footprints=0 if zoom else cfg.get("footprints", 0),
+              step=0.002 if zoom else None, cusp_size=4 if zoom else 5)
+
+
+def _draw_stage_zoom(zax, tag: str, box, host, cfg: dict, scene, result) -> None:
+    """Zoom `tag` of the stages: the square around `box` on `zax`, marked in `host`, titled with its cusps."""
+    draw_zoom(zax, scene, None, box, tag, host=host)
+    _draw_stages(zax, cfg, scene, result, zoom=True)
+    side = zax.get_xlim()[1] - zax.get_xlim()[0]
+    zax.set_title(f"{tag}: {cusp_count(result.path, box)} cusps, a square {side:.2g} m wide", fontsize=10)
+    zax.tick_params(labelsize=8)
+    zax.set_xlabel("x (m)", fontsize=9)
+    zax.set_ylabel("y (m)", fontsize=9)
+
+
+def _pipeline_handles(cfg: dict, result, zoomed: bool) -> list:
+    """The legend of fig. 9 / 11: start and goal, the stages drawn, PC's directions and cusps, footprints, the
+    scene's obstacles and, if `zoomed`, the zoom's square."""
+    dirs = {p.direction for p in result.path.primitives if p.length > 0}
+    handles = [*scene_handles(poses=True, offsets="offset polygons")[:2],
+               Line2D([], [], color="#555555", ls=":", lw=1.5, label="PA")]
+    if cfg.get("show_ps", True):
+        handles.append(Line2D([], [], color="#2a9d3a", lw=1, label="PS"))
+    handles.append(Line2D([], [], color=FORWARD_COLOR, lw=2, label="PC, forward"))
+    if -1 in dirs:
+        handles.append(Line2D([], [], color=REVERSE_COLOR, lw=2, ls="--", label="PC, reverse"))
+    if result.path.cusps:
+        handles.append(Line2D([], [], color="k", marker="D", ls="", label="cusp"))
+    if cfg.get("footprints", 0):
+        handles.append(MplPolygon(np.zeros((3, 2)), closed=True, fill=False, edgecolor="#555555", lw=0.6,
+                                  label="footprint"))
+    handles += scene_handles(poses=False, offsets="offset polygons")
+    if zoomed:
+        handles.append(Rectangle((0, 0), 1, 1, fill=False, edgecolor="k", ls=":", label="zoomed (A)"))
+    return handles
