@@ -6,11 +6,11 @@ import math
 import pytest
 import shapely
 from conftest import empty_scene
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from experiments.scenes.generators import random_scene
-from experiments.scenes.suites import narrow, tight
+from experiments.scenes.suites import narrow, suite, tight
 from experiments.scenes.suites import reverse as reverse_suite
 from starplanner import get_planner
 from starplanner.collision import CollisionChecker
@@ -40,20 +40,32 @@ def test_a_vehicle_that_cannot_reverse_gets_the_dubins_path():
     assert r.path.length == pytest.approx(dubins.distance(s.start, s.goal, 1.0), abs=1e-9)
 
 
+def _corridor(top):
+    # a corridor from y = 1 to top - 1 with a wall across the direct line from y = 1 to 2.4
+    walls = (shapely.box(0, 0, 30, 1), shapely.box(0, top - 1, 30, top), shapely.box(14, 1, 15, 2.4))
+    return Scene.build("corridor", (0, 0, 30, top), walls, Vehicle(1.0, 0.6, 1.0), Pose(2, 2.2, 0), Pose(28, 2.2, 0))
+
+
 def test_straight_corridor_no_longer_than_star():
-    # a corridor 2.4 m wide with a wall across the direct line: both must go round, star-plus never longer
-    walls = (shapely.box(0, 0, 30, 1), shapely.box(0, 3.4, 30, 4.4), shapely.box(14, 1, 15, 2.4))
-    s = Scene.build("corridor", (0, 0, 30, 4.4), walls, Vehicle(1.0, 0.6, 1.0), Pose(2, 2.2, 0), Pose(28, 2.2, 0))
+    # 2.4 m wide, the gap beside the wall 1 m: both must go round, star-plus never longer. Star cannot here (its
+    # offsets, z = 0.705 m about each wall, close the 1 m gap), so the comparison is made in the corridor 3.4 m
+    # wide (a 2 m gap), where both solve
+    s = _corridor(4.4)
     star = get_planner("star").plan(s)
     plus = get_planner("star-plus").plan(s)
     assert plus.solved
-    if star.solved:
-        assert plus.path.length <= star.path.length + 1e-9
+    assert not star.solved and "among the offset polygons" in star.reason
+    wide = _corridor(5.4)
+    star, plus = get_planner("star").plan(wide), get_planner("star-plus").plan(wide)
+    assert star.solved and plus.solved
+    assert plus.path.length <= star.path.length + 1e-9
 
 
 def test_narrow_gaps_star_cannot_enter_are_solved():
     # every gap of the narrow suite leaves at least 5 cm each side of the 0.6 m body; star solves 2 of 6
-    for s in narrow(6):
+    scenes = narrow(6)
+    assert len(scenes) == 6
+    for s in scenes:
         r = get_planner("star-plus").plan(s)
         assert r.solved, (s.name, r.reason)
 
@@ -124,7 +136,7 @@ def test_never_invalid_on_random_scenes(seed, n):
     try:
         s = random_scene(seed, n_obstacles=n)
     except SceneError:
-        return
+        assume(False)  # not an example: hypothesis draws another, so max_examples scenes are planned
     r = get_planner("star-plus").plan(s)
     assert not r.validator_rejected, r.reason
     assert r.status in ("solved", "failed", "timeout")
@@ -142,11 +154,23 @@ def test_bad_parameters_name_themselves(kw, name):
         get_planner("star-plus", **kw)
 
 
+# What a run may take past its limit: the direct check before the first poll of the clock, the validation of
+# what is returned, and a first call's warm-up of the grid and compiled kernels (2 ms and 70 ms here): a quarter
+# of a second, for a loaded machine.
+LATE = 0.25
+
+
 def test_time_limit_is_honoured():
     s = next(sc for sc in tight(10) if sc.name == "parallel-2.2")
     r = get_planner("star-plus").plan(s, time_limit=1e-4)
     assert r.status in ("timeout", "solved")  # the direct check may finish first; never a late search
+    assert r.planning_time <= 1e-4 + LATE, r.planning_time
     assert get_planner("star-plus").deterministic and get_planner("star-plus").default_time_limit == 10.0
+    # mid-search: star-plus needs more than 10 s on this 0.7 m gap, so a limit of 0.5 s must cut it
+    gap = next(sc for sc in suite("hard-gaps", 1) if sc.name == "gap-small-0.7m-0")
+    r = get_planner("star-plus").plan(gap, time_limit=0.5)
+    assert r.status == "timeout" and "time limit" in r.reason
+    assert 0.5 <= r.planning_time <= 0.5 + LATE, r.planning_time
 
 
 def test_route_length_is_the_straight_line_in_the_open_and_inf_inside_an_offset():
@@ -192,10 +216,9 @@ def test_shortening_never_costs_more_than_its_guide_and_stays_free(seed, n):
     try:
         s = random_scene(seed, n_obstacles=n)
     except SceneError:
-        return
+        assume(False)
     pc = get_planner("star").plan(s)
-    if not pc.solved:
-        return
+    assume(pc.solved)  # without a guide there is nothing to shorten: hypothesis draws another scene
     checker, R = CollisionChecker.of(s), s.vehicle.turning_radius
     path, _ = shortcut(pc.path, s.start, s.goal, checker, Steer(R), ShortcutOptions(step=R, cusp_cost=R),
                        guide_free=True)
