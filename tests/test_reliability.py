@@ -116,8 +116,8 @@ def test_start_equal_to_goal(name):
     s = _scene(start=(5, 5, 0.3), goal=(5, 5, 0.3))
     r = get_planner(name).plan(s, seed=1, time_limit=2)
     _check(r, s)
-    if r.solved:
-        assert r.path.length == pytest.approx(0.0, abs=1e-9)
+    assert r.solved, r.reason  # the start is the goal: every planner has the empty motion at hand
+    assert r.path.length == pytest.approx(0.0, abs=1e-9)
 
 
 def test_start_heading_already_on_ps_needs_no_maneuver():
@@ -136,8 +136,11 @@ def test_beta_exactly_pi(rule):
               Pose(26, 5.0, 0.0))
     r = get_planner("star", rule=rule).plan(s)
     _check(r, s)
-    if r.solved and r.artefacts["star"].start.star is not None:
-        assert r.artefacts["star"].start.star.beta == pytest.approx(math.pi)
+    # PS leaves eastwards and the car faces west, so the start maneuver turns it through beta = pi; the corridor
+    # (y 3.9 to 6.1) is 2.2 m wide, less than the 2 R + W = 2.6 m a U-turn of radius R sweeps: a Star maneuver
+    assert r.solved, r.reason
+    assert r.artefacts["star"].start.kind == "star"
+    assert r.artefacts["star"].start.star.beta == pytest.approx(math.pi)
 
 
 def test_repeated_and_collinear_vertices():
@@ -181,6 +184,20 @@ def test_room_smaller_than_any_star_maneuver():
     for name in ("star", "star-paper"):
         r = get_planner(name).plan(s)
         _check(r, s)
+    # star offsets each wall (right-angled corners, alpha = 45 deg) by eq. 5's z = R (1 - sin a) + d sin a =
+    # 0.705 m, more than the 0.7 m from the start to either side wall: the start lies in an offset polygon
+    d, a = s.vehicle.circumradius, math.pi / 4
+    assert 0.7 < 1.0 - math.sin(a) + d * math.sin(a)
+    r = get_planner("star").plan(s)
+    assert r.status == "failed" and "start lies inside an offset polygon" in r.reason
+    # star-paper measures d_min to the real walls and centres: no Star maneuver fits inside, so it backs straight
+    # out along its heading's line past the mouth of the dead end (x = 12), then turns forward: one cusp
+    r = get_planner("star-paper").plan(s)
+    assert r.solved, r.reason
+    assert r.artefacts["star"].start.kind != "star"
+    first = r.path.moving()[0]
+    assert first.direction == -1 and first.curvature == 0.0 and first.end.x > 12.0
+    assert r.path.cusps == 1
 
 
 @pytest.mark.parametrize("shift,scale", [(1e6, 1.0), (0.0, 1e-3), (-5e5, 1e-3)])
@@ -268,12 +285,17 @@ def test_cli_exits_2_on_broken_files(tmp_path, capsys, text):
 def test_deterministic_planners_give_the_same_path_bit_for_bit(name):
     from experiments.scenes.generators import random_scene
 
+    solved = 0
     for seed in (2, 9):
         s = random_scene(seed)
         a, b = get_planner(name).plan(s, seed=1), get_planner(name).plan(s, seed=7)  # and the seed is ignored
         assert a.status == b.status
         if a.solved:
             assert a.path.to_dict() == b.path.to_dict()
+            solved += 1
+        else:
+            assert a.reason == b.reason
+    assert solved >= 1  # a path is compared: every one solves random_scene(2), all but reeds-shepp scene 9 too
 
 
 # -- limits ------------------------------------------------------------------------------------------------
