@@ -107,7 +107,7 @@ def test_enclosed_goal_fails_with_a_reason():
 def test_deterministic():
     s = random_scene(7)
     a, b = get_planner("star").plan(s), get_planner("star").plan(s)
-    assert a.path == b.path
+    assert a.solved and a.path == b.path  # two paths, not two Nones
 
 
 @pytest.mark.parametrize("name", ["star", "star-paper", "star-reverse"])
@@ -198,10 +198,13 @@ def test_reverse_option_does_nothing_for_a_forward_only_vehicle():
 
 
 def test_reverse_option_only_adds_candidates_on_random_scenes():
+    star_solved = 0
     for seed in range(30):
         s = random_scene(seed)
         a, b = get_planner("star").plan(s), get_planner("star-reverse").plan(s)
         assert b.solved or not a.solved, (seed, b.reason)
+        star_solved += a.solved
+    assert star_solved >= 26  # so the implication is tested on solved scenes (star solves all 30 today)
 
 
 @pytest.mark.parametrize("bad", [{"k_paths": 0}, {"k_paths": -3}, {"max_arcs": 0}, {"k_paths": 2.5},
