@@ -102,5 +102,7 @@ def test_reverse_suite_files_match_the_generator():
     from experiments.scenes.suites import reverse
     from starplanner import load_scene
 
-    for s in reverse(50):
+    scenes = reverse(50)
+    assert len(scenes) == 12  # every listed scene is compared (and the loop cannot run zero times)
+    for s in scenes:
         assert load_scene(HERE / "scenes" / "reverse" / f"{s.name}.json") == s

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 import shapely
 from conftest import EXAMPLE, ROOT
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
+from experiments.scenes.direct import direct_free
 from starplanner import get_planner, planners
 from starplanner.cli import main
 from starplanner.metrics import evaluate
@@ -81,6 +82,52 @@ def test_deterministic_planners_on_generated_scenes(scene, name):
 def test_ompl_planners_on_generated_scenes(scene, name, seed):
     _check(get_planner(name).plan(scene, seed=seed, time_limit=0.2), scene)
 
+
+# Floors on the solve rate, on the scenes the properties above are drawn from, less those whose direct path (the
+# obstacle-free Reeds-Shepp path) is free, which any planner solves: 12-30 m squares with up to 6 convex, L or
+# wall-touching obstacles of 3-15 % of the side and free random poses (the drawing refuses a pose that overlaps
+# an obstacle). Most such scenes are solvable; a floor below what each planner solves today (comments) keeps a
+# planner that stops solving, or a test that stops planning, from passing on "never wrong" alone. The draws are
+# derandomized, so the scenes are the same on every run.
+NEEDS_PLANNING = scenes().filter(lambda s: not direct_free(s))
+FLOOR_EXAMPLES = 20
+FLOORS = {"star": 17, "star-paper": 17, "star-reverse": 17, "star-plus": 18, "hybrid-astar": 18, "laumond": 13,
+          "reeds-shepp": 0}  # today: 19, 19, 19, 20, 20, 16 of the 20 (and reeds-shepp none, being the direct path)
+OMPL_FLOORS = {"ompl-rrtconnect-rs": ({"iterations": 2000}, 18), "ompl-kpiece1-rs": ({"iterations": 2000}, 18),
+               "ompl-rrt-dubins": ({"iterations": 2000}, 14)}  # today: 20, 20, 17 (Dubins: forward only)
+
+
+def _solve_rate(planner, params, time_limit):
+    """How many of FLOOR_EXAMPLES derandomized scenes needing planning the planner solves (each run `_check`ed)."""
+    outcomes = []
+
+    @settings(max_examples=FLOOR_EXAMPLES, derandomize=True, database=None, phases=[Phase.generate], deadline=None,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+    @given(scene=NEEDS_PLANNING)
+    def plan(scene):
+        r = get_planner(planner, **params).plan(scene, time_limit=time_limit, seed=1)
+        _check(r, scene)
+        outcomes.append(r.solved)
+
+    plan()
+    assert len(outcomes) == FLOOR_EXAMPLES
+    return sum(outcomes)
+
+
+@pytest.mark.parametrize("name", DETERMINISTIC)
+def test_deterministic_planners_solve_most_generated_scenes(name):
+    solved = _solve_rate(name, {}, 5)
+    if name == "reeds-shepp":
+        assert solved == 0  # it is the direct path, which collides in every one of them
+    else:
+        assert solved >= FLOORS[name], (name, solved, FLOOR_EXAMPLES)
+
+
+@pytest.mark.parametrize("name", sorted(OMPL_FLOORS))
+def test_ompl_planners_solve_most_generated_scenes(name):
+    params, floor = OMPL_FLOORS[name]
+    solved = _solve_rate(name, params, 60)  # iteration budgets end the runs: the same on a loaded machine
+    assert solved >= floor, (name, solved, FLOOR_EXAMPLES)
 
 @pytest.mark.slow
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
