@@ -140,3 +140,30 @@ def test_time_limit_is_honoured_on_huge_scenes_and_tiny_cars(scene, name, motion
     r = get_planner(name, motion_check=motion_check).plan(s, seed=1, time_limit=0.5)
     assert time.perf_counter() - t0 < 0.5 + 2.0
     assert r.status in ("solved", "failed", "timeout") and (r.solved or r.reason)
+
+
+_PRM_WITH_ITERATIONS = """
+import sys
+sys.path.insert(0, "tests")
+from conftest import empty_scene
+from starplanner import get_planner
+r = get_planner(sys.argv[1], iterations=10).plan(empty_scene(), seed=1, time_limit=1)
+print(r.status)
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="PRM and PRM* never return under an iteration budget (seen: over 120 s "
+                   "with time_limit=5; RRT-Connect, FMT*, KPIECE, AORRTC and SORRT* return at once): the poll-counting "
+                   "termination condition is never honoured, and plan() cannot interrupt OMPL")
+@pytest.mark.parametrize("name", ["ompl-prm-rs", "ompl-prmstar-rs"])
+def test_prm_under_an_iteration_budget_returns_within_its_time_limit(name):
+    import subprocess
+    import sys
+
+    try:  # isolated: in-process, the hang would take the test run with it
+        out = subprocess.run([sys.executable, "-c", _PRM_WITH_ITERATIONS, name], capture_output=True, text=True,
+                             timeout=20, cwd=ROOT)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"{name} with iterations=10 and time_limit=1 had not returned after 20 s")
+    assert out.returncode == 0, out.stderr[-2000:]
