@@ -7,6 +7,7 @@ import math
 import tracemalloc
 
 import numpy as np
+import oracle
 import pandas as pd
 import pytest
 import shapely
@@ -52,10 +53,13 @@ def shapely_collides(path: Path, scene: Scene, step_frac: float = 0.05) -> bool:
 
 
 def _assert_honest(result, scene):
-    """Solved: validator and the independent check agree it is free. Not solved: a reason, no path."""
+    """Solved: validator, the dense spot check and the sound oracle (tests/oracle.py) agree it is free. Not
+    solved: a reason, no path."""
     if result.solved:
         assert validate(result.path, scene)[0]
         assert not shapely_collides(result.path, scene)
+        report = oracle.check(result.path, scene)
+        assert report.ok, report.problems
     else:
         assert result.reason and result.path is None
 
