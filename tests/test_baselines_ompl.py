@@ -167,3 +167,23 @@ def test_prm_under_an_iteration_budget_returns_within_its_time_limit(name):
     except subprocess.TimeoutExpired:
         pytest.fail(f"{name} with iterations=10 and time_limit=1 had not returned after 20 s")
     assert out.returncode == 0, out.stderr[-2000:]
+
+
+_BITSTAR_DUBINS_IN_A_BAY = """
+from experiments.scenes.suites import suite
+from starplanner import get_planner
+s = next(x for x in suite("hard-bays", 8) if x.name == "bay-small-1.2m-reverse")
+print(get_planner("ompl-bitstar-dubins", iterations=300).plan(s, seed=1, time_limit=60).status)
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="BIT* on the Dubins space crashes the interpreter (SIGSEGV inside ss.solve) "
+                   "on hard-bays' bay-small-1.2m-reverse, with seeds 1 and 2, iterations=300 or a 1 s time limit")
+def test_bitstar_on_dubins_returns_on_a_small_bay():
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", _BITSTAR_DUBINS_IN_A_BAY], capture_output=True, text=True,
+                         timeout=120, cwd=ROOT)  # isolated: a crash in-process would end the test run
+    assert out.returncode == 0, (out.returncode, out.stderr[-2000:])
