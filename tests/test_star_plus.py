@@ -90,6 +90,7 @@ def test_deterministic_byte_for_byte():
     s = random_scene(7, n_obstacles=10)
     a = get_planner("star-plus").plan(s, seed=1)
     b = get_planner("star-plus").plan(s, seed=2)
+    assert a.solved  # the bytes compared are a path's, not two Nones
     assert a.status == b.status and _bytes(a) == _bytes(b)
 
 
