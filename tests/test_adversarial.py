@@ -510,10 +510,19 @@ def test_sampling_a_long_path_finely_is_refused_not_allocated():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("suite_name", ["narrow", "parking", "bugtrap"])
-def test_independent_check_accepts_every_validated_path_on_tight_suites(suite_name):
+@pytest.mark.parametrize("suite_name,floor", [("narrow", 5), ("parking", 1), ("bugtrap", 4)])
+def test_independent_check_accepts_every_validated_path_on_tight_suites(suite_name, floor):
+    # 3, 1 and 2 scenes needing planning; star, star-reverse and laumond solve 6, 2 and 6 of their runs today
+    # (not the 1.4 m gap; laumond not the bay), reeds-shepp none: its path is the direct one, which collides
     from experiments.scenes.suites import suite
 
-    for scene in suite(suite_name, 3):
+    scenes = suite(suite_name, 3)
+    assert scenes
+    solved = 0
+    for scene in scenes:
         for name in ("star", "star-reverse", "reeds-shepp", "laumond"):
-            _assert_honest(get_planner(name).plan(scene, time_limit=10), scene)
+            r = get_planner(name).plan(scene, time_limit=10)
+            _assert_honest(r, scene)
+            assert not (name == "reeds-shepp" and r.solved)
+            solved += r.solved
+    assert solved >= floor, (suite_name, solved)
