@@ -1,5 +1,6 @@
 """Reliability: bad input, degenerate geometry and generated scenes never give a wrong path or a crash."""
 
+import functools
 import json
 import math
 
@@ -7,7 +8,7 @@ import numpy as np
 import pytest
 import shapely
 from conftest import EXAMPLE, ROOT
-from hypothesis import HealthCheck, Phase, assume, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from experiments.scenes.direct import direct_free
@@ -83,35 +84,74 @@ def test_ompl_planners_on_generated_scenes(scene, name, seed):
     _check(get_planner(name).plan(scene, seed=seed, time_limit=0.2), scene)
 
 
-# Floors on the solve rate, on the scenes the properties above are drawn from, less those whose direct path (the
-# obstacle-free Reeds-Shepp path) is free, which any planner solves: 12-30 m squares with up to 6 convex, L or
-# wall-touching obstacles of 3-15 % of the side and free random poses (the drawing refuses a pose that overlaps
-# an obstacle). Most such scenes are solvable; a floor below what each planner solves today (comments) keeps a
-# planner that stops solving, or a test that stops planning, from passing on "never wrong" alone. The draws are
-# derandomized, so the scenes are the same on every run.
-NEEDS_PLANNING = scenes().filter(lambda s: not direct_free(s))
-FLOOR_EXAMPLES = 20
-FLOORS = {"star": 17, "star-paper": 17, "star-reverse": 17, "star-plus": 18, "hybrid-astar": 18, "laumond": 13,
-          "reeds-shepp": 0}  # today: 19, 19, 19, 20, 20, 16 of the 20 (and reeds-shepp none, being the direct path)
-OMPL_FLOORS = {"ompl-rrtconnect-rs": ({"iterations": 2000}, 18), "ompl-kpiece1-rs": ({"iterations": 2000}, 18),
-               "ompl-rrt-dubins": ({"iterations": 2000}, 14)}  # today: 20, 20, 17 (Dubins: forward only)
+# Floors on the solve rate, on scenes drawn as the properties above draw theirs (12-30 m squares, up to 6 convex,
+# L or wall-touching obstacles of 3-15 % of the side, R of 0.5, 1 or 2 m, random free poses), from a seeded
+# generator (hypothesis's derandomized draws change with what the process has imported), keeping the first
+# FLOOR_EXAMPLES whose direct path (the obstacle-free Reeds-Shepp path) collides: those need planning. Most are
+# solvable; a floor below what each planner solves today (comments) keeps a planner that stops solving, or a
+# test that stops planning, from passing on "never wrong" alone.
+FLOOR_EXAMPLES = 40
+FLOORS = {"star": 35, "star-paper": 35, "star-reverse": 35, "star-plus": 36, "hybrid-astar": 36, "laumond": 26,
+          "reeds-shepp": 0}  # today: 39, 40, 39, 40, 40, 30 of the 40 (and reeds-shepp none, being the direct path)
+OMPL_FLOORS = {"ompl-rrtconnect-rs": ({"iterations": 2000}, 36), "ompl-kpiece1-rs": ({"iterations": 2000}, 36),
+               "ompl-rrt-dubins": ({"iterations": 2000}, 29)}  # today: 40, 40, 33 (Dubins: forward only)
+
+
+def _generated_scene(seed: int) -> Scene | None:
+    """One scene of `scenes()`'s distribution, drawn with numpy from `seed` (None when a pose is not free)."""
+    rng = np.random.default_rng(seed)
+
+    def u(lo, hi):
+        return float(rng.uniform(lo, hi))
+
+    size = float(rng.choice([12.0, 20.0, 30.0]))
+    obstacles = []
+    for _ in range(int(rng.integers(0, 7))):
+        kind = ("convex", "L", "box-at-wall")[int(rng.integers(0, 3))]
+        cx, cy, r = u(0.1 * size, 0.9 * size), u(0.1 * size, 0.9 * size), u(0.03 * size, 0.15 * size)
+        if kind == "convex":
+            ang = np.sort(rng.uniform(0, 2 * math.pi, int(rng.integers(3, 8))))
+            poly = shapely.Polygon([(cx + r * math.cos(a), cy + r * math.sin(a)) for a in ang]).convex_hull
+        elif kind == "L":
+            w = 0.35 * r
+            poly = shapely.Polygon([(cx, cy), (cx + r, cy), (cx + r, cy + w), (cx + w, cy + w), (cx + w, cy + r),
+                                    (cx, cy + r)])
+        else:
+            poly = shapely.box(0.0, cy - r / 2, r, cy + r / 2)
+        if isinstance(poly, shapely.Polygon) and poly.is_valid and poly.area > 1e-3:
+            obstacles.append(poly)
+    if rng.random() < 0.5 and obstacles:
+        b = obstacles[0].bounds
+        obstacles.append(shapely.box(b[2], b[1], b[2] + 0.1 * size, b[3]))
+    veh = Vehicle(1.0, 0.6, float(rng.choice([0.5, 1.0, 2.0])))
+    start = Pose(u(1, size - 1), u(1, size - 1), u(-math.pi, math.pi))
+    goal = Pose(u(1, size - 1), u(1, size - 1), u(-math.pi, math.pi))
+    try:
+        return Scene.build(f"generated-{seed}", (0, 0, size, size), tuple(obstacles), veh, start, goal)
+    except SceneError:
+        return None
+
+
+@functools.cache
+def _needing_planning() -> tuple[Scene, ...]:
+    out = []
+    for seed in range(10_000):
+        s = _generated_scene(seed)
+        if s is not None and not direct_free(s):
+            out.append(s)
+            if len(out) == FLOOR_EXAMPLES:
+                return tuple(out)
+    raise AssertionError("the generator gives too few scenes needing planning")
 
 
 def _solve_rate(planner, params, time_limit):
-    """How many of FLOOR_EXAMPLES derandomized scenes needing planning the planner solves (each run `_check`ed)."""
-    outcomes = []
-
-    @settings(max_examples=FLOOR_EXAMPLES, derandomize=True, database=None, phases=[Phase.generate], deadline=None,
-              suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-    @given(scene=NEEDS_PLANNING)
-    def plan(scene):
+    """How many of the FLOOR_EXAMPLES scenes needing planning the planner solves (each run `_check`ed)."""
+    solved = 0
+    for scene in _needing_planning():
         r = get_planner(planner, **params).plan(scene, time_limit=time_limit, seed=1)
         _check(r, scene)
-        outcomes.append(r.solved)
-
-    plan()
-    assert len(outcomes) == FLOOR_EXAMPLES
-    return sum(outcomes)
+        solved += r.solved
+    return solved
 
 
 @pytest.mark.parametrize("name", DETERMINISTIC)
