@@ -208,7 +208,6 @@ def test_the_oracle_never_misses_what_dense_sampling_finds(case):
         assert rep.ok, rep.problems  # not conservative beyond its tolerance
 
 
-
 @pytest.mark.xfail(strict=True, reason="the shared sweep's hull of two footprints on an arc overshoots the swept "
                    "body on the turn's inner side at first order in the hull's angle (about 14 mm for the 0.6 m "
                    "car at R = 1), not within its sweep tolerance (0.6 mm) as collision/__init__.py says")
@@ -226,6 +225,7 @@ def test_the_validator_is_conservative_by_at_most_its_sweep_tolerance():
     assert oracle.check(p, s).ok and _dense_verdicts(p, kite, 6e-5)[1]
     assert validate(p, s)[0]
 
+
 # -- every planner family's solved paths, held to the oracle ---------------------------------------------
 
 # Scenes that need planning (every direct path collides), a few from each hard family: (suite, scene name).
@@ -240,7 +240,7 @@ SCENES = [("narrow", "narrow-3m"), ("narrow", "narrow-1.4m"), ("hard-gaps", "gap
 # floors are what each solves here less a margin (star's family cannot enter gaps or slots its offsets close,
 # Laumond's PA needs room round every obstacle).
 FAMILIES = {
-    "star": ("star", {}, 6),  # solves 7 today: not the 1.4 m gap, the small gap, the slot, bench-mr's bays
+    "star": ("star", {}, 6),  # 7 today: not the 1.4 m gap, the small gap, the slot, the dead end, bench-mr's bays
     "star-paper": ("star-paper", {}, 7),  # 8: and the dead end
     "star-reverse": ("star-reverse", {}, 7),  # 8: and the dead end
     "star-plus": ("star-plus", {}, 12),  # all 13
