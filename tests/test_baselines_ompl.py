@@ -187,3 +187,12 @@ def test_bitstar_on_dubins_returns_on_a_small_bay():
     out = subprocess.run([sys.executable, "-c", _BITSTAR_DUBINS_IN_A_BAY], capture_output=True, text=True,
                          timeout=120, cwd=ROOT)  # isolated: a crash in-process would end the test run
     assert out.returncode == 0, (out.returncode, out.stderr[-2000:])
+
+
+@pytest.mark.xfail(strict=True, reason="_result labels every run that stops short of its iterations 'time', also one "
+                   "that stopped on its own with a solution after a few polls, far inside its time limit")
+def test_a_run_that_solves_early_is_not_said_to_have_run_out_of_time():
+    s = empty_scene()
+    r = get_planner("ompl-rrtconnect-rs", iterations=2000).plan(s, seed=1, time_limit=60)
+    assert r.solved and r.stats["iterations"] < 2000 and r.planning_time < 30
+    assert r.budget_ended_by != "time"
