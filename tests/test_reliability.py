@@ -1,5 +1,6 @@
 """Reliability: bad input, degenerate geometry and generated scenes never give a wrong path or a crash."""
 
+import functools
 import json
 import math
 
@@ -10,6 +11,7 @@ from conftest import EXAMPLE, ROOT
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
+from experiments.scenes.direct import direct_free
 from starplanner import get_planner, planners
 from starplanner.cli import main
 from starplanner.metrics import evaluate
@@ -82,6 +84,91 @@ def test_ompl_planners_on_generated_scenes(scene, name, seed):
     _check(get_planner(name).plan(scene, seed=seed, time_limit=0.2), scene)
 
 
+# Floors on the solve rate, on scenes drawn as the properties above draw theirs (12-30 m squares, up to 6 convex,
+# L or wall-touching obstacles of 3-15 % of the side, R of 0.5, 1 or 2 m, random free poses), from a seeded
+# generator (hypothesis's derandomized draws change with what the process has imported), keeping the first
+# FLOOR_EXAMPLES whose direct path (the obstacle-free Reeds-Shepp path) collides: those need planning. Most are
+# solvable; a floor below what each planner solves today (comments) keeps a planner that stops solving, or a
+# test that stops planning, from passing on "never wrong" alone.
+FLOOR_EXAMPLES = 40
+FLOORS = {"star": 35, "star-paper": 35, "star-reverse": 35, "star-plus": 36, "hybrid-astar": 36, "laumond": 26,
+          "reeds-shepp": 0}  # today: 39, 40, 39, 40, 40, 30 of the 40 (and reeds-shepp none, being the direct path)
+OMPL_FLOORS = {"ompl-rrtconnect-rs": ({"iterations": 2000}, 36), "ompl-kpiece1-rs": ({"iterations": 2000}, 36),
+               "ompl-rrt-dubins": ({"iterations": 2000}, 29)}  # today: 40, 40, 33 (Dubins: forward only)
+
+
+def _generated_scene(seed: int) -> Scene | None:
+    """One scene of `scenes()`'s distribution, drawn with numpy from `seed` (None when a pose is not free)."""
+    rng = np.random.default_rng(seed)
+
+    def u(lo, hi):
+        return float(rng.uniform(lo, hi))
+
+    size = float(rng.choice([12.0, 20.0, 30.0]))
+    obstacles = []
+    for _ in range(int(rng.integers(0, 7))):
+        kind = ("convex", "L", "box-at-wall")[int(rng.integers(0, 3))]
+        cx, cy, r = u(0.1 * size, 0.9 * size), u(0.1 * size, 0.9 * size), u(0.03 * size, 0.15 * size)
+        if kind == "convex":
+            ang = np.sort(rng.uniform(0, 2 * math.pi, int(rng.integers(3, 8))))
+            poly = shapely.Polygon([(cx + r * math.cos(a), cy + r * math.sin(a)) for a in ang]).convex_hull
+        elif kind == "L":
+            w = 0.35 * r
+            poly = shapely.Polygon([(cx, cy), (cx + r, cy), (cx + r, cy + w), (cx + w, cy + w), (cx + w, cy + r),
+                                    (cx, cy + r)])
+        else:
+            poly = shapely.box(0.0, cy - r / 2, r, cy + r / 2)
+        if isinstance(poly, shapely.Polygon) and poly.is_valid and poly.area > 1e-3:
+            obstacles.append(poly)
+    if rng.random() < 0.5 and obstacles:
+        b = obstacles[0].bounds
+        obstacles.append(shapely.box(b[2], b[1], b[2] + 0.1 * size, b[3]))
+    veh = Vehicle(1.0, 0.6, float(rng.choice([0.5, 1.0, 2.0])))
+    start = Pose(u(1, size - 1), u(1, size - 1), u(-math.pi, math.pi))
+    goal = Pose(u(1, size - 1), u(1, size - 1), u(-math.pi, math.pi))
+    try:
+        return Scene.build(f"generated-{seed}", (0, 0, size, size), tuple(obstacles), veh, start, goal)
+    except SceneError:
+        return None
+
+
+@functools.cache
+def _needing_planning() -> tuple[Scene, ...]:
+    out = []
+    for seed in range(10_000):
+        s = _generated_scene(seed)
+        if s is not None and not direct_free(s):
+            out.append(s)
+            if len(out) == FLOOR_EXAMPLES:
+                return tuple(out)
+    raise AssertionError("the generator gives too few scenes needing planning")
+
+
+def _solve_rate(planner, params, time_limit):
+    """How many of the FLOOR_EXAMPLES scenes needing planning the planner solves (each run `_check`ed)."""
+    solved = 0
+    for scene in _needing_planning():
+        r = get_planner(planner, **params).plan(scene, time_limit=time_limit, seed=1)
+        _check(r, scene)
+        solved += r.solved
+    return solved
+
+
+@pytest.mark.parametrize("name", DETERMINISTIC)
+def test_deterministic_planners_solve_most_generated_scenes(name):
+    solved = _solve_rate(name, {}, 5)
+    if name == "reeds-shepp":
+        assert solved == 0  # it is the direct path, which collides in every one of them
+    else:
+        assert solved >= FLOORS[name], (name, solved, FLOOR_EXAMPLES)
+
+
+@pytest.mark.parametrize("name", sorted(OMPL_FLOORS))
+def test_ompl_planners_solve_most_generated_scenes(name):
+    params, floor = OMPL_FLOORS[name]
+    solved = _solve_rate(name, params, 60)  # iteration budgets end the runs: the same on a loaded machine
+    assert solved >= floor, (name, solved, FLOOR_EXAMPLES)
+
 @pytest.mark.slow
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(scene=scenes(), data=st.data())
@@ -116,8 +203,8 @@ def test_start_equal_to_goal(name):
     s = _scene(start=(5, 5, 0.3), goal=(5, 5, 0.3))
     r = get_planner(name).plan(s, seed=1, time_limit=2)
     _check(r, s)
-    if r.solved:
-        assert r.path.length == pytest.approx(0.0, abs=1e-9)
+    assert r.solved, r.reason  # the start is the goal: every planner has the empty motion at hand
+    assert r.path.length == pytest.approx(0.0, abs=1e-9)
 
 
 def test_start_heading_already_on_ps_needs_no_maneuver():
@@ -136,8 +223,11 @@ def test_beta_exactly_pi(rule):
               Pose(26, 5.0, 0.0))
     r = get_planner("star", rule=rule).plan(s)
     _check(r, s)
-    if r.solved and r.artefacts["star"].start.star is not None:
-        assert r.artefacts["star"].start.star.beta == pytest.approx(math.pi)
+    # PS leaves eastwards and the car faces west, so the start maneuver turns it through beta = pi; the corridor
+    # (y 3.9 to 6.1) is 2.2 m wide, less than the 2 R + W = 2.6 m a U-turn of radius R sweeps: a Star maneuver
+    assert r.solved, r.reason
+    assert r.artefacts["star"].start.kind == "star"
+    assert r.artefacts["star"].start.star.beta == pytest.approx(math.pi)
 
 
 def test_repeated_and_collinear_vertices():
@@ -181,6 +271,20 @@ def test_room_smaller_than_any_star_maneuver():
     for name in ("star", "star-paper"):
         r = get_planner(name).plan(s)
         _check(r, s)
+    # star offsets each wall (right-angled corners, alpha = 45 deg) by eq. 5's z = R (1 - sin a) + d sin a =
+    # 0.705 m, more than the 0.7 m from the start to either side wall: the start lies in an offset polygon
+    d, a = s.vehicle.circumradius, math.pi / 4
+    assert 0.7 < 1.0 - math.sin(a) + d * math.sin(a)
+    r = get_planner("star").plan(s)
+    assert r.status == "failed" and "start lies inside an offset polygon" in r.reason
+    # star-paper measures d_min to the real walls and centres: no Star maneuver fits inside, so it backs straight
+    # out along its heading's line past the mouth of the dead end (x = 12), then turns forward: one cusp
+    r = get_planner("star-paper").plan(s)
+    assert r.solved, r.reason
+    assert r.artefacts["star"].start.kind != "star"
+    first = r.path.moving()[0]
+    assert first.direction == -1 and first.curvature == 0.0 and first.end.x > 12.0
+    assert r.path.cusps == 1
 
 
 @pytest.mark.parametrize("shift,scale", [(1e6, 1.0), (0.0, 1e-3), (-5e5, 1e-3)])
@@ -268,12 +372,17 @@ def test_cli_exits_2_on_broken_files(tmp_path, capsys, text):
 def test_deterministic_planners_give_the_same_path_bit_for_bit(name):
     from experiments.scenes.generators import random_scene
 
+    solved = 0
     for seed in (2, 9):
         s = random_scene(seed)
         a, b = get_planner(name).plan(s, seed=1), get_planner(name).plan(s, seed=7)  # and the seed is ignored
         assert a.status == b.status
         if a.solved:
             assert a.path.to_dict() == b.path.to_dict()
+            solved += 1
+        else:
+            assert a.reason == b.reason
+    assert solved >= 1  # a path is compared: every one solves random_scene(2), all but reeds-shepp scene 9 too
 
 
 # -- limits ------------------------------------------------------------------------------------------------
