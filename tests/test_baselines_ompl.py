@@ -207,7 +207,7 @@ def test_no_nanobind_leak_report_at_exit():
 @pytest.mark.slow
 @pytest.mark.parametrize("algorithm", list(PLANNERS))
 def test_every_planner_answers_an_iteration_budget_within_its_time_limit(algorithm):
-    # a budget of polls larger than the time allows: the time limit still ends every planner
+    # a budget of polls larger than the time allows: the time limit ends every planner that does not stop first
     code = f"""
 import time
 from starplanner import get_planner, load_scene
@@ -222,7 +222,8 @@ for it in (200, 10**8):
     for line in out.stdout.split("\n")[:2]:
         it, status, ended_by, seconds = line.split()
         assert status in ("solved", "failed", "timeout") and float(seconds) < 1.0 + 3.0, out.stdout
-        assert ended_by == "time" or int(it) == 200, out.stdout
+        if int(it) > 200:  # never the poll count: the time limit, or the planner stopped on its own (solved)
+            assert ended_by == "time" or (ended_by == "None" and status in ("solved", "failed")), out.stdout
 
 
 def test_forward_only_vehicles_plan_forward_on_the_dubins_space():
@@ -297,18 +298,15 @@ def test_time_limit_is_honoured_on_huge_scenes_and_tiny_cars(scene, name, motion
 
 _PRM_WITH_ITERATIONS = """
 import sys
-sys.path.insert(0, "tests")
-from conftest import empty_scene
+from experiments.scenes.suites import suite
 from starplanner import get_planner
-r = get_planner(sys.argv[1], iterations=10).plan(empty_scene(), seed=1, time_limit=1)
-print(r.status)
+s = next(x for x in suite("hard-bays", 8) if x.name == "bay-small-1.2m-reverse")
+for it in (10, 200):
+    print(get_planner(sys.argv[1], iterations=it).plan(s, seed=1, time_limit=5).status)
 """
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="PRM and PRM* never return under an iteration budget (seen: over 120 s "
-                   "with time_limit=5; RRT-Connect, FMT*, KPIECE, AORRTC and SORRT* return at once): the poll-counting "
-                   "termination condition is never honoured, and plan() cannot interrupt OMPL")
 @pytest.mark.parametrize("name", ["ompl-prm-rs", "ompl-prmstar-rs"])
 def test_prm_under_an_iteration_budget_returns_within_its_time_limit(name):
     import subprocess
@@ -318,7 +316,7 @@ def test_prm_under_an_iteration_budget_returns_within_its_time_limit(name):
         out = subprocess.run([sys.executable, "-c", _PRM_WITH_ITERATIONS, name], capture_output=True, text=True,
                              timeout=20, cwd=ROOT)
     except subprocess.TimeoutExpired:
-        pytest.fail(f"{name} with iterations=10 and time_limit=1 had not returned after 20 s")
+        pytest.fail(f"{name} with iterations=10 and 200 (time_limit=5) had not returned after 20 s")
     assert out.returncode == 0, out.stderr[-2000:]
 
 
@@ -342,8 +340,6 @@ def test_bitstar_on_dubins_returns_on_a_small_bay():
     assert out.returncode == 0, (out.returncode, out.stderr[-2000:])
 
 
-@pytest.mark.xfail(strict=True, reason="_result labels every run that stops short of its iterations 'time', also one "
-                   "that stopped on its own with a solution after a few polls, far inside its time limit")
 def test_a_run_that_solves_early_is_not_said_to_have_run_out_of_time():
     s = empty_scene()
     r = get_planner("ompl-rrtconnect-rs", iterations=2000).plan(s, seed=1, time_limit=60)

@@ -147,8 +147,9 @@ def peer_environment(bounds, polys):
     x0, y0, x1, y1 = bounds
     env = PolygonEnvironment()
     holes = [list(np.asarray(p.exterior.coords)[:-1][::-1]) for p in polys]  # holes clockwise
-    env.store([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], holes, validate=False)
-    env.prepare()
+    env.store([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], holes, validate=False)  # stores and prepares
+    if not env.prepared:  # versions whose store() does not prepare
+        env.prepare()
     return env
 
 

@@ -298,8 +298,10 @@ class OMPLPlanner(Planner):
         kw = {"stats": extra, "artefacts": {}}
         if self.iterations is not None:
             extra["iterations"] = run.poll.polls
-            kw["budget_ended_by"] = extra["budget_ended_by"] = ("iterations" if run.poll.polls >= self.iterations
-                                                                else "time")
+            ended = run.t0 + run.t_end  # when the solve returned (perf_counter)
+            kw["budget_ended_by"] = extra["budget_ended_by"] = (
+                "iterations" if run.poll.polls >= self.iterations else "time" if ended >= run.poll.deadline
+                else None)  # None: the planner stopped on its own (a solution, an exhausted search)
         raw, gap = self._solution(prob, extra)
         if raw is None:
             kw["stats"] = self._stats(prob, run) | extra
