@@ -2,6 +2,11 @@
 
 Every reader in the project goes through here, so a bad file gives the same message wherever it is read:
 the file's name, then what is wrong with it. Callers choose the exception type their command expects.
+
+YAML anchors and aliases (`&name`, `*name`) are refused while the document is composed, before anything is
+expanded: nine levels of nine aliases are 16 lines that expand to 387 million values (a "billion laughs"), which
+every later walk over the data would visit. Without them a document is a tree no larger than its text, so every
+walk over it is bounded by the file's size. No file of the project needs them.
 """
 
 from __future__ import annotations
@@ -28,9 +33,7 @@ def read_data(path: str | Path, error: type[Exception] = ValueError) -> Any:
         raise error(f"{path}: not UTF-8 text (byte {exc.start})") from None
     try:
         if is_yaml(path):
-            import yaml
-
-            data = yaml.safe_load(text)
+            data = _load_yaml(text)
         else:
             data = json.loads(text)
     except Exception as exc:  # both parsers raise several types; the message is what matters
@@ -39,6 +42,26 @@ def read_data(path: str | Path, error: type[Exception] = ValueError) -> Any:
     if problem := _number_problem(data):
         raise error(f"{path}: {problem}")
     return data
+
+
+def _load_yaml(text: str) -> Any:
+    """`yaml.safe_load` with anchors and aliases refused as they are met (a ComposerError naming the line)."""
+    import yaml
+
+    class NoAliasLoader(yaml.SafeLoader):
+        def compose_node(self, parent, index):
+            event = self.peek_event()
+            if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None) is not None:
+                m = event.start_mark
+                raise yaml.composer.ComposerError(None, None, "anchors and aliases (&name, *name) are not accepted: "
+                                                  f"line {m.line + 1}, column {m.column + 1}")
+            return super().compose_node(parent, index)
+
+    loader = NoAliasLoader(text)
+    try:
+        return loader.get_single_data()
+    finally:
+        loader.dispose()
 
 
 def _number_problem(data: Any) -> str | None:
