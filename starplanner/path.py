@@ -8,6 +8,15 @@ Along it, with t in [0, length] and s = direction:
     x(t), y(t) move with velocity s * (cos theta, sin theta)
 
 so an arc's centre is at start + (1/curvature) * (-sin theta0, cos theta0), whichever the direction.
+
+Every curvature is an arc, however small: a primitive is a line only when its curvature is exactly 0. Poses
+are computed with the chord form of the formula above, with phi = s * curvature * t,
+
+    x(t) = x0 + s t sinc(phi / 2) cos(theta0 + phi / 2),   y(t) = y0 + s t sinc(phi / 2) sin(theta0 + phi / 2)
+
+which never divides by the curvature: it is exact for curvature 0 (the line) and keeps full precision for the
+smallest ones, where (sin(theta0 + phi) - sin(theta0)) / curvature cancels (an arc of curvature 1e-12 1/m
+and 1e7 m ends 50 m to the side of its tangent line; no rounding to a line may lose that).
 """
 
 from __future__ import annotations
@@ -20,7 +29,6 @@ import numpy as np
 
 from starplanner.geometry import Pose, wrap_angle
 
-_EPS_CURV = 1e-12
 MAX_SAMPLES = 10_000_000  # poses `Path.sample` returns at most (320 MB)
 
 
@@ -43,7 +51,8 @@ class Primitive:
 
     @property
     def is_arc(self) -> bool:
-        return abs(self.curvature) > _EPS_CURV
+        """Whether the primitive turns at all (curvature not exactly 0): no curvature is rounded to a line."""
+        return self.curvature != 0.0
 
     @property
     def heading_change(self) -> float:
@@ -58,13 +67,14 @@ class Primitive:
         return (self.start.x - r * math.sin(self.start.theta), self.start.y + r * math.cos(self.start.theta))
 
     def _pose(self, t, sin, cos):
-        """x, y, theta at distance t: the one formula of the module's docstring, for a float t with math's
+        """x, y, theta at distance t: the chord formula of the module's docstring, for a float t with math's
         sin and cos or an array with numpy's (the same operations, so the same numbers)."""
         x0, y0, th0, s = self.start.x, self.start.y, self.start.theta, self.direction
         if self.is_arc:
-            k = self.curvature
-            th = th0 + s * k * t
-            return x0 + (sin(th) - math.sin(th0)) / k, y0 - (cos(th) - math.cos(th0)) / k, th
+            half = 0.5 * (s * self.curvature * t)
+            mid = th0 + half
+            chord = s * t * _sinc(half, sin)
+            return x0 + chord * cos(mid), y0 + chord * sin(mid), th0 + 2.0 * half
         return x0 + s * t * math.cos(th0), y0 + s * t * math.sin(th0), th0
 
     def pose_at(self, t: np.ndarray | float) -> np.ndarray:
@@ -82,6 +92,15 @@ class Primitive:
     def reversed(self) -> Primitive:
         """The same trace driven backwards in time: from this end to this start."""
         return Primitive(self.end, self.length, self.curvature, -self.direction)
+
+
+def _sinc(u, sin):
+    """sin(u) / u (1 at 0), for a float with math's sin or an array with numpy's: exact to the last bits for the
+    smallest u, where sin(u) is u."""
+    if isinstance(u, np.ndarray):
+        nz = u != 0
+        return np.where(nz, sin(u) / np.where(nz, u, 1.0), 1.0)
+    return sin(u) / u if u != 0 else 1.0
 
 
 def line(start: Pose, length: float, direction: int = 1) -> Primitive:
@@ -220,11 +239,11 @@ class Path:
             lateral = mx * dy - my * dx
             along = mx * dx + my * dy
             half = math.atan2(lateral, along)  # half the change of the motion direction
-            if abs(half) < 1e-12:
+            if half == 0.0:
                 prims.append(line(Pose(x0, y0, th0), chord, s))
                 continue
             turn = 2.0 * half
-            length = chord * turn / (2.0 * math.sin(half))
+            length = chord / _sinc(half, math.sin)  # the arc through the point, however slight
             # motion direction rotates by `turn`; heading rotates the same way: turn = s*k*length
             prims.append(arc(Pose(x0, y0, th0), length, turn / (s * length), s))
         if not prims:

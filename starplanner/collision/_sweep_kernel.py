@@ -36,11 +36,14 @@ def _curve(prims, h, max_samples):
         x0, y0, th0, length, k, sd = prims[p, 0], prims[p, 1], prims[p, 2], prims[p, 3], prims[p, 4], prims[p, 5]
         m = ms[p]
         dt = length / m
-        if abs(k) > 1e-12:  # Primitive.is_arc
-            s0, c0, sk = math.sin(th0), math.cos(th0), sd * k
+        if k != 0.0:  # Primitive.is_arc: its chord formula
+            sk = sd * k
             for j in range(m + 1):
-                pts[q, 0] = x0 + (math.sin(th0 + sk * j * dt) - s0) / k
-                pts[q, 1] = y0 - (math.cos(th0 + sk * j * dt) - c0) / k
+                t = j * dt
+                half = 0.5 * (sk * t)
+                chord = sd * t * (math.sin(half) / half if half != 0.0 else 1.0)
+                pts[q, 0] = x0 + chord * math.cos(th0 + half)
+                pts[q, 1] = y0 + chord * math.sin(th0 + half)
                 q += 1
         else:
             ux, uy = sd * math.cos(th0), sd * math.sin(th0)

@@ -57,26 +57,44 @@ def curve_points(prims, h: float) -> list[tuple[float, float]] | None:
         x0, y0, th0, sd = p.start.x, p.start.y, p.start.theta, p.direction
         dt = p.length / m
         if p.is_arc:
-            k = p.curvature
-            s0, c0, sk = sin(th0), cos(th0), sd * k
-            pts += [(x0 + (sin(th0 + sk * j * dt) - s0) / k, y0 - (cos(th0 + sk * j * dt) - c0) / k)
-                    for j in range(m + 1)]
+            sk = sd * p.curvature
+            for j in range(m + 1):  # Primitive._pose's chord formula
+                t = j * dt
+                half = 0.5 * (sk * t)
+                chord = sd * t * (sin(half) / half if half != 0 else 1.0)
+                pts.append((x0 + chord * cos(th0 + half), y0 + chord * sin(th0 + half)))
         else:
             ux, uy = sd * cos(th0), sd * sin(th0)
             pts += [(x0 + ux * (j * dt), y0 + uy * (j * dt)) for j in range(m + 1)]
     return pts
 
 
+def arc_sagitta(length: float, k: float, circ: float) -> float:
+    """The largest sagitta of any body point over an arc of `length` and |curvature| k for a body within `circ`
+    of the tracking point: r_far (1 - cos(phi / 2)) with r_far = 1/k + circ and phi = k * length, written as
+    (length / 2) sin(phi / 4) sinc(phi / 4) + 2 circ sin^2(phi / 4) so that no 1/k appears (exact for the
+    slightest arcs, 0 for a line)."""
+    q = 0.25 * k * length
+    if q == 0:
+        return 0.0
+    sq = math.sin(q)
+    return 0.5 * length * sq * (sq / q) + 2.0 * circ * sq * sq
+
+
 class SweepChecks:
     """`CollisionChecker`'s sweeps (see the module's docstring)."""
 
     def _sweep_count(self, prim: Primitive) -> int:
-        """How many hulls the primitive's sweep needs (computed without allocating them)."""
+        """How many hulls the primitive's sweep needs (computed without allocating them): one where the whole
+        arc's sagitta is within the tolerance (the slightest arcs: one hull grown by that sagitta)."""
         if not prim.is_arc or prim.length == 0:
             return 1
-        r_far = 1.0 / abs(prim.curvature) + self.vehicle.circumradius  # farthest body point from the centre
-        # sagitta of a chord subtending dphi on radius r_far: r_far * (1 - cos(dphi / 2)) <= tol
-        dphi = 2.0 * math.acos(max(-1.0, 1.0 - self.sweep_tolerance / r_far))
+        circ, tol, k = self.vehicle.circumradius, self.sweep_tolerance, abs(prim.curvature)
+        if 0.25 * k * prim.length < 0.5 * math.pi and arc_sagitta(prim.length, k, circ) <= tol:
+            return 1  # (below half a turn, where the sagitta grows with the arc)
+        # the sagitta of a chord subtending dphi on radius r_far = 1/k + circ (the farthest body point from the
+        # centre): r_far (1 - cos(dphi / 2)) = 2 r_far sin^2(dphi / 4) <= tol, without 1 - cos's cancellation
+        dphi = 4.0 * math.asin(min(1.0, math.sqrt(0.5 * tol * k / (1.0 + circ * k))))
         n = abs(prim.heading_change) / dphi
         return max(1, math.ceil(n)) if n < 1e18 else 10**18
 
@@ -99,8 +117,7 @@ class SweepChecks:
         n = self._sweep_count(prim)
         if n > MAX_SWEEP_HULLS:
             raise SweepTooLarge(f"an arc's swept body needs {n:.3g} hulls (> {MAX_SWEEP_HULLS:,}): refused")
-        r_far = 1.0 / abs(prim.curvature) + self.vehicle.circumradius
-        sag = r_far * (1.0 - math.cos(abs(prim.heading_change) / n / 2.0))
+        sag = arc_sagitta(prim.length / n, abs(prim.curvature), self.vehicle.circumradius)
         for k0 in range(0, n, SWEEP_CHUNK):
             k1 = min(n, k0 + SWEEP_CHUNK)
             yield prim.length * np.arange(k0, k1 + 1) / n, sag
@@ -123,14 +140,15 @@ class SweepChecks:
                               for p, _, _, g in blocks])
         x0, y0, th0, k, sd, arc, grow = np.repeat(per_block, sizes, axis=0).T
         arc = arc > 0
-        # Primitive.pose_at, element by element
-        th = np.where(arc, th0 + sd * k * t, th0)  # a "line" may carry |k| <= 1e-12: it does not turn
+        # Primitive.pose_at (its chord formula), element by element
+        half = 0.5 * (sd * k * t)
+        nz = half != 0
+        chord = sd * t * np.where(nz, np.sin(half) / np.where(nz, half, 1.0), 1.0)
         s0, c0 = np.sin(th0), np.cos(th0)
-        k_arc = np.where(arc, k, 1.0)
         poses = np.empty((len(t), 3))
-        poses[:, 0] = np.where(arc, x0 + (np.sin(th) - s0) / k_arc, x0 + sd * t * c0)
-        poses[:, 1] = np.where(arc, y0 - (np.cos(th) - c0) / k_arc, y0 + sd * t * s0)
-        poses[:, 2] = th
+        poses[:, 0] = np.where(arc, x0 + chord * np.cos(th0 + half), x0 + sd * t * c0)
+        poses[:, 1] = np.where(arc, y0 + chord * np.sin(th0 + half), y0 + sd * t * s0)
+        poses[:, 2] = np.where(arc, th0 + 2.0 * half, th0)
         c = footprint_corners(self.vehicle, poses, grow - self.contact_tolerance)
         first = np.ones(len(t), dtype=bool)  # the hull from sample j to j + 1, unless j ends its block
         first[np.cumsum(sizes) - 1] = False
