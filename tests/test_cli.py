@@ -38,12 +38,18 @@ def test_failed_plan_still_writes_the_file_and_exits_1(tmp_path, example_dict):
     assert d["status"] == "failed" and "collides" in d["reason"] and d["poses"] == []
 
 
-def test_check_rejects_a_colliding_path_with_exit_1(tmp_path, example_dict):
+def test_check_rejects_a_colliding_path_with_exit_1(tmp_path, example_dict, capsys):
     scene = tmp_path / "s.json"
     scene.write_text(json.dumps(example_dict))
     path = tmp_path / "p.json"
-    path.write_text(json.dumps({"poses": [[1, 7, 0, 1], [11, 7, 0, 1]]}))
+    meta = {"status": "solved", "length": 10.0, "cusps": 0, "step": 10.0,
+            "pose_fields": ["x", "y", "theta", "direction"]}
+    path.write_text(json.dumps({**meta, "poses": [[1, 7, 0, 1], [11, 7, 0, 1]]}))
     assert main(["check", str(scene), str(path)]) == 1
+    assert "collides with obstacle 0" in capsys.readouterr().out
+    path.write_text(json.dumps({"poses": [[1, 7, 0, 1], [11, 7, 0, 1]]}))  # check reads what plan writes
+    assert main(["check", str(scene), str(path)]) == 2
+    assert "missing key(s) status, length, cusps, step, pose_fields" in capsys.readouterr().err
 
 
 def test_unknown_planner_exits_2(tmp_path, example_dict, capsys):
