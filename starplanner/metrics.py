@@ -1,7 +1,8 @@
 """One metrics module: every planner's path is scored here, never by the planner itself.
 
 `evaluate(path, scene)` returns `Metrics`, including the single `valid` verdict: collision-free (swept body,
-see collision.py), curvature <= 1/R, heading continuous along the path (exact primitives are continuous
+see collision.py, by the world's `validator_checker`, which shares no state with the planners' checker and never
+builds an occupancy grid), curvature <= 1/R, heading continuous along the path (exact primitives are continuous
 within themselves; the junctions are checked), and start and goal reached within 1 cm and 0.5 degrees
 (scaled to the scene for very small scenes).
 
@@ -17,7 +18,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from starplanner.collision import Collision, CollisionChecker, SweepTooLarge
+from starplanner.collision import Collision, SweepTooLarge
 from starplanner.frame import local_frame
 from starplanner.path import Path
 from starplanner.precision import coordinate_resolution, vehicle_size
@@ -101,7 +102,7 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
     gap_floor = min(coordinate_resolution(scene.bounds), position_tolerance(scene))
     frame = local_frame(scene)  # checked in the frame it is planned in: the scene centred on the origin
     path, scene = frame.path_to_local(path), frame.scene(scene)
-    checker = CollisionChecker.of(scene)
+    checker = scene.world.validator_checker  # its own: no state a planner's checker holds (its grid) is trusted
     length, max_k, turning = path.length, path.max_curvature, path.total_turning
     problems = _kinematic_problems(path, scene, gap_floor)
     s_err, s_herr = path.start.distance(scene.start), path.start.heading_error(scene.start)

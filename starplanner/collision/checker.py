@@ -29,8 +29,10 @@ class CollisionChecker(SweepChecks, BroadPhase):
         """The checker of a `World` (or of a `Scene`'s world), built once and shared."""
         return world.checker
 
-    def __init__(self, world, sweep_tolerance: float | None = None):
-        """`world`: anything with `bounds`, `obstacles` and `vehicle` (a World or a Scene); its extent is never read."""
+    def __init__(self, world, sweep_tolerance: float | None = None, *, grid: bool = True):
+        """`world`: anything with `bounds`, `obstacles` and `vehicle` (a World or a Scene); its extent is never read.
+        `grid=False`: a checker that never builds the occupancy grid, so every hull meets the exact test (the
+        validator's, `World.validator_checker`: nothing a planner's checker holds can approve a path)."""
         self.world = world
         self.vehicle = world.vehicle
         size = vehicle_size(world.vehicle)
@@ -43,6 +45,7 @@ class CollisionChecker(SweepChecks, BroadPhase):
         for o in self.obstacles:
             shapely.prepare(o)
         self._grid: OccupancyGrid | None = None
+        self.grid_allowed = bool(grid)
 
     @property
     def grid(self) -> OccupancyGrid:
@@ -52,6 +55,9 @@ class CollisionChecker(SweepChecks, BroadPhase):
         after its first GRID_AFTER motions (about 10 ms for a 30 m scene, inside the planner's own time); a
         single validation does not."""
         if self._grid is None:
+            if not self.grid_allowed:
+                raise RuntimeError("this checker never builds an occupancy grid (the validator's: every hull of its "
+                                   "sweeps meets the exact test)")
             grid = OccupancyGrid.build(self.world.bounds, self.obstacles, GRID_CELL * self.vehicle.length,
                                        self.sweep_tolerance)
             codes = self._broad_codes(grid)
