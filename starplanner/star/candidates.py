@@ -19,9 +19,19 @@ import numpy as np
 
 from starplanner.planner import NEVER, Termination
 from starplanner.star.offset import OffsetEnvironment
-from starplanner.star.shortest import ShortestPath, dijkstra, k_shortest, lazy_visibility_astar, taha, unreal_distance
+from starplanner.star.shortest import (
+    MAX_HEAP_ENTRIES,
+    ShortestPath,
+    dijkstra,
+    k_shortest,
+    lazy_visibility_astar,
+    taha,
+    unreal_distance,
+)
 from starplanner.star.visibility import (
+    MAX_GRAPH_EDGES,
     Corners,
+    GraphTooLarge,
     SegmentTester,
     VisibilityGraph,
     connect,
@@ -60,6 +70,12 @@ class CornerSource:
     def graph(self):
         if self._graph is None:
             self._graph = corner_graph(self.env.free, self.reduced)
+        return self._graph
+
+    def graph_within(self, stop: Termination = NEVER):
+        """The corner graph, built before `stop` or None (kept once built); GraphTooLarge past MAX_GRAPH_EDGES."""
+        if self._graph is None:
+            self._graph = corner_graph(self.env.free, self.reduced, stop, MAX_GRAPH_EDGES)
         return self._graph
 
 
@@ -132,6 +148,8 @@ class PASearch:
     def first(self) -> list[PACandidate]:
         """The shortest PA (by the chosen search), or none. Raises `TooLarge` where appendix I's matrix
         would exceed `MAX_PAPER_NODES`."""
+        if self.search == "taha":
+            self._paper_size()  # before any search: refused at once
         best = self._exact()
         if self.search == "dijkstra":
             self.source = PASource.EXACT if best is not None else None
@@ -139,17 +157,18 @@ class PASearch:
             return list(self._first)
         t = time.perf_counter()
         env = self.corners.env
-        K = 2 + sum(len(op.polygon.exterior.coords) - 1 for op in env.polygons)
-        if K > MAX_PAPER_NODES:
-            raise TooLarge(f"appendix I's matrix would be {K} x {K} (more than {MAX_PAPER_NODES} nodes): "
-                           "too large for Taha's algorithm as printed; the planner star searches such maps")
-        g, _owner = paper_graph(env, self.start, self.goal)
-        self.paper_graph = g
+        got = paper_graph(env, self.start, self.goal, self.stop)
         self._time("graph", t)
+        if got is None:
+            return []  # the deadline passed (the pipeline says so)
+        g, _owner = got
+        self.paper_graph = g
         t = time.perf_counter()
         M, unreal = unreal_distance(g.matrix())
-        found = taha(M, "paper", unreal)
+        found = taha(M, "paper", unreal, stop=self.stop)
         self._time("search", t)
+        if self.stop():
+            return []
         exact_len = best.path.length if best is not None else math.inf
         self.taha_gap = (found.length if found.found else math.inf) - exact_len if best is not None else 0.0
         if found.found and (best is None or found.length <= exact_len + self.tol):
@@ -164,10 +183,21 @@ class PASearch:
             self._first = [best]
         return list(self._first)
 
+    def _paper_size(self) -> None:
+        """TooLarge where appendix I's matrix would have more than MAX_PAPER_NODES nodes."""
+        K = 2 + sum(len(op.polygon.exterior.coords) - 1 for op in self.corners.env.polygons)
+        if K > MAX_PAPER_NODES:
+            raise TooLarge(f"appendix I's matrix would be {K} x {K} (more than {MAX_PAPER_NODES} nodes): "
+                           "too large for Taha's algorithm as printed; the planner star searches such maps")
+
     def _exact(self) -> PACandidate | None:
         """The exact shortest PA: lazy A* without building the graph, or Dijkstra on the full graph."""
         if not self.corners.reduced:
             graph = self._graph()
+            if graph is None:
+                if self.stop():
+                    return None
+                raise TooLarge(self.notes[-1])
             t = time.perf_counter()
             sp = dijkstra(graph.adjacency(), graph.start, graph.goal)
             self._time("search", t)
@@ -176,12 +206,23 @@ class PASearch:
         sp, nodes, stats = self.corners.exact_pa(self.start, self.goal, self.stop)
         self._time("search", t)
         self.stats_lazy = stats
+        if stats.get("too_large"):
+            raise TooLarge(f"the visibility search among {len(nodes) - 2} corners needs more than "
+                           f"{MAX_HEAP_ENTRIES:,} heap entries (its memory cap)")
         return PACandidate(sp, nodes[list(sp.nodes)]) if sp.found else None
 
-    def _graph(self) -> VisibilityGraph:
+    def _graph(self) -> VisibilityGraph | None:
+        """The corner graph with start and goal joined: None when the deadline passed first, or when it is too
+        large to hold (a note says so)."""
         if self.graph is None:
             t = time.perf_counter()
-            self.graph = connect(self.corners.graph, self.start, self.goal)
+            try:
+                cg = self.corners.graph_within(self.stop)
+            except GraphTooLarge as exc:
+                self.notes.append(f"no longer PA candidates: {exc} (MAX_GRAPH_EDGES)")
+                cg = None
+            if cg is not None:
+                self.graph = connect(cg, self.start, self.goal)
             self._time("graph", t)
         return self.graph
 
@@ -190,6 +231,8 @@ class PASearch:
         if not self._first or self.k <= 1:
             return []
         graph = self._graph()
+        if graph is None:
+            return []
         t = time.perf_counter()
         paths = k_shortest(graph.adjacency(), graph.start, graph.goal, self.k, self.stop)
         self._time("search", t)

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from starplanner.bounded import TIMED_OUT, call_within
+from starplanner.bounded import HEAVY_WORK, TIMED_OUT, OutOfMemory, call_within, polygon_work
 from starplanner.params import check_fields, choice, declared, flag, integer, number, setting
 from starplanner.path import Path, Primitive, line
 from starplanner.planner import NEVER, Termination
@@ -221,17 +221,14 @@ def _plan_from(ctx: Setup, q: Query) -> Attempt:
     return att
 
 
-#: obstacle vertices above which stage 1 runs in a child process that the deadline can stop: GEOS's buffer is
-#: one uninterruptible call, and on spiky polygons it grows far faster than linearly (20,000 random spikes
-#: take minutes)
-FORK_OFFSET_ABOVE = 5000
-
-
-def _offset_within(scene: Scene, mitre_limit: float | None, stop: Termination) -> OffsetEnvironment | None:
-    """Stage 1 before `stop`: None if it cannot finish by then. Small scenes run here; large ones in a forked
-    child that is killed at the deadline (`starplanner.bounded`)."""
-    vertices = sum(len(p.exterior.coords) + sum(len(r.coords) for r in p.interiors) for p in scene.obstacles)
-    if vertices <= FORK_OFFSET_ABOVE:
+def offset_within(scene: Scene, mitre_limit: float | None, stop: Termination) -> OffsetEnvironment | None:
+    """Stage 1 (`offset.offset_environment`) before `stop`: None if it cannot finish by then. GEOS's buffers are
+    uninterruptible calls that grow far faster than linearly on spiky polygons (a mitre buffer of 5,000 random
+    spikes takes 10 s, of 20,000 minutes), so where their estimated cost (`bounded.polygon_work`) is above
+    `bounded.HEAVY_WORK` they run in a forked child killed at the deadline, whose memory is capped
+    (`bounded.CHILD_MEMORY_CAP`; past it `bounded.OutOfMemory`, a one-line refusal). Any caller that offsets a
+    scene under a time limit (star-plus's guides too) should come through here."""
+    if polygon_work(scene.obstacles) <= HEAVY_WORK:
         return offset_environment(scene, mitre_limit)
     env = call_within(stop, offset_environment, scene, mitre_limit)
     return None if env is TIMED_OUT else env
@@ -308,7 +305,11 @@ def plan_pipeline(scene: Scene, settings: StarSettings = StarSettings(), *, stop
     timings: dict[str, float] = {}
     t = time.perf_counter()
     mitre, reduced = settings.mitre_limit, settings.reduced
-    env = corners.env if corners is not None else _offset_within(scene, mitre, stop)  # stage 1, eqs. 1-5
+    try:
+        env = corners.env if corners is not None else offset_within(scene, mitre, stop)  # stage 1, eqs. 1-5
+    except OutOfMemory as exc:
+        failure = Failure(FailureKind.TOO_LARGE, f"offsetting the obstacles (eqs. 1-5): {exc}")
+        return StarResult(None, StarArtefacts(timings=timings, failure=failure), failure)
     timings["offset"] = time.perf_counter() - t
     if env is None:
         failure = Failure(FailureKind.TIME_LIMIT, "time limit reached (offsetting the obstacles, eqs. 1-5)")
@@ -323,7 +324,7 @@ def plan_pipeline(scene: Scene, settings: StarSettings = StarSettings(), *, stop
 
     first = _plan_from(ctx, Query(scene, ctx.assembler))
     art = first.artefacts(env, timings)
-    if first.path is not None or not settings.centring:
+    if first.path is not None or not settings.centring or stop():
         return StarResult(first.path, art, first.failure)
 
     # The paper's last resort: a straight move along the current heading to where there is more room.

@@ -74,7 +74,7 @@ class TahaStep:
 
 
 def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf,
-         on_step: Callable[[TahaStep], None] | None = None) -> ShortestPath:
+         on_step: Callable[[TahaStep], None] | None = None, stop: Callable[[], bool] | None = None) -> ShortestPath:
     """Appendix I's label-correcting algorithm (after Taha, *Operations Research*) on the distance matrix M.
 
     Parameters
@@ -91,6 +91,9 @@ def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf,
     on_step : callable, optional
         Called after every step (a forward step and its backward pass) with a `TahaStep`, the labels as they
         are then: how Tables I and II are read (a visitor, as networkx's algorithms take).
+    stop : callable, optional
+        Looked at before every node's step (the backward passes make a sweep O(K^2) steps): once it is true
+        the search ends with no path (the caller asks `stop()` to tell that from a graph with none).
 
     Returns
     -------
@@ -112,9 +115,15 @@ def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf,
     pred = [-1] * K
     u[0] = 0.0
 
+    stopped = False
+
     def sweep() -> bool:
+        nonlocal stopped
         changed = False
         for i in range(1, K):
+            if stop is not None and stop():
+                stopped = True
+                return False
             cand = u[:i] + M[i, :i]  # eq. A3
             j = int(np.argmin(cand))
             if cand[j] < u[i]:
@@ -140,9 +149,9 @@ def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf,
     sweep()
     if variant == "exact":
         for _ in range(K + 1):
-            if not sweep():
+            if stopped or not sweep():
                 break
-    reached = math.isfinite(u[K - 1]) and u[K - 1] < unreal
+    reached = not stopped and math.isfinite(u[K - 1]) and u[K - 1] < unreal
     nodes = _trace(pred, K - 1, 0) if reached else ()
     labels = tuple((float(a), b) for a, b in zip(u, pred, strict=True))
     return ShortestPath(nodes, float(u[K - 1]) if reached else math.inf, labels)
@@ -213,6 +222,11 @@ def k_shortest(adj: list[list[tuple[int, float]]], source: int, target: int, k: 
     return found
 
 
+#: entries the lazy A* heap may hold (about 120 bytes each: under 1 GB); past it the search stops with
+#: stats["too_large"] set
+MAX_HEAP_ENTRIES = 8_000_000
+
+
 def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = None, tester=None,
                           stop: Callable[[], bool] | None = None) -> tuple[ShortestPath, np.ndarray, dict]:
     """A* over the reduced visibility graph without building it: exact, for maps too large for all pairs.
@@ -224,7 +238,7 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
     popped its cost is optimal, and only the edges cheaper than the optimum are ever checked.
     `tester` (a visibility.SegmentTester) makes each check cheap on large maps; without it, the segment is
     tested against the free region itself. Once `stop()` is true it stops: no path, and stats["timed_out"] is
-    True.
+    True; past MAX_HEAP_ENTRIES entries on its heap likewise, with stats["too_large"].
     Returns the path (node indices: 0 start, 1..n corners, n+1 goal), the node coordinates, and counters."""
     import shapely
 
@@ -243,10 +257,13 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
     settled = np.zeros(K, bool)
     heap: list[tuple[float, float, int, int]] = [(h[0], 0.0, 0, -1)]
     checks = pops = 0
-    timed_out = False
+    timed_out = too_large = False
     while heap:
         if stop is not None and stop():
             timed_out = True
+            break
+        if len(heap) > MAX_HEAP_ENTRIES:
+            too_large = True
             break
         f, gu, v, u = heapq.heappop(heap)
         pops += 1
@@ -279,7 +296,7 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
             if dw < best[w]:
                 heapq.heappush(heap, (fw, dw, w, v))
     stats = {"pops": pops, "visibility_checks": checks, "settled": int(settled.sum()), "nodes": K,
-             "timed_out": timed_out}
+             "timed_out": timed_out, "too_large": too_large}
     if not settled[K - 1]:
         return ShortestPath((), math.inf), nodes, stats
     return ShortestPath(_trace(pred.tolist(), K - 1, 0), float(best[K - 1])), nodes, stats

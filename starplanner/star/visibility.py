@@ -13,6 +13,7 @@ edges; the tests check that against the full graph.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -109,6 +110,50 @@ def visible_pairs(free, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return shapely.covered_by(segs, free)
 
 
+#: the most edges a corner graph may hold (Yen's longer candidates search it as Python adjacency lists, about
+#: 100 bytes an edge each way): past it `GraphTooLarge`, and the longer candidates are not searched
+MAX_GRAPH_EDGES = 500_000
+_PAIR_BLOCK = 1_000_000  # corner pairs generated and filtered at once (about 50 MB of temporaries)
+_CHUNK_SECONDS = 0.025  # seconds of visibility tests between two looks at the deadline (about)
+
+
+class GraphTooLarge(ValueError):
+    """A visibility graph with more than MAX_GRAPH_EDGES edges: refused before it is held."""
+
+
+def visible_within(free, a: np.ndarray, b: np.ndarray, stop=None) -> np.ndarray | None:
+    """`visible_pairs` in chunks sized to about 25 ms each (at most doubling from one to the next), looking at
+    `stop` between them: None once it is true (the answers are those of one call)."""
+    if stop is None:
+        return visible_pairs(free, a, b)
+    out = np.zeros(len(a), bool)
+    i, chunk = 0, 500
+    while i < len(a):
+        if stop():
+            return None
+        t0 = time.perf_counter()
+        j = min(len(a), i + chunk)
+        out[i:j] = visible_pairs(free, a[i:j], b[i:j])
+        dt = time.perf_counter() - t0
+        chunk = int(min(max(chunk * _CHUNK_SECONDS / max(dt, 1e-4), 50), 2 * chunk, 20_000))
+        i = j
+    return out
+
+
+def _pair_blocks(n: int):
+    """All pairs i < j of n items, row by row (the order of np.triu_indices), in blocks of about _PAIR_BLOCK."""
+    i0 = 0
+    while i0 < n - 1:
+        r = np.arange(i0, n - 1)
+        cnt = n - 1 - r
+        i1 = i0 + max(1, int(np.searchsorted(np.cumsum(cnt), _PAIR_BLOCK, side="right")))
+        r, cnt = r[:i1 - i0], cnt[:i1 - i0]
+        first = np.cumsum(cnt) - cnt
+        i = np.repeat(r, cnt)
+        yield i, np.arange(int(cnt.sum())) - np.repeat(first, cnt) + np.repeat(r + 1, cnt)
+        i0 = i1
+
+
 @dataclass(frozen=True)
 class CornerGraph:
     """Visibility among the free region's corners alone; terminals are joined per query by `connect`."""
@@ -121,18 +166,30 @@ class CornerGraph:
     reduced: bool
 
 
-def corner_graph(free, reduced: bool = True) -> CornerGraph:
-    """The corners of the free region (the bendable ones if `reduced`) and the visible pairs among them."""
+def corner_graph(free, reduced: bool = True, stop=None, max_edges: int | None = None) -> CornerGraph | None:
+    """The corners of the free region (the bendable ones if `reduced`) and the visible pairs among them. With
+    `stop`, None once it is true (pairs are generated and tested in blocks, so memory stays bounded too); with
+    `max_edges`, GraphTooLarge past that many edges."""
     shapely.prepare(free)
     c = free_corners(free)
     keep = c.bendable if reduced else np.ones(len(c.xy), bool)
     xy, prev, nxt = c.xy[keep], c.prev[keep], c.next[keep]
-    i, j = np.triu_indices(len(xy), k=1)
-    if reduced and len(i):
-        cand = _tangent_at(xy[i], prev[i], nxt[i], xy[j]) & _tangent_at(xy[j], prev[j], nxt[j], xy[i])
-        i, j = i[cand], j[cand]
-    ok = visible_pairs(free, xy[i], xy[j])
-    return CornerGraph(free, xy, prev, nxt, np.stack([i[ok], j[ok]], axis=1), reduced)
+    edges, count = [], 0
+    for i, j in _pair_blocks(len(xy)):
+        if stop is not None and stop():
+            return None
+        if reduced:
+            cand = _tangent_at(xy[i], prev[i], nxt[i], xy[j]) & _tangent_at(xy[j], prev[j], nxt[j], xy[i])
+            i, j = i[cand], j[cand]
+        ok = visible_within(free, xy[i], xy[j], stop)
+        if ok is None:
+            return None
+        edges.append(np.stack([i[ok], j[ok]], axis=1))
+        count += len(edges[-1])
+        if max_edges is not None and count > max_edges:
+            raise GraphTooLarge(f"the visibility graph among {len(xy)} corners has more than {max_edges:,} edges")
+    edges = np.concatenate(edges) if edges else np.zeros((0, 2), dtype=int)
+    return CornerGraph(free, xy, prev, nxt, edges, reduced)
 
 
 def connect(cg: CornerGraph, start_xy, goal_xy) -> VisibilityGraph:
@@ -163,10 +220,11 @@ def visibility_graph(env: OffsetEnvironment, start_xy, goal_xy, reduced: bool = 
     return connect(corner_graph(env.free, reduced), start_xy, goal_xy)
 
 
-def paper_graph(env: OffsetEnvironment, start_xy, goal_xy) -> tuple[VisibilityGraph, list[int]]:
+def paper_graph(env: OffsetEnvironment, start_xy, goal_xy, stop=None) -> tuple[VisibilityGraph, list[int]] | None:
     """The full graph in appendix I's numbering: start, then each polygon's offset vertices clockwise from
     the one that grew out of the polygon's first vertex, then the goal; every visible pair is an edge.
-    Returns the graph and, per node, the obstacle it belongs to (-1 for start and goal)."""
+    Returns the graph and, per node, the obstacle it belongs to (-1 for start and goal); None once `stop()` is
+    true (the pairs are tested in chunks)."""
     nodes = [np.asarray(start_xy, float)]
     owner = [-1]
     for op in env.polygons:
@@ -183,7 +241,9 @@ def paper_graph(env: OffsetEnvironment, start_xy, goal_xy) -> tuple[VisibilityGr
     i, j = np.triu_indices(len(nodes), k=1)
     free = env.free
     shapely.prepare(free)
-    ok = visible_pairs(free, nodes[i], nodes[j])
+    ok = visible_within(free, nodes[i], nodes[j], stop)
+    if ok is None:
+        return None
     i, j = i[ok], j[ok]
     w = np.hypot(*(nodes[j] - nodes[i]).T)
     return VisibilityGraph(nodes, np.stack([i, j], axis=1), w, reduced=False), owner
