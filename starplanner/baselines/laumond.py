@@ -6,20 +6,26 @@ configurations on it: try the whole stretch; where the RS path collides, split t
 (heading along the holonomic path there) and recurse. Then shortcut: from each kept configuration jump to
 the farthest later one that a collision-free RS path reaches. It isolates what the paper's fillets and
 Star maneuvers buy over a generic steering-function approach on the same PA.
+
+Every stage honours the time limit: stage 1 and the PA search are the star pipeline's bounded ones
+(`pipeline.offset_within`, the lazy A* over the reduced visibility graph), the subdivision and the shortcut look
+at the deadline before every Reeds-Shepp path (the shortcut then keeps the configurations the subdivision
+reached); only the free Reeds-Shepp paths are kept, so memory stays small.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from starplanner.bounded import OutOfMemory
 from starplanner.params import flag, integer, number
 from starplanner.path import Path, Primitive
 from starplanner.planner import Planner, PlanResult, Termination, failed, solved, timed_out
 from starplanner.registry import register
 from starplanner.scene import Pose, Scene
-from starplanner.star.offset import offset_environment
-from starplanner.star.shortest import dijkstra
-from starplanner.star.visibility import visibility_graph
+from starplanner.star.candidates import CornerSource
+from starplanner.star.pipeline import offset_within
+from starplanner.star.shortest import MAX_HEAP_ENTRIES
 from starplanner.steering import reeds_shepp
 
 
@@ -60,31 +66,18 @@ class LaumondPlanner(Planner):
     def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
         if not scene.vehicle.can_reverse:
             return failed("Reeds-Shepp steering needs reversing and the vehicle cannot reverse")
-        R = scene.vehicle.turning_radius
-        env = offset_environment(scene, self.mitre_limit)
-        g = visibility_graph(env, (scene.start.x, scene.start.y), (scene.goal.x, scene.goal.y))
-        sp = dijkstra(g.adjacency(), g.start, g.goal)
-        if not sp.found:
-            return failed("no holonomic path (PA) between start and goal among the offset polygons")
-        hol = _Holonomic(g.nodes[list(sp.nodes)])
-        checker = scene.checker
-        cache: dict[tuple, Path | None] = {}
-
-        def steer(a: Pose, b: Pose) -> Path | None:
-            k = (a.x, a.y, a.theta, b.x, b.y, b.theta)
-            if k not in cache:
-                p = reeds_shepp.shortest_path(a, b, R)
-                cache[k] = p if checker.first_collision(p) is None else None
-            return cache[k]
-
-        # configurations: the start, points of the holonomic path, the goal
-        configs: list[tuple[float, Pose]] = []
+        pa = self._holonomic(scene, stop)
+        if isinstance(pa, PlanResult):
+            return pa
+        hol = _Holonomic(pa)
+        steer = _Steering(scene.checker, scene.vehicle.turning_radius)
+        configs: list[Pose] = [scene.start]  # the start, points of the holonomic path, the goal
 
         def subdivide(sa: float, a: Pose, sb: float, b: Pose, depth: int) -> bool:
             if stop():
                 return False
             if steer(a, b) is not None:
-                configs.append((sb, b))
+                configs.append(b)
                 return True
             if depth == 0:
                 return False
@@ -92,22 +85,12 @@ class LaumondPlanner(Planner):
             m = hol.config(sm)
             return subdivide(sa, a, sm, m, depth - 1) and subdivide(sm, m, sb, b, depth - 1)
 
-        configs.append((0.0, scene.start))
         if not subdivide(0.0, scene.start, hol.length, scene.goal, self.max_depth):
             if stop():
                 return timed_out("time limit reached during subdivision")
             return failed(f"Reeds-Shepp subdivision of PA did not converge within depth {self.max_depth}")
-        poses = [p for _, p in configs]
-        subdivided = len(poses) - 1
-        if self.shortcut:
-            kept, i = [poses[0]], 0
-            while i < len(poses) - 1:
-                j = len(poses) - 1
-                while j > i + 1 and steer(poses[i], poses[j]) is None:
-                    j -= 1
-                kept.append(poses[j])
-                i = j
-            poses = kept
+        subdivided = len(configs) - 1
+        poses = self._shortcut(configs, steer, stop) if self.shortcut else configs
         prims: list[Primitive] = []
         for a, b in zip(poses, poses[1:], strict=False):
             prims += [p for p in steer(a, b).primitives if p.length > 0]
@@ -115,4 +98,57 @@ class LaumondPlanner(Planner):
         return solved(path, stats={"pieces_subdivided": subdivided, "pieces_after_shortcut": len(poses) - 1},
                       artefacts={"pa": hol.pts, "configurations": poses})
 
+    def _holonomic(self, scene: Scene, stop: Termination) -> np.ndarray | PlanResult:
+        """The star pipeline's PA (its points), with stage 1 and the search under `stop`
+        (`pipeline.offset_within`, the lazy A* of `CornerSource.exact_pa`); a PlanResult where there is none."""
+        try:
+            env = offset_within(scene, self.mitre_limit, stop)
+        except OutOfMemory as exc:
+            return failed(f"offsetting the obstacles: {exc}")
+        if env is None:
+            return timed_out("time limit reached while offsetting the obstacles")
+        start, goal = (scene.start.x, scene.start.y), (scene.goal.x, scene.goal.y)
+        sp, nodes, stats = CornerSource(env, reduced=True).exact_pa(start, goal, stop)
+        if not sp.found:
+            if stats.get("timed_out") or stop():
+                return timed_out("time limit reached while searching for PA")
+            if stats.get("too_large"):
+                return failed(f"the visibility search for PA needs more than {MAX_HEAP_ENTRIES:,} heap entries")
+            return failed("no holonomic path (PA) between start and goal among the offset polygons")
+        return nodes[list(sp.nodes)]
 
+    @staticmethod
+    def _shortcut(poses: list[Pose], steer: _Steering, stop: Termination) -> list[Pose]:
+        """From each kept configuration, the farthest later one a free RS path reaches (the next one, which the
+        subdivision reached, once `stop` says so)."""
+        kept, i = [poses[0]], 0
+        while i < len(poses) - 1:
+            j = len(poses) - 1
+            while j > i + 1 and (stop() or steer(poses[i], poses[j]) is None):
+                j = i + 1 if stop() else j - 1
+            kept.append(poses[j])
+            i = j
+        return kept
+
+
+class _Steering:
+    """Reeds-Shepp paths between configurations with their sweep verdicts, each computed once. Only the free
+    paths are kept (a few; the many colliding ones are remembered as a verdict), so memory stays small."""
+
+    def __init__(self, checker, radius: float):
+        self.checker, self.radius = checker, radius
+        self.free: dict[tuple, Path] = {}
+        self.blocked: set[tuple] = set()
+
+    def __call__(self, a: Pose, b: Pose) -> Path | None:
+        k = (a.x, a.y, a.theta, b.x, b.y, b.theta)
+        if k in self.free:
+            return self.free[k]
+        if k in self.blocked:
+            return None
+        p = reeds_shepp.shortest_path(a, b, self.radius)
+        if self.checker.first_collision(p) is None:
+            self.free[k] = p
+            return p
+        self.blocked.add(k)
+        return None
