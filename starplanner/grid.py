@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from starplanner.bounded import HEAVY_WORK, TIMED_OUT, OutOfMemory, call_within, polygon_work
 from starplanner.scene import Scene
 
 HEURISTIC_CELLS = 160_000  # the 2-D heuristic grid is coarsened to about this many cells (about 1.3 MB an array)
@@ -64,7 +65,23 @@ def free_cells(scene: Scene, grid: Grid, clearance: float | None, stop=None, exa
     bounds (the obstacles grown once by the clearance, then one vectorised point test; `exact`: the centres'
     exact distances to the obstacles instead, a little slower). With None: every cell but those obstacles cover
     entirely, an over-approximation of the free space, so "unreachable" on it means unreachable for the
-    vehicle. None when `stop()` becomes true first."""
+    vehicle. None when `stop()` becomes true first.
+
+    The union and the buffer are single GEOS calls no check can interrupt, and on large polygons they take
+    seconds to minutes (a buffer of 20,000 random spikes: 17 s and 1.8 GB): where their estimated cost
+    (`bounded.polygon_work`) is above `bounded.HEAVY_WORK` and `stop` has a deadline, the whole computation runs
+    in a forked child killed at the deadline, with its memory capped (past the cap: GridTooLarge)."""
+    deadline = getattr(stop, "deadline", None)
+    if deadline is not None and scene.obstacles and polygon_work(scene.obstacles) > HEAVY_WORK:
+        try:
+            got = call_within(stop, _free_cells, scene, grid, clearance, stop, exact)
+        except OutOfMemory as exc:
+            raise GridTooLarge(f"the free cells of the 2-D grid: {exc}") from None
+        return None if got is TIMED_OUT else got
+    return _free_cells(scene, grid, clearance, stop, exact)
+
+
+def _free_cells(scene: Scene, grid: Grid, clearance: float | None, stop, exact: bool) -> np.ndarray | None:
     gx, gy = grid.centres()
     xmin, ymin, xmax, ymax = scene.bounds
     if clearance is None:

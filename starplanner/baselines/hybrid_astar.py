@@ -18,6 +18,12 @@ swept check finds it free, so the goal is reached exactly.
 
 Primitive pieces are checked on samples with the footprint grown by the largest body displacement between
 samples, so no collision hides between them; the returned path then passes the shared validator.
+
+Bounded whatever the parameters: the resolution and the motion length are checked against the scene and the
+vehicle before any work (a cell or a motion larger than the scene, more than MAX_MOTION_SAMPLES samples per
+motion: a one-line failure, where `xy_resolution=1e6` ran 117 s past a 10 s limit and `step=1e9` died of a
+MemoryError); the grid is capped (`starplanner.grid`), its free cells on large polygons are computed in a child
+killed at the deadline, and the search holds at most MAX_NODES nodes.
 """
 
 from __future__ import annotations
@@ -36,6 +42,11 @@ from starplanner.planner import Planner, PlanResult, Termination, failed, solved
 from starplanner.registry import register
 from starplanner.scene import Pose, Scene, wrap_angle
 from starplanner.steering import reeds_shepp, shortest_path
+
+#: samples along one motion at most: each expansion checks every motion's samples in one numpy call
+MAX_MOTION_SAMPLES = 2000
+#: nodes the search may hold (about 500 bytes each with their primitive, heap entry and cell key): 1 GB
+MAX_NODES = 2_000_000
 
 
 @dataclass(frozen=True)
@@ -120,17 +131,36 @@ class HybridAStar(Planner):
         v = scene.vehicle
         R = v.turning_radius
         res = self.xy_resolution or min(0.5 * R, 0.5 * min(v.length, v.width))  # defaults scaled to R, body
+        step = self.step or 1.5 * res * math.sqrt(2)  # long enough to leave the cell
+        n_samples = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
+        if problem := self._scale_problem(scene, res, step, n_samples):
+            return failed(problem)
         h2d = self._heuristic(scene, res, stop)
         if isinstance(h2d, PlanResult):
             return h2d
         h2d, grid = h2d
-        step = self.step or 1.5 * res * math.sqrt(2)  # long enough to leave the cell
-        n_samples = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
         search = _Search(scene, scene.checker, res, self.heading_bins,
                          self.switch_penalty if self.switch_penalty is not None else 2.0 * R,
                          sampling_margin(scene.checker, step / (n_samples - 1)), self._motions(v, step, n_samples),
                          h2d, grid, reeds_shepp.ompl_distance(R, reverse=v.can_reverse), self.heuristic_weight)
         return self._search(search, stop)
+
+    @staticmethod
+    def _scale_problem(scene: Scene, res: float, step: float, n_samples: int) -> str | None:
+        """Why the resolution and the motion length cannot work in this scene for this vehicle, in one line (a
+        cell or a motion larger than the scene, or more samples per motion than MAX_MOTION_SAMPLES, each
+        checked as one numpy call per expansion), or None. The declared ranges are static; these are not."""
+        extent = scene.extent
+        if res > extent:
+            return (f"xy_resolution {res:g} m is larger than the scene ({extent:g} m): one cell would hold it all "
+                    "(set it below the scene's extent)")
+        if step > extent:
+            return f"step {step:g} m is longer than the scene ({extent:g} m): every motion would leave it"
+        if n_samples > MAX_MOTION_SAMPLES:
+            return (f"step {step:g} m needs {n_samples:,} samples per motion for a body of "
+                    f"{min(scene.vehicle.length, scene.vehicle.width):g} m (at most {MAX_MOTION_SAMPLES:,}): "
+                    "set a shorter step or a coarser xy_resolution no larger")
+        return None
 
     def _heuristic(self, scene: Scene, res: float, stop: Termination):
         """(2-D distances, grid) at the inner-radius clearance, or on the over-approximated free space where that
@@ -146,7 +176,10 @@ class HybridAStar(Planner):
         if not math.isfinite(h2d[si, sj]):
             # the inner-radius grid may close a passage only the discretisation narrows: fall back to the
             # grid that over-approximates free space; if even that has no route, no path exists
-            h2d, _ = holonomic_heuristic(scene, res, None, stop)
+            try:
+                h2d, _ = holonomic_heuristic(scene, res, None, stop)
+            except GridTooLarge as exc:
+                return failed(str(exc))
             if h2d is None:
                 return late
             if not math.isfinite(h2d[si, sj]):
@@ -213,6 +246,9 @@ class HybridAStar(Planner):
                                  stats={"expansions": expansions})
             if expansions >= self.max_expansions:
                 reason = f"no path within {self.max_expansions} expansions"
+                break
+            if len(nodes) > MAX_NODES:
+                reason = f"the search holds {len(nodes):,} nodes, past its memory cap of {MAX_NODES:,} (about 1 GB)"
                 break
             _, _, idx = heapq.heappop(heap)
             n = nodes[idx]
