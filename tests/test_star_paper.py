@@ -107,7 +107,7 @@ def test_star_paper_centres_on_the_heading_line_where_d_min_is_largest(side):
     # the largest d_min on the line y = 10 is in the corridor's middle: 1.5 - z, reached |9.5 - x0| in reverse
     assert art.start.centring == pytest.approx(-abs(9.5 - x0), abs=1e-4)
     assert art.start.star.d_min == pytest.approx(1.5 - z, abs=1e-4)
-    assert art.start.star.n == 1 and art.start.star.arcs == 2  # eq. 8 at d_min = 0.92 m, beta = 90 deg
+    assert art.start.star.n == 1 and art.start.star.arcs == 2  # eq. 8 at d_min = 1.5 - z = 0.795 m, beta = 90 deg
     assert "centring move made before the maneuver" in art.notes
     # star's own rule moves by a multiple of R / 2 (the nearest step from which the pipeline succeeds)
     own = get_planner("star").plan(s)

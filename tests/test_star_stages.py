@@ -291,7 +291,7 @@ def test_reversal_maneuver_geometry(h_in, bend, d_min, rule):
 
 
 def _d_min_by_definition(p, env) -> float:
-    """The note's d_min written out: distance to the nearest offset polygon or shrunk workspace side."""
+    """d_min (section 3.3.2, eq. 6) written out: distance to the nearest offset polygon or shrunk workspace side."""
     p = shapely.Point(*p)
     if not env.workspace.covers(p) or any(poly.covers(p) for poly in env.merged):
         return 0.0

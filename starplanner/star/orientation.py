@@ -89,9 +89,9 @@ def arc_to(pose: Pose, sense: int, R: float, target: np.ndarray) -> Primitive:
 
 
 def d_min_many(xy, env) -> np.ndarray:
-    """d_min for many points: the distance from the tracking point to the nearest offset polygon or shrunk
-    workspace side (note, 5). The free region is the shrunk workspace less the offset polygons, so inside it
-    that is the distance to its boundary; outside it (in an offset polygon, or beyond the workspace) 0."""
+    """d_min for many points (section 3.3.2, eq. 6): the distance from the tracking point to the nearest offset
+    polygon or shrunk workspace side. The free region is the shrunk workspace less the offset polygons, so inside
+    it that is the distance to its boundary; outside it (in an offset polygon, or beyond the workspace) 0."""
     pts = shapely.points(np.asarray(xy, float).reshape(-1, 2))
     if env.free.is_empty:
         return np.zeros(len(pts))
