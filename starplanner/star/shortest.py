@@ -92,8 +92,7 @@ def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf,
         Called after every step (a forward step and its backward pass) with a `TahaStep`, the labels as they
         are then: how Tables I and II are read (a visitor, as networkx's algorithms take).
     stop : callable, optional
-        Looked at before every node's step (the backward passes make a sweep O(K^2) steps): once it is true
-        the search ends with no path (the caller asks `stop()` to tell that from a graph with none).
+        Looked at before every node's step (a sweep is O(K^2)): once true, no path (ask `stop()` to tell why).
 
     Returns
     -------
@@ -114,7 +113,6 @@ def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf,
     u = np.full(K, math.inf)
     pred = [-1] * K
     u[0] = 0.0
-
     stopped = False
 
     def sweep() -> bool:
@@ -147,10 +145,9 @@ def taha(M: np.ndarray, variant: str = "paper", unreal: float = math.inf,
         return changed
 
     sweep()
-    if variant == "exact":
-        for _ in range(K + 1):
-            if stopped or not sweep():
-                break
+    for _ in range(K + 1 if variant == "exact" else 0):
+        if stopped or not sweep():
+            break
     reached = not stopped and math.isfinite(u[K - 1]) and u[K - 1] < unreal
     nodes = _trace(pred, K - 1, 0) if reached else ()
     labels = tuple((float(a), b) for a, b in zip(u, pred, strict=True))
