@@ -4,10 +4,11 @@ killed at the deadline and may not grow past CHILD_MEMORY_CAP.
 Some work is a single call into a C library that no Python check can interrupt (a GEOS buffer of a polygon with
 tens of thousands of vertices takes minutes and gigabytes). `call_within(stop, fn, *args)` runs `fn(*args)` in a
 child forked from this process, hands back its result through a pipe, and kills the child when `stop`'s
-deadline passes first (returning `TIMED_OUT`). The child's address space may grow by at most CHILD_MEMORY_CAP
-beyond what it inherits (RLIMIT_AS); past it the call raises `OutOfMemory` here (one line: what needed more).
-Where there is no deadline, no `fork` start method, or this process is daemonic (it may not have children), the
-call runs here, unbounded. Other exceptions raised in the child are raised here.
+deadline passes first (returning `TIMED_OUT`). The child is forked with `os.fork` itself, not through
+multiprocessing, so daemonic processes (a study's runs, Dask workers) bound their calls too. The child's address
+space may grow by at most CHILD_MEMORY_CAP beyond what it inherits (RLIMIT_AS); past it the call raises
+`OutOfMemory` here (one line: what needed more). Without a deadline, or without `os.fork`, the call runs here,
+unbounded. Other exceptions raised in the child are raised here.
 
 `polygon_work(polygons)` estimates, in seconds, what GEOS's buffers and unions of the polygons cost (linear in
 their vertices, quadratic in the largest polygons' on spiky ones), so callers fork only the calls that are
@@ -16,8 +17,10 @@ worth a child (`HEAVY_WORK`: about 50 ms of forking and handing the result back)
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import os
+import pickle
+import select
+import signal
 from collections.abc import Callable
 from typing import Any
 
@@ -75,25 +78,40 @@ def _out_of_memory(exc: BaseException) -> bool:
     return isinstance(exc, MemoryError) or "bad_alloc" in str(exc)
 
 
-def _child(conn, fn: Callable, args: tuple, cap: int) -> None:
+def _answer(fn: Callable, args: tuple, cap: int) -> tuple[bool, Any]:
+    """(True, fn(*args)) or (False, the exception), the child's side; running out of memory is OutOfMemory."""
     try:
         _cap_memory(cap)
-        conn.send((True, fn(*args)))
+        return True, fn(*args)
     except Exception as exc:  # noqa: BLE001  (handed to the parent, which raises it)
         if _out_of_memory(exc):
             exc = OutOfMemory(f"{getattr(fn, '__name__', fn)} needs more than {cap / (1 << 30):.3g} GiB of memory "
                               "(the cap of a bounded stage): refused")
+        return False, exc
+
+
+def _child(w: int, fn: Callable, args: tuple, cap: int) -> None:
+    """In the forked child: compute, pickle the answer into the pipe, and leave without running anything of the
+    parent's (atexit handlers, buffered output)."""
+    code = 0
+    try:
+        answer = _answer(fn, args, cap)
         try:
-            conn.send((False, exc))
-        except Exception:  # noqa: BLE001  (an exception that cannot be pickled: its text)
-            conn.send((False, RuntimeError(str(exc))))
+            data = pickle.dumps(answer)
+        except Exception as exc:  # noqa: BLE001  (an answer that cannot be pickled: its text)
+            data = pickle.dumps((False, RuntimeError(f"{getattr(fn, '__name__', fn)}: {exc}")))
+        with os.fdopen(w, "wb") as f:
+            f.write(data)
+    except BaseException:  # noqa: BLE001
+        code = 1
     finally:
-        conn.close()
+        os._exit(code)
 
 
 def can_bound() -> bool:
-    """Whether `call_within` can bound a call here (a fork start method, and a process that may have children)."""
-    return "fork" in mp.get_all_start_methods() and not mp.current_process().daemon
+    """Whether `call_within` can bound a call here: a POSIX fork (daemonic processes too, such as a study's
+    run or a Dask worker: the child is forked directly, not through multiprocessing)."""
+    return hasattr(os, "fork")
 
 
 def call_within(stop, fn: Callable, *args: Any, memory_cap: int = CHILD_MEMORY_CAP) -> Any:
@@ -101,22 +119,31 @@ def call_within(stop, fn: Callable, *args: Any, memory_cap: int = CHILD_MEMORY_C
     when the child needs more than `memory_cap` bytes."""
     if stop.deadline is None or not can_bound():
         return fn(*args)
-    fork = mp.get_context("fork")
-    recv, send = fork.Pipe(duplex=False)
-    proc = fork.Process(target=_child, args=(send, fn, args, memory_cap), daemon=True)
-    proc.start()
-    send.close()
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child
+        os.close(r)
+        _child(w, fn, args, memory_cap)
+    os.close(w)
+    chunks, done = [], False
     try:
-        if not recv.poll(stop.remaining()):
-            return TIMED_OUT
-        ok, value = recv.recv()
-    except EOFError:
-        raise RuntimeError(f"the child running {getattr(fn, '__name__', fn)} died without an answer") from None
+        while True:
+            ready, _, _ = select.select([r], [], [], stop.remaining())
+            if not ready:
+                return TIMED_OUT
+            data = os.read(r, 1 << 20)
+            if not data:
+                done = True
+                break
+            chunks.append(data)
     finally:
-        if proc.is_alive():
-            proc.kill()
-        proc.join()
-        recv.close()
+        os.close(r)
+        if not done:
+            os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+    if not chunks:
+        raise RuntimeError(f"the child running {getattr(fn, '__name__', fn)} died without an answer")
+    ok, value = pickle.loads(b"".join(chunks))
     if not ok:
         raise value
     return value

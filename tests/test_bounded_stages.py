@@ -133,3 +133,26 @@ def test_yens_corner_graph_is_built_under_the_deadline():
     out = subprocess.run([sys.executable, "-c", _WAVY], capture_output=True, text=True, timeout=120, cwd=ROOT)
     got = json.loads(out.stdout.strip().splitlines()[-1])
     assert got["t"] <= 10 * 1.05 + 0.5 and got["rss"] < 1 << 30, got
+
+
+def _bounded_sleep(q) -> None:
+    import time
+
+    from starplanner.bounded import TIMED_OUT
+
+    t0 = time.perf_counter()
+    got = call_within(Termination(0.3), time.sleep, 5.0)
+    q.put((got is TIMED_OUT, time.perf_counter() - t0))
+
+
+def test_a_daemonic_process_bounds_its_calls_too():
+    """A study's run is a daemonic child, which multiprocessing forbids children: the call ran unbounded there."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("fork")
+    q = ctx.Queue()
+    p = ctx.Process(target=_bounded_sleep, args=(q,), daemon=True)
+    p.start()
+    timed_out, elapsed = q.get(timeout=30)
+    p.join()
+    assert timed_out and elapsed < 1.5
