@@ -69,7 +69,8 @@ class MotionCheck:
         v = checker.vehicle
         # the farthest body point from an arc's centre; hulls per radian of turning as the sweep samples it
         r_far = self.radius + v.circumradius
-        dphi = 2.0 * math.acos(max(-1.0, 1.0 - checker.sweep_tolerance / r_far))
+        # 2 acos(1 - tol / r_far), as the sweep counts it (`sweep._sweep_count`), without 1 - x's cancellation
+        dphi = 4.0 * math.asin(min(1.0, math.sqrt(0.5 * checker.sweep_tolerance / r_far)))
         self._hulls_per_radian = 1.0 / dphi if dphi > 0 else math.inf
 
     def path(self, a: Pose, b: Pose) -> Path:

@@ -91,3 +91,12 @@ def test_planners_whose_arcs_have_a_radius_of_1e12_m_reach_the_goal(name):
     assert r.solved, r.reason
     assert any(p.is_arc and abs(p.curvature) <= 1e-12 for p in r.path.primitives)
     assert r.path.end.distance(scene.goal) < 1e-3
+
+
+@pytest.mark.parametrize("name", ["reeds-shepp", "star", "laumond", "hybrid-astar", "ompl-rrtstar-rs"])
+def test_every_planner_answers_at_a_turning_radius_of_1e15_m(name):
+    """Arcs of curvature 1e-15 are arcs now: a motion check that divided by a hull angle rounded to 0 raised
+    OverflowError (the sweep and the motion check count hulls without 1 - cos's cancellation)."""
+    s = Scene.build("huge-R", (0, 0, 100, 100), (), Vehicle(1.0, 1.0, 1e15), Pose(10, 50, 0), Pose(90, 50, 0))
+    r = get_planner(name).plan(s, time_limit=1.0, seed=1)
+    assert r.solved or r.reason
