@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from starplanner.collision import Collision, SweepTooLarge
+from starplanner.collision import Collision, CollisionChecker, SweepTooLarge
 from starplanner.frame import local_frame
 from starplanner.path import Path
 from starplanner.precision import coordinate_resolution, vehicle_size
@@ -102,7 +102,7 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
     gap_floor = min(coordinate_resolution(scene.bounds), position_tolerance(scene))
     frame = local_frame(scene)  # checked in the frame it is planned in: the scene centred on the origin
     path, scene = frame.path_to_local(path), frame.scene(scene)
-    checker = scene.world.validator_checker  # its own: no state a planner's checker holds (its grid) is trusted
+    checker = validator_checker(scene)
     length, max_k, turning = path.length, path.max_curvature, path.total_turning
     problems = _kinematic_problems(path, scene, gap_floor)
     s_err, s_herr = path.start.distance(scene.start), path.start.heading_error(scene.start)
@@ -142,6 +142,15 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
         valid=not problems,
         problems=tuple(problems),
     )
+
+
+def validator_checker(scene) -> CollisionChecker:
+    """The validator's own checker: the world's `validator_checker` (no state a planner's checker holds, its
+    occupancy grid least of all, is trusted), or for a scene-like object without a world a fresh one that never
+    builds the grid."""
+    world = getattr(scene, "world", scene)
+    checker = getattr(world, "validator_checker", None)
+    return checker if isinstance(checker, CollisionChecker) else CollisionChecker(scene, grid=False)
 
 
 def _clearances(path: Path, checker, step: float | None, wanted: bool) -> np.ndarray:
