@@ -1,7 +1,8 @@
 """One metrics module: every planner's path is scored here, never by the planner itself.
 
 `evaluate(path, scene)` returns `Metrics`, including the single `valid` verdict: collision-free (swept body,
-see collision.py), curvature <= 1/R, heading continuous along the path (exact primitives are continuous
+see collision.py, by the world's `validator_checker`, which shares no state with the planners' checker and never
+builds an occupancy grid), curvature <= 1/R, heading continuous along the path (exact primitives are continuous
 within themselves; the junctions are checked), and start and goal reached within 1 cm and 0.5 degrees
 (scaled to the scene for very small scenes).
 
@@ -101,7 +102,7 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
     gap_floor = min(coordinate_resolution(scene.bounds), position_tolerance(scene))
     frame = local_frame(scene)  # checked in the frame it is planned in: the scene centred on the origin
     path, scene = frame.path_to_local(path), frame.scene(scene)
-    checker = CollisionChecker.of(scene)
+    checker = validator_checker(scene)
     length, max_k, turning = path.length, path.max_curvature, path.total_turning
     problems = _kinematic_problems(path, scene, gap_floor)
     s_err, s_herr = path.start.distance(scene.start), path.start.heading_error(scene.start)
@@ -141,6 +142,15 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
         valid=not problems,
         problems=tuple(problems),
     )
+
+
+def validator_checker(scene) -> CollisionChecker:
+    """The validator's own checker: the world's `validator_checker` (no state a planner's checker holds, its
+    occupancy grid least of all, is trusted), or for a scene-like object without a world a fresh one that never
+    builds the grid."""
+    world = getattr(scene, "world", scene)
+    checker = getattr(world, "validator_checker", None)
+    return checker if isinstance(checker, CollisionChecker) else CollisionChecker(scene, grid=False)
 
 
 def _clearances(path: Path, checker, step: float | None, wanted: bool) -> np.ndarray:
