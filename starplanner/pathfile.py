@@ -42,8 +42,8 @@ _PRIMITIVE_KEYS = ("x", "y", "theta", "length", "curvature", "direction")
 STATUSES = ("solved", "failed", "timeout")
 POSE_FIELDS = (["x", "y", "theta"], ["x", "y", "theta", "direction"])
 UNITS = {"length": "m", "angle": "rad", "time": "s", "curvature": "1/m"}
-_META = ("status", "reason", "planner", "scene", "units", "angle_unit", "planning_time_s", "length", "cusps",
-         "step", "arc_max_turn_rad", "pose_fields")
+_META = ("status", "reason", "planner", "scene", "units", "angle_unit", "planning_time_s", "budget_ended_by",
+         "length", "cusps", "step", "arc_max_turn_rad", "pose_fields")
 #: what `check` needs besides the geometry: what `plan` writes into every file
 CHECK_NEEDS = ("status", "length", "cusps", "step", "pose_fields", "poses")
 
@@ -195,12 +195,19 @@ def _pose_fields(v, where: str) -> list:
     return v
 
 
+def _budget_ended_by(v, where: str):
+    """None, "time" or "iterations" (`PlanResult.budget_ended_by`)."""
+    if v not in (None, "time", "iterations"):
+        raise PathFileError(f"{where}: expected null, \"time\" or \"iterations\", got {v!r}")
+    return v
+
+
 _PARSERS = {
     "status": _status, "reason": lambda v, w: _optional(v, w, _text), "planner": lambda v, w: _optional(v, w, _text),
     "scene": lambda v, w: _optional(v, w, _text), "units": _units, "angle_unit": _angle_unit,
     "planning_time_s": lambda v, w: _optional(v, w, _number), "length": lambda v, w: _optional(v, w, _number),
     "cusps": lambda v, w: _optional(v, w, _count), "step": _positive, "arc_max_turn_rad": _positive,
-    "pose_fields": _pose_fields,
+    "pose_fields": _pose_fields, "budget_ended_by": _budget_ended_by,
 }
 
 

@@ -129,7 +129,8 @@ def test_poses_only_in_degrees_with_no_unit_get_the_hint(planned, capsys):
     scene, out = planned
     d = json.loads(out.read_text())
     rows = [[x, y, math.degrees(t), s] for x, y, t, s in d["poses"]]
-    out.write_text(json.dumps({"poses": rows}))
+    keep = ("status", "length", "cusps", "step", "pose_fields")  # what check needs; no unit declared, no primitives
+    out.write_text(json.dumps({**{k: d[k] for k in keep}, "poses": rows}))
     capsys.readouterr()
     assert main(["check", str(scene), str(out)]) == 1
     said = capsys.readouterr().out
@@ -138,7 +139,9 @@ def test_poses_only_in_degrees_with_no_unit_get_the_hint(planned, capsys):
 
 def test_a_colliding_path_in_radians_gets_no_units_hint(tmp_path, example_dict, capsys):
     scene = _write(tmp_path, example_dict)
-    path = _write(tmp_path, {"poses": [[1, 7, 0, 1], [11, 7, 0, 1]]}, "p.json")
+    path = _write(tmp_path, {"status": "solved", "length": 10.0, "cusps": 0, "step": 10.0,
+                             "pose_fields": ["x", "y", "theta", "direction"], "poses": [[1, 7, 0, 1], [11, 7, 0, 1]]},
+                  "p.json")
     assert main(["check", str(scene), str(path)]) == 1
     assert "hint:" not in capsys.readouterr().out
 
@@ -149,10 +152,11 @@ def test_plan_prints_and_records_budget_ended_by(planned, tmp_path, capsys):
     scene, out = planned
     assert json.loads(out.read_text())["budget_ended_by"] is None  # the key is always there
     capsys.readouterr()
-    assert main(["plan", str(scene), "--planner", "ompl-rrtconnect-rs", "--param", "iterations=100000", "--seed",
-                 "1", "--out", str(out)]) == 0
-    assert "(budget ended by " in capsys.readouterr().out
-    assert json.loads(out.read_text())["budget_ended_by"] in ("time", "iterations")
+    # RRT* keeps improving until its budget ends: here its 300 iterations, long before the 60 s limit
+    assert main(["plan", str(scene), "--planner", "ompl-rrtstar-rs", "--param", "iterations=300", "--seed", "1",
+                 "--time-limit", "60", "--out", str(out)]) == 0
+    assert "(budget ended by iterations)" in capsys.readouterr().out
+    assert json.loads(out.read_text())["budget_ended_by"] == "iterations"
 
 
 def test_a_step_too_fine_for_any_path_is_refused_before_planning(tmp_path, example_dict, capsys):

@@ -154,7 +154,7 @@ def _solve_rate(planner, params, time_limit):
     return solved
 
 
-@pytest.mark.parametrize("name", DETERMINISTIC)
+@pytest.mark.parametrize("name", sorted(FLOORS))  # the built-in ones (a test's plugin may have registered more)
 def test_deterministic_planners_solve_most_generated_scenes(name):
     solved = _solve_rate(name, {}, 5)
     if name == "reeds-shepp":

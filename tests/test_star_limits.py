@@ -24,7 +24,7 @@ def test_disk_clearance_tolerance_is_a_fraction_of_the_vehicle_not_of_the_scene(
     wall = shapely.box(10, 0, 10.5, 9.75)
     s = Scene.build("w", (0, 0, size, size), (wall,), Vehicle(1.0, 0.6, 1.0), Pose(5, 10, 0), Pose(15, 15, 0))
     dc = DiskClearance(s, 0.5)
-    assert dc.tol == pytest.approx(1e-9 * s.vehicle.turning_radius)
+    assert dc.tol == pytest.approx(1e-9 * min(s.vehicle.length, s.vehicle.width))  # the smaller side, not R
     # a line 1 mm closer than d to the wall is refused in a 20 m scene and in a 1e7 m one alike
     near = Primitive(Pose(10 - 0.5 + 1e-3, 1.0, math.pi / 2), 5.0, 0.0, 1)
     clear = Primitive(Pose(10 - 0.5 - 1e-3, 1.0, math.pi / 2), 5.0, 0.0, 1)

@@ -52,8 +52,8 @@ out["children_maxrss"] = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss 
 print(json.dumps(out))
 """
 
-FAMILIES = [("star", {}), ("star-paper", {}), ("star-reverse", {}), ("laumond", {}), ("hybrid-astar", {}),
-            ("hybrid-astar", {"xy_resolution": 5.0})]
+FAMILIES = [("star", {}), ("star-paper", {}), ("star-reverse", {}), ("star-plus", {}), ("laumond", {}),
+            ("hybrid-astar", {}), ("hybrid-astar", {"xy_resolution": 5.0})]
 
 
 @pytest.mark.slow

@@ -16,11 +16,12 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from starplanner.path import Path, line
+from starplanner.planner import NEVER, Termination
 from starplanner.scene import Pose, Scene, Vehicle
 from starplanner.star.candidates import CornerSource
 from starplanner.star.fillet import FilletError, heading, smooth
-from starplanner.star.offset import offset_environment
 from starplanner.star.orientation import d_min_at
+from starplanner.star.pipeline import offset_within
 from starplanner.star.presets import STAR
 
 
@@ -71,17 +72,19 @@ def guide_scene(scene: Scene, level: GuideLevel) -> Scene:
     return scene.stand_in(Vehicle(side, side, v.turning_radius * level.radius_scale, v.can_reverse))
 
 
-def route(scene: Scene, mitre_limit: float | None = STAR.mitre_limit) -> tuple[CornerSource | None, float]:
+def route(scene: Scene, mitre_limit: float | None = STAR.mitre_limit, stop: Termination = NEVER
+          ) -> tuple[CornerSource | None, float]:
     """Stages 1-3 only: the corners searched and the length of the shortest straight-line path PA among the
-    scene's offset polygons (inf when there is none, or an end lies inside one). A path that follows the route
-    those offsets leave is no shorter than PA. The corners are handed on to `plan_pipeline`, which then reuses
-    stages 1-2 and this PA instead of computing them again."""
-    env = offset_environment(scene, mitre_limit)
-    if env.free.is_empty:
+    scene's offset polygons (inf when there is none, an end lies inside one, or `stop` came first). A path that
+    follows the route those offsets leave is no shorter than PA. The corners are handed on to `plan_pipeline`,
+    which then reuses stages 1-2 and this PA instead of computing them again. Stage 1 runs through
+    `pipeline.offset_within` (a forked, memory-capped child on huge polygons: `bounded.OutOfMemory` past it)."""
+    env = offset_within(scene, mitre_limit, stop)
+    if env is None or env.free.is_empty:
         return None, math.inf
     src = CornerSource(env, reduced=True)  # the bendable corners and segment test `star`'s exact PA search uses
     s, g = scene.start, scene.goal
-    sp, _, _ = src.exact_pa((s.x, s.y), (g.x, g.y))
+    sp, _, _ = src.exact_pa((s.x, s.y), (g.x, g.y), stop)
     return src, (sp.length if sp.found else math.inf)
 
 

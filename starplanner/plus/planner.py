@@ -56,6 +56,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from starplanner.bounded import OutOfMemory
 from starplanner.params import flag, integer, number
 from starplanner.path import Path
 from starplanner.planner import Planner, PlanResult, Termination, failed, solved, timed_out
@@ -143,7 +144,13 @@ class _Call:
                 break
             t_phase = time.perf_counter()
             g_scene = guide_scene(self.scene, level)
-            corners, pa_len = route(g_scene, STAR.mitre_limit)
+            try:
+                corners, pa_len = route(g_scene, STAR.mitre_limit, self.stop)
+            except OutOfMemory as exc:
+                self.reasons.append(f"{level.label}: {exc}")
+                continue
+            if self.stop():
+                break
             if level.d is None:
                 paper = pa_len
             elif skip and pa_len >= paper - p.route_gain * R:

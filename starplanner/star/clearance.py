@@ -10,6 +10,7 @@ import numpy as np
 import shapely
 
 from starplanner.path import Primitive
+from starplanner.precision import vehicle_size
 from starplanner.scene import Scene
 
 
@@ -25,7 +26,7 @@ class DiskClearance:
         self.box = (xmin + d, ymin + d, xmax - d, ymax - d)
         # contact tolerance: a tiny fraction of the vehicle, never of the scene (a 1e-9 x extent tolerance
         # let a 0.6 m car through a 0.5 m gap in a scene 5e8 m wide)
-        self.tol = 1e-9 * scene.vehicle.turning_radius
+        self.tol = 1e-9 * vehicle_size(scene.vehicle)
         self.sag = 1e-4 * scene.vehicle.turning_radius
 
     def _points(self, prim: Primitive) -> np.ndarray:

@@ -34,6 +34,7 @@ from starplanner.bounded import HEAVY_WORK, TIMED_OUT, OutOfMemory, call_within,
 from starplanner.params import check_fields, choice, declared, flag, integer, number, setting
 from starplanner.path import Path, Primitive, line
 from starplanner.planner import NEVER, Termination
+from starplanner.precision import vehicle_size
 from starplanner.scene import Pose, Scene
 from starplanner.star.assemble import FORWARD, PAPER_LEGS, Assembler, EndManeuver, LegPolicy, Legs, Reversal
 from starplanner.star.candidates import CornerSource, PACandidate, PASearch, PASource, TooLarge
@@ -180,7 +181,7 @@ def _plan_from(ctx: Setup, q: Query) -> Attempt:
     """Stages 3-6 from the query's start and goal: PA candidates, shortest first, until one gives a PC."""
     start, goal = q.scene.start, q.scene.goal
     search = PASearch(ctx.corners, (start.x, start.y), (goal.x, goal.y), ctx.search, ctx.k_paths, ctx.stop,
-                      tol=1e-9 * ctx.scene.vehicle.turning_radius)
+                      tol=1e-9 * vehicle_size(ctx.scene.vehicle))
     att = Attempt(search, timings={"fillet": 0.0, "orientation": 0.0})
     reasons: list[Failure] = []
     for batch in (search.first, search.rest):  # the longer candidates only if the first ones fail
@@ -323,7 +324,7 @@ def plan_pipeline(scene: Scene, settings: StarSettings = StarSettings(), *, stop
     ctx = Setup(scene, env, corners, DiskClearance(scene, env.d), scene.checker,
                 Assembler(scene, env, settings.rule, settings.max_arcs, legs), settings.search, settings.k_paths,
                 stop)
-    if scene.start.distance(scene.goal) <= 1e-9 * scene.vehicle.turning_radius:  # one point: turn there
+    if scene.start.distance(scene.goal) <= 1e-9 * vehicle_size(scene.vehicle):  # one point: turn there
         return _in_place(ctx, StarArtefacts(env=env, timings=timings))
 
     first = _plan_from(ctx, Query(scene, ctx.assembler))
