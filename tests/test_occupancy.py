@@ -95,7 +95,7 @@ def test_a_checker_with_the_grid_gives_the_same_verdicts_and_first_collisions():
 
 def test_chunked_hulls_are_the_per_primitive_hulls_exactly():
     """`_chunk_hulls` builds a chunk's hulls in one numpy pass; they must be the numbers `_block_hulls` gives
-    primitive by primitive (the validator's `sweep_hulls` and `_refine` use those), bit for bit."""
+    primitive by primitive (the validator's `sweep_hulls` and `_confirm` use those), bit for bit."""
     scene = cluttered(4)
     checker = CollisionChecker(scene.world)
     n = 0

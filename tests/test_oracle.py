@@ -169,11 +169,11 @@ def _near_misses(draw):
     return Path(prims), sq
 
 
-def _dense_verdicts(path, square, eps):
+def _dense_verdicts(path, square, eps, clear_by=5e-4):
     """Brute force, for the property test: footprints every 0.5 mm of the body's motion. Returns (deep, clear):
     deep, some sampled footprint eroded by eps overlaps the square's interior (so the true path overlaps it by
-    more than eps); clear, every sampled full footprint is more than 0.5 mm from it (so the true sweep, whose
-    points are within 0.25 mm of a sample's, does not touch it)."""
+    more than eps); clear, every sampled full footprint is more than `clear_by` (>= 0.5 mm) from it (so the true
+    sweep, whose points are within 0.25 mm of a sample's, stays clear_by - 0.25 mm from it)."""
     v, step = CAR, 5e-4
     d = math.hypot(v.length / 2, v.width / 2)
     deep, gap = False, math.inf
@@ -191,7 +191,7 @@ def _dense_verdicts(path, square, eps):
         eroded = rects(v.length / 2 - eps, v.width / 2 - eps)
         deep = deep or bool(shapely.relate_pattern(eroded, square, "2********").any())
         gap = min(gap, float(shapely.distance(rects(v.length / 2, v.width / 2), square).min()))
-    return deep, gap > step
+    return deep, gap > clear_by
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -208,9 +208,24 @@ def test_the_oracle_never_misses_what_dense_sampling_finds(case):
         assert rep.ok, rep.problems  # not conservative beyond its tolerance
 
 
-@pytest.mark.xfail(strict=True, reason="the shared sweep's hull of two footprints on an arc overshoots the swept "
-                   "body on the turn's inner side at first order in the hull's angle (about 14 mm for the 0.6 m "
-                   "car at R = 1), not within its sweep tolerance (0.6 mm) as collision/__init__.py says")
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(_near_misses())
+def test_the_shared_sweep_agrees_with_dense_sampling_beyond_its_tolerance(case):
+    # what the validator sweeps with: an overlap deeper than the oracle's eps is always found, and a sweep clear
+    # by more than twice the sweep tolerance (plus dense sampling's own 0.25 mm) is never called a collision
+    path, square = case
+    s = unchecked_scene((-20, -20, 30, 30), (square,), CAR, path.start, path.end)
+    checker = s.world.validator_checker
+    deep, clear = _dense_verdicts(path, square, 1e-4 * min(CAR.length, CAR.width),
+                                  clear_by=2 * checker.sweep_tolerance + 2.5e-4)
+    hit = checker.first_collision(path)
+    event(f"deep={deep} clear={clear} hit={hit is not None}")
+    if deep:
+        assert hit is not None
+    if clear:
+        assert hit is None, hit
+
+
 def test_the_validator_is_conservative_by_at_most_its_sweep_tolerance():
     # a quarter turn left about c = (5, 6): no body point comes nearer c than the near side's midpoint, 0.7 m
     # from it, so a vertex 5 mm nearer (0.695 m, at -45 deg) is clear of the swept body by 5 mm; the oracle and

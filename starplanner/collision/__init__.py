@@ -8,7 +8,9 @@ Paths are checked by sweeping, not by spot checks: between consecutive samples t
 cover is enclosed in the convex hull of the two footprints, each grown by the largest sagitta any body
 point's circular motion can have over that interval. For a line the hull of the two end footprints is the
 swept area exactly, so a line is one hull however long; arcs are split so that the sagitta stays below
-`sweep_tolerance`. Nothing between samples is missed; the check is conservative by at most that tolerance.
+`sweep_tolerance`. Nothing between samples is missed. A hull that hits is split into finer hulls until one
+shorter than the tolerance hits (a collision) or none does (an arc's coarse hull reaches beyond its sweep on the
+turn's inner side), so the check is conservative by about that tolerance.
 
 Memory and time are bounded whatever the path: hulls are built and tested in chunks of `SWEEP_CHUNK`, and a
 path needing more than `MAX_SWEEP_HULLS` hulls (arcs turning millions of times, or a body tiny against its

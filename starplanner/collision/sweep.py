@@ -1,11 +1,14 @@
 """Sweeps: a path's swept body enclosed in convex hulls, and the first place it overlaps an obstacle.
 
-Between consecutive samples the region the body can cover is enclosed in the convex hull of the two footprints,
-each grown by the largest sagitta any body point's circular motion can have over that interval. For a line the
-hull of the two end footprints is the swept area exactly, so a line is one hull however long; arcs are split so
-that the sagitta stays below `sweep_tolerance`. Nothing between samples is missed; the check is conservative by
-at most that tolerance. Memory and time are bounded: hulls are built and tested in chunks of `SWEEP_CHUNK`, and a
-path needing more than `MAX_SWEEP_HULLS` hulls is refused with `SweepTooLarge` before anything is allocated.
+Between consecutive samples the region the body can cover is enclosed in the convex hull of the two footprints, each
+grown by the largest sagitta any body point's circular motion can have over that interval. For a line the hull of
+the two end footprints is the swept area exactly, so a line is one hull however long; arcs are split so that the
+sagitta stays below `sweep_tolerance`. Nothing between samples is missed. A hull that hits is split in finer hulls
+(each grown by its own sagitta) until one shorter than the tolerance hits, or none does: an arc's coarse hull
+reaches beyond its sweep (its growth, and chords across the turn's inner side), so a hit there is confirmed before
+it counts, and the check is conservative by about the tolerance, not by the coarse hull's overshoot. Memory and time
+are bounded: hulls are built and tested in chunks of `SWEEP_CHUNK`, and a path needing more than `MAX_SWEEP_HULLS`
+hulls is refused with `SweepTooLarge` before anything is allocated.
 
 `SweepChecks` is the part of `CollisionChecker` that does this (a mixin: the checker's state is its own).
 """
@@ -212,53 +215,62 @@ class SweepChecks:
             yield pending
 
     def _first_in(self, pending) -> Collision | None:
-        """The first collision among a chunk of hull blocks (several primitives tested in one shapely call)."""
+        """The first collision among a chunk of hull blocks (several primitives tested in one shapely call): the
+        coarse hulls that hit, in order, each confirmed by `_confirm` (an arc's coarse hull can hit where its
+        sweep does not)."""
         out, hit = self._hull_hits(self._chunk_hulls(pending))
         bad = np.flatnonzero(out | (hit >= 0))
         if len(bad) == 0:
             return None
-        i = int(bad[0])
-        for prim, s0, t, grow in pending:
-            n = len(t) - 1
-            if i < n:
-                what = "the bounds" if out[i] else f"obstacle {int(hit[i])}"
-                lo, what = self._refine(prim, float(t[i]), float(t[i + 1]), grow, what)
+        starts = np.cumsum([0] + [len(t) - 1 for _, _, t, _ in pending])
+        for i in bad:
+            b = int(np.searchsorted(starts, i, side="right")) - 1
+            prim, s0, t, grow = pending[b]
+            j = int(i - starts[b])
+            what = "the bounds" if out[i] else f"obstacle {int(hit[i])}"
+            found = self._confirm(prim, float(t[j]), float(t[j + 1]), grow, what)
+            if found is not None:
+                lo, what = found
                 x, y, th = prim.pose_at(lo)
                 return Collision(s0 + float(lo), Pose(float(x), float(y), float(th)), what)
-            i -= n
-            out, hit = out[n:], hit[n:]
         return None
 
-    def _refine(self, prim: Primitive, lo: float, hi: float, grow: float, what: str) -> tuple[float, str]:
-        """Split [lo, hi] until the first colliding sub-hull is shorter than the sweep tolerance; stops where
-        float64 can split no further (a few ulps of the distances), so tiny arcs cannot loop forever."""
-        for _ in range(64):
-            floor = 8.0 * math.ulp(max(abs(lo), abs(hi), 1e-300))
-            if hi - lo <= max(self.sweep_tolerance, floor):
-                break
-            t = np.linspace(lo, hi, 17)
-            o2, h2 = self._hull_hits(self._block_hulls(prim, t, grow))
-            sub = np.flatnonzero(o2 | (h2 >= 0))
-            if len(sub) == 0:
-                break  # only the coarse hull touched: report its start
-            j = int(sub[0])
+    def _confirm(self, prim: Primitive, lo: float, hi: float, grow: float, what: str, depth: int = 0
+                 ) -> tuple[float, str] | None:
+        """A hull over [lo, hi] that hits: split it in 16 (each sub-hull grown only by its own sagitta) and
+        confirm the first sub-hull that hits, depth first, until one is shorter than the sweep tolerance (or than
+        float64 can split: a few ulps), which is where the body first touches; None where every sub-hull is free.
+        On a line the hull is the swept area exactly, so a hit is always confirmed; on an arc the coarse hull's
+        growth and its chords across the turn's inner side (first order in its angle: about 14 mm for a 0.6 m car
+        at R = 1 and the default tolerance) reach beyond the sweep, and a hit there is no collision."""
+        floor = 8.0 * math.ulp(max(abs(lo), abs(hi), 1e-300))
+        if hi - lo <= max(self.sweep_tolerance, floor) or depth >= 64:
+            return lo, what
+        t = np.linspace(lo, hi, 17)
+        sub_grow = arc_sagitta((hi - lo) / 16.0, abs(prim.curvature), self.vehicle.circumradius) \
+            if prim.is_arc else 0.0
+        o2, h2 = self._hull_hits(self._block_hulls(prim, t, min(grow, sub_grow)))
+        for j in np.flatnonzero(o2 | (h2 >= 0)):
             if t[j] == lo and t[j + 1] == hi:
-                break
-            lo, hi = float(t[j]), float(t[j + 1])
-            what = "the bounds" if o2[j] else f"obstacle {int(h2[j])}"
-        return lo, what
+                return lo, what  # float64 splits no further
+            found = self._confirm(prim, float(t[j]), float(t[j + 1]), min(grow, sub_grow),
+                                  "the bounds" if o2[j] else f"obstacle {int(h2[j])}", depth + 1)
+            if found is not None:
+                return found
+        return None
 
     def path_free(self, path: Path) -> bool:
         return self.first_collision(path) is None
 
     def collides(self, path: Path) -> bool:
         """Whether the swept body overlaps an obstacle or leaves the bounds anywhere along the path: the verdict
-        of `first_collision` (the same hulls, the same chunks), without bisecting to locate the first hit."""
+        of `first_collision` (the same hulls, the same chunks), confirmed only where a coarse hull hits."""
         try:
             self.sweep_size(path)
         except SweepTooLarge:
             return True  # first_collision reports it colliding at its start
-        return any(self._any_hit(self._chunk_hulls(pending)) for pending in self._chunks(path))
+        return any(self._any_hit(self._chunk_hulls(pending)) and self._first_in(pending) is not None
+                   for pending in self._chunks(path))
 
     def _any_hit(self, corners: np.ndarray) -> bool:
         """Whether any hull (N, 8, 2) leaves the bounds or overlaps an obstacle (the tests of `_hull_hits`)."""
