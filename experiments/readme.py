@@ -1,5 +1,7 @@
 """`python -m experiments.readme`: copy the study and perf results into the README's marked sections, so the
-numbers the README quotes are the ones in paper_figures/ (run after `compare` and `perf`)."""
+numbers the README quotes are the ones in paper_figures/ (run after `compare`, `anytime` and `perf`): the paired
+headline of each group of suites (`<!-- headline-heldout -->`, `-hard`, `-older`, from compare/headline.md), time
+to quality (`<!-- quality-heldout -->`, `-hard`, from anytime/quality.md), Bench-MR and perf."""
 
 from __future__ import annotations
 
@@ -78,20 +80,30 @@ def perf_lines(p: PerfSummary) -> str:
     ])
 
 
+def sections(md: str) -> dict[str, str]:
+    """The `## ` sections of a report file (`headline.md`, `quality.md`) by the first word of their title
+    ("held-out", "hard", "older"), each without its title line."""
+    out: dict[str, str] = {}
+    for part in re.split(r"^## ", md, flags=re.M)[1:]:
+        title, _, body = part.partition("\n")
+        out[title.split()[0].lower()] = body.strip()
+    return out
+
+
+GROUPS = {"held-out": "heldout", "hard": "hard", "older": "older"}  # report group -> README tag suffix
+
+
 def main() -> int:
     readme = ROOT / "README.md"
     text = readme.read_text()
-    head = FIG / "compare" / "headline.md"
-    if head.exists():
-        text = _fill(text, "headline", head.read_text())
-    beyond = FIG / "compare" / "beyond.md"
-    if beyond.exists():
-        rows = beyond.read_text().splitlines()
-        pooled = [r for r in rows[2:] if r.startswith("| all suites |")]
-        text = _fill(text, "beyond-pooled", "\n".join([rows[0], rows[1], *pooled]))
-        text = _fill(text, "beyond", "\n".join(r for r in rows if not r.startswith("| all suites |")))
+    for study, tag in (("compare", "headline"), ("anytime", "quality")):
+        f = FIG / study / ("headline.md" if tag == "headline" else "quality.md")
+        if f.exists():
+            for group, body in sections(f.read_text()).items():
+                if group in GROUPS and f"<!-- {tag}-{GROUPS[group]} -->" in text:
+                    text = _fill(text, f"{tag}-{GROUPS[group]}", body)
     bm = FIG / "compare" / "summary_bench-mr.md"
-    if bm.exists():
+    if bm.exists() and "<!-- benchmr -->" in text:
         text = _fill(text, "benchmr", bm.read_text())
     perf = FIG / "perf" / "perf_summary.json"
     if perf.exists():

@@ -26,13 +26,13 @@ reference: star-plus
 suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter,
          hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter,
          narrow, paper, random-sparse, random-medium, random-dense, nonconvex, parking, bugtrap, warehouse, reverse,
-         tight, bench-mr, direct]
-scenes_per_suite: {random-sparse: 3, random-medium: 3, random-dense: 3, nonconvex: 3, bench-mr: 4, direct: 8,
-                   default: 100}
-seeds: [0, 1, 2]
+         tight, direct]
+# Bench-MR's worlds are left to their own reproduction (`python -m experiments.run benchmr_parking`, with Bench-MR's
+# 15 s / 45 s limits): here they would take half the study's time for four scenes.
+scenes_per_suite: {random-sparse: 3, random-medium: 3, random-dense: 3, nonconvex: 3, direct: 8, default: 100}
+# Two seeds (every planner on every scene twice): 3,760 runs, about an hour on 2 cores.
+seeds: [0, 1]
 budgets: [2.0]
-suite_budgets:   # Bench-MR's own time limits on its worlds (15 s Reeds-Shepp, 45 s Dubins planners)
-  bench-mr: {"-dubins": 45, "-rs": 15, "": 15}
 quick:
   planners: [{name: star-plus}, {name: star}, {name: hybrid-astar}, {name: ompl-rrtconnect-rs},
              {name: ompl-rrtstar-rs}]
