@@ -73,3 +73,16 @@ def test_best_known_only_ever_gets_shorter(tmp_path):
     assert best["a/s0"]["length"] == {"value": 9.5, "suite": "a", "scene": "s0", "label": "z", "seed": 3,
                                       "budget": 1.0, "study": "t"}
     assert "a/s1" not in best and json.loads(f.read_text())["note"] == "note"
+
+
+def test_the_solved_table_times_every_run_failures_included():
+    from starplanner.study.headline import solved_table
+
+    # x: 19 quick solutions and one failure that used its whole 2 s budget; its p95 sits between them
+    rows = [("x", "a", f"s{k}", 0, "solved", 10.0, 0.01 * (k + 1)) for k in range(19)]
+    rows += [("x", "a", "s19", 0, "failed", None, 2.0)]
+    t = solved_table(_runs(rows)).set_index("planner")
+    times = [0.01 * (k + 1) for k in range(19)] + [2.0]
+    assert t.at["x", "time_median_s"] == pytest.approx(np.median(times))
+    assert t.at["x", "time_p95_s"] == pytest.approx(np.quantile(times, 0.95))
+    assert 0.19 < t.at["x", "time_p95_s"] < 2.0 and t.at["x", "solved_%"] == pytest.approx(95.0)

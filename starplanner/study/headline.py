@@ -25,8 +25,9 @@ def _suite_weights(suites: pd.Series) -> np.ndarray:
 
 
 def solved_table(df: pd.DataFrame) -> pd.DataFrame:
-    """Per label: scenes, runs, the suite-weighted share of runs solved, scenes solved by at least one run, and
-    the share of claimed solutions the validator accepted."""
+    """Per label: scenes, runs, the suite-weighted share of runs solved, scenes solved by at least one run, the
+    share of claimed solutions the validator accepted, and the median and 95th percentile of the planning time
+    over all its runs (solved or not: the time to an answer)."""
     rows = []
     for label, g in df.groupby("label", sort=True):
         per_scene = g.assign(ok=g["status"] == SOLVED).groupby(["suite", "scene"])["ok"].mean().reset_index()
@@ -35,7 +36,9 @@ def solved_table(df: pd.DataFrame) -> pd.DataFrame:
         rows.append({"planner": label, "scenes": len(per_scene), "runs": len(g),
                      "solved_%": 100.0 * float((per_scene["ok"] * w).sum()),
                      "scenes_solved": int((per_scene["ok"] > 0).sum()),
-                     "valid_%_of_claimed": 100.0 * (g["status"] == SOLVED).sum() / claimed if claimed else math.nan})
+                     "valid_%_of_claimed": 100.0 * (g["status"] == SOLVED).sum() / claimed if claimed else math.nan,
+                     "time_median_s": float(g["planning_time"].median()),
+                     "time_p95_s": float(g["planning_time"].quantile(0.95))})
     return pd.DataFrame(rows).sort_values("solved_%", ascending=False, kind="stable").reset_index(drop=True)
 
 

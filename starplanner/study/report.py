@@ -138,7 +138,8 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict
         g = df[df["suite"].isin(suites)]
         if not len(g):
             continue
-        lines += [f"## {group}: {', '.join(suites)}", "", "Share of runs solved (every suite weighs the same):", "",
+        lines += [f"## {group}: {', '.join(suites)}", "",
+                  "Share of runs solved (every suite weighs the same), planning time over all runs:", "",
                   markdown_table(solved_table(g), ".3g"), f"{reference} against every other planner, paired on "
                   "the scenes both solve (ratio: its length over the other's; < 1 is shorter):", "",
                   markdown_table(reference_table(g, reference, boot), ".3g"),
