@@ -10,7 +10,10 @@ STAMP  := $(VENV)/.installed
 # imports, named here); the tests run the quick perf study against it, so every install has it.
 PEER   := extremitypathfinder networkx scipy
 
-.PHONY: demo test test-fast lint perf compare clean constraints
+# Test processes (pytest-xdist): the suite's files spread over the machine's two cores.
+JOBS   ?= 2
+
+.PHONY: demo test test-fast soak lint perf compare clean constraints
 
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -23,10 +26,15 @@ demo: $(STAMP)
 	$(BIN)/python -m experiments.run fig10
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n $(JOBS)
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m 'not slow and not benchmark'
+	$(BIN)/python -m pytest -q -n $(JOBS) -m 'not slow and not benchmark and not soak'
+
+# The largest sweeps (tens of thousands of motions, hundreds of scenes), each beside a smaller test of the same
+# property in the default run: minutes each, so not in `make test`.
+soak: $(STAMP)
+	$(BIN)/python -m pytest -q -n $(JOBS) -m soak
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -188,14 +188,18 @@ def figure(out: FilePath, rep: Report) -> None:
 
 def random_check(n: int, out: FilePath, progress: bool = True) -> Report:
     """Off-line: star-plus on random scenes 0..n-1 (random_scene(seed), 3 to 14 obstacles), each planned
-    twice: validator rejections, determinism (the same bytes), solved count and times."""
+    twice: validator rejections, determinism (the same bytes), solved count and times, and the median length over
+    the lower bound, on all scenes and on those whose direct path collides (where planning is needed)."""
+    from experiments.scenes.direct import direct_free
     from experiments.scenes.generators import random_scene
+    from starplanner.lower_bound import lower_bound
     from starplanner.scene import SceneError
 
     out.mkdir(parents=True, exist_ok=True)
     rep = Report()
     planner = get_planner("star-plus")
     times, solved, rejected, differ, scenes = [], 0, [], [], 0
+    ratios, planned = [], []  # length over the lower bound: every solved scene; those whose direct path collides
     t0 = time.perf_counter()
     for seed in range(n):
         try:
@@ -211,11 +215,18 @@ def random_check(n: int, out: FilePath, progress: bool = True) -> Report:
             rejected.append(seed)
         if a.status != b.status or _bytes(a) != _bytes(b):
             differ.append(seed)
+        if a.solved:
+            ratios.append(a.path.length / lower_bound(scene)[0])
+            if not direct_free(scene):
+                planned.append(ratios[-1])
         if progress and (seed + 1) % 50 == 0:
             print(f"  {seed + 1}/{n} ({time.perf_counter() - t0:.0f} s)", flush=True)
     rep.numbers.update({"scenes": scenes, "solved": solved, "validator rejections": len(rejected),
                         "not byte-identical": len(differ), "time median ms": 1e3 * float(np.median(times)),
-                        "time p95 ms": 1e3 * float(np.percentile(times, 95))})
+                        "time p95 ms": 1e3 * float(np.percentile(times, 95)),
+                        "length over lower bound, median (solved)": float(np.median(ratios)) if ratios else None,
+                        "scenes whose direct path collides, solved": len(planned),
+                        "length over lower bound, median (those)": float(np.median(planned)) if planned else None})
     text = "\n".join(f"- {k}: {v}" for k, v in rep.numbers.items())
     text += f"\n- rejected seeds: {rejected}\n- non-deterministic seeds: {differ}\n"
     f = out / "plus_random.md"

@@ -1,7 +1,8 @@
 """`python -m experiments.readme`: copy the study and perf results into the README's marked sections, so the
 numbers the README quotes are the ones in paper_figures/ (run after `compare`, `anytime` and `perf`): the paired
 headline of each group of suites (`<!-- headline-heldout -->`, `-hard`, `-older`, from compare/headline.md), time
-to quality (`<!-- quality-heldout -->`, `-hard`, from anytime/quality.md), Bench-MR and perf."""
+to quality (`<!-- quality-heldout -->`, `-hard`, from anytime/quality.md), the Bench-MR queries
+(benchmr_parking_queries.md) and perf."""
 
 from __future__ import annotations
 
@@ -102,7 +103,7 @@ def main() -> int:
             for group, body in sections(f.read_text()).items():
                 if group in GROUPS and f"<!-- {tag}-{GROUPS[group]} -->" in text:
                     text = _fill(text, f"{tag}-{GROUPS[group]}", body)
-    bm = FIG / "compare" / "summary_bench-mr.md"
+    bm = FIG / "benchmr_parking_queries.md"  # every derived query (`python -m experiments.run benchmr_parking`)
     if bm.exists() and "<!-- benchmr -->" in text:
         text = _fill(text, "benchmr", bm.read_text())
     perf = FIG / "perf" / "perf_summary.json"

@@ -21,7 +21,7 @@ ROOT = HERE.parent
 DEFAULT_OUT = ROOT / "paper_figures"
 FIGURES = ("fig3", "fig4", "figA2", "fig9", "fig10", "fig11")  # `all`; other configs run by name
 _KEYS = {"name", "description", "kind", "scene", "planner", "planners", "paper", "labels", "mitre_limit", "title",
-         "footprints", "show_ps", "pa_alpha", "examples", "groups", "scenes", "figA3", "ns"}
+         "footprints", "show_ps", "pa_alpha", "examples", "groups", "scenes", "figA3", "ns", "queries"}
 
 
 def _kinds() -> dict:

@@ -95,7 +95,7 @@ def test_batched_check_and_validator_agree_on_1000_motions():
     assert min(c["valid"], c["invalid"]) > 100 and c["grazing"] > 50, c
 
 
-@pytest.mark.slow
+@pytest.mark.soak  # 90 s; the 1000-motion test above checks the same in the default run
 def test_batched_check_and_validator_agree_on_10000_motions():
     c = _same_verdicts(10_000, scenes=10)
     assert min(c["valid"], c["invalid"]) > 1000 and c["grazing"] > 500, c

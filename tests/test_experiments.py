@@ -127,3 +127,16 @@ def test_reverse_suite_files_match_the_generator():
     assert len(scenes) == 12  # every listed scene is compared (and the loop cannot run zero times)
     for s in scenes:
         assert load_scene(HERE / "scenes" / "reverse" / f"{s.name}.json") == s
+
+
+def test_query_table_plans_every_file_and_counts_what_each_planner_solved(tmp_path):
+    from experiments.figures.common import Report
+    from experiments.figures.queries import query_table
+
+    rep = Report()
+    df = query_table({"scenes": "scenes/fig9.json", "planners": ["star", "star-paper"]}, tmp_path, "q", rep)
+    assert df["query"].tolist() == ["fig9", "fig9"] and (df["status"] == "solved").all()
+    assert (df["length_m"] > 0).all() and rep.numbers == {"star": "solved 1 of 1", "star-paper": "solved 1 of 1"}
+    assert "star: solved 1 of 1" in (tmp_path / "q.md").read_text()
+    with pytest.raises(ValueError, match="matches no scene file"):
+        query_table({"scenes": "scenes/nothing-*.json", "planners": ["star"]}, tmp_path, "q", Report())

@@ -368,7 +368,7 @@ SLOW_FAMILIES = {
 }
 
 
-@pytest.mark.slow
+@pytest.mark.soak  # minutes; test_every_solved_path_passes_the_independent_oracle is its default-run form
 @pytest.mark.parametrize("family", sorted(SLOW_FAMILIES))
 def test_every_solved_path_of_the_larger_sweep_passes_the_independent_oracle(family):
     planner, params, floor = SLOW_FAMILIES[family]

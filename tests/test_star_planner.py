@@ -120,7 +120,7 @@ def test_random_scenes_every_solved_path_is_valid(name):
     assert solved >= 36
 
 
-@pytest.mark.slow
+@pytest.mark.soak  # a minute; the 40-scene test above is its default-run form
 def test_two_hundred_random_scenes_report():
     stats = {"star": 0, "star-paper": 0, "star-reverse": 0}
     cusps = {"star": 0, "star-reverse": 0}

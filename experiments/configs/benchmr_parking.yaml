@@ -7,3 +7,8 @@ planners:
   star: {name: star}
   "BIT* (OMPL, Reeds-Shepp, 15 s)": {name: ompl-bitstar-rs, time_limit: 15, seed: 0}
 footprints: 8
+# Every derived query of experiments/scenes/bench-mr/ (six per map), planned by the paper's planners and star-plus
+# with their default time limits: benchmr_parking_queries.md / .csv, one row per query and planner.
+queries:
+  scenes: scenes/bench-mr/*.json
+  planners: [star, star-paper, star-plus]

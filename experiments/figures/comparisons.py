@@ -23,6 +23,7 @@ from experiments.figures.common import (
     report_figure,
     report_table,
 )
+from experiments.figures.queries import query_table
 from starplanner import get_planner, load_scene
 from starplanner.metrics import evaluate
 from starplanner.path import Path
@@ -365,4 +366,7 @@ def side_by_side(cfg: dict, out: FilePath) -> Report:
     place_notes(fig, notes)
     report_figure(fig, out, cfg["name"], rep)
     report_table(pd.DataFrame(rows), out, f"{cfg['name']}_table", rep)
+    if "queries" in cfg:
+        query_table(cfg["queries"], out, f"{cfg['name']}_queries", rep)
     return rep
+

@@ -1,0 +1,55 @@
+"""A table of many scene files planned by several planners: which each solves, with length, cusps and time
+(the Bench-MR queries of `benchmr_parking`)."""
+
+from __future__ import annotations
+
+from pathlib import Path as FilePath
+
+import pandas as pd
+
+from experiments.figures.common import Report, report_table
+from starplanner import get_planner, load_scene
+from starplanner.metrics import evaluate
+
+EXPERIMENTS = FilePath(__file__).resolve().parents[1]  # where a config's relative scene paths start
+
+
+def query_table(spec: dict, out: FilePath, stem: str, rep: Report) -> pd.DataFrame:
+    """Every scene file of `spec["scenes"]` (a glob relative to `experiments/`) planned by each of
+    `spec["planners"]` with its default time limit: one row per scene and planner (status, length, cusps, time,
+    reason), then a count of the scenes each solved, written as `out/stem.csv/.md`.
+
+    Parameters
+    ----------
+    spec : dict
+        {"scenes": glob, "planners": [name, ...]}.
+    out : pathlib.Path
+    stem : str
+    rep : Report
+        Receives the files and, per planner, "solved k of n".
+
+    Returns
+    -------
+    pandas.DataFrame
+        The rows written.
+    """
+    files = sorted(EXPERIMENTS.glob(spec["scenes"]))
+    if not files:
+        raise ValueError(f"queries: {spec['scenes']!r} matches no scene file under {EXPERIMENTS}")
+    rows = []
+    for f in files:
+        scene = load_scene(f)
+        for name in spec["planners"]:
+            r = get_planner(name).plan(scene)
+            m = evaluate(r.path, scene) if r.solved else None
+            if m is not None:
+                assert m.valid, m.problems  # plan() has validated it; a second look costs nothing here
+            rows.append({"query": f.stem, "planner": name, "status": str(r.status),
+                         "length_m": m.length if m else None, "cusps": m.cusps if m else None,
+                         "time_s": r.planning_time, "reason": None if m else r.reason})
+    df = pd.DataFrame(rows)
+    solved = df[df["status"] == "solved"].groupby("planner")["query"].count()
+    notes = [f"{name}: solved {int(solved.get(name, 0))} of {len(files)}" for name in spec["planners"]]
+    rep.numbers.update({n.split(":")[0]: n.split(": ")[1] for n in notes})
+    report_table(df, out, stem, rep, notes=notes)
+    return df
