@@ -65,6 +65,18 @@ def test_a_forward_only_car_facing_away_gets_the_lattice_where_the_guides_detour
     assert r.path.length < 0.9 * guides_only.path.length, (r.path.length, guides_only.path.length)
 
 
+@pytest.mark.parametrize("name", ["forward-small-0", "forward-small-1"])
+def test_a_goal_funnel_drives_a_forward_only_car_forward_into_its_goal(name):
+    # anytime mode runs funnels at both ends; a goal funnel searches backwards from the goal, so for a car that
+    # cannot reverse it must use the motions that, traced back, drive forward (a reversing last piece was
+    # rejected by the validator)
+    s = _scene("hard-forward", name)
+    assert not s.vehicle.can_reverse
+    r = get_planner("star-plus", anytime=True, rounds=1).plan(s, time_limit=30)
+    assert r.solved and not r.validator_rejected, r.reason
+    assert {p.direction for p in r.path.primitives} == {1}
+
+
 def test_a_rack_slot_the_close_guides_miss_is_found_with_more_room():
     s = _scene("hard-racks", "racks-small-x1.05-0")
     r = get_planner("star-plus").plan(s)

@@ -46,9 +46,9 @@ class _Motion:
     fine: np.ndarray  # the same at 8 times the samples
 
 
-def _motions(R: float, step: float, can_reverse: bool, n: int) -> list[_Motion]:
+def _motions(R: float, step: float, directions: tuple[int, ...], n: int) -> list[_Motion]:
     out = []
-    for d in ((1, -1) if can_reverse else (1,)):
+    for d in directions:
         for k in (1.0 / R, 0.0, -1.0 / R):
             for length in (step, 0.5 * step):
                 prim = Primitive(Pose(0, 0, 0), length, k, d)
@@ -84,7 +84,9 @@ def funnel(checker: CollisionChecker, root: Pose, to_root: bool, opts: FunnelOpt
     step = 1.5 * res * math.sqrt(2.0)
     n = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
     grow = sampling_margin(checker, step / (n - 1))
-    motions = _motions(R, step, v.can_reverse, n)
+    # A goal funnel traces its motions backwards (drive = -direction): a car that cannot reverse may only use
+    # the motions that, traced so, drive forward.
+    motions = _motions(R, step, (1, -1) if v.can_reverse else ((-1,) if to_root else (1,)), n)
     bins, window = opts.heading_bins, opts.window * R
     open_clear = opts.open_clearance * v.width
 
