@@ -10,7 +10,7 @@ STAMP  := $(VENV)/.installed
 # imports, named here); the tests run the quick perf study against it, so every install has it.
 PEER   := extremitypathfinder networkx scipy
 
-# Test processes (pytest-xdist): the suite's files spread over the machine's two cores.
+# Test processes (pytest-xdist): the suite's tests spread over the machine's two cores.
 JOBS   ?= 2
 
 .PHONY: demo test test-fast soak lint perf compare clean constraints

@@ -103,8 +103,8 @@ def run_plus(out: FilePath, progress: bool = True) -> Report:
     rep.numbers["star-plus solves, hybrid-astar does not"] = ", ".join(sorted(sp - ha)) or "none"
     notes = [
         "One run, in this process, on this machine: every planner on the same scenes one after another, with "
-        "the study's budgets (2 s; Bench-MR's 15 s on its worlds). Scenes: the study's suites and counts "
-        "(configs/compare.yaml) and the `tight` suite (scenes a new user tried on `star`).",
+        "the study's budget (2 s). Scenes: the study's suites and counts (configs/compare.yaml, which leaves "
+        "Bench-MR's worlds to benchmr_parking) and the `tight` suite (scenes a new user tried on `star`).",
         "length_ratio: path length over `starplanner.lower_bound.lower_bound` (the larger of the obstacle-free "
         "Reeds-Shepp distance and the shortest path among the obstacles inflated by the inner radius), median "
         "over solved scenes; cusps: median over solved scenes; times: median and 95th percentile over all runs.",
@@ -215,8 +215,9 @@ def random_check(n: int, out: FilePath, progress: bool = True) -> Report:
             rejected.append(seed)
         if a.status != b.status or _bytes(a) != _bytes(b):
             differ.append(seed)
-        if a.solved:
-            ratios.append(a.path.length / lower_bound(scene)[0])
+        bound = lower_bound(scene)[0] if a.solved else 0.0
+        if a.solved and bound > 0:  # a start on its goal has no ratio
+            ratios.append(a.path.length / bound)
             if not direct_free(scene):
                 planned.append(ratios[-1])
         if progress and (seed + 1) % 50 == 0:

@@ -101,8 +101,12 @@ def main() -> int:
         f = FIG / study / ("headline.md" if tag == "headline" else "quality.md")
         if f.exists():
             for group, body in sections(f.read_text()).items():
-                if group in GROUPS and f"<!-- {tag}-{GROUPS[group]} -->" in text:
+                if group not in GROUPS:
+                    continue
+                if f"<!-- {tag}-{GROUPS[group]} -->" in text:
                     text = _fill(text, f"{tag}-{GROUPS[group]}", body)
+                else:
+                    print(f"note: {f.name}'s {group} section has no <!-- {tag}-{GROUPS[group]} --> in the README")
     bm = FIG / "benchmr_parking_queries.md"  # every derived query (`python -m experiments.run benchmr_parking`)
     if bm.exists() and "<!-- benchmr -->" in text:
         text = _fill(text, "benchmr", bm.read_text())

@@ -134,9 +134,18 @@ def test_query_table_plans_every_file_and_counts_what_each_planner_solved(tmp_pa
     from experiments.figures.queries import query_table
 
     rep = Report()
-    df = query_table({"scenes": "scenes/fig9.json", "planners": ["star", "star-paper"]}, tmp_path, "q", rep)
-    assert df["query"].tolist() == ["fig9", "fig9"] and (df["status"] == "solved").all()
-    assert (df["length_m"] > 0).all() and rep.numbers == {"star": "solved 1 of 1", "star-paper": "solved 1 of 1"}
-    assert "star: solved 1 of 1" in (tmp_path / "q.md").read_text()
-    with pytest.raises(ValueError, match="matches no scene file"):
-        query_table({"scenes": "scenes/nothing-*.json", "planners": ["star"]}, tmp_path, "q", Report())
+    # two files, sorted; reeds-shepp (the obstacle-free path) collides on fig. 9's scene: a failed row
+    spec = {"scenes": "scenes/fig*.json", "planners": ["star", "reeds-shepp"]}
+    df = query_table(spec, tmp_path, "q", rep)
+    assert df["query"].tolist() == ["fig9", "fig9", "figA1", "figA1"]
+    assert df["planner"].tolist() == ["star", "reeds-shepp"] * 2
+    fig9 = df[df["query"] == "fig9"].set_index("planner")
+    assert fig9.at["star", "status"] == "solved" and fig9.at["star", "length_m"] > 0
+    assert fig9.at["reeds-shepp", "status"] != "solved" and fig9.at["reeds-shepp", "reason"]
+    n = {name: int((df[df["planner"] == name]["status"] == "solved").sum()) for name in spec["planners"]}
+    assert rep.numbers == {f"queries, {k}": f"solved {v} of 2" for k, v in n.items()}
+    assert f"star: solved {n['star']} of 2" in (tmp_path / "q.md").read_text()
+    for bad, match in ((dict(spec, scenes="scenes/nothing-*.json"), "matches no scene file"),
+                       (dict(spec, scenes="../*.json"), "must stay under"), (dict(spec, planners=[]), "non-empty")):
+        with pytest.raises(ValueError, match=match):
+            query_table(bad, tmp_path, "q", Report())

@@ -65,10 +65,26 @@ def test_a_forward_only_car_facing_away_gets_the_lattice_where_the_guides_detour
     assert r.path.length < 0.9 * guides_only.path.length, (r.path.length, guides_only.path.length)
 
 
+@pytest.mark.parametrize("to_root", [True, False])
+def test_a_funnel_gives_a_car_that_cannot_reverse_only_forward_paths(to_root):
+    # the funnel itself, at the goal (paths traced back to it) and at the start (paths leaving it)
+    from starplanner.plus.funnel import FunnelOptions, funnel
+
+    s = _scene("hard-forward", "forward-small-0")
+    root = s.goal if to_root else s.start
+    found = funnel(s.checker, root, to_root, FunnelOptions(cusp_cost=s.vehicle.turning_radius, max_expansions=200))
+    assert found, "the funnel found no pose out of the tight spot"
+    for pose, prims in found:
+        assert prims and {p.direction for p in prims} == {1}
+        path = Path(list(prims))
+        near, far = (path.end, path.start) if to_root else (path.start, path.end)
+        assert near.distance(root) < 1e-9 and far.distance(pose) < 1e-9
+
+
 @pytest.mark.parametrize("name", ["forward-small-0", "forward-small-1"])
 def test_a_goal_funnel_drives_a_forward_only_car_forward_into_its_goal(name):
     # anytime mode runs funnels at both ends; a goal funnel searches backwards from the goal, so for a car that
-    # cannot reverse it must use the motions that, traced back, drive forward (a reversing last piece was
+    # cannot reverse it must use the motions that, traced back, drive forward (a reversing last piece is
     # rejected by the validator)
     s = _scene("hard-forward", name)
     assert not s.vehicle.can_reverse

@@ -301,9 +301,11 @@ def side_by_side(cfg: dict, out: FilePath) -> Report:
     ----------
     cfg : dict
         The experiment's config: name, scene_path, planners (label -> {name, params, time_limit, seed}),
-        title and footprints (optional).
+        title and footprints (optional), and `queries` (optional: {scenes: glob, planners: [...]}, every
+        matching scene file planned by each planner, `queries.query_table`).
     out : pathlib.Path
-        The folder: `<name>.png/.pdf` and `<name>_table.csv/.md` (status, length, cusps, time, clearance).
+        The folder: `<name>.png/.pdf` and `<name>_table.csv/.md` (status, length, cusps, time, clearance);
+        with `queries`, `<name>_queries.csv/.md` too.
 
     Returns
     -------
@@ -369,4 +371,3 @@ def side_by_side(cfg: dict, out: FilePath) -> Report:
     if "queries" in cfg:
         query_table(cfg["queries"], out, f"{cfg['name']}_queries", rep)
     return rep
-

@@ -26,30 +26,37 @@ def query_table(spec: dict, out: FilePath, stem: str, rep: Report) -> pd.DataFra
     out : pathlib.Path
     stem : str
     rep : Report
-        Receives the files and, per planner, "solved k of n".
+        Receives the files and, per planner, "queries, NAME": "solved k of n".
 
     Returns
     -------
     pandas.DataFrame
         The rows written.
     """
-    files = sorted(EXPERIMENTS.glob(spec["scenes"]))
+    pattern, planners = spec.get("scenes"), list(spec.get("planners") or [])
+    if not pattern or not planners:
+        raise ValueError("queries: needs 'scenes' (a glob under experiments/) and a non-empty 'planners' list")
+    if ".." in FilePath(pattern).parts:
+        raise ValueError(f"queries: {pattern!r} must stay under {EXPERIMENTS} (no '..')")
+    files = sorted(EXPERIMENTS.glob(pattern))
     if not files:
-        raise ValueError(f"queries: {spec['scenes']!r} matches no scene file under {EXPERIMENTS}")
+        raise ValueError(f"queries: {pattern!r} matches no scene file under {EXPERIMENTS}")
     rows = []
     for f in files:
         scene = load_scene(f)
-        for name in spec["planners"]:
+        for name in planners:
             r = get_planner(name).plan(scene)
             m = evaluate(r.path, scene) if r.solved else None
-            if m is not None:
-                assert m.valid, m.problems  # plan() has validated it; a second look costs nothing here
+            if m is not None and not m.valid:  # plan() has validated it; this table must not hold an invalid path
+                raise RuntimeError(f"{f.name}: {name}'s solved path is invalid: {m.problems}")
             rows.append({"query": f.stem, "planner": name, "status": str(r.status),
-                         "length_m": m.length if m else None, "cusps": m.cusps if m else None,
-                         "time_s": r.planning_time, "reason": None if m else r.reason})
+                         "length_m": m.length if m is not None else None,
+                         "cusps": m.cusps if m is not None else None,
+                         "time_s": r.planning_time, "reason": None if m is not None else r.reason})
     df = pd.DataFrame(rows)
     solved = df[df["status"] == "solved"].groupby("planner")["query"].count()
-    notes = [f"{name}: solved {int(solved.get(name, 0))} of {len(files)}" for name in spec["planners"]]
-    rep.numbers.update({n.split(":")[0]: n.split(": ")[1] for n in notes})
+    counts = {name: f"solved {int(solved.get(name, 0))} of {len(files)}" for name in planners}
+    notes = [f"{name}: {text}" for name, text in counts.items()]
+    rep.numbers.update({f"queries, {name}": text for name, text in counts.items()})
     report_table(df, out, stem, rep, notes=notes)
     return df

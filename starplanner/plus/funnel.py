@@ -2,14 +2,14 @@
 
 Where the goal lies in a bay or a parallel slot, or the start in a dead end, no exact connection from the guide's
 poses reaches it: the body must shuffle in (or out) with cusps. `funnel` searches outward from the end pose over
-short arcs at the turning radius and straight pieces, forward and in reverse (the motions of a Hybrid A*
-lattice, each checked at samples with the footprint grown by the sampling margin so that nothing between them is
-missed), uniform cost (length plus the cusp cost), within a window of a few turning radii and a bounded number
-of expansions. From the goal it searches backwards in time: every pose it reaches has a known free path *to* the
-goal; from the start, forwards: a known free path *from* it. It returns the poses where the body is out of the
-tight spot (its footprint clears everything by a margin, or it left the window), cheapest first and spread out,
-with their paths: the shortening DAG's `Extra.tails` and `Extra.heads`, which it joins to the guide by exact
-connections.
+short arcs at the turning radius and straight pieces, forward and in reverse where the car can reverse (else
+only the motions that drive forward in the path's own time): the motions of a Hybrid A* lattice, each checked
+at samples with the footprint grown by the sampling margin so that nothing between them is missed; uniform cost
+(length plus the cusp cost), within a window of a few turning radii and a bounded number of expansions. From the
+goal it searches backwards in time: every pose it reaches has a known free path *to* the goal; from the start,
+forwards: a known free path *from* it. It returns the poses where the body is out of the tight spot (its
+footprint clears everything by a margin, or it left the window), cheapest first and spread out, with their
+paths: the shortening DAG's `Extra.tails` and `Extra.heads`, which it joins to the guide by exact connections.
 """
 
 from __future__ import annotations

@@ -27,7 +27,7 @@ def _suite_weights(suites: pd.Series) -> np.ndarray:
 def solved_table(df: pd.DataFrame) -> pd.DataFrame:
     """Per label: scenes, runs, the suite-weighted share of runs solved, scenes solved by at least one run, the
     share of claimed solutions the validator accepted, and the median and 95th percentile of the planning time
-    over all its runs (solved or not: the time to an answer)."""
+    pooled over all its runs (solved or not: the time to an answer; not weighted by suite)."""
     rows = []
     for label, g in df.groupby("label", sort=True):
         per_scene = g.assign(ok=g["status"] == SOLVED).groupby(["suite", "scene"])["ok"].mean().reset_index()

@@ -139,7 +139,7 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict
         if not len(g):
             continue
         lines += [f"## {group}: {', '.join(suites)}", "",
-                  "Share of runs solved (every suite weighs the same), planning time over all runs:", "",
+                  "Share of runs solved (every suite weighs the same), planning time pooled over all runs:", "",
                   markdown_table(solved_table(g), ".3g"), f"{reference} against every other planner, paired on "
                   "the scenes both solve (ratio: its length over the other's; < 1 is shorter):", "",
                   markdown_table(reference_table(g, reference, boot), ".3g"),
