@@ -1,4 +1,4 @@
-"""Adversarial inputs of issue 14 (one fixture per defect), and an independent shapely check of every path
+"""Adversarial inputs (one fixture per defect), and an independent shapely check of every path
 the validator accepts here: the union of dense footprints along the path must not overlap an obstacle."""
 
 import copy
@@ -29,7 +29,7 @@ DATA = ROOT / "tests" / "data"
 
 
 def gap_scene(extent: float, gap: float = 0.5) -> dict:
-    """Issue 14's fixture: a 0.5 m gap in a wall, the 0.6 m car in front of it, in a scene `extent` wide."""
+    """The fixture: a 0.5 m gap in a wall, the 0.6 m car in front of it, in a scene `extent` wide."""
     d = json.loads((DATA / "gap-5e8.json").read_text())
     d["bounds"] = [0, 0, extent, extent]
     d["obstacles"][0][2][1] = d["obstacles"][0][3][1] = 10 - gap / 2
@@ -64,7 +64,7 @@ def _assert_honest(result, scene):
         assert result.reason and result.path is None
 
 
-# -- item 1: tolerances relative to the vehicle; unrepresentable scenes refused ------------------------
+# -- tolerances relative to the vehicle; unrepresentable scenes refused ------------------------
 
 def test_issue_example_5e8_scene_is_refused_at_load_and_by_check(tmp_path, capsys):
     with pytest.raises(SceneError, match="float64 resolves"):
@@ -129,7 +129,7 @@ def test_offset_1e12_scene_plans_like_the_scene_at_the_origin():
             assert "no Reeds-Shepp word" not in b.reason
 
 
-# -- item 2: `check` reads the poses and the primitives ------------------------------------------------
+# -- `check` reads the poses and the primitives ------------------------------------------------
 
 @pytest.fixture(scope="module")
 def planned(tmp_path_factory):
@@ -209,7 +209,7 @@ def test_every_pose_reversed_is_refused_in_bounded_memory(planned, tmp_path):
     assert any("hulls" in p for p in m.problems)
 
 
-# -- item 3: every field validated: one line, exit 2 ---------------------------------------------------
+# -- every field validated: one line, exit 2 ---------------------------------------------------
 
 def _prim_file(planned, tmp_path, field, value):
     _, _, d = planned
@@ -282,7 +282,7 @@ def test_bad_study_config_fields_name_the_field(tmp_path, field, value):
         load_study_config(p)
 
 
-# -- item 4: bounded sweeps, bisection that stops -----------------------------------------------------
+# -- bounded sweeps, bisection that stops -----------------------------------------------------
 
 def test_tiny_car_and_tiny_radius_scenes_are_refused_at_load():
     for v in ({"length": 1e-12, "width": 1e-12, "turning_radius": 1.0},
@@ -327,7 +327,7 @@ def test_bisection_on_a_tiny_arc_terminates():
     assert hit is not None and hit.what == "obstacle 0"
 
 
-# -- item 5: studies never delete results -------------------------------------------------------------
+# -- studies never delete results -------------------------------------------------------------
 
 def _suite(name, n):
     from experiments.scenes.suites import suite
@@ -385,7 +385,7 @@ def test_compare_without_resume_exits_2_and_keeps_the_table(tmp_path, capsys):
     assert len(pd.read_parquet(results)) == 1
 
 
-# -- item 8: the verdict does not change when a scene is scaled and translated -------------------------
+# -- the verdict does not change when a scene is scaled and translated -------------------------
 
 _BASE = scene_from_dict(copy.deepcopy(EXAMPLE))
 _BASE_RESULTS = {}

@@ -268,7 +268,7 @@ def test_all_planners_never_report_an_invalid_path(name):
         assert row["reason"]
 
 
-# issue 14's 5e8 m scene and 1e-12 m car are now refused at load (World: float64 cannot resolve them); these are
+# a 5e8 m scene and a 1e-12 m car are refused at load (World: float64 cannot resolve them); these are
 # the largest extent and the smallest car a World still accepts for them (ratio about 2.7e7, the limit 2.8e7)
 HUGE = {"name": "huge", "bounds": [0, 0, 1.6e7, 1.6e7],
         "obstacles": [[[10, 0], [10.5, 0], [10.5, 9.75], [10, 9.75]],
@@ -283,8 +283,8 @@ TINY_CAR = {"name": "tiny-car", "bounds": [0, 0, 16, 16], "obstacles": [[[10, 0]
 @pytest.mark.parametrize("name", ["ompl-rrtstar-rs", "ompl-bitstar-rs"])
 @pytest.mark.parametrize("motion_check", ["batched", "per-state"])
 def test_time_limit_is_honoured_on_huge_scenes_and_tiny_cars(scene, name, motion_check):
-    # issue 14: these got stuck in the validity callback (motions of billions of states, sweeps of billions of
-    # hulls); a motion check is now bounded and past the deadline every motion is refused at once
+    # these could get stuck in the validity callback (motions of billions of states, sweeps of billions of
+    # hulls); a motion check is bounded and past the deadline every motion is refused at once
     import time
 
     from starplanner.scene import scene_from_dict

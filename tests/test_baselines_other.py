@@ -91,7 +91,7 @@ def test_hybrid_astar_heuristic_is_grid_dijkstra():
 
 
 def test_hybrid_astar_refuses_grids_above_its_memory_cap():
-    # the largest extent and the smallest car a World accepts (issue 14's 5e8 m and 1e-12 m are refused at load)
+    # the largest extent and the smallest car a World accepts (5e8 m and 1e-12 m are refused at load)
     big = Scene.build("huge", (0, 0, 1.6e7, 1.6e7), (shapely.box(10, 0, 10.5, 9.75),), Vehicle(1.0, 0.6, 1.0),
                 Pose(5, 10, 0), Pose(15, 10, 0))
     r = get_planner("hybrid-astar").plan(big, time_limit=5)

@@ -1,4 +1,4 @@
-"""star-paper as printed (issue 15 items 1 and 6) and the heading change in place (issue 14 item 7)."""
+"""star-paper as printed (Taha on appendix I's numbering, the 2^n-arc rule) and the heading change in place."""
 
 import math
 

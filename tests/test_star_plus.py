@@ -196,7 +196,7 @@ def test_lattice_search_alone_reaches_the_slot_exactly_and_free():
 
 
 def test_star_plus_solves_at_least_20_of_the_24_bench_mr_queries():
-    # issue 16's target on every derived Bench-MR query (experiments/scenes/bench-mr/*.json); plan() validates
+    # the floor on every derived Bench-MR query (experiments/scenes/bench-mr/*.json); plan() validates
     import glob
 
     from conftest import ROOT

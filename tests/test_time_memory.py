@@ -71,7 +71,7 @@ def test_planning_time_and_memory_hold_on_20000_vertices_and_5000_m(name, params
     assert got["maxrss"] < 2 * GB and got["children_maxrss"] < 2 * GB, got
 
 
-# -- Hybrid A*'s parameters against the scene (item 5) ------------------------------------------------------------
+# -- Hybrid A*'s parameters against the scene ---------------------------------------------------------------------
 
 def _example():
     import copy
