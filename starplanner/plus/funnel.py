@@ -24,6 +24,7 @@ from starplanner.collision import CollisionChecker, sampling_margin
 from starplanner.geometry import Pose, wrap_angle
 from starplanner.path import Path, Primitive
 from starplanner.planner import NEVER, Termination
+from starplanner.plus.lattice import spacing, unit_motions
 
 
 @dataclass(frozen=True)
@@ -47,14 +48,10 @@ class _Motion:
 
 
 def _motions(R: float, step: float, directions: tuple[int, ...], n: int) -> list[_Motion]:
-    out = []
-    for d in directions:
-        for k in (1.0 / R, 0.0, -1.0 / R):
-            for length in (step, 0.5 * step):
-                prim = Primitive(Pose(0, 0, 0), length, k, d)
-                out.append(_Motion(d, k, length, prim.pose_at(np.linspace(0.0, length, n)),
-                                   prim.pose_at(np.linspace(0.0, length, 8 * (n - 1) + 1))))
-    return out
+    """The lattice's motions (`lattice.unit_motions`) in two lengths, sampled at n and at 8 times the samples."""
+    return [_Motion(p.direction, p.curvature, p.length, p.pose_at(np.linspace(0.0, p.length, n)),
+                    p.pose_at(np.linspace(0.0, p.length, 8 * (n - 1) + 1)))
+            for p in unit_motions(R, directions, (step, 0.5 * step))]
 
 
 def funnel(checker: CollisionChecker, root: Pose, to_root: bool, opts: FunnelOptions
@@ -80,9 +77,7 @@ def funnel(checker: CollisionChecker, root: Pose, to_root: bool, opts: FunnelOpt
     """
     v = checker.vehicle
     R = v.turning_radius
-    res = min(0.5 * R, 0.5 * min(v.length, v.width))
-    step = 1.5 * res * math.sqrt(2.0)
-    n = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
+    res, step, n = spacing(v)
     grow = sampling_margin(checker, step / (n - 1))
     # A goal funnel traces its motions backwards (drive = -direction): a car that cannot reverse may only use
     # the motions that, traced so, drive forward.

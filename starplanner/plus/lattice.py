@@ -65,17 +65,28 @@ def distance_grid(scene: Scene, res: float, clearance: float, stop: Termination 
     return at
 
 
+def spacing(vehicle) -> tuple[float, float, int]:
+    """The lattice's cell size, motion length and samples per motion for `vehicle` (the funnels' too): cells of
+    half the turning radius or half the smaller side, motions one cell diagonal and a half long, samples a
+    quarter of the smaller side apart."""
+    res = min(0.5 * vehicle.turning_radius, 0.5 * min(vehicle.length, vehicle.width))
+    step = 1.5 * res * math.sqrt(2.0)
+    return res, step, max(2, math.ceil(step / (0.25 * min(vehicle.length, vehicle.width))) + 1)
+
+
+def unit_motions(R: float, directions: tuple[int, ...], lengths: tuple[float, ...]) -> list[Primitive]:
+    """The motions from the origin pose: left, straight and right at the turning radius `R`, in each of
+    `directions` and each of `lengths`, in that order."""
+    return [Primitive(Pose(0.0, 0.0, 0.0), length, k, d)
+            for d in directions for k in (1.0 / R, 0.0, -1.0 / R) for length in lengths]
+
+
 def _motions(R: float, step: float, can_reverse: bool, n_samples: int):
     """Step 2: (direction, curvature, length, samples in the frame of the pose they leave). Each motion comes
     in three lengths, step, step / 2 and step / 4; the shorter ones count only where the longer collide (in a
     bay the full step often cannot be driven at all)."""
-    out = []
-    for d in ((1, -1) if can_reverse else (1,)):
-        for k in (1.0 / R, 0.0, -1.0 / R):
-            for length in (step, 0.5 * step, 0.25 * step):
-                prim = Primitive(Pose(0.0, 0.0, 0.0), length, k, d)
-                out.append((d, k, length, prim.pose_at(np.linspace(0.0, length, n_samples))))
-    return out
+    prims = unit_motions(R, (1, -1) if can_reverse else (1,), (step, 0.5 * step, 0.25 * step))
+    return [(p.direction, p.curvature, p.length, p.pose_at(np.linspace(0.0, p.length, n_samples))) for p in prims]
 
 
 def lattice_search(scene: Scene, checker: CollisionChecker, steer: Steer, opts: LatticeOptions
@@ -83,8 +94,7 @@ def lattice_search(scene: Scene, checker: CollisionChecker, steer: Steer, opts: 
     """A path from the scene's start to its goal, or None (with the reason in the stats)."""
     v = scene.vehicle
     R = v.turning_radius
-    res = min(0.5 * R, 0.5 * min(v.length, v.width))
-    step = 1.5 * res * math.sqrt(2.0)
+    res, step, n_samples = spacing(v)
     try:
         at = distance_grid(scene, res, v.inner_radius, opts.stop)
     except GridTooLarge as exc:
@@ -92,9 +102,7 @@ def lattice_search(scene: Scene, checker: CollisionChecker, steer: Steer, opts: 
     if at is None:
         return None, {"expansions": 0, "reason": "lattice search: time budget spent (the distance grid)"}
     s, goal = scene.start, scene.goal
-    n_samples = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
-    spacing = step / (n_samples - 1)
-    grow = sampling_margin(checker, spacing)
+    grow = sampling_margin(checker, step / (n_samples - 1))
     motions = _motions(R, step, v.can_reverse, n_samples)
     bins = opts.heading_bins
 
