@@ -26,12 +26,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from experiments.figures.common import OFFSET_STYLE, Report, place_notes, report_figure, report_table
+from experiments.figures.common import OFFSET_STYLE, Report, checked_metrics, place_notes, report_figure, report_table
 from experiments.scenes.suites import suite
 from starplanner import get_planner
 from starplanner.files import read_mapping
 from starplanner.lower_bound import lower_bound
-from starplanner.metrics import evaluate
 from starplanner.planner import SOLVED
 from starplanner.plot import (
     FORWARD_COLOR,
@@ -155,8 +154,7 @@ def figure(out: FilePath, rep: Report) -> None:
             if su == "tight" and name == "parallel-2.2":
                 ax.set_xlim(0, 14)
             if r.solved:
-                m = evaluate(r.path, scene)
-                assert m.valid, m.problems  # as every figure here: a drawn path is checked once more
+                checked_metrics(r, scene)
                 draw_path(ax, r.path, scene, footprints=14)
                 dirs = {p.direction for p in r.path.primitives if p.length > 0}
                 drawn["forward"] |= 1 in dirs

@@ -72,6 +72,33 @@ def report_table(df: pd.DataFrame, out: FilePath, stem: str, report: Report, not
     report.files += write_table(df, out, stem, notes)
 
 
+def checked_metrics(result, scene):
+    """The shared metrics of a result's path, checked once more: `plan()` has validated every solved path, and a
+    figure or table here must never show an invalid one.
+
+    Parameters
+    ----------
+    result : starplanner.planner.PlanResult
+    scene : starplanner.scene.Scene
+
+    Returns
+    -------
+    starplanner.metrics.Metrics or None
+        None where the result is not solved.
+
+    Raises
+    ------
+    RuntimeError
+        If a solved path fails the validator.
+    """
+    if not result.solved:
+        return None
+    m = evaluate(result.path, scene)
+    if not m.valid:
+        raise RuntimeError(f"{scene.name}: a solved path is invalid: {m.problems}")
+    return m
+
+
 def plan_checked(scene, spec: dict):
     """Plan `scene` with the planner `spec` names, and fail loudly unless it solved it with a valid path.
 
@@ -95,8 +122,7 @@ def plan_checked(scene, spec: dict):
     result = planner.plan(scene)
     if not result.solved:
         raise RuntimeError(f"{spec['name']} did not solve {scene.name}: {result.reason}")
-    m = evaluate(result.path, scene)
-    assert m.valid, m.problems  # plan() already validated; a figure must never show an invalid path
+    checked_metrics(result, scene)
     return result
 
 

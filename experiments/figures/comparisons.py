@@ -18,6 +18,7 @@ from matplotlib.patches import Polygon as MplPolygon
 from experiments.figures.common import (
     OFFSET_STYLE,
     Report,
+    checked_metrics,
     place_notes,
     plan_checked,
     report_figure,
@@ -330,8 +331,7 @@ def side_by_side(cfg: dict, out: FilePath) -> Report:
     for ax, (label, r) in zip(axes, results.items(), strict=True):
         draw_scene(ax, scene, label_obstacles=False, avoid=[path_outline(r.path)])
         if r.solved:
-            m = evaluate(r.path, scene)
-            assert m.valid, m.problems
+            m = checked_metrics(r, scene)
             draw_path(ax, r.path, scene, footprints=cfg.get("footprints", 10))
             dirs |= {p.direction for p in r.path.primitives if p.length > 0}
             cusps |= m.cusps > 0

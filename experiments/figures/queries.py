@@ -7,9 +7,8 @@ from pathlib import Path as FilePath
 
 import pandas as pd
 
-from experiments.figures.common import Report, report_table
+from experiments.figures.common import Report, checked_metrics, report_table
 from starplanner import get_planner, load_scene
-from starplanner.metrics import evaluate
 
 EXPERIMENTS = FilePath(__file__).resolve().parents[1]  # where a config's relative scene paths start
 
@@ -46,9 +45,7 @@ def query_table(spec: dict, out: FilePath, stem: str, rep: Report) -> pd.DataFra
         scene = load_scene(f)
         for name in planners:
             r = get_planner(name).plan(scene)
-            m = evaluate(r.path, scene) if r.solved else None
-            if m is not None and not m.valid:  # plan() has validated it; this table must not hold an invalid path
-                raise RuntimeError(f"{f.name}: {name}'s solved path is invalid: {m.problems}")
+            m = checked_metrics(r, scene)
             rows.append({"query": f.stem, "planner": name, "status": str(r.status),
                          "length_m": m.length if m is not None else None,
                          "cusps": m.cusps if m is not None else None,

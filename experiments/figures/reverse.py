@@ -14,9 +14,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Rectangle
 from matplotlib.patches import Polygon as MplPolygon
 
-from experiments.figures.common import OFFSET_STYLE, Report, place_notes, report_figure, report_table
+from experiments.figures.common import OFFSET_STYLE, Report, checked_metrics, place_notes, report_figure, report_table
 from starplanner import get_planner, load_scene
-from starplanner.metrics import evaluate
 from starplanner.plot import (
     FORWARD_COLOR,
     GOAL_COLOR,
@@ -138,8 +137,7 @@ def _reverse_examples(examples: list, run, out: FilePath, stem: str, rep: Report
             ax = axes[i][j]
             art = r.artefacts["star"]
             if r.solved:
-                m = evaluate(r.path, scene)
-                assert m.valid, m.problems  # as every figure here: a drawn path is checked once more
+                checked_metrics(r, scene)
                 cusps = f"{r.path.cusps} cusp" + ("" if r.path.cusps == 1 else "s")
                 title = f"{scene.name}, {label}: {r.path.length:.2f} m, {cusps}\n{art.legs.label} legs, planned in " \
                         f"{format_time(r.planning_time)}"
