@@ -89,7 +89,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _scene_dict(df, name: str) -> dict | None:
     """The scene named `name`, rebuilt from its suite (the suites are deterministic; the table has no geometry)."""
-    from experiments.scenes.suites import suite
+    from starplanner.suites import suite
 
     for suite_name in dict.fromkeys(df.loc[df["scene"] == name, "suite"]):
         for n in (4, 16, 64):

@@ -108,7 +108,7 @@ def _outcome(length: float, shortest: float) -> tuple[str, float]:
 def taha_outcomes(seeds, mitre_limit: float | None = None) -> pd.DataFrame:
     """Per random scene: K, the exact shortest length (Taha's `exact` variant, a Bellman-Ford), and each
     method's length and outcome on appendix I's matrix of the offset environment."""
-    from experiments.scenes.generators import random_scene
+    from starplanner.suites.generators import random_scene
 
     rows = []
     for seed in seeds:

@@ -1,4 +1,4 @@
-"""`python -m experiments.run best-known`: refresh `experiments/scenes/best_known.json`, the shortest valid length
+"""`python -m experiments.run best-known`: refresh `starplanner/suites/best_known.json`, the shortest valid length
 (and the least length + R * cusps) any planner has found on each scene of the built-in suites.
 
 It runs the long runs of `configs/best-known.yaml` (BIT* and Informed RRT*, 30 s, two seeds, on the hard,
@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-FILE = HERE / "scenes" / "best_known.json"
+FILE = HERE.parent / "starplanner" / "suites" / "best_known.json"
 CONFIG = HERE / "configs" / "best-known.yaml"
 OUT = HERE.parent / "paper_figures" / "best-known"
 STUDY = HERE.parent / "paper_figures" / "compare" / "results.parquet"
@@ -23,10 +23,10 @@ STUDY = HERE.parent / "paper_figures" / "compare" / "results.parquet"
 
 def scene_radii() -> dict[str, float]:
     """{scene hash: turning radius} for every scene of every built-in suite."""
-    from experiments.scenes.suites import ALL_SUITES, suite
     from starplanner.study.spec import scene_sha
+    from starplanner.suites import suite, suite_names
 
-    return {scene_sha(s.to_dict()): s.vehicle.turning_radius for name in ALL_SUITES for s in suite(name)}
+    return {scene_sha(s.to_dict()): s.vehicle.turning_radius for name in suite_names() for s in suite(name)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -39,16 +39,15 @@ def main(argv: list[str] | None = None) -> int:
         args = p.parse_args(argv)
     except SystemExit as exc:
         return 2 if exc.code else 0
-    from experiments.scenes.suites import ALL_SUITES, suite
-    from starplanner.study import StudyError, load_study_config, read_results, run_study
+    from starplanner.study import StudyError, expand, load_study_config, read_results, run_study
     from starplanner.study.best import refresh
 
     tables = []
     try:
         if not args.no_run:
-            cfg = load_study_config(CONFIG, known_suites=ALL_SUITES)
+            cfg = load_study_config(CONFIG)
             resume = (args.out / "results.parquet").exists()
-            tables.append(run_study(cfg, args.out, workers=args.workers, resume=resume, suite_source=suite))
+            tables.append(run_study(expand(cfg), args.out, study=cfg.name, workers=args.workers, resume=resume))
         elif (args.out / "results.parquet").exists():
             tables.append(read_results(args.out / "results.parquet"))
         for extra in [STUDY, *args.results]:

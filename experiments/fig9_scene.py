@@ -1,4 +1,4 @@
-"""How experiments/scenes/fig9.json was built: a documented search, rerun by `python -m experiments.fig9_scene`.
+"""How starplanner/suites/fig9.json was built: a documented search, rerun by `python -m experiments.fig9_scene`.
 
 The paper prints fig. 9's start (2, 2, -90 deg), goal (4, 4, 0 deg), R = 1 m, and for fig. 10 theta_path =
 109.544 deg and d_min = 0.82 m with d_min "the smallest distance between the tracking point of the mobile and
@@ -36,7 +36,7 @@ TARGET_DEG = 109.544
 D_MIN_PAPER = 0.82
 START, GOAL = Pose(2.0, 2.0, -math.pi / 2), Pose(4.0, 4.0, 0.0)
 BOUNDS = (0.0, round(START.y - D_MIN_PAPER, 9), 7.0, 7.0)
-PATH = FilePath(__file__).resolve().parent / "scenes" / "fig9.json"
+PATH = FilePath(__file__).resolve().parents[1] / "starplanner" / "suites" / "fig9.json"
 NOTE = ("Reconstruction of the paper's fig. 9 (the paper prints no coordinates), rebuilt so that fig. 10 follows "
         "under the paper's own d_min. Start (2, 2, -90 deg), goal (4, 4, 0 deg), R = 1 m as printed. The lower "
         "workspace side is 0.82 m below the start, so d_min as the paper defines it (to the nearest obstacle or the "

@@ -27,7 +27,6 @@ import numpy as np
 import pandas as pd
 
 from experiments.figures.common import OFFSET_STYLE, Report, checked_metrics, place_notes, report_figure, report_table
-from experiments.scenes.suites import suite
 from starplanner import get_planner
 from starplanner.files import read_mapping
 from starplanner.lower_bound import lower_bound
@@ -43,6 +42,7 @@ from starplanner.plot import (
     format_time,
     path_outline,
 )
+from starplanner.suites import suite
 
 HERE = FilePath(__file__).resolve().parent
 PLANNERS = ("star", "star-reverse", "star-plus", "hybrid-astar")
@@ -188,10 +188,10 @@ def random_check(n: int, out: FilePath, progress: bool = True) -> Report:
     """Off-line: star-plus on random scenes 0..n-1 (random_scene(seed), 3 to 14 obstacles), each planned
     twice: validator rejections, determinism (the same bytes), solved count and times, and the median length over
     the lower bound, on all scenes and on those whose direct path collides (where planning is needed)."""
-    from experiments.scenes.direct import direct_free
-    from experiments.scenes.generators import random_scene
     from starplanner.lower_bound import lower_bound
     from starplanner.scene import SceneError
+    from starplanner.suites.direct import direct_free
+    from starplanner.suites.generators import random_scene
 
     out.mkdir(parents=True, exist_ok=True)
     rep = Report()

@@ -13,11 +13,12 @@ from pathlib import Path
 
 from starplanner.cli import _Parser, headless
 from starplanner.files import read_mapping
-from starplanner.planner import SOLVED
+from starplanner.suites import DATA as SUITE_DATA
 
 HERE = Path(__file__).resolve().parent
 CONFIGS = HERE / "configs"
 ROOT = HERE.parent
+SCENES = SUITE_DATA  # where the configs' scene paths start: the package's scene files (starplanner/suites/)
 DEFAULT_OUT = ROOT / "paper_figures"
 FIGURES = ("fig3", "fig4", "figA2", "fig9", "fig10", "fig11")  # `all`; other configs run by name
 _KEYS = {"name", "description", "kind", "scene", "planner", "planners", "paper", "labels", "mitre_limit", "title",
@@ -74,7 +75,7 @@ def load_config(name: str) -> dict:
     if cfg["kind"] not in KINDS:
         raise ConfigError(f"{path}: kind must be one of {', '.join(KINDS)}")
     if "scene" in cfg:
-        scene = (HERE / cfg["scene"]).resolve()
+        scene = (SCENES / cfg["scene"]).resolve()
         if not scene.exists():
             raise ConfigError(f"{path}: scene file {cfg['scene']} not found")
         cfg["scene_path"] = scene
@@ -103,60 +104,23 @@ def run_one(name: str, out: Path) -> None:
         print(f"    wrote {shown}")
 
 
-def compare_main(argv: list[str]) -> int:
-    p = _Parser(prog="python -m experiments.run compare", description=STUDIES["compare"])
-    p.add_argument("--config", type=Path, default=CONFIGS / "compare.yaml")
-    p.add_argument("--quick", action="store_true", help="the config's short form (a few planners, 1 s budgets)")
-    p.add_argument("--workers", type=int, default=None, help="parallel runs (default: CPU count)")
-    p.add_argument("--executor", choices=("local", "dask"), default="local")
-    p.add_argument("--scheduler", default=None,
-                   help="Dask scheduler address (implies --executor dask; default: a LocalCluster)")
-    p.add_argument("--out", type=_folder, default=None, help="output folder (default paper_figures/compare/)")
-    p.add_argument("--resume", action="store_true", help="skip runs already in the results table")
-    p.add_argument("--overwrite", action="store_true",
-                   help="start again; an existing results table is kept as results-previous.parquet")
-    p.add_argument("--no-progress", action="store_true")
-    try:
-        args = p.parse_args(argv)
-    except SystemExit as exc:
-        return 2 if exc.code else 0
-    from experiments.scenes.suites import ALL_SUITES, suite
-    from starplanner.study import StudyError, expand, load_study_config, run_study
+def compare_main(argv: list[str], config: Path = CONFIGS / "compare.yaml") -> int:
+    """The built-in study through the one door, `starplanner compare --config CONFIG`: its own options, with
+    `--out` defaulting to paper_figures/NAME (NAME-quick with --quick)."""
+    from starplanner.cli import main as cli_main
+    from starplanner.files import read_mapping
 
-    try:
-        cfg = load_study_config(args.config, quick=args.quick, known_suites=ALL_SUITES)
-    except ValueError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    if args.workers is not None and args.workers < 1:
-        print("error: --workers must be >= 1", file=sys.stderr)
-        return 2
-    out = args.out or (DEFAULT_OUT / (cfg.name + ("-quick" if args.quick else "")))
-    t0 = time.perf_counter()
-    specs = expand(cfg, suite)
-    print(f"{cfg.name}: {len(specs)} runs ({len(cfg.planners)} planners, {len({s.scene for s in specs})} scenes, "
-          f"seeds {cfg.seeds}, budgets {cfg.budgets} s) -> {out}")
-    try:
-        executor = "dask" if args.scheduler else args.executor  # a scheduler address means a Dask cluster
-        df = run_study(cfg, out, workers=args.workers, executor=executor, scheduler=args.scheduler,
-                       resume=args.resume, progress=not args.no_progress, overwrite=args.overwrite,
-                       suite_source=suite)
-    except StudyError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    from experiments.report import report
-    from starplanner.study.spec import scene_sha
-
-    scenes = {scene_sha(s.scene_dict): s.scene_dict for s in specs}
-    summ, files = report(df, scenes, out, reference=cfg.reference)
-    print(f"{len(df)} runs in {time.perf_counter() - t0:.0f} s; solved {int((df['status'] == SOLVED).sum())}")
-    cols = ["suite", "planner", "success_%", "time_median_s", "length_ratio_median", "cusps_median"]
-    if summ["suite"].nunique() > 6 and (summ["planner"] == "star-plus").any():
-        summ = summ[summ["planner"] == "star-plus"]  # one row a suite; all of them are in summary.md
-    print(summ[cols].to_string(index=False, float_format=lambda v: f"{v:.3g}"))
-    print(f"(every planner and suite: {out / 'summary.md'}; the paired headline: {out / 'headline.md'})")
-    print(f"wrote {out / 'results.parquet'} and {len(files)} tables, plots and planner_arena.db")
-    return 0
+    argv = list(argv)
+    if "--config" not in argv:
+        argv = ["--config", str(config), *argv]
+    if not any(a == "--out" or a.startswith("--out=") for a in argv):
+        cfg = Path(argv[argv.index("--config") + 1])
+        try:
+            name = str(read_mapping(cfg, ConfigError).get("name") or cfg.stem)
+        except ConfigError:
+            name = cfg.stem  # the door reports the config's problem in its own words
+        argv += ["--out", str(DEFAULT_OUT / (name + ("-quick" if "--quick" in argv else "")))]
+    return cli_main(["compare", *argv])
 
 
 def perf_main(argv: list[str]) -> int:
@@ -214,9 +178,9 @@ names:
                        one figure or table each (configs in experiments/configs/NAME.yaml) [--out DIR]
 
 studies (each has its own options; `python -m experiments.run NAME --help` describes them):
-  compare [--quick] [--config FILE] [--workers N] [--executor local|dask] [--scheduler ADDR] [--out DIR]
-          [--resume | --overwrite] [--no-progress]
-                       {STUDIES['compare']}
+  compare [--quick] [any option of `starplanner compare`: --config FILE, --workers N, --scheduler ADDR,
+          --out DIR, --resume | --overwrite, ...]
+                       {STUDIES['compare']} (`starplanner compare --config experiments/configs/compare.yaml`)
   plus [--random N] [--out DIR]
                        {STUDIES['plus']}
   perf [--quick] [--out DIR]
@@ -238,7 +202,7 @@ def main(argv: list[str] | None = None) -> int:
     if argv and argv[0] == "compare":
         return compare_main(argv[1:])
     if argv and argv[0] == "anytime":  # a comparative study with its own config
-        return compare_main(["--config", str(CONFIGS / "anytime.yaml"), *argv[1:]])
+        return compare_main(argv[1:], CONFIGS / "anytime.yaml")
     if argv and argv[0] == "perf":
         return perf_main(argv[1:])
     if argv and argv[0] == "suites":

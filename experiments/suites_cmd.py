@@ -3,7 +3,7 @@ scene's direct path is free.
 
 The listing names each suite with its scene count and whether it counts in the headline tables (every suite
 but `direct`), then each scene with its direct-path verdict (computed here, by
-`experiments.scenes.direct.direct_free`) and its vehicle. `--csv` prints one row per scene instead, with the
+`starplanner.suites.direct.direct_free`) and its vehicle. `--csv` prints one row per scene instead, with the
 columns `COLUMNS`; `--export DIR` writes every scene as `DIR/SUITE/SCENE.json` in the scene-file format
 (`starplanner.scene.save_scene`), so that `starplanner plan DIR/SUITE/SCENE.json` reruns it. Each suite is
 listed at its default size (`suite(name)`: all of a fixed list, the first candidates of a generated suite).
@@ -35,14 +35,15 @@ def rows() -> list[dict]:
     Returns
     -------
     list of dict
-        One per scene of every suite, in `ALL_SUITES` order and each suite's order, with the keys of `COLUMNS`
+        One per scene of every suite, in `suite_names()` order and each suite's order, with the keys of `COLUMNS`
         (`direct_free` computed here) and `scene_obj`, the Scene.
     """
-    from experiments.scenes.suites import ALL_SUITES, direct_free, is_headline, suite
-    from experiments.scenes.vehicles import describe
+    from starplanner.suites import is_headline, suite, suite_names
+    from starplanner.suites.direct import direct_free
+    from starplanner.suites.vehicles import describe
 
     out = []
-    for name in ALL_SUITES:
+    for name in suite_names():
         for s in suite(name):
             b = s.bounds
             out.append({"suite": name, "scene": s.name, "headline": is_headline(name), "direct_free": direct_free(s),

@@ -6,7 +6,6 @@ import pytest
 from conftest import empty_scene
 
 from examples import toy_planner as toy  # importing it registers "toy-straight-or-rs"
-from experiments.scenes.suites import suite
 from starplanner import get_planner, planners
 from starplanner.study import StudyConfig, expand, run_study
 
@@ -25,8 +24,9 @@ def test_the_goal_dead_ahead_is_one_straight_line():
 def test_a_quick_study_runs_it_isolated_and_scores_it_like_reeds_shepp(tmp_path):
     cfg = StudyConfig("toy", [{"name": "toy-straight-or-rs"}, {"name": "reeds-shepp"}], ["direct", "bugtrap"], 1,
                       [0, 1], [1.0], plugins=["examples.toy_planner"])
-    assert sum(s.planner == "toy-straight-or-rs" for s in expand(cfg, suite)) == 2  # deterministic: one seed a scene
-    df = run_study(cfg, tmp_path, workers=2, progress=False, suite_source=suite)
+    specs = expand(cfg)
+    assert sum(s.planner == "toy-straight-or-rs" for s in specs) == 2  # deterministic: one seed a scene
+    df = run_study(specs, tmp_path, study=cfg.name, workers=2, progress=False)
     assert not df["reason"].fillna("").str.startswith(("raised", "crashed")).any()
     toy_rows = df[df["planner"] == "toy-straight-or-rs"].set_index("scene")
     rs_rows = df[df["planner"] == "reeds-shepp"].set_index("scene")

@@ -329,16 +329,10 @@ def test_bisection_on_a_tiny_arc_terminates():
 
 # -- studies never delete results -------------------------------------------------------------
 
-def _suite(name, n):
-    from experiments.scenes.suites import suite
+def _study_specs():
+    from starplanner.study import StudyConfig, expand
 
-    return suite(name, n)
-
-
-def _study_cfg():
-    from starplanner.study import StudyConfig
-
-    return StudyConfig("t", [{"name": "reeds-shepp"}], ["paper"], 1, [0], [1.0])
+    return expand(StudyConfig("t", [{"name": "reeds-shepp"}], ["paper"], 1, [0], [1.0]))
 
 
 def test_a_study_refuses_a_folder_holding_results_and_keeps_them(tmp_path):
@@ -349,9 +343,9 @@ def test_a_study_refuses_a_folder_holding_results_and_keeps_them(tmp_path):
         results)
     before = results.read_bytes()
     with pytest.raises(StudyError, match="--resume.*--overwrite"):
-        run_study(_study_cfg(), tmp_path, workers=1, progress=False, suite_source=_suite)
+        run_study(_study_specs(), tmp_path, study="t", workers=1, progress=False)
     assert results.read_bytes() == before
-    df = run_study(_study_cfg(), tmp_path, workers=1, progress=False, suite_source=_suite, overwrite=True)
+    df = run_study(_study_specs(), tmp_path, study="t", workers=1, progress=False, overwrite=True)
     assert len(df) == 1 and (tmp_path / "results-previous.parquet").read_bytes() == before
 
 
@@ -363,14 +357,14 @@ def test_a_truncated_results_file_is_a_one_line_error_naming_it(tmp_path):
         results)
     results.write_bytes(results.read_bytes()[:100])
     with pytest.raises(StudyError, match="results.parquet: unreadable") as exc:
-        run_study(_study_cfg(), tmp_path, workers=1, progress=False, suite_source=_suite, resume=True)
+        run_study(_study_specs(), tmp_path, study="t", workers=1, progress=False, resume=True)
     assert "\n" not in str(exc.value) and results.stat().st_size == 100
 
 
 def test_compare_without_resume_exits_2_and_keeps_the_table(tmp_path, capsys):
     import yaml
 
-    from experiments.run import compare_main
+    from starplanner.cli import main
     from starplanner.study import to_frame
 
     cfg = tmp_path / "c.yaml"
@@ -380,7 +374,7 @@ def test_compare_without_resume_exits_2_and_keeps_the_table(tmp_path, capsys):
     results.parent.mkdir()
     to_frame([{"study": "old", "run_id": "x", "seed": 0, "budget": 1.0, "validator_rejected": False}]).to_parquet(
         results)
-    assert compare_main(["--config", str(cfg), "--out", str(results.parent), "--no-progress"]) == 2
+    assert main(["compare", "--config", str(cfg), "--out", str(results.parent), "--no-progress"]) == 2
     assert "already holds results" in capsys.readouterr().err
     assert len(pd.read_parquet(results)) == 1
 
@@ -515,7 +509,7 @@ def test_sampling_a_long_path_finely_is_refused_not_allocated():
 def test_independent_check_accepts_every_validated_path_on_tight_suites(suite_name, floor):
     # 3, 1 and 2 scenes needing planning; star, star-reverse and laumond solve 6, 2 and 6 of their runs today
     # (not the 1.4 m gap; laumond not the bay), reeds-shepp none: its path is the direct one, which collides
-    from experiments.scenes.suites import suite
+    from starplanner.suites import suite
 
     scenes = suite(suite_name, 3)
     assert scenes

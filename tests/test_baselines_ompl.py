@@ -256,11 +256,10 @@ def test_all_planners_never_report_an_invalid_path(name):
     import json
 
     from starplanner.path import Path
-    from starplanner.study import run_isolated
+    from starplanner.study import RunSpec, run_isolated
 
     s = load_scene(EXAMPLE)
-    row = run_isolated({"planner": name, "params": {}, "scene_dict": s.to_dict(), "seed": 5, "budget": 2.0,
-                        "grace": 5.0})
+    row = run_isolated(RunSpec(name, {}, "example", s.name, s.to_dict(), 5, 2.0), grace=5.0)
     assert row["status"] in ("solved", "failed", "timeout")
     if row["status"] == "solved":
         assert evaluate(Path.from_dict(json.loads(row["path"])), s).valid
@@ -298,7 +297,7 @@ def test_time_limit_is_honoured_on_huge_scenes_and_tiny_cars(scene, name, motion
 
 _PRM_WITH_ITERATIONS = """
 import sys
-from experiments.scenes.suites import suite
+from starplanner.suites import suite
 from starplanner import get_planner
 s = next(x for x in suite("hard-bays", 8) if x.name == "bay-small-1.2m-reverse")
 for it in (10, 200):
@@ -321,7 +320,7 @@ def test_prm_under_an_iteration_budget_returns_within_its_time_limit(name):
 
 
 _BITSTAR_DUBINS_IN_A_BAY = """
-from experiments.scenes.suites import suite
+from starplanner.suites import suite
 from starplanner import get_planner
 s = next(x for x in suite("hard-bays", 8) if x.name == "bay-small-1.2m-reverse")
 print(get_planner("ompl-bitstar-dubins", iterations=300).plan(s, seed=1, time_limit=60).status)

@@ -6,17 +6,17 @@ import pytest
 import shapely
 from conftest import ROOT, empty_scene, unchecked_scene
 
-from experiments.scenes.generators import random_scene
 from starplanner import get_planner, load_scene
 from starplanner.cli import main
 from starplanner.metrics import evaluate
 from starplanner.scene import Pose, Scene, Vehicle
 from starplanner.steering.reeds_shepp import distance as rs_distance
+from starplanner.suites.generators import random_scene
 
 
 @pytest.mark.parametrize("name", ["hybrid-astar", "laumond"])
 def test_example_scenes_solved_with_valid_paths(name):
-    for f in ("examples/example.json", "experiments/scenes/three_polygons.json", "experiments/scenes/fig9.json"):
+    for f in ("examples/example.json", "starplanner/suites/three_polygons.json", "starplanner/suites/fig9.json"):
         s = load_scene(ROOT / f)
         r = get_planner(name).plan(s, time_limit=10)
         assert r.solved, (f, r.reason)
@@ -60,7 +60,7 @@ def test_hybrid_astar_forward_only_uses_dubins_and_never_reverses():
 
 
 def test_laumond_keeps_fewer_pieces_after_shortcut():
-    s = load_scene(ROOT / "experiments" / "scenes" / "three_polygons.json")
+    s = load_scene(ROOT / "starplanner" / "suites" / "three_polygons.json")
     r = get_planner("laumond").plan(s)
     assert r.stats["pieces_after_shortcut"] <= r.stats["pieces_subdivided"]
 
@@ -104,7 +104,7 @@ def test_hybrid_astar_refuses_grids_above_its_memory_cap():
 def test_hybrid_astar_honours_its_time_limit_on_a_5000_vertex_scene():
     import time
 
-    from experiments.perf import random_polygon_map
+    from starplanner.suites.generators import random_polygon_map
 
     bounds, polys, start, goal = random_polygon_map(5000, seed=0)
     s = unchecked_scene(bounds, tuple(polys), Vehicle(1.0, 0.6, 1.0), Pose(*start, 0.0), Pose(*goal, 0.0))

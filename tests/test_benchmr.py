@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from experiments.scenes.benchmr import MAPS, SVG, bench_mr_scenes, derive_queries
 from starplanner.cli import main
 from starplanner.collision import CollisionChecker
 from starplanner.scene import load_scene
+from starplanner.suites.benchmr import MAPS, SVG, bench_mr_scenes, derive_queries
 from starplanner.svgimport import obstacles_from_svg, scene_from_svg, svg_polygons, vehicle_from_svg
 
 SVGS = ["parking1", "parking2", "parking3", "warehouse", "warehouse2"]

@@ -67,7 +67,7 @@ def test_offset_within_bounds_a_mitre_buffer_that_ran_in_process():
 
 def test_star_paper_builds_appendix_i_matrix_within_the_time_limit():
     """Was: 41 s at a 1 s limit (the 1,000-vertex map's paper graph, every visible pair in one GEOS call)."""
-    from experiments.perf import random_polygon_map
+    from starplanner.suites.generators import random_polygon_map
 
     b, polys, s, g = random_polygon_map(1000, 3)
     scene = Scene.build("map", b, tuple(polys), Vehicle(1.0, 0.6, 1.0), Pose(*s, 0.0), Pose(*g, 0.0))

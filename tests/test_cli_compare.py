@@ -120,7 +120,6 @@ def test_a_study_nothing_solves_still_writes_its_report(tmp_path, example_dict, 
 
 
 BAD = [
-    (["compare", "{d}/open/open.json", "--planners", "star"], "at least two planners"),
     (["compare", "{d}/open/open.json", "--planners", "star,nope"], "unknown planner 'nope'"),
     (["compare", "{d}/open/open.json", "--planners", "star,hybrid-astr"], "did you mean 'hybrid-astar'"),
     (["compare", "{d}/open/missing.json", "--planners", "star,reeds-shepp"], "matches no scene file"),

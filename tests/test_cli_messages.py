@@ -239,7 +239,8 @@ def test_a_zero_length_path_animates_as_a_still(tmp_path, example_dict, capsys):
 def test_experiments_help_lists_every_studys_options_and_what_all_runs(capsys):
     assert experiments_main(["--help"]) == 0
     out = capsys.readouterr().out
-    for needle in ("compare [--quick] [--config FILE]", "plus [--random N]", "best-known", "suites [--csv]",
+    for needle in ("compare [--quick] [any option of `starplanner compare`", "plus [--random N]", "best-known",
+                   "suites [--csv]",
                    "--export DIR", "the six paper figures: fig3, fig4, figA2, fig9, fig10, fig11",
                    "--help` describes them"):
         assert needle in out, needle

@@ -114,7 +114,7 @@ def test_a_failed_plan_draws_the_offsets_that_stopped_it(tmp_path, capsys, monke
     import shapely
 
     import starplanner.plot as plot
-    from experiments.scenes.suites import tight
+    from starplanner.suites.builtin import tight
 
     scene = next(s for s in tight(10) if s.name == "parallel-2.2")
     f = tmp_path / "slot.json"

@@ -119,14 +119,14 @@ def test_reverse_leg_report_compares_the_option_with_the_paper(tmp_path):
 
 
 def test_reverse_suite_files_match_the_generator():
-    from experiments.run import HERE
-    from experiments.scenes.suites import reverse
     from starplanner import load_scene
+    from starplanner.suites import DATA as SUITE_DATA
+    from starplanner.suites.builtin import reverse
 
     scenes = reverse(50)
     assert len(scenes) == 12  # every listed scene is compared (and the loop cannot run zero times)
     for s in scenes:
-        assert load_scene(HERE / "scenes" / "reverse" / f"{s.name}.json") == s
+        assert load_scene(SUITE_DATA / "reverse" / f"{s.name}.json") == s
 
 
 def test_query_table_plans_every_file_and_counts_what_each_planner_solved(tmp_path):
@@ -135,7 +135,7 @@ def test_query_table_plans_every_file_and_counts_what_each_planner_solved(tmp_pa
 
     rep = Report()
     # two files, sorted; reeds-shepp (the obstacle-free path) collides on fig. 9's scene: a failed row
-    spec = {"scenes": "scenes/fig*.json", "planners": ["star", "reeds-shepp"]}
+    spec = {"scenes": "fig*.json", "planners": ["star", "reeds-shepp"]}
     df = query_table(spec, tmp_path, "q", rep)
     assert df["query"].tolist() == ["fig9", "fig9", "figA1", "figA1"]
     assert df["planner"].tolist() == ["star", "reeds-shepp"] * 2

@@ -17,11 +17,11 @@ from conftest import ROOT, unchecked_scene
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
-from experiments.scenes.suites import suite
 from starplanner import get_planner
 from starplanner.metrics import validate
 from starplanner.path import Path, arc, line
 from starplanner.scene import Pose, Scene, Vehicle
+from starplanner.suites import suite
 
 CAR = Vehicle(1.0, 0.6, 1.0)
 
@@ -311,7 +311,7 @@ DETERMINISM_SCENES = [("bench-mr", "parking3-q0"), ("hard-parallel", "parallel-s
 
 _PLAN_IN_A_FRESH_PROCESS = """
 import json, sys
-from experiments.scenes.suites import suite
+from starplanner.suites import suite
 from starplanner import get_planner
 for suite_name, name in json.loads(sys.argv[1]):
     scene = next(s for s in suite(suite_name, 12) if s.name == name)

@@ -173,8 +173,8 @@ def test_study_animation_of_several_planners_on_one_scene(tmp_path, capsys):
     import pandas as pd
 
     from experiments.animate import main as animate_main
-    from experiments.scenes.suites import suite
     from starplanner.registry import get_planner
+    from starplanner.suites import suite
 
     scene = next(s for s in suite("paper", 4) if s.name == "fig9")
     rows = []

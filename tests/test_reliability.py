@@ -11,12 +11,12 @@ from conftest import EXAMPLE, ROOT
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from experiments.scenes.direct import direct_free
 from starplanner import get_planner, planners
 from starplanner.cli import main
 from starplanner.metrics import evaluate
 from starplanner.registry import is_deterministic
 from starplanner.scene import Pose, Scene, SceneError, Vehicle, load_scene, scene_from_dict
+from starplanner.suites.direct import direct_free
 
 DETERMINISTIC = [n for n in planners() if is_deterministic(n)]  # each held to its claim below
 # in-process: AORRTC on the (symmetric) Dubins space can loop inside OMPL past its time limit, as SORRT* can
@@ -180,10 +180,9 @@ def test_every_registered_planner_on_generated_scenes(scene, data):
     # OMPL planners run isolated, as in studies: some never return from solve() (SORRT* on Dubins loops in
     # OMPL's OrderedInfSampler), which no in-process code can interrupt; isolated, that is a recorded timeout
     from starplanner.path import Path
-    from starplanner.study import run_isolated
+    from starplanner.study import RunSpec, run_isolated
 
-    row = run_isolated({"planner": name, "params": {}, "scene_dict": scene.to_dict(), "seed": 1, "budget": 0.3,
-                        "grace": 5.0})
+    row = run_isolated(RunSpec(name, {}, "generated", scene.name, scene.to_dict(), 1, 0.3), grace=5.0)
     assert row["status"] in ("solved", "failed", "timeout") and (row["status"] == "solved" or row["reason"])
     if row["status"] == "solved":
         assert evaluate(Path.from_dict(json.loads(row["path"])), scene).valid
@@ -370,7 +369,7 @@ def test_cli_exits_2_on_broken_files(tmp_path, capsys, text):
 
 @pytest.mark.parametrize("name", DETERMINISTIC)
 def test_deterministic_planners_give_the_same_path_bit_for_bit(name):
-    from experiments.scenes.generators import random_scene
+    from starplanner.suites.generators import random_scene
 
     solved = 0
     for seed in (2, 9):
@@ -389,7 +388,7 @@ def test_deterministic_planners_give_the_same_path_bit_for_bit(name):
 
 @pytest.mark.parametrize("name,limit", [("star", 0.3), ("hybrid-astar", 0.5), ("ompl-rrtstar-rs", 0.5)])
 def test_time_limit_is_respected_within_ten_percent(name, limit):
-    from experiments.scenes.suites import suite
+    from starplanner.suites import suite
 
     s = suite("random-dense", 1)[0]
     r = get_planner(name).plan(s, time_limit=limit, seed=1)
@@ -400,7 +399,7 @@ def test_time_limit_is_respected_within_ten_percent(name, limit):
 def test_ten_thousand_vertex_scene_plans_within_memory():
     import resource
 
-    from experiments.perf import random_polygon_map
+    from starplanner.suites.generators import random_polygon_map
 
     b, polys, s, g = random_polygon_map(10_000, 3)
     assert sum(len(p.exterior.coords) - 1 for p in polys) >= 9_000

@@ -7,7 +7,6 @@ import pytest
 import shapely
 from conftest import ROOT, empty_scene
 
-from experiments.scenes.generators import random_scene
 from starplanner import get_planner, load_scene
 from starplanner.metrics import evaluate
 from starplanner.star.candidates import PASource
@@ -15,6 +14,7 @@ from starplanner.star.offset import offset_environment
 from starplanner.star.orientation import d_min_many
 from starplanner.star.shortest import dijkstra, taha, unreal_distance
 from starplanner.star.visibility import paper_graph, visibility_graph
+from starplanner.suites.generators import random_scene
 
 # -- Taha's algorithm on appendix I's matrix ---------------------------------------------------------------
 
@@ -67,7 +67,7 @@ def test_where_taha_as_printed_finds_nothing_the_exact_search_takes_over_and_say
 
 @pytest.mark.parametrize("name", ["fig9", "three_polygons"])
 def test_paper_figures_take_pa_from_taha_in_appendix_i_numbering(name):
-    s = load_scene(ROOT / "experiments" / "scenes" / f"{name}.json")
+    s = load_scene(ROOT / "starplanner" / "suites" / f"{name}.json")
     r = get_planner("star-paper").plan(s)
     art = r.artefacts["star"]
     assert r.solved and art.pa_source is PASource.TAHA and art.taha_gap == pytest.approx(0.0, abs=1e-9)
@@ -161,8 +161,8 @@ def test_heading_change_in_place_with_no_room_fails_with_a_reason():
 
 
 def test_the_study_records_where_pa_came_from():
-    from starplanner.study import COLUMNS, execute
+    from starplanner.study import COLUMNS, RunSpec, execute
 
     s = random_scene(0)
-    spec = {"planner": "star-paper", "params": {}, "scene_dict": s.to_dict(), "budget": 10.0, "seed": 0}
+    spec = RunSpec("star-paper", {}, "random", s.name, s.to_dict(), 0, 10.0)
     assert "pa_source" in COLUMNS and execute(spec)["pa_source"] == "taha-longer-than-shortest"

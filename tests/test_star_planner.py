@@ -7,14 +7,14 @@ import pytest
 import shapely
 from conftest import ROOT, empty_scene
 
-from experiments.scenes.generators import random_scene
 from starplanner import get_planner, load_scene
 from starplanner.cli import main
 from starplanner.metrics import evaluate
 from starplanner.scene import Pose, Scene, Vehicle
 from starplanner.star.orientation import d_min_paper, star_parameters
+from starplanner.suites.generators import random_scene
 
-FIG9 = ROOT / "experiments" / "scenes" / "fig9.json"
+FIG9 = ROOT / "starplanner" / "suites" / "fig9.json"
 
 
 def test_example_scene_via_the_cli_is_accepted_by_check(tmp_path):
@@ -142,7 +142,7 @@ def test_two_hundred_random_scenes_report():
 # -- beyond the paper: legs of PS driven in reverse ------------------------------------------------------
 
 def _reverse_scene(name):
-    from experiments.scenes.suites import reverse
+    from starplanner.suites.builtin import reverse
 
     return next(s for s in reverse(50) if s.name == name)
 

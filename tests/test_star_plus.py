@@ -9,15 +9,16 @@ from conftest import empty_scene
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from experiments.scenes.generators import random_scene
-from experiments.scenes.suites import narrow, suite, tight
-from experiments.scenes.suites import reverse as reverse_suite
 from starplanner import get_planner
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path, arc, line
 from starplanner.plus.shortcut import ShortcutOptions, shortcut
 from starplanner.scene import Pose, Scene, SceneError, Vehicle
 from starplanner.steering import Steer, dubins, reeds_shepp
+from starplanner.suites import suite
+from starplanner.suites.builtin import narrow, tight
+from starplanner.suites.builtin import reverse as reverse_suite
+from starplanner.suites.generators import random_scene
 
 
 def _bytes(result) -> str:
@@ -196,14 +197,14 @@ def test_lattice_search_alone_reaches_the_slot_exactly_and_free():
 
 
 def test_star_plus_solves_at_least_20_of_the_24_bench_mr_queries():
-    # the floor on every derived Bench-MR query (experiments/scenes/bench-mr/*.json); plan() validates
+    # the floor on every derived Bench-MR query (starplanner/suites/bench-mr/*.json); plan() validates
     import glob
 
     from conftest import ROOT
 
     from starplanner import load_scene
 
-    files = sorted(glob.glob(str(ROOT / "experiments" / "scenes" / "bench-mr" / "*.json")))
+    files = sorted(glob.glob(str(ROOT / "starplanner" / "suites" / "bench-mr" / "*.json")))
     assert len(files) == 24
     solved = sum(get_planner("star-plus").plan(load_scene(f)).solved for f in files)
     assert solved >= 20

@@ -10,13 +10,13 @@ import math
 
 import pytest
 
-from experiments.scenes.suites import suite
 from starplanner import get_planner
 from starplanner.path import Path, line
 from starplanner.plus.guides import route_length
 from starplanner.plus.shortcut import NO_EXTRA, ShortcutOptions, _guide_graph
 from starplanner.scene import Pose
 from starplanner.steering import Steer
+from starplanner.suites import suite
 
 
 def _scene(suite_name: str, name: str):

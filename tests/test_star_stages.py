@@ -102,7 +102,7 @@ def test_grazing_a_vertex_and_running_along_an_edge_are_allowed():
 
 
 def test_reduced_graph_gives_the_same_shortest_paths_as_the_full_graph():
-    from experiments.scenes.generators import random_scene
+    from starplanner.suites.generators import random_scene
 
     for seed in range(25):
         s = random_scene(seed)
@@ -313,9 +313,9 @@ def test_d_min_equals_its_definition():
 
 
 def test_lazy_astar_equals_dijkstra_on_the_full_graph():
-    from experiments.perf import random_polygon_map
     from starplanner.star.shortest import lazy_visibility_astar
     from starplanner.star.visibility import Corners, free_corners
+    from starplanner.suites.generators import random_polygon_map
 
     for n, seed in ((60, 0), (200, 1), (400, 2)):
         b, polys, s, g = random_polygon_map(n, seed)
@@ -335,8 +335,8 @@ def test_lazy_astar_equals_dijkstra_on_the_full_graph():
 
 
 def test_segment_tester_agrees_with_covered_by():
-    from experiments.perf import random_polygon_map
     from starplanner.star.visibility import SegmentTester, free_corners, visible_pairs
+    from starplanner.suites.generators import random_polygon_map
 
     b, polys, s, g = random_polygon_map(120, 4)
     free = shapely.box(*b).difference(shapely.union_all(polys))

@@ -1,13 +1,16 @@
 """Comparative studies: isolation, resume, executors, outputs."""
 
+import dataclasses
 import sqlite3
+from pathlib import Path
 
 import pandas as pd
 import pytest
 
-from experiments.run import main
-from experiments.scenes.suites import suite
+from starplanner.cli import main
 from starplanner.study import StudyConfig, expand, run_study, to_frame, write_atomic
+
+FAULTS = str(Path(__file__).resolve().parent / "plugins" / "faults.py")  # planners that misbehave on purpose
 
 DETERMINISTIC_COLS = ["run_id", "planner", "scene", "seed", "budget", "status", "length", "cusps", "valid", "path"]
 
@@ -17,9 +20,13 @@ def _cfg(planners, suites=("paper",), per=1, seeds=(0,), budgets=(0.5,), plugins
                        plugins=list(plugins))
 
 
+def _run(cfg, out, **kw):
+    return run_study(expand(cfg), out, study=cfg.name, progress=False, **kw)
+
+
 def test_faults_are_recorded_and_the_study_finishes(tmp_path):
-    cfg = _cfg(["fault-segfault", "fault-hang", "fault-raise", "fault-invalid", "star"], plugins=["experiments.faults"])
-    df = run_study(cfg, tmp_path, workers=2, progress=False, suite_source=suite, grace=1.0).set_index("planner")
+    cfg = _cfg(["fault-segfault", "fault-hang", "fault-raise", "fault-invalid", "star"], plugins=[FAULTS])
+    df = _run(cfg, tmp_path, workers=2, grace=1.0).set_index("planner")
     assert df.loc["fault-segfault", "status"] == "failed" and "signal 11" in df.loc["fault-segfault", "reason"]
     assert df.loc["fault-hang", "status"] == "timeout" and "hung" in df.loc["fault-hang", "reason"]
     assert df.loc["fault-raise", "status"] == "failed" and "planner bug" in df.loc["fault-raise", "reason"]
@@ -30,30 +37,30 @@ def test_faults_are_recorded_and_the_study_finishes(tmp_path):
 def test_resume_skips_done_runs_and_keeps_results(tmp_path):
     # a budget no run gets near (Hybrid A* needs about 0.2 s on fig. 9), so the statuses cannot depend on load
     cfg = _cfg(["star", "hybrid-astar"], suites=("paper", "narrow"), per=1, budgets=(5.0,))
-    first = run_study(cfg, tmp_path, workers=2, progress=False, suite_source=suite)
+    first = _run(cfg, tmp_path, workers=2)
     # an interrupted study: only some rows were written
     write_atomic(first.iloc[:2].reset_index(drop=True), tmp_path / "results.parquet")
-    again = run_study(cfg, tmp_path, workers=2, progress=False, suite_source=suite, resume=True)
-    assert len(again) == len(first) == len(expand(cfg, suite))
+    again = _run(cfg, tmp_path, workers=2, resume=True)
+    assert len(again) == len(first) == len(expand(cfg))
     pd.testing.assert_frame_equal(again[DETERMINISTIC_COLS], first[DETERMINISTIC_COLS])
 
 
 def test_resume_sets_aside_runs_the_config_no_longer_asks_for(tmp_path):
-    run_study(_cfg(["star", "reeds-shepp"]), tmp_path, workers=1, progress=False, suite_source=suite)
-    again = run_study(_cfg(["star"]), tmp_path, workers=1, progress=False, suite_source=suite, resume=True)
+    _run(_cfg(["star", "reeds-shepp"]), tmp_path, workers=1)
+    again = _run(_cfg(["star"]), tmp_path, workers=1, resume=True)
     assert set(again["planner"]) == {"star"}  # the table matches the config ...
     aside = pd.read_parquet(tmp_path / "results-stale.parquet")
     assert set(aside["planner"]) == {"reeds-shepp"}  # ... and nothing is lost
 
 
 def test_deterministic_planners_run_once_per_scene_and_budget():
-    specs = expand(_cfg(["star", "star-reverse", "ompl-rrtconnect-rs"], seeds=(0, 1, 2)), suite)
+    specs = expand(_cfg(["star", "star-reverse", "ompl-rrtconnect-rs"], seeds=(0, 1, 2)))
     count = {n: sum(s.planner == n for s in specs) for n in ("star", "star-reverse", "ompl-rrtconnect-rs")}
     assert count == {"star": 1, "star-reverse": 1, "ompl-rrtconnect-rs": 3}
 
 
 def test_results_table_reads_back_unchanged(tmp_path):
-    df = run_study(_cfg(["star", "reeds-shepp"]), tmp_path, workers=1, progress=False, suite_source=suite)
+    df = _run(_cfg(["star", "reeds-shepp"]), tmp_path, workers=1)
     back = pd.read_parquet(tmp_path / "results.parquet")
     pd.testing.assert_frame_equal(back, df)
     pd.testing.assert_frame_equal(to_frame(back.to_dict("records")), df)
@@ -63,14 +70,15 @@ def test_dask_local_cluster_gives_the_same_table_as_the_local_executor(tmp_path)
     pytest.importorskip("dask.distributed")
     cfg = _cfg(["star", "hybrid-astar", "ompl-rrtconnect-rs"], suites=("paper",), per=2, seeds=(0, 1),
                budgets=(5.0,))  # no run nears it (see the resume test), so the statuses cannot depend on load
-    local = run_study(cfg, tmp_path / "local", workers=2, progress=False, suite_source=suite)
-    dask = run_study(cfg, tmp_path / "dask", workers=2, executor="dask", progress=False, suite_source=suite)
+    local = _run(cfg, tmp_path / "local", workers=2)
+    dask = _run(cfg, tmp_path / "dask", workers=2, executor="dask")
     pd.testing.assert_frame_equal(local[DETERMINISTIC_COLS], dask[DETERMINISTIC_COLS])
 
 
 def test_quick_study_writes_tables_plots_and_planner_arena_db(tmp_path, capsys):
     out = tmp_path / "q"
-    assert main(["compare", "--quick", "--out", str(out), "--no-progress"]) == 0
+    config = Path(__file__).resolve().parents[1] / "experiments" / "configs" / "compare.yaml"
+    assert main(["compare", "--config", str(config), "--quick", "--out", str(out), "--no-progress"]) == 0
     df = pd.read_parquet(out / "results.parquet")
     assert set(df["planner"]) == {"star-plus", "star", "hybrid-astar", "ompl-rrtconnect-rs", "ompl-rrtstar-rs"}
     for f in ("summary.md", "summary.csv", "summary.tex", "box_planning_time.png", "box_length_ratio.png",
@@ -100,19 +108,19 @@ def test_quick_study_writes_tables_plots_and_planner_arena_db(tmp_path, capsys):
 def test_bad_config_exits_2(tmp_path, capsys):
     bad = tmp_path / "c.yaml"
     bad.write_text("planners: [{name: nope}]\nsuites: [paper]\nseeds: [0]\nbudgets: [1]\n")
-    assert main(["compare", "--config", str(bad)]) == 2
+    assert main(["compare", "--config", str(bad), "--out", str(tmp_path / "o")]) == 2
     assert "unknown planner" in capsys.readouterr().err
 
 
 def test_subprocess_isolation_used_by_daemonic_workers():
     from starplanner.study.execute import _via_subprocess
 
-    spec = expand(_cfg(["star"], plugins=["experiments.faults"]), suite)[0].as_dict()
+    spec = expand(_cfg(["star"], plugins=[FAULTS]))[0]
     msg, code, hung = _via_subprocess(spec, 60)
     assert msg[0] == "ok" and msg[1]["status"] == "solved" and code == 0 and not hung
-    crash = {**spec, "planner": "fault-segfault"}
+    crash = dataclasses.replace(spec, planner="fault-segfault")
     msg, code, hung = _via_subprocess(crash, 60)
     assert msg is None and code == -11 and not hung
-    hang = {**spec, "planner": "fault-hang", "budget": 0.2}
+    hang = dataclasses.replace(spec, planner="fault-hang", budget=0.2)
     msg, code, hung = _via_subprocess(hang, 2)
     assert msg is None and hung

@@ -9,24 +9,23 @@ import pytest
 import shapely
 
 from experiments.run import main as run_main
-from experiments.scenes import hard, heldout
-from experiments.scenes.direct import direct_free
-from experiments.scenes.legacy import _narrow_drawn
-from experiments.scenes.slot import s_manoeuvre, slot_tolerance
-from experiments.scenes.slot_search import manoeuvre_slot, tightest_parallel_slot
-from experiments.scenes.suites import ALL_SUITES, is_headline, suite
-from experiments.scenes.vehicles import CAR, SMALL
 from experiments.suites_cmd import COLUMNS
 from starplanner.collision import CollisionChecker
 from starplanner.metrics import validate
 from starplanner.scene import Pose, load_scene
+from starplanner.suites import hard, heldout, is_headline, suite, suite_names
+from starplanner.suites.direct import direct_free
+from starplanner.suites.legacy import _narrow_drawn
+from starplanner.suites.slot import s_manoeuvre, slot_tolerance
+from starplanner.suites.slot_search import manoeuvre_slot, tightest_parallel_slot
+from starplanner.suites.vehicles import CAR, SMALL
 from starplanner.world import World
 
 
 @pytest.fixture(scope="module")
 def listed():
     """Every listed scene of every suite with its direct-path verdict, computed once."""
-    return {name: [(s, direct_free(s)) for s in suite(name)] for name in ALL_SUITES}
+    return {name: [(s, direct_free(s)) for s in suite(name)] for name in suite_names()}
 
 
 def _witnessed():
@@ -60,7 +59,7 @@ def test_the_study_counts_filter_first_then_take_n():
 def test_direct_holds_only_free_scenes_and_is_reported_apart(listed):
     direct = listed["direct"]
     assert len(direct) >= 10 and all(f for _, f in direct)
-    assert not is_headline("direct") and all(is_headline(n) for n in ALL_SUITES if n != "direct")
+    assert not is_headline("direct") and all(is_headline(n) for n in suite_names() if n != "direct")
     names = {s.name for s, _ in direct}
     headline = {s.name for n, scenes in listed.items() if n != "direct" for s, _ in scenes}
     assert not names & headline  # each free scene is listed once, apart
@@ -82,11 +81,11 @@ def test_narrow_starts_and_goals_are_off_the_gaps_axis():
 
 
 def test_enough_hard_scenes_and_both_vehicles(listed):
-    hard_names = [n for n in ALL_SUITES if n.startswith("hard-")]
+    hard_names = [n for n in suite_names() if n.startswith("hard-")]
     assert set(hard_names) >= {"hard-gaps", "hard-diagonal", "hard-bays", "hard-parallel", "hard-deadends",
                                "hard-forward", "hard-racks", "hard-clutter"}
     assert sum(len(listed[n]) for n in [*hard_names, "narrow"]) >= 40
-    assert sum(len(listed[n]) for n in ALL_SUITES if n.startswith("heldout-")) >= 20
+    assert sum(len(listed[n]) for n in suite_names() if n.startswith("heldout-")) >= 20
     for name in ("hard-bays", "hard-parallel"):
         sizes = {(s.vehicle.length, s.vehicle.width) for s, _ in listed[name]}
         assert sizes == {(1.0, 0.6), (4.2, 1.8)}, name

@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from experiments.scenes.benchmr import SVG
 from starplanner import get_planner
 from starplanner.cli import main
 from starplanner.scene import SceneError, Vehicle, load_scene
 from starplanner.star.offset import offset_environment
 from starplanner.star.orientation import d_min_at
+from starplanner.suites.benchmr import SVG
 from starplanner.svgimport import scene_from_svg, svg_frame, vehicle_from_svg
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -96,7 +96,7 @@ def test_no_free_region_is_one_line_saying_why(tmp_path, capsys):
     assert (s.start.x, s.start.y, s.goal.y) == (2.0, 2.0, 18.0)
 
 
-@pytest.mark.parametrize("query", sorted(glob.glob(str(ROOT / "experiments/scenes/bench-mr/*-q0.json"))))
+@pytest.mark.parametrize("query", sorted(glob.glob(str(ROOT / "starplanner/suites/bench-mr/*-q0.json"))))
 def test_bench_mr_maps_import_exactly_as_before(query):
     # the shipped query files were made by the Bench-MR convention (y -> -y, bounds = the obstacles' box)
     shipped = load_scene(query)

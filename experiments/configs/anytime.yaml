@@ -10,6 +10,13 @@ planners:
   - {name: ompl-informedrrtstar-rs}
   - {name: ompl-rrtstar-rs}
   - {name: hybrid-astar+shortcut}
+# The headline tables' groups (held-out first: the headline figures come from scenes no constant was tuned on) and
+# the best-known lengths the ratios read (starplanner/suites/best_known.json, `python -m experiments.run best-known`).
+groups:
+  "held-out suites (no constant tuned on them)": [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter]
+  "hard suites": [hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks,
+                  hard-clutter, narrow]
+best_known: ../../starplanner/suites/best_known.json
 reference: star-plus-anytime
 suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter,
          hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-racks, hard-clutter, narrow]

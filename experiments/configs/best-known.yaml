@@ -2,7 +2,7 @@ name: best-known
 description: "Long runs of the anytime planners on the hard, held-out and narrow suites, for the best-known lengths"
 # `python -m experiments.run best-known` runs this (resumable: its results stay in paper_figures/best-known/, out of
 # git) and merges its best runs, and those of the default study's results where present, into
-# experiments/scenes/best_known.json. RS planners refuse the forward-only car of hard-forward; the Dubins ones
+# starplanner/suites/best_known.json. RS planners refuse the forward-only car of hard-forward; the Dubins ones
 # are run there only.
 planners:
   - {name: ompl-bitstar-rs}

@@ -22,6 +22,15 @@ planners:
   - {name: ompl-rrtstar-dubins}
   - {name: ompl-bitstar-dubins, suites: [hard-forward]}
   - {name: reeds-shepp, suites: [direct]}
+# The headline tables' groups (held-out first: the headline figures come from scenes no constant was tuned on) and
+# the best-known lengths the ratios read (starplanner/suites/best_known.json, `python -m experiments.run best-known`).
+groups:
+  "held-out suites (no constant tuned on them)": [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter]
+  "hard suites": [hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks,
+                  hard-clutter, narrow]
+  "older suites": [paper, random-sparse, random-medium, random-dense, nonconvex, parking, bugtrap, warehouse, reverse,
+                   tight]
+best_known: ../../starplanner/suites/best_known.json
 reference: star-plus
 suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter,
          hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter,

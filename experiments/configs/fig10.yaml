@@ -1,7 +1,7 @@
 name: fig10
 description: "Fig. 10: the start maneuver of fig. 9 enlarged, paper rule (2^n arcs) beside the minimal rule"
 kind: star_detail
-scene: scenes/fig9.json
+scene: fig9.json
 planners:
   paper: {name: star-paper}
   minimal: {name: star, params: {rule: minimal, mitre_limit: null}}   # same offsets, so the same PS

@@ -1,5 +1,5 @@
 name: fig4
 description: "Fig. 4: the preliminary shortest path PA through the offset environment (Taha's algorithm, appendix I)"
 kind: preliminary_path
-scene: scenes/three_polygons.json
+scene: three_polygons.json
 mitre_limit: null

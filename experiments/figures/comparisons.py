@@ -282,7 +282,7 @@ def _star_parameters_table(printed: dict, results: dict, dm_paper: float, rep: R
         f"{printed['r_min']} m would need alpha of about {math.degrees(2 * math.atan(R / printed['r_min'])):.1f} deg: "
         "the printed pair is consistent with neither the equations nor each other. This table reports both and "
         "does not fit the scene to the printed values.",
-        f"d_min two ways on our scene (experiments/scenes/fig9.json): as the paper defines it, the distance from the "
+        f"d_min two ways on our scene (starplanner/suites/fig9.json): as the paper defines it, the distance from the "
         f"tracking point to the nearest obstacle or the physical workspace limit, {dm_paper:.4f} m "
         "(orientation.d_min_paper; the 'paper's d_min' columns, and the dotted circle in the figure); and as the "
         "planner measures it, to the offset polygons and the workspace shrunk by d, so that the whole body stays "

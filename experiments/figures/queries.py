@@ -9,14 +9,15 @@ import pandas as pd
 
 from experiments.figures.common import Report, checked_metrics, report_table
 from starplanner import get_planner, load_scene
+from starplanner.suites import DATA
 
-EXPERIMENTS = FilePath(__file__).resolve().parents[1]  # where a config's relative scene paths start
+SCENES = DATA  # where a config's relative scene paths start: the package's scene files
 
 
 def query_table(spec: dict, out: FilePath, stem: str, rep: Report) -> pd.DataFrame:
-    """Every scene file of `spec["scenes"]` (a glob relative to `experiments/`) planned by each of
-    `spec["planners"]` with its default time limit: one row per scene and planner (status, length, cusps, time,
-    reason), then a count of the scenes each solved, written as `out/stem.csv/.md`.
+    """Every scene file of `spec["scenes"]` (a glob relative to the package's scene files, `starplanner/suites/`)
+    planned by each of `spec["planners"]` with its default time limit: one row per scene and planner (status,
+    length, cusps, time, reason), then a count of the scenes each solved, written as `out/stem.csv/.md`.
 
     Parameters
     ----------
@@ -34,12 +35,12 @@ def query_table(spec: dict, out: FilePath, stem: str, rep: Report) -> pd.DataFra
     """
     pattern, planners = spec.get("scenes"), list(spec.get("planners") or [])
     if not pattern or not planners:
-        raise ValueError("queries: needs 'scenes' (a glob under experiments/) and a non-empty 'planners' list")
+        raise ValueError("queries: needs 'scenes' (a glob under starplanner/suites/) and a non-empty 'planners' list")
     if ".." in FilePath(pattern).parts:
-        raise ValueError(f"queries: {pattern!r} must stay under {EXPERIMENTS} (no '..')")
-    files = sorted(EXPERIMENTS.glob(pattern))
+        raise ValueError(f"queries: {pattern!r} must stay under {SCENES} (no '..')")
+    files = sorted(SCENES.glob(pattern))
     if not files:
-        raise ValueError(f"queries: {pattern!r} matches no scene file under {EXPERIMENTS}")
+        raise ValueError(f"queries: {pattern!r} matches no scene file under {SCENES}")
     rows = []
     for f in files:
         scene = load_scene(f)

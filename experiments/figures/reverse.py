@@ -26,16 +26,15 @@ from starplanner.plot import (
     draw_scene,
     path_outline,
 )
-
-EXPERIMENTS = FilePath(__file__).resolve().parent.parent  # experiments/: the configs' paths start there
+from starplanner.suites import DATA as SCENES  # where the configs' scene paths start
 
 
 def _group_scenes(name: str, n: int):
     if name == "random":  # the 200 random scenes of the planner's tests and the Taha report
-        from experiments.scenes.generators import random_scene
+        from starplanner.suites.generators import random_scene
 
         return [random_scene(seed) for seed in range(n)]
-    from experiments.scenes.suites import suite
+    from starplanner.suites import suite
 
     return suite(name, n)
 
@@ -85,7 +84,7 @@ def reverse_legs(cfg: dict, out: FilePath) -> Report:
     def run(scene):  # plan() has validated every solved path
         return {label: p.plan(scene) for label, p in planners.items()}
 
-    _reverse_examples([load_scene(EXPERIMENTS / p) for p in cfg["examples"]], run, out, cfg["name"], rep)
+    _reverse_examples([load_scene(SCENES / p) for p in cfg["examples"]], run, out, cfg["name"], rep)
     group_rows, scene_rows = [], []
     for group, n in cfg["groups"].items():
         runs = [(s, run(s)) for s in _group_scenes(group, n)]

@@ -3,81 +3,14 @@ our own prepared free region on them, and the scenes the planners are timed on."
 
 from __future__ import annotations
 
-import math
 import sys
 
 import numpy as np
 import shapely
 
+from starplanner.suites.generators import random_polygon_map, vertex_count  # noqa: F401 (the maps' source)
+
 PEER_INSTALL = "pip install --no-deps extremitypathfinder networkx numba llvmlite scipy (what `make perf` runs)"
-
-
-def random_polygon_map(n_vertices: int, seed: int = 0, verts_per_polygon: int = 8):
-    """Disjoint random convex polygons with about `n_vertices` vertices in all.
-
-    The square is scaled so that the density stays constant; start and goal are at opposite corners.
-
-    Parameters
-    ----------
-    n_vertices : int
-        The number of vertices aimed at (fewer where a polygon could not be placed or its hull is smaller).
-    seed : int
-        Seed of the random generator: the same seed gives the same map.
-    verts_per_polygon : int
-        Random points per polygon (its convex hull is the polygon).
-
-    Returns
-    -------
-    tuple
-        (bounds, polygons, start, goal): bounds (x0, y0, x1, y1), a list of counter-clockwise shapely polygons,
-        and the start and goal points.
-
-    Examples
-    --------
-    >>> bounds, polys, start, goal = random_polygon_map(40, seed=1)
-    >>> vertex_count(polys) <= 40 and bounds[0] < start[0] < goal[0] < bounds[2]
-    True
-    """
-    rng = np.random.default_rng(seed)
-    n_poly = max(1, n_vertices // verts_per_polygon)
-    side = 10.0 * math.sqrt(n_poly)
-    polys: list[shapely.Polygon] = []
-    tree_geoms: list[shapely.Polygon] = []
-    tries = 0
-    while len(polys) < n_poly and tries < 50 * n_poly:
-        tries += 1
-        c = rng.uniform(0.05 * side, 0.95 * side, 2)
-        r = rng.uniform(1.0, 3.0)
-        ang = np.sort(rng.uniform(0, 2 * math.pi, verts_per_polygon))
-        pts = np.column_stack([c[0] + r * np.cos(ang), c[1] + r * np.sin(ang)])
-        p = shapely.convex_hull(shapely.multipoints(pts))
-        if not isinstance(p, shapely.Polygon) or len(p.exterior.coords) - 1 < 3:
-            continue
-        if tree_geoms and shapely.STRtree(tree_geoms).query(p.buffer(0.3), predicate="intersects").size:
-            continue
-        polys.append(shapely.geometry.polygon.orient(p, 1.0))
-        tree_geoms.append(p)
-    bounds = (0.0, 0.0, side, side)
-    return bounds, polys, (0.01 * side, 0.01 * side), (0.99 * side, 0.99 * side)
-
-
-def vertex_count(polys) -> int:
-    """The number of vertices of `polys` (shapely polygons; closing points not counted).
-
-    Parameters
-    ----------
-    polys : iterable of shapely.Polygon
-
-    Returns
-    -------
-    int
-
-    Examples
-    --------
-    >>> vertex_count([shapely.box(0, 0, 1, 1)])
-    4
-    """
-    return sum(len(p.exterior.coords) - 1 for p in polys)
 
 
 def random_free_points(bounds, polys, k: int, seed: int) -> list[tuple[float, float]]:
@@ -212,7 +145,7 @@ def scene_by_name(suite_name: str, scene_name: str, n: int = 3):
     -------
     starplanner.scene.Scene
     """
-    from experiments.scenes.suites import suite
+    from starplanner.suites import suite
 
     return next(x for x in suite(suite_name, n) if x.name == scene_name)
 
@@ -226,8 +159,8 @@ def scene_pool() -> dict:
     dict
         Scene name -> `Scene`.
     """
-    from experiments.scenes.suites import SUITES
+    from starplanner.suites import suite
 
     # dense-0 (a free direct path) is in `direct` since the suites keep only scenes that need planning
     names = ("paper", "random-medium", "random-dense", "warehouse", "direct")
-    return {s.name: s for name in names for s in SUITES[name](None if name == "direct" else 4)}
+    return {s.name: s for name in names for s in suite(name, None if name == "direct" else 4)}

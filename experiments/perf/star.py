@@ -23,7 +23,7 @@ def star_stages(suite_names=SUITES, n=3, repeat=5) -> pd.DataFrame:
     Parameters
     ----------
     suite_names : iterable of str
-        Suites of `experiments.scenes.suites`.
+        Suites of `starplanner.suites.builtin`.
     n : int
         Scenes per suite.
     repeat : int
@@ -34,8 +34,8 @@ def star_stages(suite_names=SUITES, n=3, repeat=5) -> pd.DataFrame:
     pandas.DataFrame
         One row per run: suite, scene, vertices, status, total_ms and one `<stage>_ms` column per stage.
     """
-    from experiments.scenes.suites import suite
     from starplanner import get_planner
+    from starplanner.suites import suite
 
     rows = []
     for name in suite_names:
@@ -89,8 +89,8 @@ def random_scene_timings(n_vertices=(23, 60, 120, 240), n=8) -> pd.DataFrame:
     pandas.DataFrame
         One row per scene: target, vertices, status and ms (the best of 3 runs).
     """
-    from experiments.scenes.generators import random_scene
     from starplanner import get_planner
+    from starplanner.suites.generators import random_scene
 
     rows = []
     for target in n_vertices:

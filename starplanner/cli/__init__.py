@@ -1,4 +1,4 @@
-"""Command line: `starplanner planners | plan | check | show | animate | import-svg | compare`.
+"""Command line: `starplanner planners | plan | check | show | animate | import-svg | compare | suites`.
 
 Every option is checked before any work starts: bad input (scene files, path files, options, planner
 parameters) prints one line naming the argument and exits with status 2, with nothing written and no traceback.
@@ -15,13 +15,10 @@ from starplanner.cli.args import (
     MAX_FRAMES,
     MAX_HOLD,
     animation_file,
-    count,
     figure_file,
     frame_count,
-    name_list,
     nonnegative_float,
     output_file,
-    output_folder,
     pose_spec,
     positive_float,
     seed_int,
@@ -162,44 +159,10 @@ def _plugin_option(p: argparse.ArgumentParser) -> None:
 
 
 def _compare_parser(sub) -> None:
-    from starplanner.cli.compare import DEFAULT_OUT, DEFAULT_PLANNERS, DEFAULT_SEEDS, DEFAULT_TIME_LIMIT, cmd_compare
+    from starplanner.cli.compare import add_compare_parser, add_suites_parser
 
-    pc = sub.add_parser(
-        "compare", help="run planners on scene files: a comparative study (tables, paired statistics, plots)",
-        description="Every planner on every scene file, each run isolated in a child process killed from outside "
-                    "when it overruns (a crash or a hang is that run's failure), on this machine or a Dask cluster. "
-                    "Writes results.parquet after every run (--resume continues), then summary.md, paired.csv, "
-                    "headline.md (the first planner against every other, paired), plots and planner_arena.db.")
-    pc.add_argument("scenes", nargs="*", metavar="SCENE",
-                    help="scene files or quoted globs ('scenes/**/*.json'); a file's suite is its folder's name")
-    pc.add_argument("--planners", type=name_list, default=None, metavar="A,B,...",
-                    help=f"registered planner names, the reference of the paired tables first (default "
-                         f"{','.join(DEFAULT_PLANNERS)})")
-    pc.add_argument("--time-limit", type=positive_float, default=None, metavar="S",
-                    help=f"each run's budget in seconds (default {DEFAULT_TIME_LIMIT:g})")
-    pc.add_argument("--seeds", type=count, default=None, metavar="N",
-                    help=f"seeds 0..N-1 for randomised planners; deterministic ones run once (default "
-                         f"{DEFAULT_SEEDS})")
-    pc.add_argument("--workers", type=count, default=None, metavar="N",
-                    help="runs at once (default: the CPU count; with --executor dask and no --scheduler, the "
-                         "LocalCluster's workers)")
-    pc.add_argument("--executor", choices=("local", "dask"), default=None,
-                    help="local child processes (default), or a Dask cluster (--scheduler, else a LocalCluster)")
-    pc.add_argument("--scheduler", default=None, metavar="ADDR",
-                    help="a running Dask scheduler, tcp://HOST:8786 (implies --executor dask); its workers need "
-                         "only the installed starplanner")
-    pc.add_argument("--out", type=output_folder, default=DEFAULT_OUT, metavar="DIR",
-                    help=f"output folder (default ./{DEFAULT_OUT})")
-    pc.add_argument("--config", type=str, default=None, metavar="FILE",
-                    help="a study config (YAML/JSON: planners with params, scenes as files/globs relative to it, "
-                         "seeds, budgets, plugins); the options above override its fields")
-    again = pc.add_mutually_exclusive_group()
-    again.add_argument("--resume", action="store_true", help="add only the runs missing from DIR/results.parquet")
-    again.add_argument("--overwrite", action="store_true",
-                       help="start again; an existing results table is kept as results-previous.parquet")
-    pc.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
-    _plugin_option(pc)
-    pc.set_defaults(func=cmd_compare)
+    _plugin_option(add_compare_parser(sub))
+    _plugin_option(add_suites_parser(sub))
 
 
 def headless() -> None:

@@ -303,7 +303,7 @@ def plan_pipeline(scene: Scene, settings: StarSettings = StarSettings(), *, stop
     Examples
     --------
     >>> from starplanner import load_scene
-    >>> r = plan_pipeline(load_scene("experiments/scenes/fig9.json"), StarSettings(rule="paper"))
+    >>> r = plan_pipeline(load_scene("starplanner/suites/fig9.json"), StarSettings(rule="paper"))
     >>> r.artefacts.start.kind, r.artefacts.start.star.arcs
     ('star', 4)
     """

@@ -1,6 +1,6 @@
 """Best-known lengths: per scene, the shortest valid path any planner has found, kept with how it was found.
 
-A file of them (`experiments/scenes/best_known.json` for the built-in suites) maps a scene's hash (`scene_sha`:
+A file of them (`starplanner/suites/best_known.json` for the built-in suites) maps a scene's hash (`scene_sha`:
 the scene's file form, so a changed scene never inherits an old number) to the shortest length seen in any of the
 results tables it was refreshed from (the default study, long runs of the anytime planners), the least
 length + R * cusps seen (the cost star-plus ranks by), and which run gave each. Only solved runs count, and a

@@ -19,7 +19,7 @@ import traceback
 from typing import Any
 
 from starplanner.planner import FAILED, TIMEOUT
-from starplanner.study.spec import METRIC_COLUMNS, outcome
+from starplanner.study.spec import METRIC_COLUMNS, RunSpec, outcome
 
 
 def headless() -> None:
@@ -29,19 +29,19 @@ def headless() -> None:
     matplotlib.use("Agg")
 
 
-def execute(spec: dict) -> dict:
+def execute(spec: RunSpec) -> dict:
     """One run, in-process: build the scene and planner from the spec, plan, score with the shared metrics."""
     from starplanner.registry import get_planner, load_plugin
 
-    for mod in spec.get("plugins", ()):
+    for mod in spec.plugins:
         load_plugin(mod)
     from starplanner.metrics import evaluate
     from starplanner.scene import scene_from_dict
 
-    scene = scene_from_dict(spec["scene_dict"])
-    planner = get_planner(spec["planner"], **spec["params"])
+    scene = scene_from_dict(spec.scene_dict)
+    planner = get_planner(spec.planner, **spec.params)
     t0 = time.perf_counter()
-    result = planner.plan(scene, time_limit=spec["budget"], seed=spec["seed"])
+    result = planner.plan(scene, time_limit=spec.budget, seed=spec.seed)
     wall = time.perf_counter() - t0
     values: dict[str, Any] = {"validator_rejected": result.validator_rejected}
     if result.solved:
@@ -49,11 +49,11 @@ def execute(spec: dict) -> dict:
         values.update({k: m[k] for k in METRIC_COLUMNS})
         values["path"] = json.dumps(result.path.to_dict())
     values["convergence"] = json.dumps([list(c) for c in result.convergence]) if result.convergence else None
-    values["pa_source"] = result.source if spec["planner"].startswith("star") else None
+    values["pa_source"] = result.source if spec.planner.startswith("star") else None
     return outcome(result.status, result.reason, result.planning_time, wall, **values)
 
 
-def _child(spec: dict, conn) -> None:
+def _child(spec: RunSpec, conn) -> None:
     headless()
     try:
         conn.send(("ok", execute(spec)))
@@ -74,12 +74,13 @@ def _context():
     return _CTX
 
 
-def run_isolated(spec: dict) -> dict:
-    """One run in its own process, killed from outside if it overruns; crashes become that run's failure.
+def run_isolated(spec: RunSpec, grace: float = 10.0) -> dict:
+    """One run in its own process, killed from outside if it overruns (after 1.5 x its budget + `grace` s);
+    crashes become that run's failure.
 
     A forkserver child where this process may have children; in a daemonic process (a Dask worker started
     with the default `distributed.worker.daemon: true`) a plain subprocess running this module."""
-    limit = 1.5 * spec["budget"] + spec.get("grace", 10.0)
+    limit = 1.5 * spec.budget + grace
     t0 = time.perf_counter()
     if mp.current_process().daemon:
         msg, exitcode, hung = _via_subprocess(spec, limit)
@@ -88,7 +89,7 @@ def run_isolated(spec: dict) -> dict:
     wall = time.perf_counter() - t0
     if msg is None:
         if hung:
-            why, status = f"hung: killed after {limit:.0f} s (budget {spec['budget']:g} s)", TIMEOUT
+            why, status = f"hung: killed after {limit:.0f} s (budget {spec.budget:g} s)", TIMEOUT
         elif exitcode is not None and exitcode < 0:
             why, status = f"crashed: killed by signal {-exitcode}", FAILED
         else:
@@ -100,7 +101,7 @@ def run_isolated(spec: dict) -> dict:
     return payload
 
 
-def _via_forkserver(spec: dict, limit: float):
+def _via_forkserver(spec: RunSpec, limit: float):
     ctx = _context()
     parent, child = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_child, args=(spec, child), daemon=True)
@@ -121,9 +122,9 @@ def _via_forkserver(spec: dict, limit: float):
     return msg, proc.exitcode, hung
 
 
-def _via_subprocess(spec: dict, limit: float):
+def _via_subprocess(spec: RunSpec, limit: float):
     try:
-        done = subprocess.run([sys.executable, "-m", "starplanner.study.execute"], input=json.dumps(spec).encode(),
+        done = subprocess.run([sys.executable, "-m", "starplanner.study.execute"], input=spec.to_json().encode(),
                               capture_output=True, timeout=limit)
     except subprocess.TimeoutExpired:
         return None, None, True
@@ -134,7 +135,7 @@ def _via_subprocess(spec: dict, limit: float):
 
 if __name__ == "__main__":  # one isolated run: spec as JSON on stdin, ("ok"|"error", payload) on stdout
     headless()
-    _spec = json.loads(sys.stdin.read())
+    _spec = RunSpec.from_json(sys.stdin.read())
     try:
         _out = ("ok", execute(_spec))
     except Exception:

@@ -63,6 +63,12 @@ def study_field_problem(d: dict) -> str | None:
         where = "scenes_per_suite" + (f".{k}" if k is not None else "")
         if not _is_int(n) or not 1 <= n <= 10_000:
             return f"{where}: expected an integer in [1, 10000], got {n!r}"
+    groups = d.get("groups") or {}
+    if not isinstance(groups, dict) or not all(isinstance(k, str) and isinstance(v, list) and v and
+                                               all(isinstance(x, str) for x in v) for k, v in groups.items()):
+        return "groups: expected a mapping of group title to a non-empty list of suite names"
+    if "best_known" in d and d["best_known"] is not None and not isinstance(d["best_known"], str):
+        return "best_known: expected the path of a best-known lengths file"
     sb = d.get("suite_budgets") or {}
     if not isinstance(sb, dict):
         return "suite_budgets: expected a mapping"

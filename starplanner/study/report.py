@@ -153,3 +153,29 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict
     files += plot_convergence(df, out)
     files.append(export_planner_arena(df, out / "planner_arena.db"))
     return summ, files
+
+
+def report_study(df: pd.DataFrame, specs, cfg, out: Path, *, max_scenes: int = 60,
+                 boot: int = BOOTSTRAP) -> tuple[pd.DataFrame, list, str]:
+    """`report` as a study config asks for it: its groups, reference (default the first planner), best-known file
+    and the suites registered as reported apart; the study's manifest updated with what was written.
+
+    Returns
+    -------
+    (summary, files, reference)
+    """
+    from starplanner.study.best import load
+    from starplanner.study.spec import planner_label, scene_sha
+    from starplanner.study.store import read_scenes, write_manifest
+    from starplanner.suites import suite_info, suite_names
+
+    scenes = {**read_scenes(out), **{scene_sha(s.scene_dict): s.scene_dict for s in specs}}
+    known = set(suite_names())
+    apart = tuple(s for s in sorted(set(df["suite"])) if s in known and not suite_info(s).headline)
+    reference = cfg.reference or planner_label(cfg.planners[0])
+    groups = {k: [s for s in v if s in set(df["suite"])] for k, v in cfg.groups.items()} or None
+    best = load(Path(cfg.best_known)) if cfg.best_known else None
+    summ, files = report(df, scenes, out, groups={k: v for k, v in (groups or {}).items() if v} or None,
+                         reference=reference, best=best, apart=apart, max_scenes=max_scenes, boot=boot)
+    write_manifest(out, files)
+    return summ, files, reference

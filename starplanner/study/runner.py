@@ -3,9 +3,9 @@ Dask cluster; results written atomically after every run, so an interrupted stud
 `resume=True` skips what is already there.
 
 Executors: `local` (a pool of `workers` slots on this machine) and `dask` (tasks on a Dask cluster: a scheduler
-address, or a LocalCluster started here). Workers build their own planners and OMPL objects from the run spec, a
-plain dict, so nothing unpicklable crosses the wire; what they run is `starplanner.study.execute.run_isolated`, in
-the installed package.
+address, or a LocalCluster started here). Workers build their own planners and OMPL objects from the run's
+`RunSpec` (plain data), so nothing unpicklable crosses the wire; what they run is
+`starplanner.study.execute.run_isolated`, in the installed package.
 """
 
 from __future__ import annotations
@@ -13,15 +13,14 @@ from __future__ import annotations
 import os
 import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 import pandas as pd
 
 from starplanner.planner import SOLVED
 from starplanner.study.execute import run_isolated
-from starplanner.study.spec import RunSpec, StudyConfig, expand
-from starplanner.study.store import keep_results, read_results, result_row, to_frame, write_atomic
+from starplanner.study.spec import RunSpec
+from starplanner.study.store import keep_results, prepare_out, read_results, result_row, to_frame, write_atomic
 
 
 class Progress:
@@ -53,15 +52,13 @@ class Progress:
             sys.stderr.write("\n")
 
 
-def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, executor: str = "local",
+def run_study(specs: list[RunSpec], out: Path, *, study: str, workers: int | None = None, executor: str = "local",
               scheduler: str | None = None, resume: bool = False, progress: bool = True,
-              grace: float = 10.0, overwrite: bool = False,
-              suite_source: Callable[[str, int], list] | None = None) -> pd.DataFrame:
-    """Run every spec not yet in `out/results.parquet`; returns the full results table. `suite_source` gives
-    the scenes of the config's built-in suites (`experiments.scenes.suites.suite`)."""
-    out.mkdir(parents=True, exist_ok=True)
+              grace: float = 10.0, overwrite: bool = False) -> pd.DataFrame:
+    """Run every spec (a study's runs, `spec.expand`) not yet in `out/results.parquet`, the rows named `study`;
+    returns the full results table."""
+    prepare_out(out, specs, resume=resume, overwrite=overwrite)  # refuses a user's folder; manifest, scenes.json
     results_path = out / "results.parquet"
-    specs = expand(cfg, suite_source)
     rows: list[dict] = []
     keep_results(results_path, resume=resume, overwrite=overwrite)  # never deletes: refuses, or moves aside
     if resume and results_path.exists():
@@ -82,7 +79,7 @@ def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, execut
     workers = workers or os.cpu_count() or 1
 
     def record(spec: RunSpec, out_: dict) -> None:
-        rows.append(result_row(spec, out_, cfg.name))
+        rows.append(result_row(spec, out_, study))
         write_atomic(to_frame(rows), results_path)
         bar.update(out_.get("status") == SOLVED, spec.budget)
 
@@ -91,7 +88,7 @@ def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, execut
 
         # threads only wait on child processes; the work happens in the isolated children
         with ThreadPoolExecutor(max_workers=workers) as pool:
-            futures = {pool.submit(run_isolated, {**s.as_dict(), "grace": grace}): s for s in specs}
+            futures = {pool.submit(run_isolated, s, grace): s for s in specs}
             for f in as_completed(futures):
                 record(futures[f], f.result())
     elif executor == "dask":
@@ -109,8 +106,7 @@ def run_study(cfg: StudyConfig, out: Path, *, workers: int | None = None, execut
                                        dashboard_address=None)
             client = Client(cluster)
         try:
-            futures = {client.submit(run_isolated, {**s.as_dict(), "grace": grace}, key=f"run-{s.run_id}",
-                                     pure=False): s for s in specs}
+            futures = {client.submit(run_isolated, s, grace, key=f"run-{s.run_id}", pure=False): s for s in specs}
             for f in as_completed(futures):
                 record(futures[f], f.result())
         finally:

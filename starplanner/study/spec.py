@@ -3,12 +3,14 @@ table's columns.
 
 A config is a plain mapping (YAML or JSON; `experiments/configs/compare.yaml` is the built-in study): `planners`
 (names, or `{name, params, label, suites}`: `label` names the entry in the tables, `suites` restricts it to some),
-the scenes as built-in `suites` (named, resolved by the caller's suite source: `experiments.scenes.suites.suite`)
-and/or `scenes` (scene files or globs, relative to the config file; a file's suite is its folder's name), `seeds`,
-`budgets` (seconds), `scenes_per_suite` (a count, or per suite with a `default`; 3 without), `suite_budgets` (per
-suite, planner-name substring -> seconds), `plugins` (modules or files that register planners) and `reference` (the
-label the report compares every other planner with). Every field is checked before anything runs
-(`fields.study_field_problem`, then every planner's declared parameters).
+the scenes as registered `suites` (`starplanner.suites`: the built-in ones and any plugin's) and/or `scenes` (scene
+files or globs, relative to the config file; a file's suite is its folder's name), `seeds`, `budgets` (seconds),
+`scenes_per_suite` (a count, or per suite with a `default`; 3 without), `suite_budgets` (per suite, planner-name
+substring -> seconds), `plugins` (modules or files that register planners or suites), `reference` (the label the
+report compares every other planner with), `groups` (headline group title -> its suites; default one group of
+every headline suite) and `best_known` (a best-known lengths file, relative to the config). Every field is checked
+before anything runs (`fields.study_field_problem`, then every planner's declared parameters). `expand` turns a
+config into its runs once; a `RunSpec` is what crosses to a worker (pickled, or as JSON to a subprocess).
 """
 
 from __future__ import annotations
@@ -16,8 +18,7 @@ from __future__ import annotations
 import glob
 import hashlib
 import json
-from collections.abc import Callable, Collection
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -67,6 +68,8 @@ def planner_label(entry: dict) -> str:
 
 @dataclass(frozen=True)
 class RunSpec:
+    """One run of a study: a planner entry on one scene with one seed and budget; what a worker is given."""
+
     planner: str
     params: dict
     suite: str
@@ -83,10 +86,14 @@ class RunSpec:
                           self.budget], sort_keys=True)
         return hashlib.sha1(key.encode()).hexdigest()[:16]
 
-    def as_dict(self) -> dict:
-        return {"planner": self.planner, "params": self.params, "suite": self.suite, "scene": self.scene,
-                "scene_dict": self.scene_dict, "seed": self.seed, "budget": self.budget,
-                "plugins": list(self.plugins)}
+    def to_json(self) -> str:
+        """The spec as JSON (a subprocess's stdin); `from_json` gives it back equal."""
+        return json.dumps({f.name: getattr(self, f.name) for f in fields(self)})
+
+    @classmethod
+    def from_json(cls, text: str) -> RunSpec:
+        d = json.loads(text)
+        return cls(**{**d, "plugins": tuple(d.get("plugins", ()))})
 
 
 @dataclass
@@ -105,11 +112,13 @@ class StudyConfig:
     suite_budgets: dict[str, dict[str, float]] = field(default_factory=dict)
     plugins: list[str] = field(default_factory=list)
     scenes: list[str] = field(default_factory=list)  # scene files, resolved (absolute paths)
-    reference: str | None = None  # the label the report compares every other with (default: the report's choice)
+    reference: str | None = None  # the label the report compares every other with (default: the first planner)
+    groups: dict[str, list[str]] = field(default_factory=dict)  # headline group title -> suites (default: one)
+    best_known: str | None = None  # a best-known lengths file (`study.best`), resolved
 
 
 KEYS = {"name", "description", "planners", "suites", "scenes", "scenes_per_suite", "seeds", "budgets", "metrics",
-        "suite_budgets", "plugins", "reference", "quick"}
+        "suite_budgets", "plugins", "reference", "groups", "best_known", "quick"}
 
 
 def scene_files(patterns: list[str], base: Path | None = None) -> list[str]:
@@ -146,9 +155,10 @@ def check_planners(planners: list[dict], plugins: list[str]) -> None:
         resolve(cls.parameters, dict(p.get("params", {})), p["name"])
 
 
-def study_config(d: dict, source: str = "study", base: Path | None = None,
-                 known_suites: Collection[str] | None = None) -> StudyConfig:
-    """A checked `StudyConfig` from its mapping form (`base`: where relative scene paths start)."""
+def study_config(d: dict, source: str = "study", base: Path | None = None) -> StudyConfig:
+    """A checked `StudyConfig` from its mapping form (`base`: where relative scene and best-known paths start)."""
+    from starplanner.suites import suite_names
+
     unknown = set(d) - KEYS
     if unknown:
         raise ValueError(f"{source}: unknown key(s) {', '.join(sorted(unknown))}")
@@ -156,26 +166,28 @@ def study_config(d: dict, source: str = "study", base: Path | None = None,
         if not d.get(k):
             raise ValueError(f"{source}: '{k}' must be a non-empty list")
     if not d.get("suites") and not d.get("scenes"):
-        raise ValueError(f"{source}: give 'suites' (built-in suite names) or 'scenes' (scene files or globs)")
+        raise ValueError(f"{source}: give 'suites' (registered suite names) or 'scenes' (scene files or globs)")
     if problem := study_field_problem(d):
         raise ValueError(f"{source}: {problem}")
     planners = [p if isinstance(p, dict) else {"name": p} for p in d["planners"]]
     try:
-        check_planners(planners, list(d.get("plugins") or []))
+        check_planners(planners, list(d.get("plugins") or []))  # loads the plugins (their suites too)
         scenes = scene_files([str(s) for s in d.get("scenes") or []], base)
     except ValueError as exc:
         raise ValueError(f"{source}: {exc}") from None
+    labels = [planner_label(p) for p in planners]
     ref = d.get("reference")
-    if ref is not None and ref not in [planner_label(p) for p in planners]:
-        raise ValueError(f"{source}: reference {ref!r} is not a planner label; labels: "
-                         f"{', '.join(planner_label(p) for p in planners)}")
-    suites = list(d.get("suites") or [])
-    if suites and known_suites is None:
-        raise ValueError(f"{source}: built-in suites ({', '.join(suites)}) need the repository's experiments "
-                         "package; give scene files with 'scenes' instead")
-    for s in suites:
-        if s not in known_suites:
-            raise ValueError(f"{source}: unknown suite {s!r}; known: {', '.join(known_suites)}")
+    if ref is not None and ref not in labels:
+        raise ValueError(f"{source}: reference {ref!r} is not a planner label; labels: {', '.join(labels)}")
+    suites, known = list(d.get("suites") or []), suite_names()
+    for name in [*suites, *(x for g in (d.get("groups") or {}).values() for x in g)]:
+        if name not in known:
+            raise ValueError(f"{source}: unknown suite {name!r}; known: {', '.join(known)}")
+    best = d.get("best_known")
+    if best is not None:
+        best = str(Path(best) if base is None or Path(best).is_absolute() else (base / best).resolve())
+        if not Path(best).is_file():
+            raise ValueError(f"{source}: best_known: no such file {best}")
     per = d.get("scenes_per_suite", 3)
     per = {str(k): int(v) for k, v in per.items()} if isinstance(per, dict) else int(per)
     return StudyConfig(d.get("name", Path(source).stem), planners, suites, per,
@@ -183,11 +195,11 @@ def study_config(d: dict, source: str = "study", base: Path | None = None,
                        list(d.get("metrics", METRIC_COLUMNS)),
                        {str(k): {str(a): float(b) for a, b in v.items()}
                         for k, v in (d.get("suite_budgets") or {}).items()},
-                       list(d.get("plugins") or []), scenes, ref)
+                       list(d.get("plugins") or []), scenes, ref,
+                       {str(k): list(v) for k, v in (d.get("groups") or {}).items()}, best)
 
 
-def load_study_config(path: Path, quick: bool = False, known_suites: Collection[str] | None = None
-                      ) -> StudyConfig:
+def load_study_config(path: Path, quick: bool = False) -> StudyConfig:
     """The study config in `path` (its `quick` section laid over it with `quick`); ValueError, one line."""
     d = read_mapping(path, ValueError)
     if quick:
@@ -195,7 +207,7 @@ def load_study_config(path: Path, quick: bool = False, known_suites: Collection[
             raise ValueError(f"{path}: no 'quick' section")
         d = {**d, **d["quick"]}
     d.pop("quick", None)
-    return study_config(d, str(path), Path(path).parent, known_suites)
+    return study_config(d, str(path), Path(path).parent)
 
 
 def _file_scenes(files: list[str]):
@@ -213,18 +225,16 @@ def _file_scenes(files: list[str]):
         yield suite, scene
 
 
-def expand(cfg: StudyConfig, suite_source: Callable[[str, int], list] | None = None) -> list[RunSpec]:
-    """Every run of the study. Deterministic planners run once per scene and budget (the first seed).
-    `suite_source(name, n)` gives a built-in suite's scenes (needed where `cfg.suites` is not empty)."""
+def expand(cfg: StudyConfig) -> list[RunSpec]:
+    """Every run of the study, once. Deterministic planners run once per scene and budget (the first seed)."""
     from starplanner.registry import is_deterministic
+    from starplanner.suites import suite
 
-    if cfg.suites and suite_source is None:
-        raise ValueError("built-in suites need a suite source (experiments.scenes.suites.suite)")
     pairs = []
     for suite_name in cfg.suites:
         per = cfg.scenes_per_suite
         n = per.get(suite_name, per.get("default", 3)) if isinstance(per, dict) else per
-        pairs += [(suite_name, scene) for scene in suite_source(suite_name, n)]
+        pairs += [(suite_name, scene) for scene in suite(suite_name, n)]
     pairs += list(_file_scenes(cfg.scenes))
     specs = []
     for suite_name, scene in pairs:

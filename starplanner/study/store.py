@@ -1,25 +1,125 @@
-"""A study never deletes results: what `run_study` does with a results table already in its folder.
+"""A study's folder: its results table, the scenes it ran, its manifest, and the rules that keep a user's files safe.
 
+A study writes only into a folder that is new, empty or a study's own (`prepare_out`): one holding its manifest
+`.study.json` (the files the study wrote) or a results table. A folder holding anything else is refused before any
+run starts, so no user's `summary.md` is ever replaced. A study never deletes results:
 - `resume`: the table is read (an unreadable or truncated file is a one-line `StudyError` naming it) and only
   the missing runs are run;
 - `overwrite`: the table is moved aside to `results-previous.parquet` (replacing an older one there) before
-  the first new result is written, so the last finished study survives until the new one is complete;
+  the first new result is written, so the last finished study survives until the new one is complete, and the
+  other files the manifest lists are removed (nothing it does not list);
 - neither: `StudyError`, asking for one of the two. Nothing is touched.
+
+Scene names become file names (overlays) only through `file_slug`, which keeps them inside the folder.
+`scenes.json.gz` holds every scene the study ran (file form, by hash), so overlays and animations of any study can be
+drawn from its folder alone.
 """
 
 from __future__ import annotations
 
+import gzip
+import hashlib
 import json
 import os
+import re
 from pathlib import Path
 
 import pandas as pd
 
 from starplanner.study.spec import COLUMNS, DTYPES, OUTCOME_DTYPES, SPEC_DTYPES, RunSpec, scene_sha
 
+MANIFEST = ".study.json"  # hidden: a glob over the folder for scene files (`*.json`) never picks it up
+SCENES = "scenes.json.gz"  # (not *.json: a scene-file glob over the folder must not match it)
+_OWN = {"results.parquet", "results-previous.parquet", "results-stale.parquet", MANIFEST, SCENES}
+MAX_SLUG = 80  # characters of a scene or suite name kept in a file name (the hash tells longer ones apart)
+
 
 class StudyError(ValueError):
     """A study that cannot start as asked; one line, naming the file."""
+
+
+def file_slug(name: str) -> str:
+    """A file-name part for a scene or suite name: the name itself where it is made of letters, digits, `.`, `_`
+    and `-` (not starting with a dot) and at most MAX_SLUG long; otherwise those characters (others as `-`, cut
+    to MAX_SLUG) and 8 hex digits of the name's hash, so two names never share a slug and no slug leaves the
+    folder.
+
+    >>> file_slug("heldout-gap-0.9m"), file_slug("a/../../pwned")
+    ('heldout-gap-0.9m', 'a-..-..-pwned-fccd3f0a')
+    """
+    safe = re.sub(r"[^A-Za-z0-9._-]", "-", name)[:MAX_SLUG].lstrip(".") or "scene"
+    if safe == name:
+        return name
+    return f"{safe}-{hashlib.sha1(name.encode('utf-8', 'surrogatepass')).hexdigest()[:8]}"
+
+
+def _manifest(out: Path) -> dict | None:
+    try:
+        d = json.loads((out / MANIFEST).read_text())
+    except (OSError, ValueError):
+        return None
+    return d if isinstance(d, dict) and isinstance(d.get("files"), list) else None
+
+
+def prepare_out(out: Path, specs, *, resume: bool, overwrite: bool, check_only: bool = False) -> None:
+    """Make `out` ready for a study of `specs`, or StudyError (one line) before anything is written.
+
+    A new or empty folder, or a study's own (a manifest or a results table in it); anything else is refused.
+    With `check_only`, only the checks (the runs have not been expanded into a folder yet); otherwise the folder
+    is created, on `overwrite` the files of the previous study's manifest are removed, and the new manifest and
+    `scenes.json.gz` are written."""
+    if resume and overwrite:
+        raise StudyError("--resume and --overwrite exclude each other")
+    manifest = _manifest(out) if out.is_dir() else None
+    if out.is_dir() and manifest is None and not (out / "results.parquet").exists():
+        theirs = sorted(p.name for p in out.iterdir())
+        if theirs:
+            shown = ", ".join(theirs[:3]) + (f" and {len(theirs) - 3} more" if len(theirs) > 3 else "")
+            raise StudyError(f"{out} holds files no study wrote ({shown}): give a new or empty folder with --out")
+    if not overwrite:
+        keep_results(out / "results.parquet", resume=resume, overwrite=False)  # checks only: never moves here
+    names = [(s.suite, s.scene) for s in specs]
+    slugs: dict[str, tuple[str, str]] = {}
+    for suite, scene in names:
+        key = f"{file_slug(suite)}_{file_slug(scene)}"
+        if slugs.setdefault(key, (suite, scene)) != (suite, scene):
+            raise StudyError(f"scenes {slugs[key]} and {(suite, scene)} would share the file name paths_{key}.png: "
+                             "rename one")
+    if check_only:
+        return
+    out.mkdir(parents=True, exist_ok=True)
+    if overwrite and manifest is not None:
+        for name in manifest["files"]:
+            f = out / name
+            if name not in _OWN and f.parent == out and f.is_file():
+                f.unlink()
+    scenes = read_scenes(out) if resume else {}
+    scenes.update({scene_sha(s.scene_dict): s.scene_dict for s in specs})
+    tmp = out / (SCENES + ".tmp")
+    tmp.write_bytes(gzip.compress(json.dumps(scenes, sort_keys=True).encode(), mtime=0))
+    os.replace(tmp, out / SCENES)
+    write_manifest(out, manifest["files"] if resume and manifest else [])
+
+
+def write_manifest(out: Path, files) -> None:
+    """`.study.json`: the files (names inside `out`) this study wrote, so `overwrite` removes them and no other."""
+    names = sorted({Path(f).name for f in files} | {"results.parquet", SCENES})
+    _write_text_atomic(out / MANIFEST, json.dumps({"files": names}, indent=1) + "\n")
+
+
+def read_scenes(out: Path) -> dict[str, dict]:
+    """{scene hash: scene file form} of every scene a study in `out` ran (empty where it wrote none)."""
+    try:
+        d = json.loads(gzip.decompress((out / SCENES).read_bytes()))
+    except (OSError, ValueError, EOFError):
+        return {}
+    return d if isinstance(d, dict) else {}
+
+
+def _write_text_atomic(path: Path, text: str) -> None:
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
 
 
 def read_results(path: Path) -> pd.DataFrame:

@@ -9,11 +9,11 @@ from functools import lru_cache
 import numpy as np
 import shapely
 
-from experiments.scenes.drawing import _DEG, Drawn, Seed, _draw, _keep, _pose, _scale, chain, vehicle_label
-from experiments.scenes.generators import random_convex, random_nonconvex
-from experiments.scenes.vehicles import SMALL
 from starplanner.collision import CollisionChecker
 from starplanner.geometry import Pose, SceneError, Vehicle
+from starplanner.suites.drawing import _DEG, Drawn, Seed, _draw, _keep, _pose, _scale, chain, vehicle_label
+from starplanner.suites.generators import random_convex, random_nonconvex
+from starplanner.suites.vehicles import SMALL
 from starplanner.world import World
 
 

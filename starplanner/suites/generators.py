@@ -63,3 +63,71 @@ def random_scene(seed: int, n_obstacles: int = 6, size: float = 30.0, nonconvex:
         if len(free) >= 2 and free[0].distance(free[-1]) > 0.4 * size:
             return Scene.build(f"random-{seed}", bounds, tuple(obstacles), vehicle, free[0], free[-1]).file_form()
     raise SceneError(f"random-{seed}: could not place start and goal")
+
+
+def random_polygon_map(n_vertices: int, seed: int = 0, verts_per_polygon: int = 8):
+    """Disjoint random convex polygons with about `n_vertices` vertices in all.
+
+    The square is scaled so that the density stays constant; start and goal are at opposite corners.
+
+    Parameters
+    ----------
+    n_vertices : int
+        The number of vertices aimed at (fewer where a polygon could not be placed or its hull is smaller).
+    seed : int
+        Seed of the random generator: the same seed gives the same map.
+    verts_per_polygon : int
+        Random points per polygon (its convex hull is the polygon).
+
+    Returns
+    -------
+    tuple
+        (bounds, polygons, start, goal): bounds (x0, y0, x1, y1), a list of counter-clockwise shapely polygons,
+        and the start and goal points.
+
+    Examples
+    --------
+    >>> bounds, polys, start, goal = random_polygon_map(40, seed=1)
+    >>> vertex_count(polys) <= 40 and bounds[0] < start[0] < goal[0] < bounds[2]
+    True
+    """
+    rng = np.random.default_rng(seed)
+    n_poly = max(1, n_vertices // verts_per_polygon)
+    side = 10.0 * math.sqrt(n_poly)
+    polys: list[shapely.Polygon] = []
+    tree_geoms: list[shapely.Polygon] = []
+    tries = 0
+    while len(polys) < n_poly and tries < 50 * n_poly:
+        tries += 1
+        c = rng.uniform(0.05 * side, 0.95 * side, 2)
+        r = rng.uniform(1.0, 3.0)
+        ang = np.sort(rng.uniform(0, 2 * math.pi, verts_per_polygon))
+        pts = np.column_stack([c[0] + r * np.cos(ang), c[1] + r * np.sin(ang)])
+        p = shapely.convex_hull(shapely.multipoints(pts))
+        if not isinstance(p, shapely.Polygon) or len(p.exterior.coords) - 1 < 3:
+            continue
+        if tree_geoms and shapely.STRtree(tree_geoms).query(p.buffer(0.3), predicate="intersects").size:
+            continue
+        polys.append(shapely.geometry.polygon.orient(p, 1.0))
+        tree_geoms.append(p)
+    bounds = (0.0, 0.0, side, side)
+    return bounds, polys, (0.01 * side, 0.01 * side), (0.99 * side, 0.99 * side)
+
+
+def vertex_count(polys) -> int:
+    """The number of vertices of `polys` (shapely polygons; closing points not counted).
+
+    Parameters
+    ----------
+    polys : iterable of shapely.Polygon
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> vertex_count([shapely.box(0, 0, 1, 1)])
+    4
+    """
+    return sum(len(p.exterior.coords) - 1 for p in polys)

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import shapely
 
-from experiments.scenes.drawing import (
+from starplanner.geometry import Vehicle
+from starplanner.suites.drawing import (
     _DEG,
     Drawn,
     Seed,
@@ -22,8 +23,7 @@ from experiments.scenes.drawing import (
     chain,
     vehicle_label,
 )
-from experiments.scenes.vehicles import SMALL
-from starplanner.geometry import Vehicle
+from starplanner.suites.vehicles import SMALL
 
 
 def gap_world(vehicle: Vehicle, width: float, tilt: float, bounds, thickness: float | None = None,

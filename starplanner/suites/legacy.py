@@ -10,11 +10,11 @@ from pathlib import Path
 
 import shapely
 
-from experiments.scenes.drawing import _scene
-from experiments.scenes.generators import random_scene
-from experiments.scenes.hard import Drawn, chain
-from experiments.scenes.vehicles import CAR, SMALL
 from starplanner.scene import Pose, Scene, SceneError, load_scene
+from starplanner.suites.drawing import _scene
+from starplanner.suites.generators import random_scene
+from starplanner.suites.hard import Drawn, chain
+from starplanner.suites.vehicles import CAR, SMALL
 
 HERE = Path(__file__).resolve().parent
 
@@ -177,6 +177,6 @@ def _tight_all() -> list[Scene]:
 
 
 def _bench_mr_all() -> list[Scene]:
-    from experiments.scenes.benchmr import bench_mr_scenes
+    from starplanner.suites.benchmr import bench_mr_scenes
 
     return bench_mr_scenes()

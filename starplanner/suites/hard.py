@@ -33,12 +33,12 @@ from __future__ import annotations
 
 from functools import cache
 
-from experiments.scenes.drawing import _DEG, Drawn, chain, vehicle_label
-from experiments.scenes.hard_gaps import gap_scene, gap_world
-from experiments.scenes.hard_pockets import bay_scene, dead_end_scene, parallel_scene
-from experiments.scenes.hard_rooms import aisle_turn_width, clutter_scene, forward_scene, racks_scene
-from experiments.scenes.vehicles import CAR, SMALL
 from starplanner.scene import Scene
+from starplanner.suites.drawing import _DEG, Drawn, chain, vehicle_label
+from starplanner.suites.hard_gaps import gap_scene, gap_world
+from starplanner.suites.hard_pockets import bay_scene, dead_end_scene, parallel_scene
+from starplanner.suites.hard_rooms import aisle_turn_width, clutter_scene, forward_scene, racks_scene
+from starplanner.suites.vehicles import CAR, SMALL
 
 __all__ = ["FAMILIES", "Drawn", "aisle_turn_width", "bay_scene", "chain", "clutter_scene", "dead_end_scene", "drawn",
            "forward_scene", "gap_scene", "gap_world", "hard_seeds", "hard_suite", "parallel_scene", "racks_scene",

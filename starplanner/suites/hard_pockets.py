@@ -7,7 +7,9 @@ import math
 import numpy as np
 import shapely
 
-from experiments.scenes.drawing import (
+from starplanner.geometry import Vehicle
+from starplanner.path import arc
+from starplanner.suites.drawing import (
     _DEG,
     Drawn,
     Seed,
@@ -21,9 +23,7 @@ from experiments.scenes.drawing import (
     chain,
     vehicle_label,
 )
-from experiments.scenes.slot_search import tightest_parallel_slot
-from starplanner.geometry import Vehicle
-from starplanner.path import arc
+from starplanner.suites.slot_search import tightest_parallel_slot
 
 
 def _pocket_mass(extent_x: float, face_y: float, top: float, x_mouth: float, angle: float, width: float,
@@ -228,7 +228,7 @@ def parallel_scene(seed: Seed, vehicle: Vehicle, factor: float, name: str | None
         start = _pose((x, y), rng.uniform(-20 * _DEG, 20 * _DEG))
         note = (f"a parallel slot {ell:.3f} m long = {factor:g} x the tightest slot {slot.length:.4f} m the "
                 f"{L:g} x {W:g} m body (R = {vehicle.turning_radius:g}) enters with one reverse S "
-                f"(experiments/scenes/slot.py, {slot.method}), between parked blocks {depth:g} m deep along a curb; "
+                f"(starplanner/suites/slot.py, {slot.method}), between parked blocks {depth:g} m deep along a curb; "
                 f"the goal {slot.curb_gap:g} m from the curb where that S ends with the slack split front and back; "
                 f"start in the lane behind the slot; witness: to the S's start, then the S (arcs of "
                 f"{math.degrees(slot.phi):.1f} deg)")

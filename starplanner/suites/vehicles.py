@@ -1,4 +1,4 @@
-"""The two vehicles of the scene suites (re-exported by `experiments.scenes.suites`).
+"""The two vehicles of the scene suites (re-exported by `starplanner.suites.builtin`).
 
 They live in a module of their own so that the suite families (`hard`, `slot`, `heldout`) can use them without
 importing `suites`, which imports those families to register them.

@@ -16,7 +16,9 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
-from experiments.scenes.slot import (
+from starplanner.collision import CollisionChecker
+from starplanner.geometry import Pose, Vehicle
+from starplanner.suites.slot import (
     Slot,
     _defaults,
     _probes,
@@ -24,9 +26,7 @@ from experiments.scenes.slot import (
     lane_straight,
     s_manoeuvre,
 )
-from experiments.scenes.vehicles import CAR, SMALL
-from starplanner.collision import CollisionChecker
-from starplanner.geometry import Pose, Vehicle
+from starplanner.suites.vehicles import CAR, SMALL
 
 
 def _edge(free, bad: float, guess: float, step: float, tol: float, limit: float) -> float:

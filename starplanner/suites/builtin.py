@@ -1,20 +1,21 @@
-"""Scene suites for the comparative studies: seeded generators, the paper's scene files, and the hard families.
+"""The built-in scene suites (registered through the `starplanner.suites` entry point, like a plugin's): seeded
+generators, the paper's scene files, and the hard and held-out families.
 
-`suite(name, n)` returns up to n scenes of the suite `name` (`ALL_SUITES` lists every name). Every scene is a
-valid `Scene` (start and goal footprints free).
+`starplanner.suites.suite(name, n)` returns up to n scenes of the suite `name` (`suite_names()` lists every name).
+Every scene is a valid `Scene` (start and goal footprints free).
 
 **Headline scenes need planning.** Every suite except `direct` holds only scenes whose direct path (the
 obstacle-free shortest Reeds-Shepp path, Dubins for a vehicle that cannot reverse) collides
-(`experiments.scenes.direct.direct_free`): the count *filters first, then takes n*. For the suites built from a
+(`starplanner.suites.direct.direct_free`): the count *filters first, then takes n*. For the suites built from a
 fixed list (paper, narrow, parking, bugtrap, warehouse, reverse, tight, bench-mr) that is the first n of the list's
 colliding scenes; for the generated ones (random-sparse, random-medium, random-dense, nonconvex) the generator
 draws seed after seed, keeping the colliding scenes, until it has n (names keep the seed's offset, so
 `dense-0` stays the scene of the first seed wherever it is listed). `n=None` gives a suite's *listed* scenes: all
 of a fixed list, and for a generated suite the colliding scenes among its first `DIRECT_WINDOW` candidates.
 
-**`direct` is reported apart** (`HEADLINE` is False for it alone): the scenes of those suites whose direct path is
-free, from every fixed list and from the first `DIRECT_WINDOW` candidates of each generated suite, each with its
-name and a note saying where it came from. The `hard-*` suites (`hard.py`) and the `heldout-*` suites
+**`direct` is reported apart** (registered with `headline=False`, the only one): the scenes of those suites whose
+direct path is free, from every fixed list and from the first `DIRECT_WINDOW` candidates of each generated suite,
+each with its name and a note saying where it came from. The `hard-*` suites (`hard.py`) and the `heldout-*` suites
 (`heldout.py`, for evaluation only) are built so that every direct path collides.
 """
 
@@ -22,12 +23,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from functools import cache
-from pathlib import Path
 
-from experiments.scenes import hard, heldout
-from experiments.scenes.direct import direct_free
-from experiments.scenes.drawing import _scene
-from experiments.scenes.legacy import (
+from starplanner.scene import Scene
+from starplanner.suites import hard, heldout, register_suite
+from starplanner.suites.direct import direct_free
+from starplanner.suites.drawing import _scene
+from starplanner.suites.legacy import (
     _GENERATED,
     _bench_mr_all,
     _bugtrap_all,
@@ -39,12 +40,9 @@ from experiments.scenes.legacy import (
     _tight_all,
     _warehouse_all,
 )
-from experiments.scenes.vehicles import CAR, SMALL
-from starplanner.scene import Scene
 
-__all__ = ["ALL_SUITES", "CAR", "DIRECT_WINDOW", "SMALL", "SUITES", "direct_free", "is_headline", "suite"]
+__all__ = ["DIRECT_WINDOW", "REPORT_APART"]
 
-HERE = Path(__file__).resolve().parent
 DIRECT_WINDOW = 10  # candidates of each generated suite that are listed (and whose free scenes go to `direct`)
 
 
@@ -213,53 +211,14 @@ def _family(build: Callable[[str, int], list[Scene]], family: str) -> Callable[[
     return scenes
 
 
-SUITES: dict[str, Callable[[int | None], list[Scene]]] = {
+_BUILT_IN: dict[str, Callable[[int | None], list[Scene]]] = {
     "paper": paper, "random-sparse": random_sparse, "random-medium": random_medium, "random-dense": random_dense,
     "nonconvex": nonconvex, "narrow": narrow, "parking": parking, "bugtrap": bugtrap, "warehouse": warehouse,
-    "reverse": reverse, "tight": tight, "direct": direct,
+    "reverse": reverse, "tight": tight, "bench-mr": bench_mr, "direct": direct,
     **{f"hard-{f}": _family(hard.hard_suite, f) for f in hard.FAMILIES},
     **{f"heldout-{f}": _family(heldout.heldout_suite, f) for f in heldout.FAMILIES},
 }
-ALL_SUITES: tuple[str, ...] = (*LEGACY, "direct", *(f"hard-{f}" for f in hard.FAMILIES),
-                               *(f"heldout-{f}" for f in heldout.FAMILIES))
-REPORT_APART = ("direct",)
+REPORT_APART = ("direct",)  # suites whose scenes are reported apart from the headline tables
 
-
-def is_headline(name: str) -> bool:
-    """Whether the suite's scenes count in the headline tables.
-
-    Parameters
-    ----------
-    name : str
-        One of `ALL_SUITES` (KeyError otherwise).
-
-    Returns
-    -------
-    bool
-        True for every suite but `direct`, whose scenes are reported apart.
-    """
-    if name not in ALL_SUITES:
-        raise KeyError(f"unknown suite {name!r}; known: {', '.join(ALL_SUITES)}")
-    return name not in REPORT_APART
-
-
-def suite(name: str, n: int | None = None) -> list[Scene]:
-    """Up to n scenes of the suite `name` (module docstring: the direct-path filter comes first, then n).
-
-    Parameters
-    ----------
-    name : str
-        One of `ALL_SUITES`.
-    n : int or None
-        How many scenes at most; None: the suite's listed scenes. For `bench-mr`, n <= 0 also means all.
-
-    Returns
-    -------
-    list of Scene
-        Deterministic: the same call gives the same scenes.
-    """
-    if name == "bench-mr":
-        return bench_mr(n)
-    if name not in SUITES:
-        raise KeyError(f"unknown suite {name!r}; known: {', '.join(ALL_SUITES)}")
-    return SUITES[name](n)
+for _name, _build in _BUILT_IN.items():  # registered in this order: the studies' order
+    register_suite(_name, _build, headline=_name not in REPORT_APART)

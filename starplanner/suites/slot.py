@@ -1,7 +1,7 @@
 """The tightest parallel slot a vehicle can enter with ONE reverse S-manoeuvre.
 
 Results, for the default geometry (the body parks `curb_gap` = W/4 from the curb, between blocks as deep as a
-parked body, `block_depth` = curb_gap + W). `python -m experiments.scenes.slot_search` recomputes the table, `slot.md`
+parked body, `block_depth` = curb_gap + W). `python -m starplanner.suites.slot_search` recomputes the table, `slot.md`
 keeps it:
 
 =======  ====================  ===========  ======================  ======================================

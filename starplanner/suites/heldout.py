@@ -18,10 +18,10 @@ from functools import cache
 
 import numpy as np
 
-from experiments.scenes import hard
-from experiments.scenes.hard import Drawn
-from experiments.scenes.vehicles import CAR, SMALL
 from starplanner.scene import Scene
+from starplanner.suites import hard
+from starplanner.suites.hard import Drawn
+from starplanner.suites.vehicles import CAR, SMALL
 
 HELDOUT_SEEDS: tuple[int, ...] = tuple(range(9_100_000, 9_100_026))
 """These seeds are for evaluation only: no constant of any planner may be chosen by looking at them (or at the

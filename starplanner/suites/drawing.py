@@ -11,13 +11,13 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from experiments.scenes.direct import direct_free
-from experiments.scenes.vehicles import CAR, SMALL
 from starplanner.collision import CollisionChecker
 from starplanner.geometry import Pose, SceneError, Vehicle, wrap_angle
 from starplanner.path import Path
 from starplanner.scene import Scene
 from starplanner.steering import shortest_path
+from starplanner.suites.direct import direct_free
+from starplanner.suites.vehicles import CAR, SMALL
 
 Seed = int | np.random.Generator
 
