@@ -15,10 +15,11 @@ JOBS   ?= 2
 
 .PHONY: demo test test-fast soak lint perf compare clean constraints
 
-$(STAMP): pyproject.toml constraints.txt
+$(STAMP): pyproject.toml baselines/pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[dev,cluster]'
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e baselines
 	$(BIN)/python -m pip install --quiet --no-deps -c constraints.txt $(PEER)
 	touch $(STAMP)
 

@@ -1,7 +1,9 @@
 """starplanner: curvature-constrained path planning for car-like robots among polygonal obstacles.
 
-The core every planner shares (scene, path, collision, metrics, planner interface, registry), the paper's Star
-planner (`starplanner.star`), what goes beyond it (`starplanner.plus`) and the baselines (`starplanner.baselines`).
+The core every planner shares (scene, path, collision, metrics, planner interface, registries), the paper's Star
+planner (`starplanner.star`), what goes beyond it (`starplanner.plus`), the scene suites (`starplanner.suites`) and
+the studies (`starplanner.study`). The baselines (OMPL, Hybrid A*, Laumond) are a distribution of their own,
+`starplanner_baselines` (the repository's `baselines/`), registered through the same plugin interface.
 """
 
 from starplanner.euclidean import EuclideanPath, euclidean_shortest_path

@@ -7,9 +7,9 @@ import shapely
 from conftest import ROOT, empty_scene
 
 from starplanner import get_planner, load_scene, planners
-from starplanner.baselines.ompl_planners import PLANNERS
 from starplanner.metrics import evaluate
 from starplanner.scene import Pose, Scene, Vehicle
+from starplanner_baselines.ompl_planners import PLANNERS
 
 EXAMPLE = ROOT / "examples" / "example.json"
 
@@ -132,7 +132,7 @@ def test_simplification_is_inside_the_time_limit():
     # the solve gets the budget minus the reserve (a fifth, at least 0.05 s); post-processing is planning time
     import time
 
-    from starplanner.baselines.ompl_budget import simplify_reserve
+    from starplanner_baselines.ompl_budget import simplify_reserve
 
     assert simplify_reserve(5.0) == 1.0 and simplify_reserve(0.1) == 0.05 and simplify_reserve(0.04) == 0.02
     t0 = time.perf_counter()

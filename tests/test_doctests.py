@@ -7,9 +7,10 @@ import pkgutil
 import pytest
 
 import starplanner
+import starplanner_baselines
 
-MODULES = sorted(m.name for m in pkgutil.walk_packages(starplanner.__path__, "starplanner.")
-                 if not m.name.endswith("__main__"))
+MODULES = sorted(m.name for pkg in (starplanner, starplanner_baselines)
+                 for m in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + ".") if not m.name.endswith("__main__"))
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -104,7 +104,7 @@ def test_hybrid_astar_plans_with_coarse_parameters_that_fit_the_scene():
 
 
 def test_hybrid_astar_caps_the_nodes_it_holds(monkeypatch):
-    import starplanner.baselines.hybrid_astar as h
+    import starplanner_baselines.hybrid_astar as h
 
     monkeypatch.setattr(h, "MAX_NODES", 50)
     r = get_planner("hybrid-astar").plan(_example(), time_limit=5.0)

@@ -41,8 +41,6 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-from starplanner.baselines import ompl_budget
-from starplanner.baselines.ompl_budget import Poll, path_states
 from starplanner.collision import CollisionChecker, sampling_margin
 from starplanner.motion import MotionCheck, ompl_validator_class
 from starplanner.params import choice, flag, integer, number
@@ -51,6 +49,8 @@ from starplanner.planner import MAX_TIME_LIMIT, Planner, PlanResult, Termination
 from starplanner.registry import register
 from starplanner.scene import Pose, Scene, wrap_angle
 from starplanner.steering import motion_path
+from starplanner_baselines import ompl_budget
+from starplanner_baselines.ompl_budget import Poll, path_states
 
 PLANNERS = {
     "rrtstar": ("RRTstar", True, "RRT* (Karaman & Frazzoli 2011)"),

@@ -3,4 +3,4 @@
 Importing this package registers them; the core finds it through the `starplanner.planners` entry point.
 """
 
-from starplanner.baselines import hybrid_astar, laumond, ompl_planners  # noqa: F401
+from starplanner_baselines import hybrid_astar, laumond, ompl_planners  # noqa: F401
