@@ -105,3 +105,67 @@ def test_an_unknown_suite_is_one_line_naming_the_closest(capsys):
     assert main(["compare", "--suite", "heldout-gap", "--planners", "star"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "unknown suite 'heldout-gap'" in err
+
+
+def test_latex_table_is_booktabs_with_numbers_right_aligned_and_readable_headers():
+    from starplanner.study.report import latex_table
+
+    df = pd.DataFrame({"suite": ["hard_bays"], "planner": ["star-plus"], "runs": [4], "success_%": [75.0],
+                       "time_median_s": [0.01234]})
+    tex = latex_table(df, "Comparison")
+    assert "\\begin{tabular}{llrrr}" in tex and "\\toprule" in tex and "\\midrule" in tex and "\\bottomrule" in tex
+    assert "\\hline" not in tex
+    assert "Suite & Planner & Runs & Solved (\\%) & Time, median (s) \\\\" in tex
+    assert "hard\\_bays & star-plus & 4 & 75 & 0.0123 \\\\" in tex
+
+
+def _captured(monkeypatch):
+    """The study plots' figures as they are saved (legend texts), nothing written."""
+    from starplanner.study import plots
+
+    figs = []
+
+    def keep(fig, path, files):
+        legend = fig.axes[0].get_legend()
+        figs.append((path.name, [t.get_text() for t in legend.get_texts()] if legend else []))
+
+    monkeypatch.setattr(plots, "_save", keep)
+    return figs
+
+
+def _rows(tmp_path):
+    """A two-planner study of one scene where one planner fails: its rows and scenes."""
+    scene = _scene_file(tmp_path / "s", "open", "open")
+    out = tmp_path / "o"
+    assert main(["compare", str(scene), "--planners", "reeds-shepp,star", "--out", str(out), "--no-progress"]) == 0
+    from starplanner.study.report import add_lower_bounds, scene_facts
+    from starplanner.study.store import read_scenes
+
+    scenes = read_scenes(out)
+    df = add_lower_bounds(pd.read_parquet(out / "results.parquet"), scene_facts(scenes)[0])
+    return df, scenes
+
+
+def test_overlay_legend_lists_the_planners_that_failed_and_only_the_styles_drawn(tmp_path, monkeypatch):
+    from starplanner.study.plots import plot_overlays
+
+    df, scenes = _rows(tmp_path)
+    df.loc[df["planner"] == "star", "status"] = "failed"  # as if star had failed there
+    figs = _captured(monkeypatch)
+    plot_overlays(df, scenes, tmp_path)
+    (name, texts), = figs
+    assert name == "paths_s_open.png"
+    assert texts[0].startswith("reeds-shepp: ") and texts[-1] == "not solved: star"
+    assert not any("reverse" in t for t in texts)  # the open square's path is driven forward only
+
+
+def test_convergence_plot_shows_every_solved_planner_one_sample_as_a_marker(tmp_path, monkeypatch):
+    from starplanner.study.plots import plot_convergence
+
+    df, _ = _rows(tmp_path)
+    df.loc[df["planner"] == "star", "convergence"] = "[[0.001, 30.0], [0.002, 29.0]]"
+    figs = _captured(monkeypatch)
+    plot_convergence(df, tmp_path)
+    (_, texts), = figs
+    assert any(t.startswith("star, ") and "one answer" not in t for t in texts)  # a line
+    assert any(t.startswith("reeds-shepp, ") and t.endswith("(one answer)") for t in texts)  # a marker

@@ -47,16 +47,34 @@ def summary(df: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def latex_table(df: pd.DataFrame, caption: str) -> str:
+HEADERS = {"suite": "Suite", "planner": "Planner", "runs": "Runs", "success_%": "Solved (\\%)",
+           "valid_%_of_solved": "Valid (\\% of claimed)", "time_median_s": "Time, median (s)",
+           "time_iqr_s": "Time, IQR (s)", "time_p95_s": "Time, p95 (s)", "length_median_m": "Length, median (m)",
+           "length_ratio_median": "Length / lower bound", "cusps_median": "Cusps, median",
+           "max_curvature": "Max. curvature (1/m)", "min_clearance_median_m": "Clearance, median (m)"}
+
+
+def latex_table(df: pd.DataFrame, caption: str, label: str = "tab:summary") -> str:
+    """`df` as a LaTeX table a paper can include: booktabs rules (`\\usepackage{booktabs}`), text columns left and
+    numeric columns right-aligned, readable headers with units (`HEADERS`, else the column name), numbers to three
+    significant digits, `--` for none.
+
+    >>> print(latex_table(pd.DataFrame({"planner": ["a_b"], "runs": [3]}), "T").splitlines()[4])
+    \\begin{tabular}{lr}
+    """
     def cell(v):
         if isinstance(v, float):
             return "--" if math.isnan(v) else f"{v:.3g}"
-        return str(v).replace("_", r"\_").replace("%", r"\%")
+        return str(v).replace("\\", r"\textbackslash{}").replace("_", r"\_").replace("%", r"\%").replace(
+            "&", r"\&").replace("#", r"\#")
 
-    cols = " & ".join(cell(c) for c in df.columns)
+    numeric = [pd.api.types.is_numeric_dtype(df[c]) and not pd.api.types.is_bool_dtype(df[c]) for c in df.columns]
+    align = "".join("r" if n else "l" for n in numeric)
+    head = " & ".join(HEADERS.get(str(c), cell(str(c))) for c in df.columns)
     body = "\n".join(" & ".join(cell(v) for v in row) + r" \\" for row in df.itertuples(index=False))
-    return (f"\\begin{{table}}\n\\centering\n\\caption{{{caption}}}\n\\begin{{tabular}}{{{'l' * len(df.columns)}}}\n"
-            f"\\hline\n{cols} \\\\\n\\hline\n{body}\n\\hline\n\\end{{tabular}}\n\\end{{table}}\n")
+    return (f"\\begin{{table}}\n\\centering\n\\caption{{{caption}}}\n\\label{{{label}}}\n"
+            f"\\begin{{tabular}}{{{align}}}\n\\toprule\n{head} \\\\\n\\midrule\n{body}\n\\bottomrule\n"
+            f"\\end{{tabular}}\n\\end{{table}}\n")
 
 
 def write_tables(summ: pd.DataFrame, out: Path) -> list[Path]:
