@@ -74,9 +74,10 @@ def main(argv: list[str] | None = None) -> int:
     paths = solved_paths(df, args.scene, planners)
     if not paths:
         return fail(f"no solved path for scene {args.scene!r}" + (f" by {args.planners}" if planners else ""))
-    scene_dict = _scene_dict(df, args.scene)
+    scene_dict = _scene_dict(df, args.scene, args.results.parent)
     if scene_dict is None:
-        return fail(f"scene {args.scene!r}: not found in its suite")
+        return fail(f"scene {args.scene!r}: its geometry is neither in {args.results.parent / 'scenes.json.gz'} "
+                    "nor in a registered suite")
     from starplanner.animate import animate_planners
     from starplanner.scene import scene_from_dict
 
@@ -87,9 +88,16 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def _scene_dict(df, name: str) -> dict | None:
-    """The scene named `name`, rebuilt from its suite (the suites are deterministic; the table has no geometry)."""
+def _scene_dict(df, name: str, folder: Path) -> dict | None:
+    """The scene named `name`: from the study folder's `scenes.json.gz` (every study writes the geometry of the
+    scenes it ran), else rebuilt from its registered suite (a study written before the scenes were kept)."""
+    from starplanner.study.store import read_scenes
     from starplanner.suites import suite
+
+    kept = read_scenes(folder)
+    for sha in dict.fromkeys(df.loc[df["scene"] == name, "scene_sha"]) if "scene_sha" in df else ():
+        if sha in kept:
+            return kept[sha]
 
     for suite_name in dict.fromkeys(df.loc[df["scene"] == name, "suite"]):
         for n in (4, 16, 64):

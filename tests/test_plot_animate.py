@@ -196,6 +196,21 @@ def test_study_animation_of_several_planners_on_one_scene(tmp_path, capsys):
     assert "error" in capsys.readouterr().err and not (tmp_path / "x.gif").exists()
 
 
+def test_a_study_of_your_own_scene_files_animates_from_its_folder(tmp_path, example_dict, capsys):
+    from experiments.animate import main as animate_main
+    from starplanner.cli import main as cli_main
+
+    d = {**example_dict, "name": "my-yard"}  # a scene no registered suite holds
+    (tmp_path / "yard").mkdir()
+    (tmp_path / "yard" / "y.json").write_text(json.dumps(d))
+    out = tmp_path / "study"
+    assert cli_main(["compare", str(tmp_path / "yard" / "y.json"), "--planners", "star,star-reverse", "--out",
+                     str(out), "--no-progress"]) == 0
+    gif = tmp_path / "yard.gif"
+    assert animate_main([str(out / "results.parquet"), "my-yard", "--out", str(gif), "--frames", "4"]) == 0
+    assert gif.stat().st_size > 0 and "2 planners" in capsys.readouterr().out
+
+
 def test_the_cli_frame_limit_is_the_animations_cap():
     # --frames above the cap would be dropped silently by the animation: the CLI refuses them instead
     from starplanner import animate, cli
