@@ -87,6 +87,7 @@ class _Track:
         t.body = MplPolygon(np.zeros((4, 2)), closed=True, facecolor=color_fwd, alpha=0.45, edgecolor="k", lw=1.0,
                             zorder=5)
         ax.add_patch(t.body)
+        (t.point,) = ax.plot([], [], "o", ms=3.5, color="k", zorder=6)  # the tracking point, where it is not the centre
         t.counter = ax.text(0.0, 1.0, "", transform=ax.transAxes, ha="left", va="bottom", fontsize=9, zorder=7,
                             family="monospace")
         return t
@@ -103,8 +104,10 @@ class _Track:
         pose = trail[-1]
         self.body.set_xy(footprint_corners(self.scene.vehicle, pose[None, :3])[0])
         self.body.set_facecolor(self.color_fwd if pose[3] > 0 else self.color_rev)
+        if not self.scene.vehicle.centred:
+            self.point.set_data([pose[0]], [pose[1]])
         self.counter.set_text(f"s = {min(s, self.path.length):6.2f} m  {'forward' if pose[3] > 0 else 'reverse'}")
-        return [self.fwd, self.rev, self.body, self.counter]
+        return [self.fwd, self.rev, self.body, self.point, self.counter]
 
 
 def _write(fig, tracks: Sequence[_Track], out, frames: int, fps: float) -> int:

@@ -47,13 +47,29 @@ class Pose:
 
 @dataclass(frozen=True)
 class Vehicle:
-    """A car-like vehicle: a `length x width` rectangle centred on the tracking point, minimum turning
-    radius `turning_radius` (the paper's R), and whether it may reverse (Reeds-Shepp car) or not (Dubins)."""
+    """A car-like vehicle: a `length x width` rectangle, minimum turning radius `turning_radius` (the paper's R),
+    whether it may reverse (Reeds-Shepp car) or not (Dubins), and where its tracking point sits.
+
+    Poses are poses of the tracking point, the point whose path has curvature at most 1/R. `rear_overhang` is its
+    distance from the body's rear face along the heading: the body reaches `rear` behind it and `front` =
+    length - rear_overhang ahead, width / 2 to each side. None (the default) is the paper's model, the tracking
+    point at the body's centre (rear_overhang = length / 2, which is stored as None, so both spell one vehicle);
+    a real car's rear-axle midpoint has rear_overhang = its rear overhang (0.93 m for a 4.7 m car).
+
+    Examples
+    --------
+    >>> v = Vehicle(4.7, 1.9, 3.0, rear_overhang=0.93)
+    >>> round(v.front, 2), v.rear, round(v.circumradius, 3), v.centred
+    (3.77, 0.93, 3.888, False)
+    >>> Vehicle(1.0, 0.6, 1.0, rear_overhang=0.5) == Vehicle(1.0, 0.6, 1.0)
+    True
+    """
 
     length: float
     width: float
     turning_radius: float
     can_reverse: bool = True
+    rear_overhang: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("length", "width", "turning_radius"):
@@ -64,16 +80,44 @@ class Vehicle:
                 raise SceneError(f"vehicle.{name} must be > 0, got {value!r}")
         if not isinstance(self.can_reverse, bool):
             raise SceneError("vehicle.can_reverse must be true or false")
+        r = self.rear_overhang
+        if r is not None:
+            if not isinstance(r, (int, float)) or isinstance(r, bool) or not math.isfinite(r) or \
+                    not 0 <= r <= self.length:
+                raise SceneError(f"vehicle.rear_overhang must be a number of metres in [0, length = "
+                                 f"{self.length:g}], got {r!r}")
+            object.__setattr__(self, "rear_overhang", None if r == 0.5 * self.length else float(r))
+
+    @property
+    def centred(self) -> bool:
+        """Whether the tracking point is the body's centre (the paper's model)."""
+        return self.rear_overhang is None
+
+    @property
+    def rear(self) -> float:
+        """How far the body reaches behind the tracking point."""
+        return 0.5 * self.length if self.rear_overhang is None else self.rear_overhang
+
+    @property
+    def front(self) -> float:
+        """How far the body reaches ahead of the tracking point."""
+        return 0.5 * self.length if self.rear_overhang is None else self.length - self.rear_overhang
 
     @property
     def circumradius(self) -> float:
-        """Eq. 1: d = sqrt(L^2 + W^2) / 2, the radius of the circle about the tracking point holding the body."""
-        return 0.5 * math.hypot(self.length, self.width)
+        """Eq. 1: d = sqrt(L^2 + W^2) / 2, the radius of the circle about the tracking point holding the body; for a
+        body off its tracking point (beyond the paper) the distance to its farthest corner, hypot(max(front,
+        rear), W / 2), so that every rule built on eq. 1's disc still holds the whole body."""
+        if self.rear_overhang is None:
+            return 0.5 * math.hypot(self.length, self.width)
+        return math.hypot(max(self.front, self.rear), 0.5 * self.width)
 
     @property
     def inner_radius(self) -> float:
-        """Radius of the largest circle about the tracking point inside the body."""
-        return 0.5 * min(self.length, self.width)
+        """Radius of the largest circle about the tracking point inside the body: min(front, rear, W / 2)."""
+        if self.rear_overhang is None:
+            return 0.5 * min(self.length, self.width)
+        return min(self.front, self.rear, 0.5 * self.width)
 
     @property
     def max_curvature(self) -> float:

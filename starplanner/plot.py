@@ -193,6 +193,8 @@ def draw_scene(ax, scene: Scene, *, show_poses: bool = True, label_obstacles: bo
             c = footprint_corners(scene.vehicle, np.array([[pose.x, pose.y, pose.theta]]))[0]
             ax.add_patch(MplPolygon(c, closed=True, fill=False, edgecolor=color, lw=1.2, zorder=5))
             corners[color] = ShapelyPolygon(c)
+            if not scene.vehicle.centred:  # the body off its tracking point: mark the point the pose is of
+                ax.plot([pose.x], [pose.y], "o", ms=3.5, color=color, zorder=6)
         avoid = [g for g in avoid if g is not None]
         start = draw_pose(ax, scene.start, START_COLOR, "start", scale, scene.bounds, scene,
                           avoid=[*avoid, corners[START_COLOR]])

@@ -5,6 +5,9 @@ It reads only the data of a path (each primitive's start pose, length, curvature
 broad phase, sweep, tolerance or frame code with the planners and their validator; even the poses along a
 primitive come from a formula of its own (the chord form below), not from `Primitive.pose_at`.
 
+The footprint is the vehicle's rectangle placed by the scene's data alone: `rear_overhang` behind the tracking
+point (half the length where the scene gives none), the rest of the length ahead, half the width to each side.
+
 What it answers (`check(path, scene)`), with its own tolerance ``eps`` (default `EPS_RTOL` = 1e-4 of the
 vehicle's smaller side: 60 um for the 0.6 m wide car):
 
@@ -133,10 +136,11 @@ def poses(x0: float, y0: float, th0: float, k: float, s: int, t: np.ndarray) -> 
     return np.stack([x0 + chord * np.cos(mid), y0 + chord * np.sin(mid), th0 + d], axis=-1)
 
 
-def rectangle_corners(half_l: float, half_w: float, p: np.ndarray) -> np.ndarray:
-    """(N, 4, 2) corners of the rectangles of half sides half_l (along the heading), half_w at poses p (N, 3)."""
+def rectangle_corners(ahead: float, behind: float, half_w: float, p: np.ndarray) -> np.ndarray:
+    """(N, 4, 2) corners of the rectangles reaching `ahead` and `behind` the poses p (N, 3) along their heading and
+    half_w to each side."""
     c, sn = np.cos(p[:, 2])[:, None], np.sin(p[:, 2])[:, None]
-    u = np.array([1.0, -1.0, -1.0, 1.0])[None, :] * half_l
+    u = np.array([ahead, -behind, -behind, ahead])[None, :]
     v = np.array([1.0, 1.0, -1.0, -1.0])[None, :] * half_w
     return np.stack([p[:, 0:1] + u * c - v * sn, p[:, 1:2] + u * sn + v * c], axis=-1)
 
@@ -212,7 +216,11 @@ def check(path, scene, eps: float | None = None) -> OracleReport:
         problems.append(f"does not reach the goal ({g_err:.3g} m, {math.degrees(g_herr):.3g} deg off)")
 
     # the sweep: hulls of consecutive eroded footprints, each with its sagitta bound
-    sweep = _Sweep(np.array(rows, dtype=float), 0.5 * v.length - 0.5 * eps, 0.5 * v.width - 0.5 * eps, eps)
+    # the body reaches `rear` behind the tracking point (the scene's rear_overhang; half the length when none is
+    # given) and the rest of its length ahead
+    rear = 0.5 * v.length if v.rear_overhang is None else float(v.rear_overhang)
+    sweep = _Sweep(np.array(rows, dtype=float), v.length - rear - 0.5 * eps, rear - 0.5 * eps,
+                   0.5 * v.width - 0.5 * eps, eps)
     problems += sweep.problems((bx0, by0, bx1, by1), obstacles)
     return OracleReport(not problems, tuple(problems), sweep.hulls, eps)
 
@@ -220,9 +228,9 @@ def check(path, scene, eps: float | None = None) -> OracleReport:
 class _Sweep:
     """The sweep of the eroded footprint B' along primitives `rows` (n, 6: x0, y0, theta0, length, k, s)."""
 
-    def __init__(self, rows: np.ndarray, hl: float, hw: float, eps: float):
-        self.rows, self.hl, self.hw, self.eps = rows, hl, hw, eps
-        self.d_in = math.hypot(hl, hw)
+    def __init__(self, rows: np.ndarray, ahead: float, behind: float, hw: float, eps: float):
+        self.rows, self.ahead, self.behind, self.hw, self.eps = rows, ahead, behind, hw, eps
+        self.d_in = math.hypot(max(ahead, behind), hw)
         self.a_fine = FINE_FRACTION * eps / (2.0 * self.d_in)  # hull overshoot <= a * diameter / 4 <= eps / 8
         prim, t0, t1 = [], [], []
         total = 0
@@ -251,8 +259,8 @@ class _Sweep:
         """(N, 8, 2): the corners of B' at t0 and at t1 of each interval."""
         r = self.rows[prim]
         args = r[:, 0], r[:, 1], r[:, 2], r[:, 4], r[:, 5]
-        return np.concatenate([rectangle_corners(self.hl, self.hw, poses(*args, t0)),
-                               rectangle_corners(self.hl, self.hw, poses(*args, t1))], axis=1)
+        return np.concatenate([rectangle_corners(self.ahead, self.behind, self.hw, poses(*args, t0)),
+                               rectangle_corners(self.ahead, self.behind, self.hw, poses(*args, t1))], axis=1)
 
     def _where(self, prim, t0, what):
         s = float(np.sum(self.rows[:prim, 3]) + t0)

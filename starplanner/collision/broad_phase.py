@@ -35,7 +35,7 @@ class BroadPhase:
         far = grid.far_cells(reach) & (cx0 - xmin > reach) & (xmax - cx1 > reach) & (cy0 - ymin > reach) & (
             ymax - cy1 > reach)
         code = far.astype(np.int8)
-        if self.sweep_tolerance + ctol < 0.5 * min(v.length, v.width):  # broad_phase's `can_reject`
+        if self.sweep_tolerance + ctol < v.inner_radius:  # broad_phase's `can_reject`
             beyond = (cx1 < xmin - ctol) | (cx0 > xmax + ctol) | (cy1 < ymin - ctol) | (cy0 > ymax + ctol)
             code[grid.inside | beyond] = 2
         return code.ravel()
@@ -47,7 +47,8 @@ class BroadPhase:
     def _broad_reach(self) -> float:
         """How far every curve sample must be from obstacles and bounds for `broad_phase` to accept."""
         v, tol = self.vehicle, self.sweep_tolerance
-        return math.hypot(0.5 * v.length + tol, 0.5 * v.width + tol) + tol + 0.125 * v.length + self.contact_tolerance
+        return math.hypot(max(v.front, v.rear) + tol, 0.5 * v.width + tol) + tol + 0.125 * v.length + \
+            self.contact_tolerance
 
     def _grid_broad_phase(self, pts, can_reject: bool) -> bool | None:
         """`broad_phase`'s two tests read from the grid's cell codes (`_broad_codes`, one-sided)."""
@@ -75,16 +76,16 @@ class BroadPhase:
 
         Free: every hull the sweep builds is the hull of two footprints, each grown by at most
         `sweep_tolerance` (the sagitta bound of `_sweep_samples`; lines are not grown), at consecutive samples
-        of the tracking point's curve. A grown footprint lies within rho = hypot(L/2 + tol, W/2 + tol) of its
-        tracking point, so a hull lies within rho of the chord between two samples, and the chord within its
+        of the tracking point's curve. A grown footprint lies within rho = hypot(max(front, rear) + tol, W/2 + tol)
+        of its tracking point, so a hull lies within rho of the chord between two samples, and the chord within its
         sagitta (at most r_far (1 - cos(dphi / 2)) <= tol, as R <= r_far) of the curve. Sampling the curve
         every h puts each of its points within h / 2 of a sample. So when every sample is farther than
         rho + tol + h / 2 (+ contact_tolerance, on the safe side) from every obstacle and every side of the
         bounds, no hull touches an obstacle or leaves the bounds and `first_collision` returns None.
 
-        Colliding: each hull holds the stadium of radius min(L, W) / 2 - contact_tolerance about its chord
+        Colliding: each hull holds the stadium of radius `inner_radius` - contact_tolerance about its chord
         (each shrunk footprint holds that disc about its tracking point), and the curve lies within tol of the
-        chords, so with tol + contact_tolerance < min(L, W) / 2 every curve point lies in some hull. A sample
+        chords, so with tol + contact_tolerance < inner_radius every curve point lies in some hull. A sample
         touching an obstacle, or beyond a side of the bounds by more than contact_tolerance, is then in a hull
         that `_hull_hits` reports."""
         v, tol, ctol = self.vehicle, self.sweep_tolerance, self.contact_tolerance
@@ -94,7 +95,7 @@ class BroadPhase:
             self.sweep_size(path)
         except SweepTooLarge:
             return None  # the sweep refuses it (reported colliding), so no broad verdict may say otherwise
-        can_reject = tol + ctol < 0.5 * min(v.length, v.width)
+        can_reject = tol + ctol < v.inner_radius
         if self._grid is not None and self.tree is not None and SWEEP_KERNEL is not None and path.primitives:
             # the two loops below in one compiled call (`_sweep_kernel`, the same samples and verdicts)
             prims = np.array([(p.start.x, p.start.y, p.start.theta, p.length, p.curvature, p.direction)

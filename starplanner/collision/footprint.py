@@ -1,5 +1,6 @@
-"""The vehicle's footprint: the `length x width` rectangle centred on the tracking point, its corners at many
-poses at once, and the margin a footprint checked at samples must be grown by."""
+"""The vehicle's footprint: the `length x width` rectangle reaching `front` ahead of the tracking point and `rear`
+behind it (centred on it in the paper's model), its corners at many poses at once, and the margin a footprint
+checked at samples must be grown by."""
 
 from __future__ import annotations
 
@@ -13,11 +14,14 @@ def footprint_corners(vehicle: Vehicle, poses: np.ndarray, grow: float | np.ndar
     """Corners (N, 4, 2) of the footprints at poses (N, >=3), each side pushed out by `grow`."""
     poses = np.atleast_2d(np.asarray(poses, dtype=float))
     grow = np.broadcast_to(np.asarray(grow, dtype=float), (len(poses),))
-    hl = 0.5 * vehicle.length + grow
     hw = 0.5 * vehicle.width + grow
     c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
     local = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=float)  # CCW
-    lx = local[None, :, 0] * hl[:, None]
+    if vehicle.centred:
+        hl = 0.5 * vehicle.length + grow
+        lx = local[None, :, 0] * hl[:, None]
+    else:  # ahead of the tracking point `front`, behind it `rear`
+        lx = np.where(local[None, :, 0] > 0, vehicle.front + grow[:, None], -(vehicle.rear + grow[:, None]))
     ly = local[None, :, 1] * hw[:, None]
     x = poses[:, 0:1] + lx * c[:, None] - ly * s[:, None]
     y = poses[:, 1:2] + lx * s[:, None] + ly * c[:, None]

@@ -73,7 +73,7 @@ class _ChordTest:
 
     def __init__(self, checker: CollisionChecker, xy: np.ndarray):
         v = checker.vehicle
-        self.r = 0.5 * min(v.length, v.width)
+        self.r = v.inner_radius
         obs = list(checker.world.obstacles)
         self.union = shapely.union_all(obs) if obs else None
         self.ends = np.full(len(xy), self.r)

@@ -7,8 +7,9 @@ obstacle (or the bounds) than the body's circumradius d (so the body cannot rota
 finds the gap: the nearest obstacle point q1, the first obstacle point q2 on the far side along the ray from q1
 through the guide's point (within 2 d), the gap's centre between them and its axis perpendicular to q1 -> q2,
 oriented along the guide. It returns poses on that axis, before, at and after the narrowest point (by the
-narrow stretch's length along the guide and the body's half length, and half a turning radius more), each
-with the axis heading (and the opposite one for a vehicle that reverses, where asked), free for the footprint.
+narrow stretch's length along the guide and how far the body reaches ahead of and behind its tracking point,
+and half a turning radius more; the pose at the gap puts the body's middle there), each with the axis heading
+(and the opposite one for a vehicle that reverses, where asked), free for the footprint.
 The shortening DAG (`shortcut.Extra.gates`) then joins them by exact connections: align, pass, leave.
 """
 
@@ -90,7 +91,7 @@ def gate_nodes(guide: Path, checker: CollisionChecker, reverse: bool = False) ->
         Free poses, ordered by arc length; empty where the guide passes nothing narrower than the body's turn.
     """
     v = checker.vehicle
-    d, L, R = v.circumradius, v.length, v.turning_radius
+    d, R = v.circumradius, v.turning_radius
     total = guide.length
     if total <= 0:
         return []
@@ -109,12 +110,13 @@ def gate_nodes(guide: Path, checker: CollisionChecker, reverse: bool = False) ->
             continue
         centre, axis = gap
         u = np.array([math.cos(axis), math.sin(axis)])
-        before, after = s[k] - s[a] + 0.5 * L, s[b] - s[k] + 0.5 * L
-        for t in (-(before + 0.5 * R), -before, 0.0, after, after + 0.5 * R):
-            x, y = centre + t * u
-            poses.append((float(s[k] + t), Pose(float(x), float(y), axis)))
-            if reverse:
-                poses.append((float(s[k] + t), Pose(float(x), float(y), wrap_angle(axis + math.pi))))
+        headings = ((axis, v.front, v.rear),) + (((wrap_angle(axis + math.pi), v.rear, v.front),) if reverse else ())
+        for heading, ahead, behind in headings:  # the body reaching `ahead` along +u, `behind` along -u
+            before, after = s[k] - s[a] + ahead, s[b] - s[k] + behind
+            centred = 0.5 * (behind - ahead)  # the tracking point that puts the body's middle on the gap
+            for t in (-(before + 0.5 * R), -before, centred, after, after + 0.5 * R):
+                x, y = centre + t * u
+                poses.append((float(s[k] + t), Pose(float(x), float(y), heading)))
     if not poses:
         return []
     ok = checker.poses_valid(np.array([[p.x, p.y, p.theta] for _, p in poses]))

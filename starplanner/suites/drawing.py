@@ -17,7 +17,7 @@ from starplanner.path import Path
 from starplanner.scene import Scene
 from starplanner.steering import shortest_path
 from starplanner.suites.direct import direct_free
-from starplanner.suites.vehicles import CAR, SMALL
+from starplanner.suites.vehicles import AXLE_CAR, CAR, SMALL
 
 Seed = int | np.random.Generator
 
@@ -60,8 +60,9 @@ def _seed_of(seed: Seed) -> int | None:
 
 
 def _scale(vehicle: Vehicle) -> float:
-    """How much larger a scene is drawn for this vehicle: 1 for SMALL (R = 1), R / 2 for CAR."""
-    return max(1.0, vehicle.turning_radius / 2)
+    """How much larger a scene is drawn for this vehicle: 1 for SMALL (R = 1), R / 2 for CAR, L / 2 for a car longer
+    than its turning radius (AXLE_CAR)."""
+    return max(1.0, vehicle.turning_radius / 2, vehicle.length / 2)
 
 
 def vehicle_label(vehicle: Vehicle) -> str:
@@ -75,11 +76,14 @@ def vehicle_label(vehicle: Vehicle) -> str:
     Returns
     -------
     str
-        `small` or `car` for SMALL's and CAR's sizes, else `LxWrR`; `-fwd` appended if it cannot reverse.
+        `small`, `car` or `axlecar` for SMALL's, CAR's and AXLE_CAR's sizes, else `LxWrR` (`oX` appended for a
+        tracking point X from the rear); `-fwd` appended if it cannot reverse.
     """
-    size = (vehicle.length, vehicle.width, vehicle.turning_radius)
-    names = {(v.length, v.width, v.turning_radius): label for v, label in ((SMALL, "small"), (CAR, "car"))}
-    base = names.get(size, f"{vehicle.length:g}x{vehicle.width:g}r{vehicle.turning_radius:g}")
+    size = (vehicle.length, vehicle.width, vehicle.turning_radius, vehicle.rear_overhang)
+    names = {(v.length, v.width, v.turning_radius, v.rear_overhang): label
+             for v, label in ((SMALL, "small"), (CAR, "car"), (AXLE_CAR, "axlecar"))}
+    base = names.get(size, f"{vehicle.length:g}x{vehicle.width:g}r{vehicle.turning_radius:g}" + (
+        "" if vehicle.centred else f"o{vehicle.rear:g}"))
     return base if vehicle.can_reverse else f"{base}-fwd"
 
 

@@ -22,7 +22,10 @@ Families (one suite each; every generator takes an integer seed or a numpy Gener
 - `hard-forward`: a forward-only vehicle with the goal behind a wall it must loop round (`forward_scene`);
 - `hard-racks`: warehouse racks whose aisles are 1.05 or 1.25 times the width the vehicle needs for a centred
   quarter turn between aisles (`aisle_turn_width`), start and goal in different aisles (`racks_scene`);
-- `hard-clutter`: 34 to 40 random convex and non-convex polygons, start and goal far apart (`clutter_scene`).
+- `hard-clutter`: 34 to 40 random convex and non-convex polygons, start and goal far apart (`clutter_scene`);
+- `hard-axle`: the same generators for a car whose tracking point is its rear axle (`vehicles.AXLE_CAR`, beyond
+  the paper: 4.7 x 1.9 m, 0.93 m rear overhang, R = 3 m): gaps, a diagonal gap, bays nose in and reverse in,
+  dead ends, racks, clutter and a forward-only loop (its parallel slots are in the slot suites).
 
 The committed instances use the fixed seeds of the `_SPECS` tables below (`hard_seeds()` lists them); the
 `heldout` family (`heldout.py`) draws the same generators with seeds reserved for evaluation. Distances scale with
@@ -31,6 +34,7 @@ the vehicle (`_scale`: 1 for SMALL, R/2 for CAR), so the two vehicles meet the s
 
 from __future__ import annotations
 
+import dataclasses
 from functools import cache
 
 from starplanner.scene import Scene
@@ -38,7 +42,7 @@ from starplanner.suites.drawing import _DEG, Drawn, chain, vehicle_label
 from starplanner.suites.hard_gaps import gap_scene, gap_world
 from starplanner.suites.hard_pockets import bay_scene, dead_end_scene, parallel_scene
 from starplanner.suites.hard_rooms import aisle_turn_width, clutter_scene, forward_scene, racks_scene
-from starplanner.suites.vehicles import CAR, SMALL
+from starplanner.suites.vehicles import AXLE_CAR, CAR, SMALL
 
 __all__ = ["FAMILIES", "Drawn", "aisle_turn_width", "bay_scene", "chain", "clutter_scene", "dead_end_scene", "drawn",
            "forward_scene", "gap_scene", "gap_world", "hard_seeds", "hard_suite", "parallel_scene", "racks_scene",
@@ -56,6 +60,7 @@ __all__ = ["FAMILIES", "Drawn", "aisle_turn_width", "bay_scene", "chain", "clutt
 # -- the committed instances: fixed seeds ---------------------------------------------------------------------
 
 _GAP_WIDTHS = {SMALL: (0.7, 0.8, 0.9, 1.0), CAR: (1.9, 2.2)}
+AXLE_FORWARD = dataclasses.replace(AXLE_CAR, can_reverse=False)
 _SPECS: dict[str, tuple[tuple, ...]] = {
     # (seed, generator, args, kwargs)
     "gaps": tuple((51_000 + 10 * i + r, gap_scene, (w,), {"vehicle": SMALL, "name": f"gap-small-{w:g}m-{r}"})
@@ -81,6 +86,18 @@ _SPECS: dict[str, tuple[tuple, ...]] = {
                    for r in range(reps)),
     "clutter": tuple((58_000 + 10 * vi + r, clutter_scene, (v,), {"name": f"clutter-{vehicle_label(v)}-{r}"})
                      for vi, (v, reps) in enumerate(((SMALL, 4), (CAR, 2))) for r in range(reps)),
+    "axle": (
+        *((59_000 + i, gap_scene, (w,), {"vehicle": AXLE_CAR}) for i, w in enumerate((2.0, 2.3))),
+        (59_010, gap_scene, (2.2,), {"vehicle": AXLE_CAR, "tilt": 45 * _DEG}),
+        *((59_100 + 10 * ai + 2 * wi + ri, bay_scene, (AXLE_CAR, w), {"angle": angle * _DEG, "reverse_in": bool(ri)})
+          for ai, (angle, widths) in enumerate(((90, (3.1, 2.0)), (45, (2.3,))))
+          for wi, w in enumerate(widths) for ri in range(2)),
+        *((59_300 + 10 * wi + si, dead_end_scene, (AXLE_CAR, w, bool(si)), {})
+          for wi, w in enumerate((2.6, 5.0)) for si in range(2)),
+        (59_400, racks_scene, (AXLE_CAR, 1.25), {"name": "racks-axlecar-x1.25-0"}),
+        *((59_500 + r, clutter_scene, (AXLE_CAR,), {"name": f"clutter-axlecar-{r}"}) for r in range(2)),
+        (59_600, forward_scene, (AXLE_FORWARD,), {"name": "forward-axlecar-fwd-0"}),
+    ),
 }
 FAMILIES = tuple(_SPECS)
 

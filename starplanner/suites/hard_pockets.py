@@ -38,12 +38,19 @@ def _pocket_mass(extent_x: float, face_y: float, top: float, x_mouth: float, ang
     return _polygons(shapely.box(0.0, face_y, extent_x, top).difference(pocket))
 
 
-def _mouth_distance(vehicle: Vehicle, angle: float, clearance: float) -> float:
+def _mouth_distance(vehicle: Vehicle, angle: float, clearance: float, ahead: float | None = None) -> float:
     """How far back along the pocket's axis from its mouth point the tracking point must be for the body, aligned
-    with the axis, to lie wholly below the face (by `clearance`)."""
-    L, W = vehicle.length, vehicle.width
+    with the axis and reaching `ahead` (default half its length) from the tracking point into the pocket, to lie
+    wholly below the face (by `clearance`)."""
+    W = vehicle.width
+    ahead = 0.5 * vehicle.length if ahead is None else ahead
     s = math.sin(angle)
-    return (L / 2 * s + W / 2 * abs(math.cos(angle)) + clearance) / s
+    return (ahead * s + W / 2 * abs(math.cos(angle)) + clearance) / s
+
+
+def _into(vehicle: Vehicle, facing_in: bool) -> float:
+    """How far the body reaches into a pocket from its tracking point when it faces in (front) or out (rear)."""
+    return vehicle.front if facing_in else vehicle.rear
 
 
 def bay_scene(seed: Seed, vehicle: Vehicle, width: float, angle: float = math.pi / 2, reverse_in: bool = False,
@@ -78,9 +85,10 @@ def bay_scene(seed: Seed, vehicle: Vehicle, width: float, angle: float = math.pi
     gamma = angle
     square = math.isclose(angle, math.pi / 2)
     depth = 1.25 * L
-    dip = math.hypot(L / 2, R + W / 2) - R - W / 2  # how far the outer rear corner swings out in the arc
+    dip = math.hypot(max(vehicle.front, vehicle.rear), R + W / 2) - R - W / 2  # how far the outer corner swings out
     clear = 0.05 * L
-    q = _mouth_distance(vehicle, gamma, clear)
+    into = _into(vehicle, not reverse_in)
+    q = _mouth_distance(vehicle, gamma, clear, into)
     lane = q * math.sin(gamma) + R * (1 - math.cos(min(gamma, math.pi - gamma))) + W / 2 + dip + 2 * clear + 0.1 * k
     extent = 24.0 * k
     top = lane + depth * math.sin(gamma) + width + 1.0 * k
@@ -89,7 +97,7 @@ def bay_scene(seed: Seed, vehicle: Vehicle, width: float, angle: float = math.pi
     bounds = (0.0, 0.0, extent, top)
     a = _unit(gamma)
     f = np.array([x_mouth, lane])
-    inside = depth - L / 2 - 0.1 * L
+    inside = depth - into - 0.1 * L
     goal_heading = gamma + math.pi if reverse_in else gamma
     goal = _pose(f + inside * a, goal_heading)
     entry = _pose(f - q * a, goal_heading)
@@ -164,8 +172,9 @@ def dead_end_scene(seed: Seed, vehicle: Vehicle, width: float, start_inside: boo
         mass = _pocket_mass(extent, yard, top, x_mouth, gamma, width, depth)
         bounds = (0.0, 0.0, extent, top)
         a, f = _unit(gamma), np.array([x_mouth, yard])
-        end = _pose(f + (depth - L / 2 - 0.05 * L) * a, gamma if start_inside else gamma + math.pi)
-        out = _pose(f - (_mouth_distance(vehicle, gamma, 0.05 * L) + R) * a, end.theta)
+        into = _into(vehicle, start_inside)  # the start faces the closed end; the goal faces out
+        end = _pose(f + (depth - into - 0.05 * L) * a, gamma if start_inside else gamma + math.pi)
+        out = _pose(f - (_mouth_distance(vehicle, gamma, 0.05 * L, into) + R) * a, end.theta)
         free = _pose((rng.uniform(L, extent - L), rng.uniform(L, yard - L)), rng.uniform(-math.pi, math.pi))
         start, goal = (end, free) if start_inside else (free, end)
         where = ("the start deep in it facing the closed end, the goal in the yard" if start_inside
@@ -217,7 +226,7 @@ def parallel_scene(seed: Seed, vehicle: Vehicle, factor: float, name: str | None
     curb = shapely.box(0.0, 0.0, extent, curb_y)
     top = curb_y + depth + lane
     bounds = (0.0, 0.0, extent, top)
-    x_final = L / 2 + (ell - slot.length) / 2
+    x_final = vehicle.rear + (ell - slot.length) / 2
     s_path = slot.manoeuvre(rear_face_x=rear_x, curb_y=curb_y, x_final=x_final)
     goal = s_path.end
     label = name or f"parallel-{vehicle_label(vehicle)}-x{factor:g}"

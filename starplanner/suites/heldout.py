@@ -6,7 +6,8 @@ report the `heldout` suites beside them, so that a planner tuned to the committe
 
 Each held-out scene draws its parameters (gap width and wall tilt, bay width, angle and direction, slot factor,
 vehicle) from its seed's random stream, then the scene itself from the same stream, with the generators of
-`hard.py` (the same acceptance: direct path colliding, witness free). `HELDOUT_SEEDS` is the one place the seeds
+`hard.py` (the same acceptance: direct path colliding, witness free). `heldout-axle` does so for the rear-axle car
+(`vehicles.AXLE_CAR`), its kind of scene drawn too. `HELDOUT_SEEDS` is the one place the seeds
 are written; the suites take consecutive slices of it (`_SLICES`).
 """
 
@@ -21,13 +22,13 @@ import numpy as np
 from starplanner.scene import Scene
 from starplanner.suites import hard
 from starplanner.suites.hard import Drawn
-from starplanner.suites.vehicles import CAR, SMALL
+from starplanner.suites.vehicles import AXLE_CAR, CAR, SMALL
 
-HELDOUT_SEEDS: tuple[int, ...] = tuple(range(9_100_000, 9_100_026))
+HELDOUT_SEEDS: tuple[int, ...] = tuple(range(9_100_000, 9_100_036))
 """These seeds are for evaluation only: no constant of any planner may be chosen by looking at them (or at the
 scenes and results they produce). They are disjoint from every seed the `hard` suites use (tests/test_suites.py)."""
 
-_SLICES = {"gaps": (0, 8), "bays": (8, 16), "parallel": (16, 20), "clutter": (20, 26)}
+_SLICES = {"gaps": (0, 8), "bays": (8, 16), "parallel": (16, 20), "clutter": (20, 26), "axle": (26, 36)}
 
 
 def _gap(seed: int, i: int) -> Drawn:
@@ -63,7 +64,31 @@ def _clutter(seed: int, i: int) -> Drawn:
     return hard.clutter_scene(rng, vehicle, name=f"heldout-clutter-{hard.vehicle_label(vehicle)}-{i}")
 
 
-_MAKERS = {"gaps": _gap, "bays": _bay, "parallel": _parallel, "clutter": _clutter}
+def _axle(seed: int, i: int) -> Drawn:
+    """The rear-axle car (`AXLE_CAR`) in a gap, a bay, a dead end or clutter, drawn from the seed's stream."""
+    rng = np.random.default_rng(seed)
+    v, kind = AXLE_CAR, str(rng.choice(["gap", "bay", "deadend", "clutter"]))
+    if kind == "gap":
+        width = round(v.width + float(rng.uniform(0.1, 0.4)), 2)
+        tilt_deg = float(rng.choice([0, 30, 45]))
+        return hard.gap_scene(rng, width, v, math.radians(tilt_deg),
+                              name=f"heldout-gap{'' if tilt_deg == 0 else f'-diag{tilt_deg:g}'}-axlecar-{width:g}m-{i}")
+    if kind == "bay":
+        angle_deg = float(rng.choice([90, 45]))
+        reverse_in = bool(rng.uniform() < 0.5)
+        width = round(v.width + float(rng.uniform(0.05, 0.6 * v.width)), 2)
+        name = (f"heldout-bay{'' if angle_deg == 90 else f'{angle_deg:g}'}-axlecar-{width:g}m-"
+                f"{'reverse' if reverse_in else 'nose'}-{i}")
+        return hard.bay_scene(rng, v, width, math.radians(angle_deg), reverse_in, name=name)
+    if kind == "deadend":
+        width = round(v.width + float(rng.uniform(0.3, 1.6 * v.width)), 2)
+        start_inside = bool(rng.uniform() < 0.5)
+        name = f"heldout-deadend-axlecar-{width:g}m-{'start' if start_inside else 'goal'}-inside-{i}"
+        return hard.dead_end_scene(rng, v, width, start_inside, name=name)
+    return hard.clutter_scene(rng, v, name=f"heldout-clutter-axlecar-{i}")
+
+
+_MAKERS = {"gaps": _gap, "bays": _bay, "parallel": _parallel, "clutter": _clutter, "axle": _axle}
 FAMILIES = tuple(_SLICES)
 
 

@@ -21,9 +21,11 @@ bisections' `tol`) is the bound the tests hold the closed form and the searches 
 ends at F = (x_f, y_f, 0), y_f = c + W/2 (c the gap to the curb), parallel to the curb and facing +x. The
 manoeuvre is driven in reverse from a start P0 = (x0, y0, 0) in the lane: an arc of radius R steering right
 (heading 0 -> phi), a straight piece of length s >= 0 at heading phi, an arc of radius R steering left (heading
-phi -> 0). The tracking point is the body's centre (`starplanner.geometry.Vehicle`), so each arc turns the whole
-rectangle about a point R to the side of its centre. "In the lane" means the start's footprint is clear of the
-strip: y0 - W/2 >= D, i.e. 2R(1 - cos phi) + s sin phi >= D - y_f + W/2.
+phi -> 0). Each arc turns the whole rectangle about a point R to the side of the tracking point, which is the
+body's centre in the paper's model (`starplanner.geometry.Vehicle`); for a body off its tracking point (a car's
+rear axle, beyond the paper) read L/2 below as `front` (the body's reach ahead of it) for the front corner and as
+`rear` for the rear face and corner, which is what the code does. "In the lane" means the start's footprint is
+clear of the strip: y0 - W/2 >= D, i.e. 2R(1 - cos phi) + s sin phi >= D - y_f + W/2.
 
 **Closed form (how it is derived).** The last arc turns the body about C2 = (x_f, y_f + R). The body point
 farthest from C2 is the front corner on the curb side, at rho = sqrt((L/2)^2 + (R + W/2)^2). That corner starts
@@ -249,15 +251,16 @@ def first_arc_reach(vehicle: Vehicle, phi: float, curb_gap: float, block_depth: 
     edge crosses y = D: at heading theta that is the edge point bx = ((R - W/2)(1 - cos theta) - g) / sin theta
     from the centre (g the start's clearance above the strip), at x = 2R sin phi - (R - W/2) sin theta +
     bx cos theta; the maximum over theta in (0, phi] (on `samples` headings) is returned."""
-    R, W, L = vehicle.turning_radius, vehicle.width, vehicle.length
+    R, W = vehicle.turning_radius, vehicle.width
+    ahead, behind = vehicle.front, vehicle.rear
     yf = curb_gap + W / 2
     g = yf + 2 * R * (1 - math.cos(phi)) - W / 2 - block_depth
     best = -math.inf
     for i in range(1, samples + 1):
         th = phi * i / samples
         bx = ((R - W / 2) * (1 - math.cos(th)) - g) / math.sin(th)
-        if bx >= -L / 2:
-            best = max(best, 2 * R * math.sin(phi) - (R - W / 2) * math.sin(th) + min(bx, L / 2) * math.cos(th))
+        if bx >= -behind:
+            best = max(best, 2 * R * math.sin(phi) - (R - W / 2) * math.sin(th) + min(bx, ahead) * math.cos(th))
     return best
 
 
@@ -286,25 +289,27 @@ def closed_form_slot(vehicle: Vehicle, curb_gap: float | None = None, block_dept
     """
     c, D = _defaults(vehicle, curb_gap, block_depth)
     L, W, R = vehicle.length, vehicle.width, vehicle.turning_radius
+    ahead, behind = vehicle.front, vehicle.rear  # L/2 each for a centred body
     yf = c + W / 2
-    rho = math.hypot(L / 2, R + W / 2)
+    rho = math.hypot(ahead, R + W / 2)  # the front corner on the curb side, about C2
+    rho_rear = math.hypot(behind, R + W / 2)  # the rear one
     h = R + yf - D  # C2's height above the blocks' top
     if not 0 < h < rho:
         return None
     reach = math.sqrt(rho * rho - h * h)  # the corner's crossing of y = D, right of the final tracking point
-    psi0 = -math.atan2(R + W / 2, L / 2)  # the front corner's angle about C2 at the final pose
+    psi0 = -math.atan2(R + W / 2, ahead)  # the front corner's angle about C2 at the final pose
     theta_star = math.asin(-h / rho) - psi0
     need = D - yf + W / 2
     phi_lane = math.acos(1 - need / (2 * R)) if need < 2 * R else math.inf
     phi_a = max(theta_star, phi_lane)
-    beta0 = math.atan2(-(R + W / 2), -L / 2)  # the rear corner on the curb side, about C2
+    beta0 = math.atan2(-(R + W / 2), -behind)  # the rear corner on the curb side, about C2
     step = math.pi / 360  # half a degree
     for i in range(math.ceil(phi_a / step - 1e-9), 181):
         phi = i * step
         lowest = -1.0 if beta0 + phi >= -math.pi / 2 else math.sin(beta0 + phi)
-        if yf + R + rho * lowest < 0:  # the rear corner dips into the curb (deeper for larger angles)
+        if yf + R + rho_rear * lowest < 0:  # the rear corner dips into the curb (deeper for larger angles)
             return None
         if first_arc_reach(vehicle, phi, c, D) <= reach - 0.05 * L:
-            return L / 2 + reach, phi
+            return behind + reach, phi
     return None
 

@@ -85,19 +85,19 @@ def manoeuvre_slot(vehicle: Vehicle, phi: float, straight: float, curb_gap: floa
     c, D = _defaults(vehicle, curb_gap, block_depth)
     rear, front = _probes(vehicle, c, D)
     yf = c + vehicle.width / 2
-    half = vehicle.length / 2
+    behind, ahead = vehicle.rear, vehicle.front  # the body's reach behind and ahead of the tracking point
     reach = vehicle.length + 2 * vehicle.turning_radius + straight + 1.0
 
     def free(checker: CollisionChecker, x: float) -> bool:
         return checker.first_collision(s_manoeuvre(vehicle, phi, straight, Pose(x, yf, 0.0))) is None
 
-    # x_f below L/2 overlaps the rear block at the final pose; x_f = L/2 is where the closed form has it
-    x_lo = _edge(lambda x: free(rear, x), half - 2 * tol, half + tol, 0.01 * vehicle.length, tol, reach)
+    # x_f below `rear` overlaps the rear block at the final pose; x_f = rear is where the closed form has it
+    x_lo = _edge(lambda x: free(rear, x), behind - 2 * tol, behind + tol, 0.01 * vehicle.length, tol, reach)
     if not math.isfinite(x_lo):
         return math.inf, math.nan
-    # the final pose nearer than L/2 to the front face overlaps the front block
+    # the final pose nearer than `front` to the front face overlaps the front block
     need = (guess if guess is not None else 1.7 * vehicle.length) - x_lo
-    back = _edge(lambda x: free(front, x), -half + 2 * tol, -max(need, half + tol), 0.01 * vehicle.length, tol,
+    back = _edge(lambda x: free(front, x), -ahead + 2 * tol, -max(need, ahead + tol), 0.01 * vehicle.length, tol,
                  reach)
     if not math.isfinite(back):
         return math.inf, math.nan
@@ -159,12 +159,14 @@ def tightest_parallel_slot(vehicle: Vehicle, curb_gap: float | None = None, bloc
     CAR      6.6398 m     6.6427 m        arcs of 40.5 deg, no straight (6.6442 m)
     =======  ===========  ==============  ===============================================
 
-    (default geometry; closed form L/2 + sqrt(L^2/4 + 2RW); the searches lie within `slot_tolerance`.)
+    (default geometry; closed form L/2 + sqrt(L^2/4 + 2RW) for a centred body, rear + sqrt(front^2 + 2RW) for one
+    off its tracking point; the searches lie within `slot_tolerance`.)
 
     Parameters
     ----------
     vehicle : Vehicle
-        The body L x W with the tracking point at its centre, and its turning radius R.
+        The body L x W, its tracking point (at the centre, or `rear_overhang` from the rear face), and its
+        turning radius R.
     curb_gap : float, optional
         The final gap (m) between the body's side and the curb; default W / 4 (clears the dip of the rear corner
         towards the curb in the last arc for both suite vehicles).
@@ -188,7 +190,7 @@ def tightest_parallel_slot(vehicle: Vehicle, curb_gap: float | None = None, bloc
     if closed is None:
         return _cached_search(vehicle, c, D, tol)
     length, phi = closed
-    return Slot(length, phi, 0.0, vehicle.length / 2, "closed form", vehicle, c, D)
+    return Slot(length, phi, 0.0, vehicle.rear, "closed form", vehicle, c, D)
 
 
 def table() -> str:
