@@ -1,8 +1,10 @@
-"""`python -m experiments.readme`: copy the study and perf results into the README's marked sections, so the
-numbers the README quotes are the ones in paper_figures/ (run after `compare`, `anytime` and `perf`): the paired
-headline of each group of suites (`<!-- headline-heldout -->`, `-hard`, `-older`, from compare/headline.md), time
-to quality (`<!-- quality-heldout -->`, `-hard`, from anytime/quality.md), the Bench-MR queries
-(benchmr_parking_queries.md) and perf."""
+"""`python -m experiments.readme`: copy the study and perf results into the marked sections of the docs pages, so
+the numbers the docs quote are the ones in paper_figures/ (run after `compare`, `anytime`, `benchmr_parking` and
+`perf`). `docs/results.md` gets the paired headline of each group of suites (`<!-- headline-heldout -->`, `-hard`,
+`-older`, from compare/headline.md), time to quality (`<!-- quality-heldout -->`, `-hard`, from
+anytime/quality.md) and the Bench-MR queries (`<!-- benchmr -->`, from benchmr_parking_queries.md);
+`docs/performance.md` gets the perf bullets (`<!-- perf -->`, from perf/perf_summary.json). `TARGETS` says which
+page holds which block; a page missing its marker is an error naming both."""
 
 from __future__ import annotations
 
@@ -13,17 +15,22 @@ from experiments.perf.summary import PerfSummary
 
 ROOT = Path(__file__).resolve().parent.parent
 FIG = ROOT / "paper_figures"
+RESULTS = "docs/results.md"
+PERF = "docs/performance.md"
+#: Every generated block: its tag (`<!-- tag -->` ... `<!-- /tag -->`) -> the page (relative to ROOT) that holds it.
+TARGETS = {"headline-heldout": RESULTS, "headline-hard": RESULTS, "headline-older": RESULTS,
+           "quality-heldout": RESULTS, "quality-hard": RESULTS, "benchmr": RESULTS, "perf": PERF}
 
 
-def _fill(text: str, tag: str, body: str) -> str:
+def _fill(text: str, tag: str, body: str, page: str = "the page") -> str:
     pattern = re.compile(rf"(<!-- {tag} -->\n).*?(<!-- /{tag} -->)", re.S)
     if not pattern.search(text):
-        raise SystemExit(f"README has no <!-- {tag} --> section")
+        raise SystemExit(f"{page} has no <!-- {tag} --> section")
     return pattern.sub(lambda m: m.group(1) + body.rstrip() + "\n" + m.group(2), text)
 
 
 def perf_lines(p: PerfSummary) -> str:
-    """The README's perf section: one bullet per measurement, from a perf study's summary.
+    """The perf page's generated block: one bullet per measurement, from a perf study's summary.
 
     Parameters
     ----------
@@ -91,30 +98,40 @@ def sections(md: str) -> dict[str, str]:
     return out
 
 
-GROUPS = {"held-out": "heldout", "hard": "hard", "older": "older"}  # report group -> README tag suffix
+GROUPS = {"held-out": "heldout", "hard": "hard", "older": "older"}  # report group -> tag suffix
 
 
 def main() -> int:
-    readme = ROOT / "README.md"
-    text = readme.read_text()
+    pages = {page: (ROOT / page).read_text() for page in sorted(set(TARGETS.values()))}
+
+    def fill(tag: str, body: str) -> None:
+        page = TARGETS[tag]
+        pages[page] = _fill(pages[page], tag, body, page)
+
     for study, tag in (("compare", "headline"), ("anytime", "quality")):
         f = FIG / study / ("headline.md" if tag == "headline" else "quality.md")
         if f.exists():
             for group, body in sections(f.read_text()).items():
                 if group not in GROUPS:
                     continue
-                if f"<!-- {tag}-{GROUPS[group]} -->" in text:
-                    text = _fill(text, f"{tag}-{GROUPS[group]}", body)
+                name = f"{tag}-{GROUPS[group]}"
+                if name in TARGETS:
+                    fill(name, body)
                 else:
-                    print(f"note: {f.name}'s {group} section has no <!-- {tag}-{GROUPS[group]} --> in the README")
+                    print(f"note: {f.name}'s {group} section has no <!-- {name} --> block in any docs page")
     bm = FIG / "benchmr_parking_queries.md"  # every derived query (`python -m experiments.run benchmr_parking`)
-    if bm.exists() and "<!-- benchmr -->" in text:
-        text = _fill(text, "benchmr", bm.read_text())
+    if bm.exists():
+        fill("benchmr", bm.read_text())
     perf = FIG / "perf" / "perf_summary.json"
     if perf.exists():
-        text = _fill(text, "perf", perf_lines(PerfSummary.from_json(perf)))
-    readme.write_text(text)
-    print(f"updated {readme}")
+        fill("perf", perf_lines(PerfSummary.from_json(perf)))
+    for page, text in pages.items():
+        path = ROOT / page
+        if path.read_text() != text:
+            path.write_text(text)
+            print(f"updated {path}")
+        else:
+            print(f"unchanged {path}")
     return 0
 
 
