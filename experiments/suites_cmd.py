@@ -60,7 +60,8 @@ def export(table: list[dict], out: Path) -> int:
     table : list of dict
         From `rows`.
     out : Path
-        The folder; `out/SUITE/SCENE.json` is written for each row (folders created as needed).
+        The folder; `out/SUITE/SCENE.json` is written for each row (folders created as needed; names through
+        `file_slug`, so none leaves the folder).
 
     Returns
     -------
@@ -68,11 +69,12 @@ def export(table: list[dict], out: Path) -> int:
         How many files were written.
     """
     from starplanner.scene import save_scene
+    from starplanner.study.store import file_slug
 
     for r in table:
-        folder = out / r["suite"]
+        folder = out / file_slug(r["suite"])
         folder.mkdir(parents=True, exist_ok=True)
-        save_scene(r["scene_obj"], folder / f"{r['scene']}.json")
+        save_scene(r["scene_obj"], folder / f"{file_slug(r['scene'])}.json")
     return len(table)
 
 

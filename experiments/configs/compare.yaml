@@ -25,15 +25,17 @@ planners:
 # The headline tables' groups (held-out first: the headline figures come from scenes no constant was tuned on) and
 # the best-known lengths the ratios read (starplanner/suites/best_known.json, `python -m experiments.run best-known`).
 groups:
-  "held-out suites (no constant tuned on them)": [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter]
+  "held-out suites (no constant tuned on them)": [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter,
+                                                  heldout-axle]
   "hard suites": [hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks,
-                  hard-clutter, narrow]
+                  hard-clutter, hard-axle, narrow]
   "older suites": [paper, random-sparse, random-medium, random-dense, nonconvex, parking, bugtrap, warehouse, reverse,
                    tight]
 best_known: ../../starplanner/suites/best_known.json
 reference: star-plus
-suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter,
+suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle,
          hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter,
+         hard-axle,
          narrow, paper, random-sparse, random-medium, random-dense, nonconvex, parking, bugtrap, warehouse, reverse,
          tight, direct]
 # Bench-MR's worlds are left to their own reproduction (`python -m experiments.run benchmr_parking`, with Bench-MR's

@@ -1,6 +1,7 @@
 """The one collision model every planner and the validator share (`checker.CollisionChecker`).
 
-The footprint is the `length x width` rectangle centred on the tracking point. A pose is valid when the
+The footprint is the `length x width` rectangle reaching `front` ahead of the tracking point and `rear` behind it
+(centred on it in the paper's model, `Vehicle.rear_overhang`). A pose is valid when the
 footprint lies inside the workspace bounds and does not overlap any obstacle's interior (touching is
 allowed; a margin of `contact_tolerance` absorbs floating-point noise at exact contacts).
 
