@@ -28,14 +28,17 @@ MAX_TIME_LIMIT = 1e6
 
 
 class Status(StrEnum):
-    """How a run ended. A `str` enum: `Status.SOLVED == "solved"`, and it is written to tables as its value."""
+    """How a run ended. A `str` enum: `Status.SOLVED == "solved"`, and it is written to tables as its value.
+    `NOT_APPLICABLE` ("n/a"): the planner cannot attempt the query by construction (`Planner.cannot_attempt`: a
+    Reeds-Shepp space for a car that cannot reverse); a study counts such a run in no share."""
 
     SOLVED = "solved"
     FAILED = "failed"
     TIMEOUT = "timeout"
+    NOT_APPLICABLE = "n/a"
 
 
-SOLVED, FAILED, TIMEOUT = Status.SOLVED, Status.FAILED, Status.TIMEOUT
+SOLVED, FAILED, TIMEOUT, NOT_APPLICABLE = Status.SOLVED, Status.FAILED, Status.TIMEOUT, Status.NOT_APPLICABLE
 
 
 class Termination:
@@ -164,6 +167,11 @@ class Planner:
         args = ", ".join(f"{k}={v!r}" for k, v in self.params().items())
         return f"{type(self).__name__}({args})"
 
+    def cannot_attempt(self, scene: Scene) -> str | None:
+        """Why this planner cannot attempt `scene` by construction (its paths always reverse and the vehicle cannot),
+        or None. `plan` then answers `n/a` with the reason, without planning; the default attempts every scene."""
+        return None
+
     def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
         """Plan in `scene` until `stop` says so (`stop.time_limit` is the effective limit: the caller's or the
         class's default)."""
@@ -177,6 +185,8 @@ class Planner:
         if time_limit is None:
             time_limit = self.default_time_limit
         check_time_limit(time_limit)
+        if (why := self.cannot_attempt(scene)) is not None:
+            return PlanResult(NOT_APPLICABLE, reason=why, planner=self.name)
         frame = local_frame(scene)  # planned and validated with the scene centred on the origin
         t0 = time.perf_counter()
         scene = frame.scene(scene)

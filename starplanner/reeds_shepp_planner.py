@@ -22,9 +22,10 @@ class ReedsSheppPlanner(Planner):
     deterministic = True
     description = "Exact obstacle-free Reeds-Shepp shortest path; solved only if it is collision-free"
 
+    def cannot_attempt(self, scene: Scene) -> str | None:
+        return None if scene.vehicle.can_reverse else "the vehicle cannot reverse; Reeds-Shepp paths need reversing"
+
     def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
-        if not scene.vehicle.can_reverse:
-            return failed("the vehicle cannot reverse; Reeds-Shepp paths need reversing")
         word = reeds_shepp.shortest_word(scene.start, scene.goal, scene.vehicle.turning_radius)
         path = word.to_path(scene.start, scene.vehicle.turning_radius)
         artefacts = {"word": word.types, "segment_lengths": word.lengths, "ompl_distance": ompl_distance(scene)}

@@ -83,7 +83,7 @@ def test_reeds_shepp_space_refuses_a_forward_only_vehicle():
     s = Scene.build("fwd", (0, 0, 20, 20), (), Vehicle(1.0, 0.6, 1.0, can_reverse=False), Pose(2, 2, 0),
                     Pose(15, 10, 0))
     r = get_planner("ompl-rrtconnect-rs").plan(s)
-    assert r.status == "failed" and "cannot reverse" in r.reason
+    assert r.status == "n/a" and "cannot reverse" in r.reason and r.path is None  # not attempted: no share counts it
     d = get_planner("ompl-rrt-dubins", iterations=20_000).plan(s, seed=1, time_limit=60)
     assert d.solved and all(p.direction == 1 for p in d.path.primitives)
 
@@ -231,8 +231,8 @@ def test_forward_only_vehicles_plan_forward_on_the_dubins_space():
     s = Scene.build("fwd", (0, 0, 20, 20), (shapely.box(8, 0, 9, 12),), fwd, Pose(2, 2, 0), Pose(15, 10, 0))
     for name in ("ompl-rrtconnect-dubins", "ompl-bfmt-dubins", "ompl-prm-dubins", "ompl-aorrtc-dubins"):
         r = get_planner(name).plan(s, seed=1, time_limit=5)
-        assert r.status == "failed" and "needs a symmetric space" in r.reason and "cannot reverse" in r.reason
-        assert r.planning_time < 0.5  # at once
+        assert r.status == "n/a" and "needs a symmetric space" in r.reason and "cannot reverse" in r.reason
+        assert r.planning_time == 0.0  # not attempted
     r = get_planner("ompl-bitstar-dubins", iterations=2000).plan(s, seed=1, time_limit=60)
     assert r.solved and not r.stats["symmetric"] and all(p.direction == 1 for p in r.path.primitives)
 

@@ -63,9 +63,12 @@ class LaumondPlanner(Planner):
                low=1.0, high=1e6, optional=True),
     )
 
+    def cannot_attempt(self, scene: Scene) -> str | None:
+        if scene.vehicle.can_reverse:
+            return None
+        return "Reeds-Shepp steering needs reversing and the vehicle cannot reverse"
+
     def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
-        if not scene.vehicle.can_reverse:
-            return failed("Reeds-Shepp steering needs reversing and the vehicle cannot reverse")
         pa = self._holonomic(scene, stop)
         if isinstance(pa, PlanResult):
             return pa

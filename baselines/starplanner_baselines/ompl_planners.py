@@ -149,16 +149,19 @@ class OMPLPlanner(Planner):
     def optimal(self) -> bool:
         return PLANNERS[self.algorithm][1]
 
+    def cannot_attempt(self, scene: Scene) -> str | None:
+        if self.space == "rs" and not scene.vehicle.can_reverse:
+            return "Reeds-Shepp paths reverse and the vehicle cannot reverse; use the dubins space"
+        if self.space == "dubins" and not scene.vehicle.can_reverse and self.algorithm in SYMMETRIC_ONLY:
+            return (f"{PLANNERS[self.algorithm][0]} needs a symmetric space, which drives in reverse; this vehicle "
+                    "cannot reverse")
+        return None
+
     def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
         from ompl import util as ou
 
         t0 = time.perf_counter()
         _quiet()
-        if self.space == "rs" and not scene.vehicle.can_reverse:
-            return failed("Reeds-Shepp paths reverse and the vehicle cannot reverse; use the dubins space")
-        if self.space == "dubins" and not scene.vehicle.can_reverse and self.algorithm in SYMMETRIC_ONLY:
-            return failed(f"{PLANNERS[self.algorithm][0]} needs a symmetric space, which drives in reverse; this "
-                          "vehicle cannot reverse")
         if scene.start.distance(scene.goal) == 0 and scene.start.heading_error(scene.goal) == 0:
             # OMPL does not notice a start that is already the goal and wanders off: answer it here
             return solved(Path([Primitive(scene.start, 0.0)]), stats={"trivial": True})

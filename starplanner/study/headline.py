@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from starplanner.planner import SOLVED
+from starplanner.planner import NOT_APPLICABLE, SOLVED
 from starplanner.study.paired import BOOTSTRAP, COLUMNS, compare, scene_values, weighted_median
 
 
@@ -29,6 +29,7 @@ def solved_table(df: pd.DataFrame) -> pd.DataFrame:
     share of claimed solutions the validator accepted, and the median and 95th percentile of the planning time
     pooled over all its runs (solved or not: the time to an answer; not weighted by suite)."""
     rows = []
+    df = df[df["status"] != NOT_APPLICABLE]  # a run the planner cannot attempt by construction counts in no share
     for label, g in df.groupby("label", sort=True):
         per_scene = g.assign(ok=g["status"] == SOLVED).groupby(["suite", "scene"])["ok"].mean().reset_index()
         w = _suite_weights(per_scene["suite"])

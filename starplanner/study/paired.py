@@ -17,7 +17,7 @@ from itertools import permutations
 import numpy as np
 import pandas as pd
 
-from starplanner.planner import SOLVED
+from starplanner.planner import NOT_APPLICABLE, SOLVED
 
 TIE = 0.005
 BOOTSTRAP = 2000
@@ -29,6 +29,7 @@ COLUMNS = ["planner_a", "planner_b", "scenes", "suites", "wins", "ties", "losses
 def scene_values(df: pd.DataFrame) -> pd.DataFrame:
     """One row per (label, suite, scene): `length` (median over the solved runs; NaN where none solved), `time`
     (median planning time of the solved runs), `runs` and `solved` (counts)."""
+    df = df[df["status"] != NOT_APPLICABLE]  # not attempted by construction: no value, no run
     label = df["label"] if "label" in df else df["planner"]
     d = df.assign(label=label, ok=df["status"] == SOLVED)
     solved = d[d["ok"]]

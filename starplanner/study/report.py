@@ -9,7 +9,7 @@ from pathlib import Path
 import pandas as pd
 
 from starplanner.lower_bound import lower_bound
-from starplanner.planner import SOLVED
+from starplanner.planner import NOT_APPLICABLE, SOLVED
 from starplanner.scene import scene_from_dict
 from starplanner.study.anytime import CHECKPOINTS, quality_table
 from starplanner.study.arena import export_planner_arena
@@ -26,14 +26,18 @@ def _iqr(x: pd.Series) -> float:
 
 
 def summary(df: pd.DataFrame) -> pd.DataFrame:
-    """Per suite and planner: runs, success, validity, times, lengths and their ratio to the lower bound,
-    cusps, curvature and clearance (each planner over its own solved runs: descriptive, not paired)."""
+    """Per suite and planner: runs it could attempt (and those it could not by construction, `n/a`, which no share
+    counts), success, validity, times, lengths and their ratio to the lower bound, cusps, curvature and clearance
+    (each planner over its own solved runs: descriptive, not paired)."""
     rows = []
-    for (suite, planner), g in df.groupby(["suite", "label"], sort=True):
+    for (suite, planner), every in df.groupby(["suite", "label"], sort=True):
+        g = every[every["status"] != NOT_APPLICABLE]  # runs the planner could attempt: the shares' denominator
+        if not len(g):
+            continue
         solved = g[g["status"] == SOLVED]
         claimed = len(solved) + int(g["validator_rejected"].sum())  # what planners reported as solved
         rows.append({
-            "suite": suite, "planner": planner, "runs": len(g),
+            "suite": suite, "planner": planner, "runs": len(g), "runs_n/a": len(every) - len(g),
             "success_%": 100.0 * len(solved) / len(g),
             "valid_%_of_solved": 100.0 * len(solved) / claimed if claimed else math.nan,
             "time_median_s": float(g["planning_time"].median()), "time_iqr_s": _iqr(g["planning_time"]),
@@ -47,7 +51,7 @@ def summary(df: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-HEADERS = {"suite": "Suite", "planner": "Planner", "runs": "Runs", "success_%": "Solved (\\%)",
+HEADERS = {"suite": "Suite", "planner": "Planner", "runs": "Runs", "runs_n/a": "Runs n/a", "success_%": "Solved (\\%)",
            "valid_%_of_solved": "Valid (\\% of claimed)", "time_median_s": "Time, median (s)",
            "time_iqr_s": "Time, IQR (s)", "time_p95_s": "Time, p95 (s)", "length_median_m": "Length, median (m)",
            "length_ratio_median": "Length / lower bound", "cusps_median": "Cusps, median",
