@@ -8,6 +8,7 @@ from conftest import ROOT, empty_scene
 
 from starplanner import get_planner, load_scene, planners
 from starplanner.metrics import evaluate
+from starplanner.params import ParameterError
 from starplanner.scene import Pose, Scene, Vehicle
 from starplanner_baselines.ompl_planners import PLANNERS
 
@@ -344,3 +345,14 @@ def test_a_run_that_solves_early_is_not_said_to_have_run_out_of_time():
     r = get_planner("ompl-rrtconnect-rs", iterations=2000).plan(s, seed=1, time_limit=60)
     assert r.solved and r.stats["iterations"] < 2000 and r.planning_time < 30
     assert r.budget_ended_by != "time"
+
+
+def test_the_tuned_parameters_reach_the_planner_and_a_planner_without_one_refuses_it():
+    s = load_scene(EXAMPLE)
+    default = get_planner("ompl-rrtstar-rs", iterations=300).plan(s, seed=2, time_limit=60)
+    biased = get_planner("ompl-rrtstar-rs", iterations=300, goal_bias=0.5, rewire_factor=2.0).plan(s, seed=2,
+                                                                                               time_limit=60)
+    # the same seed, another tree: the motions checked differ
+    assert default.solved and biased.solved and default.stats["motions"] != biased.stats["motions"]
+    with pytest.raises(ParameterError, match="rewire_factor: OMPL's RRTConnect has no setRewireFactor"):
+        get_planner("ompl-rrtconnect-rs", rewire_factor=1.5)

@@ -43,7 +43,7 @@ from typing import Any, ClassVar
 
 from starplanner.collision import CollisionChecker, sampling_margin
 from starplanner.motion import MotionCheck, ompl_validator_class
-from starplanner.params import choice, flag, integer, number
+from starplanner.params import ParameterError, choice, flag, integer, number
 from starplanner.path import Path, Primitive
 from starplanner.planner import MAX_TIME_LIMIT, Planner, PlanResult, Termination, failed, solved, timed_out
 from starplanner.registry import register
@@ -52,6 +52,8 @@ from starplanner.steering import motion_path
 from starplanner_baselines import ompl_budget
 from starplanner_baselines.ompl_budget import Poll, path_states
 
+TUNABLE = {"range": "setRange", "goal_bias": "setGoalBias", "rewire_factor": "setRewireFactor",
+           "samples_per_batch": "setSamplesPerBatch"}  # parameter -> OMPL's setter (a planner without it refuses it)
 PLANNERS = {
     "rrtstar": ("RRTstar", True, "RRT* (Karaman & Frazzoli 2011)"),
     "informedrrtstar": ("InformedRRTstar", True, "Informed RRT* (Gammell et al. 2014)"),
@@ -137,6 +139,12 @@ class OMPLPlanner(Planner):
                                 "(at least 0.05 s); kept only if valid and not longer"),
         number("range", None, "the planner's range (OMPL's setRange), metres (none: OMPL's default)", low=0.0,
                low_open=True, high=1e6, optional=True),
+        number("goal_bias", None, "probability of sampling the goal (setGoalBias, where the planner has one; none: "
+                                  "OMPL's default)", low=0.0, high=1.0, optional=True),
+        number("rewire_factor", None, "scale of the rewiring radius or neighbour count (setRewireFactor, where the "
+                                      "planner has one; none: OMPL's default)", low=1.0, high=100.0, optional=True),
+        integer("samples_per_batch", None, "BIT*'s samples per batch (setSamplesPerBatch; none: OMPL's default)",
+                low=1, high=10**6, optional=True),
         number("margin", "auto", "per-state checks: footprint growth in metres (auto: covers the sweep)",
                low=0.0, high=1e3, also=("auto",)),
         choice("motion_check", "batched", MOTION_CHECKS,
@@ -144,6 +152,15 @@ class OMPLPlanner(Planner):
         integer("iterations", None, "budget in termination-condition polls instead of seconds (none: time)",
                 low=1, high=10**9, optional=True),
     )
+
+    def __init__(self, **values: Any):
+        super().__init__(**values)
+        from ompl import geometric as og
+
+        cls = getattr(og, PLANNERS[self.algorithm][0])
+        for name, setter in TUNABLE.items():
+            if getattr(self, name) is not None and not hasattr(cls, setter):
+                raise ParameterError(f"{name}: OMPL's {PLANNERS[self.algorithm][0]} has no {setter}")
 
     @property
     def optimal(self) -> bool:
@@ -229,8 +246,9 @@ class OMPLPlanner(Planner):
         ss.setStartAndGoalStates(start, goal)
         ss.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
         prob.planner = getattr(og, PLANNERS[self.algorithm][0])(si)
-        if self.range is not None and hasattr(prob.planner, "setRange"):
-            prob.planner.setRange(float(self.range))
+        for name, setter in TUNABLE.items():
+            if getattr(self, name) is not None and hasattr(prob.planner, setter):
+                getattr(prob.planner, setter)(getattr(self, name))
         if self.space == "dubins" and not symmetric and hasattr(prob.planner, "setDelayCC"):
             # RRT* without delayed collision checks reuses a neighbour's verdict for the motion the other way
             # round when it rewires: wrong on the forward-only space (OMPL's default is delayed: kept so)
