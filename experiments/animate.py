@@ -19,7 +19,7 @@ def solved_paths(df, scene: str, planners: list[str] | None = None) -> dict:
     from starplanner.path import Path as SPath
 
     sub = df[(df["scene"] == scene) & (df["status"] == SOLVED)]
-    sub = sub.sort_values(["budget", "seed"], ascending=[False, True])
+    sub = sub.sort_values(["budget_s", "seed"], ascending=[False, True])
     out = {}
     for planner, g in sub.groupby("planner", sort=True):
         if planners and planner not in planners:
@@ -58,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         df = pd.read_parquet(args.results)
     except Exception as exc:  # pyarrow raises several types for a file that is not Parquet
         return fail(f"{args.results}: not a results table ({type(exc).__name__})")
-    missing = {"scene", "suite", "planner", "status", "path", "budget", "seed"} - set(df.columns)
+    missing = {"scene", "suite", "planner", "status", "path", "budget_s", "seed"} - set(df.columns)
     if missing:
         return fail(f"{args.results}: not a study's results table (no column {', '.join(sorted(missing))})")
     solved = df[df["status"] == SOLVED]

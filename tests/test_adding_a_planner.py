@@ -35,4 +35,4 @@ def test_a_quick_study_runs_it_isolated_and_scores_it_like_reeds_shepp(tmp_path)
     solved = toy_rows[toy_rows["status"] == "solved"]
     assert len(solved) and len(solved) < len(toy_rows)  # direct's first scene: the Reeds-Shepp curve; the trap: not
     for scene, row in solved.iterrows():
-        assert row["valid"] and math.isclose(row["length"], rs_rows.loc[scene, "length"], rel_tol=1e-12)
+        assert row["valid"] and math.isclose(row["length_m"], rs_rows.loc[scene, "length_m"], rel_tol=1e-12)

@@ -339,7 +339,7 @@ def test_a_study_refuses_a_folder_holding_results_and_keeps_them(tmp_path):
     from starplanner.study import StudyError, run_study, to_frame
 
     results = tmp_path / "results.parquet"
-    to_frame([{"study": "old", "run_id": "x", "seed": 0, "budget": 1.0, "validator_rejected": False}]).to_parquet(
+    to_frame([{"study": "old", "run_id": "x", "seed": 0, "budget_s": 1.0, "validator_rejected": False}]).to_parquet(
         results)
     before = results.read_bytes()
     with pytest.raises(StudyError, match="--resume.*--overwrite"):
@@ -353,7 +353,7 @@ def test_a_truncated_results_file_is_a_one_line_error_naming_it(tmp_path):
     from starplanner.study import StudyError, run_study, to_frame
 
     results = tmp_path / "results.parquet"
-    to_frame([{"study": "old", "run_id": "x", "seed": 0, "budget": 1.0, "validator_rejected": False}]).to_parquet(
+    to_frame([{"study": "old", "run_id": "x", "seed": 0, "budget_s": 1.0, "validator_rejected": False}]).to_parquet(
         results)
     results.write_bytes(results.read_bytes()[:100])
     with pytest.raises(StudyError, match="results.parquet: unreadable") as exc:
@@ -372,7 +372,7 @@ def test_compare_without_resume_exits_2_and_keeps_the_table(tmp_path, capsys):
                                    "budgets": [1.0], "scenes_per_suite": 1}))
     results = tmp_path / "out" / "results.parquet"
     results.parent.mkdir()
-    to_frame([{"study": "old", "run_id": "x", "seed": 0, "budget": 1.0, "validator_rejected": False}]).to_parquet(
+    to_frame([{"study": "old", "run_id": "x", "seed": 0, "budget_s": 1.0, "validator_rejected": False}]).to_parquet(
         results)
     assert main(["compare", "--config", str(cfg), "--out", str(results.parent), "--no-progress"]) == 2
     assert "already holds results" in capsys.readouterr().err

@@ -11,7 +11,7 @@ from starplanner.study.anytime import cut_at, length_at, quality_table
 
 def _runs(rows):
     """A results table from (label, scene, status, final length, planning time, convergence samples or None)."""
-    df = pd.DataFrame(rows, columns=["label", "scene", "status", "length", "planning_time", "convergence"])
+    df = pd.DataFrame(rows, columns=["label", "scene", "status", "length_m", "planning_time_s", "convergence"])
     df["convergence"] = [json.dumps(c) if c is not None else None for c in df["convergence"]]
     return df.assign(planner=df["label"], suite="a", scene_sha="a/" + df["scene"], budget=3.0, study="t", seed=0,
                      cusps=0, validator_rejected=False)
@@ -36,10 +36,10 @@ def test_a_failed_run_never_counts_and_cut_tables_stay_results_tables():
                                                                               None)])
     cut = cut_at(rows, 0.5)
     assert list(cut["status"]) == ["solved", "timeout", "timeout"]
-    assert cut["length"].iloc[0] == 12.0 and math.isnan(cut["length"].iloc[1])
+    assert cut["length_m"].iloc[0] == 12.0 and math.isnan(cut["length_m"].iloc[1])
     # the timed-out run's sampled path is its answer at 1 s: a path it found and validated, then ran out of time
-    assert cut_at(rows, 1.0)["length"].iloc[1] == 20.0
-    assert list(cut_at(rows, 1.0)["planning_time"]) == [1.0, 1.0, 0.1]
+    assert cut_at(rows, 1.0)["length_m"].iloc[1] == 20.0
+    assert list(cut_at(rows, 1.0)["planning_time_s"]) == [1.0, 1.0, 0.1]
 
 
 def test_quality_table_shares_ratios_and_the_paired_reference():

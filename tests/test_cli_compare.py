@@ -52,7 +52,7 @@ def test_compare_runs_the_study_on_scene_files_and_writes_the_report(scenes, cap
     df = pd.read_parquet(out / "results.parquet")
     assert len(df) == 4  # deterministic planners: one seed each, on 2 scenes
     assert set(df["suite"]) == {"open", "walls"} and set(df["planner"]) == {"star", "reeds-shepp"}
-    assert set(df["budget"]) == {2.0}
+    assert set(df["budget_s"]) == {2.0}
     by = df.set_index(["scene", "planner"])
     assert by.loc[("open", "reeds-shepp"), "status"] == "solved"
     assert by.loc[("example", "reeds-shepp"), "status"] == "failed"  # the obstacles are in the way
@@ -72,8 +72,8 @@ def test_compare_runs_the_study_on_scene_files_and_writes_the_report(scenes, cap
     assert "--resume" in capsys.readouterr().err and (out / "results.parquet").read_bytes() == before
     assert main([*argv, "--resume"]) == 0
     again = pd.read_parquet(out / "results.parquet")
-    pd.testing.assert_frame_equal(again[["run_id", "status", "length"]].sort_values("run_id", ignore_index=True),
-                                  df[["run_id", "status", "length"]].sort_values("run_id", ignore_index=True))
+    pd.testing.assert_frame_equal(again[["run_id", "status", "length_m"]].sort_values("run_id", ignore_index=True),
+                                  df[["run_id", "status", "length_m"]].sort_values("run_id", ignore_index=True))
     assert main([*argv, "--overwrite"]) == 0  # starts again, the old table kept aside
     assert (out / "results-previous.parquet").exists() and len(pd.read_parquet(out / "results.parquet")) == 4
 
@@ -101,7 +101,7 @@ def test_compare_with_a_plugin_file_runs_it_in_every_isolated_run(scenes, plugin
                  "--out", str(out), "--no-progress"]) == 0
     df = pd.read_parquet(out / "results.parquet").set_index("planner")
     assert df.loc["my-straight-or-rs", "status"] == "solved", df.loc["my-straight-or-rs", "reason"]
-    assert df.loc["my-straight-or-rs", "length"] == pytest.approx(df.loc["reeds-shepp", "length"], rel=1e-12)
+    assert df.loc["my-straight-or-rs", "length_m"] == pytest.approx(df.loc["reeds-shepp", "length_m"], rel=1e-12)
     capsys.readouterr()
 
 

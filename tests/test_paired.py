@@ -14,8 +14,8 @@ from starplanner.study.paired import compare, paired_table, scene_values, weight
 
 def _runs(rows):
     """A results table from (label, suite, scene, seed, status, length, time)."""
-    df = pd.DataFrame(rows, columns=["label", "suite", "scene", "seed", "status", "length", "planning_time"])
-    return df.assign(planner=df["label"], scene_sha=df["suite"] + "/" + df["scene"], budget=1.0, study="t",
+    df = pd.DataFrame(rows, columns=["label", "suite", "scene", "seed", "status", "length_m", "planning_time_s"])
+    return df.assign(planner=df["label"], scene_sha=df["suite"] + "/" + df["scene"], budget_s=1.0, study="t",
                      cusps=0, validator_rejected=False)
 
 

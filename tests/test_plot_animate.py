@@ -181,9 +181,9 @@ def test_study_animation_of_several_planners_on_one_scene(tmp_path, capsys):
     for name in ("star", "star-paper"):
         r = get_planner(name).plan(scene)
         rows.append({"scene": "fig9", "suite": "paper", "planner": name, "status": r.status, "seed": 0,
-                     "budget": 1.0, "path": json.dumps(r.path.to_dict())})
+                     "budget_s": 1.0, "path": json.dumps(r.path.to_dict())})
     rows.append({"scene": "fig9", "suite": "paper", "planner": "laumond", "status": "failed", "seed": 0,
-                 "budget": 1.0, "path": None})
+                 "budget_s": 1.0, "path": None})
     table = tmp_path / "results.parquet"
     pd.DataFrame(rows).to_parquet(table)
     gif = tmp_path / "study.gif"

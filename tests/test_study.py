@@ -12,7 +12,8 @@ from starplanner.study import StudyConfig, expand, run_study, to_frame, write_at
 
 FAULTS = str(Path(__file__).resolve().parent / "plugins" / "faults.py")  # planners that misbehave on purpose
 
-DETERMINISTIC_COLS = ["run_id", "planner", "scene", "seed", "budget", "status", "length", "cusps", "valid", "path"]
+DETERMINISTIC_COLS = ["run_id", "planner", "scene", "seed", "budget_s", "status", "length_m", "cusps", "valid",
+                      "path"]
 
 
 def _cfg(planners, suites=("paper",), per=1, seeds=(0,), budgets=(0.5,), plugins=()):

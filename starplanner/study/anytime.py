@@ -26,8 +26,8 @@ CHECKPOINTS = (0.1, 0.3, 1.0, 3.0)
 
 def length_at(row: pd.Series, t: float) -> float:
     """The length of the run's answer at time t (inf where it had none; see the module)."""
-    if row["status"] == SOLVED and float(row["planning_time"]) <= t and math.isfinite(float(row["length"])):
-        return float(row["length"])
+    if row["status"] == SOLVED and float(row["planning_time_s"]) <= t and math.isfinite(float(row["length_m"])):
+        return float(row["length_m"])
     samples = row.get("convergence")
     if isinstance(samples, str) and samples:
         return next((float(c) for s, c in reversed(json.loads(samples)) if float(s) <= t), math.inf)
@@ -42,9 +42,9 @@ def cut_at(df: pd.DataFrame, t: float) -> pd.DataFrame:
     ok = np.isfinite(lengths)
     out = df.copy()
     out["status"] = np.where(ok, SOLVED, "timeout")
-    out["length"] = np.where(ok, lengths, np.nan)
+    out["length_m"] = np.where(ok, lengths, np.nan)
     out["cusps"] = np.nan
-    out["planning_time"] = np.minimum(df["planning_time"].astype(float), t)
+    out["planning_time_s"] = np.minimum(df["planning_time_s"].astype(float), t)
     out["validator_rejected"] = False
     return out
 

@@ -44,10 +44,10 @@ def export_planner_arena(df: pd.DataFrame, path: Path) -> Path:
         planner_ids[(label, params)] = c.lastrowid
     import starplanner
 
-    for (scene, budget), g in df.groupby(["scene", "budget"], sort=True):
+    for (scene, budget), g in df.groupby(["scene", "budget_s"], sort=True):
         c.execute("INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, version, hostname,"
                   " cpuinfo, date, seed, setup) VALUES (?,?,?,?,?,?,?,?,datetime('now'),?,?)",
-                  (f"{g['suite'].iloc[0]}/{scene}", float(g["wall_time"].sum()), float(budget), 0.0, len(g),
+                  (f"{g['suite'].iloc[0]}/{scene}", float(g["wall_time_s"].sum()), float(budget), 0.0, len(g),
                    f"starplanner {starplanner.__version__}", platform.node(),
                    platform.processor() or platform.machine(),
                    ",".join(map(str, sorted(set(g["seed"])))), json.dumps({"suite": g["suite"].iloc[0]})))
@@ -59,10 +59,10 @@ def export_planner_arena(df: pd.DataFrame, path: Path) -> Path:
                       " correct_solution, solution_length, solution_clearance, solution_segments, cusps,"
                       " max_curvature, normalized_curvature, aol, length_ratio, seed) VALUES"
                       " (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
-                      (exp, planner_ids[(r.label, r.params)], float(r.planning_time), int(ok),
-                       statuses.index(r.status), 0, int(bool(ok and r.valid)), _num(r.length),
-                       _num(r.min_clearance), segs, None if pd.isna(r.cusps) else int(r.cusps),
-                       _num(r.max_curvature), _num(r.normalized_curvature), _num(r.aol),
+                      (exp, planner_ids[(r.label, r.params)], float(r.planning_time_s), int(ok),
+                       statuses.index(r.status), 0, int(bool(ok and r.valid)), _num(r.length_m),
+                       _num(r.min_clearance_m), segs, None if pd.isna(r.cusps) else int(r.cusps),
+                       _num(r.max_curvature_per_m), _num(r.normalized_curvature_rad), _num(r.aol_rad_per_m),
                        _num(getattr(r, "length_ratio", None)), int(r.seed)))
             run = c.lastrowid
             if isinstance(r.convergence, str):

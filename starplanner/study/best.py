@@ -21,7 +21,7 @@ from starplanner.planner import SOLVED
 
 def _entry(row, value: float, suite: str, scene: str) -> dict:
     return {"value": float(value), "suite": suite, "scene": scene, "label": str(row["label"]),
-            "seed": int(row["seed"]), "budget": float(row["budget"]), "study": str(row["study"])}
+            "seed": int(row["seed"]), "budget": float(row["budget_s"]), "study": str(row["study"])}
 
 
 def candidates(tables: list[pd.DataFrame], radius: dict[str, float]) -> dict[str, dict]:
@@ -29,17 +29,17 @@ def candidates(tables: list[pd.DataFrame], radius: dict[str, float]) -> dict[str
     radius of each scene's vehicle, by hash, for the cost length + R * cusps)."""
     out: dict[str, dict] = {}
     for df in tables:
-        ok = df[(df["status"] == SOLVED) & df["length"].notna()]
+        ok = df[(df["status"] == SOLVED) & df["length_m"].notna()]
         if "label" not in ok:
             ok = ok.assign(label=ok["planner"])
         for sha, g in ok.groupby("scene_sha"):
             suite, scene = str(g["suite"].iloc[0]), str(g["scene"].iloc[0])
-            i = g["length"].idxmin()
+            i = g["length_m"].idxmin()
             cur = out.setdefault(sha, {})
-            if "length" not in cur or g.at[i, "length"] < cur["length"]["value"]:
-                cur["length"] = _entry(g.loc[i], g.at[i, "length"], suite, scene)
+            if "length" not in cur or g.at[i, "length_m"] < cur["length"]["value"]:
+                cur["length"] = _entry(g.loc[i], g.at[i, "length_m"], suite, scene)
             if sha in radius:
-                cost = g["length"] + radius[sha] * g["cusps"].astype(float)
+                cost = g["length_m"] + radius[sha] * g["cusps"].astype(float)
                 j = cost.idxmin()
                 if "cost" not in cur or cost[j] < cur["cost"]["value"]:
                     cur["cost"] = _entry(g.loc[j], cost[j], suite, scene)

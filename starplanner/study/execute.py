@@ -10,8 +10,12 @@ scheduler and workers with only `pip install starplanner[cluster]` can run any s
 
 from __future__ import annotations
 
+import functools
 import json
 import multiprocessing as mp
+import os
+import platform
+import resource
 import subprocess
 import sys
 import time
@@ -19,7 +23,7 @@ import traceback
 from typing import Any
 
 from starplanner.planner import FAILED, TIMEOUT
-from starplanner.study.spec import METRIC_COLUMNS, RunSpec, outcome
+from starplanner.study.spec import METRIC_NAMES, RunSpec, outcome
 
 
 def headless() -> None:
@@ -40,17 +44,40 @@ def execute(spec: RunSpec) -> dict:
 
     scene = scene_from_dict(spec.scene_dict)
     planner = get_planner(spec.planner, **spec.params)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), _cpu_seconds()
     result = planner.plan(scene, time_limit=spec.budget, seed=spec.seed)
-    wall = time.perf_counter() - t0
-    values: dict[str, Any] = {"validator_rejected": result.validator_rejected}
+    wall, cpu = time.perf_counter() - t0, _cpu_seconds() - c0
+    values: dict[str, Any] = {"validator_rejected": result.validator_rejected, "cpu_time_s": cpu, **_where(spec)}
     if result.solved:
         m = evaluate(result.path, scene).as_dict()
-        values.update({k: m[k] for k in METRIC_COLUMNS})
+        values.update({column: m[field] for field, column in METRIC_NAMES.items()})
         values["path"] = json.dumps(result.path.to_dict())
     values["convergence"] = json.dumps([list(c) for c in result.convergence]) if result.convergence else None
     values["pa_source"] = result.source if spec.planner.startswith("star") else None
     return outcome(result.status, result.reason, result.planning_time, wall, **values)
+
+
+def _cpu_seconds() -> float:
+    """User and system CPU time of this process and of its finished children (a planner's forked stages), s."""
+    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+@functools.cache
+def cpu_model() -> str:
+    """The machine's processor as /proc/cpuinfo names it (the platform's name where there is none)."""
+    try:
+        for line in open("/proc/cpuinfo", encoding="utf-8", errors="replace"):
+            if line.lower().startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def _where(spec: RunSpec) -> dict[str, Any]:
+    """Where a run ran: beside how many others, on how many cores of which processor."""
+    return {"workers": spec.workers, "cores": os.cpu_count(), "cpu_model": cpu_model()}
 
 
 def _child(spec: RunSpec, conn) -> None:
@@ -94,10 +121,10 @@ def run_isolated(spec: RunSpec, grace: float = 10.0) -> dict:
             why, status = f"crashed: killed by signal {-exitcode}", FAILED
         else:
             why, status = f"crashed: exit code {exitcode}", FAILED
-        return outcome(status, why, wall, wall)
+        return outcome(status, why, wall, wall, **_where(spec))
     kind, payload = msg
     if kind == "error":
-        return outcome(FAILED, "raised: " + payload.strip().splitlines()[-1], wall, wall)
+        return outcome(FAILED, "raised: " + payload.strip().splitlines()[-1], wall, wall, **_where(spec))
     return payload
 
 

@@ -27,7 +27,7 @@ def _budget_problem(v: Any, where: str) -> str | None:
 
 def study_field_problem(d: dict) -> str | None:
     """What is wrong with a study config's fields, or None (keys and names are checked by the loader)."""
-    for key in ("planners", "suites", "scenes", "seeds", "budgets", "metrics", "plugins"):
+    for key in ("planners", "suites", "scenes", "seeds", "budgets", "plugins"):
         if key in d and d[key] is not None and not isinstance(d[key], list):
             return f"{key}: expected a list, got {type(d[key]).__name__}"
     if "name" in d and not isinstance(d["name"], str):
@@ -63,6 +63,12 @@ def study_field_problem(d: dict) -> str | None:
         where = "scenes_per_suite" + (f".{k}" if k is not None else "")
         if not _is_int(n) or not 1 <= n <= 10_000:
             return f"{where}: expected an integer in [1, 10000], got {n!r}"
+    ss = d.get("suite_seeds") or {}
+    if not isinstance(ss, dict):
+        return "suite_seeds: expected a mapping of suite name to a list of seeds"
+    for suite, seeds in ss.items():
+        if not isinstance(seeds, list) or not seeds or not all(_is_int(x) and 0 <= x < 2**32 for x in seeds):
+            return f"suite_seeds.{suite}: expected a non-empty list of integers in [0, 2^32)"
     groups = d.get("groups") or {}
     if not isinstance(groups, dict) or not all(isinstance(k, str) and isinstance(v, list) and v and
                                                all(isinstance(x, str) for x in v) for k, v in groups.items()):

@@ -38,8 +38,8 @@ def solved_table(df: pd.DataFrame) -> pd.DataFrame:
                      "solved_%": 100.0 * float((per_scene["ok"] * w).sum()),
                      "scenes_solved": int((per_scene["ok"] > 0).sum()),
                      "valid_%_of_claimed": 100.0 * (g["status"] == SOLVED).sum() / claimed if claimed else math.nan,
-                     "time_median_s": float(g["planning_time"].median()),
-                     "time_p95_s": float(g["planning_time"].quantile(0.95))})
+                     "time_median_s": float(g["planning_time_s"].median()),
+                     "time_p95_s": float(g["planning_time_s"].quantile(0.95))})
     return pd.DataFrame(rows).sort_values("solved_%", ascending=False, kind="stable").reset_index(drop=True)
 
 
@@ -56,10 +56,10 @@ def best_table(df: pd.DataFrame, best_length: dict[str, float], best_cost: dict[
                radius: dict[str, float]) -> pd.DataFrame:
     """Per label, over the scenes it solves that have a best-known length: ratios to best-known (see module)."""
     d = df[(df["status"] == SOLVED) & df["scene_sha"].isin(best_length)]
-    d = d.assign(cost=d["length"] + d["scene_sha"].map(radius).astype(float) * d["cusps"].astype(float))
+    d = d.assign(cost=d["length_m"] + d["scene_sha"].map(radius).astype(float) * d["cusps"].astype(float))
     rows = []
     for label, g in d.groupby("label", sort=True):
-        per = g.groupby(["suite", "scene", "scene_sha"]).agg(length=("length", "median"), cost=("cost", "median"))
+        per = g.groupby(["suite", "scene", "scene_sha"]).agg(length=("length_m", "median"), cost=("cost", "median"))
         per = per.reset_index()
         ratio = (per["length"] / per["scene_sha"].map(best_length)).to_numpy(dtype=float)
         cost_ratio = (per["cost"] / per["scene_sha"].map(best_cost)).to_numpy(dtype=float)

@@ -34,8 +34,8 @@ def scene_values(df: pd.DataFrame) -> pd.DataFrame:
     d = df.assign(label=label, ok=df["status"] == SOLVED)
     solved = d[d["ok"]]
     base = d.groupby(["label", "suite", "scene"], sort=True).agg(runs=("ok", "size"), solved=("ok", "sum"))
-    vals = solved.groupby(["label", "suite", "scene"], sort=True).agg(length=("length", "median"),
-                                                                      time=("planning_time", "median"))
+    vals = solved.groupby(["label", "suite", "scene"], sort=True).agg(length=("length_m", "median"),
+                                                                      time=("planning_time_s", "median"))
     return base.join(vals).reset_index()
 
 

@@ -39,7 +39,7 @@ def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scen
         scene = scene_from_dict(scenes[sha])
         name = scene.name
         fig, ax = plt.subplots(figsize=(8, 6.5))
-        g = sub[sub["scene_sha"] == sha].sort_values(["budget", "seed"], ascending=[False, True])
+        g = sub[sub["scene_sha"] == sha].sort_values(["budget_s", "seed"], ascending=[False, True])
         drawn = [(planner, pg.iloc[0], SPath.from_dict(json.loads(pg.iloc[0]["path"])))
                  for planner, pg in g.groupby("label")]
         failed = sorted(set(df.loc[df["scene_sha"] == sha, "label"]) - {p for p, _, _ in drawn})
@@ -49,7 +49,7 @@ def plot_overlays(df: pd.DataFrame, scenes: dict[str, dict], out: Path, max_scen
             color = planner_color(planner)
             draw_path(ax, path, color_fwd=color, color_rev=color, lw=1.8, alpha=0.9, cusp_size=3.5)
             handles.append(Line2D([], [], color=color, lw=2, label=f"{planner}: {path.length:.2f} m, "
-                                  f"{path.cusps} cusps ({_seed_text(row['seed'])}, {row['budget']:g} s)"))
+                                  f"{path.cusps} cusps ({_seed_text(row['seed'])}, {row['budget_s']:g} s)"))
         if any(p.direction < 0 and p.length > 0 for _, _, path in drawn for p in path.primitives):
             handles.append(Line2D([], [], color="#555555", lw=2, ls="--", label="reverse (dashed)"))
         if failed:
@@ -68,9 +68,9 @@ def plot_boxes(df: pd.DataFrame, out: Path) -> list[Path]:
     """Box plots of planning time, length over the lower bound and cusps, solved runs of every suite, per label."""
     files = []
     planners = sorted(df["label"].unique())
-    kinds = (("planning_time", "planning time (s)", True), ("length_ratio", "length / lower bound", False),
-             ("cusps", "cusps", False))
-    for col, label, log in kinds:
+    kinds = (("planning_time_s", "planning time (s)", True, "planning_time"),
+             ("length_ratio", "length / lower bound", False, "length_ratio"), ("cusps", "cusps", False, "cusps"))
+    for col, label, log, stem in kinds:
         data = [df[(df["label"] == p) & (df["status"] == SOLVED)][col].astype(float).dropna().to_numpy()
                 for p in planners]
         fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(planners)), 4.5))
@@ -87,7 +87,7 @@ def plot_boxes(df: pd.DataFrame, out: Path) -> list[Path]:
             plain_log_axis(ax, "y")
         ax.set_title(f"{label}, solved runs, all suites")
         ax.grid(alpha=0.3)
-        _save(fig, out / f"box_{col}.png", files)
+        _save(fig, out / f"box_{stem}.png", files)
     return files
 
 
@@ -116,9 +116,9 @@ def plot_convergence(df: pd.DataFrame, out: Path, max_scenes: int = 12) -> list[
                 ax.step(t, c, where="post", lw=1.3, alpha=0.85, color=color, ls=style,
                         label=f"{planner}, {_seed_text(seed)}")
             else:
-                ax.plot([row["planning_time"]], [row["length"]], "o", ms=7, ls="", color=color,
+                ax.plot([row["planning_time_s"]], [row["length_m"]], "o", ms=7, ls="", color=color,
                         markeredgecolor="k", label=f"{planner}, {_seed_text(seed)} (one answer)")
-        lb = df[df["scene_sha"] == sha]["lower_bound"].iloc[0]
+        lb = df[df["scene_sha"] == sha]["lower_bound_m"].iloc[0]
         ax.axhline(lb, color="k", ls=":", lw=1, label="lower bound")
         ax.set_xscale("log")
         plain_log_axis(ax, "x")

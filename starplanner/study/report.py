@@ -40,13 +40,13 @@ def summary(df: pd.DataFrame) -> pd.DataFrame:
             "suite": suite, "planner": planner, "runs": len(g), "runs_n/a": len(every) - len(g),
             "success_%": 100.0 * len(solved) / len(g),
             "valid_%_of_solved": 100.0 * len(solved) / claimed if claimed else math.nan,
-            "time_median_s": float(g["planning_time"].median()), "time_iqr_s": _iqr(g["planning_time"]),
-            "time_p95_s": float(g["planning_time"].quantile(0.95)),
-            "length_median_m": float(solved["length"].median()) if len(solved) else math.nan,
+            "time_median_s": float(g["planning_time_s"].median()), "time_iqr_s": _iqr(g["planning_time_s"]),
+            "time_p95_s": float(g["planning_time_s"].quantile(0.95)),
+            "length_median_m": float(solved["length_m"].median()) if len(solved) else math.nan,
             "length_ratio_median": float(solved["length_ratio"].median()) if len(solved) else math.nan,
             "cusps_median": float(solved["cusps"].astype(float).median()) if len(solved) else math.nan,
-            "max_curvature": float(solved["max_curvature"].max()) if len(solved) else math.nan,
-            "min_clearance_median_m": float(solved["min_clearance"].median()) if len(solved) else math.nan,
+            "max_curvature_per_m": float(solved["max_curvature_per_m"].max()) if len(solved) else math.nan,
+            "min_clearance_median_m": float(solved["min_clearance_m"].median()) if len(solved) else math.nan,
         })
     return pd.DataFrame(rows)
 
@@ -55,7 +55,7 @@ HEADERS = {"suite": "Suite", "planner": "Planner", "runs": "Runs", "runs_n/a": "
            "valid_%_of_solved": "Valid (\\% of claimed)", "time_median_s": "Time, median (s)",
            "time_iqr_s": "Time, IQR (s)", "time_p95_s": "Time, p95 (s)", "length_median_m": "Length, median (m)",
            "length_ratio_median": "Length / lower bound", "cusps_median": "Cusps, median",
-           "max_curvature": "Max. curvature (1/m)", "min_clearance_median_m": "Clearance, median (m)"}
+           "max_curvature_per_m": "Max. curvature (1/m)", "min_clearance_median_m": "Clearance, median (m)"}
 
 
 def latex_table(df: pd.DataFrame, caption: str, label: str = "tab:summary") -> str:
@@ -105,8 +105,8 @@ def scene_facts(scenes: dict[str, dict]) -> tuple[dict[str, float], dict[str, fl
 def add_lower_bounds(df: pd.DataFrame, bounds: dict[str, float]) -> pd.DataFrame:
     """`lower_bound` and `length_ratio` (length over it) columns, by scene hash."""
     df = df.copy()
-    df["lower_bound"] = df["scene_sha"].map(bounds).astype("float64")
-    df["length_ratio"] = df["length"] / df["lower_bound"]
+    df["lower_bound_m"] = df["scene_sha"].map(bounds).astype("float64")
+    df["length_ratio"] = df["length_m"] / df["lower_bound_m"]
     return df
 
 
@@ -114,7 +114,7 @@ def _quality(df: pd.DataFrame, groups: dict[str, list[str]], reference: str, bes
              radius: dict[str, float], out: Path, boot: int) -> list[Path]:
     """`quality.md`: time to quality per group (`anytime.quality_table`) at the checkpoints within the study's
     largest budget, where some run recorded its convergence; nothing otherwise."""
-    checkpoints = [t for t in CHECKPOINTS if t <= float(df["budget"].max()) + 1e-9]
+    checkpoints = [t for t in CHECKPOINTS if t <= float(df["budget_s"].max()) + 1e-9]
     if not checkpoints or not df["convergence"].notna().any():
         return []
     lines = ["Time to quality: every run as if stopped at t (the validated path it had then; "

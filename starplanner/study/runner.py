@@ -10,6 +10,7 @@ address, or a LocalCluster started here). Workers build their own planners and O
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import sys
 import time
@@ -88,7 +89,7 @@ def run_study(specs: list[RunSpec], out: Path, *, study: str, workers: int | Non
 
         # threads only wait on child processes; the work happens in the isolated children
         with ThreadPoolExecutor(max_workers=workers) as pool:
-            futures = {pool.submit(run_isolated, s, grace): s for s in specs}
+            futures = {pool.submit(run_isolated, dataclasses.replace(s, workers=workers), grace): s for s in specs}
             for f in as_completed(futures):
                 record(futures[f], f.result())
     elif executor == "dask":
@@ -106,7 +107,9 @@ def run_study(specs: list[RunSpec], out: Path, *, study: str, workers: int | Non
                                        dashboard_address=None)
             client = Client(cluster)
         try:
-            futures = {client.submit(run_isolated, s, grace, key=f"run-{s.run_id}", pure=False): s for s in specs}
+            slots = sum(client.nthreads().values()) or workers  # runs the cluster's workers take at once
+            futures = {client.submit(run_isolated, dataclasses.replace(s, workers=slots), grace, key=f"run-{s.run_id}",
+                                     pure=False): s for s in specs}
             for f in as_completed(futures):
                 record(futures[f], f.result())
         finally:
@@ -116,7 +119,7 @@ def run_study(specs: list[RunSpec], out: Path, *, study: str, workers: int | Non
     else:
         raise ValueError("executor must be 'local' or 'dask'")
     df = to_frame(rows) if rows else to_frame([])
-    df = df.sort_values(["suite", "scene", "planner", "budget", "seed"], kind="stable").reset_index(drop=True)
+    df = df.sort_values(["suite", "scene", "planner", "budget_s", "seed"], kind="stable").reset_index(drop=True)
     write_atomic(df, results_path)
     return df
 

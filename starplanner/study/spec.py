@@ -6,9 +6,10 @@ A config is a plain mapping (YAML or JSON; `experiments/configs/compare.yaml` is
 the scenes as registered `suites` (`starplanner.suites`: the built-in ones and any plugin's) and/or `scenes` (scene
 files or globs, relative to the config file; a file's suite is its folder's name), `seeds`, `budgets` (seconds),
 `scenes_per_suite` (a count, or per suite with a `default`; 3 without), `suite_budgets` (per suite, planner-name
-substring -> seconds), `plugins` (modules or files that register planners or suites), `reference` (the label the
-report compares every other planner with), `groups` (headline group title -> its suites; default one group of
-every headline suite) and `best_known` (a best-known lengths file, relative to the config). Every field is checked
+substring -> seconds), `suite_seeds` (per suite, the randomised planners' seeds in place of `seeds`), `plugins`
+(modules or files that register planners or suites), `reference` (the label the report compares every other
+planner with), `groups` (headline group title -> its suites; default one group of every headline suite) and
+`best_known` (a best-known lengths file, relative to the config). Every field is checked
 before anything runs (`fields.study_field_problem`, then every planner's declared parameters). `expand` turns a
 config into its runs once; a `RunSpec` is what crosses to a worker (pickled, or as JSON to a subprocess).
 """
@@ -25,29 +26,39 @@ from typing import Any
 from starplanner.files import read_mapping
 from starplanner.study.fields import study_field_problem
 
-# The results table, defined once: each column and its dtype, in table order. A run's spec fills the first
-# group; its outcome the rest (the shared metrics and the path only when it solved).
+# The results table, defined once: each column and its dtype, in table order, every quantity with its unit in its
+# name. A run's spec fills the first group; its outcome the rest (the shared metrics and the path only when it
+# solved; the CPU time of the planning process and its children, and where and beside how many runs it ran).
 SPEC_DTYPES = {"study": "string", "run_id": "string", "planner": "string", "params": "string", "label": "string",
-               "suite": "string", "scene": "string", "scene_sha": "string", "seed": "int64", "budget": "float64"}
-METRIC_DTYPES = {"length": "float64", "cusps": "Int64", "max_curvature": "float64",
-                 "normalized_curvature": "float64", "aol": "float64", "min_clearance": "float64",
-                 "mean_clearance": "float64", "collision_free": "boolean", "start_position_error": "float64",
-                 "goal_position_error": "float64", "goal_heading_error": "float64", "valid": "boolean"}
-OUTCOME_DTYPES = {"status": "string", "reason": "string", "planning_time": "float64", "wall_time": "float64",
-                  "validator_rejected": "bool", **METRIC_DTYPES, "path": "string", "convergence": "string",
-                  "pa_source": "string"}  # star planners: where PA came from (exact, taha, ...; star/candidates.py)
+               "suite": "string", "scene": "string", "scene_sha": "string", "seed": "int64", "budget_s": "float64"}
+# `starplanner.metrics.Metrics` field -> results column
+METRIC_NAMES = {"length": "length_m", "cusps": "cusps", "max_curvature": "max_curvature_per_m",
+                "normalized_curvature": "normalized_curvature_rad", "aol": "aol_rad_per_m",
+                "min_clearance": "min_clearance_m", "mean_clearance": "mean_clearance_m",
+                "collision_free": "collision_free", "start_position_error": "start_position_error_m",
+                "goal_position_error": "goal_position_error_m", "goal_heading_error": "goal_heading_error_rad",
+                "valid": "valid"}
+METRIC_DTYPES = {"length_m": "float64", "cusps": "Int64", "max_curvature_per_m": "float64",
+                 "normalized_curvature_rad": "float64", "aol_rad_per_m": "float64", "min_clearance_m": "float64",
+                 "mean_clearance_m": "float64", "collision_free": "boolean", "start_position_error_m": "float64",
+                 "goal_position_error_m": "float64", "goal_heading_error_rad": "float64", "valid": "boolean"}
+OUTCOME_DTYPES = {"status": "string", "reason": "string", "planning_time_s": "float64", "cpu_time_s": "float64",
+                  "wall_time_s": "float64", "validator_rejected": "bool", **METRIC_DTYPES, "path": "string",
+                  "convergence": "string",
+                  "pa_source": "string",  # star planners: where PA came from (exact, taha, ...; star/candidates.py)
+                  "workers": "Int64", "cores": "Int64", "cpu_model": "string"}  # runs at once, the machine's
 DTYPES = {**SPEC_DTYPES, **OUTCOME_DTYPES}
 COLUMNS = list(DTYPES)
 METRIC_COLUMNS = list(METRIC_DTYPES)
 
 
 def outcome(status: str, reason: str | None, planning_time: float, wall_time: float, **values: Any) -> dict:
-    """One run's outcome: every outcome column, None where the run gave nothing."""
+    """One run's outcome: every outcome column, None where the run gave nothing (times in seconds)."""
     unknown = set(values) - set(OUTCOME_DTYPES)
     if unknown:
         raise KeyError(f"not results columns: {', '.join(sorted(unknown))}")
     row = dict.fromkeys(OUTCOME_DTYPES)
-    row.update(status=status, reason=reason, planning_time=planning_time, wall_time=wall_time,
+    row.update(status=status, reason=reason, planning_time_s=planning_time, wall_time_s=wall_time,
                validator_rejected=False)
     row.update(values)
     return row
@@ -79,6 +90,7 @@ class RunSpec:
     budget: float
     plugins: tuple[str, ...] = ()  # modules the worker imports first (planners outside the registry)
     label: str = ""  # how the tables name the planner entry (`planner_label`)
+    workers: int | None = None  # runs of the study at once (the runner sets it; not part of the run's identity)
 
     @property
     def run_id(self) -> str:
@@ -107,9 +119,9 @@ class StudyConfig:
     scenes_per_suite: int | dict[str, int]
     seeds: list[int]
     budgets: list[float]
-    metrics: list[str] = field(default_factory=lambda: list(METRIC_COLUMNS))
     # per suite, planner-name substring -> budget (first match wins), e.g. {bench-mr: {"-rs": 15, "-dubins": 45}}
     suite_budgets: dict[str, dict[str, float]] = field(default_factory=dict)
+    suite_seeds: dict[str, list[int]] = field(default_factory=dict)  # per suite, the randomised planners' seeds
     plugins: list[str] = field(default_factory=list)
     scenes: list[str] = field(default_factory=list)  # scene files, resolved (absolute paths)
     reference: str | None = None  # the label the report compares every other with (default: the first planner)
@@ -117,8 +129,8 @@ class StudyConfig:
     best_known: str | None = None  # a best-known lengths file (`study.best`), resolved
 
 
-KEYS = {"name", "description", "planners", "suites", "scenes", "scenes_per_suite", "seeds", "budgets", "metrics",
-        "suite_budgets", "plugins", "reference", "groups", "best_known", "quick"}
+KEYS = {"name", "description", "planners", "suites", "scenes", "scenes_per_suite", "seeds", "budgets",
+        "suite_budgets", "suite_seeds", "plugins", "reference", "groups", "best_known", "quick"}
 
 
 def scene_files(patterns: list[str], base: Path | None = None) -> list[str]:
@@ -192,9 +204,9 @@ def study_config(d: dict, source: str = "study", base: Path | None = None) -> St
     per = {str(k): int(v) for k, v in per.items()} if isinstance(per, dict) else int(per)
     return StudyConfig(d.get("name", Path(source).stem), planners, suites, per,
                        [int(s) for s in d["seeds"]], [float(b) for b in d["budgets"]],
-                       list(d.get("metrics", METRIC_COLUMNS)),
                        {str(k): {str(a): float(b) for a, b in v.items()}
                         for k, v in (d.get("suite_budgets") or {}).items()},
+                       {str(k): [int(x) for x in v] for k, v in (d.get("suite_seeds") or {}).items()},
                        list(d.get("plugins") or []), scenes, ref,
                        {str(k): list(v) for k, v in (d.get("groups") or {}).items()}, best)
 
@@ -243,7 +255,8 @@ def expand(cfg: StudyConfig) -> list[RunSpec]:
         for p in cfg.planners:
             if p.get("suites") and suite_name not in p["suites"]:
                 continue  # an entry restricted to some suites (a Dubins planner for the forward-only scenes)
-            seeds = cfg.seeds[:1] if is_deterministic(p["name"]) else cfg.seeds
+            suite_seeds = cfg.suite_seeds.get(suite_name, cfg.seeds)
+            seeds = suite_seeds[:1] if is_deterministic(p["name"]) else suite_seeds
             for budget in cfg.budgets:
                 b = next((v for k, v in overrides.items() if k in p["name"]), budget)
                 for seed in seeds:
