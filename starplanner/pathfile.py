@@ -1,56 +1,140 @@
-"""Path files (what `starplanner plan` writes): reading them with every field validated, and checking them.
+"""Path files (what `starplanner plan --out` writes): the one module that writes them and reads them back.
 
 A path file holds `primitives` (the exact path: x, y, theta in radians, length, curvature, direction) and/or
 `poses` (rows x, y, theta[, direction] sampled along it), with what `plan` writes about them: `status`,
-`length`, `cusps`, `step`, `arc_max_turn_rad`, `pose_fields`, `angle_unit` and `units`. Reading checks every
-field that is there (types, finiteness, ranges, units: angles are radians, a file in degrees is refused, not
-converted); `show` and `animate` need only the poses or the primitives. `check` reads the whole file:
-
-- the metadata must be what `plan` writes and agree with the geometry: `status` "solved" (another status is
-  "the file says it did not solve"), `length` and `cusps` those of the path (length within the position
-  tolerance, a fraction of the vehicle), `step` > 0, `pose_fields` x, y, theta[, direction] as the poses;
-- the primitives, when present, are the path; the poses must walk it (`starplanner.pathwalk`): each on the
-  curve within the position tolerance, with its heading (0.5 deg) and driving direction, in order along it,
-  at most `step` apart along the curve (on an arc of curvature k also at most `arc_max_turn_rad` / |k|, where
-  given), from its start to its end;
-- without primitives the poses are the path (`Path.from_poses`), closed by a zero-length piece at the last
-  pose, so the last pose's heading is checked like every junction's and is the heading that must reach the
-  goal; each step between consecutive poses at most the spacing above.
-
-Every field is checked before any geometry is built, so a bad file is a one-line `PathFileError`, never a
-traceback; comparing poses with primitives is bounded (`pathwalk.MAX_POSE_PAIRS`).
+`reason`, `planner`, `scene`, `units`, `angle_unit`, `planning_time_s`, `budget_ended_by`, `length`, `cusps`,
+`step`, `arc_max_turn_rad` and `pose_fields`. `result_to_dict` is the writer (`path_file_text` its JSON);
+`read_path_file` the reader, which checks every field that is there before any geometry is built (types,
+finiteness, signs and ranges, units: angles are radians, a file in degrees is refused, not converted), so a bad
+file is a one-line `PathFileError` naming the field and the valid range, never a traceback. `show` and
+`animate` need only the poses or the primitives; `check` needs what `plan` writes and holds the file to its
+scene (`starplanner.pathcheck`).
 """
 
 from __future__ import annotations
 
+import json
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path as FilePath
 
 import numpy as np
 
 from starplanner.files import read_mapping
 from starplanner.path import Path, Primitive, line
-from starplanner.pathwalk import MAX_POSE_PAIRS, Tolerances, piece_problems, walk_problems
-from starplanner.scene import Pose, Scene
+from starplanner.scene import Pose
 
-__all__ = ["MAX_POSE_PAIRS", "PathFile", "PathFileError", "agreement_problems", "check_path_file",
-           "parse_poses", "parse_primitives", "read_path_file"]
+__all__ = ["ARC_MAX_TURN", "MAX_COORDINATE", "MAX_POSES", "POSE_FIELDS", "UNITS", "PathFile", "PathFileError",
+           "capped_step", "default_step", "parse_meta", "parse_poses", "parse_primitives", "path_file_from_data",
+           "path_file_text", "pose_count", "read_path_file", "result_to_dict"]
 
-MAX_PRIMITIVE_LENGTH = 1e15  # m: far beyond any representable scene, and sums of such stay finite
-_PRIMITIVE_KEYS = ("x", "y", "theta", "length", "curvature", "direction")
-STATUSES = ("solved", "failed", "timeout")
-POSE_FIELDS = (["x", "y", "theta"], ["x", "y", "theta", "direction"])
+#: What the numbers in a path file mean (written into every file, and all a file may declare).
 UNITS = {"length": "m", "angle": "rad", "time": "s", "curvature": "1/m"}
+#: The columns of the poses `plan` writes; a file may also give poses without the direction.
+POSE_FIELDS = ["x", "y", "theta", "direction"]
+_ACCEPTED_POSE_FIELDS = (POSE_FIELDS[:3], POSE_FIELDS)
+STATUSES = ("solved", "failed", "timeout")
+#: Most heading change between consecutive written poses on an arc (rad), whatever the step asks for.
+ARC_MAX_TURN = 0.05
+#: Most poses a path file holds (about 80 MB of JSON): a finer step is raised for a longer path (the exact
+#: primitives are always written), and none are written where even the arcs alone need more.
+MAX_POSES = 1_000_000
+#: Largest |x|, |y| and length a path file may give (m): far beyond any scene float64 resolves
+#: (`starplanner.precision`), and small enough that no sum or product of such overflows.
+MAX_COORDINATE = 1e15
+
+_PRIMITIVE_KEYS = ("x", "y", "theta", "length", "curvature", "direction")
 _META = ("status", "reason", "planner", "scene", "units", "angle_unit", "planning_time_s", "budget_ended_by",
          "length", "cusps", "step", "arc_max_turn_rad", "pose_fields")
-#: what `check` needs besides the geometry: what `plan` writes into every file
-CHECK_NEEDS = ("status", "length", "cusps", "step", "pose_fields", "poses")
 
 
 class PathFileError(ValueError):
     """A path file that cannot be read or whose fields are malformed; the message names the file and field."""
 
+
+# -- writing -----------------------------------------------------------------------------------------------
+
+def default_step(vehicle) -> float:
+    """Spacing of the written poses when none is asked for: min(0.05 m, R/20, L/10), so that a consumer sees
+    the curve (at most 1/20 rad of heading between poses on an arc) whatever the vehicle's size."""
+    return min(0.05, vehicle.turning_radius / 20.0, vehicle.length / 10.0)
+
+
+def pose_count(path: Path, step: float) -> float:
+    """How many poses `path.sample(step, ARC_MAX_TURN)` gives (each primitive's count and its two ends)."""
+    return sum(p.length / (step if p.curvature == 0 else min(step, ARC_MAX_TURN / abs(p.curvature))) + 2.0
+               for p in path.primitives)
+
+
+def capped_step(path: Path, step: float, cap: int | None = None) -> float | None:
+    """`step`, or the smallest larger spacing whose poses fit in `cap`; None where none does (the arcs alone,
+    sampled every ARC_MAX_TURN of heading, need more).
+
+    Parameters
+    ----------
+    path : Path
+        The path to sample.
+    step : float
+        The spacing asked for (m).
+    cap : int, optional
+        The most poses allowed (default MAX_POSES).
+
+    Returns
+    -------
+    float or None
+        The spacing to write the poses at (m).
+    """
+    cap = MAX_POSES if cap is None else cap
+    if pose_count(path, step) <= cap:
+        return step
+    hi = max(path.length, step)
+    if pose_count(path, hi) > cap:
+        return None
+    lo = step
+    for _ in range(100):  # the count falls as the step grows: bisect to a relative 1e-9
+        if hi - lo <= 1e-9 * hi:
+            break
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if pose_count(path, mid) <= cap else (mid, hi)
+    return hi
+
+
+def result_to_dict(result, scene, step: float | None) -> dict:
+    """The path file of a `PlanResult` (see the README's "Path files").
+
+    Parameters
+    ----------
+    result : starplanner.planner.PlanResult
+        The outcome; its path is written only when it is solved.
+    scene : Scene
+        The scene it was planned in (its name is written).
+    step : float or None
+        Spacing of the poses (m); None writes no poses, the exact primitives only.
+
+    Returns
+    -------
+    dict
+        The file's mapping, as `path_file_text` writes it.
+    """
+    path = result.path if result.solved else None
+    poses = path.sample(step, ARC_MAX_TURN).tolist() if path and step is not None else []
+    for row in poses:
+        row[3] = int(row[3])
+    return {
+        "status": str(result.status), "reason": result.reason, "planner": result.planner, "scene": scene.name,
+        "units": UNITS, "angle_unit": "rad", "planning_time_s": result.planning_time,
+        "budget_ended_by": result.budget_ended_by, "length": path.length if path else None,
+        "cusps": path.cusps if path else None, "step": step if poses else None, "arc_max_turn_rad": ARC_MAX_TURN,
+        "pose_fields": POSE_FIELDS, "poses": poses, "primitives": path.to_dict() if path else [],
+    }
+
+
+def path_file_text(data: dict) -> str:
+    """The JSON text of a path file's mapping (floats written so that they read back to the same bits)."""
+    return json.dumps(data, indent=1) + "\n"
+
+
+# -- reading -----------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
 class PathFile:
@@ -74,7 +158,12 @@ class PathFile:
         return Path([*out.primitives, line(Pose(x, y, th), 0.0, d)])
 
 
-def _number(v, where: str) -> float:
+def _kind(v) -> str:
+    return "null" if v is None else type(v).__name__
+
+
+def _number(v, where: str, lo: float = -math.inf, hi: float = math.inf, unit: str = "") -> float:
+    """A finite number in [lo, hi] (one-line PathFileError naming `where` and the range otherwise)."""
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise PathFileError(f"{where}: expected a number, got {_kind(v)}")
     try:
@@ -83,7 +172,14 @@ def _number(v, where: str) -> float:
         raise PathFileError(f"{where}: number too large") from None
     if not math.isfinite(f):
         raise PathFileError(f"{where}: non-finite number {v!r}")
+    if not lo <= f <= hi:
+        span = f">= {lo:g}" if hi == math.inf else f"in [{lo:g}, {hi:g}]"
+        raise PathFileError(f"{where}: must be {span}{' ' + unit if unit else ''}, got {v!r}")
     return f
+
+
+def _coordinate(v, where: str) -> float:
+    return _number(v, where, -MAX_COORDINATE, MAX_COORDINATE, "m")
 
 
 def _direction(v, where: str) -> int:
@@ -93,11 +189,8 @@ def _direction(v, where: str) -> int:
     return int(d)
 
 
-def _kind(v) -> str:
-    return "null" if v is None else type(v).__name__
-
-
 def parse_primitives(rows, where: str = "primitives") -> tuple[Primitive, ...]:
+    """The primitives of a path file's `primitives` list (every key there, each value in its range)."""
     if not isinstance(rows, list):
         raise PathFileError(f"{where}: expected a list, got {_kind(rows)}")
     out = []
@@ -111,14 +204,15 @@ def parse_primitives(rows, where: str = "primitives") -> tuple[Primitive, ...]:
             raise PathFileError(f"{w}: " + "; ".join(
                 ([f"missing key(s) {', '.join(missing)}"] if missing else [])
                 + ([f"unknown key(s) {', '.join(unknown)}"] if unknown else [])))
-        x, y, th, length, k = (_number(r[key], f"{w}.{key}") for key in _PRIMITIVE_KEYS[:5])
-        if not 0.0 <= length <= MAX_PRIMITIVE_LENGTH:
-            raise PathFileError(f"{w}.length: must be in [0, {MAX_PRIMITIVE_LENGTH:g}] m, got {length!r}")
+        x, y = _coordinate(r["x"], f"{w}.x"), _coordinate(r["y"], f"{w}.y")
+        th, k = _number(r["theta"], f"{w}.theta"), _number(r["curvature"], f"{w}.curvature")
+        length = _number(r["length"], f"{w}.length", 0.0, MAX_COORDINATE, "m")
         out.append(Primitive(Pose(x, y, th), length, k, _direction(r["direction"], f"{w}.direction")))
     return tuple(out)
 
 
 def parse_poses(rows, where: str = "poses") -> np.ndarray:
+    """The (N, 3) or (N, 4) array of a path file's `poses` rows (one width, every value in its range)."""
     if not isinstance(rows, list):
         raise PathFileError(f"{where}: expected a list, got {_kind(rows)}")
     width = None
@@ -131,7 +225,7 @@ def parse_poses(rows, where: str = "poses") -> np.ndarray:
             width = len(r)
         elif len(r) != width:
             raise PathFileError(f"{w}: {len(r)} values where the first pose has {width}")
-        row = [_number(v, f"{w}[{j}]") for j, v in enumerate(r[:3])]
+        row = [_coordinate(r[0], f"{w}[0]"), _coordinate(r[1], f"{w}[1]"), _number(r[2], f"{w}[2]")]
         if width == 4:
             row.append(float(_direction(r[3], f"{w}[3]")))
         out.append(row)
@@ -147,15 +241,16 @@ def _angle_unit(v, where: str) -> str:
     return v
 
 
-def _positive(v, where: str) -> float:
+def _positive(v, where: str, hi: float = math.inf, unit: str = "") -> float:
     f = _number(v, where)
-    if not f > 0:
-        raise PathFileError(f"{where}: must be > 0, got {v!r}")
+    if not 0 < f <= hi:
+        raise PathFileError(f"{where}: must be > 0{f' and at most {hi:g}' if hi < math.inf else ''}"
+                            f"{' ' + unit if unit else ''}, got {v!r}")
     return f
 
 
-def _optional(v, where: str, parse):
-    return None if v is None else parse(v, where)
+def _optional(parse):
+    return lambda v, where: None if v is None else parse(v, where)
 
 
 def _count(v, where: str) -> int:
@@ -190,7 +285,7 @@ def _status(v, where: str) -> str:
 
 
 def _pose_fields(v, where: str) -> list:
-    if v not in POSE_FIELDS:
+    if v not in _ACCEPTED_POSE_FIELDS:
         raise PathFileError(f"{where}: must be [x, y, theta] or [x, y, theta, direction], got {v!r}")
     return v
 
@@ -203,10 +298,12 @@ def _budget_ended_by(v, where: str):
 
 
 _PARSERS = {
-    "status": _status, "reason": lambda v, w: _optional(v, w, _text), "planner": lambda v, w: _optional(v, w, _text),
-    "scene": lambda v, w: _optional(v, w, _text), "units": _units, "angle_unit": _angle_unit,
-    "planning_time_s": lambda v, w: _optional(v, w, _number), "length": lambda v, w: _optional(v, w, _number),
-    "cusps": lambda v, w: _optional(v, w, _count), "step": _positive, "arc_max_turn_rad": _positive,
+    "status": _status, "reason": _optional(_text), "planner": _optional(_text), "scene": _optional(_text),
+    "units": _units, "angle_unit": _angle_unit,
+    "planning_time_s": _optional(lambda v, w: _number(v, w, 0.0, math.inf, "s")),
+    "length": _optional(lambda v, w: _number(v, w, 0.0, MAX_COORDINATE, "m")), "cusps": _optional(_count),
+    "step": _optional(lambda v, w: _positive(v, w, MAX_COORDINATE, "m")),
+    "arc_max_turn_rad": lambda v, w: _positive(v, w, math.pi, "rad"),
     "pose_fields": _pose_fields, "budget_ended_by": _budget_ended_by,
 }
 
@@ -219,9 +316,9 @@ def parse_meta(data: dict) -> dict:
     return {k: _PARSERS[k](data[k], k) for k in _META if k in data}
 
 
-def read_path_file(path: str | FilePath) -> PathFile:
-    """A `plan` output file with every field validated (PathFileError, one line, naming the field)."""
-    data = read_mapping(path, PathFileError)
+def path_file_from_data(data: dict, source: str = "path file") -> PathFile:
+    """A path file's mapping with every field validated (PathFileError, one line, naming `source` and the
+    field)."""
     try:
         meta = parse_meta(data)
         prims = parse_primitives(data["primitives"]) if "primitives" in data else ()
@@ -230,69 +327,12 @@ def read_path_file(path: str | FilePath) -> PathFile:
         if fields is not None and len(poses) and poses.shape[1] != len(fields):
             raise PathFileError(f"pose_fields: {len(fields)} fields, but the poses have {poses.shape[1]} values")
     except PathFileError as exc:
-        raise PathFileError(f"{path}: {exc}") from None
+        raise PathFileError(f"{source}: {exc}") from None
     if not prims and not len(poses):
-        raise PathFileError(f"{path}: no poses in the path file (status {data.get('status')!r})")
-    return PathFile(str(path), prims, poses, data.get("status"), meta)
+        raise PathFileError(f"{source}: no poses in the path file (status {data.get('status')!r})")
+    return PathFile(str(source), prims, poses, data.get("status"), meta)
 
 
-# -- checking ------------------------------------------------------------------------------------------
-
-def tolerances(scene: Scene, path: Path) -> Tolerances:
-    """The position and heading tolerances of the validator; arc lengths to a billionth of the vehicle plus the
-    rounding of the path's length and the scene's extent."""
-    from starplanner.metrics import HEADING_TOLERANCE, position_tolerance
-    from starplanner.precision import vehicle_size
-
-    along = 1e-9 * vehicle_size(scene.vehicle) + 1e-12 * max(path.length, scene.extent)
-    return Tolerances(position_tolerance(scene), HEADING_TOLERANCE, along)
-
-
-def agreement_problems(prims: tuple[Primitive, ...], poses: np.ndarray, pos_tol: float, heading_tol: float,
-                       step: float = math.inf, max_turn: float | None = None, along: float = 1e-9) -> list[str]:
-    """Why the poses do not walk the primitives' path (on the curve with its heading and direction, in order,
-    at most `step` apart along it, from its start to its end), or []. Poses and primitives in the same frame
-    (`pathwalk.walk_problems`)."""
-    return walk_problems(prims, poses, step, max_turn, Tolerances(pos_tol, heading_tol, along))
-
-
-def meta_problems(pf: PathFile, path: Path, tol: float) -> list[str]:
-    """Where the file's metadata does not describe its path (the keys `check` needs are there)."""
-    meta, problems = pf.meta, []
-    if meta["status"] != "solved":
-        problems.append(f"the file says it did not solve (status {meta['status']!r})")
-    if meta["length"] is None or abs(meta["length"] - path.length) > tol:
-        problems.append(f"length: the file says {meta['length']!r} m, the path is {path.length:.6g} m long")
-    if meta["cusps"] is None or meta["cusps"] != path.cusps:
-        problems.append(f"cusps: the file says {meta['cusps']!r}, the path has {path.cusps}")
-    if not len(pf.poses):
-        problems.append("the file has no poses (plan writes them every step along the path)")
-    return problems
-
-
-def check_path_file(pf: PathFile, scene: Scene):
-    """`evaluate` of the file's path in the scene, with the metadata against the geometry and the poses'
-    walk along the primitives (or, for poses alone, the spacing of the steps between them)."""
-    from starplanner.frame import local_frame
-    from starplanner.metrics import evaluate
-
-    missing = [k for k in CHECK_NEEDS if k not in pf.meta and k != "poses"]
-    if missing:
-        raise PathFileError(f"{pf.source}: missing key(s) {', '.join(missing)} (check reads what plan writes)")
-    path = pf.path()
-    m = evaluate(path, scene)
-    frame = local_frame(scene)
-    local = frame.path_to_local(path)
-    tol = tolerances(scene, local)
-    extra = meta_problems(pf, path, tol.position)
-    step, max_turn = pf.meta["step"], pf.meta.get("arc_max_turn_rad")
-    if pf.primitives and len(pf.poses):
-        poses = pf.poses.copy()
-        poses[:, 0] -= frame.dx
-        poses[:, 1] -= frame.dy
-        extra += walk_problems(local.primitives, poses, step, max_turn, tol)
-    elif len(pf.poses):
-        extra += piece_problems(local.primitives, step, max_turn, tol.along)
-    if not extra:
-        return m
-    return replace(m, valid=False, problems=m.problems + tuple(extra))
+def read_path_file(path: str | FilePath) -> PathFile:
+    """A `plan` output file with every field validated (PathFileError, one line, naming the file and field)."""
+    return path_file_from_data(read_mapping(path, PathFileError), str(path))

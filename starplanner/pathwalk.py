@@ -1,6 +1,6 @@
 """Poses against primitives: where each pose lies along the path, and whether the poses walk it in order.
 
-`check` (`starplanner.pathfile`) holds a path file's poses to its primitives: every pose on the curve (within
+`check` (`starplanner.pathcheck`) holds a path file's poses to its primitives: every pose on the curve (within
 the position tolerance, with the curve's heading and driving direction there), their arc lengths along the
 path non-decreasing, consecutive poses at most the file's `step` apart along it (on an arc of curvature k also
 at most `arc_max_turn_rad / |k|`, where the file gives that bound), from the path's start to its end.

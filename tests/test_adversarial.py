@@ -16,12 +16,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from starplanner import get_planner
-from starplanner.cli import main, result_to_dict
+from starplanner.cli import main
 from starplanner.collision import CollisionChecker, footprint_corners
 from starplanner.frame import local_frame
 from starplanner.metrics import evaluate, validate
 from starplanner.path import Path, arc, line
-from starplanner.pathfile import PathFileError, check_path_file, read_path_file
+from starplanner.pathcheck import check_path_file
+from starplanner.pathfile import PathFileError, read_path_file, result_to_dict
 from starplanner.precision import MAX_EXTENT_RATIO
 from starplanner.scene import Pose, Scene, SceneError, Vehicle, scene_from_dict
 

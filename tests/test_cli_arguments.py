@@ -6,8 +6,9 @@ import math
 
 import pytest
 
-from starplanner.cli import build_parser, default_step, main
+from starplanner.cli import build_parser, main
 from starplanner.params import Param, ParameterError, build_planner, choice, flag, number, planner_parameters
+from starplanner.pathfile import default_step
 from starplanner.scene import Vehicle
 
 SVG = ('<svg xmlns="http://www.w3.org/2000/svg" width="20" height="10">'

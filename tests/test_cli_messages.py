@@ -170,14 +170,14 @@ def test_a_step_too_fine_for_any_path_is_refused_before_planning(tmp_path, examp
 
 def test_a_step_too_fine_for_this_path_is_raised_and_the_file_still_written(tmp_path, example_dict, capsys,
                                                                            monkeypatch):
-    import starplanner.cli.commands as commands
+    import starplanner.pathfile as pathfile
 
     s = scene_from_dict(example_dict)
     straight = s.start.distance(s.goal) / 0.05 + 2
-    need = commands.pose_count(get_planner("star").plan(s).path, 0.05)
+    need = pathfile.pose_count(get_planner("star").plan(s).path, 0.05)
     assert need > straight + 10
     cap = int((straight + need) / 2)  # the straight line fits (no refusal up front), the path does not
-    monkeypatch.setattr(commands, "MAX_POSES", cap)
+    monkeypatch.setattr(pathfile, "MAX_POSES", cap)
     scene = _write(tmp_path, example_dict)
     out = tmp_path / "o.json"
     assert main(["plan", str(scene), "--step", "0.05", "--out", str(out)]) == 0
@@ -189,7 +189,7 @@ def test_a_step_too_fine_for_this_path_is_raised_and_the_file_still_written(tmp_
 
 
 def test_capped_step_is_the_smallest_that_fits(example_scene):
-    from starplanner.cli.commands import capped_step, pose_count
+    from starplanner.pathfile import capped_step, pose_count
 
     path = get_planner("star").plan(example_scene).path
     step = capped_step(path, 1e-4, 5000)

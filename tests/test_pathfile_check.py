@@ -15,9 +15,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from starplanner import get_planner
-from starplanner.cli import main, result_to_dict
+from starplanner.cli import main
 from starplanner.path import Path, arc
-from starplanner.pathfile import PathFileError, check_path_file, read_path_file
+from starplanner.pathcheck import check_path_file
+from starplanner.pathfile import PathFileError, read_path_file, result_to_dict
 from starplanner.scene import Pose, Scene, Vehicle, scene_from_dict
 
 
@@ -150,7 +151,8 @@ def _scene_file(tmp_path, scene):
 
 @pytest.mark.parametrize("key,value,match", [
     ("status", "done", "status: unknown status 'done'"), ("status", None, "unknown status None"),
-    ("step", 0, "step: must be > 0"), ("step", -1.0, "step: must be > 0"), ("step", None, "step: expected a number"),
+    ("step", 0, "step: must be > 0"), ("step", -1.0, "step: must be > 0"),
+    ("step", 1e300, "step: must be > 0 and at most 1e+15 m"),
     ("step", "fine", "step: expected a number"), ("arc_max_turn_rad", 0, "arc_max_turn_rad: must be > 0"),
     ("angle_unit", "deg", "angle_unit: 'deg' is refused: path files hold angles in radians"),
     ("angle_unit", "grad", "angle_unit: expected 'rad'"),
@@ -160,6 +162,8 @@ def _scene_file(tmp_path, scene):
     ("pose_fields", ["x", "y", "theta"], "pose_fields: 3 fields, but the poses have 4 values"),
     ("poses", None, "poses: expected a list, got null"), ("primitives", None, "primitives: expected a list, got null"),
     ("cusps", 1.5, "cusps: expected an integer"), ("cusps", -1, "cusps: expected an integer"),
+    ("planning_time_s", -5, "planning_time_s: must be >= 0 s, got -5"),
+    ("length", -1.0, "length: must be in [0, 1e+15] m"), ("arc_max_turn_rad", 4.0, "at most 3.14159 rad"),
     ("length", "28", "length: expected a number"), ("poses_count", 3, "unknown key(s) poses_count"),
 ])
 def test_bad_metadata_is_a_one_line_error(cases, tmp_path, capsys, key, value, match):
@@ -216,6 +220,8 @@ def edit(d, kind: str, i: int, j: int):
     elif kind == "swap":  # two poses at least two steps apart along the path
         a = _moving_pose(d, i)
         b = min(len(poses) - 2, a + 2 + j % 40)
+        if b - a < 2:  # near the end: the other pose lies behind (swapping a pose with itself is no edit)
+            a, b = max(1, a - 2 - j % 40), a
         poses[a], poses[b] = poses[b], poses[a]
     elif kind == "drop two":
         k = _moving_pose(d, i)

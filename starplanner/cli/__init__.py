@@ -29,30 +29,23 @@ from starplanner.cli.args import (
 )
 from starplanner.cli.check import cmd_check
 from starplanner.cli.commands import (
-    POSE_FIELDS,
-    UNITS,
     UsageError,
     cmd_animate,
     cmd_import_svg,
     cmd_plan,
     cmd_planners,
     cmd_show,
-    default_step,
-    result_to_dict,
 )
 from starplanner.params import ParameterError
 from starplanner.scene import SceneError
 
-__all__ = ["MAX_FRAMES", "POSE_FIELDS", "UNITS", "UsageError", "build_parser", "default_step", "headless", "main",
-           "result_to_dict"]
-
+__all__ = ["MAX_FRAMES", "UsageError", "build_parser", "headless", "main"]
 
 class _Parser(argparse.ArgumentParser):
     """argparse with a one-line error (no usage block): `starplanner plan: error: argument --step: ...`."""
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {message}\n")
-
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="starplanner", description=__doc__.splitlines()[0])
@@ -74,7 +67,6 @@ def build_parser() -> argparse.ArgumentParser:
     _view_parsers(sub)
     _compare_parser(sub)
     return p
-
 
 def _plan_parser(sub) -> None:
     pp = sub.add_parser("plan", help="plan a path in a scene file",
@@ -100,7 +92,6 @@ def _plan_parser(sub) -> None:
                     help="animate the vehicle driving the path (.gif; .mp4 with ffmpeg)")
     _plugin_option(pp)
     pp.set_defaults(func=cmd_plan)
-
 
 def _import_svg_parser(sub) -> None:
     pi = sub.add_parser("import-svg", help="make a scene file from an SVG drawing of obstacles",
@@ -132,7 +123,6 @@ def _import_svg_parser(sub) -> None:
     pi.add_argument("--name", default=None, help="scene name (default: the SVG file's name)")
     pi.set_defaults(func=cmd_import_svg)
 
-
 def _view_parsers(sub) -> None:
     """`show` and `animate`."""
     ps = sub.add_parser("show", help="draw a scene (and a path)")
@@ -154,12 +144,10 @@ def _view_parsers(sub) -> None:
                     help="frames per second (default 20; a GIF plays at most 50, an MP4 any rate)")
     pa.set_defaults(func=cmd_animate)
 
-
 def _plugin_option(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plugin", action="append", metavar="MODULE_OR_FILE",
                    help="import this module (my_pkg.planners) or Python file (my_planner.py) first, so that the "
                         "planners it registers can be used (repeatable)")
-
 
 def _compare_parser(sub) -> None:
     from starplanner.cli.compare import DEFAULT_OUT, DEFAULT_PLANNERS, DEFAULT_SEEDS, DEFAULT_TIME_LIMIT, cmd_compare
@@ -201,13 +189,11 @@ def _compare_parser(sub) -> None:
     _plugin_option(pc)
     pc.set_defaults(func=cmd_compare)
 
-
 def headless() -> None:
     """Draw to files, never to a window: the entry points call this, no module does at import."""
     import matplotlib
 
     matplotlib.use("Agg")
-
 
 def _already_imported(spec: str) -> bool:
     """Whether `spec` is a Python file some imported module already came from (a plugin imported by its module
@@ -226,7 +212,6 @@ def _already_imported(spec: str) -> bool:
             return True
     return False
 
-
 def _load_plugins(specs: list[str]) -> None:
     """`--plugin`s, imported before anything else; a bad one is a one-line UsageError."""
     from starplanner.registry import load_plugin
@@ -240,7 +225,6 @@ def _load_plugins(specs: list[str]) -> None:
             msg = str(exc)
             raise UsageError(f"--{msg}" if msg.startswith(f"plugin {spec}") else f"--plugin {spec}: {msg}") from None
 
-
 def _one_line_warnings() -> None:
     """Warnings (a scene heading that looks like radians) as `warning: ...` on stderr, one line each."""
     import warnings
@@ -249,7 +233,6 @@ def _one_line_warnings() -> None:
         print(f"warning: {message}", file=sys.stderr)
 
     warnings.showwarning = show
-
 
 def main(argv: list[str] | None = None) -> int:
     headless()

@@ -9,7 +9,6 @@ import re
 import numpy as np
 
 from starplanner.cli.commands import UsageError
-from starplanner.files import read_mapping
 from starplanner.scene import load_scene
 
 #: The unit of each metric `check` prints ("" for counts and verdicts); angles are also given in degrees.
@@ -61,14 +60,15 @@ def degrees_hint(pf, scene, metrics, meta: dict) -> str | None:
     metrics : starplanner.metrics.Metrics
         Its check (`check_path_file`).
     meta : dict
-        The file's mapping (its `angle_unit` / `units.angle`).
+        The file's metadata (its `angle_unit` / `units.angle`).
 
     Returns
     -------
     str or None
         The hint, one line.
     """
-    from starplanner.pathfile import PathFileError, check_path_file
+    from starplanner.pathcheck import check_path_file
+    from starplanner.pathfile import PathFileError
 
     if metrics.valid:
         return None
@@ -99,7 +99,8 @@ def degrees_hint(pf, scene, metrics, meta: dict) -> str | None:
 
 
 def cmd_check(args) -> int:
-    from starplanner.pathfile import PathFileError, check_path_file, read_path_file
+    from starplanner.pathcheck import check_path_file
+    from starplanner.pathfile import PathFileError, read_path_file
 
     scene = load_scene(args.scene)
     try:
@@ -107,18 +108,16 @@ def cmd_check(args) -> int:
         m = check_path_file(pf, scene)  # the poses and the primitives, and their agreement
     except PathFileError as exc:
         raise UsageError(str(exc)) from None
-    meta = read_mapping(args.path, UsageError)
     for k, v in m.as_dict().items():
         if k != "problems":
             print(metric_line(k, v))
-    t = meta.get("planning_time_s")
-    if isinstance(t, (int, float)) and not isinstance(t, bool):
+    if (t := pf.meta.get("planning_time_s")) is not None:
         print(f"{'planning_time_s':26s} {t:.6g} s (from the path file)")
-    if meta.get("budget_ended_by"):
-        print(f"{'budget_ended_by':26s} {meta['budget_ended_by']} (from the path file)")
+    if pf.meta.get("budget_ended_by"):
+        print(f"{'budget_ended_by':26s} {pf.meta['budget_ended_by']} (from the path file)")
     for p in m.problems:
         print(f"problem: {p}")
-    if hint := degrees_hint(pf, scene, m, meta):
+    if hint := degrees_hint(pf, scene, m, pf.meta):
         print(f"hint: {hint}")
     print("VALID" if m.valid else "INVALID")
     return 0 if m.valid else 1

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 import textwrap
@@ -10,11 +9,8 @@ from contextlib import contextmanager
 from pathlib import Path as FilePath
 
 from starplanner.files import read_mapping
+from starplanner.pathfile import MAX_POSES, capped_step, default_step, path_file_text, pose_count, result_to_dict
 from starplanner.scene import load_scene
-
-#: Written into every path file: what the numbers in it mean.
-UNITS = {"length": "m", "angle": "rad", "time": "s", "curvature": "1/m"}
-POSE_FIELDS = ["x", "y", "theta", "direction"]
 
 
 class UsageError(Exception):
@@ -40,87 +36,9 @@ def writing(what: str, path: str | FilePath):
         raise UsageError(f"cannot write the {what} {str(path)!r}: {exc.strerror or exc}") from None
 
 
-def default_step(vehicle) -> float:
-    """Spacing of the written poses when `--step` is not given: min(0.05 m, R/20, L/10), so that a consumer
-    sees the curve (at most 1/20 rad of heading between poses on an arc) whatever the vehicle's size."""
-    return min(0.05, vehicle.turning_radius / 20.0, vehicle.length / 10.0)
-
-
 def _write_json(path: str, data: dict, what: str = "path file") -> None:
     with writing(what, path):
-        FilePath(path).write_text(json.dumps(data, indent=1) + "\n")
-
-
-#: Most heading change between consecutive written poses on an arc (rad), whatever `--step` asks for.
-ARC_MAX_TURN = 0.05
-#: Most poses a path file holds (about 80 MB of JSON): a finer `--step` is refused where even the straight line
-#: from start to goal needs more, and raised for a longer path (the exact primitives are always written).
-MAX_POSES = 1_000_000
-
-
-def pose_count(path, step: float) -> float:
-    """How many poses `path.sample(step, ARC_MAX_TURN)` gives (each primitive's count and its two ends)."""
-    return sum(p.length / (step if p.curvature == 0 else min(step, ARC_MAX_TURN / abs(p.curvature))) + 2.0
-               for p in path.primitives)
-
-
-def capped_step(path, step: float, cap: int | None = None) -> float | None:
-    """`step`, or the smallest larger spacing whose poses fit in `cap`; None where none does (the arcs alone,
-    sampled every ARC_MAX_TURN of heading, need more).
-
-    Parameters
-    ----------
-    path : Path
-        The path to sample.
-    step : float
-        The spacing asked for (m).
-    cap : int, optional
-        The most poses allowed (default MAX_POSES).
-
-    Returns
-    -------
-    float or None
-        The spacing to write the poses at (m).
-    """
-    cap = MAX_POSES if cap is None else cap
-    if pose_count(path, step) <= cap:
-        return step
-    hi = max(path.length, step)
-    if pose_count(path, hi) > cap:
-        return None
-    lo = step
-    for _ in range(100):  # the count falls as the step grows: bisect to a relative 1e-9
-        if hi - lo <= 1e-9 * hi:
-            break
-        mid = 0.5 * (lo + hi)
-        lo, hi = (lo, mid) if pose_count(path, mid) <= cap else (mid, hi)
-    return hi
-
-
-def result_to_dict(result, scene, step: float | None) -> dict:
-    """The path file of `result` (see the README's "Path files"); poses every `step` m (None: none written, the
-    exact primitives only)."""
-    path = result.path if result.solved else None
-    d = {
-        "status": result.status,
-        "reason": result.reason,
-        "planner": result.planner,
-        "scene": scene.name,
-        "units": UNITS,
-        "angle_unit": "rad",
-        "planning_time_s": result.planning_time,
-        "budget_ended_by": result.budget_ended_by,
-        "length": path.length if path else None,
-        "cusps": path.cusps if path else None,
-        "step": step,
-        "arc_max_turn_rad": ARC_MAX_TURN,
-        "pose_fields": POSE_FIELDS,
-        "poses": path.sample(step, ARC_MAX_TURN).tolist() if path and step is not None else [],
-        "primitives": path.to_dict() if path else [],
-    }
-    for row in d["poses"]:
-        row[3] = int(row[3])
-    return d
+        FilePath(path).write_text(path_file_text(data))
 
 
 def load_path_file(path: str):
