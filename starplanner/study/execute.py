@@ -18,15 +18,9 @@ import time
 import traceback
 from typing import Any
 
+from starplanner.headless import headless
 from starplanner.planner import FAILED, TIMEOUT
 from starplanner.study.spec import METRIC_COLUMNS, outcome
-
-
-def headless() -> None:
-    """Draw to files, never to a window."""
-    import matplotlib
-
-    matplotlib.use("Agg")
 
 
 def execute(spec: dict) -> dict:
