@@ -1,8 +1,9 @@
 """The local frame: a scene translated so the centre of its bounds is at the origin.
 
 Planning and validation happen in this frame (`LocalFrame`), and paths are translated back for the caller, so a
-scene 20 m wide at x = 1e12 is planned with the precision of a scene at the origin (`starplanner.precision`
-says which scenes float64 can resolve at all).
+scene 20 m wide at x = 1e6 is planned with the precision of a scene at the origin (`starplanner.precision`
+says which scenes float64 can resolve at all: none whose coordinates it rounds by more than the contact
+tolerance, since paths come back, and path files hold them, in the scene's coordinates).
 """
 
 from __future__ import annotations

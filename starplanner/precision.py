@@ -4,12 +4,18 @@ Every tolerance of the collision model is a fixed fraction of the vehicle (never
 large scene cannot shrink the car. That only works while float64 resolves the scene's coordinates to well
 below that tolerance: a coordinate of magnitude M carries a rounding error of about M * eps, and the footprint,
 the sweep and the poses along arcs each add a few such errors. A scene is therefore refused at load
-(`representability_problem`) when its extent over the vehicle's smallest dimension exceeds
+(`representability_problem`) when its extent, or its offset (the largest |coordinate| of its bounds), over the
+vehicle's smallest dimension exceeds
 
     MAX_EXTENT_RATIO = CONTACT_RTOL / (PRECISION_SAFETY * eps)   (about 2.8e7)
 
-i.e. when `PRECISION_SAFETY` roundings at the scene's extent would reach the contact tolerance. Where the scene
-lies does not matter: planning happens in a local frame (`starplanner.frame`).
+i.e. when `PRECISION_SAFETY` roundings at the scene's extent, or at its coordinates, would reach the contact
+tolerance. The offset counts because paths leave the planner, and path files hold them, in the scene's own
+coordinates: at x = 1e13 a coordinate is stored to 2 mm, so a path planned exactly in a local frame
+(`starplanner.frame`) comes back with kinks and steps that no check could tell from a car sliding sideways.
+Within the limit (17,000 km from the origin for a 0.6 m wide car) a path written in the scene's coordinates is
+rounded by less than the contact tolerance, and the local frame still plans it with the precision of a scene at
+the origin.
 
 This module imports nothing of starplanner's, so that every other module can use it.
 """
@@ -37,17 +43,32 @@ def contact_tolerance(vehicle) -> float:
 def representability_problem(bounds, vehicle) -> str | None:
     """Why float64 cannot hold this scene to the precision its vehicle needs, or None.
 
-    The vehicle's smallest length (its sides and its turning radius) must be at least extent / MAX_EXTENT_RATIO:
-    beyond that, rounding at the scene's coordinates is larger than the contact tolerance and could hide a
-    collision (a 0.6 m car passing a 0.5 m gap in a scene 5e8 m wide)."""
+    The vehicle's smallest length (its sides and its turning radius) must be at least extent / MAX_EXTENT_RATIO
+    and at least offset / MAX_EXTENT_RATIO (the offset: the largest |coordinate| of the bounds): beyond either,
+    rounding at the scene's coordinates is larger than the contact tolerance and could hide a collision (a 0.6 m
+    car passing a 0.5 m gap in a scene 5e8 m wide), or a path given in them could not show the car's motion (a
+    scene at 1e13 m stores coordinates to 2 mm)."""
     extent = max(bounds[2] - bounds[0], bounds[3] - bounds[1])
     smallest = min(vehicle.length, vehicle.width, vehicle.turning_radius)
-    ratio = extent / smallest
-    if not ratio <= MAX_EXTENT_RATIO:
-        return (f"scene extent {extent:.4g} m is {ratio:.3g} times the vehicle's smallest dimension "
-                f"{smallest:.4g} m; float64 resolves at most {MAX_EXTENT_RATIO:.3g} (contact tolerance "
-                f"{CONTACT_RTOL:g} x the vehicle, safety factor {PRECISION_SAFETY:g}): split or rescale the scene")
-    return None
+    if not extent / smallest <= MAX_EXTENT_RATIO:
+        return (f"scene extent {extent:.4g} m is {extent / smallest:.3g} times the vehicle's smallest dimension "
+                f"{smallest:.4g} m; {_RESOLVES}: split or rescale the scene")
+    return offset_problem(max(abs(b) for b in bounds), vehicle, "bounds: the scene")
+
+
+_RESOLVES = (f"float64 resolves at most {MAX_EXTENT_RATIO:.3g} (contact tolerance {CONTACT_RTOL:g} x the vehicle, "
+             f"safety factor {PRECISION_SAFETY:g})")
+
+
+def offset_problem(offset: float, vehicle, what: str) -> str | None:
+    """Why coordinates as far as `offset` from the origin are too far for this vehicle (`what` lies there: "bounds:
+    the scene", "obstacles[3]"), or None: see `representability_problem`."""
+    smallest = min(vehicle.length, vehicle.width, vehicle.turning_radius)
+    if offset / smallest <= MAX_EXTENT_RATIO:
+        return None
+    return (f"{what} lies {offset:.4g} m from the origin, {offset / smallest:.3g} times the vehicle's smallest "
+            f"dimension {smallest:.4g} m; {_RESOLVES}, and coordinates there are rounded to "
+            f"{math.ulp(offset):.2g} m: keep the scene within {MAX_EXTENT_RATIO * smallest:.3g} m of the origin")
 
 
 def coordinate_resolution(bounds) -> float:

@@ -16,7 +16,7 @@ from shapely.geometry import Polygon
 
 from starplanner.collision import CollisionChecker
 from starplanner.geometry import Pose, SceneError, Vehicle, finite_numbers, make_polygon
-from starplanner.precision import representability_problem
+from starplanner.precision import offset_problem, representability_problem
 
 
 @dataclass(frozen=True)
@@ -33,14 +33,18 @@ class World:
         if not (b[2] > b[0] and b[3] > b[1]):
             raise SceneError(f"bounds: need xmin < xmax and ymin < ymax, got {list(b)}")
         object.__setattr__(self, "bounds", b)
-        if isinstance(self.obstacles, (str, bytes, dict)) or not isinstance(self.obstacles, Iterable):
-            raise SceneError("obstacles: expected a list of polygons")
-        obstacles = tuple(make_polygon(p, f"obstacles[{i}]") for i, p in enumerate(self.obstacles))
-        object.__setattr__(self, "obstacles", obstacles)
         if not isinstance(self.vehicle, Vehicle):
             raise SceneError("vehicle: expected a Vehicle")
         if problem := representability_problem(b, self.vehicle):
             raise SceneError(problem)
+        if isinstance(self.obstacles, (str, bytes, dict)) or not isinstance(self.obstacles, Iterable):
+            raise SceneError("obstacles: expected a list of polygons")
+        obstacles = []
+        for i, p in enumerate(self.obstacles):
+            if problem := offset_problem(_farthest(p), self.vehicle, f"obstacles[{i}]"):
+                raise SceneError(problem)  # before any geometry is computed with such coordinates
+            obstacles.append(make_polygon(p, f"obstacles[{i}]"))
+        object.__setattr__(self, "obstacles", tuple(obstacles))
 
     @classmethod
     def unvalidated(cls, bounds, obstacles, vehicle: Vehicle) -> World:
@@ -76,3 +80,16 @@ class World:
         if not (b[0] <= pose.x <= b[2] and b[1] <= pose.y <= b[3]):
             return f"({pose.x:g}, {pose.y:g}) is outside the bounds {list(b)}"
         return self.checker.pose_problem(pose)
+
+
+def _farthest(vertices) -> float:
+    """The largest |coordinate| of an obstacle as given (a polygon or [x, y] vertices); 0 where it cannot be told
+    (`make_polygon` then names what is wrong with it)."""
+    import numpy as np
+
+    try:
+        xy = np.asarray(vertices.exterior.coords if isinstance(vertices, Polygon) else vertices, dtype=float)
+    except (TypeError, ValueError):
+        return 0.0
+    finite = np.abs(xy[np.isfinite(xy)]) if xy.ndim == 2 else np.zeros(0)
+    return float(finite.max()) if finite.size else 0.0

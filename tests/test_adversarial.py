@@ -110,22 +110,39 @@ def test_the_ratio_limit_is_what_float64_resolves():
         scene_from_dict(d)
 
 
-def test_offset_1e12_scene_plans_like_the_scene_at_the_origin():
-    """Was: "no Reeds-Shepp word reaches", and the star planners failed on a 1.2e-4 junction gap."""
-    base = scene_from_dict(copy.deepcopy(EXAMPLE))
-    o = 1e12
+def _example_at(o: float) -> dict:
     d = copy.deepcopy(EXAMPLE)
     d["bounds"] = [o, o, o + 25, o + 20]
     d["obstacles"] = [[[x + o, y + o] for x, y in p] for p in d["obstacles"]]
     d["start"], d["goal"] = [o + 1, o + 1, 0], [o + 23, o + 18, 0]
-    far = scene_from_dict(d)
+    return d
+
+
+@pytest.mark.parametrize("o", [1e12, 1e13, -1e15, 2 * MAX_EXTENT_RATIO * 0.6])
+def test_a_scene_whose_offset_float64_cannot_resolve_is_refused_at_load(o):
+    """Its extent is 25 m; its coordinates at o are rounded to ulp(o) (2 mm at 1e13): a path given in them can
+    hide a car sliding sideways, so the offset is held to the extent's limit (MAX_EXTENT_RATIO x the car's 0.6 m)."""
+    with pytest.raises(SceneError, match=r"bounds: the scene lies .* m from the origin"):
+        scene_from_dict(_example_at(o))
+
+
+def test_an_offset_scene_within_the_limit_plans_like_the_scene_at_the_origin(tmp_path):
+    """At 0.9 x the limit (1.5e7 m for the 0.6 m car) coordinates are stored to 2 nm: the planners plan as at
+    the origin, and `check` accepts the file `plan` writes. (Was at 1e12: "no Reeds-Shepp word reaches", and
+    the star planners failed on a 1.2e-4 junction gap.)"""
+    base = scene_from_dict(copy.deepcopy(EXAMPLE))
+    o = 0.9 * MAX_EXTENT_RATIO * 0.6
+    far = scene_from_dict(_example_at(o))
     for name in ("reeds-shepp", "star"):
         a, b = get_planner(name).plan(base), get_planner(name).plan(far)
         assert a.status == b.status, (a.reason, b.reason)
         if b.solved:
             assert b.path.length == pytest.approx(a.path.length, rel=1e-9)
-            assert b.path.start.x == pytest.approx(o + 1, abs=1e-3)  # the caller's frame
+            assert b.path.start.x == pytest.approx(o + 1, abs=1e-6)  # the caller's frame
             _assert_honest(b, far)
+            pf = read_path_file(_write(tmp_path, result_to_dict(b, far, 0.05)))
+            m = check_path_file(pf, far)
+            assert m.valid, m.problems
         else:
             assert "no Reeds-Shepp word" not in b.reason
 
@@ -436,25 +453,29 @@ def _same_verdict(scale, ox, oy):
 
 
 _scales = st.floats(-3, 6).map(lambda e: 10.0 ** e)
-_offsets = st.floats(-1e9, 1e9, allow_nan=False)
+_offsets = st.floats(-0.9, 0.9)  # of the farthest a scene may lie: MAX_EXTENT_RATIO x its car's 0.6 m width
+
+
+def _offset(scale: float, fraction: float) -> float:
+    return fraction * MAX_EXTENT_RATIO * 0.6 * scale
 
 
 @settings(max_examples=3, deadline=None)
-@given(scale=_scales, ox=_offsets, oy=_offsets)
-def test_scaling_and_translating_keeps_the_verdict(scale, ox, oy):
-    _same_verdict(scale, ox, oy)
+@given(scale=_scales, fx=_offsets, fy=_offsets)
+def test_scaling_and_translating_keeps_the_verdict(scale, fx, fy):
+    _same_verdict(scale, _offset(scale, fx), _offset(scale, fy))
 
 
 @pytest.mark.slow
 @settings(max_examples=40, deadline=None)
-@given(scale=_scales, ox=_offsets, oy=_offsets)
-def test_scaling_and_translating_keeps_the_verdict_many(scale, ox, oy):
-    _same_verdict(scale, ox, oy)
+@given(scale=_scales, fx=_offsets, fy=_offsets)
+def test_scaling_and_translating_keeps_the_verdict_many(scale, fx, fy):
+    _same_verdict(scale, _offset(scale, fx), _offset(scale, fy))
 
 
-@pytest.mark.parametrize("scale,offset", [(1e-3, 1e9), (1e6, 1e9), (1e-3, -7.5e8)])
-def test_the_extreme_corners_keep_the_verdict(scale, offset):
-    _same_verdict(scale, offset, offset)
+@pytest.mark.parametrize("scale,fraction", [(1e-3, 0.9), (1e6, 0.9), (1e-3, -0.9)])
+def test_the_extreme_corners_keep_the_verdict(scale, fraction):
+    _same_verdict(scale, _offset(scale, fraction), _offset(scale, fraction))
 
 
 def test_validator_and_independent_check_agree_on_the_planned_fixtures(planned):
