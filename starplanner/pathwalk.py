@@ -27,7 +27,7 @@ import shapely
 
 from starplanner.path import Path, Primitive
 
-MAX_POSE_PAIRS = 100_000_000  # pose-primitive candidate pairs examined at most (a few seconds)
+MAX_POSE_PAIRS = 20_000_000  # pose-primitive candidate pairs examined at most (about 10 s on two busy cores)
 _PAIR_CHUNK = 200_000  # pairs per chunk: about 50 MB of temporaries
 _SPACING_RTOL = 1e-9  # relative rounding allowed on a spacing bound
 
