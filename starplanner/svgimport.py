@@ -8,7 +8,11 @@ width and height; grown by `margin`), and y is mirrored inside the frame, y -> t
 points down and a scene's up, so x and y are measured from the frame's lower-left corner as the drawing shows
 it. Only filled shapes are obstacles: an unfilled one (`fill="none"`, a frame drawn as a stroke) is left out, and
 the scene's note says so. Without start or goal, poses are chosen where the star planners can start (see
-`default_poses`).
+`starplanner.defaultposes`).
+
+Drawings are read by svgelements after `svg_problem` has found nothing to refuse (a viewBox of zero size, a
+<use> containing itself, more than MAX_SVG_ELEMENTS elements once every <use> is inlined), so a 2 KB file of
+nested <use> cannot take gigabytes; `import-svg` also reads it in a child whose memory is capped.
 
 `benchmr=True` reproduces Bench-MR's convention (its SvgPolygonLoader) exactly as before: y flipped, (x, y) ->
 (x, -y), every shape kept, bounds the obstacles' bounding box (grown by `margin`), so its maps and query
@@ -26,9 +30,62 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from starplanner.defaultposes import default_poses, first_free
 from starplanner.scene import Pose, Scene, SceneError, Vehicle, World, make_polygon
 
 _CURVE_POINTS = 8  # points per curved segment when flattening
+#: Most elements a drawing may expand to, every <use> inlined as svgelements inlines it (a 2 KB file of nested
+#: <use> expands to 10^7, which took gigabytes): a few KB of parser state each, so well under the memory cap.
+MAX_SVG_ELEMENTS = 50_000
+_XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
+
+
+def svg_problem(path: str | FilePath) -> str | None:
+    """Why a drawing is refused before svgelements reads it, or None: not XML, a viewBox without a positive
+    finite width and height, a <use> that contains itself, or more than MAX_SVG_ELEMENTS elements once every
+    <use> is inlined (counted without inlining anything)."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(str(path)).getroot()
+    except (ET.ParseError, ValueError) as exc:
+        return f"not a readable SVG ({exc})"
+    vb = root.attrib.get("viewBox")
+    if vb is not None:
+        try:
+            w, h = (float(v) for v in vb.replace(",", " ").split()[2:4])
+        except ValueError:
+            return f"viewBox {vb!r}: expected four numbers, min-x min-y width height"
+        if not (math.isfinite(w) and math.isfinite(h) and w > 0 and h > 0):
+            return f"viewBox {vb!r}: width and height must be finite and > 0"
+    ids = {e.attrib["id"]: e for e in root.iter() if "id" in e.attrib}
+    sizes: dict[int, int] = {}
+
+    def size(e, open_: set[int]) -> int:
+        key = id(e)
+        if key in sizes:
+            return sizes[key]
+        if key in open_:
+            raise ValueError(f"a <use> contains itself (#{e.attrib.get('id', '?')})")
+        open_.add(key)
+        n = 1 + sum(size(c, open_) for c in e)
+        href = e.attrib.get("href", e.attrib.get(_XLINK_HREF)) if e.tag.rsplit("}", 1)[-1] == "use" else None
+        if href and href.startswith("#") and href[1:] in ids:
+            n += size(ids[href[1:]], open_)
+        open_.discard(key)
+        sizes[key] = n = min(n, MAX_SVG_ELEMENTS + 1)  # past the cap, the count need go no further
+        return n
+
+    try:
+        total = size(root, set())
+    except ValueError as exc:
+        return str(exc)
+    except RecursionError:
+        return "elements nested more deeply than the import reads (about 900 levels)"
+    if total > MAX_SVG_ELEMENTS:
+        return (f"expands to more than {MAX_SVG_ELEMENTS:,} elements once every <use> is inlined (the most an import "
+                "reads): flatten or simplify the drawing")
+    return None
 
 
 def _svg(path: str | FilePath):
@@ -36,10 +93,12 @@ def _svg(path: str | FilePath):
         import svgelements as se
     except ImportError as exc:  # pragma: no cover - a declared dependency
         raise SceneError("SVG import needs the svgelements package") from exc
+    if not FilePath(path).is_file():
+        raise SceneError(f"{path}: cannot read (no such file)")
+    if problem := svg_problem(path):
+        raise SceneError(f"{path}: {problem}")
     try:
         doc = se.SVG.parse(str(path), reify=False)
-    except FileNotFoundError:
-        raise SceneError(f"{path}: cannot read (no such file)") from None
     except Exception as exc:  # the parser raises many kinds; the message is what matters
         raise SceneError(f"{path}: not a readable SVG ({exc})") from None
     return se, doc
@@ -224,107 +283,6 @@ def obstacles_from_svg(path: str | FilePath, *, benchmr: bool = False, convex_hu
     return list(svg_map(path, benchmr=benchmr, convex_hull=convex_hull).obstacles)
 
 
-def _parse_pose(text: str | None, where: str) -> Pose | None:
-    if text is None:
-        return None
-    try:
-        x, y, deg = (float(v) for v in text.split(","))
-    except ValueError:
-        raise SceneError(f"{where}: expected x,y,heading_deg, got {text!r}") from None
-    return Pose(x, y, math.radians(deg))
-
-
-_GRID = 120  # candidate points per side of the bounds for default poses
-
-
-def default_poses(world: World, start: Pose | None = None, goal: Pose | None = None) -> tuple[Pose, Pose]:
-    """Start and goal where missing: where the star planners can start, i.e. in the free region of the paper's
-    stage 1 (more than the offset z of eq. 5, `starplanner.star.offset`, from every obstacle, and more than d, the
-    vehicle's circumradius, from the walls), at least d/2 inside it where there is room: the start nearest the
-    lower-left corner, the goal nearest the upper-right one in the same connected piece of free space as the
-    start. Both heading 0 (along +x).
-
-    Parameters
-    ----------
-    world : World
-        The map (bounds, obstacles, vehicle).
-    start, goal : Pose, optional
-        Given poses, kept as they are.
-
-    Returns
-    -------
-    tuple of Pose
-        (start, goal).
-
-    Raises
-    ------
-    SceneError
-        One line saying why no such pose exists (the free region is empty).
-    """
-    from starplanner.star.offset import offset_environment
-    from starplanner.star.orientation import d_min_many
-
-    if start is not None and goal is not None:
-        return start, goal
-    env = offset_environment(world)  # every mitre vertex kept (star-paper's): the largest offsets
-    if env.free.is_empty:
-        zs = [p.z for p in env.polygons]
-        z = f"z = {min(zs):.3g}" + (f" to {max(zs):.3g}" if max(zs) > min(zs) + 1e-9 else "") + " m" if zs else "z"
-        raise SceneError(f"no default {'start' if start is None else 'goal'}: no point of this map is more than {z} "
-                         f"from every obstacle (eq. 5) and more than d = {env.d:.3g} m from the walls, where the "
-                         "star planners can start (a larger map, a smaller vehicle, or give --start and --goal)")
-    xmin, ymin, xmax, ymax = world.bounds
-    gx, gy = np.meshgrid(np.linspace(xmin, xmax, _GRID), np.linspace(ymin, ymax, _GRID))
-    pts = np.column_stack([gx.ravel(), gy.ravel()])
-    room = d_min_many(pts, env)
-    parts = list(getattr(env.free, "geoms", [env.free]))
-    digits = max(0, 3 - math.ceil(math.log10(world.extent)))  # three significant digits of the map's size
-
-    def nearest(corner, piece=None) -> Pose:
-        ok = room > 0
-        if piece is not None:
-            ok &= shapely.covers(piece, shapely.points(pts))
-        if not ok.any():  # a sliver the grid misses: a point inside it
-            p = (piece if piece is not None else max(parts, key=lambda g: g.area)).representative_point()
-            return Pose(float(p.x), float(p.y), 0.0)
-        roomy = ok & (room >= 0.5 * env.d)
-        pick = roomy if roomy.any() else ok
-        dist = np.hypot(pts[:, 0] - corner[0], pts[:, 1] - corner[1])
-        i = int(np.argmin(np.where(pick, dist, np.inf)))
-        x, y = (float(v) for v in pts[i])
-        rx, ry = round(x, digits), round(y, digits)  # a readable number where it keeps the room asked for
-        if d_min_many([(rx, ry)], env)[0] >= 0.5 * min(room[i], 0.5 * env.d) and (piece is None or piece.covers(
-                shapely.Point(rx, ry))):
-            x, y = rx, ry
-        return Pose(x, y, 0.0)
-
-    if start is None:
-        start = nearest((xmin, ymin))
-    if goal is None:
-        here = shapely.Point(start.x, start.y)
-        piece = next((g for g in parts if g.covers(here)), None)
-        goal = nearest((xmax, ymax), piece)
-    return start, goal
-
-
-def _first_free(world: World, corner: str) -> Pose:
-    """A free pose nearest the given corner of the bounds (Bench-MR maps without start or goal, as before)."""
-    xmin, ymin, xmax, ymax = world.bounds
-    xs = np.linspace(xmin, xmax, 60)
-    ys = np.linspace(ymin, ymax, 60)
-    gx, gy = np.meshgrid(xs, ys)
-    cx, cy = (xmin, ymin) if corner == "low" else (xmax, ymax)
-    order = np.argsort(np.hypot(gx - cx, gy - cy), axis=None)
-    cand = np.column_stack([gx.ravel()[order], gy.ravel()[order], np.zeros(order.size)])
-    for th in (0.0, math.pi / 2):
-        cand[:, 2] = th
-        ok = np.flatnonzero(world.checker.poses_valid(cand))
-        if len(ok):
-            x, y, t = cand[ok[0]]
-            return Pose(float(x), float(y), float(t))
-    raise SceneError("no free pose found for the vehicle in this map")
-
-
 def scene_from_svg(path: str | FilePath, vehicle: Vehicle, *, start: Pose | None = None, goal: Pose | None = None,
                    benchmr: bool = False, convex_hull: bool = False, bounds=None, margin: float = 0.0,
                    name: str | None = None, note: str = "") -> Scene:
@@ -341,11 +299,12 @@ def scene_from_svg(path: str | FilePath, vehicle: Vehicle, *, start: Pose | None
     notes = [note] if note else []
     notes += list(m.notes)
     if (start is None or goal is None) and benchmr:  # Bench-MR's maps as they always were
-        start = start or _first_free(world, "low")
-        goal = goal or _first_free(world, "high")
+        start = start or first_free(world, "low")
+        goal = goal or first_free(world, "high")
         notes.append("Start/goal not given: the free poses nearest two corners were used.")
     elif start is None or goal is None:
-        start, goal = default_poses(world, start, goal)
+        start, goal, far = default_poses(world, start, goal)
         notes.append("Start/goal not given: chosen in the star planners' free region (more than z from every "
                      "obstacle, more than d from the walls), near the lower-left and upper-right corners.")
+        notes += [far] if far else []
     return Scene.of(world, start, goal, name, " ".join(notes))

@@ -75,11 +75,19 @@ def test_default_poses_are_where_the_star_planner_can_start(tmp_path, capsys):
     for p in (s.start, s.goal):
         assert d_min_at((p.x, p.y), env) > 0  # in the free region: > z from obstacles, > d from the walls
     assert s.goal.x > 25 and s.goal.y > 15  # near the upper-right corner
+    assert "far side" not in said
     r = get_planner("star").plan(s)
     assert r.solved, r.reason
-    # a bigger vehicle: the offsets cut the map in two; the goal stays in the start's piece, so it is reachable
+    # a bigger vehicle: the offsets cut the map in two; the goal stays in the start's piece, so it is reachable,
+    # and the import says that the free space nearest the upper-right corner is not
+    out = tmp_path / "maps" / "big-car.yaml"
     assert main(["import-svg", str(f), "--out", str(out), "--vehicle", "4,2,4", "--margin", "1"]) == 0
+    said = capsys.readouterr().out
+    assert "The far side of the drawing cannot be reached from the start: the free space nearest the " \
+           "upper-right corner, at (" in said
     s = load_scene(out)
+    assert "cannot be reached" in s.note
+    assert s.goal.x < 25 or s.goal.y < 15  # not near the upper-right corner: nearer it the start cannot go
     assert get_planner("star").plan(s).solved
 
 
