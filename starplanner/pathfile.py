@@ -24,9 +24,9 @@ from starplanner.files import read_mapping
 from starplanner.path import Path, Primitive, line
 from starplanner.scene import Pose
 
-__all__ = ["ARC_MAX_TURN", "MAX_COORDINATE", "MAX_POSES", "POSE_FIELDS", "UNITS", "PathFile", "PathFileError",
-           "capped_step", "default_step", "parse_meta", "parse_poses", "parse_primitives", "path_file_from_data",
-           "path_file_text", "pose_count", "read_path_file", "result_to_dict"]
+__all__ = ["ARC_MAX_TURN", "MAX_COORDINATE", "MAX_PLANNING_TIME", "MAX_POSES", "POSE_FIELDS", "UNITS", "PathFile",
+           "PathFileError", "capped_step", "default_step", "parse_meta", "parse_poses", "parse_primitives",
+           "path_file_from_data", "path_file_text", "pose_count", "read_path_file", "result_to_dict"]
 
 #: What the numbers in a path file mean (written into every file, and all a file may declare).
 UNITS = {"length": "m", "angle": "rad", "time": "s", "curvature": "1/m"}
@@ -42,6 +42,9 @@ MAX_POSES = 1_000_000
 #: Largest |x|, |y| and length a path file may give (m): far beyond any scene float64 resolves
 #: (`starplanner.precision`), and small enough that no sum or product of such overflows.
 MAX_COORDINATE = 1e15
+#: Longest planning time a path file may give (s): ten times the longest time limit `plan` accepts
+#: (`starplanner.planner.MAX_TIME_LIMIT`).
+MAX_PLANNING_TIME = 1e7
 
 _PRIMITIVE_KEYS = ("x", "y", "theta", "length", "curvature", "direction")
 _META = ("status", "reason", "planner", "scene", "units", "angle_unit", "planning_time_s", "budget_ended_by",
@@ -300,7 +303,7 @@ def _budget_ended_by(v, where: str):
 _PARSERS = {
     "status": _status, "reason": _optional(_text), "planner": _optional(_text), "scene": _optional(_text),
     "units": _units, "angle_unit": _angle_unit,
-    "planning_time_s": _optional(lambda v, w: _number(v, w, 0.0, math.inf, "s")),
+    "planning_time_s": _optional(lambda v, w: _number(v, w, 0.0, MAX_PLANNING_TIME, "s")),
     "length": _optional(lambda v, w: _number(v, w, 0.0, MAX_COORDINATE, "m")), "cusps": _optional(_count),
     "step": _optional(lambda v, w: _positive(v, w, MAX_COORDINATE, "m")),
     "arc_max_turn_rad": lambda v, w: _positive(v, w, math.pi, "rad"),

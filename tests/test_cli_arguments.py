@@ -42,7 +42,8 @@ BAD = [
     (["plan", "{d}/s.json", "--out", "{d}/new.json", "--plot", "{d}/adir"], "--plot"),
     (["plan", "{d}/s.json", "--out", "{d}/adir"], "--out"),
     (["plan", "{d}/s.json", "--out", "{d}/new.json", "--animate", "{d}/new.png"], "--animate"),
-    (["plan", "{d}/s.json"], "--out, --plot or --animate"),
+    (["plan", "{d}/s.json", "--time-limit", "1e300", "--out", "{d}/new.json"], "in (0, 1e+06]"),
+    (["plan", "{d}/s.json", "--step", "33", "--out", "{d}/new.json"], "at most the scene's diagonal, 32.0156 m"),
     (["plan", "{d}/s.json", "--param", "centring=maybe", "--out", "{d}/new.json"], "centring"),
     (["plan", "{d}/s.json", "--param", "centring", "--out", "{d}/new.json"], "NAME=VALUE"),
     (["plan", "{d}/s.json", "--param", "k_path=2", "--out", "{d}/new.json"], "did you mean 'k_paths'"),
@@ -90,6 +91,14 @@ def test_a_bad_argument_is_one_line_exit_2_and_nothing_written(files, capsys, ar
     assert len(lines) == 1, captured.err
     assert needle in lines[0]
     assert "Traceback" not in captured.err + captured.out
+    assert sorted(p.name for p in files.rglob("*")) == before
+
+
+def test_plan_without_an_output_prints_the_outcome_and_writes_nothing(files, capsys):
+    before = sorted(p.name for p in files.rglob("*"))
+    assert main(["plan", str(files / "s.json")]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("star: solved in ") and "length 28.488 m, 0 cusps" in out and " -> " not in out
     assert sorted(p.name for p in files.rglob("*")) == before
 
 

@@ -162,7 +162,7 @@ def _scene_file(tmp_path, scene):
     ("pose_fields", ["x", "y", "theta"], "pose_fields: 3 fields, but the poses have 4 values"),
     ("poses", None, "poses: expected a list, got null"), ("primitives", None, "primitives: expected a list, got null"),
     ("cusps", 1.5, "cusps: expected an integer"), ("cusps", -1, "cusps: expected an integer"),
-    ("planning_time_s", -5, "planning_time_s: must be >= 0 s, got -5"),
+    ("planning_time_s", -5, "planning_time_s: must be in [0, 1e+07] s, got -5"),
     ("length", -1.0, "length: must be in [0, 1e+15] m"), ("arc_max_turn_rad", 4.0, "at most 3.14159 rad"),
     ("length", "28", "length: expected a number"), ("poses_count", 3, "unknown key(s) poses_count"),
 ])

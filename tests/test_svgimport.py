@@ -75,7 +75,7 @@ def test_default_poses_are_where_the_star_planner_can_start(tmp_path, capsys):
     for p in (s.start, s.goal):
         assert d_min_at((p.x, p.y), env) > 0  # in the free region: > z from obstacles, > d from the walls
     assert s.goal.x > 25 and s.goal.y > 15  # near the upper-right corner
-    assert "far side" not in said
+    assert "far side" not in said and s.name == "d"  # named after the scene file
     r = get_planner("star").plan(s)
     assert r.solved, r.reason
     # a bigger vehicle: the offsets cut the map in two; the goal stays in the start's piece, so it is reachable,
@@ -86,7 +86,7 @@ def test_default_poses_are_where_the_star_planner_can_start(tmp_path, capsys):
     assert "The far side of the drawing cannot be reached from the start: the free space nearest the " \
            "upper-right corner, at (" in said
     s = load_scene(out)
-    assert "cannot be reached" in s.note
+    assert s.name == "big-car" and "cannot be reached" in s.note
     assert s.goal.x < 25 or s.goal.y < 15  # not near the upper-right corner: nearer it the start cannot go
     assert get_planner("star").plan(s).solved
 

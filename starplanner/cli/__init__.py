@@ -3,7 +3,9 @@
 Every option is checked before any work starts: bad input (scene files, path files, options, planner
 parameters) prints one line naming the argument and exits with status 2, with nothing written and no traceback.
 `plan` exits 1 when the planner fails (the path file is still written with the status and reason);
-`check` exits 0 for a valid path and 1 otherwise.
+`check` exits 0 for a valid path and 1 otherwise. Whatever else goes wrong is one line too: an error of a
+library or of ours is `error: ...`, exit 2 (STARPLANNER_TRACEBACK=1 prints the traceback as well); Ctrl-C is
+`interrupted`, exit 130, and SIGTERM `terminated`, exit 143, either way after the command's children are killed.
 """
 
 from __future__ import annotations
@@ -25,27 +27,26 @@ from starplanner.cli.args import (
     pose_spec,
     positive_float,
     seed_int,
+    time_limit,
     vehicle_spec,
 )
 from starplanner.cli.check import cmd_check
-from starplanner.cli.commands import (
-    UsageError,
-    cmd_animate,
-    cmd_import_svg,
-    cmd_plan,
-    cmd_planners,
-    cmd_show,
-)
+from starplanner.cli.commands import UsageError, cmd_animate, cmd_import_svg, cmd_plan, cmd_planners, cmd_show
+from starplanner.headless import headless
 from starplanner.params import ParameterError
 from starplanner.scene import SceneError
 
-__all__ = ["MAX_FRAMES", "UsageError", "build_parser", "headless", "main"]
+# experiments/ builds its own parsers from these (animation_file, frame_count, positive_float and _Parser)
+__all__ = ["MAX_FRAMES", "UsageError", "animation_file", "build_parser", "frame_count", "headless", "main",
+           "positive_float"]
+
 
 class _Parser(argparse.ArgumentParser):
     """argparse with a one-line error (no usage block): `starplanner plan: error: argument --step: ...`."""
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {message}\n")
+
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="starplanner", description=__doc__.splitlines()[0])
@@ -68,19 +69,23 @@ def build_parser() -> argparse.ArgumentParser:
     _compare_parser(sub)
     return p
 
+
 def _plan_parser(sub) -> None:
     pp = sub.add_parser("plan", help="plan a path in a scene file",
-                        description="Plan a path in SCENE and write it as a path file (--out), a figure (--plot) "
-                                    "and/or an animation (--animate); at least one of the three is needed.")
+                        description="Plan a path in SCENE, print the outcome, and write it as a path file (--out), "
+                                    "a figure (--plot) and/or an animation (--animate). The planner runs in a child "
+                                    "process killed 1.05 x the time limit + 0.3 s after it began; a solved path whose "
+                                    "file check would reject is a failure.")
     pp.add_argument("scene", help="scene file (.json, .yaml)")
     pp.add_argument("--planner", default="star", help="registered planner name (see `starplanner planners`; "
                                                        "default star)")
-    pp.add_argument("--time-limit", type=positive_float, default=None, metavar="S",
-                    help="planning budget in seconds, > 0 (default: the planner's own, see the README)")
+    pp.add_argument("--time-limit", type=time_limit, default=None, metavar="S",
+                    help="planning budget in seconds, in (0, 1e6] (default: the planner's own, see the README); "
+                         "the planner is killed 1.05 S + 0.3 s after it began")
     pp.add_argument("--seed", type=seed_int, default=None, help="random seed for sampling planners (integer >= 0)")
     pp.add_argument("--step", type=positive_float, default=None, metavar="M",
-                    help="spacing of the poses written, in metres (default min(0.05, R/20, L/10) for the "
-                         "scene's vehicle: turning radius R, length L)")
+                    help="spacing of the poses written, in metres, at most the scene's diagonal (default "
+                         "min(0.05, R/20, L/10) for the scene's vehicle: turning radius R, length L)")
     pp.add_argument("--param", action="append", metavar="NAME=VALUE",
                     help="planner constructor parameter, converted by its type (repeatable; "
                          "`starplanner planners --params NAME` lists them)")
@@ -92,6 +97,7 @@ def _plan_parser(sub) -> None:
                     help="animate the vehicle driving the path (.gif; .mp4 with ffmpeg)")
     _plugin_option(pp)
     pp.set_defaults(func=cmd_plan)
+
 
 def _import_svg_parser(sub) -> None:
     pi = sub.add_parser("import-svg", help="make a scene file from an SVG drawing of obstacles",
@@ -120,8 +126,9 @@ def _import_svg_parser(sub) -> None:
     pi.add_argument("--margin", type=nonnegative_float, default=0.0, metavar="M",
                     help="grow the bounds (the drawing's frame; with --benchmr the obstacles' bounding box) by "
                          "this on every side, in metres (default 0)")
-    pi.add_argument("--name", default=None, help="scene name (default: the SVG file's name)")
+    pi.add_argument("--name", default=None, help="scene name (default: the output file's name, without extension)")
     pi.set_defaults(func=cmd_import_svg)
+
 
 def _view_parsers(sub) -> None:
     """`show` and `animate`."""
@@ -144,10 +151,12 @@ def _view_parsers(sub) -> None:
                     help="frames per second (default 20; a GIF plays at most 50, an MP4 any rate)")
     pa.set_defaults(func=cmd_animate)
 
+
 def _plugin_option(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plugin", action="append", metavar="MODULE_OR_FILE",
                    help="import this module (my_pkg.planners) or Python file (my_planner.py) first, so that the "
                         "planners it registers can be used (repeatable)")
+
 
 def _compare_parser(sub) -> None:
     from starplanner.cli.compare import DEFAULT_OUT, DEFAULT_PLANNERS, DEFAULT_SEEDS, DEFAULT_TIME_LIMIT, cmd_compare
@@ -163,8 +172,8 @@ def _compare_parser(sub) -> None:
     pc.add_argument("--planners", type=name_list, default=None, metavar="A,B,...",
                     help=f"registered planner names, the reference of the paired tables first (default "
                          f"{','.join(DEFAULT_PLANNERS)})")
-    pc.add_argument("--time-limit", type=positive_float, default=None, metavar="S",
-                    help=f"each run's budget in seconds (default {DEFAULT_TIME_LIMIT:g})")
+    pc.add_argument("--time-limit", type=time_limit, default=None, metavar="S",
+                    help=f"each run's budget in seconds, in (0, 1e6] (default {DEFAULT_TIME_LIMIT:g})")
     pc.add_argument("--seeds", type=count, default=None, metavar="N",
                     help=f"seeds 0..N-1 for randomised planners; deterministic ones run once (default "
                          f"{DEFAULT_SEEDS})")
@@ -189,11 +198,6 @@ def _compare_parser(sub) -> None:
     _plugin_option(pc)
     pc.set_defaults(func=cmd_compare)
 
-def headless() -> None:
-    """Draw to files, never to a window: the entry points call this, no module does at import."""
-    import matplotlib
-
-    matplotlib.use("Agg")
 
 def _already_imported(spec: str) -> bool:
     """Whether `spec` is a Python file some imported module already came from (a plugin imported by its module
@@ -212,6 +216,7 @@ def _already_imported(spec: str) -> bool:
             return True
     return False
 
+
 def _load_plugins(specs: list[str]) -> None:
     """`--plugin`s, imported before anything else; a bad one is a one-line UsageError."""
     from starplanner.registry import load_plugin
@@ -225,6 +230,7 @@ def _load_plugins(specs: list[str]) -> None:
             msg = str(exc)
             raise UsageError(f"--{msg}" if msg.startswith(f"plugin {spec}") else f"--plugin {spec}: {msg}") from None
 
+
 def _one_line_warnings() -> None:
     """Warnings (a scene heading that looks like radians) as `warning: ...` on stderr, one line each."""
     import warnings
@@ -234,29 +240,84 @@ def _one_line_warnings() -> None:
 
     warnings.showwarning = show
 
+
+_MAIN_PID: list[int] = []  # the process that installed the handlers (a forked child inherits them)
+
+
+def _on_signal(signum, frame):
+    """Ctrl-C (SIGINT) or SIGTERM: kill every child of the command (a planner's, a study's forkserver and its
+    runs), remove its half-written outputs, say so in one line, and leave at once with 128 + the signal's number
+    (130, 143); in a forked child, only leave. At once: a study's threads would otherwise wait for every run."""
+    import os
+    import signal
+
+    if not _MAIN_PID or os.getpid() != _MAIN_PID[0]:
+        os._exit(128 + signum)
+    from starplanner.bounded import kill_descendants
+    from starplanner.cli.commands import remove_partial_outputs
+
+    kill_descendants()
+    remove_partial_outputs()
+    try:
+        sys.stdout.flush()
+    except (OSError, ValueError):
+        pass
+    print("interrupted" if signum == signal.SIGINT else "terminated", file=sys.stderr, flush=True)
+    os._exit(128 + signum)
+
+
+def _one_line(exc: BaseException) -> str:
+    """An unexpected exception as one line: its type and its message's lines joined."""
+    text = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+def _run(args) -> int:
+    """The command, every way it can end as one line on stderr and an exit status."""
+    import os
+
+    try:
+        _load_plugins(getattr(args, "plugin", None) or [])
+        return args.func(args)
+    except (SceneError, UsageError, ParameterError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+    except BrokenPipeError:  # `starplanner planners | head -1`: nothing more to say, and nothing to flush
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except OSError as exc:  # an output no pre-flight check could foresee (the writes name their file themselves)
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
+    except KeyboardInterrupt:  # where the handler was not installed (not the main thread)
+        print("interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # a library's error, or ours: one line all the same
+        if os.environ.get("STARPLANNER_TRACEBACK"):
+            import traceback
+
+            traceback.print_exc()
+        print(f"error: {args.command}: {_one_line(exc)}", file=sys.stderr)
+    return 2
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line on `argv` (default sys.argv[1:]); the exit status (see the module's docstring)."""
+    import os
+    import signal
+    import threading
+
     headless()
     _one_line_warnings()
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
-        if args.command == "plan" and not (args.out or args.plot or args.animate):
-            raise UsageError("plan: give --out, --plot or --animate (otherwise nothing is written)")
     except SystemExit as exc:  # argparse already printed its message
         return 2 if exc.code else 0
-    except UsageError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    if threading.current_thread() is not threading.main_thread():
+        return _run(args)
+    _MAIN_PID[:] = [os.getpid()]
+    previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        _load_plugins(getattr(args, "plugin", None) or [])
-        code = args.func(args)
-    except (SceneError, UsageError, ParameterError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    except BrokenPipeError:
-        return 0
-    except OSError as exc:  # an output no pre-flight check could foresee (the writes name their file themselves)
-        where = f"{exc.filename}: " if exc.filename else ""
-        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
-        return 2
-    return code
+        return _run(args)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

@@ -27,6 +27,17 @@ def positive_float(text: str) -> float:
     return v
 
 
+def time_limit(text: str) -> float:
+    """A time limit in seconds: a finite number in (0, starplanner.planner.MAX_TIME_LIMIT] (beyond, a limit is a
+    typo, and deadlines that far overflow in OMPL)."""
+    from starplanner.planner import MAX_TIME_LIMIT
+
+    v = _converted(text, float, "a number of seconds")
+    if not (math.isfinite(v) and 0 < v <= MAX_TIME_LIMIT):
+        raise argparse.ArgumentTypeError(f"must be a number of seconds in (0, {MAX_TIME_LIMIT:g}], got {text!r}")
+    return v
+
+
 def nonnegative_float(text: str) -> float:
     v = _converted(text, float, "a number")
     if not (math.isfinite(v) and v >= 0):
@@ -182,8 +193,6 @@ def pose_spec(text: str):
     if not all(math.isfinite(v) for v in (x, y, deg)):
         raise argparse.ArgumentTypeError(f"x, y and heading must be finite, got {text!r}")
     return Pose(x, y, math.radians(deg))
-
-
 
 
 def count(text: str) -> int:
