@@ -119,6 +119,9 @@ def test_every_numeric_field_of_a_scene_at_1e308(folder, capsys):
     (["compare", "{s}", "--time-limit", "1e300"], "argument --time-limit"),
     (["plan", "{s}", "--step", "1e300"], "--step 1e+300: must be at most the scene's diagonal"),
     (["plan", "{s}", "--seed", str(2**64)], "argument --seed"),
+    (["compare", "{s}", "--seeds", str(10**20)], "argument --seeds: must be an integer in [1, 100,000]"),
+    (["compare", "{s}", "--workers", str(10**11)], "argument --workers: must be an integer in [1, 4,096]"),
+    (["planners", "--params", "1e308"], "unknown planner '1e308'"),
     (["animate", "{s}", "{s}", "--fps", "1e308", "--out", "{d}/a.gif"], None),
 ])
 def test_huge_and_tiny_numbers_on_the_command_line(folder, capsys, argv, needle):

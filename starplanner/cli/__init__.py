@@ -41,6 +41,10 @@ __all__ = ["MAX_FRAMES", "UsageError", "animation_file", "build_parser", "frame_
            "positive_float"]
 
 
+MAX_SEEDS = 100_000  # compare --seeds: runs per scene and randomised planner
+MAX_WORKERS = 4096  # compare --workers: runs at once
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with a one-line error (no usage block): `starplanner plan: error: argument --step: ...`."""
 
@@ -174,10 +178,10 @@ def _compare_parser(sub) -> None:
                          f"{','.join(DEFAULT_PLANNERS)})")
     pc.add_argument("--time-limit", type=time_limit, default=None, metavar="S",
                     help=f"each run's budget in seconds, in (0, 1e6] (default {DEFAULT_TIME_LIMIT:g})")
-    pc.add_argument("--seeds", type=count, default=None, metavar="N",
+    pc.add_argument("--seeds", type=count(MAX_SEEDS), default=None, metavar="N",
                     help=f"seeds 0..N-1 for randomised planners; deterministic ones run once (default "
                          f"{DEFAULT_SEEDS})")
-    pc.add_argument("--workers", type=count, default=None, metavar="N",
+    pc.add_argument("--workers", type=count(MAX_WORKERS), default=None, metavar="N",
                     help="runs at once (default: the CPU count; with --executor dask and no --scheduler, the "
                          "LocalCluster's workers)")
     pc.add_argument("--executor", choices=("local", "dask"), default=None,
