@@ -179,3 +179,18 @@ def test_the_bomb_is_refused_before_it_is_expanded(folder, capsys):
     assert main(["import-svg", str(folder / "d.svg"), "--out", str(folder / "o.json")]) == 2
     assert time.perf_counter() - t0 < 2.0
     assert "expands to more than 50,000 elements" in capsys.readouterr().err
+
+
+def test_an_import_that_needs_more_memory_than_its_cap_is_refused_in_one_line(folder, capsys, monkeypatch):
+    import numpy as np
+
+    import starplanner.svgimport as svgimport
+
+    def greedy(*args, **kw):
+        return np.ones(3 << 30, dtype=np.uint8)  # 3 GiB: past the child's 1 GiB cap
+
+    monkeypatch.setattr(svgimport, "scene_from_svg", greedy)
+    (folder / "d.svg").write_text(SVG.format(attrs='viewBox="0 0 20 20"', body=RECT))
+    code = run(capsys, folder, ["import-svg", str(folder / "d.svg"), "--out", str(folder / "keep.json")],
+               needle="reading the drawing needs more than 1 GiB of memory (the cap of an import): refused")
+    assert code == 2

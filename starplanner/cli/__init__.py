@@ -36,24 +36,27 @@ from starplanner.headless import headless
 from starplanner.params import ParameterError
 from starplanner.scene import SceneError
 
-# experiments/ builds its own parsers from these (animation_file, frame_count, positive_float and _Parser)
-__all__ = ["MAX_FRAMES", "UsageError", "animation_file", "build_parser", "frame_count", "headless", "main",
-           "positive_float"]
+# experiments/ builds its own parsers from these (OneLineParser, animation_file, frame_count, positive_float)
+__all__ = ["MAX_FRAMES", "OneLineParser", "UsageError", "animation_file", "build_parser", "frame_count", "headless",
+           "main", "positive_float"]
 
 
 MAX_SEEDS = 100_000  # compare --seeds: runs per scene and randomised planner
 MAX_WORKERS = 4096  # compare --workers: runs at once
 
 
-class _Parser(argparse.ArgumentParser):
+class OneLineParser(argparse.ArgumentParser):
     """argparse with a one-line error (no usage block): `starplanner plan: error: argument --step: ...`."""
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+_Parser = OneLineParser  # the name experiments/run.py and experiments/animate.py still import
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="starplanner", description=__doc__.splitlines()[0])
+    p = OneLineParser(prog="starplanner", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
     pl = sub.add_parser("planners", help="list the registered planners (or one planner's parameters)")
     pl.add_argument("--params", metavar="PLANNER", default=None,
