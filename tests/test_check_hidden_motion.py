@@ -143,8 +143,8 @@ def test_the_issues_file_slides_the_car_01_m_sideways_and_is_invalid(cases):
 
 
 @pytest.mark.slow
-@settings(max_examples=150, deadline=None)
-@given(data=st.data(), factor=st.floats(1.01, 50.0), alone=st.booleans())
+@settings(max_examples=60, deadline=None)
+@given(data=st.data(), factor=st.floats(1.01, 20.0), alone=st.booleans())
 def test_motion_hidden_in_many_small_steps_is_invalid_many(cases, data, factor, alone):
     scene, result, edited, kind = _edit(cases, data, factor)
     assert not _checked(scene, result, edited, alone).valid

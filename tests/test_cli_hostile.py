@@ -194,3 +194,15 @@ def test_an_import_that_needs_more_memory_than_its_cap_is_refused_in_one_line(fo
     code = run(capsys, folder, ["import-svg", str(folder / "d.svg"), "--out", str(folder / "keep.json")],
                needle="reading the drawing needs more than 1 GiB of memory (the cap of an import): refused")
     assert code == 2
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["plan", "{d}/s.json", "--out", "{d}/s.json"], "--out {d}/s.json: that is the scene file read"),
+    (["plan", "{d}/s.json", "--plot", "{d}/./s.json"], None),  # a figure needs a figure's extension: refused too
+    (["show", "{d}/s.json", "--path", "{d}/p.svg", "--out", "{d}/p.svg"], "that is the path file read"),
+    (["import-svg", "{d}/p.svg", "--out", "{d}/p.svg"], "--out {d}/p.svg: that is the svg file read"),
+])
+def test_an_output_over_the_commands_own_input_is_refused(folder, capsys, argv, needle):
+    (folder / "p.svg").write_text(SVG.format(attrs='viewBox="0 0 20 20"', body=RECT))
+    argv = [a.format(d=folder) for a in argv]
+    assert run(capsys, folder, argv, needle=needle and needle.format(d=folder)) == 2

@@ -273,6 +273,32 @@ def _on_signal(signum, frame):
     os._exit(128 + signum)
 
 
+_INPUTS = {"plan": ("scene",), "show": ("scene", "path"), "animate": ("scene", "path"),
+           "import-svg": ("svg", "vehicle_svg")}
+_OUTPUTS = {"plan": ("out", "plot", "animate"), "show": ("out",), "animate": ("out",), "import-svg": ("out",)}
+
+
+def _output_over_input(args) -> str | None:
+    """Why an output would be written over one of the command's own inputs (`plan s.json --out s.json`), or
+    None."""
+    from pathlib import Path
+
+    def same(a: str, b: str) -> bool:
+        try:
+            return Path(a).resolve() == Path(b).resolve() or (Path(a).exists() and Path(b).exists()
+                                                              and Path(a).samefile(b))
+        except OSError:
+            return False
+
+    for out in _OUTPUTS.get(args.command, ()):
+        for src in _INPUTS.get(args.command, ()):
+            o, i = getattr(args, out, None), getattr(args, src, None)
+            if o and i and same(o, i):
+                flag = "--animate" if out == "animate" else f"--{out}"
+                return f"{flag} {o}: that is the {src.replace('_', '-')} file read; give another file to write"
+    return None
+
+
 def _one_line(exc: BaseException) -> str:
     """An unexpected exception as one line: its type and its message's lines joined."""
     text = " ".join(str(exc).split())
@@ -284,6 +310,8 @@ def _run(args) -> int:
     import os
 
     try:
+        if problem := _output_over_input(args):
+            raise UsageError(problem)
         _load_plugins(getattr(args, "plugin", None) or [])
         return args.func(args)
     except (SceneError, UsageError, ParameterError) as exc:
