@@ -7,7 +7,8 @@ at most `arc_max_turn_rad / |k|`, where the file gives that bound), from the pat
 
 `walk_problems` does it in three steps, each bounded:
 1. candidates: for every pose the primitives whose bounding box (grown by the tolerance) holds it, found with
-   an STRtree in chunks of poses, at most MAX_POSE_PAIRS pose-primitive pairs in all;
+   an STRtree in chunks of poses, at most MAX_POSE_PAIRS pose-primitive pairs in all (and at most
+   MAX_POSE_MATCHES of them matches, so the walk's memory is bounded too);
 2. projection: the nearest point of each candidate primitive to its pose, by a formula with no 1/k (the
    position angle about the centre as atan2(k u, 1 - k v) in the primitive's frame), so the slightest arcs are
    as exact as lines; where it lies within the tolerances the primitive is a match, at arc length s;
@@ -28,6 +29,9 @@ import shapely
 from starplanner.path import Path, Primitive
 
 MAX_POSE_PAIRS = 20_000_000  # pose-primitive candidate pairs examined at most (about 10 s on two busy cores)
+#: matches kept at most: 4 per pose of the largest file `plan` writes (the walk reads them as Python numbers,
+#: about 100 bytes each); thousands of zero-length primitives at one spot match every pose there
+MAX_POSE_MATCHES = 4_000_000
 _PAIR_CHUNK = 200_000  # pairs per chunk: about 50 MB of temporaries
 _SPACING_RTOL = 1e-9  # relative rounding allowed on a spacing bound
 
@@ -136,7 +140,7 @@ def locate(prims, poses: np.ndarray, tol: Tolerances) -> Matches:
     pts = shapely.points(poses[:, :2])
     chunk = max(1, _PAIR_CHUNK // max(m, 1))
     got_i, got_j, got_s, got_p = [], [], [], []
-    pairs = 0
+    pairs = matched = 0
     for i0 in range(0, n, chunk):
         i, j = tree.query(pts[i0:i0 + chunk], predicate="intersects")
         pairs += len(i)
@@ -153,6 +157,11 @@ def locate(prims, poses: np.ndarray, tol: Tolerances) -> Matches:
         got_j.append(j[ok])
         got_s.append(cum[j[ok]] + t[ok])
         got_p.append(period[ok])
+        matched += int(ok.sum())
+        if matched > MAX_POSE_MATCHES:
+            return Matches(np.zeros(n + 1, int), *(np.zeros(0),) * 3,
+                           problem=f"{n} poses against {m} primitives give more than {MAX_POSE_MATCHES:,} matches (a "
+                                   "pose on a primitive's curve): too many to walk")
     i, j, s, p = (np.concatenate(a) if a else np.zeros(0) for a in (got_i, got_j, got_s, got_p))
     order = np.lexsort((s, i))
     i, j, s, p = i[order], j[order].astype(int), s[order], p[order]

@@ -227,6 +227,25 @@ def test_every_pose_reversed_is_refused_in_bounded_memory(planned, tmp_path):
     assert any("hulls" in p for p in m.problems)
 
 
+def test_thousands_of_primitives_at_one_spot_are_refused_in_bounded_time_and_memory(planned, tmp_path):
+    """4,400 zero-length primitives at the start, turning by 1e-7 rad each, and a pose on each: every pose lies on
+    every primitive (19 million matches), which took minutes and gigabytes to walk."""
+    from starplanner.path import Primitive
+
+    scene_file, scene, d = planned
+    a = scene.start
+    spot = [Primitive(Pose(a.x, a.y, a.theta + k * 1e-7), 0.0) for k in range(4400)]
+    e = {**d, "primitives": Path(spot).to_dict() + d["primitives"],
+         "poses": [[a.x, a.y, a.theta + k * 1e-7, 1] for k in range(4400)] + d["poses"]}
+    pf = read_path_file(_write(tmp_path, e))
+    tracemalloc.start()
+    m = check_path_file(pf, scene, with_clearance=False)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert not m.valid and peak < 600e6
+    assert any("matches (a pose on a primitive's curve): too many to walk" in p for p in m.problems)
+
+
 # -- every field validated: one line, exit 2 ---------------------------------------------------
 
 def _prim_file(planned, tmp_path, field, value):

@@ -35,6 +35,7 @@ def scene_file(tmp_path):
 
 def test_a_planner_that_ignores_its_time_limit_is_killed_from_outside(scene_file, tmp_path, capsys):
     out = tmp_path / "p.json"
+    before = set(descendants())  # this test process's own (another test's forkserver, say)
     t0 = time.perf_counter()
     code = main(["plan", str(scene_file), "--planner", "fault-hang", "--plugin", FAULTS, "--time-limit", "0.3",
                  "--out", str(out)])
@@ -44,7 +45,7 @@ def test_a_planner_that_ignores_its_time_limit_is_killed_from_outside(scene_file
     assert d["status"] == "timeout" and d["reason"].startswith("killed from outside after 0.6")  # 1.05 x 0.3 + 0.3
     assert 0.615 <= d["planning_time_s"] <= 0.8
     assert "fault-hang: timeout: killed from outside" in capsys.readouterr().out
-    assert not descendants()
+    assert set(descendants()) <= before  # the planner's child is gone
 
 
 def test_a_planner_that_crashes_is_a_failure_with_its_signal(scene_file, tmp_path, capsys):
@@ -172,9 +173,16 @@ def _timed_plan(tmp_path, scene: dict, name: str, limit: float) -> tuple[int, fl
     return got["code"], got["took"], json.loads(out.read_text())
 
 
+def _installed() -> list[str]:
+    """The planners of the installed package (not the ones another test's plugin registered in this process)."""
+    from starplanner import get_planner
+
+    return sorted(n for n in planners() if type(get_planner(n)).__module__.startswith("starplanner."))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("scene", [UNREACHABLE, WALL], ids=lambda s: s["name"])
-@pytest.mark.parametrize("name", sorted(p for p in planners() if not p.startswith(("fault-", "test-"))))
+@pytest.mark.parametrize("name", _installed())
 def test_every_registered_planner_returns_within_the_bound(tmp_path, name, scene):
     limit = 1.0
     code, took, d = _timed_plan(tmp_path, scene, name, limit)

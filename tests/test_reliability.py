@@ -287,7 +287,8 @@ def test_room_smaller_than_any_star_maneuver():
     assert r.path.cusps == 1
 
 
-@pytest.mark.parametrize("shift,scale", [(1e6, 1.0), (0.0, 1e-3), (-5e5, 1e-3)])
+# the last: a millimetre car (0.6 mm wide) at 0.9 x the farthest its scene may lie, MAX_EXTENT_RATIO x 0.6 mm
+@pytest.mark.parametrize("shift,scale", [(1e6, 1.0), (0.0, 1e-3), (-1.5e4, 1e-3)])
 def test_far_from_the_origin_and_millimetre_scenes(shift, scale):
     base = load_scene(ROOT / "examples" / "example.json")
 
