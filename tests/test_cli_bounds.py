@@ -65,7 +65,8 @@ def test_a_planner_that_raises_is_one_line_and_exit_2(scene_file, tmp_path, caps
 
 @pytest.fixture(scope="module")
 def sly(tmp_path_factory):
-    """A plugin planner whose path passes the validator but hides a 2.4 mm slide in 1 µm junction steps."""
+    """A plugin planner whose path passes the validator but hides a 2.4 mm slide in 5 µm junction steps (the
+    validator's limit is 6 µm a junction for the 0.6 m car)."""
     f = tmp_path_factory.mktemp("plugin") / "sly_planner.py"
     f.write_text(textwrap.dedent('''
         import math
@@ -81,7 +82,7 @@ def sly(tmp_path_factory):
                 prims = list(get_planner("star").plan(scene).path.primitives)
                 a, b = prims[1].start, prims[-1].start
                 nx, ny = -math.sin(a.theta), math.cos(a.theta)
-                n, size = 1200, 1.2e-3
+                n, size = 240, 1.2e-3
                 out = prims[:1] + [Primitive(Pose(a.x + nx * size * k / n, a.y + ny * size * k / n, a.theta), 0.0)
                                    for k in range(n)]
                 out += [Primitive(Pose(p.start.x + nx * size, p.start.y + ny * size, p.start.theta), p.length,
@@ -222,7 +223,8 @@ def _alive(pids) -> list[int]:
 
 
 @pytest.mark.skipif(not os.path.isdir("/proc"), reason="reads children from /proc")
-@pytest.mark.parametrize("sig,code,said", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])
+@pytest.mark.parametrize("sig,code,said", [(signal.SIGINT, 130, "interrupted"), pytest.param(
+    signal.SIGTERM, 143, "terminated", marks=pytest.mark.slow)])
 def test_a_signal_during_plan_is_one_line_and_leaves_no_child(scene_file, tmp_path, sig, code, said):
     out = tmp_path / "p.json"
     proc = subprocess.Popen([*CLI, "plan", str(scene_file), "--planner", "fault-hang", "--plugin", FAULTS, "--out",

@@ -87,7 +87,7 @@ def test_every_numeric_field_of_a_path_file_at_1e308(written, folder, capsys):
             f.write_text(json.dumps(_set(written, where, value)))
             code = run(capsys, folder, ["check", str(folder / "s.json"), str(f)])
             assert code in (1, 2), where  # never VALID
-            if value > 0 and where[0] in ("poses", "primitives"):  # what show and animate read
+            if value > 0 and where[-1] in ("theta", 2, "curvature"):  # what show reads and the reader lets by
                 run(capsys, folder, ["show", str(folder / "s.json"), "--path", str(f), "--out",
                                      str(folder / "keep.png")], may_write=("keep.png",))
     run(capsys, folder, ["animate", str(folder / "s.json"), str(f), "--frames", "2", "--out",
