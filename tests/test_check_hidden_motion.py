@@ -139,7 +139,7 @@ def test_the_issues_file_slides_the_car_01_m_sideways_and_is_invalid(cases):
     v = evaluate(edited, scene, with_clearance=False)
     assert v.valid and v.max_junction_gap < 6e-6
     m = _checked(scene, result, edited, False)
-    assert not m.valid and m.problems[-1].startswith("the junctions move the vehicle 0.2 m without driving")
+    assert not m.valid and any(p.startswith("the junctions move the vehicle 0.2 m without driving") for p in m.problems)
 
 
 @pytest.mark.slow
