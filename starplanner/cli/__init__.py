@@ -17,7 +17,7 @@ from starplanner.cli.args import (
     MAX_FRAMES,
     MAX_HOLD,
     animation_file,
-    count,
+    count_at_most,
     figure_file,
     frame_count,
     name_list,
@@ -181,10 +181,10 @@ def _compare_parser(sub) -> None:
                          f"{','.join(DEFAULT_PLANNERS)})")
     pc.add_argument("--time-limit", type=time_limit, default=None, metavar="S",
                     help=f"each run's budget in seconds, in (0, 1e6] (default {DEFAULT_TIME_LIMIT:g})")
-    pc.add_argument("--seeds", type=count(MAX_SEEDS), default=None, metavar="N",
+    pc.add_argument("--seeds", type=count_at_most(MAX_SEEDS), default=None, metavar="N",
                     help=f"seeds 0..N-1 for randomised planners; deterministic ones run once (default "
                          f"{DEFAULT_SEEDS})")
-    pc.add_argument("--workers", type=count(MAX_WORKERS), default=None, metavar="N",
+    pc.add_argument("--workers", type=count_at_most(MAX_WORKERS), default=None, metavar="N",
                     help="runs at once (default: the CPU count; with --executor dask and no --scheduler, the "
                          "LocalCluster's workers)")
     pc.add_argument("--executor", choices=("local", "dask"), default=None,

@@ -195,13 +195,21 @@ def pose_spec(text: str):
     return Pose(x, y, math.radians(deg))
 
 
-def count(most: int):
-    """The argument type of an integer in [1, most] (seeds, workers): a larger one is a typo, and would be built
-    into that many runs or threads before anything else could say so."""
+def count(text: str) -> int:
+    """An integer >= 1 (seeds, workers)."""
+    v = _converted(text, int, "an integer")
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
+    return v
+
+
+def count_at_most(most: int):
+    """The argument type of an integer in [1, most] (compare's seeds and workers): a larger one is a typo, and
+    would be built into that many runs or threads before anything else could say so."""
 
     def parse(text: str) -> int:
-        v = _converted(text, int, "an integer")
-        if not 1 <= v <= most:
+        v = count(text)
+        if v > most:
             raise argparse.ArgumentTypeError(f"must be an integer in [1, {most:,}], got {text!r}")
         return v
 
