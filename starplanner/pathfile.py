@@ -22,6 +22,7 @@ import numpy as np
 
 from starplanner.files import read_mapping
 from starplanner.path import Path, Primitive, line
+from starplanner.planner import Status
 from starplanner.scene import Pose
 
 __all__ = ["ARC_MAX_TURN", "MAX_COORDINATE", "MAX_PLANNING_TIME", "MAX_POSES", "POSE_FIELDS", "UNITS", "PathFile",
@@ -33,7 +34,7 @@ UNITS = {"length": "m", "angle": "rad", "time": "s", "curvature": "1/m"}
 #: The columns of the poses `plan` writes; a file may also give poses without the direction.
 POSE_FIELDS = ["x", "y", "theta", "direction"]
 _ACCEPTED_POSE_FIELDS = (POSE_FIELDS[:3], POSE_FIELDS)
-STATUSES = ("solved", "failed", "timeout")
+STATUSES = tuple(s.value for s in Status)  # what a PlanResult's status may be, so what plan may write
 #: Most heading change between consecutive written poses on an arc (rad), whatever the step asks for.
 ARC_MAX_TURN = 0.05
 #: Most poses a path file holds (about 80 MB of JSON): a finer step is raised for a longer path (the exact
