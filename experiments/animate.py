@@ -30,10 +30,10 @@ def solved_paths(df, scene: str, planners: list[str] | None = None) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     from starplanner.animate import MAX_FRAMES
-    from starplanner.cli import _Parser, animation_file, frame_count, headless, positive_float
+    from starplanner.cli import OneLineParser, animation_file, frame_count, headless, positive_float
 
     headless()
-    p = _Parser(prog="python -m experiments.animate", description=__doc__.splitlines()[0])
+    p = OneLineParser(prog="python -m experiments.animate", description=__doc__.splitlines()[0])
     p.add_argument("results", type=Path, help="a study's results.parquet")
     p.add_argument("scene", nargs="?", default=None, help="scene name in the table")
     p.add_argument("--out", type=animation_file, default=None, help="animation to write (.gif; .mp4 with ffmpeg)")

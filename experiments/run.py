@@ -11,7 +11,7 @@ import sys
 import time
 from pathlib import Path
 
-from starplanner.cli import _Parser, headless
+from starplanner.cli import OneLineParser, headless
 from starplanner.files import read_mapping
 from starplanner.suites import DATA as SUITE_DATA
 
@@ -124,7 +124,7 @@ def compare_main(argv: list[str], config: Path = CONFIGS / "compare.yaml") -> in
 
 
 def perf_main(argv: list[str]) -> int:
-    p = _Parser(prog="python -m experiments.run perf", description=STUDIES["perf"])
+    p = OneLineParser(prog="python -m experiments.run perf", description=STUDIES["perf"])
     p.add_argument("--quick", action="store_true", help="small sizes and short budgets (a few minutes)")
     p.add_argument("--out", type=_folder, default=None, help="output folder (default paper_figures/perf/)")
     try:
@@ -147,7 +147,7 @@ def perf_main(argv: list[str]) -> int:
 
 
 def plus_main(argv: list[str]) -> int:
-    p = _Parser(prog="python -m experiments.run plus", description=STUDIES["plus"])
+    p = OneLineParser(prog="python -m experiments.run plus", description=STUDIES["plus"])
     p.add_argument("--out", type=_folder, default=DEFAULT_OUT, help="output folder (default paper_figures/)")
     p.add_argument("--random", type=int, default=0, metavar="N",
                    help="instead: the off-line check of star-plus on N random scenes (validity, determinism)")
@@ -213,7 +213,7 @@ def main(argv: list[str] | None = None) -> int:
         return best_main(argv[1:])
     import argparse
 
-    p = _Parser(prog="python -m experiments.run", description=__doc__.splitlines()[0], epilog=_EPILOG,
+    p = OneLineParser(prog="python -m experiments.run", description=__doc__.splitlines()[0], epilog=_EPILOG,
                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("name", help="an experiment (`list` shows every one), `all` (the six paper figures: "
                                 f"{', '.join(FIGURES)}), or one of the studies below")

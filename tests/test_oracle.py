@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 from starplanner import get_planner
 from starplanner.metrics import validate
 from starplanner.path import Path, arc, line
-from starplanner.scene import Pose, Scene, Vehicle
+from starplanner.scene import Pose, Scene, SceneError, Vehicle
 from starplanner.suites import suite
 
 CAR = Vehicle(1.0, 0.6, 1.0)
@@ -134,8 +134,12 @@ def test_the_oracle_computes_poses_of_its_own_that_agree_with_pose_at():
 
 
 def test_a_path_far_from_the_origin_is_checked_like_one_at_it():
-    # at 1e12 a coordinate carries 1.2e-4 m of rounding, twice eps: the oracle's own centred frame absorbs it
-    o = 1e12
+    # 1.5e7 m out, near the farthest offset a scene of this car may lie at (2.8e7 x its 0.6 m side), a coordinate
+    # carries 2e-9 m of rounding: the oracle's own centred frame absorbs it; at 1e12 the scene is refused at load
+    with pytest.raises(SceneError, match="from the origin"):
+        Scene.build("too-far", (1e12, 1e12, 1e12 + 20, 1e12 + 10), (), CAR, Pose(1e12 + 2, 1e12 + 5, 0),
+                    Pose(1e12 + 18, 1e12 + 5, 0))
+    o = 1.5e7
     walls = [shapely.box(o, o, o + 20, o + 4.699), shapely.box(o, o + 5.301, o + 20, o + 10)]  # 1 mm each side
     p = Path([line(Pose(o + 2, o + 5, 0), 16.0)])
     s = Scene.build("far", (o, o, o + 20, o + 10), tuple(walls), CAR, p.start, p.end)

@@ -3,7 +3,9 @@
 Every option is checked before any work starts: bad input (scene files, path files, options, planner
 parameters) prints one line naming the argument and exits with status 2, with nothing written and no traceback.
 `plan` exits 1 when the planner fails (the path file is still written with the status and reason);
-`check` exits 0 for a valid path and 1 otherwise.
+`check` exits 0 for a valid path and 1 otherwise. Whatever else goes wrong is one line too: an error of a
+library or of ours is `error: ...`, exit 2 (STARPLANNER_TRACEBACK=1 prints the traceback as well); Ctrl-C is
+`interrupted`, exit 130, and SIGTERM `terminated`, exit 143, either way after the command's children are killed.
 """
 
 from __future__ import annotations
@@ -22,37 +24,33 @@ from starplanner.cli.args import (
     pose_spec,
     positive_float,
     seed_int,
+    time_limit,
     vehicle_spec,
 )
 from starplanner.cli.check import cmd_check
-from starplanner.cli.commands import (
-    POSE_FIELDS,
-    UNITS,
-    UsageError,
-    cmd_animate,
-    cmd_import_svg,
-    cmd_plan,
-    cmd_planners,
-    cmd_show,
-    default_step,
-    result_to_dict,
-)
+from starplanner.cli.commands import UsageError, cmd_animate, cmd_import_svg, cmd_plan, cmd_planners, cmd_show
+from starplanner.headless import headless
 from starplanner.params import ParameterError
 from starplanner.scene import SceneError
 
-__all__ = ["MAX_FRAMES", "POSE_FIELDS", "UNITS", "UsageError", "build_parser", "default_step", "headless", "main",
-           "result_to_dict"]
+# experiments/ builds its own parsers from these (OneLineParser, animation_file, frame_count, positive_float)
+__all__ = ["MAX_FRAMES", "OneLineParser", "UsageError", "animation_file", "build_parser", "frame_count", "headless",
+           "main", "positive_float"]
 
 
-class _Parser(argparse.ArgumentParser):
+
+
+class OneLineParser(argparse.ArgumentParser):
     """argparse with a one-line error (no usage block): `starplanner plan: error: argument --step: ...`."""
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="starplanner", description=__doc__.splitlines()[0])
+    p = OneLineParser(prog="starplanner", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
     pl = sub.add_parser("planners", help="list the registered planners (or one planner's parameters)")
     pl.add_argument("--params", metavar="PLANNER", default=None,
@@ -75,17 +73,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _plan_parser(sub) -> None:
     pp = sub.add_parser("plan", help="plan a path in a scene file",
-                        description="Plan a path in SCENE and write it as a path file (--out), a figure (--plot) "
-                                    "and/or an animation (--animate); at least one of the three is needed.")
+                        description="Plan a path in SCENE, print the outcome, and write it as a path file (--out), "
+                                    "a figure (--plot) and/or an animation (--animate). The planner runs in a child "
+                                    "process killed 1.05 x the time limit + 0.3 s after it began; a solved path whose "
+                                    "file check would reject is a failure.")
     pp.add_argument("scene", help="scene file (.json, .yaml)")
     pp.add_argument("--planner", default="star", help="registered planner name (see `starplanner planners`; "
                                                        "default star)")
-    pp.add_argument("--time-limit", type=positive_float, default=None, metavar="S",
-                    help="planning budget in seconds, > 0 (default: the planner's own, see the README)")
+    pp.add_argument("--time-limit", type=time_limit, default=None, metavar="S",
+                    help="planning budget in seconds, in (0, 1e6] (default: the planner's own, see the README); "
+                         "the planner is killed 1.05 S + 0.3 s after it began")
     pp.add_argument("--seed", type=seed_int, default=None, help="random seed for sampling planners (integer >= 0)")
     pp.add_argument("--step", type=positive_float, default=None, metavar="M",
-                    help="spacing of the poses written, in metres (default min(0.05, R/20, L/10) for the "
-                         "scene's vehicle: turning radius R, length L)")
+                    help="spacing of the poses written, in metres, at most the scene's diagonal (default "
+                         "min(0.05, R/20, L/10) for the scene's vehicle: turning radius R, length L)")
     pp.add_argument("--param", action="append", metavar="NAME=VALUE",
                     help="planner constructor parameter, converted by its type (repeatable; "
                          "`starplanner planners --params NAME` lists them)")
@@ -126,7 +127,7 @@ def _import_svg_parser(sub) -> None:
     pi.add_argument("--margin", type=nonnegative_float, default=0.0, metavar="M",
                     help="grow the bounds (the drawing's frame; with --benchmr the obstacles' bounding box) by "
                          "this on every side, in metres (default 0)")
-    pi.add_argument("--name", default=None, help="scene name (default: the SVG file's name)")
+    pi.add_argument("--name", default=None, help="scene name (default: the output file's name, without extension)")
     pi.set_defaults(func=cmd_import_svg)
 
 
@@ -163,13 +164,6 @@ def _compare_parser(sub) -> None:
 
     _plugin_option(add_compare_parser(sub))
     _plugin_option(add_suites_parser(sub))
-
-
-def headless() -> None:
-    """Draw to files, never to a window: the entry points call this, no module does at import."""
-    import matplotlib
-
-    matplotlib.use("Agg")
 
 
 def _already_imported(spec: str) -> bool:
@@ -214,29 +208,111 @@ def _one_line_warnings() -> None:
     warnings.showwarning = show
 
 
+_MAIN_PID: list[int] = []  # the process that installed the handlers (a forked child inherits them)
+
+
+def _on_signal(signum, frame):
+    """Ctrl-C (SIGINT) or SIGTERM: kill every child of the command (a planner's, a study's forkserver and its
+    runs), remove its half-written outputs, say so in one line, and leave at once with 128 + the signal's number
+    (130, 143); in a forked child, only leave. At once: a study's threads would otherwise wait for every run."""
+    import os
+    import signal
+
+    if not _MAIN_PID or os.getpid() != _MAIN_PID[0]:
+        os._exit(128 + signum)
+    from starplanner.bounded import kill_descendants
+    from starplanner.cli.commands import remove_partial_outputs
+
+    kill_descendants()
+    remove_partial_outputs()
+    try:
+        sys.stdout.flush()
+    except (OSError, ValueError):
+        pass
+    print("interrupted" if signum == signal.SIGINT else "terminated", file=sys.stderr, flush=True)
+    os._exit(128 + signum)
+
+
+_INPUTS = {"plan": ("scene",), "show": ("scene", "path"), "animate": ("scene", "path"),
+           "import-svg": ("svg", "vehicle_svg")}
+_OUTPUTS = {"plan": ("out", "plot", "animate"), "show": ("out",), "animate": ("out",), "import-svg": ("out",)}
+
+
+def _output_over_input(args) -> str | None:
+    """Why an output would be written over one of the command's own inputs (`plan s.json --out s.json`), or
+    None."""
+    from pathlib import Path
+
+    def same(a: str, b: str) -> bool:
+        try:
+            return Path(a).resolve() == Path(b).resolve() or (Path(a).exists() and Path(b).exists()
+                                                              and Path(a).samefile(b))
+        except OSError:
+            return False
+
+    for out in _OUTPUTS.get(args.command, ()):
+        for src in _INPUTS.get(args.command, ()):
+            o, i = getattr(args, out, None), getattr(args, src, None)
+            if o and i and same(o, i):
+                flag = "--animate" if out == "animate" else f"--{out}"
+                return f"{flag} {o}: that is the {src.replace('_', '-')} file read; give another file to write"
+    return None
+
+
+def _one_line(exc: BaseException) -> str:
+    """An unexpected exception as one line: its type and its message's lines joined."""
+    text = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+def _run(args) -> int:
+    """The command, every way it can end as one line on stderr and an exit status."""
+    import os
+
+    try:
+        if problem := _output_over_input(args):
+            raise UsageError(problem)
+        _load_plugins(getattr(args, "plugin", None) or [])
+        return args.func(args)
+    except (SceneError, UsageError, ParameterError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+    except BrokenPipeError:  # `starplanner planners | head -1`: nothing more to say, and nothing to flush
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except OSError as exc:  # an output no pre-flight check could foresee (the writes name their file themselves)
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
+    except KeyboardInterrupt:  # where the handler was not installed (not the main thread)
+        print("interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # a library's error, or ours: one line all the same
+        if os.environ.get("STARPLANNER_TRACEBACK"):
+            import traceback
+
+            traceback.print_exc()
+        print(f"error: {args.command}: {_one_line(exc)}", file=sys.stderr)
+    return 2
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line on `argv` (default sys.argv[1:]); the exit status (see the module's docstring)."""
+    import os
+    import signal
+    import threading
+
     headless()
     _one_line_warnings()
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
-        if args.command == "plan" and not (args.out or args.plot or args.animate):
-            raise UsageError("plan: give --out, --plot or --animate (otherwise nothing is written)")
     except SystemExit as exc:  # argparse already printed its message
         return 2 if exc.code else 0
-    except UsageError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    if threading.current_thread() is not threading.main_thread():
+        return _run(args)
+    _MAIN_PID[:] = [os.getpid()]
+    previous = {sig: signal.signal(sig, _on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        _load_plugins(getattr(args, "plugin", None) or [])
-        code = args.func(args)
-    except (SceneError, UsageError, ParameterError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    except BrokenPipeError:
-        return 0
-    except OSError as exc:  # an output no pre-flight check could foresee (the writes name their file themselves)
-        where = f"{exc.filename}: " if exc.filename else ""
-        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
-        return 2
-    return code
+        return _run(args)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

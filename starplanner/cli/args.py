@@ -27,6 +27,17 @@ def positive_float(text: str) -> float:
     return v
 
 
+def time_limit(text: str) -> float:
+    """A time limit in seconds: a finite number in (0, starplanner.planner.MAX_TIME_LIMIT] (beyond, a limit is a
+    typo, and deadlines that far overflow in OMPL)."""
+    from starplanner.planner import MAX_TIME_LIMIT
+
+    v = _converted(text, float, "a number of seconds")
+    if not (math.isfinite(v) and 0 < v <= MAX_TIME_LIMIT):
+        raise argparse.ArgumentTypeError(f"must be a number of seconds in (0, {MAX_TIME_LIMIT:g}], got {text!r}")
+    return v
+
+
 def nonnegative_float(text: str) -> float:
     v = _converted(text, float, "a number")
     if not (math.isfinite(v) and v >= 0):
@@ -184,14 +195,25 @@ def pose_spec(text: str):
     return Pose(x, y, math.radians(deg))
 
 
-
-
 def count(text: str) -> int:
     """An integer >= 1 (seeds, workers)."""
     v = _converted(text, int, "an integer")
     if v < 1:
         raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
     return v
+
+
+def count_at_most(most: int):
+    """The argument type of an integer in [1, most] (compare's seeds and workers): a larger one is a typo, and
+    would be built into that many runs or threads before anything else could say so."""
+
+    def parse(text: str) -> int:
+        v = count(text)
+        if v > most:
+            raise argparse.ArgumentTypeError(f"must be an integer in [1, {most:,}], got {text!r}")
+        return v
+
+    return parse
 
 
 def name_list(text: str) -> list[str]:

@@ -16,7 +16,7 @@ import argparse
 import time
 from pathlib import Path
 
-from starplanner.cli.args import count, name_list, output_folder, positive_float
+from starplanner.cli.args import count, count_at_most, name_list, output_folder, time_limit
 from starplanner.cli.commands import UsageError
 
 #: The planners `compare` runs without `--planners`: the paper's planner, its near-optimal successor, Hybrid A*
@@ -25,6 +25,8 @@ DEFAULT_PLANNERS = ("star-plus", "star", "hybrid-astar", "ompl-rrtconnect-rs")
 DEFAULT_TIME_LIMIT = 2.0
 DEFAULT_SEEDS = 3
 DEFAULT_OUT = "compare"
+MAX_SEEDS = 100_000  # compare --seeds: runs per scene and randomised planner
+MAX_WORKERS = 4096  # compare --workers: runs at once
 
 
 def add_compare_parser(sub) -> argparse.ArgumentParser:
@@ -45,12 +47,12 @@ def add_compare_parser(sub) -> argparse.ArgumentParser:
     pc.add_argument("--planners", type=name_list, default=None, metavar="A,B,...",
                     help=f"registered planner names, the reference of the paired tables first (default "
                          f"{','.join(DEFAULT_PLANNERS)})")
-    pc.add_argument("--time-limit", type=positive_float, default=None, metavar="S",
-                    help=f"each run's budget in seconds (default {DEFAULT_TIME_LIMIT:g})")
-    pc.add_argument("--seeds", type=count, default=None, metavar="N",
+    pc.add_argument("--time-limit", type=time_limit, default=None, metavar="S",
+                    help=f"each run's budget in seconds, in (0, 1e6] (default {DEFAULT_TIME_LIMIT:g})")
+    pc.add_argument("--seeds", type=count_at_most(MAX_SEEDS), default=None, metavar="N",
                     help=f"seeds 0..N-1 for randomised planners; deterministic ones run once (default "
                          f"{DEFAULT_SEEDS})")
-    pc.add_argument("--workers", type=count, default=None, metavar="N",
+    pc.add_argument("--workers", type=count_at_most(MAX_WORKERS), default=None, metavar="N",
                     help="runs at once (default: the CPU count; with --executor dask and no --scheduler, the "
                          "LocalCluster's workers)")
     pc.add_argument("--executor", choices=("local", "dask"), default=None,
