@@ -19,7 +19,7 @@ from starplanner.bounded import descendants
 from starplanner.cli import main
 from starplanner.precision import MAX_EXTENT_RATIO
 
-FAULTS = str(ROOT / "experiments" / "faults.py")
+FAULTS = str(ROOT / "tests" / "plugins" / "faults.py")  # planners that misbehave on purpose
 CLI = [sys.executable, "-m", "starplanner"]
 # the families of the registered planners, each once (OMPL's on both state spaces)
 FAMILIES = ["star", "star-paper", "star-reverse", "star-plus", "hybrid-astar", "laumond", "reeds-shepp",
