@@ -1,12 +1,14 @@
-"""Whole motions between two states, checked in one vectorised sweep: what a sampling planner asks of a
-collision checker, answered exactly as the shared validator would answer it.
+"""Whole motions between two states, checked in one compiled call: what a sampling planner asks of a collision
+checker, answered exactly as the shared validator would answer it.
 
 A motion from `a` to `b` is the curve OMPL's state space interpolates between them: the shortest
 Reeds-Shepp path, or the shortest Dubins path (on the symmetric Dubins space the cheaper of a -> b and
 b -> a, the latter driven backwards). `steering.motion_path` builds that curve as exact primitives; `MotionCheck`
-sweeps it with `CollisionChecker.first_collision`, the function the validator runs on a whole path. A path
-made of motions this check accepts is therefore accepted by the validator (the hulls of a concatenation are
-the hulls of its pieces), with no footprint margin and no sampling resolution to choose.
+sweeps it with the validator's sweep (`CollisionChecker.collides` / `first_collision`). A path made of motions
+this check accepts is therefore accepted by the validator (the hulls of a concatenation are the hulls of its
+pieces), with no footprint margin and no sampling resolution to choose. On the Reeds-Shepp space the word, its
+primitives and the sweep are one compiled call (`collision._motion_kernel`, the same numbers); on Dubins spaces
+the word is Python's and the sweep one compiled call; with STARPLANNER_NO_JIT=1 both are the reference's.
 
 A single check is bounded: a motion whose sweep would need more than `max_hulls` hulls (a car thousands of
 times smaller than its turning radius, where the sweep tolerance, a thousandth of the car, asks for about
@@ -24,16 +26,18 @@ import math
 import time
 from dataclasses import dataclass
 
-from starplanner.collision import CollisionChecker
+import numpy as np
+
+from starplanner import _jit
+from starplanner.collision import CollisionChecker, body_reach
 from starplanner.path import Path
 from starplanner.planner import NEVER, Termination
 from starplanner.scene import Pose, wrap_angle
 from starplanner.steering import SPACES, motion_path
 
-GRID_AFTER = 128  # motions checked before the checker's occupancy grid is built (about 10 ms, which pays for
-# itself over a few thousand motions; a planner that is done after a few dozen never pays it)
 MAX_HULLS = 10_000  # per motion (about 0.1 s of sweeping); a normal car needs about 120 a full turn, a car
 # 100 times smaller than its turning radius about 6,000 for the longest Reeds-Shepp curve (3 pi of turning)
+_mk = _jit.load("starplanner.collision._motion_kernel")
 
 
 @dataclass
@@ -43,21 +47,18 @@ class MotionStats:
     motions: int = 0
     invalid: int = 0
     refused: int = 0  # too many hulls, or past the deadline: treated as colliding without a sweep
-    fast_accepts: int = 0  # accepted by the broad phase (`CollisionChecker.broad_phase`), no hulls built
-    fast_rejects: int = 0  # rejected by it (the tracking point's curve itself enters an obstacle or leaves)
     seconds: float = 0.0
 
     def as_dict(self) -> dict:
         return {"motions": self.motions, "invalid_motions": self.invalid, "refused_motions": self.refused,
-                "fast_accepted_motions": self.fast_accepts, "fast_rejected_motions": self.fast_rejects,
                 "motion_check_s": self.seconds}
 
 
 class MotionCheck:
-    """Checks motions between poses with the shared sweep (one vectorised call per motion)."""
+    """Checks motions between poses with the shared sweep (one compiled call per motion)."""
 
     def __init__(self, checker: CollisionChecker, radius: float, space: str = "rs", symmetric: bool = False,
-                 max_hulls: int = MAX_HULLS, stop: Termination = NEVER, grid_after: int = GRID_AFTER):
+                 max_hulls: int = MAX_HULLS, stop: Termination = NEVER):
         if space not in SPACES:
             raise ValueError(f"space must be one of {SPACES}, got {space!r}")
         if not max_hulls >= 1:
@@ -65,13 +66,13 @@ class MotionCheck:
         self.checker, self.radius, self.space, self.symmetric = checker, float(radius), space, bool(symmetric)
         self.max_hulls, self.stop = int(max_hulls), stop
         self.stats = MotionStats()
-        self.grid_after = int(grid_after)
-        v = checker.vehicle
         # the farthest body point from an arc's centre; hulls per radian of turning as the sweep samples it
-        r_far = self.radius + v.circumradius
+        r_far = self.radius + body_reach(checker.vehicle)
         # 2 acos(1 - tol / r_far), as the sweep counts it (`sweep._sweep_count`), without 1 - x's cancellation
         dphi = 4.0 * math.asin(min(1.0, math.sqrt(0.5 * checker.sweep_tolerance / r_far)))
         self._hulls_per_radian = 1.0 / dphi if dphi > 0 else math.inf
+        core = checker.prepare().core if hasattr(checker, "prepare") else None  # built now, outside any timed check
+        self._compiled = _mk is not None and space == "rs" and core is not None
 
     def path(self, a: Pose, b: Pose) -> Path:
         return motion_path(a, b, self.radius, self.space, self.symmetric)
@@ -84,17 +85,26 @@ class MotionCheck:
             n += math.ceil(abs(p.heading_change) * self._hulls_per_radian) if p.is_arc else 1
         return n
 
+    def _refuse(self) -> None:
+        self.stats.refused += 1
+        self.stats.invalid += 1
+
+    def _kernel(self, a, b, any_hit: bool):
+        """The compiled check of a -> b (x, y, theta each): `_motion_kernel.rs_motion`'s tuple, or None when the
+        Python path must answer (no compiled core, a Dubins space, or no word: Python's steering raises)."""
+        if not self._compiled:
+            return None
+        w = self.checker.core
+        r = _mk.rs_motion(np.array(a, dtype=float), np.array(b, dtype=float), self.radius, self._hulls_per_radian,
+                          float(self.max_hulls), any_hit, w.wf, w.wi)
+        return None if r[0] == _mk.NO_CURVE else r
+
     def _admitted(self, a: Pose, b: Pose) -> Path | None:
-        """Count the motion and build its curve, or None when it is refused unchecked (treated as colliding):
-        past the deadline, or a sweep needing more than `max_hulls` hulls."""
-        self.stats.motions += 1
-        late = self.stop()
-        if self.stats.motions == self.grid_after and not late:
-            self.checker.grid  # noqa: B018 (built now, inside the timed check; verdicts do not change)
-        path = None if late else self.path(a, b)
-        if path is None or self.hulls(path) > self.max_hulls:
-            self.stats.refused += 1
-            self.stats.invalid += 1
+        """Build the motion's curve, or None when it is refused unchecked (treated as colliding): a sweep
+        needing more than `max_hulls` hulls."""
+        path = self.path(a, b)
+        if self.hulls(path) > self.max_hulls:
+            self._refuse()
             return None
         return path
 
@@ -103,18 +113,30 @@ class MotionCheck:
         and a valid pose there (None when not even the start is free); (True, 1.0, b) for a free one."""
         t0 = time.perf_counter()
         try:
-            path = self._admitted(a, b)
-            if path is None:
+            self.stats.motions += 1
+            if self.stop():
+                self._refuse()
                 return False, 0.0, None
-            if self.checker.surely_free(path):
-                self.stats.fast_accepts += 1
-                return True, 1.0, b
-            hit = self.checker.first_collision(path)
+            r = self._kernel((a.x, a.y, a.theta), (b.x, b.y, b.theta), False)
+            if r is not None:
+                status, s, x, y, th, _what, length = r
+                if status == _mk.REFUSED:
+                    self._refuse()
+                    return False, 0.0, None
+                hit = None if status == 0 else (s, Pose(float(x), float(y), float(th)), length) \
+                    if status == 1 else (0.0, a, length)
+            else:
+                path = self._admitted(a, b)
+                if path is None:
+                    return False, 0.0, None
+                found = self.checker.first_collision(path)
+                hit = None if found is None else (found.s, found.pose, path.length)
             if hit is None:
                 return True, 1.0, b
             self.stats.invalid += 1
-            frac = hit.s / path.length if path.length > 0 else 0.0
-            last = hit.pose if self.checker.pose_valid(hit.pose) else None
+            s, pose, length = hit
+            frac = s / length if length > 0 else 0.0
+            last = pose if self.checker.pose_valid(pose) else None
             if last is None and self.checker.pose_valid(a):
                 frac, last = 0.0, a
             return False, frac, last
@@ -123,17 +145,27 @@ class MotionCheck:
 
     def check(self, a: Pose, b: Pose) -> bool:
         """Whether the body's sweep along the motion from a to b is free (the validator's verdict)."""
+        return self.check_xyt(a.x, a.y, a.theta, b.x, b.y, b.theta)
+
+    def check_xyt(self, ax: float, ay: float, at: float, bx: float, by: float, bt: float) -> bool:
+        """`check` of the motion from (ax, ay, at) to (bx, by, bt): on the Reeds-Shepp space one compiled call."""
         t0 = time.perf_counter()
         try:
-            path = self._admitted(a, b)
-            if path is None:
+            self.stats.motions += 1
+            if self.stop():
+                self._refuse()
                 return False
-            ok = self.checker.broad_phase(path)  # never accepts what the sweep rejects, nor the reverse
-            if ok is None:
-                ok = not self.checker.collides(path)
+            r = self._kernel((ax, ay, at), (bx, by, bt), True)
+            if r is not None:
+                if r[0] == _mk.REFUSED:
+                    self._refuse()
+                    return False
+                ok = r[0] == 0
             else:
-                self.stats.fast_accepts += ok
-                self.stats.fast_rejects += not ok
+                path = self._admitted(Pose(ax, ay, at), Pose(bx, by, bt))
+                if path is None:
+                    return False
+                ok = not self.checker.collides(path)
             self.stats.invalid += not ok
             return ok
         finally:
@@ -164,7 +196,7 @@ def ompl_validator_class():
 
         def checkMotion(self, s1, s2, lastValid=None):  # noqa: N802 (OMPL's name)
             if lastValid is None:
-                return self.motions.check(self._pose(s1), self._pose(s2))
+                return self.motions.check_xyt(s1.getX(), s1.getY(), s1.getYaw(), s2.getX(), s2.getY(), s2.getYaw())
             ok, frac = self.checkMotionWithLastValid(s1, s2, lastValid[0] if lastValid else None)
             if isinstance(lastValid, list):
                 lastValid[1:] = [frac]

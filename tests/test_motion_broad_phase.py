@@ -1,10 +1,12 @@
-"""The broad phase of the motion check (`CollisionChecker.surely_free`): it may only ever say "free" where the
-exact sweep says free (and "colliding" only where it says colliding), it takes motions far from everything and
-motions whose tracking point runs through an obstacle, and it leaves grazing motions to the exact sweep."""
+"""The broad phase (`CollisionChecker.broad_phase`, `surely_free`) and the motion check built on the sweep: a
+broad verdict may only ever say "free" where the exact sweep says free (and "colliding" only where it says
+colliding); the reference's (shapely) takes motions far from everything and motions whose tracking point runs
+through an obstacle and leaves grazing ones to the exact sweep, the compiled one is the exact sweep."""
 
 import math
 
 import numpy as np
+import pytest
 import shapely
 from conftest import unchecked_scene
 from test_baselines_motion import cluttered, motions
@@ -22,29 +24,28 @@ def _box_scene() -> Scene:
     return unchecked_scene((0, 0, 20, 20), (shapely.box(14, 9, 16, 11),), CAR, Pose(1, 1, 0), Pose(19, 19, 0))
 
 
-def test_far_motions_take_the_fast_path_and_grazing_ones_do_not():
+@pytest.mark.parametrize("exact", ["compiled", "shapely"])
+def test_far_grazing_and_colliding_motions_get_the_sweeps_verdicts(exact):
     scene = _box_scene()
-    check = MotionCheck(CollisionChecker.of(scene), 1.0)
+    check = MotionCheck(CollisionChecker(scene.world, exact=exact), 1.0)
     assert check.check(Pose(3, 3, 0), Pose(6, 4, 1.0))  # metres from the box and the bounds
-    assert check.stats.fast_accepts == 1
     half_w = 0.5 * CAR.width
     for gap, free in ((1e-6, True), (-1e-6, False)):  # passing below the box, 1e-6 clear of it or into it
         y = 9 - half_w - gap
         assert check.check(Pose(11, y, 0), Pose(19, y, 0)) is free
     assert check.check(Pose(3, half_w + 1e-6, 0), Pose(8, half_w + 1e-6, 0))  # along the bounds' lower side
-    assert check.stats.fast_accepts == 1 and check.stats.fast_rejects == 0 and check.stats.motions == 4
     assert not check.check(Pose(12, 10, 0), Pose(18, 10, 0))  # straight through the box
     assert not check.check(Pose(3, 3, 0), Pose(3, -1, 0))  # out through the lower side
-    assert check.stats.fast_rejects == 2
     assert check.first_invalid(Pose(3, 3, 0), Pose(6, 4, 1.0)) == (True, 1.0, Pose(6, 4, 1.0))
-    assert check.stats.fast_accepts == 2
+    assert check.stats.motions == 7 and check.stats.invalid == 3
 
 
-def test_the_fast_path_only_accepts_what_the_sweep_accepts_and_rejects_what_it_rejects():
+@pytest.mark.parametrize("impl", ["compiled", "shapely"])
+def test_the_fast_path_only_accepts_what_the_sweep_accepts_and_rejects_what_it_rejects(impl):
     fast = rejected = 0
     for k in range(2):
         scene = cluttered(k)
-        checker = CollisionChecker.of(scene)
+        checker = CollisionChecker(scene.world, exact=impl)
         for space in ("rs", "dubins"):
             for a, b in motions(scene, 150, seed=7 + k):
                 path = motion_path(a, b, 1.0, space)
@@ -56,9 +57,10 @@ def test_the_fast_path_only_accepts_what_the_sweep_accepts_and_rejects_what_it_r
                 if checker.surely_free(path):
                     fast += 1
                     assert exact, (space, a, b)
-                    # and the body's sampled poses keep clear of every obstacle, as the bound says
-                    poses = np.concatenate([p.pose_at(np.linspace(0, p.length, 50)) for p in path.primitives])
-                    assert checker.clearances(poses).min() > 0
+                    if impl == "shapely":  # and the body's sampled poses keep clear of every obstacle, as the
+                        # reference's bound says (the compiled verdict is the sweep's: a free motion may touch)
+                        poses = np.concatenate([p.pose_at(np.linspace(0, p.length, 50)) for p in path.primitives])
+                        assert checker.clearances(poses).min() > 0
     assert fast > 50 and rejected > 50, (fast, rejected)
 
 

@@ -1,8 +1,7 @@
 """The validator trusts nothing a planner's checker holds: it sweeps with the world's own validator checker,
-which shares no state with the planners' (its own STRtree) and never builds the occupancy grid."""
+which shares no state with the planners' (its own STRtree and its own prepared world)."""
 
 import numpy as np
-import pytest
 import shapely
 
 from starplanner.path import Path, line
@@ -16,13 +15,12 @@ def _wall_scene():
 
 
 def corrupt_grid(checker) -> None:
-    """Every cell of the checker's occupancy grid claimed empty and far from everything: its broad phase then
-    calls every sweep free, and its sweeps skip every hull."""
-    grid = checker.grid
-    grid.near_sat[...] = 0
-    grid.inside[...] = False
-    checker._cell_codes = [1] * len(checker._cell_codes)
-    checker._grid_args[1][...] = 1
+    """Every cell of the checker's prepared world claimed free (its summed-area table of busy cells zeroed): its
+    compiled checks then call every pose and sweep inside the bounds free."""
+    from starplanner.collision import _narrow_kernel as nk
+
+    w = checker.core
+    w.wi[w.wi[nk.SA]:w.wi[nk.SA] + (w.nx + 1) * (w.ny + 1)] = 0
 
 
 class TrustingPlanner(Planner):
@@ -46,14 +44,13 @@ def test_a_planner_with_a_corrupted_grid_cannot_get_a_colliding_path_validated()
     assert r.rejected_path is not None and r.path is None
 
 
-def test_the_validator_checker_is_not_the_planners_and_never_builds_a_grid():
+def test_the_validator_checker_is_not_the_planners_and_prepares_its_own_world():
     scene = _wall_scene()
     v, p = scene.world.validator_checker, scene.checker
     assert v is not p and v.tree is not p.tree and v is scene.world.validator_checker  # built once
-    with pytest.raises(RuntimeError, match="never builds an occupancy grid"):
-        v.grid  # noqa: B018
     path = Path([line(scene.start, 16.0)])
-    assert v.first_collision(path) is not None and v._grid is None
+    assert v.first_collision(path) is not None
+    assert v.core is not None and p.core is not None and v.core.wi is not p.core.wi  # nothing shared
     corrupt_grid(p)
     assert p.first_collision(path) is None and v.first_collision(path) is not None
     assert np.all(v.poses_valid(np.array([[2.0, 5.0, 0.0], [10.0, 5.0, 0.0]])) == [True, False])

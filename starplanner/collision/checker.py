@@ -3,6 +3,16 @@
 It is the one collision model every planner and the validator share. A pose is valid when the footprint lies
 inside the workspace bounds and does not overlap any obstacle's interior (touching is allowed; a margin of
 `contact_tolerance`, a fraction of the vehicle, absorbs floating-point noise at exact contacts).
+
+Two implementations answer, with the same verdicts (outside a band of the contact tolerance, where the compiled
+one may only say "collision" more often):
+- `CollisionChecker`, the compiled narrow phase (`compiled.CompiledChecks` on `prepared.PreparedWorld`), what
+  every planner and the validator use;
+- `ReferenceChecker`, shapely's STRtree with the footprints and hulls as polygons (`sweep.SweepChecks`,
+  `broad_phase.BroadPhase`): the reference the tests compare against, and what a `CollisionChecker` answers with
+  where the compiled core is not there (`STARPLANNER_NO_JIT=1`, `exact="shapely"`, or a world its grid refuses).
+Each checker prepares its own world and shares nothing with another, so the validator's checker
+(`World.validator_checker`) trusts nothing a planner's checker holds.
 """
 
 from __future__ import annotations
@@ -11,28 +21,24 @@ import numpy as np
 import shapely
 from shapely.strtree import STRtree
 
+from starplanner import _jit
 from starplanner.collision.broad_phase import BroadPhase
+from starplanner.collision.compiled import CompiledChecks
 from starplanner.collision.footprint import footprint_corners
-from starplanner.collision.occupancy import OccupancyGrid
 from starplanner.collision.sweep import SweepChecks
 from starplanner.geometry import Pose
 from starplanner.precision import contact_tolerance, vehicle_size
 
-GRID_CELL = 0.125  # occupancy-grid cell side, in car lengths (a 30 m scene of the study: 60,000 cells, ~10 ms)
+EXACT = ("compiled", "shapely")
 
 
-class CollisionChecker(SweepChecks, BroadPhase):
-    """Vectorised footprint checks against one world's obstacles and bounds."""
-
-    @classmethod
-    def of(cls, world) -> CollisionChecker:
-        """The checker of a `World` (or of a `Scene`'s world), built once and shared."""
-        return world.checker
+class ReferenceChecker(SweepChecks, BroadPhase):
+    """Vectorised footprint checks against one world's obstacles and bounds, with shapely (the reference)."""
 
     def __init__(self, world, sweep_tolerance: float | None = None, *, grid: bool = True):
         """`world`: anything with `bounds`, `obstacles` and `vehicle` (a World or a Scene); its extent is never read.
-        `grid=False`: a checker that never builds the occupancy grid, so every hull meets the exact test (the
-        validator's, `World.validator_checker`: nothing a planner's checker holds can approve a path)."""
+        `grid` is accepted for the callers that still name it (the validator's checker, `grid=False`): every
+        checker prepares its own world, and none has a grid another could change."""
         self.world = world
         self.vehicle = world.vehicle
         size = vehicle_size(world.vehicle)
@@ -44,36 +50,12 @@ class CollisionChecker(SweepChecks, BroadPhase):
         self.tree = STRtree(self.obstacles) if self.obstacles else None
         for o in self.obstacles:
             shapely.prepare(o)
-        self._grid: OccupancyGrid | None = None
         self.grid_allowed = bool(grid)
 
-    @property
-    def grid(self) -> OccupancyGrid:
-        """The world's occupancy grid (`starplanner.collision.occupancy`), built on first use: cells GRID_CELL of the
-        car's length, margin the sweep tolerance. Once built, sweeps skip the hulls it proves free and the
-        broad phase reads it before querying shapely; neither changes a verdict. `MotionCheck` asks for it
-        after its first GRID_AFTER motions (about 10 ms for a 30 m scene, inside the planner's own time); a
-        single validation does not."""
-        if self._grid is None:
-            if not self.grid_allowed:
-                raise RuntimeError("this checker never builds an occupancy grid (the validator's: every hull of its "
-                                   "sweeps meets the exact test)")
-            grid = OccupancyGrid.build(self.world.bounds, self.obstacles, GRID_CELL * self.vehicle.length,
-                                       self.sweep_tolerance)
-            codes = self._broad_codes(grid)
-            self._cell_codes = codes.tolist()  # the plain loop reads single cells: a list is faster there
-            self._grid_args = (np.array([grid.x0, grid.y0, 1.0 / grid.cell, grid.nx, grid.ny]), codes,
-                               np.array(self.world.bounds, dtype=float))  # the compiled loop's arguments
-            self._grid = grid
-        return self._grid
-
-    def _maybe_hit(self, corners: np.ndarray) -> np.ndarray:
-        """Indices of the hulls (N, 8, 2) that may overlap an obstacle: all of them, or with the grid built,
-        those whose bounding box it cannot prove free (the others overlap nothing)."""
-        if self._grid is None:
-            return np.arange(len(corners))
-        lo, hi = corners.min(axis=1), corners.max(axis=1)
-        return np.flatnonzero(~self._grid.boxes_clear(np.concatenate([lo, hi], axis=1)))
+    @classmethod
+    def of(cls, world) -> CollisionChecker:
+        """The checker of a `World` (or of a `Scene`'s world), built once and shared."""
+        return world.checker
 
     # -- poses ----------------------------------------------------------------------------------------
 
@@ -97,10 +79,22 @@ class CollisionChecker(SweepChecks, BroadPhase):
             hit[g[first]] = o[first]
         return hit
 
-    def poses_valid(self, poses: np.ndarray, grow: float = 0.0) -> np.ndarray:
+    def pose_codes(self, poses: np.ndarray, grow=0.0, any_hit: bool = False) -> np.ndarray:
+        """Per pose (N, >=3): -1 valid, -2 leaves the bounds, else the lowest index of an obstacle it overlaps;
+        the footprint grown by `grow` (`any_hit` is the compiled checks': the reference always gives the lowest)."""
+        poses = np.atleast_2d(np.asarray(poses, dtype=float))
+        corners = footprint_corners(self.vehicle, poses, np.asarray(grow, dtype=float) - self.contact_tolerance)
+        out = self._outside_bounds(corners)
+        code = np.where(out, -2, -1).astype(np.int64)
+        idx = np.flatnonzero(~out)
+        if len(idx):
+            code[idx] = self._hits(shapely.polygons(corners[idx]))
+        return code
+
+    def poses_valid(self, poses: np.ndarray, grow=0.0) -> np.ndarray:
         """Boolean validity of each pose (N, >=3); `grow` pushes each side of the footprint out (a margin)."""
         poses = np.atleast_2d(np.asarray(poses, dtype=float))
-        corners = footprint_corners(self.vehicle, poses, grow - self.contact_tolerance)
+        corners = footprint_corners(self.vehicle, poses, np.asarray(grow, dtype=float) - self.contact_tolerance)
         ok = ~self._outside_bounds(corners)
         idx = np.flatnonzero(ok)
         if len(idx):
@@ -112,14 +106,10 @@ class CollisionChecker(SweepChecks, BroadPhase):
 
     def pose_problem(self, pose: Pose) -> str | None:
         """Why a pose is invalid, in words, or None."""
-        p = np.array([[pose.x, pose.y, pose.theta]])
-        corners = footprint_corners(self.vehicle, p, -self.contact_tolerance)
-        if self._outside_bounds(corners)[0]:
+        code = int(self.pose_codes(np.array([[pose.x, pose.y, pose.theta]]))[0])
+        if code == -2:
             return "footprint leaves the bounds"
-        hit = self._hits(shapely.polygons(corners))[0]
-        if hit >= 0:
-            return f"footprint collides with obstacle {hit}"
-        return None
+        return None if code == -1 else f"footprint collides with obstacle {code}"
 
     # -- clearance ------------------------------------------------------------------------------------
 
@@ -135,3 +125,18 @@ class CollisionChecker(SweepChecks, BroadPhase):
         polys = shapely.polygons(corners)
         _, dist = self.tree.query_nearest(polys, return_distance=True, all_matches=False)
         return np.maximum(np.minimum(to_bounds, dist), 0.0)
+
+
+class CollisionChecker(CompiledChecks, ReferenceChecker):
+    """The shared collision checker: the compiled narrow phase, with the shapely reference behind it."""
+
+    def __init__(self, world, sweep_tolerance: float | None = None, *, grid: bool = True, exact: str = "compiled"):
+        """As `ReferenceChecker`; `exact="shapely"` answers with the reference throughout (as STARPLANNER_NO_JIT=1
+        does). The prepared world is built on the first compiled check (`prepare` builds it at once)."""
+        if exact not in EXACT:
+            raise ValueError(f"exact must be one of {EXACT}, got {exact!r}")
+        super().__init__(world, sweep_tolerance, grid=grid)
+        self.exact = exact
+        self._core = None
+        self._core_wanted = exact == "compiled" and _jit.enabled()
+        self.core_problem: str | None = None

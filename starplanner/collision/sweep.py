@@ -10,7 +10,9 @@ it counts, and the check is conservative by about the tolerance, not by the coar
 are bounded: hulls are built and tested in chunks of `SWEEP_CHUNK`, and a path needing more than `MAX_SWEEP_HULLS`
 hulls is refused with `SweepTooLarge` before anything is allocated.
 
-`SweepChecks` is the part of `CollisionChecker` that does this (a mixin: the checker's state is its own).
+`SweepChecks` is the part of `ReferenceChecker` that does this with shapely (a mixin: the checker's state is its
+own); the compiled sweep (`_path_kernel`) builds the same hulls, number for number, and answers for
+`CollisionChecker`.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from starplanner.collision.footprint import footprint_corners
+from starplanner.collision.footprint import body_reach, footprint_corners
 from starplanner.geometry import Pose
 from starplanner.path import Path, Primitive
 from starplanner.precision import vehicle_size
@@ -85,14 +87,14 @@ def arc_sagitta(length: float, k: float, circ: float) -> float:
 
 
 class SweepChecks:
-    """`CollisionChecker`'s sweeps (see the module's docstring)."""
+    """`ReferenceChecker`'s sweeps (see the module's docstring)."""
 
     def _sweep_count(self, prim: Primitive) -> int:
         """How many hulls the primitive's sweep needs (computed without allocating them): one where the whole
         arc's sagitta is within the tolerance (the slightest arcs: one hull grown by that sagitta)."""
         if not prim.is_arc or prim.length == 0:
             return 1
-        circ, tol, k = self.vehicle.circumradius, self.sweep_tolerance, abs(prim.curvature)
+        circ, tol, k = body_reach(self.vehicle), self.sweep_tolerance, abs(prim.curvature)
         if 0.25 * k * prim.length < 0.5 * math.pi and arc_sagitta(prim.length, k, circ) <= tol:
             return 1  # (below half a turn, where the sagitta grows with the arc)
         # the sagitta of a chord subtending dphi on radius r_far = 1/k + circ (the farthest body point from the
@@ -120,7 +122,7 @@ class SweepChecks:
         n = self._sweep_count(prim)
         if n > MAX_SWEEP_HULLS:
             raise SweepTooLarge(f"an arc's swept body needs {n:.3g} hulls (> {MAX_SWEEP_HULLS:,}): refused")
-        sag = arc_sagitta(prim.length / n, abs(prim.curvature), self.vehicle.circumradius)
+        sag = arc_sagitta(prim.length / n, abs(prim.curvature), body_reach(self.vehicle))
         for k0 in range(0, n, SWEEP_CHUNK):
             k1 = min(n, k0 + SWEEP_CHUNK)
             yield prim.length * np.arange(k0, k1 + 1) / n, sag
@@ -177,9 +179,8 @@ class SweepChecks:
     def _hull_hits(self, corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         out = self._outside_bounds(corners)
         hit = np.full(len(corners), -1, dtype=np.int64)
-        idx = self._maybe_hit(corners)
-        if len(idx):
-            hit[idx] = self._hits(shapely.convex_hull(shapely.multipoints(corners[idx])))
+        if len(corners):
+            hit[:] = self._hits(shapely.convex_hull(shapely.multipoints(corners)))
         return out, hit
 
     def first_collision(self, path: Path) -> Collision | None:
@@ -247,7 +248,7 @@ class SweepChecks:
         if hi - lo <= max(self.sweep_tolerance, floor) or depth >= 64:
             return lo, what
         t = np.linspace(lo, hi, 17)
-        sub_grow = arc_sagitta((hi - lo) / 16.0, abs(prim.curvature), self.vehicle.circumradius) \
+        sub_grow = arc_sagitta((hi - lo) / 16.0, abs(prim.curvature), body_reach(self.vehicle)) \
             if prim.is_arc else 0.0
         o2, h2 = self._hull_hits(self._block_hulls(prim, t, min(grow, sub_grow)))
         for j in np.flatnonzero(o2 | (h2 >= 0)):
@@ -278,8 +279,5 @@ class SweepChecks:
             return True
         if self.tree is None:
             return False
-        idx = self._maybe_hit(corners)
-        if len(idx) == 0:
-            return False
-        hulls = shapely.convex_hull(shapely.multipoints(corners[idx]))
+        hulls = shapely.convex_hull(shapely.multipoints(corners))
         return self.tree.query(hulls, predicate="intersects").size > 0

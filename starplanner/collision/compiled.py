@@ -1,0 +1,222 @@
+"""`CompiledChecks`: the collision checker's public checks answered by the compiled narrow phase.
+
+Each method is one compiled call (`_narrow_kernel` for poses, `_path_kernel` for paths) on the checker's prepared
+world (`prepared.PreparedWorld`, built on first use), with the reference's answers: the same verdicts outside a
+band of the contact tolerance, conservative (colliding) inside it, the same obstacle indices, and the same first
+collision along a path within the sweep tolerance (the same hulls: in practice the same number). Where the world
+has no prepared form (`STARPLANNER_NO_JIT=1`, `exact="shapely"`, or a world the grid refuses, `core_problem`
+says why) every method is the shapely reference's (`ReferenceChecker`).
+
+Batch APIs for planners that check many things at once (one dispatch each): `poses_valid` (N poses),
+`paths_free` / `first_collisions` (many paths), `primitives_free` (an (n, 6) array of single primitives).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from starplanner import _jit
+from starplanner.collision.prepared import PreparedWorld
+from starplanner.collision.sweep import MAX_SWEEP_HULLS, Collision
+from starplanner.geometry import Pose
+from starplanner.path import Path
+
+_nk = _jit.load("starplanner.collision._narrow_kernel")
+_pk = _jit.load("starplanner.collision._path_kernel")
+FREE, BOUNDS = -1, -2
+
+
+def primitives_array(path: Path) -> np.ndarray:
+    """The path's primitives as the (n, 6) rows the compiled sweep takes: x0, y0, theta0, length, curvature,
+    direction.
+
+    Parameters
+    ----------
+    path : Path
+        Exact primitives.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, 6) float64.
+
+    Examples
+    --------
+    >>> from starplanner.path import line
+    >>> primitives_array(Path([line(Pose(1, 2, 0), 3.0)])).tolist()
+    [[1.0, 2.0, 0.0, 3.0, 0.0, 1.0]]
+    """
+    return np.array([(p.start.x, p.start.y, p.start.theta, p.length, p.curvature, p.direction)
+                     for p in path.primitives], dtype=float).reshape(-1, 6)
+
+
+def what_of(code: int) -> str:
+    """A hit code's words, as the reference writes them ("the bounds", "obstacle 3")."""
+    return "the bounds" if code == BOUNDS else f"obstacle {int(code)}"
+
+
+class CompiledChecks:
+    """The compiled checks of `CollisionChecker` (a mixin before `ReferenceChecker`; see the module's docstring)."""
+
+    @property
+    def core(self) -> PreparedWorld | None:
+        """The prepared world, built on first use; None where the reference answers (see `core_problem`)."""
+        if self._core is None and self._core_wanted:
+            self._core_wanted = False
+            w = PreparedWorld.build(self.world.bounds, self.obstacles, self.vehicle, self.contact_tolerance,
+                                    self.sweep_tolerance)
+            self.core_problem = w.problem
+            self._core = w if w.problem is None else None
+        return self._core
+
+    def prepare(self) -> CompiledChecks:
+        """Build the prepared world now (outside a timed region); returns the checker."""
+        _ = self.core
+        return self
+
+    # -- poses ----------------------------------------------------------------------------------------
+
+    def pose_codes(self, poses: np.ndarray, grow=0.0, any_hit: bool = False) -> np.ndarray:
+        """Per pose (N, >=3): -1 valid, -2 leaves the bounds, else the lowest index of an obstacle it overlaps
+        (`any_hit`: some obstacle, sooner). The footprint is grown by `grow` (one value or one per pose)."""
+        poses = np.atleast_2d(np.asarray(poses, dtype=float))
+        grow = np.ascontiguousarray(np.broadcast_to(np.asarray(grow, dtype=float), (len(poses),)))
+        w = self.core
+        if w is None:
+            return super().pose_codes(poses, grow, any_hit)
+        return _nk.pose_codes(np.ascontiguousarray(poses), grow, any_hit, w.wf, w.wi)
+
+    def poses_valid(self, poses: np.ndarray, grow=0.0) -> np.ndarray:
+        """Boolean validity of each pose (N, >=3); `grow` pushes each side of the footprint out (a margin)."""
+        if self.core is None:
+            return super().poses_valid(poses, grow)
+        return self.pose_codes(poses, grow, any_hit=True) == FREE
+
+    def pose_valid(self, pose: Pose, grow: float = 0.0) -> bool:
+        """Whether the footprint at `pose` (grown by `grow`) is valid: one compiled call."""
+        w = self.core
+        if w is None:
+            return super().pose_valid(pose, grow)
+        return _nk.pose_code(pose.x, pose.y, pose.theta, float(grow), True, w.wf, w.wi) == FREE
+
+    def pose_problem(self, pose: Pose) -> str | None:
+        """Why a pose is invalid, in words, or None."""
+        w = self.core
+        if w is None:
+            return super().pose_problem(pose)
+        code = _nk.pose_code(pose.x, pose.y, pose.theta, 0.0, False, w.wf, w.wi)
+        if code == BOUNDS:
+            return "footprint leaves the bounds"
+        return None if code == FREE else f"footprint collides with obstacle {code}"
+
+    # -- paths ----------------------------------------------------------------------------------------
+
+    def _sweep(self, path: Path, any_hit: bool):
+        w = self.core
+        return _pk.sweep(primitives_array(path), MAX_SWEEP_HULLS, any_hit, w.wf, w.wi)
+
+    def first_collision(self, path: Path) -> Collision | None:
+        """The first place along the path where the swept body overlaps an obstacle or leaves the bounds (the
+        reference's hulls and refinement, compiled); a sweep too large to check collides at its start."""
+        if self.core is None or not path.primitives:
+            return super().first_collision(path)
+        status, s, x, y, th, what = self._sweep(path, False)
+        if status == _pk.TOO_LARGE:
+            return super().first_collision(path)  # the reference words the refusal
+        if status == _pk.FREE_PATH:
+            return None
+        return Collision(float(s), Pose(float(x), float(y), float(th)), what_of(what))
+
+    def collides(self, path: Path) -> bool:
+        """Whether the swept body overlaps an obstacle or leaves the bounds anywhere along the path (the verdict
+        of `first_collision`, sooner)."""
+        if self.core is None or not path.primitives:
+            return super().collides(path)
+        return self._sweep(path, True)[0] != _pk.FREE_PATH
+
+    def path_free(self, path: Path) -> bool:
+        return not self.collides(path)
+
+    def broad_phase(self, path: Path) -> bool | None:
+        """The exact verdict where the compiled sweep gives it at once (True free, False colliding); None for a
+        sweep too large to check (refused: no verdict may call it free). With the reference, its broad phase."""
+        if self.core is None or not path.primitives:
+            return super().broad_phase(path)
+        status = self._sweep(path, True)[0]
+        return None if status == _pk.TOO_LARGE else status == _pk.FREE_PATH
+
+    def _batch(self, paths, any_hit: bool):
+        prims = [primitives_array(p) for p in paths]
+        starts = np.concatenate([[0], np.cumsum([len(p) for p in prims])]).astype(np.int64)
+        allp = np.concatenate(prims) if prims else np.zeros((0, 6))
+        w = self.core
+        return _pk.sweeps(allp, starts, MAX_SWEEP_HULLS, any_hit, w.wf, w.wi)
+
+    def paths_free(self, paths) -> np.ndarray:
+        """`path_free` of many paths in one compiled call.
+
+        Parameters
+        ----------
+        paths : sequence of Path
+            Each swept as `collides` sweeps it (an empty path: the reference's answer).
+
+        Returns
+        -------
+        numpy.ndarray
+            (len(paths),) bool.
+
+        Examples
+        --------
+        >>> from starplanner.path import line
+        >>> from starplanner.scene import Scene, Vehicle
+        >>> import shapely
+        >>> s = Scene.build("x", (0, 0, 10, 10), (shapely.box(4, 0, 5, 10),), Vehicle(1.0, 0.6, 1.0),
+        ...                 Pose(1, 5, 0), Pose(8, 5, 0))
+        >>> s.checker.paths_free([Path([line(Pose(1, 5, 0), 2.0)]), Path([line(Pose(1, 5, 0), 6.0)])]).tolist()
+        [True, False]
+        """
+        paths = list(paths)
+        if self.core is None or any(not p.primitives for p in paths):
+            return np.array([self.path_free(p) for p in paths], dtype=bool)
+        return self._batch(paths, True)[0] == _pk.FREE_PATH
+
+    def first_collisions(self, paths) -> list[Collision | None]:
+        """`first_collision` of many paths in one compiled call (the same answers)."""
+        paths = list(paths)
+        if self.core is None or any(not p.primitives for p in paths):
+            return [self.first_collision(p) for p in paths]
+        status, out = self._batch(paths, False)
+        return [None if st == _pk.FREE_PATH else self.first_collision(p) if st == _pk.TOO_LARGE else
+                Collision(float(o[0]), Pose(float(o[1]), float(o[2]), float(o[3])), what_of(int(o[4])))
+                for p, st, o in zip(paths, status, out, strict=True)]
+
+    def primitives_free(self, prims: np.ndarray) -> np.ndarray:
+        """Whether each primitive, swept alone, is free: rows (n, 6) of x0, y0, theta0, length, curvature,
+        direction (`primitives_array`'s), one compiled call for all (Hybrid A*'s and the lattices' expansions).
+
+        Parameters
+        ----------
+        prims : numpy.ndarray
+            (n, 6) rows; each is a path of one primitive.
+
+        Returns
+        -------
+        numpy.ndarray
+            (n,) bool, `path_free(Path([primitive]))` of each.
+
+        Examples
+        --------
+        >>> from starplanner.scene import Scene, Vehicle
+        >>> s = Scene.build("x", (0, 0, 10, 10), (), Vehicle(1.0, 0.6, 1.0), Pose(1, 5, 0), Pose(8, 5, 0))
+        >>> s.checker.primitives_free(np.array([[5, 5, 0, 2, 0, 1], [5, 5, 0, 9, 0, 1]])).tolist()
+        [True, False]
+        """
+        prims = np.ascontiguousarray(np.asarray(prims, dtype=float).reshape(-1, 6))
+        if self.core is None:
+            from starplanner.path import Primitive
+
+            return np.array([self.path_free(Path([Primitive(Pose(*r[:3]), r[3], r[4], int(r[5]))])) for r in prims],
+                            dtype=bool)
+        w = self.core
+        starts = np.arange(len(prims) + 1, dtype=np.int64)
+        return _pk.sweeps(prims, starts, MAX_SWEEP_HULLS, True, w.wf, w.wi)[0] == _pk.FREE_PATH
