@@ -142,6 +142,9 @@ def _edges(obstacles, box) -> tuple[np.ndarray, np.ndarray, str | None]:
     geoms = np.asarray(list(obstacles), dtype=object)
     if len(geoms) == 0:
         return np.zeros((0, 4)), np.zeros(0, dtype=np.int64), None
+    xy, pt_of = shapely.get_coordinates(geoms, return_index=True)
+    if not np.isfinite(xy).all():
+        return None, None, f"obstacle {int(pt_of[~np.isfinite(xy).all(axis=1)][0])}: a vertex is not finite"
     b = shapely.bounds(geoms)
     beyond = (b[:, 0] < box[0]) | (b[:, 1] < box[1]) | (b[:, 2] > box[2]) | (b[:, 3] > box[3])
     if beyond.any():
@@ -152,9 +155,6 @@ def _edges(obstacles, box) -> tuple[np.ndarray, np.ndarray, str | None]:
     parts, part_of = parts[polys], part_of[polys]
     rings, ring_of = shapely.get_rings(parts, return_index=True)
     xy, pt_ring = shapely.get_coordinates(rings, return_index=True)
-    if not np.isfinite(xy).all():
-        return None, None, f"obstacle {int(part_of[ring_of[pt_ring[~np.isfinite(xy).all(axis=1)][0]]])}: " \
-                           f"a vertex is not finite"
     same = pt_ring[1:] == pt_ring[:-1]  # consecutive points of one ring
     edges = np.concatenate([xy[:-1][same], xy[1:][same]], axis=1)
     owner = part_of[ring_of[pt_ring[:-1][same]]].astype(np.int64)

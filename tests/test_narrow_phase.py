@@ -1,0 +1,309 @@
+"""The compiled narrow phase against the shapely reference: the same verdicts on random poses and motions over
+the study's suites (outside a band of the contact tolerance, where only "collision" may differ), the same
+obstacle indices and first collisions, asymmetric bodies, the compiled steering's curves, the batch APIs, and
+worlds the grid cannot or can barely hold. The issue's full size is `test_soak_*` (marked soak)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from starplanner.collision import CollisionChecker, body_box, body_reach, footprint_corners
+from starplanner.collision.compiled import primitives_array
+from starplanner.motion import MotionCheck
+from starplanner.scene import Pose, Vehicle
+from starplanner.steering import motion_path
+from starplanner.world import World
+
+SUITES = ("paper", "random-medium", "random-dense", "nonconvex", "narrow", "parking", "warehouse", "bench-mr",
+          "hard-racks", "hard-clutter")
+
+
+@dataclass(frozen=True)
+class OffsetCar:
+    """A stand-in for a vehicle whose tracking point is `rear_overhang` ahead of its rear face."""
+
+    length: float
+    width: float
+    turning_radius: float
+    rear_overhang: float
+    can_reverse: bool = True
+
+
+def _worlds(per_suite: int):
+    from experiments.scenes.suites import suite
+
+    for name in SUITES:
+        for s in suite(name, per_suite):
+            yield f"{name}/{s.name}", s.world
+
+
+def _poses(world, n: int, rng) -> np.ndarray:
+    b = world.bounds
+    return np.column_stack([rng.uniform(b[0], b[2], n), rng.uniform(b[1], b[3], n), rng.uniform(-4, 4, n)])
+
+
+def agree_on_poses(world, poses: np.ndarray) -> int:
+    """Assert the compiled codes equal the reference's, or differ conservatively within the contact tolerance;
+    returns how many differ."""
+    c, r = CollisionChecker(world), CollisionChecker(world, exact="shapely")
+    got, want = c.pose_codes(poses), r.pose_codes(poses)
+    differ = np.flatnonzero(got != want)
+    if len(differ):
+        assert (got[differ] >= 0).all() and (want[differ] == -1).all(), poses[differ[:3]]
+        # colliding only: the unshrunk footprint touches (within the band)
+        assert not r.poses_valid(poses[differ], grow=c.contact_tolerance).any(), poses[differ[:3]]
+    assert np.array_equal(c.poses_valid(poses), got == -1)
+    return len(differ)
+
+
+def _motions(world, n: int, rng):
+    b = world.bounds
+    R = world.vehicle.turning_radius
+    for _ in range(n):
+        a = Pose(rng.uniform(b[0], b[2]), rng.uniform(b[1], b[3]), rng.uniform(-math.pi, math.pi))
+        d, ang = rng.uniform(0.2, 5.0), rng.uniform(-math.pi, math.pi)
+        yield a, Pose(a.x + d * math.cos(ang), a.y + d * math.sin(ang), rng.uniform(-math.pi, math.pi)), R
+
+
+def agree_on_motions(world, motions, space: str = "rs") -> tuple[int, int]:
+    """Assert the compiled sweep's first collision is the reference's (place within the sweep tolerance, the same
+    obstacle) and its yes/no verdicts the same; returns (motions, colliding)."""
+    c, r = CollisionChecker(world), CollisionChecker(world, exact="shapely")
+    paths = [motion_path(a, b, R, space) for a, b, R in motions]
+    got, want = c.first_collisions(paths), [r.first_collision(p) for p in paths]
+    for p, g, w in zip(paths, got, want, strict=True):
+        assert (g is None) == (w is None), (p, g, w)
+        if w is not None:
+            assert abs(g.s - w.s) <= c.sweep_tolerance and g.what == w.what, (p, g, w)
+    assert c.paths_free(paths).tolist() == [w is None for w in want]
+    return len(paths), sum(w is not None for w in want)
+
+
+def test_poses_agree_with_the_reference_over_the_suites():
+    rng = np.random.default_rng(1)
+    total = 0
+    for _, world in _worlds(1):
+        total += agree_on_poses(world, _poses(world, 1000, rng)) >= 0
+    assert total == len(SUITES)
+
+
+def test_motions_agree_with_the_reference_over_the_suites():
+    rng = np.random.default_rng(2)
+    n = colliding = 0
+    for _, world in _worlds(1):
+        m, k = agree_on_motions(world, list(_motions(world, 100, rng)))
+        n, colliding = n + m, colliding + k
+    assert n == 100 * len(SUITES) and 0.1 * n < colliding < 0.9 * n
+
+
+def test_grazing_and_dubins_motions_agree():
+    from test_baselines_motion import cluttered, motions
+
+    for k in range(2):
+        scene = cluttered(k)
+        for space in ("rs", "dubins"):
+            agree_on_motions(scene.world, [(a, b, 1.0) for a, b in motions(scene, 150, seed=20 + k)], space)
+
+
+@pytest.mark.parametrize("rear", [0.1, 0.5, 0.85])
+def test_asymmetric_bodies_agree_with_the_reference(rear):
+    from test_baselines_motion import cluttered
+
+    car = OffsetCar(1.0, 0.6, 1.0, rear)
+    assert body_box(car) == (1.0 - rear, rear, 0.3) and body_reach(car) == math.hypot(max(1 - rear, rear), 0.3)
+    world = World.unvalidated(cluttered(3).bounds, cluttered(3).obstacles, car)
+    rng = np.random.default_rng(3)
+    agree_on_poses(world, _poses(world, 3000, rng))
+    agree_on_motions(world, list(_motions(world, 150, rng)))
+    corners = footprint_corners(car, np.array([[0.0, 0.0, 0.0]]))[0]
+    assert corners.tolist() == [[1 - rear, 0.3], [-rear, 0.3], [-rear, -0.3], [1 - rear, -0.3]]
+
+
+def test_a_centred_body_box_is_the_half_length_bit_for_bit():
+    v = Vehicle(0.937, 0.413, 1.3)
+    assert body_box(v) == (0.5 * v.length, 0.5 * v.length, 0.5 * v.width)
+    assert body_box(OffsetCar(v.length, v.width, 1.3, 0.5 * v.length))[:2] == (0.5 * v.length, 0.5 * v.length)
+    assert body_reach(v) == v.circumradius
+
+
+def test_exact_contacts_are_touching_and_lowest_indices_are_reported():
+    v = Vehicle(1.0, 0.6, 1.0)
+    boxes = (shapely.box(10, 0, 12, 20), shapely.box(11, 4, 13, 6), shapely.box(10.5, 4.5, 11.5, 5.5))
+    c = CollisionChecker(World((0, 0, 20, 20), boxes, v))
+    assert c.pose_valid(Pose(9.5, 5, 0)) and c.pose_valid(Pose(9.5, 10, 0))  # front face on the wall
+    assert c.pose_valid(Pose(5, 0.3, 0)) and c.pose_valid(Pose(19.5, 19.7, 0))  # on the bounds
+    assert not c.pose_valid(Pose(9.51, 5, 0))
+    assert c.pose_problem(Pose(11, 5, 0)) == "footprint collides with obstacle 0"  # inside all three
+    assert c.pose_problem(Pose(12.6, 5, 0)) == "footprint collides with obstacle 1"
+    assert c.pose_problem(Pose(0.45, 5, 0)) == "footprint leaves the bounds"
+    assert c.pose_problem(Pose(math.nan, 5, 0)) == "footprint leaves the bounds"  # not finite: invalid
+
+
+def test_the_compiled_motion_check_is_the_python_one():
+    """MotionCheck's one compiled call per motion (word, primitives, sweep) against the same check on the
+    reference: the same verdicts, the same fractions and last valid poses."""
+    from test_baselines_motion import cluttered, motions
+
+    scene = cluttered(5)
+    fast = MotionCheck(CollisionChecker(scene.world), 1.0)
+    slow = MotionCheck(CollisionChecker(scene.world, exact="shapely"), 1.0)
+    assert fast._compiled and not slow._compiled
+    for a, b in motions(scene, 300, seed=4):
+        assert fast.check(a, b) is slow.check(a, b)
+        ok, frac, last = fast.first_invalid(a, b)
+        ok2, frac2, last2 = slow.first_invalid(a, b)
+        assert ok is ok2 and (last is None) == (last2 is None)
+        assert abs(frac - frac2) * motion_path(a, b, 1.0).length <= fast.checker.sweep_tolerance
+    assert fast.stats.invalid == slow.stats.invalid > 100
+
+
+def test_the_compiled_reeds_shepp_curve_is_motion_path_bit_for_bit():
+    from starplanner.steering import _word_kernel as wk
+
+    rng = np.random.default_rng(5)
+    out = np.empty((5, 6))
+    for i in range(3000):
+        R = rng.uniform(0.3, 3)
+        a = Pose(*rng.uniform(-5, 5, 2), rng.uniform(-math.pi, math.pi))
+        b = Pose(*rng.uniform(-5, 5, 2), rng.uniform(-math.pi, math.pi)) if i % 7 else \
+            Pose(a.x + 1e-12 * (i % 2), a.y, a.theta)
+        n = wk.rs_primitives(np.array([a.x, a.y, a.theta]), np.array([b.x, b.y, b.theta]), R, out)
+        assert np.array_equal(out[:n], primitives_array(motion_path(a, b, R))), (a, b, R)
+
+
+def test_batch_apis_give_the_single_answers():
+    from starplanner.path import Path, Primitive
+    from test_baselines_motion import cluttered, motions
+
+    scene = cluttered(6)
+    c = CollisionChecker(scene.world)
+    paths = [motion_path(a, b, 1.0) for a, b in motions(scene, 200, seed=6)]
+    assert c.paths_free(paths).tolist() == [c.path_free(p) for p in paths]
+    assert c.first_collisions(paths) == [c.first_collision(p) for p in paths]
+    prims = np.concatenate([primitives_array(p) for p in paths])
+    one = [Path([Primitive(Pose(*r[:3]), r[3], r[4], int(r[5]))]) for r in prims]
+    assert c.primitives_free(prims).tolist() == [c.path_free(p) for p in one]
+    ref = CollisionChecker(scene.world, exact="shapely")
+    assert ref.primitives_free(prims[:50]).tolist() == c.primitives_free(prims[:50]).tolist()
+
+
+def test_a_polygon_of_100k_vertices_works_within_bounded_time_and_memory():
+    import time
+    import tracemalloc
+
+    t = np.linspace(0, 2 * math.pi, 100_000, endpoint=False)
+    r = 8 + 0.3 * np.sin(37 * t)  # a wavy ring about (15, 15)
+    star = shapely.Polygon(np.column_stack([15 + r * np.cos(t), 15 + r * np.sin(t)]))
+    world = World((0, 0, 30, 30), (star, shapely.box(1, 1, 2, 2)), Vehicle(1.0, 0.6, 1.0))
+    c = CollisionChecker(world)
+    tracemalloc.start()
+    t0 = time.perf_counter()
+    core = c.core
+    build_s = time.perf_counter() - t0
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert core is not None and c.core_problem is None
+    assert build_s < 5.0 and peak < 200e6, (build_s, peak)
+    agree_on_poses(world, _poses(world, 3000, np.random.default_rng(7)))
+    agree_on_motions(world, list(_motions(world, 60, np.random.default_rng(8))))
+
+
+def test_self_touching_and_unrepresentable_polygons_work_or_fall_back_with_one_line():
+    v = Vehicle(1.0, 0.6, 1.0)
+    # one ring, two squares touching at (10, 10): shapely calls it invalid; the compiled core holds its edges
+    bow = shapely.Polygon([(8, 8), (10, 8), (10, 10), (12, 10), (12, 12), (10, 12), (10, 10), (8, 10)])
+    c = CollisionChecker(World.unvalidated((0, 0, 20, 20), (bow,), v))
+    assert c.core is not None
+    assert not c.pose_valid(Pose(9, 9, 0)) and not c.pose_valid(Pose(11, 11, 0))  # in either square
+    assert c.pose_valid(Pose(11.0, 8.6, 0)) and c.pose_valid(Pose(9.0, 11.4, 0))  # in the empty quadrants
+    bad = shapely.Polygon([(1, 1), (2, 1), (2, 2)])
+    bad = shapely.set_coordinates(bad, np.array([[1, 1], [np.inf, 1], [2, 2], [1, 1]]))
+    c2 = CollisionChecker(World.unvalidated((0, 0, 20, 20), (shapely.box(5, 5, 6, 6), bad), v))
+    assert c2.core is None and c2.core_problem == "obstacle 1: a vertex is not finite"
+    assert not c2.pose_valid(Pose(5.5, 5.5, 0)) and c2.pose_valid(Pose(15, 15, 0))  # the reference answers
+
+
+def test_obstacles_beyond_the_bounds_and_holes():
+    v = Vehicle(1.0, 0.6, 1.0)
+    huge = shapely.Polygon([(-1e4, -1e4), (1e4, -1e4), (1e4, 1e4), (-1e4, 1e4)],
+                           [[(2, 2), (18, 2), (18, 18), (2, 18)]])  # everything but a 16 m square
+    world = World.unvalidated((0, 0, 20, 20), (huge, shapely.box(-50, 9, 70, 10)), v)
+    agree_on_poses(world, _poses(world, 3000, np.random.default_rng(9)))
+    agree_on_motions(world, list(_motions(world, 100, np.random.default_rng(10))))
+
+
+def test_the_plain_fallback_answers_without_numba():
+    """STARPLANNER_NO_JIT=1: no compiled module loads and every answer is the reference's."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import shapely; from starplanner.collision import CollisionChecker, compiled; "
+            "from starplanner.world import World; from starplanner.scene import Pose, Vehicle; "
+            "from starplanner.motion import MotionCheck; "
+            "w = World((0, 0, 20, 20), (shapely.box(9, 0, 11, 20),), Vehicle(1.0, 0.6, 1.0)); "
+            "c = CollisionChecker(w); m = MotionCheck(c, 1.0); "
+            "assert compiled._pk is None and c.core is None and not m._compiled; "
+            "assert c.pose_valid(Pose(5, 5, 0)) and not c.pose_valid(Pose(10, 5, 0)); "
+            "assert not m.check(Pose(5, 5, 0), Pose(15, 5, 0)) and m.check(Pose(3, 5, 0), Pose(6, 6, 0.5)); "
+            "print('plain ok')")
+    env = dict(os.environ, STARPLANNER_NO_JIT="1")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0 and "plain ok" in out.stdout, out.stderr
+
+
+@pytest.mark.soak
+def test_soak_a_million_poses_and_100k_motions_agree():
+    """The issue's size: 10^6 random poses and 10^5 random Reeds-Shepp motions over the suites."""
+    rng = np.random.default_rng(11)
+    worlds = list(_worlds(2))
+    poses_each, motions_each = -(-10**6 // len(worlds)), -(-10**5 // len(worlds))
+    differ = colliding = 0
+    for _, world in worlds:
+        differ += agree_on_poses(world, _poses(world, poses_each, rng))
+        colliding += agree_on_motions(world, list(_motions(world, motions_each, rng)))[1]
+    print(f"soak: {len(worlds)} worlds, {poses_each * len(worlds)} poses ({differ} conservative differences), "
+          f"{motions_each * len(worlds)} motions ({colliding} colliding)")
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**31), st.sampled_from([0.0, 1e-9, 1e-7, 1e-3]))
+def test_property_grazing_poses_agree(seed, gap):
+    """Poses placed against an obstacle's vertex or edge (touching, or `gap` off or into it), axis-aligned and
+    not: exact contacts must come out as the reference says, or conservatively."""
+    rng = np.random.default_rng(seed)
+    ang = np.sort(rng.uniform(0, 2 * math.pi, rng.integers(3, 7)))
+    poly = shapely.Polygon(np.column_stack([10 + 2 * np.cos(ang), 10 + 2 * np.sin(ang)])).convex_hull
+    if rng.random() < 0.3:
+        poly = shapely.box(8.0, 8.5, 11.5, 12.0)
+    world = World((0, 0, 20, 20), (poly, shapely.box(3, 3, 4, 4)), Vehicle(1.0, 0.6, 1.0))
+    poses = []
+    for (x, y) in np.asarray(poly.exterior.coords)[:-1]:
+        for th in (0.0, math.pi / 2, rng.uniform(-math.pi, math.pi)):
+            for sign in (-1.0, 1.0):
+                dx = 0.5 + sign * gap
+                poses.append((x - dx * math.cos(th), y - dx * math.sin(th), th))  # front face's centre on it
+                poses.append((x - dx, y - 0.3 - sign * gap, 0.0))  # front-left corner on it
+    agree_on_poses(world, np.array(poses))
+
+
+def test_the_compiled_hull_is_shapelys():
+    from starplanner.collision import _geom_kernel as gk
+
+    rng = np.random.default_rng(12)
+    hx, hy = np.empty(9), np.empty(9)
+    for _ in range(500):
+        pts = rng.uniform(-1, 1, (8, 2))
+        if rng.random() < 0.3:
+            pts[4:] = pts[:4] + rng.uniform(-1, 1, 2)  # two translated copies, as a line's hull
+        m = gk.hull(pts[:, 0].copy(), pts[:, 1].copy(), 8, hx, hy)
+        ref = shapely.convex_hull(shapely.multipoints(pts))
+        mine = shapely.Polygon(np.column_stack([hx[:m], hy[:m]]))
+        assert mine.is_valid and mine.exterior.is_ccw and abs(mine.area - ref.area) <= 1e-12
