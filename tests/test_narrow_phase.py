@@ -179,8 +179,9 @@ def test_the_compiled_reeds_shepp_curve_is_motion_path_bit_for_bit():
 
 
 def test_batch_apis_give_the_single_answers():
-    from starplanner.path import Path, Primitive
     from test_baselines_motion import cluttered, motions
+
+    from starplanner.path import Path, Primitive
 
     scene = cluttered(6)
     c = CollisionChecker(scene.world)
