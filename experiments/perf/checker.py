@@ -1,14 +1,78 @@
-"""Collision checking throughput: footprint poses checked per second, vectorised and one at a time."""
+"""Collision checking throughput, the compiled narrow phase and the shapely reference side by side in one process:
+footprint poses checked per second (vectorised and one at a time) and the cost of a 3 m Reeds-Shepp motion check
+in shapely pose tests, on the study's scenes. Every figure that matters is a ratio of two measurements made on the
+same poses or motions one after the other, so the machine's speed (and its load) cancels."""
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
+import pandas as pd
+
+SCENES = ("dense-0", "medium-0", "warehouse-1", "three-polygons")  # from `maps.scene_pool`
 
 
-def checker_throughput(n=20000, repeat=5) -> dict:
-    """Poses per second of the collision checker on random-dense's first scene, dense-0 (medians of `repeat` runs).
+def _rate(f, count: int, repeat: int) -> float:
+    """Median of `repeat` runs of f(), as count / seconds."""
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - t0)
+    return count / float(np.median(times))
+
+
+def _motions(scene, checker, n: int, rng) -> list:
+    """n (a, b) pairs of valid poses whose Reeds-Shepp curve is 3 m long (within 5 cm)."""
+    from starplanner.scene import Pose
+    from starplanner.steering import motion_path
+
+    b, R, out = scene.bounds, scene.vehicle.turning_radius, []
+    while len(out) < n:
+        a = Pose(rng.uniform(b[0], b[2]), rng.uniform(b[1], b[3]), rng.uniform(-math.pi, math.pi))
+        ang, d = rng.uniform(-math.pi, math.pi), rng.uniform(1.5, 3.0)
+        e = Pose(a.x + d * math.cos(ang), a.y + d * math.sin(ang), rng.uniform(-math.pi, math.pi))
+        if abs(motion_path(a, e, R).length - 3.0) <= 0.05 and checker.pose_valid(a) and checker.pose_valid(e):
+            out.append((a, e))
+    return out
+
+
+def scene_throughput(scene, n: int, repeat: int, motions: int = 300, seed: int = 0) -> dict:
+    """One scene's row of `checker_throughput` (see there)."""
+    from starplanner.collision import CollisionChecker
+    from starplanner.motion import MotionCheck
+    from starplanner.scene import Pose
+
+    fast, ref = CollisionChecker(scene.world).prepare(), CollisionChecker(scene.world, exact="shapely")
+    rng = np.random.default_rng(seed)
+    b = scene.bounds
+    poses = np.column_stack([rng.uniform(b[0], b[2], n), rng.uniform(b[1], b[3], n), rng.uniform(-3, 3, n)])
+    assert np.array_equal(fast.poses_valid(poses), ref.poses_valid(poses))  # the same verdicts, measured
+    m = min(n, 2000)
+    single = [Pose(*p) for p in poses[:m]]
+    pairs = _motions(scene, fast, motions, rng)
+    R = scene.vehicle.turning_radius
+    mf, mr = MotionCheck(fast, R), MotionCheck(ref, R)
+    row = {"scene": scene.name, "obstacles": len(scene.obstacles),
+           "vectorised_poses_per_s": _rate(lambda: fast.poses_valid(poses), n, repeat),
+           "reference_vectorised_poses_per_s": _rate(lambda: ref.poses_valid(poses), n, repeat),
+           "single_poses_per_s": _rate(lambda: [fast.pose_valid(p) for p in single], m, repeat),
+           "reference_single_poses_per_s": _rate(lambda: [ref.pose_valid(p) for p in single], m, repeat),
+           "motions_per_s": _rate(lambda: [mf.check(a, e) for a, e in pairs], len(pairs), repeat),
+           "reference_motions_per_s": _rate(lambda: [mr.check(a, e) for a, e in pairs[:60]], 60, max(1, repeat // 2)),
+           "motions_colliding": sum(not mf.check(a, e) for a, e in pairs) / len(pairs)}
+    row["pose_speedup"] = row["vectorised_poses_per_s"] / row["reference_vectorised_poses_per_s"]
+    row["single_pose_speedup"] = row["single_poses_per_s"] / row["reference_single_poses_per_s"]
+    # a 3 m motion check's time in vectorised shapely pose tests (the issue's unit), compiled and reference
+    row["motion_in_shapely_poses"] = row["reference_vectorised_poses_per_s"] / row["motions_per_s"]
+    row["reference_motion_in_shapely_poses"] = row["reference_vectorised_poses_per_s"] / row["reference_motions_per_s"]
+    return row
+
+
+def checker_throughput(n=20000, repeat=5, scenes=SCENES) -> dict:
+    """Poses per second of the compiled checker and of the shapely reference, one scene after the other.
 
     Parameters
     ----------
@@ -16,30 +80,24 @@ def checker_throughput(n=20000, repeat=5) -> dict:
         Random poses checked in one vectorised call (2000 of them one at a time).
     repeat : int
         Repeats; the medians are reported.
+    scenes : iterable of str
+        Names in `maps.scene_pool` (dense-0 first: the scene this was always measured on).
 
     Returns
     -------
     dict
-        vectorised_poses_per_s, single_poses_per_s, obstacles (of the scene) and repeats.
+        vectorised_poses_per_s and single_poses_per_s (compiled, the first scene), pose_speedup_median and
+        motion_in_shapely_poses_median (over the scenes: compiled poses per second over the reference's, and a
+        3 m Reeds-Shepp motion check's time in vectorised shapely pose tests), obstacles, repeats, and `table`,
+        the per-scene rows (`scene_throughput`).
     """
     from experiments.perf.maps import scene_pool
-    from starplanner.collision import CollisionChecker
-    from starplanner.scene import Pose
 
-    s = scene_pool()["dense-0"]  # the scene this was always measured on (its direct path is free: `direct`)
-    c = CollisionChecker(s)
-    rng = np.random.default_rng(0)
-    poses = np.column_stack([rng.uniform(0, 30, n), rng.uniform(0, 30, n), rng.uniform(-3, 3, n)])
-    c.poses_valid(poses[:100])
-    vec, single = [], []
-    m = 2000
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        c.poses_valid(poses)
-        vec.append(n / (time.perf_counter() - t0))
-        t0 = time.perf_counter()
-        for x, y, th in poses[:m]:
-            c.pose_valid(Pose(x, y, th))
-        single.append(m / (time.perf_counter() - t0))
-    return {"vectorised_poses_per_s": float(np.median(vec)), "single_poses_per_s": float(np.median(single)),
-            "obstacles": len(s.obstacles), "repeats": repeat}
+    pool = scene_pool()
+    table = pd.DataFrame([scene_throughput(pool[name], n, repeat) for name in scenes])
+    first = table.iloc[0]
+    return {"vectorised_poses_per_s": float(first["vectorised_poses_per_s"]),
+            "single_poses_per_s": float(first["single_poses_per_s"]),
+            "pose_speedup_median": float(table["pose_speedup"].median()),
+            "motion_in_shapely_poses_median": float(table["motion_in_shapely_poses"].median()),
+            "obstacles": int(first["obstacles"]), "repeats": repeat, "table": table}

@@ -26,14 +26,21 @@ _OPTS = {"cache": True, "error_model": "python"}
 
 
 @njit(**_OPTS)
-def separated(px, py, m, ax, ay, bx, by, tau):
-    """True when the segment ab surely misses the convex polygon (px, py)[:m] (CCW), by more than about tau."""
+def bbox(px, py, m):
+    """(xmin, xmax, ymin, ymax) of the points (px, py)[:m]."""
     xmin, xmax, ymin, ymax = px[0], px[0], py[0], py[0]
     for k in range(1, m):
         xmin, xmax = min(xmin, px[k]), max(xmax, px[k])
         ymin, ymax = min(ymin, py[k]), max(ymax, py[k])
-    if max(ax, bx) < xmin - tau or min(ax, bx) > xmax + tau or max(ay, by) < ymin - tau or \
-            min(ay, by) > ymax + tau:
+    return xmin, xmax, ymin, ymax
+
+
+@njit(**_OPTS)
+def separated(px, py, m, box, ax, ay, bx, by, tau):
+    """True when the segment ab surely misses the convex polygon (px, py)[:m] (CCW, bounding box `box` as
+    `bbox` gives it), by more than about tau."""
+    if max(ax, bx) < box[0] - tau or min(ax, bx) > box[1] + tau or max(ay, by) < box[2] - tau or \
+            min(ay, by) > box[3] + tau:
         return True
     for k in range(m):  # the polygon's edges: both ends of ab strictly outside one of them
         k1 = k + 1 if k + 1 < m else 0
@@ -129,7 +136,7 @@ def point_segment_distance(px, py, ax, ay, bx, by):
 
 def _warm() -> None:
     px, py = np.array([0.0, 1.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0, 1.0])
-    separated(px, py, 4, 2.0, 2.0, 3.0, 3.0, 1e-12)
+    separated(px, py, 4, bbox(px, py, 4), 2.0, 2.0, 3.0, 3.0, 1e-12)
     crossing(0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1e-12)
     hull(px, py, 4, np.empty(9), np.empty(9))
     slab_span(px, py, 4, 0.2, 0.4)

@@ -3,13 +3,15 @@
 The prepared world (`prepared.PreparedWorld`) is two flat arrays, `wf` (float64) and `wi` (int64), so that a call
 costs one dispatch of a few arguments whatever it checks (`unpack` gives their parts back). A convex polygon P
 meets an obstacle O (closed sets) iff an edge of O meets P, or P lies inside O; so `polygon_hit`
-1. walks the cells P covers (column by column, its exact y-range in each) and tests their edges against P with
-   `_geom_kernel.separated` (touching counts as meeting, to within the world's `tau`), the lowest obstacle
-   index first in each cell (lists are sorted by obstacle), skipping obstacles not below the best hit so far;
-2. then asks whether a point q of P lies in an obstacle of lower index: from the reference point r of q's cell,
-   whose containing obstacles the world stores, the parity of the crossings of rq with the cell's edges
-   (`inside_below`). A crossing too close to call moves q to another vertex of P (then its centroid); if none
-   decides, P counts as colliding with that obstacle (conservative).
+0. is done at once where every cell of P's bounding box is free (no edge, no obstacle: a summed-area table);
+1. asks whether a point q of P lies in an obstacle: from the reference point r of q's cell, whose containing
+   obstacles the world stores, the parity of the crossings of rq with the cell's edges (`inside_below`). A
+   crossing too close to call moves q to another vertex of P (then its centroid); if none decides, P counts as
+   colliding with that obstacle (conservative);
+2. walks the cells P covers (those of its box, or column by column its exact y-range) and tests their edges
+   against P with `_geom_kernel.separated` (touching counts as meeting, to within the world's `tau`), the
+   lowest obstacle index first in each cell (lists are sorted by obstacle), skipping obstacles not below the
+   best hit so far.
 The verdict is the lowest index of an obstacle P meets, as shapely's STRtree query reports it.
 
 Hit codes, here and in every compiled collision module: FREE (-1), BOUNDS (-2, a corner beyond a side of the
@@ -23,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from starplanner.collision._geom_kernel import crossing, separated, slab_span
+from starplanner.collision._geom_kernel import bbox, crossing, separated, slab_span
 
 _OPTS = {"cache": True, "error_model": "python"}
 FREE, BOUNDS = -1, -2
@@ -53,10 +55,10 @@ def _index(v, lo, inv, n):
 
 
 @njit(**_OPTS)
-def _edge_misses(px, py, m, e, wf, tau):
+def _edge_misses(px, py, m, box, e, wf, tau):
     """`separated` for edge e of the world."""
     o = HEADER + 4 * e
-    return separated(px, py, m, wf[o], wf[o + 1], wf[o + 2], wf[o + 3], tau)
+    return separated(px, py, m, box, wf[o], wf[o + 1], wf[o + 2], wf[o + 3], tau)
 
 
 @njit(**_OPTS)
@@ -93,30 +95,26 @@ def inside_below(qx, qy, best, wf, wi):
 
 
 @njit(**_OPTS)
-def _cell_hit(px, py, m, c, best, wf, wi):
+def _cell_hit(px, py, m, box, c, best, wf, wi):
     """The lowest obstacle below `best` with an edge listed in cell c meeting the polygon, else `best`."""
     ce, owner, tau = wi[CE], wi[EO], wf[TAU]
     for k in range(wi[wi[CS] + c], wi[wi[CS] + c + 1]):
         e = wi[ce + k]
         if wi[owner + e] >= best:
             break
-        if not _edge_misses(px, py, m, e, wf, tau):
+        if not _edge_misses(px, py, m, box, e, wf, tau):
             return wi[owner + e]
     return best
 
 
 @njit(**_OPTS)
-def _edges_hit(px, py, m, best, any_hit, wf, wi):
-    """The lowest obstacle index below `best` with an edge meeting the convex polygon, else `best`: the cells of
-    its bounding box, or for a larger polygon those of its exact y-range column by column."""
+def _edges_hit(px, py, m, box, best, any_hit, wf, wi):
+    """The lowest obstacle index below `best` with an edge meeting the convex polygon (bounding box `box`), else
+    `best`: the cells of its bounding box, or for a larger polygon those of its exact y-range column by column."""
     x0, y0, cell, inv, delta = wf[X0], wf[Y0], wf[CELL], wf[INV], wf[DELTA]
     nx, ny = int(wf[NX]), int(wf[NY])
-    xmin, xmax, ymin, ymax = px[0], px[0], py[0], py[0]
-    for k in range(1, m):
-        xmin, xmax = min(xmin, px[k]), max(xmax, px[k])
-        ymin, ymax = min(ymin, py[k]), max(ymax, py[k])
-    i0, i1 = _index(xmin - delta, x0, inv, nx), _index(xmax + delta, x0, inv, nx)
-    j0, j1 = _index(ymin - delta, y0, inv, ny), _index(ymax + delta, y0, inv, ny)
+    i0, i1 = _index(box[0] - delta, x0, inv, nx), _index(box[1] + delta, x0, inv, nx)
+    j0, j1 = _index(box[2] - delta, y0, inv, ny), _index(box[3] + delta, y0, inv, ny)
     small = (i1 - i0 + 1) * (j1 - j0 + 1) <= 6
     for i in range(i0, i1 + 1):
         if not small:
@@ -128,40 +126,31 @@ def _edges_hit(px, py, m, best, any_hit, wf, wi):
             c = j * nx + i
             if wi[wi[CS] + c] == wi[wi[CS] + c + 1]:
                 continue
-            best = _cell_hit(px, py, m, c, best, wf, wi)
+            best = _cell_hit(px, py, m, box, c, best, wf, wi)
             if any_hit and best < (1 << 62):
                 return best
     return best
 
 
 @njit(**_OPTS)
-def box_free(px, py, m, wf, wi):
-    """Whether every cell the bounding box of (px, py)[:m] (grown by delta) meets is free: no edge listed in it
+def box_free(box, wf, wi):
+    """Whether every cell the box (xmin, xmax, ymin, ymax), grown by delta, meets is free: no edge listed in it
     and its reference inside no obstacle, so that nothing in the box can meet an obstacle (4 look-ups of the
     summed-area table)."""
-    xmin, xmax, ymin, ymax = px[0], px[0], py[0], py[0]
-    for k in range(1, m):
-        xmin, xmax = min(xmin, px[k]), max(xmax, px[k])
-        ymin, ymax = min(ymin, py[k]), max(ymax, py[k])
     nx, ny = int(wf[NX]), int(wf[NY])
     x0, y0, inv, delta = wf[X0], wf[Y0], wf[INV], wf[DELTA]
-    i0, i1 = _index(xmin - delta, x0, inv, nx), _index(xmax + delta, x0, inv, nx) + 1
-    j0, j1 = _index(ymin - delta, y0, inv, ny), _index(ymax + delta, y0, inv, ny) + 1
+    i0, i1 = _index(box[0] - delta, x0, inv, nx), _index(box[1] + delta, x0, inv, nx) + 1
+    j0, j1 = _index(box[2] - delta, y0, inv, ny), _index(box[3] + delta, y0, inv, ny) + 1
     o, w = wi[SA], nx + 1
     return wi[o + j1 * w + i1] - wi[o + j0 * w + i1] - wi[o + j1 * w + i0] + wi[o + j0 * w + i0] == 0
 
 
 @njit(**_OPTS)
-def polygon_hit(px, py, m, any_hit, wf, wi):
-    """FREE or the lowest index of an obstacle the convex polygon (px, py)[:m] (CCW) meets (with `any_hit`:
-    some obstacle it meets, found sooner)."""
-    if box_free(px, py, m, wf, wi):
-        return FREE
-    best = _edges_hit(px, py, m, 1 << 62, any_hit, wf, wi)
-    if any_hit and best < (1 << 62):
-        return best
+def _inside_any(px, py, m, best, wf, wi):
+    """(the lowest obstacle below best containing a point of the polygon, else best; the obstacle of an
+    undecided crossing, or -1): each vertex in turn as the point, then the centroid, until one decides."""
     undecided = -1
-    for k in range(m + 1):  # q: each vertex in turn, then the centroid
+    for k in range(m + 1):
         if k < m:
             qx, qy = px[k], py[k]
         else:
@@ -171,13 +160,24 @@ def polygon_hit(px, py, m, any_hit, wf, wi):
                 qy += py[t] / m
         status, j = inside_below(qx, qy, best, wf, wi)
         if status >= 0:
-            undecided = -1
-            if status == 1:
-                best = j
-            break
+            return (j if status == 1 else best), -1
         undecided = j
+    return best, undecided
+
+
+@njit(**_OPTS)
+def polygon_hit(px, py, m, any_hit, wf, wi):
+    """FREE or the lowest index of an obstacle the convex polygon (px, py)[:m] (CCW) meets (with `any_hit`:
+    some obstacle it meets, found sooner). Containment first (a point of the polygon inside an obstacle), then
+    the edges of the obstacles below that one: the lower of the two is the lowest obstacle met."""
+    box = bbox(px, py, m)
+    if box_free(box, wf, wi):
+        return FREE
+    best, undecided = _inside_any(px, py, m, 1 << 62, wf, wi)
+    if not (any_hit and best < (1 << 62)):
+        best = _edges_hit(px, py, m, box, best, any_hit, wf, wi)
     if undecided >= 0:
-        best = min(best, undecided)
+        best = min(best, undecided)  # no point of the polygon decided: conservatively, a hit
     return FREE if best == (1 << 62) else best
 
 

@@ -19,7 +19,7 @@ import math
 import numpy as np
 from numba import njit
 
-from starplanner.collision._geom_kernel import hull
+from starplanner.collision._geom_kernel import bbox, hull
 from starplanner.collision._narrow_kernel import (
     BOUNDS,
     CTOL,
@@ -89,7 +89,7 @@ def _hull_code(any_hit, wf, wi, bx, by, hx, hy):
     """BOUNDS, FREE or an obstacle: the hull of the two footprints in (bx, by)[0:8]."""
     if outside(bx, by, 8, wf):
         return BOUNDS
-    if box_free(bx, by, 8, wf, wi):
+    if box_free(bbox(bx, by, 8), wf, wi):
         return FREE
     m = hull(bx, by, 8, hx, hy)
     return polygon_hit(hx, hy, m, any_hit, wf, wi)
@@ -162,7 +162,7 @@ def confirm(prim, lo, hi, grow, what, any_hit, wf, wi, bx, by, hx, hy):
 
 
 @njit(**_OPTS)
-def _surely_free(prim, sag, wf, wi, bx, by):
+def _surely_free(prim, sag, wf, wi):
     """Whether the whole sweep of prim (its hulls grown by sag) surely meets nothing: the curve in pieces of at
     most a quarter turn, each inside the box of its ends grown by its own sagitta (a chord's, at most a quarter
     turn), the box grown by the grown body's reach, inside the bounds and over free cells only."""
@@ -176,10 +176,10 @@ def _surely_free(prim, sag, wf, wi, bx, by):
     for i in range(pieces):
         xb, yb, _ = pose_at(prim, length * (i + 1) / pieces)
         r = rho + sagitta(length / pieces, k, 0.0)
-        bx[0], bx[1], by[0], by[1] = min(xa, xb) - r, max(xa, xb) + r, min(ya, yb) - r, max(ya, yb) + r
-        if bx[0] < wf[XMIN] - tol or bx[1] > wf[XMAX] + tol or by[0] < wf[YMIN] - tol or by[1] > wf[YMAX] + tol:
+        box = (min(xa, xb) - r, max(xa, xb) + r, min(ya, yb) - r, max(ya, yb) + r)
+        if box[0] < wf[XMIN] - tol or box[1] > wf[XMAX] + tol or box[2] < wf[YMIN] - tol or box[3] > wf[YMAX] + tol:
             return False
-        if not box_free(bx, by, 2, wf, wi):
+        if not box_free(box, wf, wi):
             return False
         xa, ya = xb, yb
     return True
@@ -193,7 +193,7 @@ def _prim_hit(prim, any_hit, wf, wi, bx, by, hx, hy):
     if k != 0.0 and length != 0:
         n = hull_count(length, k, prim[5], wf[REACH], wf[SWEEP_TOL])
         sag = sagitta(length / n, abs(k), wf[REACH])
-    if _surely_free(prim, sag, wf, wi, bx, by):
+    if _surely_free(prim, sag, wf, wi):
         return False, 0.0, FREE
     _corners_at(prim, 0.0, sag - wf[CTOL], wf, bx, by, 4)
     for j in range(n):
