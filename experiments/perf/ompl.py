@@ -1,8 +1,9 @@
-"""OMPL's motion checks, per-state (OMPL's discrete checks of a grown footprint) against batched (one sweep per
-motion, starplanner.motion), in one run: the share of planning time in collision checking (timers inside the
-planner's own callbacks, nothing monkeypatched), motions checked per second, RRT* iterations per second, and the
-length RRT* and BIT* reach at 0.1 / 0.3 / 1 / 3 s; and a per-state RRT* given 20 s as the target a batched one
-given 3 s should reach."""
+"""OMPL's motion checks, per-state (OMPL's discrete checks of a grown footprint) against batched (one compiled
+sweep per motion, starplanner.motion), in one run: the share of planning time in collision checking (timers inside
+the planner's own callbacks, nothing monkeypatched), motions checked per second, RRT* iterations per second beside
+the same planner with always-true Python checks (the ceiling any Python checker can reach), and the length RRT*
+and BIT* reach at 0.1 / 0.3 / 1 / 3 s; and a per-state RRT* given 20 s as the target a batched one given 3 s should
+reach."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ import pandas as pd
 from experiments.perf.maps import fresh_world, scene_by_name, scene_pool
 
 MODES = ("per-state", "batched")
+ALWAYS_VALID = "always-valid"  # the peer of `rrtstar_iterations`: the same planner, every check a Python True
 CHECKPOINTS = (0.1, 0.3, 1.0, 3.0)
 ANYTIME_SCENES = ("three-polygons", "medium-0", "dense-0", "warehouse-1")
 
@@ -60,8 +62,33 @@ def ompl_checker_share(budget=1.0, repeat=3, scene_name="medium-0") -> pd.DataFr
     return pd.DataFrame(rows)
 
 
+def _always_valid_planner(**params):
+    """RRT* (Reeds-Shepp) exactly as the registry builds it, with the state and motion checks replaced by Python
+    callbacks that return True at once: the most iterations per second any Python checker can give it."""
+    from ompl import base as ob
+
+    from starplanner.registry import planner_factory
+
+    base = planner_factory("ompl-rrtstar-rs")
+
+    class AlwaysValid(ob.MotionValidator):
+        def checkMotion(self, s1, s2, lastValid=None):  # noqa: N802 (OMPL's name)
+            return True
+
+    class AlwaysValidRRTstar(base):
+        def _problem(self, scene, stop):
+            prob = super()._problem(scene, stop)
+            prob.ss.setStateValidityChecker(lambda state: True)
+            prob.validator = AlwaysValid(prob.si)
+            prob.si.setMotionValidator(prob.validator)
+            return prob
+
+    return AlwaysValidRRTstar(**params)
+
+
 def rrtstar_iterations(budget=1.0, repeat=3, scene_name="medium-0") -> pd.DataFrame:
-    """RRT* iterations per second under a time budget, per-state against batched.
+    """RRT* iterations per second under a time budget: per-state, batched, and the same planner with every check
+    an always-true Python callback (`ALWAYS_VALID`, the ceiling of a Python checker), one after the other.
 
     Iterations are termination-condition polls, one per iteration of RRT*'s main loop.
 
@@ -77,16 +104,17 @@ def rrtstar_iterations(budget=1.0, repeat=3, scene_name="medium-0") -> pd.DataFr
     Returns
     -------
     pandas.DataFrame
-        One row per run: motion_check, seed, iterations, ompl_s and iterations_per_s.
+        One row per run: motion_check (or ALWAYS_VALID), seed, iterations, ompl_s and iterations_per_s.
     """
     from starplanner import get_planner
 
     s = scene_by_name("random-medium", scene_name)
     rows = []
-    for mode in MODES:
+    for mode in (*MODES, ALWAYS_VALID):
         for seed in range(repeat):
-            r = get_planner("ompl-rrtstar-rs", motion_check=mode, iterations=10**9).plan(
-                fresh_world(s), seed=seed, time_limit=budget)
+            planner = _always_valid_planner(iterations=10**9) if mode == ALWAYS_VALID else get_planner(
+                "ompl-rrtstar-rs", motion_check=mode, iterations=10**9)
+            r = planner.plan(fresh_world(s), seed=seed, time_limit=budget)
             rows.append({"motion_check": mode, "seed": seed, "iterations": r.stats.get("iterations"),
                          "ompl_s": r.stats.get("ompl_time"),
                          "iterations_per_s": r.stats.get("iterations", 0) / r.stats.get("ompl_time", math.nan)})

@@ -122,6 +122,7 @@ def run_perf(out: Path, quick: bool = False, sizes: tuple[int, ...] | None = Non
     files += star_files
     say("checker throughput")
     ct = checker_throughput(5000 if quick else 50000, repeat=3 if quick else 7)
+    files += write_tables(ct["table"], out, "checker_throughput")
     say("OMPL: per-state against batched motion checks")
     share = ompl_checker_share(0.3 if quick else 1.0, repeat=1 if quick else 3)
     share_md = share.groupby(["planner", "motion_check"]).median(numeric_only=True).reset_index()

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from experiments.perf.ompl import CHECKPOINTS, MODES
+from experiments.perf.ompl import ALWAYS_VALID, CHECKPOINTS, MODES
 from experiments.perf.shortest_path import BRUTE, FULL, LAZY, PEER
 
 # Fields with one value per map of the many-queries comparison; in the JSON, one key `<field>_at_<vertices>` each.
@@ -68,6 +68,14 @@ class PerfSummary:
     rrtstar_batched_3s_over_per_state_20s_length_median
         Batched RRT* at 3 s over per-state RRT* at the long budget (None: the long runs were not made; the
         JSON then has no such key).
+    checker_pose_speedup_vs_shapely, checker_motion_in_shapely_poses
+        Medians over `checker.SCENES` of the compiled checker's vectorised poses per second over the shapely
+        reference's, and of a 3 m Reeds-Shepp motion check's time in vectorised shapely pose tests.
+    ompl_checker_share_median_rrtstar_batched, ompl_checker_share_median_bitstar_batched
+        The share of RRT*'s and of BIT*'s planning time in the batched collision checks.
+    rrtstar_iterations_per_s_median_always_valid, rrtstar_always_valid_over_batched_iterations
+        RRT* with always-true Python checks (`ompl.ALWAYS_VALID`): its iterations per second, and their ratio
+        to the batched RRT*'s (the most a faster Python checker could still give).
     """
 
     machine: dict
@@ -99,6 +107,12 @@ class PerfSummary:
     ompl_motions_per_s_ratio_batched_over_per_state: float
     ompl_length_median_at: Mapping[str, Mapping[str, float]]
     rrtstar_batched_3s_over_per_state_20s_length_median: float | None = None
+    checker_pose_speedup_vs_shapely: float = math.nan
+    checker_motion_in_shapely_poses: float = math.nan
+    ompl_checker_share_median_rrtstar_batched: float = math.nan
+    ompl_checker_share_median_bitstar_batched: float = math.nan
+    rrtstar_iterations_per_s_median_always_valid: float = math.nan
+    rrtstar_always_valid_over_batched_iterations: float = math.nan
 
     @classmethod
     def from_tables(cls, *, machine: dict, shortest_path: pd.DataFrame, many_queries: pd.DataFrame,
@@ -133,6 +147,7 @@ class PerfSummary:
         largest = largest[largest["vertices"] == largest["vertices"].max()]
         total, per_query = _query_speedups(many_queries)
         per_state, batched = (_mode_medians(ompl_share, rrtstar_iterations, mode) for mode in MODES)
+        always = _mode_medians(ompl_share, rrtstar_iterations, ALWAYS_VALID)["iterations_per_s"]
         return cls(
             machine=machine,
             speedup_vs_extremitypathfinder_at_400=_speedup(sp, 400, PEER),
@@ -166,6 +181,12 @@ class PerfSummary:
                                                              / per_state["motions_per_checker_s"]),
             ompl_length_median_at=_anytime_medians(anytime),
             rrtstar_batched_3s_over_per_state_20s_length_median=_long_budget_ratio(anytime),
+            checker_pose_speedup_vs_shapely=checker.get("pose_speedup_median", math.nan),
+            checker_motion_in_shapely_poses=checker.get("motion_in_shapely_poses_median", math.nan),
+            ompl_checker_share_median_rrtstar_batched=_planner_share(ompl_share, "ompl-rrtstar-rs"),
+            ompl_checker_share_median_bitstar_batched=_planner_share(ompl_share, "ompl-bitstar-rs"),
+            rrtstar_iterations_per_s_median_always_valid=always,
+            rrtstar_always_valid_over_batched_iterations=always / batched["iterations_per_s"],
         )
 
     def to_json_dict(self) -> dict:
@@ -271,6 +292,12 @@ def _mode_medians(share: pd.DataFrame, iterations: pd.DataFrame, mode: str) -> d
 
     return {"share": median(share, "share"), "motions_per_checker_s": median(share, "motions_per_checker_s"),
             "iterations_per_s": median(iterations, "iterations_per_s")}
+
+
+def _planner_share(share: pd.DataFrame, planner: str) -> float:
+    """The median share of `planner`'s batched runs' time in collision checking (NaN: none)."""
+    df = share[(share["planner"] == planner) & (share["motion_check"] == "batched")]
+    return float(df["share"].median()) if len(df) else math.nan
 
 
 def _query_speedups(mq: pd.DataFrame) -> tuple[dict[int, float], dict[int, float]]:
