@@ -1,8 +1,8 @@
 """One metrics module: every planner's path is scored here, never by the planner itself.
 
 `evaluate(path, scene)` returns `Metrics`, including the single `valid` verdict: collision-free (swept body,
-see collision.py, by the world's `validator_checker`, which shares no state with the planners' checker and never
-builds an occupancy grid), curvature <= 1/R, heading continuous along the path (exact primitives are continuous
+see collision.py, by the world's `validator_checker`, which shares no state with the planners' checker: its own
+STRtree and its own prepared world), curvature <= 1/R, heading continuous along the path (exact primitives are continuous
 within themselves; the junctions are checked), and start and goal reached within 1 cm and 0.5 degrees
 (scaled to the scene for very small scenes).
 
@@ -146,11 +146,10 @@ def evaluate(path: Path, scene: Scene, clearance_step: float | None = None,
 
 def validator_checker(scene) -> CollisionChecker:
     """The validator's own checker: the world's `validator_checker` (no state a planner's checker holds, its
-    occupancy grid least of all, is trusted), or for a scene-like object without a world a fresh one that never
-    builds the grid."""
+    prepared world least of all, is trusted), or for a scene-like object without a world a fresh one."""
     world = getattr(scene, "world", scene)
     checker = getattr(world, "validator_checker", None)
-    return checker if isinstance(checker, CollisionChecker) else CollisionChecker(scene, grid=False)
+    return checker if isinstance(checker, CollisionChecker) else CollisionChecker(scene)
 
 
 def _clearances(path: Path, checker, step: float | None, wanted: bool) -> np.ndarray:

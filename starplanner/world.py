@@ -3,7 +3,7 @@
 A `World` is what a map is before anyone asks a question of it: probing it for free poses needs no start or
 goal. A query (`starplanner.scene.Scene`) is a world plus a start and a goal pose. Constructing a World
 validates it (SceneError on any problem); its checker is built once, when first asked for, and shared by the
-planners; the validator has a checker of its own (`validator_checker`), which never builds the occupancy grid.
+planners; the validator has a checker of its own (`validator_checker`), with its own prepared world.
 """
 
 from __future__ import annotations
@@ -65,9 +65,9 @@ class World:
     @cached_property
     def validator_checker(self) -> CollisionChecker:
         """The validator's own collision checker (`starplanner.metrics`), built once and never handed to a
-        planner: it shares no state with `checker` (its own STRtree) and never builds the occupancy grid, so a
+        planner: it shares no state with `checker` (its own STRtree and its own prepared world), so a
         broad phase a planner's checker got wrong cannot approve a colliding path."""
-        return CollisionChecker(self, grid=False)
+        return CollisionChecker(self)
 
     def pose_problem(self, pose: Pose) -> str | None:
         """Why the vehicle cannot stand at `pose`, in words (the tracking point outside the bounds, the footprint
