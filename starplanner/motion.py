@@ -26,8 +26,6 @@ import math
 import time
 from dataclasses import dataclass
 
-import numpy as np
-
 from starplanner import _jit
 from starplanner.collision import CollisionChecker, body_reach
 from starplanner.path import Path
@@ -73,6 +71,7 @@ class MotionCheck:
         self._hulls_per_radian = 1.0 / dphi if dphi > 0 else math.inf
         core = checker.prepare().core if hasattr(checker, "prepare") else None  # built now, outside any timed check
         self._compiled = _mk is not None and space == "rs" and core is not None
+        self._world = (core.wf, core.wi) if self._compiled else None
 
     def path(self, a: Pose, b: Pose) -> Path:
         return motion_path(a, b, self.radius, self.space, self.symmetric)
@@ -94,9 +93,8 @@ class MotionCheck:
         Python path must answer (no compiled core, a Dubins space, or no word: Python's steering raises)."""
         if not self._compiled:
             return None
-        w = self.checker.core
-        r = _mk.rs_motion(np.array(a, dtype=float), np.array(b, dtype=float), self.radius, self._hulls_per_radian,
-                          float(self.max_hulls), any_hit, w.wf, w.wi)
+        r = _mk.rs_motion(float(a[0]), float(a[1]), float(a[2]), float(b[0]), float(b[1]), float(b[2]), self.radius,
+                          self._hulls_per_radian, float(self.max_hulls), any_hit, *self._world)
         return None if r[0] == _mk.NO_CURVE else r
 
     def _admitted(self, a: Pose, b: Pose) -> Path | None:

@@ -35,8 +35,11 @@ def _estimate(prims, n, hulls_per_radian):
 
 
 @njit(**_OPTS)
-def rs_motion(a, b, radius, hulls_per_radian, max_hulls, any_hit, wf, wi):
-    """(status, s, x, y, theta, what, length) of the motion a -> b (x, y, theta each) on the Reeds-Shepp space."""
+def rs_motion(ax, ay, at, bx, by, bt, radius, hulls_per_radian, max_hulls, any_hit, wf, wi):
+    """(status, s, x, y, theta, what, length) of the motion (ax, ay, at) -> (bx, by, bt) on the Reeds-Shepp
+    space."""
+    a, b = np.empty(3), np.empty(3)
+    a[0], a[1], a[2], b[0], b[1], b[2] = ax, ay, at, bx, by, bt
     prims = np.empty((5, 6))
     n = rs_primitives(a, b, radius, prims)
     if n == NO_WORD:
@@ -54,7 +57,7 @@ def _warm() -> None:
     from starplanner.collision._narrow_kernel import empty_world
 
     wf, wi = empty_world()
-    rs_motion(np.array([4.0, 5.0, 0.0]), np.array([6.0, 5.5, 0.3]), 1.0, 20.0, 10_000.0, True, wf, wi)
+    rs_motion(4.0, 5.0, 0.0, 6.0, 5.5, 0.3, 1.0, 20.0, 10_000.0, True, wf, wi)
 
 
 _warm()

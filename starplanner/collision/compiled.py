@@ -51,7 +51,22 @@ def primitives_array(path: Path) -> np.ndarray:
 
 
 def what_of(code: int) -> str:
-    """A hit code's words, as the reference writes them ("the bounds", "obstacle 3")."""
+    """A hit code's words, as the reference writes them.
+
+    Parameters
+    ----------
+    code : int
+        BOUNDS (-2) or an obstacle's index.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> what_of(-2), what_of(3)
+    ('the bounds', 'obstacle 3')
+    """
     return "the bounds" if code == BOUNDS else f"obstacle {int(code)}"
 
 
@@ -77,8 +92,31 @@ class CompiledChecks:
     # -- poses ----------------------------------------------------------------------------------------
 
     def pose_codes(self, poses: np.ndarray, grow=0.0, any_hit: bool = False) -> np.ndarray:
-        """Per pose (N, >=3): -1 valid, -2 leaves the bounds, else the lowest index of an obstacle it overlaps
-        (`any_hit`: some obstacle, sooner). The footprint is grown by `grow` (one value or one per pose)."""
+        """What each pose's footprint meets, in one compiled call.
+
+        Parameters
+        ----------
+        poses : numpy.ndarray
+            (N, >=3) x, y, theta.
+        grow : float or numpy.ndarray
+            Pushes each side of the footprint out (one value or one per pose).
+        any_hit : bool
+            Report some obstacle met, found sooner, instead of the lowest index.
+
+        Returns
+        -------
+        numpy.ndarray
+            (N,) int64: -1 valid, -2 leaves the bounds, else the (lowest) index of an obstacle it overlaps.
+
+        Examples
+        --------
+        >>> import shapely
+        >>> from starplanner.world import World
+        >>> from starplanner.scene import Vehicle
+        >>> c = World((0, 0, 10, 10), (shapely.box(4, 0, 5, 10),), Vehicle(1.0, 0.6, 1.0)).checker
+        >>> c.pose_codes(np.array([[2.0, 5.0, 0.0], [4.5, 5.0, 0.0], [0.2, 5.0, 0.0]])).tolist()
+        [-1, 0, -2]
+        """
         poses = np.atleast_2d(np.asarray(poses, dtype=float))
         grow = np.ascontiguousarray(np.broadcast_to(np.asarray(grow, dtype=float), (len(poses),)))
         w = self.core
@@ -181,7 +219,27 @@ class CompiledChecks:
         return self._batch(paths, True)[0] == _pk.FREE_PATH
 
     def first_collisions(self, paths) -> list[Collision | None]:
-        """`first_collision` of many paths in one compiled call (the same answers)."""
+        """`first_collision` of many paths in one compiled call (the same answers).
+
+        Parameters
+        ----------
+        paths : sequence of Path
+
+        Returns
+        -------
+        list of Collision or None
+            Per path, where it first collides and with what (None: free).
+
+        Examples
+        --------
+        >>> import shapely
+        >>> from starplanner.path import line
+        >>> from starplanner.world import World
+        >>> from starplanner.scene import Vehicle
+        >>> c = World((0, 0, 10, 10), (shapely.box(4, 0, 5, 10),), Vehicle(1.0, 0.6, 1.0)).checker
+        >>> [h and (round(h.s, 2), h.what) for h in c.first_collisions([Path([line(Pose(1, 5, 0), 6.0)])])]
+        [(2.5, 'obstacle 0')]
+        """
         paths = list(paths)
         if self.core is None or any(not p.primitives for p in paths):
             return [self.first_collision(p) for p in paths]
