@@ -1,7 +1,8 @@
 """Collision checking throughput, the compiled narrow phase and the shapely reference side by side in one process:
 footprint poses checked per second (vectorised and one at a time) and the cost of a 3 m Reeds-Shepp motion check
 in shapely pose tests, on the study's scenes. Every figure that matters is a ratio of two measurements made on the
-same poses or motions one after the other, so the machine's speed (and its load) cancels."""
+same poses or motions, timed in pairs (one, then the other, each repeat), and the medians of the pairs' ratios are
+reported, so the machine's speed (and a load that changes during the run) cancels."""
 
 from __future__ import annotations
 
@@ -14,14 +15,19 @@ import pandas as pd
 SCENES = ("dense-0", "medium-0", "warehouse-1", "three-polygons")  # from `maps.scene_pool`
 
 
-def _rate(f, count: int, repeat: int) -> float:
-    """Median of `repeat` runs of f(), as count / seconds."""
-    times = []
+def _paired(fast, ref, fast_count: int, ref_count: int, repeat: int) -> tuple[float, float, float]:
+    """(fast's rate, ref's rate, the median of their per-repeat ratios): each repeat times fast() then ref(), so
+    that a load changing during the run weighs on both alike; rates are count / median seconds."""
+    tf, tr = [], []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t0)
-    return count / float(np.median(times))
+        fast()
+        tf.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        ref()
+        tr.append(time.perf_counter() - t0)
+    ratios = [(fast_count / a) / (ref_count / b) for a, b in zip(tf, tr, strict=True)]
+    return fast_count / float(np.median(tf)), ref_count / float(np.median(tr)), float(np.median(ratios))
 
 
 def _motions(scene, checker, n: int, rng) -> list:
@@ -55,19 +61,25 @@ def scene_throughput(scene, n: int, repeat: int, motions: int = 300, seed: int =
     pairs = _motions(scene, fast, motions, rng)
     R = scene.vehicle.turning_radius
     mf, mr = MotionCheck(fast, R), MotionCheck(ref, R)
-    row = {"scene": scene.name, "obstacles": len(scene.obstacles),
-           "vectorised_poses_per_s": _rate(lambda: fast.poses_valid(poses), n, repeat),
-           "reference_vectorised_poses_per_s": _rate(lambda: ref.poses_valid(poses), n, repeat),
-           "single_poses_per_s": _rate(lambda: [fast.pose_valid(p) for p in single], m, repeat),
-           "reference_single_poses_per_s": _rate(lambda: [ref.pose_valid(p) for p in single], m, repeat),
-           "motions_per_s": _rate(lambda: [mf.check(a, e) for a, e in pairs], len(pairs), repeat),
-           "reference_motions_per_s": _rate(lambda: [mr.check(a, e) for a, e in pairs[:60]], 60, max(1, repeat // 2)),
-           "motions_colliding": sum(not mf.check(a, e) for a, e in pairs) / len(pairs)}
-    row["pose_speedup"] = row["vectorised_poses_per_s"] / row["reference_vectorised_poses_per_s"]
-    row["single_pose_speedup"] = row["single_poses_per_s"] / row["reference_single_poses_per_s"]
-    # a 3 m motion check's time in vectorised shapely pose tests (the issue's unit), compiled and reference
-    row["motion_in_shapely_poses"] = row["reference_vectorised_poses_per_s"] / row["motions_per_s"]
-    row["reference_motion_in_shapely_poses"] = row["reference_vectorised_poses_per_s"] / row["reference_motions_per_s"]
+    vec, vec_ref, pose_speedup = _paired(lambda: fast.poses_valid(poses), lambda: ref.poses_valid(poses), n, n,
+                                         repeat)
+    one, one_ref, one_speedup = _paired(lambda: [fast.pose_valid(p) for p in single],
+                                        lambda: [ref.pose_valid(p) for p in single], m, m, repeat)
+    k = min(len(pairs), 60)  # the reference's motions are slow: a fifth of them, paired with the poses
+    mot, mot_ref, _ = _paired(lambda: [mf.check(a, e) for a, e in pairs],
+                              lambda: [mr.check(a, e) for a, e in pairs[:k]], len(pairs), k, max(1, repeat // 2))
+    # a 3 m motion check's time in vectorised shapely pose tests (the issue's unit): each repeat times the
+    # motions, then the reference's vectorised poses
+    _, _, mot_over_pose = _paired(lambda: [mf.check(a, e) for a, e in pairs], lambda: ref.poses_valid(poses),
+                                  len(pairs), n, repeat)
+    row = {"scene": scene.name, "obstacles": len(scene.obstacles), "vectorised_poses_per_s": vec,
+           "reference_vectorised_poses_per_s": vec_ref, "single_poses_per_s": one,
+           "reference_single_poses_per_s": one_ref,
+           "motions_per_s": mot, "reference_motions_per_s": mot_ref,
+           "motions_colliding": sum(not mf.check(a, e) for a, e in pairs) / len(pairs),
+           "pose_speedup": pose_speedup, "single_pose_speedup": one_speedup,
+           "motion_in_shapely_poses": 1.0 / mot_over_pose,
+           "reference_motion_in_shapely_poses": vec_ref / mot_ref}
     return row
 
 
