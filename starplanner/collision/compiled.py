@@ -78,8 +78,11 @@ class CompiledChecks:
         """The prepared world, built on first use; None where the reference answers (see `core_problem`)."""
         if self._core is None and self._core_wanted:
             self._core_wanted = False
-            w = PreparedWorld.build(self.world.bounds, self.obstacles, self.vehicle, self.contact_tolerance,
-                                    self.sweep_tolerance)
+            try:
+                w = PreparedWorld.build(self.world.bounds, self.obstacles, self.vehicle, self.contact_tolerance,
+                                        self.sweep_tolerance)
+            except (ValueError, TypeError, MemoryError) as exc:  # the reference answers instead: never a crash
+                w = PreparedWorld(None, None, 0.0, 0, 0, f"the compiled core cannot prepare this world ({exc})")
             self.core_problem = w.problem
             self._core = w if w.problem is None else None
         return self._core
@@ -135,14 +138,14 @@ class CompiledChecks:
         w = self.core
         if w is None:
             return super().pose_valid(pose, grow)
-        return _nk.pose_code(pose.x, pose.y, pose.theta, float(grow), True, w.wf, w.wi) == FREE
+        return _nk.pose_code(float(pose.x), float(pose.y), float(pose.theta), float(grow), True, w.wf, w.wi) == FREE
 
     def pose_problem(self, pose: Pose) -> str | None:
         """Why a pose is invalid, in words, or None."""
         w = self.core
         if w is None:
             return super().pose_problem(pose)
-        code = _nk.pose_code(pose.x, pose.y, pose.theta, 0.0, False, w.wf, w.wi)
+        code = _nk.pose_code(float(pose.x), float(pose.y), float(pose.theta), 0.0, False, w.wf, w.wi)
         if code == BOUNDS:
             return "footprint leaves the bounds"
         return None if code == FREE else f"footprint collides with obstacle {code}"
