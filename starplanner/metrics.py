@@ -2,8 +2,8 @@
 
 `evaluate(path, scene)` returns `Metrics`, including the single `valid` verdict: collision-free (swept body,
 see collision.py, by the world's `validator_checker`, which shares no state with the planners' checker: its own
-STRtree and its own prepared world), curvature <= 1/R, heading continuous along the path (exact primitives are continuous
-within themselves; the junctions are checked), and start and goal reached within 1 cm and 0.5 degrees
+STRtree and its own prepared world), curvature <= 1/R, heading continuous along the path (exact primitives are
+continuous within themselves; the junctions are checked), and start and goal reached within 1 cm and 0.5 degrees
 (scaled to the scene for very small scenes).
 
 Bench-MR's smoothness measures, defined on exact primitives rather than on sampled points:
