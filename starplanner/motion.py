@@ -6,9 +6,9 @@ Reeds-Shepp path, or the shortest Dubins path (on the symmetric Dubins space the
 b -> a, the latter driven backwards). `steering.motion_path` builds that curve as exact primitives; `MotionCheck`
 sweeps it with the validator's sweep (`CollisionChecker.collides` / `first_collision`). A path made of motions
 this check accepts is therefore accepted by the validator (the hulls of a concatenation are the hulls of its
-pieces), with no footprint margin and no sampling resolution to choose. On the Reeds-Shepp space the word, its
-primitives and the sweep are one compiled call (`collision._motion_kernel`, the same numbers); on Dubins spaces
-the word is Python's and the sweep one compiled call; with STARPLANNER_NO_JIT=1 both are the reference's.
+pieces), with no footprint margin and no sampling resolution to choose. The word, its primitives and the sweep
+are one compiled call (`collision._motion_kernel`, the same numbers as `motion_path` and the sweep); with
+STARPLANNER_NO_JIT=1 (or a world the compiled core refuses) the Python steering and the shapely reference answer.
 
 A single check is bounded: a motion whose sweep would need more than `max_hulls` hulls (a car thousands of
 times smaller than its turning radius, where the sweep tolerance, a thousandth of the car, asks for about
@@ -70,7 +70,7 @@ class MotionCheck:
         dphi = 4.0 * math.asin(min(1.0, math.sqrt(0.5 * checker.sweep_tolerance / r_far)))
         self._hulls_per_radian = 1.0 / dphi if dphi > 0 else math.inf
         core = checker.prepare().core if hasattr(checker, "prepare") else None  # built now, outside any timed check
-        self._compiled = _mk is not None and space == "rs" and core is not None
+        self._compiled = _mk is not None and core is not None
         self._world = (core.wf, core.wi) if self._compiled else None
 
     def path(self, a: Pose, b: Pose) -> Path:
@@ -89,12 +89,17 @@ class MotionCheck:
         self.stats.invalid += 1
 
     def _kernel(self, a, b, any_hit: bool):
-        """The compiled check of a -> b (x, y, theta each): `_motion_kernel.rs_motion`'s tuple, or None when the
-        Python path must answer (no compiled core, a Dubins space, or no word: Python's steering raises)."""
+        """The compiled check of a -> b (x, y, theta each): `_motion_kernel`'s tuple, or None when the Python path
+        must answer (no compiled core, or no word: Python's steering raises)."""
         if not self._compiled:
             return None
-        r = _mk.rs_motion(float(a[0]), float(a[1]), float(a[2]), float(b[0]), float(b[1]), float(b[2]), self.radius,
-                          self._hulls_per_radian, float(self.max_hulls), any_hit, *self._world)
+        ax, ay, at, bx, by, bt = (float(v) for v in (*a, *b))
+        if self.space == "rs":
+            r = _mk.rs_motion(ax, ay, at, bx, by, bt, self.radius, self._hulls_per_radian, float(self.max_hulls),
+                              any_hit, *self._world)
+        else:
+            r = _mk.dubins_motion(ax, ay, at, bx, by, bt, math.hypot(bx - ax, by - ay), self.radius, self.symmetric,
+                                  self._hulls_per_radian, float(self.max_hulls), any_hit, *self._world)
         return None if r[0] == _mk.NO_CURVE else r
 
     def _admitted(self, a: Pose, b: Pose) -> Path | None:
@@ -146,7 +151,7 @@ class MotionCheck:
         return self.check_xyt(a.x, a.y, a.theta, b.x, b.y, b.theta)
 
     def check_xyt(self, ax: float, ay: float, at: float, bx: float, by: float, bt: float) -> bool:
-        """`check` of the motion from (ax, ay, at) to (bx, by, bt): on the Reeds-Shepp space one compiled call."""
+        """`check` of the motion from (ax, ay, at) to (bx, by, bt): one compiled call."""
         t0 = time.perf_counter()
         try:
             self.stats.motions += 1

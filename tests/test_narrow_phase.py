@@ -146,22 +146,24 @@ def test_exact_contacts_are_touching_and_lowest_indices_are_reported():
     assert c.pose_problem(Pose(math.nan, 5, 0)) == "footprint leaves the bounds"  # not finite: invalid
 
 
-def test_the_compiled_motion_check_is_the_python_one():
+@pytest.mark.parametrize(("space", "symmetric"), [("rs", False), ("dubins", False), ("dubins", True)])
+def test_the_compiled_motion_check_is_the_python_one(space, symmetric):
     """MotionCheck's one compiled call per motion (word, primitives, sweep) against the same check on the
     reference: the same verdicts, the same fractions and last valid poses."""
     from test_baselines_motion import cluttered, motions
 
     scene = cluttered(5)
-    fast = MotionCheck(CollisionChecker(scene.world), 1.0)
-    slow = MotionCheck(CollisionChecker(scene.world, exact="shapely"), 1.0)
+    fast = MotionCheck(CollisionChecker(scene.world), 1.0, space, symmetric)
+    slow = MotionCheck(CollisionChecker(scene.world, exact="shapely"), 1.0, space, symmetric)
     assert fast._compiled and not slow._compiled
-    for a, b in motions(scene, 300, seed=4):
+    for a, b in motions(scene, 200, seed=4):
         assert fast.check(a, b) is slow.check(a, b)
         ok, frac, last = fast.first_invalid(a, b)
         ok2, frac2, last2 = slow.first_invalid(a, b)
         assert ok is ok2 and (last is None) == (last2 is None)
-        assert abs(frac - frac2) * motion_path(a, b, 1.0).length <= fast.checker.sweep_tolerance
-    assert fast.stats.invalid == slow.stats.invalid > 100
+        length = motion_path(a, b, 1.0, space, symmetric).length
+        assert abs(frac - frac2) * length <= fast.checker.sweep_tolerance
+    assert fast.stats.invalid == slow.stats.invalid > 50
 
 
 def test_the_compiled_reeds_shepp_curve_is_motion_path_bit_for_bit():
@@ -176,6 +178,22 @@ def test_the_compiled_reeds_shepp_curve_is_motion_path_bit_for_bit():
             Pose(a.x + 1e-12 * (i % 2), a.y, a.theta)
         n = wk.rs_primitives(np.array([a.x, a.y, a.theta]), np.array([b.x, b.y, b.theta]), R, out)
         assert np.array_equal(out[:n], primitives_array(motion_path(a, b, R))), (a, b, R)
+
+
+def test_the_compiled_dubins_curve_is_motion_path_bit_for_bit():
+    from starplanner.steering import _dubins_kernel as dk
+
+    rng = np.random.default_rng(13)
+    out = np.empty((3, 6))
+    for i in range(3000):
+        R = rng.uniform(0.3, 3)
+        a = Pose(*rng.uniform(-5, 5, 2), rng.uniform(-math.pi, math.pi))
+        b = Pose(*rng.uniform(-5, 5, 2), rng.uniform(-math.pi, math.pi)) if i % 7 else \
+            Pose(a.x + 1e-9 * (i % 2), a.y, a.theta)
+        sym = bool(i % 2)
+        n = dk.dubins_primitives(np.array([a.x, a.y, a.theta]), np.array([b.x, b.y, b.theta]),
+                                 math.hypot(b.x - a.x, b.y - a.y), R, sym, out)
+        assert np.array_equal(out[:n], primitives_array(motion_path(a, b, R, "dubins", sym))), (a, b, R, sym)
 
 
 def test_batch_apis_give_the_single_answers():

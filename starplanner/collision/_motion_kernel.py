@@ -1,6 +1,7 @@
-"""One motion of a sampling planner checked in one compiled call (numba): the Reeds-Shepp curve OMPL interpolates
-between two states (`steering._word_kernel.rs_primitives`, the numbers of `steering.motion_path`), bounded as
-`motion.MotionCheck` bounds it (its hull estimate against `max_hulls`), then swept (`_path_kernel.sweep`).
+"""One motion of a sampling planner checked in one compiled call (numba): the Reeds-Shepp or Dubins curve OMPL
+interpolates between two states (`steering._word_kernel.rs_primitives`, `steering._dubins_kernel`: the numbers of
+`steering.motion_path`), bounded as `motion.MotionCheck` bounds it (its hull estimate against `max_hulls`), then
+swept (`_path_kernel.sweep`).
 
 Statuses: `_path_kernel`'s FREE_PATH, HIT and TOO_LARGE, and REFUSED (more hulls than `max_hulls`: treated as
 colliding, unswept) and NO_WORD (no candidate word arrives: the caller asks the Python steering, which raises).
@@ -16,6 +17,7 @@ from numba import njit
 from starplanner.collision._narrow_kernel import FREE
 from starplanner.collision._path_kernel import sweep
 from starplanner.collision.sweep import MAX_SWEEP_HULLS
+from starplanner.steering._dubins_kernel import dubins_primitives
 from starplanner.steering._word_kernel import NO_WORD, rs_primitives
 
 _OPTS = {"cache": True, "error_model": "python"}
@@ -35,13 +37,8 @@ def _estimate(prims, n, hulls_per_radian):
 
 
 @njit(**_OPTS)
-def rs_motion(ax, ay, at, bx, by, bt, radius, hulls_per_radian, max_hulls, any_hit, wf, wi):
-    """(status, s, x, y, theta, what, length) of the motion (ax, ay, at) -> (bx, by, bt) on the Reeds-Shepp
-    space."""
-    a, b = np.empty(3), np.empty(3)
-    a[0], a[1], a[2], b[0], b[1], b[2] = ax, ay, at, bx, by, bt
-    prims = np.empty((5, 6))
-    n = rs_primitives(a, b, radius, prims)
+def _swept(prims, n, hulls_per_radian, max_hulls, any_hit, wf, wi):
+    """(status, s, x, y, theta, what, length) of the motion prims[:n] (NO_WORD: no curve)."""
     if n == NO_WORD:
         return NO_CURVE, 0.0, 0.0, 0.0, 0.0, FREE, 0.0
     length = 0.0
@@ -53,11 +50,32 @@ def rs_motion(ax, ay, at, bx, by, bt, radius, hulls_per_radian, max_hulls, any_h
     return status, s, x, y, th, what, length
 
 
+@njit(**_OPTS)
+def rs_motion(ax, ay, at, bx, by, bt, radius, hulls_per_radian, max_hulls, any_hit, wf, wi):
+    """(status, s, x, y, theta, what, length) of the motion (ax, ay, at) -> (bx, by, bt) on the Reeds-Shepp
+    space."""
+    a, b = np.empty(3), np.empty(3)
+    a[0], a[1], a[2], b[0], b[1], b[2] = ax, ay, at, bx, by, bt
+    prims = np.empty((5, 6))
+    return _swept(prims, rs_primitives(a, b, radius, prims), hulls_per_radian, max_hulls, any_hit, wf, wi)
+
+
+@njit(**_OPTS)
+def dubins_motion(ax, ay, at, bx, by, bt, dist, radius, symmetric, hulls_per_radian, max_hulls, any_hit, wf, wi):
+    """As `rs_motion` on the (symmetric) Dubins space; `dist` = hypot(b - a), as CPython computes it."""
+    a, b = np.empty(3), np.empty(3)
+    a[0], a[1], a[2], b[0], b[1], b[2] = ax, ay, at, bx, by, bt
+    prims = np.empty((3, 6))
+    n = dubins_primitives(a, b, dist, radius, symmetric, prims)
+    return _swept(prims, n, hulls_per_radian, max_hulls, any_hit, wf, wi)
+
+
 def _warm() -> None:
     from starplanner.collision._narrow_kernel import empty_world
 
     wf, wi = empty_world()
     rs_motion(4.0, 5.0, 0.0, 6.0, 5.5, 0.3, 1.0, 20.0, 10_000.0, True, wf, wi)
+    dubins_motion(4.0, 5.0, 0.0, 6.0, 5.5, 0.3, math.hypot(2.0, 0.5), 1.0, True, 20.0, 10_000.0, False, wf, wi)
 
 
 _warm()
