@@ -211,6 +211,8 @@ def test_batch_apis_give_the_single_answers():
     assert c.primitives_free(prims).tolist() == [c.path_free(p) for p in one]
     ref = CollisionChecker(scene.world, exact="shapely")
     assert ref.primitives_free(prims[:50]).tolist() == c.primitives_free(prims[:50]).tolist()
+    poses = _poses(scene.world, 300, np.random.default_rng(14))
+    assert [c.pose_valid_xyt(*p) for p in poses] == c.poses_valid(poses).tolist()
 
 
 def test_a_polygon_of_100k_vertices_works_within_bounded_time_and_memory():

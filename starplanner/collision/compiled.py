@@ -140,6 +140,34 @@ class CompiledChecks:
             return super().pose_valid(pose, grow)
         return _nk.pose_code(float(pose.x), float(pose.y), float(pose.theta), float(grow), True, w.wf, w.wi) == FREE
 
+    def pose_valid_xyt(self, x: float, y: float, theta: float, grow: float = 0.0) -> bool:
+        """`pose_valid` of the pose (x, y, theta) without building a `Pose` (OMPL's state validity callback).
+
+        Parameters
+        ----------
+        x, y, theta : float
+            The pose.
+        grow : float
+            Pushes each side of the footprint out.
+
+        Returns
+        -------
+        bool
+
+        Examples
+        --------
+        >>> import shapely
+        >>> from starplanner.world import World
+        >>> from starplanner.scene import Vehicle
+        >>> c = World((0, 0, 10, 10), (shapely.box(4, 0, 5, 10),), Vehicle(1.0, 0.6, 1.0)).checker
+        >>> c.pose_valid_xyt(2.0, 5.0, 0.0), c.pose_valid_xyt(3.6, 5.0, 0.0)
+        (True, False)
+        """
+        w = self.core
+        if w is None:
+            return super().pose_valid(Pose(x, y, theta), grow)
+        return _nk.pose_code(float(x), float(y), float(theta), float(grow), True, w.wf, w.wi) == FREE
+
     def pose_problem(self, pose: Pose) -> str | None:
         """Why a pose is invalid, in words, or None."""
         w = self.core
