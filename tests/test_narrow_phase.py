@@ -272,6 +272,7 @@ def test_the_plain_fallback_answers_without_numba():
             "w = World((0, 0, 20, 20), (shapely.box(9, 0, 11, 20),), Vehicle(1.0, 0.6, 1.0)); "
             "c = CollisionChecker(w); m = MotionCheck(c, 1.0); "
             "assert compiled._pk is None and c.core is None and not m._compiled; "
+            "import sys; assert not [k for k in sys.modules if k.endswith('_kernel')], sys.modules; "
             "assert c.pose_valid(Pose(5, 5, 0)) and not c.pose_valid(Pose(10, 5, 0)); "
             "assert not m.check(Pose(5, 5, 0), Pose(15, 5, 0)) and m.check(Pose(3, 5, 0), Pose(6, 6, 0.5)); "
             "print('plain ok')")

@@ -26,15 +26,38 @@ import numpy as np
 from numba import njit
 
 from starplanner.collision._geom_kernel import bbox, crossing, separated, slab_span
+from starplanner.collision._layout import (  # noqa: F401 (the layout's names, re-exported for the kernels)
+    BOUNDS,
+    CE,
+    CELL,
+    CS,
+    CTOL,
+    DELTA,
+    EO,
+    FREE,
+    FRONT,
+    HALF_W,
+    HEADER,
+    IHEADER,
+    II,
+    INV,
+    IS,
+    NX,
+    NY,
+    REACH,
+    REAR,
+    SA,
+    SWEEP_TOL,
+    TAU,
+    X0,
+    XMAX,
+    XMIN,
+    Y0,
+    YMAX,
+    YMIN,
+)
 
 _OPTS = {"cache": True, "error_model": "python"}
-FREE, BOUNDS = -1, -2
-HEADER = 24  # floats before the edges in wf; see `unpack`
-IHEADER = 12  # ints before the arrays in wi: counts (edges, cells, incidences, in-set ids), then offsets
-CS, CE, EO, IS, II, SA = 4, 5, 6, 7, 8, 9  # wi[k]: where cell_start, cell_edges, edge_obs, in_start, in_ids and
-# the summed-area table of the busy cells (with an edge or inside an obstacle), (ny + 1, nx + 1) row by row, begin
-# wf's header
-X0, Y0, CELL, NX, NY, XMIN, YMIN, XMAX, YMAX, CTOL, TAU, FRONT, REAR, HALF_W, REACH, SWEEP_TOL, DELTA, INV = range(18)
 
 
 @njit(**_OPTS)

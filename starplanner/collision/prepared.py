@@ -25,7 +25,7 @@ import numpy as np
 import shapely
 
 from starplanner import _jit
-from starplanner.collision import _narrow_kernel as nk
+from starplanner.collision import _layout as nk
 from starplanner.collision.footprint import body_box, body_reach
 
 CELL_REACH = 1.5  # a cell's side in body reaches: a footprint covers 2 x 2 to 3 x 3 cells
