@@ -94,12 +94,9 @@ class MotionCheck:
         if not self._compiled:
             return None
         ax, ay, at, bx, by, bt = (float(v) for v in (*a, *b))
-        if self.space == "rs":
-            r = _mk.rs_motion(ax, ay, at, bx, by, bt, self.radius, self._hulls_per_radian, float(self.max_hulls),
-                              any_hit, *self._world)
-        else:
-            r = _mk.dubins_motion(ax, ay, at, bx, by, bt, math.hypot(bx - ax, by - ay), self.radius, self.symmetric,
-                                  self._hulls_per_radian, float(self.max_hulls), any_hit, *self._world)
+        dist = 0.0 if self.space == "rs" else math.hypot(bx - ax, by - ay)
+        r = _mk.motion(self.space == "rs", ax, ay, at, bx, by, bt, dist, self.radius, self.symmetric,
+                       self._hulls_per_radian, float(self.max_hulls), any_hit, *self._world)
         return None if r[0] == _mk.NO_CURVE else r
 
     def _admitted(self, a: Pose, b: Pose) -> Path | None:

@@ -51,22 +51,18 @@ def _swept(prims, n, hulls_per_radian, max_hulls, any_hit, wf, wi):
 
 
 @njit(**_OPTS)
-def rs_motion(ax, ay, at, bx, by, bt, radius, hulls_per_radian, max_hulls, any_hit, wf, wi):
-    """(status, s, x, y, theta, what, length) of the motion (ax, ay, at) -> (bx, by, bt) on the Reeds-Shepp
-    space."""
+def motion(reeds_shepp, ax, ay, at, bx, by, bt, dist, radius, symmetric, hulls_per_radian, max_hulls, any_hit, wf,
+           wi):
+    """(status, s, x, y, theta, what, length) of the motion (ax, ay, at) -> (bx, by, bt) on the Reeds-Shepp space
+    (`reeds_shepp`) or the (`symmetric`) Dubins space; `dist` = hypot(b - a) as CPython computes it (Dubins only).
+    One entry for both spaces: one copy of the sweep to load at import."""
     a, b = np.empty(3), np.empty(3)
     a[0], a[1], a[2], b[0], b[1], b[2] = ax, ay, at, bx, by, bt
     prims = np.empty((5, 6))
-    return _swept(prims, rs_primitives(a, b, radius, prims), hulls_per_radian, max_hulls, any_hit, wf, wi)
-
-
-@njit(**_OPTS)
-def dubins_motion(ax, ay, at, bx, by, bt, dist, radius, symmetric, hulls_per_radian, max_hulls, any_hit, wf, wi):
-    """As `rs_motion` on the (symmetric) Dubins space; `dist` = hypot(b - a), as CPython computes it."""
-    a, b = np.empty(3), np.empty(3)
-    a[0], a[1], a[2], b[0], b[1], b[2] = ax, ay, at, bx, by, bt
-    prims = np.empty((3, 6))
-    n = dubins_primitives(a, b, dist, radius, symmetric, prims)
+    if reeds_shepp:
+        n = rs_primitives(a, b, radius, prims)
+    else:
+        n = dubins_primitives(a, b, dist, radius, symmetric, prims)
     return _swept(prims, n, hulls_per_radian, max_hulls, any_hit, wf, wi)
 
 
@@ -74,8 +70,7 @@ def _warm() -> None:
     from starplanner.collision._narrow_kernel import empty_world
 
     wf, wi = empty_world()
-    rs_motion(4.0, 5.0, 0.0, 6.0, 5.5, 0.3, 1.0, 20.0, 10_000.0, True, wf, wi)
-    dubins_motion(4.0, 5.0, 0.0, 6.0, 5.5, 0.3, math.hypot(2.0, 0.5), 1.0, True, 20.0, 10_000.0, False, wf, wi)
+    motion(True, 4.0, 5.0, 0.0, 6.0, 5.5, 0.3, math.hypot(2.0, 0.5), 1.0, False, 20.0, 10_000.0, True, wf, wi)
 
 
 _warm()

@@ -138,10 +138,3 @@ def dubins_primitives(a, b, dist, radius, symmetric, out):
             return n
     return _rows(a, lf, kf, radius, out)
 
-
-def _warm() -> None:
-    out = np.empty((3, 6))
-    dubins_primitives(np.array([0.0, 0.0, 0.0]), np.array([1.0, 2.0, 0.5]), math.hypot(1.0, 2.0), 1.0, True, out)
-
-
-_warm()

@@ -122,9 +122,3 @@ def rs_primitives(a, b, radius, out):
         n = 1
     return n
 
-
-def _warm() -> None:
-    rs_primitives(np.array([0.0, 0.0, 0.0]), np.array([1.0, 2.0, 0.5]), 1.0, np.empty((5, 6)))
-
-
-_warm()
