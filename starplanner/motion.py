@@ -188,7 +188,8 @@ def ompl_validator_class():
             super().__init__(si)
             self.motions = motions
             self.si = si  # keep the space information alive as long as the validator: a cycle through C++
-            # (si holds the validator), broken by clearing __dict__ once the run is over (`ompl_budget.release`)
+            # (si holds the validator), broken by clearing __dict__ once the run is over
+            # (`starplanner_baselines.ompl_budget.release`)
 
         @staticmethod
         def _pose(s) -> Pose:

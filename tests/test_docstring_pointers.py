@@ -10,23 +10,12 @@ import tokenize
 from functools import cache
 from pathlib import Path
 
-import pytest
 from conftest import ROOT
 
-PACKAGE = ROOT / "starplanner"
-CODE = [PACKAGE, ROOT / "experiments", ROOT / "tests"]  # where a name may be defined or used
+PACKAGES = [ROOT / "starplanner", ROOT / "baselines" / "starplanner_baselines"]
+CODE = [*PACKAGES, ROOT / "experiments", ROOT / "tests"]  # where a name may be defined or used
 _FILE = re.compile(r"[\w/-][\w./-]*\.(?:py|md)")  # sources and documents (not the outputs a docstring names)
 _NAME = re.compile(r"[A-Za-z_]\w*(?:\.[A-Za-z_]\w*)*")
-
-# Pointers outside this branch's files that do not resolve today, each (file, pointer); their owners fix them.
-KNOWN_STALE = [
-    ("starplanner/baselines/ompl_planners.py", "DEVELOPERS.md"),
-    ("starplanner/plus/shortcut.py", "_with_fans"),
-    ("starplanner/star/__init__.py", "planner"),
-    ("starplanner/collision/_sweep_kernel.py", "_curve_points"),
-    ("starplanner/collision/broad_phase.py", "_sweep_samples"),
-]
-
 
 def _sources(root: Path):
     return sorted(p for p in root.rglob("*.py") if ".venv" not in p.parts)
@@ -84,7 +73,7 @@ def _file_exists(name: str, here: Path) -> bool:
     """Whether the file (or, for x.py, the package x/) is in the repository: from its root, the package, the
     naming file's folder, or anywhere by its last part."""
     names = [name] + ([name[:-3]] if name.endswith(".py") else [])
-    if any((base / n).exists() for base in (ROOT, PACKAGE, here.parent) for n in names):
+    if any((base / n).exists() for base in (ROOT, *PACKAGES, here.parent) for n in names):
         return True
     base = name.rsplit("/", 1)[-1]
     return any(".venv" not in p.parts for p in ROOT.glob(f"**/{base}"))
@@ -152,22 +141,15 @@ def stale_pointers(f: Path) -> list[tuple[int, str]]:
 @cache
 def _all_stale() -> dict[tuple[str, str], int]:
     found = {}
-    for f in _sources(PACKAGE):
+    for f in (f for package in PACKAGES for f in _sources(package)):
         for line, pointer in stale_pointers(f):
             found[(str(f.relative_to(ROOT)), pointer)] = line
     return found
 
 
-def test_every_pointer_in_the_package_resolves_but_the_known_ones():
-    unknown = {k: v for k, v in _all_stale().items() if k not in KNOWN_STALE}
-    assert not unknown, "\n".join(f"{f}:{line}: `{p}` does not resolve" for (f, p), line in unknown.items())
-
-
-@pytest.mark.parametrize("where,pointer", [pytest.param(*k, marks=pytest.mark.xfail(
-    strict=True, reason="a stale pointer outside this branch's files; when it is fixed, drop it from KNOWN_STALE"))
-    for k in KNOWN_STALE])
-def test_known_stale_pointer_is_fixed(where, pointer):
-    assert (where, pointer) not in _all_stale()
+def test_every_pointer_in_the_packages_resolves():
+    stale = _all_stale()
+    assert not stale, "\n".join(f"{f}:{line}: `{p}` does not resolve" for (f, p), line in stale.items())
 
 
 def test_the_checker_finds_each_kind_of_stale_pointer(tmp_path):

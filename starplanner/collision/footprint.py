@@ -1,5 +1,5 @@
 """The vehicle's footprint: the rectangle from `rear` behind the tracking point to `front` ahead of it and
-`half_width` to either side (`body_box`), its corners at many poses at once, the body's reach, and the margin a
+half the width to either side (`body_box`), its corners at many poses at once, the body's reach, and the margin a
 footprint checked at samples must be grown by.
 
 `Vehicle.rear_overhang` (the distance from the rear face to the tracking point; none: the paper's centred body)

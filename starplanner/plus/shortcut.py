@@ -355,7 +355,7 @@ def _flipped(p: Primitive) -> Primitive:
 def _with_flipped(nodes, pieces, usable):
     """Every inner node k followed by its twin k' with the opposite heading; the twins are joined by the
     guide's pieces driven in reverse ((k-1)' -> k'), the start and goal stay single. Pieces, their usability
-    and own predecessors renumbered as in `_with_fans`."""
+    and own predecessors renumbered as in `_with_extra`."""
     n = len(nodes)
     out = [nodes[0]]
     for nd in nodes[1:-1]:
