@@ -94,9 +94,11 @@ def test_a_plugins_suite_is_registered_like_a_planner(tmp_path):
         "def my_open(n=None):\n"
         "    '''One open square.'''\n"
         "    return [scene_from_dict({**json.loads(D), 'name': f'open-{i}'}) for i in range(min(n or 2, 2))]\n")
-    out = tmp_path / "o"
-    assert main(["compare", "--suite", "my-open", "--planners", "reeds-shepp,star", "--out", str(out),
-                 "--plugin", str(plugin), "--no-progress"]) == 0
+    out = tmp_path / "o"  # through the console script: the plugin's suite stays out of this process's registry
+    done = subprocess.run([STARPLANNER, "compare", "--suite", "my-open", "--planners", "reeds-shepp,star", "--out",
+                           str(out), "--plugin", str(plugin), "--no-progress"], capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 0, done.stderr
     df = pd.read_parquet(out / "results.parquet")
     assert set(df["suite"]) == {"my-open"} and set(df["scene"]) == {"open-0", "open-1"}
 

@@ -1,29 +1,30 @@
 """`hybrid-astar`: Hybrid A* (Dolgov, Thrun, Montemerlo, Diebel 2008), the planner autonomous cars use.
 
-A* over (x, y, heading) cells whose nodes keep continuous states. Each expansion applies motion primitives:
-arcs at the minimum radius R (left, right) and a straight piece, forward and (for a car that can reverse)
-reverse, each `step` long (or a half or a quarter of it where the full length collides); the node and all its
-successors' samples are checked in one vectorised call. Costs are length, times `reverse_penalty` in reverse,
-plus `switch_penalty` at every change of direction, `steer_penalty` per metre of turning and
-`steer_change_penalty` when the steering changes. The heuristic, weighted by `heuristic_weight` (1.5: a
-weighted A*, as Hybrid A* implementations use; at 1 the penalties make the search flood), is the maximum of
-the obstacle-free Reeds-Shepp (or Dubins) distance, the "non-holonomic without obstacles" heuristic, and the
-holonomic-with-obstacles heuristic: 8-connected grid distances from the goal over cells whose centre keeps the
-vehicle's inner radius from obstacles, computed once per scene as an array (a vectorised relaxation; the grid
-coarsened to about HEURISTIC_CELLS cells, a scene needing more than MAX_COARSENING times coarser cells is
-refused with a reason; the deadline is honoured while it is computed). The exact Reeds-Shepp path to the
-goal is tried on a schedule that depends on the heuristic, more often near the goal (Dolgov et al.): at every
-node within 2 R, every k-th node at 2 k R, at most every `analytic_every`; it is accepted when the shared
-swept check finds it free, so the goal is reached exactly.
+A* over (x, y, heading) cells whose nodes keep continuous states. Each expansion applies motion primitives: arcs at
+the minimum radius R (left, right) and a straight piece, forward and (for a car that can reverse) reverse, each
+`step` long (or a half or a quarter of it where the full length collides); every successor of a node is swept
+exactly by the shared checker in one compiled call (`CollisionChecker.primitives_free`). Costs are length, times
+`reverse_penalty` in reverse, plus `switch_penalty` at every change of direction, `steer_penalty` per metre of
+turning and `steer_change_penalty` when the steering changes. The heuristic, weighted by `heuristic_weight` (1.5: a
+weighted A*, as Hybrid A* implementations use; at 1 the penalties make the search flood), is the maximum of the
+obstacle-free Reeds-Shepp (or Dubins) distance, the "non-holonomic without obstacles" heuristic, and the holonomic-
+with-obstacles heuristic: 8-connected grid distances from the goal over cells whose centre keeps the vehicle's inner
+radius from obstacles, computed once per scene as an array (a vectorised relaxation; the grid coarsened to about
+HEURISTIC_CELLS cells, a scene needing more than MAX_COARSENING times coarser cells is refused with a reason; the
+deadline is honoured while it is computed). The exact Reeds-Shepp path to the goal is tried on a schedule that
+depends on the heuristic, more often near the goal (Dolgov et al.): at every node within 2 R, every k-th node at 2 k
+R, at most every `analytic_every`; it is accepted when the shared swept check finds it free, so the goal is reached
+exactly.
 
-Primitive pieces are checked on samples with the footprint grown by the largest body displacement between
-samples, so no collision hides between them; the returned path then passes the shared validator.
+Every primitive is the shared sweep's verdict (the validator's model, no margin), so the returned path passes the
+shared validator as it stands.
 
-Bounded whatever the parameters: the resolution and the motion length are checked against the scene and the
-vehicle before any work (a cell or a motion larger than the scene, more than MAX_MOTION_SAMPLES samples per
-motion: a one-line failure, where `xy_resolution=1e6` ran 117 s past a 10 s limit and `step=1e9` died of a
-MemoryError); the grid is capped (`starplanner.grid`), its free cells on large polygons are computed in a child
-killed at the deadline, and the search holds at most MAX_NODES nodes.
+Bounded whatever the parameters: the resolution and the motion length are checked against the scene and the vehicle
+before any work (a cell or a motion larger than the scene, a motion longer than MAX_MOTION_SAMPLES quarters of the
+body's smaller side, which the sweep would cut into that many hulls: a one-line failure, where `xy_resolution=1e6`
+ran 117 s past a 10 s limit and `step=1e9` died of a MemoryError); the grid is capped (`starplanner.grid`), its free
+cells on large polygons are computed in a child killed at the deadline, and the search holds at most MAX_NODES
+nodes.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from starplanner.collision import CollisionChecker, sampling_margin
+from starplanner.collision import CollisionChecker
 from starplanner.grid import Grid, GridTooLarge, holonomic_heuristic
 from starplanner.params import integer, number
 from starplanner.path import Path, Primitive
@@ -43,7 +44,7 @@ from starplanner.registry import register
 from starplanner.scene import Pose, Scene, wrap_angle
 from starplanner.steering import reeds_shepp, shortest_path
 
-#: samples along one motion at most: each expansion checks every motion's samples in one numpy call
+#: a motion at most this many quarters of the body's smaller side long (the sweep's work grows with it)
 MAX_MOTION_SAMPLES = 2000
 #: nodes the search may hold (about 500 bytes each with their primitive, heap entry and cell key): 1 GB
 MAX_NODES = 2_000_000
@@ -51,12 +52,12 @@ MAX_NODES = 2_000_000
 
 @dataclass(frozen=True)
 class Motion:
-    """One motion primitive in the frame of the pose it leaves: direction, curvature, length, its samples."""
+    """One motion primitive in the frame of the pose it leaves: direction, curvature, length, where it ends."""
 
     direction: int
     curvature: float
     length: float
-    samples: np.ndarray  # (n, 3) poses along it, from (0, 0, 0)
+    end: tuple[float, float, float]  # its end pose, from (0, 0, 0)
 
 
 @dataclass
@@ -80,7 +81,6 @@ class _Search:
     res: float
     heading_bins: int
     switch: float
-    grow: float
     motions: list[Motion]
     h2d: np.ndarray
     grid: Grid
@@ -140,16 +140,15 @@ class HybridAStar(Planner):
             return h2d
         h2d, grid = h2d
         search = _Search(scene, scene.checker, res, self.heading_bins,
-                         self.switch_penalty if self.switch_penalty is not None else 2.0 * R,
-                         sampling_margin(scene.checker, step / (n_samples - 1)), self._motions(v, step, n_samples),
+                         self.switch_penalty if self.switch_penalty is not None else 2.0 * R, self._motions(v, step),
                          h2d, grid, reeds_shepp.ompl_distance(R, reverse=v.can_reverse), self.heuristic_weight)
         return self._search(search, stop)
 
     @staticmethod
     def _scale_problem(scene: Scene, res: float, step: float, n_samples: int) -> str | None:
         """Why the resolution and the motion length cannot work in this scene for this vehicle, in one line (a
-        cell or a motion larger than the scene, or more samples per motion than MAX_MOTION_SAMPLES, each
-        checked as one numpy call per expansion), or None. The declared ranges are static; these are not."""
+        cell or a motion larger than the scene, or a motion of more than MAX_MOTION_SAMPLES quarters of the body,
+        each swept at every expansion), or None. The declared ranges are static; these are not."""
         extent = scene.extent
         if res > extent:
             return (f"xy_resolution {res:g} m is larger than the scene ({extent:g} m): one cell would hold it all "
@@ -187,7 +186,7 @@ class HybridAStar(Planner):
         return h2d, grid
 
     @staticmethod
-    def _motions(v, step: float, n_samples: int) -> list[Motion]:
+    def _motions(v, step: float) -> list[Motion]:
         """Arcs at R left and right and a straight piece, forward and (if the car can reverse) reverse, each in
         three lengths; the shorter ones are taken only where the full one collides (tight spots)."""
         R = v.turning_radius
@@ -195,29 +194,22 @@ class HybridAStar(Planner):
         for d in ((1, -1) if v.can_reverse else (1,)):
             for k in (1.0 / R, 0.0, -1.0 / R):
                 for L in (step, 0.5 * step, 0.25 * step):
-                    out.append(Motion(d, k, L, Primitive(Pose(0, 0, 0), L, k, d).pose_at(np.linspace(0, L, n_samples))))
+                    out.append(Motion(d, k, L, tuple(float(q) for q in Primitive(Pose(0, 0, 0), L, k, d).pose_at(L))))
         return out
 
     @staticmethod
     def _successors(s: _Search, x: float, y: float, th: float):
-        """The longest free length of each motion from (x, y, th): (motion, end pose). The node and all its
-        successors' samples in one vectorised call, each footprint grown by the sampling margin."""
+        """The longest free length of each motion from (x, y, th): (motion, end pose). Every motion swept
+        exactly, all in one compiled call."""
         c, s_ = math.cos(th), math.sin(th)
-        world = [np.column_stack([x + c * m.samples[:, 0] - s_ * m.samples[:, 1],
-                                  y + s_ * m.samples[:, 0] + c * m.samples[:, 1], th + m.samples[:, 2]])
-                 for m in s.motions]
-        valid = s.checker.poses_valid(np.vstack([np.array([[x, y, th]])] + world), s.grow)
-        if valid[0]:
-            ok = valid[1:].reshape(len(s.motions), -1).all(axis=1)
-        else:
-            # a tight node (closer than the margin to an obstacle, e.g. a start in a bay): exact sweeps
-            ok = [s.checker.first_collision(Path([Primitive(Pose(x, y, th), m.length, m.curvature, m.direction)]))
-                  is None for m in s.motions]
+        rows = np.array([(x, y, th, m.length, m.curvature, m.direction) for m in s.motions])
+        ok = s.checker.primitives_free(rows)
         taken = set()
-        for m, smp, free in zip(s.motions, world, ok, strict=True):
+        for m, free in zip(s.motions, ok, strict=True):
             if free and (m.direction, m.curvature) not in taken:
                 taken.add((m.direction, m.curvature))
-                yield m, smp[-1]
+                ex, ey, et = m.end
+                yield m, (x + c * ex - s_ * ey, y + s_ * ex + c * ey, th + et)
 
     def _cost(self, m: Motion, node: Node, R: float, switch: float) -> float:
         """Length, times `reverse_penalty` in reverse, plus the steering, switching and steering-change penalties."""

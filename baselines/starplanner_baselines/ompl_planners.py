@@ -240,7 +240,7 @@ class OMPLPlanner(Planner):
         """The state validity checker: the shared footprint check (grown by `prob.grow` for per-state motion
         checks), timed into `prob.timing`. It holds no OMPL object (no cycle through C++)."""
         xmin, ymin, xmax, ymax = scene.bounds
-        pose_valid, grow, timing, batched = prob.checker.pose_valid, prob.grow, prob.timing, prob.batched
+        pose_valid, grow, timing, batched = prob.checker.pose_valid_xyt, prob.grow, prob.timing, prob.batched
         ends = [(scene.start.x, scene.start.y, scene.start.theta), (scene.goal.x, scene.goal.y, scene.goal.theta)]
 
         def valid(state) -> bool:
@@ -255,13 +255,12 @@ class OMPLPlanner(Planner):
                 x, y, yaw = state.getX(), state.getY(), state.getYaw()
                 if not (xmin <= x <= xmax and ymin <= y <= ymax):
                     return False
-                p = Pose(x, y, yaw)
-                if pose_valid(p, grow):
+                if pose_valid(x, y, yaw, grow):
                     return True
                 # the start and goal states themselves may sit closer than the margin to an obstacle: they
                 # alone are checked exactly (a wider exemption let motions near the goal graze obstacles)
                 return grow > 0 and any(abs(x - ex) + abs(y - ey) + abs(yaw - et) < 1e-9
-                                        for ex, ey, et in ends) and pose_valid(p)
+                                        for ex, ey, et in ends) and pose_valid(x, y, yaw)
             finally:
                 timing["state_s"] += time.perf_counter() - t
 

@@ -38,8 +38,8 @@ def body_box(vehicle: Vehicle) -> tuple[float, float, float]:
 def body_reach(vehicle: Vehicle) -> float:
     """The farthest body point from the tracking point: `Vehicle.circumradius` (eq. 1's d, generalised).
 
-    >>> body_reach(Vehicle(1.0, 0.6, 1.0)) == 0.5 * math.hypot(1.0, 0.6)
-    True
+    >>> round(body_reach(Vehicle(1.0, 0.6, 1.0)), 6), round(body_reach(Vehicle(4.7, 1.9, 3.0, rear_overhang=0.93)), 3)
+    (0.583095, 3.888)
     """
     return vehicle.circumradius
 
