@@ -110,8 +110,10 @@ def _free_cells(scene: Scene, grid: Grid, clearance: float | None, stop, exact: 
     return free
 
 
-def grid_distances(free: np.ndarray, goal: tuple[int, int], resolution: float, stop=None) -> np.ndarray | None:
-    """8-connected shortest distances (metres) from the goal cell over free cells; inf where unreachable.
+def grid_distances(free: np.ndarray, goal: tuple[int, int] | None, resolution: float, stop=None,
+                   sources: np.ndarray | None = None) -> np.ndarray | None:
+    """8-connected shortest distances (metres) from the goal cell (or from every cell of the mask `sources`) over
+    free cells; inf where unreachable.
 
     Dijkstra's distances computed as the fixpoint of Bellman-Ford relaxation, each sweep vectorised over the
     whole grid (the number of sweeps is at most the longest shortest path in cells). None once `stop()` is true."""
@@ -119,8 +121,12 @@ def grid_distances(free: np.ndarray, goal: tuple[int, int], resolution: float, s
     dist = np.full((nx + 2, ny + 2), np.inf)  # padded: the border is never free
     ok = np.zeros((nx + 2, ny + 2), bool)
     ok[1:-1, 1:-1] = free
-    ok[goal[0] + 1, goal[1] + 1] = True
-    dist[goal[0] + 1, goal[1] + 1] = 0.0
+    if sources is None:
+        ok[goal[0] + 1, goal[1] + 1] = True
+        dist[goal[0] + 1, goal[1] + 1] = 0.0
+    else:
+        ok[1:-1, 1:-1] |= sources
+        dist[1:-1, 1:-1][sources] = 0.0
     moves = [(di, dj, resolution * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
     inner = dist[1:-1, 1:-1]
     while True:
@@ -133,6 +139,25 @@ def grid_distances(free: np.ndarray, goal: tuple[int, int], resolution: float, s
         if np.array_equal(best, inner):
             return inner.copy()
         inner[...] = best
+
+
+def clearance_field(scene: Scene, grid: Grid) -> np.ndarray:
+    """(nx, ny): each cell centre's distance to the nearest obstacle or side of the bounds (0 inside an obstacle).
+
+    >>> import shapely
+    >>> from starplanner import Pose, Scene, Vehicle
+    >>> s = Scene.build("x", (0, 0, 4, 2), [shapely.box(2, 0, 4, 2)], Vehicle(0.4, 0.2, 1.0), Pose(0.5, 1, 0),
+    ...                 Pose(1.5, 1, 0))
+    >>> clearance_field(s, Grid(0.0, 0.0, 1.0, 4, 2)).round(2).tolist()
+    [[0.5, 0.5], [0.5, 0.5], [0.0, 0.0], [0.0, 0.0]]
+    """
+    gx, gy = grid.centres()
+    xmin, ymin, xmax, ymax = scene.bounds
+    out = np.maximum(np.minimum.reduce([gx - xmin, xmax - gx, gy - ymin, ymax - gy]), 0.0)
+    if scene.obstacles:
+        union = shapely.union_all(list(scene.obstacles))
+        out = np.minimum(out, shapely.distance(shapely.points(gx.ravel(), gy.ravel()), union).reshape(out.shape))
+    return out
 
 
 def holonomic_heuristic(scene: Scene, resolution: float, clearance: float | None,

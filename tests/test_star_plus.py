@@ -149,7 +149,7 @@ def test_never_invalid_on_random_scenes(seed, n):
                                      ({"margin": float("nan")}, "margin"), ({"refine_step": 0}, "refine_step"),
                                      ({"lattice": "yes"}, "lattice"), ({"lattice_expansions": 0}, "lattice_expansions"),
                                      ({"cusp_cost": True}, "cusp_cost"), ({"route_gain": -1}, "route_gain"),
-                                     ({"refine": 1}, "refine"), ({"reverse_legs": None}, "reverse_legs"),
+                                     ({"refine": 1}, "refine"),
                                      ({"flip": "no"}, "flip"), ({"refine_passes": 0}, "refine_passes")])
 def test_bad_parameters_name_themselves(kw, name):
     with pytest.raises(ValueError, match=name):

@@ -111,8 +111,10 @@ class HybridAStar(Planner):
     description = "Hybrid A* (Dolgov et al. 2008): lattice of arcs at R, RS + 2-D heuristics, analytic RS expansion"
     default_time_limit = 10.0
     parameters = (
-        number("xy_resolution", None, "cell side in metres (none: min(R, width) / 2)", low=0.0, low_open=True,
-               high=1e4, optional=True),
+        number("xy_resolution", None, "cell side in metres (none: min(R, width) / 2 times resolution_scale)",
+               low=0.0, low_open=True, high=1e4, optional=True),
+        number("resolution_scale", 1.0, "the default cell side's factor (a vehicle-relative resolution: 0.5 halves "
+                                        "the cells of every vehicle)", low=0.01, high=100.0),
         integer("heading_bins", 72, "heading cells per turn", low=8, high=3600),
         number("step", None, "motion length in metres (none: 1.5 sqrt(2) cells)", low=0.0, low_open=True, high=1e4,
                optional=True),
@@ -130,7 +132,7 @@ class HybridAStar(Planner):
     def _solve(self, scene: Scene, stop: Termination, seed: int | None) -> PlanResult:
         v = scene.vehicle
         R = v.turning_radius
-        res = self.xy_resolution or min(0.5 * R, 0.5 * min(v.length, v.width))  # defaults scaled to R, body
+        res = self.xy_resolution or self.resolution_scale * min(0.5 * R, 0.5 * min(v.length, v.width))  # R, body
         step = self.step or 1.5 * res * math.sqrt(2)  # long enough to leave the cell
         n_samples = max(2, math.ceil(step / (0.25 * min(v.length, v.width))) + 1)
         if problem := self._scale_problem(scene, res, step, n_samples):

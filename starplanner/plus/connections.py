@@ -1,5 +1,5 @@
 """How the shortening DAG (`shortcut.py`) picks the connections worth building into a node: ranked by a lower bound,
-then by the exact Reeds-Shepp length, with a guess of their cusps, screened by a chord test and by sampled poses."""
+then by the exact Reeds-Shepp length, with a guess of their cusps, screened by a chord test."""
 
 from __future__ import annotations
 
@@ -9,12 +9,11 @@ import numpy as np
 import shapely
 
 from starplanner.collision import CollisionChecker
-from starplanner.path import Path
 from starplanner.scene import Pose
 from starplanner.steering import Steer
 
 
-def _cusps_guess(a: Pose, b: Pose, arriving: int) -> int:
+def cusps_guess(a: Pose, b: Pose, arriving: int) -> int:
     """A guess, never a verdict, of the cusps a connection a -> b costs: it leaves a in the direction b lies
     in along a's heading (a cusp if the vehicle arrived at a the other way) and reaches b in the direction b
     lies in along b's heading (one more where the two differ). Used to rank words before building them."""
@@ -26,10 +25,10 @@ def _cusps_guess(a: Pose, b: Pose, arriving: int) -> int:
     return int(bool(arriving and s0 and s0 != arriving)) + int(bool(s0 and s1 and s0 != s1))
 
 
-def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, stats,
-                        gain: float, chords: _ChordTest, guess):
+def ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, stats,
+                        gain: float, chords: ChordTest, guess):
     """The m predecessors i < j with the lowest cost[i] + exact length + guessed cusp cost (`guess(i)`, see
-    `_cusps_guess`) below `bound`: in order of the Euclidean lower bound, stopping once that bound passes the
+    `cusps_guess`) below `bound`: in order of the Euclidean lower bound, stopping once that bound passes the
     m-th best value. A connection must beat `bound` by at least `gain` (a guide that is already shortest there
     is not rebuilt). Of predecessors with the same value (within `gain`) only the latest is kept."""
     ok = np.flatnonzero(np.isfinite(cost[:j]))
@@ -65,7 +64,7 @@ def _ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, 
     return best
 
 
-class _ChordTest:
+class ChordTest:
     """A ranking heuristic, never a verdict: a connection whose chord (tracking point, start to end) passes
     within the body's inner radius of an obstacle or the bounds almost always collides, so it is not even
     built. Where an end itself lies closer than that (a goal in a bay), the chord need only keep that end's
@@ -91,21 +90,3 @@ class _ChordTest:
         keep = shapely.distance(segs, self.union) >= need
         keep[-1] |= keep_last
         return keep
-
-
-def _prefiltered(words, checker: CollisionChecker, step: float):
-    """The candidates whose sampled poses are all valid (one vectorised call for all of them), in order.
-    A necessary condition only: each survivor is still swept before it is taken."""
-    if not words:
-        return []
-    samples = [Path(w).sample(step)[:, :3] if w else np.zeros((0, 3)) for _, _, w in words]
-    sizes = [len(s) for s in samples]
-    if sum(sizes) == 0:
-        return words
-    valid = checker.poses_valid(np.vstack([s for s in samples if len(s)]))
-    out, k = [], 0
-    for wd, size in zip(words, sizes, strict=True):
-        if valid[k:k + size].all():
-            out.append(wd)
-        k += size
-    return out

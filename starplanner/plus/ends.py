@@ -1,57 +1,71 @@
-"""The end planner: a bounded search rooted at an end pose for the few-cusp manoeuvre out of a tight spot.
+"""The end planner: a bounded search rooted at an end pose, over exact strokes swept by the shared checker.
 
 Where the start or the goal lies in a bay, a parallel slot, a dead end, or touches an obstacle, no exact
-connection from a guide's poses reaches it: the body must shuffle out (or in) with cusps first. `end_exits`
-searches from the end pose over exact motions, forward and in reverse where the car can reverse, each an arc of
-curvature in `curvatures` (the turning radius R, and gentler arcs 4 and 16 times wider, which a body close to a
-curb needs: any arc at R dips a curb-side corner of a centred body by (hypot(L/2, R + W/2) - R - W/2) toward it,
-9.3 cm for the 1 x 0.6 m car) or a straight piece. Each motion is driven as far as the shared sweep lets it, up to
-one lattice step (`lattice_spacing`): `first_collision` gives where the body first touches, and the motion stops
-a few sweep tolerances short of it. So a shuffle between a curb and two blocks goes as far as the slot allows at
-every stroke, and the poses along the end's free axis (straight strokes forward and back) are the search's first
-seeds.
+connection from a guide's poses reaches it: the body must shuffle out (or in) with cusps first. One search does
+that for both ends, and the same search, rooted at the start and aimed at the goal, is star-plus's last resort.
 
-Search: best first on cost = length + `cusp_cost` per change of direction (the ranking of the rest of
-star-plus), with the heuristic h = max(0, open - clearance) / (1 + d / R) (d the body's reach): the clearance of
-the footprint grows by at most (1 + d / R) per metre driven, so h never overestimates the length still to drive.
-A pose is an *exit* once its footprint clears every obstacle and side by `open_clearance` body widths, or it
-leaves the `window` (a few R about the root); exits are not expanded. Duplicates are cut on cells a twentieth of
-the body's smaller side wide and a degree of heading (shuffles move centimetres), and the search stops after
-`expansions` expansions, `keep` exits, or at `stop`.
+Strokes. From a pose the search drives each motion of `motion_set`: arcs of curvature +-1/R and, for the exits,
+gentler arcs 4 and 16 times wider (next to a curb every arc at R dips a curb-side corner of a centred body by
+hypot(L/2, R + W/2) - R - W/2 toward it, 9.3 cm for the 1 x 0.6 m car: close to a curb only the gentle arcs
+move), and a straight piece, forward and in reverse where the car can reverse. Each is driven as far as the shared
+sweep lets it, up to one stroke (`lattice_spacing`): `first_collisions` gives, for all of a pose's motions in one
+compiled call, where the body first touches, and the stroke stops a few sweep tolerances short of it. So a shuffle
+between a curb and two blocks goes as far as the slot allows at every stroke, and the first strokes from the root,
+straight forward and back, are the poses along the end's free axis.
 
-Completeness: resolution-complete in the motion set. Every motion is exact and checked by the shared sweep, so
-every exit comes with a free path; if a path of such strokes (each at least `min_stroke` long, cells and
-headings told apart at the resolution above) leaves the tight spot within the budget, the search finds the
-cheapest one to within that resolution. It does not decide that none exists: a budget that runs out says only
-that none was found.
+Two goals (`end_exits`, `end_search`):
+- *exits*: a pose is an exit once its footprint clears every obstacle and side by `open_clearance` body widths, or
+  it leaves the `window` (a few R about the root); exits are not expanded. The heuristic is the tracking point's
+  8-connected grid distance, over the window's cells that keep the body's inner radius from obstacles, to the
+  nearest cell where any pose is open (its clearance at least the exit clearance plus the body's reach) or to the
+  window's edge, weighted by `EXIT_WEIGHT`: it points the search out of the tight spot. Cells a twentieth of the
+  smaller side and a degree of heading tell shuffles apart.
+- *search*: from the start to the goal. Every few expansions, and at every pose within 3 R of the goal, the exact
+  Reeds-Shepp (Dubins) word to the goal is swept and taken when free. The heuristic is the larger of the
+  obstacle-free distance and 8-connected grid distances from the goal over cells that keep the body's inner
+  radius from obstacles (`starplanner.grid`), weighted by 2 (a guide found fast; the shortening takes the
+  detours out); cells of the lattice (`lattice_spacing`) and 5 degrees.
 
-From the goal it searches backwards in time: a motion driven from a pose p is the path from its end to p driven
+Cost is length + `cusp_cost` per change of direction, the ranking of the rest of star-plus. Budgets are counts
+(expansions, exits kept); the only clock is `stop`.
+
+Completeness: resolution-complete in the strokes. Every stroke is exact and checked by the shared sweep, so every
+exit and every path comes with a free path; if a sequence of strokes (each at least `MIN_STROKE_FRACTION` of the
+smaller side, poses told apart at the cells above) reaches an exit (the goal) within the budget, the search finds
+the cheapest such one to within that resolution (for the weighted search: one at most twice as costly). It does
+not decide that none exists: a budget that runs out says only that none was found.
+
+From the goal it searches backwards in time: a stroke driven from a pose p is the path from its end to p driven
 the other way (`Primitive.reversed`), so every exit has a known free path *to* the goal; a car that cannot reverse
-then uses only the motions that, traced back, drive forward. From the start it searches forwards.
+then uses only the strokes that, traced back, drive forward. From the start it searches forwards.
 """
 
 from __future__ import annotations
 
 import heapq
 import math
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
 from starplanner.collision import CollisionChecker
 from starplanner.geometry import Pose, wrap_angle
+from starplanner.grid import Grid, GridTooLarge, clearance_field, free_cells, grid_distances
 from starplanner.path import Path, Primitive
 from starplanner.planner import NEVER, Termination
 
-CURVATURE_SCALES = (1.0, 0.25, 0.0625)  # arcs at R, 4 R and 16 R, left and right
-HEADING_BINS = 360  # a degree
-CELL_FRACTION = 0.05  # of the body's smaller side: the duplicate cells' side
+EXIT_SCALES = (1.0, 0.25, 0.0625)  # the exits' arcs: at R, 4 R and 16 R
+SEARCH_SCALES = (1.0,)  # the search's: at R (a lattice's)
 MIN_STROKE_FRACTION = 0.05  # of the smaller side: shorter strokes are not driven
+SEARCH_WEIGHT = 2.0
+EXIT_WEIGHT = 1.5
+ANALYTIC_EVERY = 8
 
 
 @dataclass(frozen=True)
 class EndBudget:
-    """How far one end search may go: `expansions`, the `window` (in R about the root), an exit's clearance
+    """How far one search for exits may go: `expansions`, the `window` (in R about the root), an exit's clearance
     (`open_clearance`, in body widths) and how many exits to return (`keep`)."""
 
     expansions: int = 150
@@ -74,32 +88,126 @@ class Exit:
 class EndStats:
     expansions: int = 0
     sweeps: int = 0
-    exits: int = 0
+    found: int = 0
     why_stopped: str = ""
-    motions: list = field(default_factory=list, repr=False)
 
 
 def lattice_spacing(vehicle) -> tuple[float, float]:
     """(cell, stroke): the lattice's cell, min(R / 2, half the smaller side), and the longest stroke, one and a half
-    cell diagonals (what Hybrid A*-style lattices drive per expansion)."""
+    cell diagonals (what a Hybrid A*-style lattice drives per expansion)."""
     res = min(0.5 * vehicle.turning_radius, 0.5 * min(vehicle.length, vehicle.width))
     return res, 1.5 * res * math.sqrt(2.0)
 
 
-def motion_set(vehicle, to_root: bool) -> list[tuple[int, float]]:
-    """(direction, curvature) of every motion the search drives from a pose: each of `CURVATURE_SCALES` left and
-    right and a straight, forward and (where the car can reverse) in reverse; a goal search of a car that cannot
-    reverse drives only backwards (traced back: forwards)."""
+def motion_set(vehicle, to_root: bool, scales=EXIT_SCALES) -> list[tuple[int, float]]:
+    """(direction, curvature) of every stroke from a pose: a straight and arcs at each of `scales` times 1/R left
+    and right, forward and (where the car can reverse) in reverse; a goal search of a car that cannot reverse
+    drives only backwards (traced back: forwards)."""
     k = vehicle.max_curvature
-    curvatures = [0.0] + [s * c * k for c in CURVATURE_SCALES for s in (1.0, -1.0)]
-    if vehicle.can_reverse:
-        dirs = (1, -1)
-    else:
-        dirs = (-1,) if to_root else (1,)
+    curvatures = [0.0] + [s * c * k for c in scales for s in (1.0, -1.0)]
+    dirs = (1, -1) if vehicle.can_reverse else ((-1,) if to_root else (1,))
     return [(d, c) for d in dirs for c in curvatures]
 
 
-def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: float, budget: EndBudget = EndBudget(),
+def strokes(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats: EndStats) -> list[Primitive]:
+    """Each motion from `pose` driven as far as the shared sweep lets it, up to `stroke` (module docstring); those
+    with less than `MIN_STROKE_FRACTION` of the smaller side free are left out. The gentle arcs (curvature below
+    1/R) are driven only in a direction where a stroke at 1/R or a straight one was cut short: in the open they
+    add nothing the sharper strokes do not reach. A few compiled calls for all."""
+    v = checker.vehicle
+    kmax = v.max_curvature
+    sharp = [(d, k) for d, k in motions if k == 0.0 or abs(k) >= kmax]
+    out, cut_dirs = _driven(checker, pose, sharp, stroke, stats)
+    gentle = [(d, k) for d, k in motions if 0.0 < abs(k) < kmax and d in cut_dirs]
+    if gentle:
+        out += _driven(checker, pose, gentle, stroke, stats)[0]
+    return out
+
+
+def _driven(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats: EndStats):
+    """(the strokes, the directions in which one was cut short) for `motions` from `pose`."""
+    v = checker.vehicle
+    min_stroke = MIN_STROKE_FRACTION * min(v.length, v.width)
+    backoff = 4.0 * checker.sweep_tolerance
+    full = [Primitive(pose, stroke, k, d) for d, k in motions]
+    stats.sweeps += len(full)
+    hits = checker.first_collisions([Path([p]) for p in full])
+    out, cut, dirs = [], [], set()
+    for p, hit in zip(full, hits, strict=True):
+        if hit is None:
+            out.append(p)
+            continue
+        dirs.add(p.direction)
+        if hit.s - backoff >= min_stroke:
+            cut.append(Primitive(pose, hit.s - backoff, p.curvature, p.direction))
+    if cut:
+        stats.sweeps += len(cut)
+        ok = checker.paths_free([Path([p]) for p in cut])
+        # (the hit is where a hull first touches: the stroke short of it is free unless it grazes all along)
+        out += [p for p, good in zip(cut, ok, strict=True) if good]
+    return out, dirs
+
+
+def _best_first(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: float, motions, stroke: float,
+                key: Callable, h: Callable, terminal: Callable, expansions: int, stop: Termination
+                ) -> tuple[list, EndStats]:
+    """The search engine both goals share: best first on g + h over `key` cells. `h(poses)` gives (estimates,
+    aux) for a list of poses at once (one compiled or vectorised call per expansion); `terminal(idx, nodes)` says
+    whether a popped node ends its branch and whether the search is done (True, True). Returns the nodes (pose,
+    cost, parent, stroke from the parent, direction driven in real time, aux) and the counts."""
+    stats = EndStats()
+    h0, aux0 = h([root])
+    nodes: list[tuple] = [(root, 0.0, -1, None, 0, aux0[0])]
+    heap = [(h0[0], 0.0, 0)]
+    best, closed = {key(root): 0.0}, set()
+    while heap:
+        if stop():
+            stats.why_stopped = "time limit"
+            return nodes, stats
+        if stats.expansions >= expansions:
+            stats.why_stopped = "expansions"
+            return nodes, stats
+        _, g, idx = heapq.heappop(heap)
+        pose, d0 = nodes[idx][0], nodes[idx][4]
+        k = key(pose)
+        if k in closed:
+            continue
+        closed.add(k)
+        stats.expansions += 1
+        ends, done = terminal(idx, nodes)
+        if done:
+            stats.why_stopped = "found"
+            return nodes, stats
+        if ends:
+            continue
+        fresh = []
+        for prim in strokes(checker, pose, motions, stroke, stats):
+            end = prim.end
+            drive = -prim.direction if to_root else prim.direction
+            ng = g + prim.length + (cusp_cost if d0 and drive != d0 else 0.0)
+            ck = key(end)
+            if ck in closed or ng >= best.get(ck, math.inf):
+                continue
+            best[ck] = ng
+            fresh.append((end, ng, prim, drive))
+        if fresh:
+            hs, aux = h([f[0] for f in fresh])
+            for (end, ng, prim, drive), hv, a in zip(fresh, hs, aux, strict=True):
+                nodes.append((end, ng, idx, prim, drive, a))
+                heapq.heappush(heap, (ng + hv, ng, len(nodes) - 1))
+    stats.why_stopped = "exhausted"
+    return nodes, stats
+
+
+def _cells(q: float, bins: int, origin=(0.0, 0.0)):
+    def key(p: Pose):
+        return (math.floor((p.x - origin[0]) / q), math.floor((p.y - origin[1]) / q),
+                int(round(wrap_angle(p.theta) / (2 * math.pi) * bins)) % bins)
+
+    return key
+
+
+def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: float, budget: EndBudget | None = None,
               stop: Termination = NEVER) -> tuple[list[Exit], EndStats]:
     """Poses out of the tight spot around `root`, cheapest first, each with its free path (module docstring).
 
@@ -136,88 +244,120 @@ def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: f
     """
     v = checker.vehicle
     R = v.turning_radius
-    size = min(v.length, v.width)
-    _, stroke = lattice_spacing(v)
-    motions = motion_set(v, to_root)
+    budget = budget or EndBudget()
     open_clear, window = budget.open_clearance * v.width, budget.window * R
-    slope = 1.0 + v.circumradius / R
-    q, bins = CELL_FRACTION * size, HEADING_BINS
-    min_stroke, backoff = MIN_STROKE_FRACTION * size, 4.0 * checker.sweep_tolerance
-    stats = EndStats()
 
-    def key(p: Pose):
-        return (math.floor(p.x / q), math.floor(p.y / q), int(round(wrap_angle(p.theta) / (2 * math.pi) * bins)) % bins)
+    to_open = _open_distances(checker, root, open_clear, window)
 
-    def clearance(p: Pose) -> float:
-        return float(checker.clearances(np.array([[p.x, p.y, p.theta]]))[0])
+    def h(poses):
+        clear = checker.clearances(np.array([[p.x, p.y, p.theta] for p in poses]))
+        return [EXIT_WEIGHT * to_open(p.x, p.y) for p in poses], [float(c) for c in clear]
 
-    # nodes: (pose, cost, parent, primitive driven from the parent, driving direction in real time)
-    nodes: list[tuple[Pose, float, int, Primitive | None, int]] = [(root, 0.0, -1, None, 0)]
-    heap = [(max(0.0, open_clear - clearance(root)) / slope, 0.0, 0)]
-    best, closed, found = {key(root): 0.0}, set(), []
-    while heap:
-        if stop():
-            stats.why_stopped = "time limit"
-            break
-        if stats.expansions >= budget.expansions:
-            stats.why_stopped = "expansions"
-            break
-        _, g, idx = heapq.heappop(heap)
-        pose, _, _, _, d0 = nodes[idx]
-        k = key(pose)
-        if k in closed:
-            continue
-        closed.add(k)
-        stats.expansions += 1
-        if idx and (pose.distance(root) > window or clearance(pose) >= open_clear):
+    found: list[int] = []
+
+    def terminal(idx, nodes):
+        if idx == 0:
+            return False, False
+        pose, clear = nodes[idx][0], nodes[idx][5]
+        if pose.distance(root) > window or clear >= open_clear:
             found.append(idx)
-            if len(_spread(nodes, found, R, budget.keep)) >= budget.keep:
-                stats.why_stopped = "exits"
-                break
-            continue
-        for d, kappa in motions:
-            prim = _stroke(checker, pose, d, kappa, stroke, min_stroke, backoff, stats)
-            if prim is None:
-                continue
-            end = prim.end
-            drive = -d if to_root else d
-            ng = g + prim.length + (cusp_cost if d0 and drive != d0 else 0.0)
-            ck = key(end)
-            if ck in closed or ng >= best.get(ck, math.inf):
-                continue
-            best[ck] = ng
-            nodes.append((end, ng, idx, prim, drive))
-            h = max(0.0, open_clear - clearance(end)) / slope
-            heapq.heappush(heap, (ng + h, ng, len(nodes) - 1))
-    else:
-        stats.why_stopped = "exhausted"
+            return True, len(_spread(nodes, found, R, budget.keep)) >= budget.keep
+        return False, False
+
+    key = _cells(MIN_STROKE_FRACTION * min(v.length, v.width), 360)
+    nodes, stats = _best_first(checker, root, to_root, cusp_cost, motion_set(v, to_root), lattice_spacing(v)[1],
+                               key, h, terminal, budget.expansions, stop)
     kept = _spread(nodes, found, R, budget.keep)
-    stats.exits = len(kept)
+    stats.found = len(kept)
     return [Exit(nodes[i][0], _path(nodes, i, to_root), nodes[i][1]) for i in kept], stats
 
 
-def _stroke(checker: CollisionChecker, pose: Pose, d: int, kappa: float, stroke: float, min_stroke: float,
-            backoff: float, stats: EndStats) -> Primitive | None:
-    """The motion (d, kappa) from `pose` driven as far as the sweep lets it, up to `stroke`; None where less than
-    `min_stroke` of it is free."""
-    prim = Primitive(pose, stroke, kappa, d)
-    stats.sweeps += 1
-    hit = checker.first_collision(Path([prim]))
-    if hit is None:
-        return prim
-    length = hit.s - backoff
-    while length >= min_stroke:
-        prim = Primitive(pose, length, kappa, d)
-        stats.sweeps += 1
-        if checker.first_collision(Path([prim])) is None:
-            return prim
-        length *= 0.5  # (the hit's s is where a hull first touches; a shorter stroke is free unless grazing)
-    return None
+def end_search(scene, checker: CollisionChecker, steer, cusp_cost: float, expansions: int,
+               stop: Termination = NEVER) -> tuple[Path | None, EndStats]:
+    """A path from the scene's start to its goal by the end planner's strokes (module docstring: *search*), or
+    None; the counts say why it stopped."""
+    v = scene.vehicle
+    res, stroke = lattice_spacing(v)
+    goal = scene.goal
+    try:
+        dist = _distance_grid(scene, res, v.inner_radius, stop)
+    except GridTooLarge as exc:
+        return None, EndStats(why_stopped=f"the end planner's grid: {exc}")
+    if dist is None:
+        return None, EndStats(why_stopped="time limit (the distance grid)")
+
+    def h(poses):
+        out = []
+        for p in poses:
+            g2 = dist(p.x, p.y)
+            out.append(SEARCH_WEIGHT * max(steer.length(p, goal), g2 if math.isfinite(g2) else 0.0))
+        return out, [None] * len(poses)
+
+    tail: list[Path] = []
+
+    def terminal(idx, nodes):
+        pose = nodes[idx][0]
+        if idx % ANALYTIC_EVERY == 0 or steer.length(pose, goal) < 3 * v.turning_radius:
+            word = steer.path(pose, goal)
+            if checker.path_free(word):
+                tail.append(Path(list(_path(nodes, idx, False)) + list(word.primitives)))
+                return True, True
+        return False, False
+
+    key = _cells(res, 72, (scene.bounds[0], scene.bounds[1]))
+    _, stats = _best_first(checker, scene.start, False, cusp_cost, motion_set(v, False, SEARCH_SCALES), stroke,
+                           key, h, terminal, expansions, stop)
+    if not tail:
+        return None, stats
+    prims = [p for p in tail[0].primitives if p.length > 0]
+    return Path(prims or tail[0].primitives[:1]), stats
+
+
+def _open_distances(checker: CollisionChecker, root: Pose, open_clear: float, window: float):
+    """The exits' heuristic (module docstring): a lookup at(x, y) of grid distances over the window about `root`
+    to the nearest cell where every pose is open, or to the window's edge (0 where none is reachable)."""
+    v, world = checker.vehicle, checker.world
+    res = 0.5 * lattice_spacing(v)[0]
+    xmin, ymin, xmax, ymax = world.bounds
+    x0, y0 = max(xmin, root.x - window), max(ymin, root.y - window)
+    nx = max(1, math.ceil((min(xmax, root.x + window) - x0) / res))
+    ny = max(1, math.ceil((min(ymax, root.y + window) - y0) / res))
+    grid = Grid(x0, y0, res, nx, ny)
+    clear = clearance_field(world, grid)
+    free = clear >= v.inner_radius - 0.75 * res  # (within a cell's reach of where the tracking point may be)
+    sources = free & (clear >= open_clear + v.circumradius)
+    sources[[0, -1], :] |= free[[0, -1], :]
+    sources[:, [0, -1]] |= free[:, [0, -1]]
+    dist = grid_distances(free, None, res, sources=sources)
+
+    def at(x: float, y: float) -> float:
+        d = float(dist[grid.cell(x, y)])
+        return d if math.isfinite(d) else 0.0
+
+    return at
+
+
+def _distance_grid(scene, res: float, clearance: float, stop: Termination):
+    """8-connected distances from the goal over the grid cells whose centre keeps `clearance` from every obstacle
+    and side, and a lookup `at(x, y)` (inf where blocked or unreachable); None when `stop` comes first."""
+    grid = Grid.over(scene, res)
+    free = free_cells(scene, grid, clearance, stop, exact=True)
+    if free is None:
+        return None
+    dist = grid_distances(free, grid.cell(scene.goal.x, scene.goal.y), grid.resolution, stop)
+    if dist is None:
+        return None
+
+    def at(x: float, y: float) -> float:
+        i, j = grid.cell(x, y)
+        return float(dist[i, j])
+
+    return at
 
 
 def _path(nodes, i: int, to_root: bool) -> tuple[Primitive, ...]:
     """The primitives from the root to node i (a start search), or from node i to the root driven forwards in
-    time (a goal search: each motion reversed, in the opposite order)."""
+    time (a goal search: each stroke reversed, in the opposite order)."""
     prims = []
     while i > 0:
         prims.append(nodes[i][3])
@@ -238,3 +378,81 @@ def _spread(nodes, found: list[int], R: float, keep: int) -> list[int]:
             if len(out) == keep:
                 break
     return out
+
+
+EXIT_GUIDES = 2  # exits at an end the guides are planned from, where none reaches that end itself
+
+
+def end_phase(run, stop: Termination) -> None:
+    """star-plus's phase at the ends (module docstring): where the start or the goal is tight and the guides gave
+    no path of fewer than two cusps, the exits at the tight ends as extra DAG nodes of every guide; where no guide
+    reaches an end (it lies inside an offset polygon: a touching start), guides planned from that end's best exits;
+    where nothing else gave a path or the best detours, the search to the goal. Scenes that need it: bays, slots,
+    dead ends and touching starts (`tests/test_star_plus_ends.py`)."""
+    from starplanner.plus import guides as gd
+
+    s, scene = run.settings, run.scene
+    tight = run.tight()
+    shortened = [c for c in run.cands if c.source not in ("star", "direct")]
+    best = min(shortened, key=lambda c: c.cost) if shortened else None
+    if s.end_expansions and any(tight) and not stop() and (best is None or best.path.cusps >= 2):
+        run.phase("ends")
+        budget = EndBudget(s.end_expansions, s.end_window, s.open_clearance)
+        heads = end_exits(scene.checker, scene.start, False, run.cusp_m, budget, stop) if tight[0] else ([], None)
+        tails = end_exits(scene.checker, scene.goal, True, run.cusp_m, budget, stop) if tight[1] else ([], None)
+        run.stats["ends"] = {"heads": len(heads[0]), "tails": len(tails[0]),
+                             "expansions": sum(x[1].expansions for x in (heads, tails) if x[1] is not None)}
+        extra = exits_extra(heads[0], tails[0])
+        if run.guides:
+            gd.shorten_guides(run, run.guides, stop, extra, "+ends")
+        if not any(c.source.endswith("+ends") for c in run.cands):
+            _guides_from_exits(run, heads[0], tails[0], stop)
+    if s.search_expansions and not stop() and run.detours():
+        run.phase("search")
+        n = s.search_expansions if not run.cands else max(1, s.search_expansions // 25)
+        guide, st = end_search(scene, scene.checker, run.steer, run.cusp_m, n, stop)
+        run.stats["search"] = vars(st)
+        if guide is None:
+            run.reasons.append(f"the end planner's search to the goal: {st.why_stopped}")
+            return
+        from starplanner.plus.shortcut import shortcut
+
+        short, _ = shortcut(guide, scene.start, scene.goal, scene.checker, run.steer, run.options(),
+                            guide_free=True, stop=stop)
+        run.add(short if short is not None else guide, "search")
+
+
+def exits_extra(heads: list[Exit], tails: list[Exit]):
+    """The exits as the DAG's extra nodes: heads at the start, tails at the goal."""
+    from starplanner.plus.shortcut import Extra
+
+    return Extra(heads=tuple((e.pose, e.path) for e in heads), tails=tuple((e.pose, e.path) for e in tails))
+
+
+def _guides_from_exits(run, heads: list[Exit], tails: list[Exit], stop: Termination) -> None:
+    """Guides from the best exits at a tight end the scene's own guides do not reach: the paper's stages from the
+    exit pose, shortened, the exit's path put before (a start) or after (a goal) the chain."""
+    from starplanner.plus import guides as gd
+    from starplanner.plus.shortcut import shortcut
+
+    scene = run.scene
+    starts = [(e.pose, e.path) for e in heads[:EXIT_GUIDES]] or [(scene.start, ())]
+    goals = [(e.pose, e.path) for e in tails[:EXIT_GUIDES]] or [(scene.goal, ())]
+    for (a, head), (b, tail) in ((x, y) for x in starts for y in goals):
+        if stop() or (not head and not tail):
+            continue
+        moved = scene.stand_in(scene.vehicle)
+        object.__setattr__(moved, "start", a)
+        object.__setattr__(moved, "goal", b)
+        for level in gd.levels(scene.vehicle, run.settings.margin):
+            g_scene = gd.guide_scene(moved, level)
+            corners, pa_len = gd.route(g_scene, gd.STAR.mitre_limit, stop)
+            if corners is None or not math.isfinite(pa_len) or stop():
+                continue
+            guide = gd.ps_guide(g_scene, corners) or gd.pa_guide(g_scene, corners)
+            if guide is None:
+                continue
+            short, _ = shortcut(guide, a, b, scene.checker, run.steer, run.options(), guide_free=False, stop=stop)
+            if short is not None:
+                run.add(Path(list(head) + list(short.primitives) + list(tail)), f"{level.label}+exits")
+                break

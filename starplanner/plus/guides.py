@@ -7,21 +7,33 @@ fallback level has a wider margin. A level's guide is PS (PA filleted, stage 4) 
 itself as a polyline, whose poses the shortening uses but never its pieces (they kink); the paper's level also
 has its PC (`plan_pipeline`), planned only when it is needed. Every guide is planned for a body that is not the
 car, so nothing of it is trusted unchecked.
+
+The phase (`plan_guides`, then `shorten_guides`): the levels' guides, each shortened by the DAG (`shortcut.py`)
+with gates where it passes a gap (`gates.py`), in order of their PA, the next only while its PA is shorter than
+the cheapest option so far (a path along its route is no shorter than its PA); a guide that gives no chain is
+replaced by its level's PC. Needed by every scene with obstacles in the way (`tests/test_star_plus.py`: a
+corridor, narrow gaps, a slot).
 """
 
 from __future__ import annotations
 
+import functools
 import math
+import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
+from starplanner.bounded import OutOfMemory
 from starplanner.path import Path, line
 from starplanner.planner import NEVER, Termination
+from starplanner.plus.gates import gate_nodes
+from starplanner.plus.shortcut import Extra, shortcut
 from starplanner.scene import Pose, Scene, Vehicle
+from starplanner.star.assemble import PAPER_LEGS
 from starplanner.star.candidates import CornerSource
 from starplanner.star.fillet import FilletError, heading, smooth
 from starplanner.star.orientation import d_min_at
-from starplanner.star.pipeline import offset_within
+from starplanner.star.pipeline import offset_within, plan_pipeline
 from starplanner.star.presets import STAR
 
 
@@ -139,3 +151,99 @@ def _pa_points(scene: Scene, corners: CornerSource):
     s, g = scene.start, scene.goal
     sp, nodes, _ = corners.exact_pa((s.x, s.y), (g.x, g.y))
     return nodes[list(sp.nodes)] if sp.found else None
+
+
+def plan_guides(run, lvls: list[GuideLevel], stop: Termination, skip: bool = True) -> list[Guide]:
+    """For each level (with `skip`, a stand-in level whose PA is not shorter by `route_gain` * R than the paper
+    level's is left for the anytime rounds, `run.skipped`): PS, else PA as a polyline, with the level's PC
+    planned only when it is needed. The guides are kept in `run.guides` too."""
+    out: list[Guide] = []
+    scene, R = run.scene, run.R
+    paper = run.corners["pc"][2] if "pc" in run.corners else math.inf
+    for level in lvls:
+        if stop():
+            break
+        t_phase = time.perf_counter()
+        g_scene = guide_scene(scene, level)
+        try:
+            corners, pa_len = route(g_scene, STAR.mitre_limit, stop)
+        except OutOfMemory as exc:
+            run.reasons.append(f"{level.label}: {exc}")
+            continue
+        if stop():
+            break
+        run.corners[level.label] = (g_scene, corners, pa_len)
+        if level.d is None:
+            paper = pa_len
+        elif skip and pa_len >= paper - run.settings.route_gain * R:
+            run.phase(f"{level.label} (skipped: its PA is not shorter by route_gain * R)")
+            run.skipped.append(level)
+            continue
+        run.phase(level.label)
+        if not math.isfinite(pa_len):
+            run.reasons.append(f"{level.label}: {no_pa(g_scene, corners)}")
+            continue
+        pc = functools.partial(level_pc, run, level, g_scene, corners, stop)
+        ps = ps_guide(g_scene, corners)
+        if ps is not None:
+            out.append(Guide("ps" + level.label[2:], ps, False, pa_len, pc=pc))
+        else:
+            out.append(Guide("pa" + level.label[2:], pa_guide(g_scene, corners), False, pa_len, True, pc=pc))
+        run.stats[f"time_route_{level.label}"] = time.perf_counter() - t_phase
+    run.guides += out
+    return out
+
+
+def level_pc(run, level: GuideLevel, g_scene: Scene, corners: CornerSource | None, stop: Termination) -> Path | None:
+    """The pipeline's PC for one level (its stages 1-2 and PA reused). At the paper's level it is `star`'s own
+    answer (its settings, its centring moves): a candidate as it is, so star-plus is never weaker than `star`."""
+    t_phase = time.perf_counter()
+    paper = level.d is None
+    settings = STAR if paper else replace(STAR, k_paths=run.settings.k_paths, centring=False)
+    res = plan_pipeline(g_scene, settings, stop=stop, corners=corners, legs=PAPER_LEGS)
+    run.stats[f"time_pipeline_{level.label}"] = time.perf_counter() - t_phase
+    if paper:
+        run.artefacts["star"] = res.artefacts
+        run.star = res
+    if res.path is None:
+        run.reasons.append(f"{'star' if paper else level.label}: {res.reason}")
+    elif paper:
+        run.add(res.path, "star")  # checked by the pipeline against the real footprint
+    return res.path
+
+
+def shorten_guides(run, guides: list[Guide], stop: Termination, extra: Extra | None = None, suffix: str = "") -> None:
+    """Shorten the guides in order of their PA, each while its PA is shorter than the cheapest option so far (a
+    path along its route is no shorter); a guide that gives no chain is replaced by its level's PC."""
+    gain = 1e-4 * run.R
+    for g in sorted(guides, key=lambda g: (g.pa_length, g.label)):
+        if stop():
+            break
+        best = run.best
+        if best is not None and best.source != "star" and g.pa_length >= best.cost - gain:
+            continue
+        if g.path is not None and shorten_one(run, g.label + suffix, g.path, g.free, g.poses_only, extra, stop):
+            continue
+        if g.pc is not None and not stop():
+            pc = g.pc()
+            if pc is not None:
+                shorten_one(run, "pc" + g.label[2:] + suffix, pc, g.label == "ps", False, extra, stop)
+
+
+def shorten_one(run, label: str, guide: Path, known_free: bool, poses_only: bool, extra: Extra | None,
+                stop: Termination):
+    """One guide through the DAG, with gates where it passes a gap; the chain a candidate (`label`)."""
+    t_phase = time.perf_counter()
+    scene, checker = run.scene, run.scene.checker
+    free = known_free or (not poses_only and checker.path_free(guide))
+    gates = tuple(gate_nodes(guide, checker, reverse=scene.vehicle.can_reverse and run.settings.flip)) \
+        if run.settings.gates and not known_free else ()
+    ex = Extra(gates) + (extra or Extra())
+    short, st = shortcut(guide, scene.start, scene.goal, checker, run.steer, run.options(), guide_free=free,
+                         extra=ex, stop=stop)
+    run.stats[f"shortcut_{label}"] = {**vars(st), "gates": len(gates)}
+    run.stats[f"time_shortcut_{label}"] = time.perf_counter() - t_phase
+    if short is None:
+        run.reasons.append(f"{label}: no free chain of exact connections along the guide")
+        return None
+    return run.add(short, label)

@@ -1,11 +1,12 @@
 """star-plus's shortener as a post-processor for any planner: `<planner>+shortcut` (e.g. `hybrid-astar+shortcut`).
 
-The planner runs as it would, with 90% of the time limit; its path is then shortened as star-plus shortens its
-own guides (`shortcut.shortcut`: a DAG of the path's poses every turning radius with exact Reeds-Shepp / Dubins
-connections, each kept only where the shared sweep finds it free, ranked by length + one turning radius per
-cusp; a second pass over the result), within what is left of the limit. The shortened path replaces the
-planner's only when it costs less; the time spent counts as planning time (it is inside `plan`). So a comparison
-can show how much of star-plus's advantage is its guide and how much its shortener.
+The planner runs as it would, with 90% of the time limit; its path is then shortened exactly as star-plus shortens
+its own guides (`guides.shorten_one`: the DAG of the path's poses every turning radius with exact Reeds-Shepp /
+Dubins connections, gates where it passes a gap, each piece kept only where the shared sweep finds it free; then
+`improve.refine`'s passes), with star-plus's default settings, within what is left of the limit. The shortened path
+replaces the planner's only when it costs less (length + one turning radius per cusp); the time spent counts as
+planning time (it is inside `plan`). So a comparison can show how much of star-plus's advantage is its guide and
+how much its shortener: the shortener is the same code.
 """
 
 from __future__ import annotations
@@ -13,30 +14,25 @@ from __future__ import annotations
 from dataclasses import replace
 
 from starplanner.planner import PlanResult, Termination
-from starplanner.plus.shortcut import ShortcutOptions, shortcut
+from starplanner.plus.settings import PlusSettings
 from starplanner.registry import register_post
 from starplanner.scene import Scene
-from starplanner.steering import Steer
 
 SHARE = 0.9  # of the time limit the planner itself gets; the shortener has the rest
-PASSES = 2  # shortening passes over the path (star-plus: its guide's, then one refinement)
+DEFAULTS = PlusSettings()  # the settings star-plus itself has by default
 
 
-def shorten(path, scene: Scene, stop: Termination, cusp_cost: float = 1.0):
-    """`path` shortened by exact connections (star-plus's shortener, `PASSES` passes at one node per turning
-    radius), or the path itself where that is not cheaper (length + `cusp_cost` * R per cusp). Returns the path
-    and the number of passes that improved it."""
-    R = scene.vehicle.turning_radius
-    steer = Steer(R, scene.vehicle.can_reverse)
-    opts = ShortcutOptions(step=R, cusp_cost=cusp_cost * R, max_checks=2, stop=stop, flip=True)
-    best, cost, improved = path, path.length + cusp_cost * R * path.cusps, 0
-    for k in range(PASSES):
-        if stop():
-            break
-        short, _ = shortcut(best, scene.start, scene.goal, scene.checker, steer, opts, guide_free=k > 0)
-        if short is not None and short.length + cusp_cost * R * short.cusps < cost - 1e-9 * R:
-            best, cost, improved = short, short.length + cusp_cost * R * short.cusps, improved + 1
-    return best, improved
+def shorten(path, scene: Scene, stop: Termination, settings: PlusSettings = DEFAULTS):
+    """`path` shortened by star-plus's shortener (module docstring), or the path itself where that is not cheaper
+    (length + `cusp_cost` * R per cusp). Returns the path and whether the shortener improved it."""
+    from starplanner.plus import guides, improve
+    from starplanner.plus.run import PlusRun
+
+    run = PlusRun.of(scene, settings)
+    raw = run.add(path, "raw")
+    guides.shorten_one(run, "shortened", path, False, False, None, stop)
+    best = improve.refine(run, stop)
+    return best.path, best is not raw
 
 
 def with_shortcut(base: type) -> type:
@@ -52,7 +48,7 @@ def with_shortcut(base: type) -> type:
                 return result
             raw = result.path
             path, improved = shorten(raw, scene, stop)
-            stats = {**result.stats, "raw_length": raw.length, "raw_cusps": raw.cusps, "shortened_passes": improved}
+            stats = {**result.stats, "raw_length": raw.length, "raw_cusps": raw.cusps, "shortened": improved}
             return replace(result, path=path, stats=stats)
 
     Shortened.__name__ = Shortened.__qualname__ = f"{base.__name__}Shortcut"

@@ -10,12 +10,12 @@ guide's order, where each node's cost is final when it is reached, so every node
 incoming edge.
 
 That best edge is found lazily, cheapest first: candidates are ranked by the Euclidean lower bound, then by
-the exact Reeds-Shepp length (OMPL, microseconds; of equal values only the latest node's), then, a batch of
-3 * max_checks at a time, by the exact cost of the built word (this project's words, cusps included); the
-batch's words whose sampled poses are valid are swept cheapest first, and the search stops at the first free
-one. `max_words` words (one batch where the guide's own piece cannot reach the node) and `max_checks` sweeps
-per node bound the work (then the guide's own piece is taken, if free). With n nodes that is at most
-n * max_words words, n * (max_checks + 1) sweeps and n^2 / 2 OMPL distances.
+the exact Reeds-Shepp length (OMPL, microseconds; of equal values only the latest node's), then, `batch` at a time,
+by the exact cost of the built word (this project's words, cusps included); each batch is swept at once by the
+shared checker (one compiled call, `CollisionChecker.paths_free`) and the cheapest free word is taken. `max_words`
+words per node (one batch where the guide's own piece cannot reach the node) bound the work (then the guide's own
+piece is taken, if free). With n nodes that is at most n * max_words words and sweeps and n^2 / 2 OMPL
+distances.
 
 A built Reeds-Shepp word whose cusps cost more than the length they save is replaced by the forward-only
 (Dubins) connection where that is cheaper (OMPL's Dubins length screens it first): the shortest word is not
@@ -36,7 +36,7 @@ import numpy as np
 from starplanner.collision import CollisionChecker
 from starplanner.path import Path, Primitive, cusps_of, first_direction, last_direction
 from starplanner.planner import NEVER, Termination
-from starplanner.plus.connections import _ChordTest, _cusps_guess, _prefiltered, _ranked_connections
+from starplanner.plus.connections import ChordTest, cusps_guess, ranked_connections
 from starplanner.scene import Pose, wrap_angle
 from starplanner.steering import Steer
 
@@ -62,12 +62,15 @@ class ShortcutStats:
 class Extra:
     """Nodes added to a guide's DAG beside its own poses: `gates` (poses on a gap's axis, `gates.gate_nodes`,
     placed by their arc length along the guide; no edge of their own), `heads` (poses with a known free path from
-    the start: a start funnel, `funnel.funnel`) and `tails` (poses with a known free path to the goal: a goal
-    funnel). A head or tail is (pose, primitives)."""
+    the start: the end planner's exits there, `ends.end_exits`) and `tails` (poses with a known free path to the
+    goal: its exits at the goal). A head or tail is (pose, primitives)."""
 
     gates: tuple[GuideNode, ...] = ()
     heads: tuple[tuple[Pose, tuple[Primitive, ...]], ...] = ()
     tails: tuple[tuple[Pose, tuple[Primitive, ...]], ...] = ()
+
+    def __add__(self, other: Extra) -> Extra:
+        return Extra(self.gates + other.gates, self.heads + other.heads, self.tails + other.tails)
 
 
 NO_EXTRA = Extra()
@@ -75,15 +78,24 @@ NO_EXTRA = Extra()
 
 @dataclass(frozen=True)
 class ShortcutOptions:
+    """One DAG pass's settings (from `PlusSettings`, lengths in metres): node spacing, cusp cost, words per node,
+    words swept at once, nodes per guide, and whether the guide may also be driven in reverse (`flip`)."""
+
     step: float  # spacing of the guide's nodes (metres)
     cusp_cost: float  # metres per cusp
-    max_checks: int = 3  # sweeps per node
-    max_words: int = 24  # words built per node at most, cheapest first, 3 * max_checks at a time (each batch
-    # is screened by sampled poses; later batches only where no word of the earlier ones was free)
+    max_words: int = 24  # words built per node at most, cheapest first, `batch` swept at a time (later batches
+    # only where no word of the earlier ones was free)
+    batch: int = 6
     max_nodes: int = 60  # the spacing grows on long guides so that there are at most this many nodes
-    stop: Termination = NEVER  # past it (the call's time limit) only the guide's own pieces count
     flip: bool = False  # where the start or goal faces away from the guide, also the guide driven backwards (each
     # inner node with the opposite heading, `_with_flipped`): a vehicle that can reverse may follow it in reverse
+
+    @classmethod
+    def of(cls, settings, radius: float, step: float | None = None) -> ShortcutOptions:
+        """The options `PlusSettings` gives for turning radius `radius` (node spacing `step` m, default its own)."""
+        return cls(step=settings.step * radius if step is None else step, cusp_cost=settings.cusp_cost * radius,
+                   max_words=settings.max_words, batch=settings.batch, max_nodes=settings.max_nodes,
+                   flip=settings.flip)
 
 
 def sample_guide(guide: Path, step: float, max_nodes: int) -> list[GuideNode]:
@@ -229,14 +241,15 @@ def _chain(back, n: int, start: Pose) -> Path:
 
 
 def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, steer: Steer,
-             opts: ShortcutOptions, guide_free: bool, extra: Extra = NO_EXTRA) -> tuple[Path | None, ShortcutStats]:
+             opts: ShortcutOptions, guide_free: bool, extra: Extra = NO_EXTRA, stop: Termination = NEVER
+             ) -> tuple[Path | None, ShortcutStats]:
     """The cheapest chain of free guide pieces and exact connections from start to goal (see the module).
 
     `guide_free`: the guide is known to pass the shared sweep (its pieces need no check). The guide must run
     from `start`'s point to `goal`'s (its first and last nodes are replaced by them exactly); where its heading
     there is another (PS, planned without the end headings), its first (last) piece is not used, only exact
-    connections from the start (to the goal). `extra`: more nodes (gates, funnels; `Extra`). None when no chain
-    is free.
+    connections from the start (to the goal). `extra`: more nodes (gates, the end planner's exits; `Extra`).
+    Past `stop` only fixed edges count (the guide's own pieces, the exits' paths). None when no chain is free.
     """
     stats = ShortcutStats()
     nodes, fixed = _guide_graph(guide, start, goal, steer, opts, guide_free, extra)
@@ -247,7 +260,7 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     arrive = [0] * n
     back: list[tuple[int, list[Primitive]] | None] = [None] * n
     cost[0] = 0.0
-    dp = _Pass(checker, steer, opts, stats, nodes, xy, cost, arrive, back)
+    dp = _Pass(checker, steer, opts, stats, nodes, xy, cost, arrive, back, stop)
     for j in range(1, n):
         dp.node(j, fixed[j])
     if not math.isfinite(cost[-1]):
@@ -268,12 +281,12 @@ class _Pass:
     cost: np.ndarray
     arrive: list[int]
     back: list
+    stop: Termination
 
     def __post_init__(self) -> None:
         v = self.checker.vehicle
-        self.sample_step = 0.5 * min(v.length, v.width)
         self.gain = 1e-4 * v.turning_radius  # smaller gains are not worth a word and a sweep
-        self.chords = _ChordTest(self.checker, self.xy)
+        self.chords = ChordTest(self.checker, self.xy)
         # the shortest word may buy length with cusps that cost more than they save: the forward-only (Dubins)
         # connection is then the cheaper one (what PC's end maneuvers give a start facing the wrong way)
         self.forward = Steer(self.steer.radius, reverse=False) if self.steer.reverse and self.opts.cusp_cost > 0 \
@@ -283,7 +296,7 @@ class _Pass:
         """Node j's best incoming edge: a word that beats its fixed edges (the guide's piece, a funnel's path)
         and is free, else the cheapest free fixed edge."""
         opts, cost, arrive, stats = self.opts, self.cost, self.arrive, self.stats
-        over = opts.stop()
+        over = self.stop()
         stats.out_of_budget |= over
         options = sorted(((cost[i] + _cost(prims, arrive[i], opts.cusp_cost), i, prims, known)
                           for i, prims, known in fixed if math.isfinite(cost[i])), key=lambda t: (t[0], t[1]))
@@ -300,11 +313,11 @@ class _Pass:
         reaches gets one batch of words (`full` False), the goal excepted: the further batches are for beating an
         edge it has."""
         opts, nodes, cost, arrive, stats = self.opts, self.nodes, self.cost, self.arrive, self.stats
-        sweeps_left, batch = opts.max_checks, 3 * opts.max_checks
+        batch = opts.batch
         m_words = opts.max_words if full else batch
-        ranked = _ranked_connections(j, nodes, self.xy, cost, self.steer, bound, m_words, stats, self.gain,
-                                     self.chords, lambda i, pj=nodes[j].pose: opts.cusp_cost * _cusps_guess(
-                                         nodes[i].pose, pj, arrive[i]))
+        ranked = ranked_connections(j, nodes, self.xy, cost, self.steer, bound, m_words, stats, self.gain,
+                                    self.chords, lambda i, pj=nodes[j].pose: opts.cusp_cost * cusps_guess(
+                                        nodes[i].pose, pj, arrive[i]))
         for k in range(0, len(ranked), batch):  # cheapest first, a batch of words at a time
             words = []
             for _exact, i in ranked[k:k + batch]:
@@ -316,16 +329,15 @@ class _Pass:
                                             opts.cusp_cost)
                 if c < bound - self.gain:
                     words.append((c, i, w))
+            if not words:
+                continue
             words.sort(key=lambda t: (t[0], t[1]))
-            for c, i, w in _prefiltered(words, self.checker, self.sample_step):
-                if sweeps_left == 0:
-                    break
-                sweeps_left -= 1
-                if _free(self.checker, w, stats):
+            stats.sweeps += len(words)
+            free = self.checker.paths_free([Path(w) for _, _, w in words])  # one compiled call for the batch
+            for (c, i, w), ok in zip(words, free, strict=True):
+                if ok:
                     _take(j, i, w, c, cost, arrive, self.back)
                     return True
-            if sweeps_left == 0:
-                break
         return False
 
 

@@ -19,13 +19,15 @@ Families (one suite each; every generator takes an integer seed or a numpy Gener
   (`parallel_scene`);
 - `hard-deadends`: corridors with a closed end, the start facing the end or the goal at the end facing out
   (`dead_end_scene`);
-- `hard-forward`: a forward-only vehicle with the goal behind a wall it must loop round (`forward_scene`);
+- `hard-forward`: a forward-only vehicle with the goal behind a wall it must loop round (`forward_scene`), the
+  rear-axle car's among them;
 - `hard-racks`: warehouse racks whose aisles are 1.05 or 1.25 times the width the vehicle needs for a centred
   quarter turn between aisles (`aisle_turn_width`), start and goal in different aisles (`racks_scene`);
 - `hard-clutter`: 34 to 40 random convex and non-convex polygons, start and goal far apart (`clutter_scene`);
 - `hard-axle`: the same generators for a car whose tracking point is its rear axle (`vehicles.AXLE_CAR`, beyond
   the paper: 4.7 x 1.9 m, 0.93 m rear overhang, R = 3 m): gaps, a diagonal gap, bays nose in and reverse in,
-  dead ends, racks, clutter and a forward-only loop (its parallel slots are in the slot suites).
+  dead ends, racks and clutter (its forward-only loop is in `hard-forward`, its parallel slots in the slot
+  suites).
 
 The committed instances use the fixed seeds of the `_SPECS` tables below (`hard_seeds()` lists them); the
 `heldout` family (`heldout.py`) draws the same generators with seeds reserved for evaluation. Distances scale with
@@ -79,7 +81,8 @@ _SPECS: dict[str, tuple[tuple, ...]] = {
                       for vi, (v, widths) in enumerate(((SMALL, (0.9, 1.6, 2.4)), (CAR, (2.5, 5.0))))
                       for wi, w in enumerate(widths) for si in range(2)),
     "forward": tuple((56_000 + 10 * vi + r, forward_scene, (v,), {"name": f"forward-{vehicle_label(v)}-{r}"})
-                     for vi, v in enumerate((SMALL, CAR)) for r in range(2)),
+                     for vi, v in enumerate((SMALL, CAR)) for r in range(2))
+    + ((59_600, forward_scene, (AXLE_FORWARD,), {"name": "forward-axlecar-fwd-0"}),),
     "racks": tuple((57_000 + 100 * vi + 10 * fi + r, racks_scene, (v, f),
                     {"name": f"racks-{vehicle_label(v)}-x{f:g}-{r}"})
                    for vi, (v, reps) in enumerate(((SMALL, 2), (CAR, 1))) for fi, f in enumerate((1.05, 1.25))
@@ -96,7 +99,6 @@ _SPECS: dict[str, tuple[tuple, ...]] = {
           for wi, w in enumerate((2.6, 5.0)) for si in range(2)),
         (59_400, racks_scene, (AXLE_CAR, 1.25), {"name": "racks-axlecar-x1.25-0"}),
         *((59_500 + r, clutter_scene, (AXLE_CAR,), {"name": f"clutter-axlecar-{r}"}) for r in range(2)),
-        (59_600, forward_scene, (AXLE_FORWARD,), {"name": "forward-axlecar-fwd-0"}),
     ),
 }
 FAMILIES = tuple(_SPECS)
