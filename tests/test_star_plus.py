@@ -25,12 +25,19 @@ def _bytes(result) -> str:
     return json.dumps(result.path.to_dict() if result.path else None)
 
 
-def test_empty_scene_gives_exactly_the_reeds_shepp_shortest_path():
+def test_empty_scene_gives_the_cheapest_obstacle_free_word():
+    # the shortest Reeds-Shepp path here has a cusp: at the default cusp cost (one R) the forward Dubins path,
+    # 2.5 cm longer, is cheaper and nothing can beat it (every path with a cusp costs at least RS + R); without a
+    # cusp cost the Reeds-Shepp path is the answer, exactly
     s = empty_scene(start=(2, 2, 0.3), goal=(9, 5, 2.0))
-    r = get_planner("star-plus").plan(s)
-    assert r.solved and r.source == "direct"
     rs = reeds_shepp.shortest_path(s.start, s.goal, 1.0)
-    assert r.path.primitives == rs.primitives
+    assert rs.cusps == 1
+    r = get_planner("star-plus").plan(s)
+    assert r.solved and r.source == "direct" and r.stats["phases"] == ["direct"] and r.path.cusps == 0
+    assert r.path.length == pytest.approx(dubins.distance(s.start, s.goal, 1.0), abs=1e-12)
+    assert rs.length < r.path.length < rs.length + 1.0
+    free = get_planner("star-plus", cusp_cost=0.0).plan(s)
+    assert free.solved and free.path.primitives == rs.primitives
 
 
 def test_a_vehicle_that_cannot_reverse_gets_the_dubins_path():
@@ -184,12 +191,12 @@ def test_route_length_is_the_straight_line_in_the_open_and_inf_inside_an_offset(
     assert route_length(slot) == math.inf  # the paper's offsets swallow the goal in its slot
 
 
-def test_lattice_search_alone_reaches_the_slot_exactly_and_free():
-    from starplanner.plus.lattice import LatticeOptions, lattice_search
+def test_the_end_planners_search_alone_reaches_the_slot_exactly_and_free():
+    from starplanner.plus.ends import end_search
 
     s = next(sc for sc in tight(10) if sc.name == "parallel-2.2")
     checker = CollisionChecker.of(s)
-    path, stats = lattice_search(s, checker, Steer(1.0), LatticeOptions(cusp_cost=1.0))
+    path, stats = end_search(s, checker, Steer(1.0), 1.0, 5000)
     assert path is not None, stats
     assert path.end.distance(s.goal) < 1e-6 and path.end.heading_error(s.goal) < 1e-6
     assert checker.first_collision(path) is None

@@ -54,27 +54,28 @@ def test_a_gap_entered_at_an_angle_is_driven_through(name):
 
 
 @pytest.mark.parametrize("name", ["forward-car-0", "forward-car-1"])
-def test_a_forward_only_car_facing_away_gets_the_lattice_where_the_guides_detour(name):
-    # the car cannot reverse and faces away from its route: the guides' best costs more than DETOUR times their
-    # PA (DETOUR), so the lattice runs too and its shorter answer is taken
+def test_a_forward_only_car_facing_away_gets_the_search_where_the_guides_detour(name):
+    # the car cannot reverse and faces away from its route: the guides' best costs more than `detour` times their
+    # PA, so the end planner's search to the goal runs too and its shorter answer is taken
     s = _scene("hard-forward", name)
-    guides_only = get_planner("star-plus", lattice=False).plan(s)
+    guides_only = get_planner("star-plus", search_expansions=0).plan(s)
     r = get_planner("star-plus").plan(s)
     assert r.solved and guides_only.solved and r.path.cusps == 0, r.reason
-    assert "lattice" in r.stats["phases"] and r.source == "lattice"
-    assert r.path.length < 0.9 * guides_only.path.length, (r.path.length, guides_only.path.length)
+    assert "search" in r.stats["phases"] and r.source == "search"
+    assert r.path.length < guides_only.path.length - 0.5, (r.path.length, guides_only.path.length)
 
 
 @pytest.mark.parametrize("to_root", [True, False])
-def test_a_funnel_gives_a_car_that_cannot_reverse_only_forward_paths(to_root):
-    # the funnel itself, at the goal (paths traced back to it) and at the start (paths leaving it)
-    from starplanner.plus.funnel import FunnelOptions, funnel
+def test_the_end_planner_gives_a_car_that_cannot_reverse_only_forward_paths(to_root):
+    # the end planner itself, at the goal (paths traced back to it) and at the start (paths leaving it)
+    from starplanner.plus.ends import EndBudget, end_exits
 
     s = _scene("hard-forward", "forward-small-0")
     root = s.goal if to_root else s.start
-    found = funnel(s.checker, root, to_root, FunnelOptions(cusp_cost=s.vehicle.turning_radius, max_expansions=200))
-    assert found, "the funnel found no pose out of the tight spot"
-    for pose, prims in found:
+    found, _ = end_exits(s.checker, root, to_root, s.vehicle.turning_radius, EndBudget(expansions=200))
+    assert found, "the end planner found no pose out of the tight spot"
+    for e in found:
+        pose, prims = e.pose, e.path
         assert prims and {p.direction for p in prims} == {1}
         path = Path(list(prims))
         near, far = (path.end, path.start) if to_root else (path.start, path.end)
@@ -82,9 +83,9 @@ def test_a_funnel_gives_a_car_that_cannot_reverse_only_forward_paths(to_root):
 
 
 @pytest.mark.parametrize("name", ["forward-small-0", "forward-small-1"])
-def test_a_goal_funnel_drives_a_forward_only_car_forward_into_its_goal(name):
-    # anytime mode runs funnels at both ends; a goal funnel searches backwards from the goal, so for a car that
-    # cannot reverse it must use the motions that, traced back, drive forward (a reversing last piece is
+def test_the_goal_end_drives_a_forward_only_car_forward_into_its_goal(name):
+    # anytime mode runs the end planner at both ends; at the goal it searches backwards in time, so for a car that
+    # cannot reverse it must use the strokes that, traced back, drive forward (a reversing last piece is
     # rejected by the validator)
     s = _scene("hard-forward", name)
     assert not s.vehicle.can_reverse

@@ -5,7 +5,7 @@ connection from a guide's poses reaches it: the body must shuffle out (or in) wi
 that for both ends, and the same search, rooted at the start and aimed at the goal, is star-plus's last resort.
 
 Strokes. From a pose the search drives each motion of `motion_set`: arcs of curvature +-1/R and, for the exits,
-gentler arcs 4 and 16 times wider (next to a curb every arc at R dips a curb-side corner of a centred body by
+gentler arcs 4, 16 and 64 times wider (next to a curb every arc at R dips a curb-side corner of a centred body by
 hypot(L/2, R + W/2) - R - W/2 toward it, 9.3 cm for the 1 x 0.6 m car: close to a curb only the gentle arcs
 move), and a straight piece, forward and in reverse where the car can reverse. Each is driven as far as the shared
 sweep lets it, up to one stroke (`lattice_spacing`): `first_collisions` gives, for all of a pose's motions in one
@@ -55,11 +55,11 @@ from starplanner.grid import Grid, GridTooLarge, clearance_field, free_cells, gr
 from starplanner.path import Path, Primitive
 from starplanner.planner import NEVER, Termination
 
-EXIT_SCALES = (1.0, 0.25, 0.0625)  # the exits' arcs: at R, 4 R and 16 R
+EXIT_SCALES = (1.0, 0.25, 0.0625, 0.015625)  # the exits' arcs: at R, 4 R, 16 R and 64 R
 SEARCH_SCALES = (1.0,)  # the search's: at R (a lattice's)
 MIN_STROKE_FRACTION = 0.05  # of the smaller side: shorter strokes are not driven
 SEARCH_WEIGHT = 2.0
-EXIT_WEIGHT = 1.5
+EXIT_WEIGHT = 4.0  # greedy: an exit found fast (the DAG then joins it to the guide by the cheapest words)
 ANALYTIC_EVERY = 8
 
 
@@ -68,7 +68,7 @@ class EndBudget:
     """How far one search for exits may go: `expansions`, the `window` (in R about the root), an exit's clearance
     (`open_clearance`, in body widths) and how many exits to return (`keep`)."""
 
-    expansions: int = 150
+    expansions: int = 3000
     window: float = 3.0
     open_clearance: float = 0.5
     keep: int = 8
@@ -254,6 +254,7 @@ def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: f
         return [EXIT_WEIGHT * to_open(p.x, p.y) for p in poses], [float(c) for c in clear]
 
     found: list[int] = []
+    apart: list[Pose] = []  # exits, in the order found, none within R / 4 and 30 degrees of an earlier one
 
     def terminal(idx, nodes):
         if idx == 0:
@@ -261,7 +262,9 @@ def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: f
         pose, clear = nodes[idx][0], nodes[idx][5]
         if pose.distance(root) > window or clear >= open_clear:
             found.append(idx)
-            return True, len(_spread(nodes, found, R, budget.keep)) >= budget.keep
+            if _apart(pose, apart, R):
+                apart.append(pose)
+            return True, len(apart) >= budget.keep
         return False, False
 
     key = _cells(MIN_STROKE_FRACTION * min(v.length, v.width), 360)
@@ -368,12 +371,16 @@ def _path(nodes, i: int, to_root: bool) -> tuple[Primitive, ...]:
     return tuple(p.reversed() for p in reversed(prims))
 
 
+def _apart(p: Pose, others, R: float) -> bool:
+    """Whether `p` is at least R / 4 or 30 degrees from every pose of `others`."""
+    return all(p.distance(q) > 0.25 * R or p.heading_error(q) > math.pi / 6 for q in others)
+
+
 def _spread(nodes, found: list[int], R: float, keep: int) -> list[int]:
     """The exits to keep, cheapest first: none within R / 4 and 30 degrees of a cheaper kept one."""
     out: list[int] = []
     for i in sorted(found, key=lambda i: (nodes[i][1], i)):
-        p = nodes[i][0]
-        if all(p.distance(nodes[j][0]) > 0.25 * R or p.heading_error(nodes[j][0]) > math.pi / 6 for j in out):
+        if _apart(nodes[i][0], [nodes[j][0] for j in out], R):
             out.append(i)
             if len(out) == keep:
                 break

@@ -49,7 +49,7 @@ class PlusSettings:
                                               "the body's turn"))
     flip: bool = setting(flag("flip", True, "guide nodes also with the opposite heading where an end faces away"))
     # the end planner (`ends.py`)
-    end_expansions: int = setting(integer("end_expansions", 150, "expansions of the end planner at a tight end (0: "
+    end_expansions: int = setting(integer("end_expansions", 3000, "expansions of the end planner at a tight end (0: "
                                                                  "none)", low=0, high=1_000_000))
     end_window: float = setting(number("end_window", 3.0, "the end planner's window about a tight end, in turning "
                                                            "radii", low=0.0, low_open=True, high=1000.0))

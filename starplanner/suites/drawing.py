@@ -115,7 +115,7 @@ def chain(vehicle: Vehicle, poses: Sequence[Pose]) -> Path:
 def _keep(name: str, bounds, obstacles, vehicle: Vehicle, start: Pose, goal: Pose, note: str,
           witness: Path | Callable[[], Path]) -> Drawn | None:
     """The draw as a Drawn, or None when it is no scene (a footprint not free), its direct path is free, or its
-    witness collides."""
+    witness collides (or there is none: `witness` gave None)."""
     try:
         scene = _scene(name, bounds, obstacles, vehicle, start, goal, note)
     except SceneError:
@@ -123,7 +123,7 @@ def _keep(name: str, bounds, obstacles, vehicle: Vehicle, start: Pose, goal: Pos
     if direct_free(scene):
         return None
     path = witness() if callable(witness) else witness
-    if CollisionChecker.of(scene).first_collision(path) is not None:
+    if path is None or CollisionChecker.of(scene).first_collision(path) is not None:
         return None
     return Drawn(scene, path)
 

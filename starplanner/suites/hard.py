@@ -24,6 +24,9 @@ Families (one suite each; every generator takes an integer seed or a numpy Gener
 - `hard-racks`: warehouse racks whose aisles are 1.05 or 1.25 times the width the vehicle needs for a centred
   quarter turn between aisles (`aisle_turn_width`), start and goal in different aisles (`racks_scene`);
 - `hard-clutter`: 34 to 40 random convex and non-convex polygons, start and goal far apart (`clutter_scene`);
+- `hard-slots`: parallel slots 1.05 and 1.25 times the tightest slot the vehicle enters with at most five cusps
+  (`shuffle.py`) at a curb gap of a quarter and of 2% of its width, the goal centred, at the slot's front or rear
+  end, for the three vehicles (`slots.slot_scene`);
 - `hard-axle`: the same generators for a car whose tracking point is its rear axle (`vehicles.AXLE_CAR`, beyond
   the paper: 4.7 x 1.9 m, 0.93 m rear overhang, R = 3 m): gaps, a diagonal gap, bays nose in and reverse in,
   dead ends, racks and clutter (its forward-only loop is in `hard-forward`, its parallel slots in the slot
@@ -44,6 +47,7 @@ from starplanner.suites.drawing import _DEG, Drawn, chain, vehicle_label
 from starplanner.suites.hard_gaps import gap_scene, gap_world
 from starplanner.suites.hard_pockets import bay_scene, dead_end_scene, parallel_scene
 from starplanner.suites.hard_rooms import aisle_turn_width, clutter_scene, forward_scene, racks_scene
+from starplanner.suites.slots import PLACES, slot_scene
 from starplanner.suites.vehicles import AXLE_CAR, CAR, SMALL
 
 __all__ = ["FAMILIES", "Drawn", "aisle_turn_width", "bay_scene", "chain", "clutter_scene", "dead_end_scene", "drawn",
@@ -100,6 +104,10 @@ _SPECS: dict[str, tuple[tuple, ...]] = {
         (59_400, racks_scene, (AXLE_CAR, 1.25), {"name": "racks-axlecar-x1.25-0"}),
         *((59_500 + r, clutter_scene, (AXLE_CAR,), {"name": f"clutter-axlecar-{r}"}) for r in range(2)),
     ),
+    "slots": tuple((60_000 + 10 * vi + ci, slot_scene, (v, factor, gap, PLACES[where]), {})
+                   for vi, v in enumerate((SMALL, CAR, AXLE_CAR))
+                   for ci, (gap, factor, where) in enumerate(((None, 1.05, "centre"), (None, 1.25, "front"),
+                                                              (0.02, 1.05, "centre"), (0.02, 1.25, "rear")))),
 }
 FAMILIES = tuple(_SPECS)
 

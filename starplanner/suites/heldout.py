@@ -22,13 +22,15 @@ import numpy as np
 from starplanner.scene import Scene
 from starplanner.suites import hard
 from starplanner.suites.hard import Drawn
+from starplanner.suites.slots import slot_scene
 from starplanner.suites.vehicles import AXLE_CAR, CAR, SMALL
 
-HELDOUT_SEEDS: tuple[int, ...] = tuple(range(9_100_000, 9_100_036))
+HELDOUT_SEEDS: tuple[int, ...] = tuple(range(9_100_000, 9_100_044))
 """These seeds are for evaluation only: no constant of any planner may be chosen by looking at them (or at the
 scenes and results they produce). They are disjoint from every seed the `hard` suites use (tests/test_suites.py)."""
 
-_SLICES = {"gaps": (0, 8), "bays": (8, 16), "parallel": (16, 20), "clutter": (20, 26), "axle": (26, 36)}
+_SLICES = {"gaps": (0, 8), "bays": (8, 16), "parallel": (16, 20), "clutter": (20, 26), "axle": (26, 36),
+           "slots": (36, 44)}
 
 
 def _gap(seed: int, i: int) -> Drawn:
@@ -88,7 +90,18 @@ def _axle(seed: int, i: int) -> Drawn:
     return hard.clutter_scene(rng, v, name=f"heldout-clutter-axlecar-{i}")
 
 
-_MAKERS = {"gaps": _gap, "bays": _bay, "parallel": _parallel, "clutter": _clutter, "axle": _axle}
+def _slot(seed: int, i: int) -> Drawn:
+    """A slot for one of the three vehicles: curb gap, length and goal drawn from the seed's stream."""
+    rng = np.random.default_rng(seed)
+    vehicle = (SMALL, CAR, AXLE_CAR)[int(rng.integers(3))]
+    gap = round(float(rng.uniform(0.02, 0.25)), 3)
+    factor = round(float(rng.uniform(1.05, 1.5)), 2)
+    where = round(float(rng.uniform(0.0, 1.0)), 2)
+    name = f"heldout-slot-{hard.vehicle_label(vehicle)}-x{factor:g}-gap{100 * gap:g}pc-at{where:g}-{i}"
+    return slot_scene(rng, vehicle, factor, gap, where, name=name)
+
+
+_MAKERS = {"gaps": _gap, "bays": _bay, "parallel": _parallel, "clutter": _clutter, "axle": _axle, "slots": _slot}
 FAMILIES = tuple(_SLICES)
 
 

@@ -1,24 +1,25 @@
-"""The tightest parallel slot a vehicle enters with at most k cusps (k = 1, 3, 5), by greedy shuffles; and the
-witness of any goal in a slot.
+"""The tightest parallel slot a vehicle enters with at most k cusps (k = 1, 3, 5), by greedy shuffles; and the witness
+of any goal in a slot.
 
 Frame and slot as in `slot.py`: the curb's face is y = 0, parked blocks fill 0 <= y <= D behind x = 0 and in front
 of x = l. A manoeuvre into the slot is built backwards in time, as the *exit* from the final pose F (heading 0,
 `curb_gap` from the curb): strokes that alternate forward and reverse, each turning the body away from the curb
-(forward steering left, reverse steering right: both raise the heading), then a forward S (an arc left to a
-heading phi, an arc right back to heading 0) that leaves the footprint above the blocks. Every stroke is driven as
-far as the shared sweep allows (`first_collision`, a few sweep tolerances short of the touch), up to a quarter turn,
-at the sharpest of the curvatures 1/R, 1/(4R), 1/(16R), 1/(64R) that turns the body most in that stroke: next to a
-curb a sharp arc dips a curb-side corner toward it (`ends.py`), so close to it the gentler arcs win. After each
-stroke the S is tried with phi on a 1 degree grid. The entry (the exit driven backwards, after an approach driven
-forwards in the lane) has one cusp more than the exit: k = 1 is the single reverse S (possibly with a forward
+(forward steering left, reverse steering right: both raise the heading), then a forward S (an arc left to a heading
+phi, an arc right back to heading 0) that leaves the footprint above the blocks. Every stroke is driven as far as
+the shared sweep allows (`first_collision`, a few sweep tolerances short of the touch), up to a quarter turn, at the
+sharpest of the curvatures 1/R, 1/(4R), 1/(16R), 1/(64R) that turns the body most in that stroke: next to a curb a
+sharp arc dips a curb-side corner toward it (`ends.py`), so close to it the gentler arcs win. After each stroke the
+S is tried with phi on a 1 degree grid; it must end with the footprint half a body width above the blocks
+(`LANE_CLEARANCE`: room for the approach in the lane). The entry (the exit driven backwards, after an approach
+driven forwards in the lane) has one cusp more than the exit: k = 1 is the single reverse S (possibly with a forward
 stroke merged into it), k = 3 two strokes, k = 5 four.
 
 `tightest_shuffle_slot(vehicle, k)` bisects the slot length l for the least one whose greedy exit from F at the
 slot's rear end (rear face a millimetre off the rear block) needs at most k - 1 cusps. It is an upper bound on the
 tightest slot with k cusps (a constructive family, checked by the exact sweep), not a proof that no shorter slot
-admits one; `docs`' slot table (`shuffle_table`) lists it for the suite vehicles. `shuffle_witness` gives the exit
-of any goal in a slot: it first backs the body along the curb to the slot's rear end (a straight, free where the
-slot is), then shuffles out.
+admits one; `slot.md` lists it for the suite vehicles (`shuffle_table`, `python -m starplanner.suites.shuffle`).
+`shuffle_witness` gives the exit of any goal in a slot: it first backs the body along the curb to the slot's rear
+end (a straight, free where the slot is), then shuffles out.
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ SCALES = (1.0, 0.25, 0.0625, 0.015625)  # stroke curvatures, in 1/R
 MAX_STROKES = 60
 STROKE = 0.25  # of the body length: a stroke's longest piece (the curvature is chosen again after each)
 MIN_GAIN = math.radians(0.2)  # a stroke that turns the body less changes direction instead
+LANE_CLEARANCE = 0.5  # body widths between the exit S's end footprint and the blocks (room to drive up to it)
 _BIG = 80.0
 
 
@@ -98,7 +100,7 @@ def _exit_s(checker: CollisionChecker, pose: Pose, block_depth: float) -> list[P
             continue
         a = arc(pose, R * (phi - pose.theta), 1.0 / R, 1)
         b = arc(a.end, R * phi, -1.0 / R, 1)
-        if b.end.y - half < block_depth + 1e-3 * min(v.length, v.width):
+        if b.end.y - half < block_depth + LANE_CLEARANCE * v.width:
             continue
         if checker.first_collision(Path([a, b])) is None:
             return [a, b]
@@ -186,15 +188,28 @@ def shuffle_witness(checker: CollisionChecker, goal: Pose, rear_x: float, curb_y
     return Path([p.reversed() for p in reversed(exit_path.primitives)])
 
 
-def shuffle_table(vehicles: dict[str, Vehicle], ks=(1, 3, 5)) -> str:
-    """The markdown table of the tightest greedy-shuffle slots: per vehicle and k, the length and its strokes."""
-    rows = ["| vehicle | L x W, R, rear overhang | k (cusps) | slot (m) | slot / L | exit strokes |",
-            "| --- | --- | --- | --- | --- | --- |"]
-    for label, v in vehicles.items():
-        for k in ks:
-            s = tightest_shuffle_slot(v, k)
-            strokes = ", ".join(f"{'F' if p.direction > 0 else 'R'} {math.degrees(p.heading_change):+.1f} deg "
-                                f"(R x {abs(1 / (p.curvature * v.turning_radius)):g})" for p in s.exit.primitives)
-            rows.append(f"| {label} | {v.length:g} x {v.width:g} m, R = {v.turning_radius:g}, {v.rear:g} m | {k} | "
-                        f"{s.length:.3f} | {s.length / v.length:.3f} | {strokes} |")
+def shuffle_table(ks=(1, 3, 5), gaps=(None, 0.02)) -> str:
+    """The markdown table of `slot.md`'s shuffle section: per suite vehicle, curb gap (a quarter of the width, and
+    `gaps` as fractions of it) and k, the tightest greedy-shuffle slot, over the body length, and the exit's strokes
+    (how many, how many in reverse, the widest arc)."""
+    from starplanner.suites.vehicles import AXLE_CAR, CAR, SMALL
+
+    rows = ["| vehicle | L x W, R, rear overhang | curb gap | k (cusps) | slot (m) | slot / L | the exit's strokes |",
+            "| --- | --- | --- | --- | --- | --- | --- |"]
+    for label, v in (("SMALL", SMALL), ("CAR", CAR), ("AXLE_CAR", AXLE_CAR)):
+        for gap in gaps:
+            for k in ks:
+                c = None if gap is None else gap * v.width
+                sl = tightest_shuffle_slot(v, k, c)
+                prims = sl.exit.primitives
+                widest = max(abs(1 / (p.curvature * v.turning_radius)) for p in prims)
+                strokes = (f"{len(prims)} ({sum(p.direction < 0 for p in prims)} in reverse), arcs of R to "
+                           f"{widest:g} R")
+                rows.append(f"| {label} | {v.length:g} x {v.width:g} m, R = {v.turning_radius:g}, {v.rear:g} m | "
+                            f"{sl.curb_gap:.3g} m ({100 * sl.curb_gap / v.width:g}% W) | {k} | {sl.length:.3f} | "
+                            f"{sl.length / v.length:.3f} | {strokes} |")
     return "\n".join(rows)
+
+
+if __name__ == "__main__":
+    print(shuffle_table())
