@@ -1,6 +1,6 @@
 """2-D grids over a world: cells, the cells a search may cross, and shortest distances over them.
 
-What the grid-based planners share (Hybrid A*'s holonomic-with-obstacles heuristic, star-plus's lattice search):
+What the grid-based planners share (Hybrid A*'s holonomic-with-obstacles heuristic, star-plus's end planner):
 a square grid over the scene's bounds whose size is bounded (`Grid.over` coarsens it to about HEURISTIC_CELLS
 cells, at most MAX_COARSENING times the asked resolution, and refuses larger scenes with `GridTooLarge`), the
 free cells (`free_cells`) and 8-connected shortest distances from the goal (`grid_distances`, a vectorised

@@ -149,7 +149,7 @@ def test_a_declaration_is_what_the_constructor_checks():
     from starplanner import get_planner
 
     with pytest.raises(ParameterError, match="expected an integer in"):
-        get_planner("star-plus", max_checks=0)
+        get_planner("star-plus", batch=0)
     with pytest.raises(ParameterError, match="has no parameter 'reverse'"):
         get_planner("star", reverse=True)  # the reverse legs are star-reverse's, beyond the paper
 

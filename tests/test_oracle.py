@@ -309,9 +309,11 @@ def test_every_solved_path_passes_the_independent_oracle(family):
 
 # -- star-plus: the same bytes from two fresh processes ---------------------------------------------------
 
-# one lattice search (a Bench-MR bay), one lattice parallel slot, a narrow gap, a dense field, a reversed start
+# the end planner's search (a Bench-MR bay, a parallel slot), its exits (a slot with the goal 12 mm from the curb),
+# a narrow gap, a dense field, a reversed start
 DETERMINISM_SCENES = [("bench-mr", "parking3-q0"), ("hard-parallel", "parallel-small-x1.1"),
-                      ("hard-gaps", "gap-small-0.7m-1"), ("random-dense", "dense-1"), ("reverse", "dead-end-to-bay")]
+                      ("hard-slots", "slot-small-x1.05-gap2pc-centre"), ("hard-gaps", "gap-small-0.7m-1"),
+                      ("random-dense", "dense-1"), ("reverse", "dead-end-to-bay")]
 
 _PLAN_IN_A_FRESH_PROCESS = """
 import json, sys
@@ -346,7 +348,8 @@ def test_star_plus_gives_the_same_path_bytes_in_two_fresh_processes():
     for ra, rb in zip(a, b, strict=True):
         assert ra["status"] == "solved", ra  # the comparison is of real paths, not of two Nones
         assert ra == rb, f"{ra['scene']}: the two processes disagree"
-    assert {"lattice"} <= {r["source"] for r in a}, [r["source"] for r in a]  # the lattice search is covered
+    sources = [r["source"] for r in a]
+    assert "search" in sources and any(x.endswith("+ends") for x in sources), sources  # both end-planner modes
 
 
 # The larger sweep: every scene of eight suites (60), two seeds for the OMPL planners, more OMPL planners (not

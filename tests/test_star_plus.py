@@ -152,9 +152,10 @@ def test_never_invalid_on_random_scenes(seed, n):
 
 
 @pytest.mark.parametrize("kw,name", [({"cusp_cost": -1}, "cusp_cost"), ({"step": 0}, "step"),
-                                     ({"max_checks": 0}, "max_checks"), ({"k_paths": 1.5}, "k_paths"),
+                                     ({"batch": 0}, "batch"), ({"k_paths": 1.5}, "k_paths"),
                                      ({"margin": float("nan")}, "margin"), ({"refine_step": 0}, "refine_step"),
-                                     ({"lattice": "yes"}, "lattice"), ({"lattice_expansions": 0}, "lattice_expansions"),
+                                     ({"gates": "yes"}, "gates"), ({"end_expansions": -1}, "end_expansions"),
+                                     ({"refine_top": 0}, "refine_top"), ({"lattice": True}, "lattice"),
                                      ({"cusp_cost": True}, "cusp_cost"), ({"route_gain": -1}, "route_gain"),
                                      ({"refine": 1}, "refine"),
                                      ({"flip": "no"}, "flip"), ({"refine_passes": 0}, "refine_passes")])

@@ -281,7 +281,7 @@ class CompiledChecks:
 
     def primitives_free(self, prims: np.ndarray) -> np.ndarray:
         """Whether each primitive, swept alone, is free: rows (n, 6) of x0, y0, theta0, length, curvature,
-        direction (`primitives_array`'s), one compiled call for all (Hybrid A*'s and the lattices' expansions).
+        direction (`primitives_array`'s), one compiled call for all (Hybrid A*'s and the end planner's strokes).
 
         Parameters
         ----------

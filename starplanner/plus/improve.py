@@ -38,19 +38,27 @@ def refine_once(run: PlusRun, best: Option, passes: int, step: float, stop: Term
 
 
 def refine(run: PlusRun, stop: Termination) -> Option | None:
-    """The best option after `refine_passes` passes (once per option: a refined one is not refined again)."""
-    best = run.best
-    if best is None or not run.settings.refine or any(best is r for r in run.refined):
-        return best
-    best = refine_once(run, best, run.settings.refine_passes, run.settings.refine_step, stop)
-    run.refined.append(best)
-    return best
+    """The best option after `refine_passes` passes over each of the `refine_top` cheapest options of distinct
+    sources (once per option: a refined one is not refined again). More than one, because the cheapest before
+    refinement need not be the cheapest after it (a path with room to shorten behind a tight one)."""
+    s = run.settings
+    if run.best is None or not s.refine:
+        return run.best
+    firsts: dict[str, Option] = {}
+    for c in sorted(run.cands, key=lambda c: (round(c.cost, 9), c.source)):
+        firsts.setdefault(c.source.removesuffix("+shortcut"), c)  # star's PC and its shortening: one source
+    for option in list(firsts.values())[:s.refine_top]:
+        if stop():
+            break
+        if not any(option is r for r in run.refined):
+            run.refined += [option, refine_once(run, option, s.refine_passes, s.refine_step, stop)]
+    return run.best
 
 
 def anytime(run: PlusRun, stop: Termination) -> Option:
     """Rounds until the time limit (or `rounds`): the skipped levels and exits at both ends, then refinement passes
     with denser nodes and more words a node. Never a worse answer."""
-    from starplanner.plus import ends, guides
+    from starplanner.plus import endphase, ends, guides
 
     s = run.settings
     k = 0
@@ -63,7 +71,7 @@ def anytime(run: PlusRun, stop: Termination) -> Option:
                 budget = ends.EndBudget(s.end_expansions, s.end_window, s.open_clearance)
                 heads, _ = ends.end_exits(run.scene.checker, run.scene.start, False, run.cusp_m, budget, stop)
                 tails, _ = ends.end_exits(run.scene.checker, run.scene.goal, True, run.cusp_m, budget, stop)
-                guides.shorten_guides(run, run.guides, stop, ends.exits_extra(heads, tails), "+ends")
+                guides.shorten_guides(run, run.guides, stop, endphase.exits_extra(heads, tails), "+ends")
         else:
             refine_once(run, run.best, 1, s.refine_step * 0.7 ** (k - 1), stop, words=s.max_words + 12 * k)
     run.stats["anytime_rounds"] = k

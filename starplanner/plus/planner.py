@@ -13,13 +13,15 @@ function of its own module (`run.plan_plus` puts them together; `PlusSettings` h
    away, `flip`) and gate poses where it passes a gap (`gates.py`) are the nodes of a DAG whose edges are the
    guide's pieces and exact Reeds-Shepp / Dubins words, each swept by the shared checker (`shortcut.py`); the
    cheapest chain is a candidate. Where no guide gives a chain, one more level with a wider margin.
-3. **Ends** (`ends.end_phase`): at a tight start or goal (a bay, a slot, a dead end, a touching contact) whose
+3. **Ends** (`endphase.end_phase`): at a tight start or goal (a bay, a slot, a dead end, a touching contact) whose
    guides gave no path of fewer than two cusps, the end planner's exits (a bounded search over exact strokes
    rooted at the end) as extra DAG nodes; where no guide reaches that end, guides planned from its exits; where
-   nothing else gave a path or the best detours (`detour`), the end planner's search to the goal.
+   nothing else gave a path, the best detours (`detour`) or every candidate came from exits (no guide reached an
+   end: a touching start), the end planner's search to the goal.
 4. **Star** (`direct.star_answer`): `star`'s own path, as it is and shortened: never weaker than the paper's
    planner.
-5. **Refinement and anytime** (`improve.py`): more DAG passes over the winner; with `anytime`, the rest of the time
+5. **Refinement and anytime** (`improve.py`): more DAG passes over the `refine_top` cheapest options of distinct
+   sources; with `anytime`, the rest of the time
    limit (or `rounds`) spent improving it, never worse, every improvement in `PlanResult.convergence`.
 
 Every candidate is ranked by length + `cusp_cost` * R per cusp (default one turning radius per cusp, about what

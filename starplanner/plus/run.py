@@ -1,7 +1,7 @@
 """One star-plus call: what every phase shares (`PlusRun`) and the phases in their order (`plan_plus`).
 
 Each phase is a function of its own module that takes the run and the termination condition: `direct.direct`,
-`guides.plan_guides` with `guides.shorten_guides`, `ends.end_phase` (the end planner at tight ends, and its
+`guides.plan_guides` with `guides.shorten_guides`, `endphase.end_phase` (the end planner at tight ends, and its
 search to the goal as the last resort), `direct.star_answer` (the paper's planner, so star-plus is never weaker
 than it) and `improve.refine` / `improve.anytime`. The run holds the candidates and what was learnt along the way;
 it holds no planner and no termination condition.
@@ -105,7 +105,7 @@ class PlusRun:
 
 def plan_plus(scene: Scene, settings: PlusSettings, stop: Termination) -> PlanResult:
     """star-plus on `scene` (the planner's `_solve`; `planner.py`'s docstring lists the phases)."""
-    from starplanner.plus import direct, ends, guides, improve
+    from starplanner.plus import direct, endphase, guides, improve
 
     run = PlusRun.of(scene, settings)
     if (found := direct.direct(run, stop)) is not None:
@@ -116,7 +116,7 @@ def plan_plus(scene: Scene, settings: PlusSettings, stop: Termination) -> PlanRe
     if not [c for c in run.cands if c.source != "direct"] and not stop():
         guides.shorten_guides(run, guides.plan_guides(run, [guides.wide_level(scene.vehicle, settings.margin)],
                                                       stop, skip=False), stop)
-    ends.end_phase(run, stop)
+    endphase.end_phase(run, stop)
     direct.star_answer(run, stop)
     best = improve.refine(run, stop)
     if best is None:

@@ -65,6 +65,8 @@ class PlusSettings:
     refine: bool = setting(flag("refine", True, "more DAG passes over the winner"))
     refine_step: float = setting(number("refine_step", 1.0, "node spacing of the refinement, in turning radii",
                                         low=0.0, low_open=True, high=100.0))
+    refine_top: int = setting(integer("refine_top", 2, "options refined, the cheapest of distinct sources",
+                                      low=1, high=100))
     refine_passes: int = setting(integer("refine_passes", 1, "refinement passes (2: about 0.1% shorter for 30% more "
                                                              "time)", low=1, high=20))
     anytime: bool = setting(flag("anytime", False, "spend the rest of the time limit (or `rounds`) improving the "

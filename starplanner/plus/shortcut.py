@@ -1,6 +1,6 @@
 """Shortening a guide path by exact local connections (`star-plus`, beyond the paper).
 
-A guide (the paper's PS or PC, or a path found with smaller offsets or by the lattice search) is sampled into
+A guide (the paper's PS or PC, or a path found with smaller offsets or by the end planner's search) is sampled into
 poses every `step` along it plus every primitive's ends (where the start or goal faces away from the guide,
 `flip` adds each inner pose with the opposite heading: the guide driven in reverse). The poses are the nodes
 of a DAG in the guide's order; an edge i -> j (i < j) is either the guide's own piece between them or the
@@ -14,8 +14,7 @@ the exact Reeds-Shepp length (OMPL, microseconds; of equal values only the lates
 by the exact cost of the built word (this project's words, cusps included); each batch is swept at once by the
 shared checker (one compiled call, `CollisionChecker.paths_free`) and the cheapest free word is taken. `max_words`
 words per node (one batch where the guide's own piece cannot reach the node) bound the work (then the guide's own
-piece is taken, if free). With n nodes that is at most n * max_words words and sweeps and n^2 / 2 OMPL
-distances.
+piece is taken, if free): with n nodes at most n * max_words words and sweeps and n^2 / 2 OMPL distances.
 
 A built Reeds-Shepp word whose cusps cost more than the length they save is replaced by the forward-only
 (Dubins) connection where that is cheaper (OMPL's Dubins length screens it first): the shortest word is not
@@ -150,7 +149,7 @@ def _guide_graph(guide: Path, start: Pose, goal: Pose, steer: Steer, opts: Short
                  extra: Extra):
     """The DAG's nodes (the guide's poses, with reversed twins where `flip` applies, and the `extra` nodes) and,
     per node, the fixed edges into it: (predecessor, primitives, known free) for the guide's own pieces and the
-    funnels' paths."""
+    exits' paths."""
     nodes = sample_guide(guide, opts.step, opts.max_nodes)
     flip = opts.flip and steer.reverse and len(nodes) > 2 and _faces_away([GuideNode(0.0, start), *nodes[1:-1],
                                                                           GuideNode(guide.length, goal)])
@@ -293,7 +292,7 @@ class _Pass:
             else None
 
     def node(self, j: int, fixed: list) -> None:
-        """Node j's best incoming edge: a word that beats its fixed edges (the guide's piece, a funnel's path)
+        """Node j's best incoming edge: a word that beats its fixed edges (the guide's piece, an exit's path)
         and is free, else the cheapest free fixed edge."""
         opts, cost, arrive, stats = self.opts, self.cost, self.arrive, self.stats
         over = self.stop()

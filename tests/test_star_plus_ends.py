@@ -1,0 +1,125 @@
+"""star-plus at the ends: slots, touching starts, star's own answer and the refinement of more than one option.
+
+Each phase of `plus/run.py` that works at the ends has a test here that fails without it, on a scene whose geometry
+says why the phase is needed (a goal a few centimetres from a curb in a slot barely longer than a shuffle needs, a
+start against an obstacle's side), and the property the redesign promises: where `star` solves, star-plus solves,
+at no higher cost (length + cusp_cost x R per cusp, cusp_cost = 1 by default).
+"""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import starplanner.plus.direct as direct_phase
+from starplanner import get_planner
+from starplanner.metrics import evaluate
+from starplanner.scene import Pose, Scene, SceneError, Vehicle
+from starplanner.suites import suite
+
+
+def _slot(name: str) -> Scene:
+    return next(s for s in suite("hard-slots") if s.name == name)
+
+
+def _cost(result, scene) -> float:
+    return result.path.length + scene.vehicle.turning_radius * result.path.cusps
+
+
+def touching_start(seed: int) -> Scene | None:
+    """A 20 m square with 1-4 boxes; the start parallel to a side of the first box, its body 0-6 mm off it (a
+    touching start: inside the paper's offset polygon, where no guide begins), either heading; the goal anywhere
+    free. None where a pose is not free."""
+    rng = np.random.default_rng(seed)
+    boxes = []
+    for _ in range(int(rng.integers(1, 5))):
+        (cx, cy), (w, h) = rng.uniform(3, 17, 2), rng.uniform(1, 5, 2)
+        boxes.append(shapely.box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2))
+    veh = Vehicle(1.0, 0.6, float(rng.choice([0.5, 1.0, 2.0])))
+    x0, y0, x1, y1 = boxes[0].bounds
+    side, off = int(rng.integers(0, 4)), veh.width / 2 + float(rng.uniform(0, 0.006))
+    along = rng.uniform(x0, x1) if side < 2 else rng.uniform(y0, y1)
+    x, y, th = [(along, y0 - off, 0.0), (along, y1 + off, 0.0), (x0 - off, along, math.pi / 2),
+                (x1 + off, along, math.pi / 2)][side]
+    if rng.random() < 0.5:
+        th = th - math.pi if th > 0 else -math.pi
+    goal = Pose(float(rng.uniform(1, 19)), float(rng.uniform(1, 19)), float(rng.uniform(-math.pi, math.pi)))
+    try:
+        return Scene.build(f"touching-{seed}", (0, 0, 20, 20), tuple(boxes), veh, Pose(float(x), float(y), th),
+                           goal)
+    except SceneError:
+        return None
+
+
+def test_a_goal_two_centimetres_from_the_curb_needs_the_end_planner():
+    # the slot is 1.05 times the tightest a greedy shuffle of five cusps leaves, the goal 2% of the width (12 mm)
+    # from the curb: inside every offset polygon, so no guide ends there; only the end planner's exits reach it
+    s = _slot("slot-small-x1.05-gap2pc-centre")
+    without = get_planner("star-plus", end_expansions=0).plan(s, time_limit=20)
+    assert not without.solved and "the goal lies inside an offset polygon" in without.reason
+    r = get_planner("star-plus").plan(s, time_limit=20)
+    assert r.solved, r.reason
+    assert "ends" in r.stats["phases"] and r.source.endswith("+ends")
+    assert evaluate(r.path, s).valid
+
+
+def test_a_touching_start_is_searched_from_where_no_guide_begins():
+    # the start's body is within 6 mm of the box (inside the paper's offset polygon): the paper's planner plans
+    # from outside it and detours, the guides planned from the end planner's exits do better, and the search
+    # from the start does better still (tests/test_star_plus_ends.py documents the ends phase's order)
+    s = touching_start(6)
+    star = get_planner("star").plan(s)
+    r = get_planner("star-plus").plan(s, time_limit=20)
+    assert star.solved and r.solved, (star.reason, r.reason)
+    assert r.source == "search" and {"ends", "search"} <= set(r.stats["phases"])
+    exits = [cost for source, cost in r.artefacts["star-plus"]["candidates"] if source.endswith("+exits")]
+    assert exits and _cost(r, s) < min(exits) < _cost(star, s)
+
+
+def test_star_s_own_answer_is_a_candidate_so_star_plus_is_never_weaker(monkeypatch):
+    # on this touching start every phase of star-plus's own finds a costlier path than the paper's planner; star's
+    # PC taken as a candidate makes star-plus exactly as good (the same path), and without it star-plus is weaker
+    s = touching_start(57)
+    star = get_planner("star").plan(s)
+    r = get_planner("star-plus").plan(s, time_limit=20)
+    assert r.solved and r.source == "star"
+    assert r.path.to_dict() == star.path.to_dict()
+    monkeypatch.setattr(direct_phase, "star_answer", lambda run, stop: None)
+    weaker = get_planner("star-plus").plan(s, time_limit=20)
+    assert not weaker.solved or _cost(weaker, s) > _cost(star, s) + 1e-6
+
+
+def test_refining_the_two_cheapest_sources_beats_refining_the_cheapest_only():
+    # before refinement the search's path is the cheapest; refined, a guide's from the exits is cheaper still
+    s = touching_start(55)
+    one = get_planner("star-plus", refine_top=1).plan(s, time_limit=20)
+    two = get_planner("star-plus").plan(s, time_limit=20)
+    assert one.solved and two.solved
+    assert _cost(two, s) < _cost(one, s) - 1e-6
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(seed=st.integers(0, 10**6))
+def test_where_star_solves_a_touching_start_star_plus_solves_it_at_no_higher_cost(seed):
+    s = touching_start(seed)
+    if s is None:
+        return
+    star = get_planner("star").plan(s, time_limit=20)
+    r = get_planner("star-plus").plan(s, time_limit=20)
+    if star.solved:
+        assert r.solved, r.reason
+        assert _cost(r, s) <= _cost(star, s) + 1e-9 * s.vehicle.turning_radius
+    if r.solved:
+        assert evaluate(r.path, s).valid
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", [s.name for s in suite("hard-slots")])
+def test_every_hard_slot_is_solved(name):
+    s = _slot(name)
+    r = get_planner("star-plus").plan(s, time_limit=30)
+    assert r.solved, r.reason
+    assert evaluate(r.path, s).valid
