@@ -62,7 +62,8 @@ def main(argv: list[str] | None = None) -> int:
     note = ("Per scene (by the hash of its file form): the shortest valid length any planner has found, and the "
             "least length + R * cusps, with the run that gave each. Refreshed by `python -m experiments.run "
             "best-known` from the long runs of experiments/configs/best-known.yaml and the default study.")
-    best = refresh(FILE, tables, scene_radii(), note)
+    radii = scene_radii()
+    best = refresh(FILE, tables, radii, note, live=set(radii))  # keyed by live scene hashes only
     print(f"{len(best)} scenes in {FILE} (from {sum(len(t) for t in tables)} runs in {len(tables)} tables)")
     return 0
 

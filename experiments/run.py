@@ -49,7 +49,9 @@ STUDIES = {"compare": "Comparative study: every planner on the scene suites (tab
            "plus": "Beyond the paper: star-plus against star, star-reverse and Hybrid A* (figure, table per suite)",
            "suites": "Every scene suite and its scenes, direct path free or not ([--csv] [--export DIR])",
            "anytime": "Time to quality: star-plus's anytime mode against OMPL's anytime planners (quality.md)",
-           "best-known": "Long anytime runs and the best-known length of every hard/held-out scene (best_known.json)"}
+           "best-known": "Long anytime runs and the best-known length of every hard/held-out scene (best_known.json)",
+           "report": "A finished study's tables recomputed from its committed runs.csv.gz (--from FILE), no run",
+           "reference": "The optimum reference not our own: long runs of OMPL and a fine Hybrid A* (no star-plus code)"}
 
 
 def available() -> dict[str, Path]:
@@ -189,6 +191,10 @@ studies (each has its own options; `python -m experiments.run NAME --help` descr
                        {STUDIES['suites'].split(' ([')[0]}
   best-known [--workers N] [--no-run] [--results FILE]... [--out DIR]
                        {STUDIES['best-known']}
+  report --from FILE [--config FILE] [--out DIR]
+                       {STUDIES['report']} (default config compare.yaml)
+  reference [any option of `starplanner compare`]
+                       {STUDIES['reference']}
 
 a study of your own scene files: `starplanner compare SCENE... --planners A,B` (see `starplanner compare --help`)
 """
@@ -203,6 +209,17 @@ def main(argv: list[str] | None = None) -> int:
         return compare_main(argv[1:])
     if argv and argv[0] == "anytime":  # a comparative study with its own config
         return compare_main(argv[1:], CONFIGS / "anytime.yaml")
+    if argv and argv[0] == "report":  # `report --from FILE [--config FILE] [--out DIR]`: the one door, no runs
+        rest = ["--report-from" if a == "--from" else a.replace("--from=", "--report-from=") for a in argv[1:]]
+        if not any(a.startswith("--report-from") for a in rest):
+            print("error: report: give --from FILE (a study's runs.csv.gz or results.parquet)", file=sys.stderr)
+            return 2
+        if "--config" not in rest and not any(a.startswith("--config=") for a in rest):
+            rest = ["--config", str(CONFIGS / "compare.yaml"), *rest]  # the built-in study's groups and references
+        from starplanner.cli import main as cli_main
+        return cli_main(["compare", *rest])
+    if argv and argv[0] == "reference":  # the independent optimum reference, a study with its own config
+        return compare_main(argv[1:], CONFIGS / "reference.yaml")
     if argv and argv[0] == "perf":
         return perf_main(argv[1:])
     if argv and argv[0] == "suites":

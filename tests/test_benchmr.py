@@ -103,3 +103,18 @@ def test_import_svg_bad_input_exits_2(tmp_path, capsys):
     assert main(["import-svg", str(tmp_path / "missing.svg"), "--out", str(tmp_path / "o.json")]) == 2
     assert main(["import-svg", str(SVG / "parking1.svg"), "--out", str(tmp_path / "o.json"), "--start", "1,2"]) == 2
     assert "error:" in capsys.readouterr().err
+
+
+def test_import_svg_gives_the_rear_axle_car_its_overhang(tmp_path, capsys):
+    """--rear-overhang puts the tracking point on the rear axle (the body reaches that far behind it); beyond
+    the body's length it is a one-line error."""
+    out = tmp_path / "p1.json"
+    args = ["import-svg", str(SVG / "parking2.svg"), "--out", str(out), "--vehicle-svg", str(SVG / "car.svg"),
+            "--benchmr"]  # poses: free ones, for this body
+    assert main([*args, "--rear-overhang", "0.93"]) == 0
+    v = load_scene(out).vehicle
+    assert v.rear_overhang == 0.93 and json.loads(out.read_text())["vehicle"]["rear_overhang"] == 0.93
+    capsys.readouterr()
+    assert main([*args, "--out", str(tmp_path / "bad.json"), "--rear-overhang", str(v.length + 1)]) == 2
+    err = capsys.readouterr().err
+    assert "rear_overhang" in err and "Traceback" not in err and not (tmp_path / "bad.json").exists()

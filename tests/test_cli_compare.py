@@ -174,3 +174,28 @@ def test_compare_through_the_module_entry_point(scenes):
     assert done.returncode == 0, done.stderr
     assert "2/2 runs" in done.stderr and "Traceback" not in done.stderr
     assert (scenes / "o" / "headline.md").exists()
+
+
+def test_the_report_is_recomputed_from_the_committed_runs_table_alone(scenes, tmp_path, capsys):
+    """runs.csv.gz (no paths, no scenes beside it) gives the same tables as the full results table, byte for
+    byte, and the same runs give the same runs.csv.gz bytes."""
+    out = scenes / "study"
+    assert main(["compare", str(scenes / "*" / "*.json"), "--planners", "star,reeds-shepp,hybrid-astar",
+                 "--time-limit", "2", "--workers", "2", "--out", str(out), "--no-progress"]) == 0
+    runs = out / "runs.csv.gz"
+    copy = tmp_path / "committed" / "runs.csv.gz"
+    copy.parent.mkdir()
+    copy.write_bytes(runs.read_bytes())  # alone: no results.parquet, no scenes.json.gz
+    full = pd.read_parquet(out / "results.parquet")
+    table = pd.read_csv(copy)
+    assert len(table) == len(full) == 6 and "path" not in table and table["lower_bound_m"].gt(0).all()
+    assert set(table["turning_radius_m"]) == {1.0}
+    assert main(["compare", "--report-from", str(copy), "--planners", "star", "--out", str(tmp_path / "again")]) == 0
+    assert "6 runs of" in capsys.readouterr().out
+    for f in ("headline.md", "paired.csv", "summary.csv", "summary.tex", "runs.csv.gz"):
+        assert (tmp_path / "again" / f).read_bytes() == (out / f).read_bytes(), f
+    assert not (tmp_path / "again" / "planner_arena.db").exists()  # it needs the paths a runs table leaves out
+    headline = (out / "headline.md").read_text()
+    assert "runs_solved" in headline and "n < 5: interval unreliable" in headline  # two scenes: flagged
+    assert main(["compare", "--report-from", str(tmp_path / "nothing.csv.gz"), "--out", str(tmp_path / "x")]) == 2
+    assert "unreadable runs table" in capsys.readouterr().err

@@ -318,3 +318,16 @@ def test_the_compiled_hull_is_shapelys():
         ref = shapely.convex_hull(shapely.multipoints(pts))
         mine = shapely.Polygon(np.column_stack([hx[:m], hy[:m]]))
         assert mine.is_valid and mine.exterior.is_ccw and abs(mine.area - ref.area) <= 1e-12
+
+
+@pytest.mark.parametrize("exact", ["compiled", "shapely"])
+def test_bounds_admit_one_contact_tolerance_not_two(exact):
+    """A 1 x 0.6 m body touching the wall is inside; 100 nm beyond it (more than the 60 nm contact tolerance,
+    less than twice it) is outside, in the compiled checks and the shapely reference alike."""
+    world = World((0.0, 0.0, 10.0, 10.0), [], Vehicle(1.0, 0.6, 1.0))
+    c = CollisionChecker(world, exact=exact)
+    assert c.contact_tolerance == pytest.approx(6e-8)
+    assert c.pose_valid(Pose(0.5, 5.0, 0.0)) and c.pose_valid(Pose(9.5, 5.0, 0.0))  # rear / front face on the wall
+    assert not c.pose_valid(Pose(0.5 - 1e-7, 5.0, 0.0)) and not c.pose_valid(Pose(9.5 + 1e-7, 5.0, 0.0))
+    assert not c.pose_valid(Pose(5.0, 0.3 - 1e-7, 0.0)) and c.pose_valid(Pose(5.0, 0.3, 0.0))
+    assert c.pose_codes(np.array([[0.5 - 1e-7, 5.0, 0.0]]))[0] == -2  # the bounds' code

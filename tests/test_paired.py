@@ -1,6 +1,7 @@
 """Paired statistics and best-known lengths: numbers fixed by construction."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -73,6 +74,21 @@ def test_best_known_only_ever_gets_shorter(tmp_path):
     assert best["a/s0"]["length"] == {"value": 9.5, "suite": "a", "scene": "s0", "label": "z", "seed": 3,
                                       "budget": 1.0, "study": "t"}
     assert "a/s1" not in best and json.loads(f.read_text())["note"] == "note"
+    # a scene that no longer exists (its hash not live) loses its entry, however short
+    other = _runs([("z", "b", "s9", 0, "solved", 1.0, 1.0)])
+    assert set(refresh(f, [other], {}, "note")) == {"a/s0", "b/s9"}
+    assert set(refresh(f, [], {}, "note", live={"b/s9"})) == {"b/s9"}
+    assert set(json.loads(f.read_text())["scenes"]) == {"b/s9"}
+
+
+def test_the_committed_best_known_file_holds_live_scenes_only():
+    from starplanner.study.best import load
+    from starplanner.study.spec import scene_sha
+    from starplanner.suites import suite, suite_names
+
+    live = {scene_sha(s.to_dict()) for name in suite_names() for s in suite(name)}
+    stale = set(load(Path(__file__).resolve().parents[1] / "starplanner" / "suites" / "best_known.json")) - live
+    assert not stale, f"{len(stale)} entries without a live scene: run `python -m experiments.run best-known --no-run`"
 
 
 def test_the_solved_table_times_every_run_failures_included():
@@ -86,3 +102,35 @@ def test_the_solved_table_times_every_run_failures_included():
     assert t.at["x", "time_median_s"] == pytest.approx(np.median(times))
     assert t.at["x", "time_p95_s"] == pytest.approx(np.quantile(times, 0.95))
     assert 0.19 < t.at["x", "time_p95_s"] < 2.0 and t.at["x", "solved_%"] == pytest.approx(95.0)
+    assert t.at["x", "runs_solved"] == 19 and t.at["x", "runs"] == 20  # the count beside the weighted share
+
+
+def test_seed_pairs_won_counts_every_seed_against_every_seed():
+    from starplanner.study.headline import seed_pairs_won
+
+    # suite s: a's seeds 1.0 and 2.0 against b's 1.5 and 1.5 (a wins 2 of 4 pairs); suite t: a tie (0 of 1);
+    # the suites weigh the same: (50 + 0) / 2
+    rows = [("a", "s", "x", 0, "solved", 1.0, 0.1), ("a", "s", "x", 1, "solved", 2.0, 0.1),
+            ("b", "s", "x", 0, "solved", 1.5, 0.1), ("b", "s", "x", 1, "solved", 1.5, 0.1),
+            ("a", "t", "y", 0, "solved", 1.0, 0.1), ("b", "t", "y", 0, "solved", 1.0 * (1 + 0.004), 0.1)]
+    df = _runs(rows)
+    assert seed_pairs_won(df, "a", "b") == pytest.approx(25.0)
+    assert seed_pairs_won(df, "b", "a") == pytest.approx(25.0)  # b's two 1.5s beat a's 2.0 in s
+    assert np.isnan(seed_pairs_won(df[df["label"] == "a"], "a", "b"))
+
+
+def test_best_table_reads_the_lower_bound_and_the_independent_reference_beside_best_known():
+    from starplanner.study.headline import best_table, bound_gap, independent_lengths
+
+    rows = [("a", "s", "x", 0, "solved", 12.0, 0.1), ("a", "s", "y", 0, "solved", 22.0, 0.1),
+            ("ref", "s", "x", 0, "solved", 11.0, 9.0), ("ref", "s", "x", 1, "solved", 13.0, 9.0),
+            ("ref", "s", "y", 0, "failed", None, 9.0)]
+    df = _runs(rows)
+    df = df.assign(lower_bound_m=df["scene"].map({"x": 10.0, "y": 20.0}))
+    indep = independent_lengths(df[df["label"] == "ref"])
+    assert indep == {"s/x": 11.0}  # the shortest validated run; y has none
+    best = {"s/x": 11.0, "s/y": 22.0}
+    t = best_table(df[df["label"] == "a"], best, {}, {"s/x": 1.0, "s/y": 1.0}, indep).set_index("planner")
+    assert t.at["a", "bound_ratio_median"] == pytest.approx(1.15)  # 12/10 and 22/20: 1.2 and 1.1, the midpoint
+    assert t.at["a", "indep_scenes"] == 1 and t.at["a", "indep_ratio_median"] == pytest.approx(12.0 / 11.0)
+    assert "median 1.1, max 1.1" in bound_gap(df, best)  # 11/10 and 22/20

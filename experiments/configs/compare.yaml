@@ -26,23 +26,28 @@ planners:
 # the best-known lengths the ratios read (starplanner/suites/best_known.json, `python -m experiments.run best-known`).
 groups:
   "held-out suites (no constant tuned on them)": [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter,
-                                                  heldout-axle]
+                                                  heldout-axle, heldout-slots]
   "hard suites": [hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks,
-                  hard-clutter, hard-axle, narrow]
+                  hard-clutter, hard-axle, hard-slots, narrow]
   "older suites": [paper, random-sparse, random-medium, random-dense, nonconvex, parking, bugtrap, warehouse, reverse,
                    tight]
 best_known: ../../starplanner/suites/best_known.json
+# the independent reference (`python -m experiments.run reference`): runs sharing no code with star-plus
+independent: ../../paper_figures/reference/runs.csv.gz
 reference: star-plus
-suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle,
+suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots,
          hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter,
-         hard-axle,
+         hard-axle, hard-slots,
          narrow, paper, random-sparse, random-medium, random-dense, nonconvex, parking, bugtrap, warehouse, reverse,
          tight, direct]
 # Bench-MR's worlds are left to their own reproduction (`python -m experiments.run benchmr_parking`, with Bench-MR's
 # 15 s / 45 s limits): here they would take half the study's time for four scenes.
 scenes_per_suite: {random-sparse: 3, random-medium: 3, random-dense: 3, nonconvex: 3, direct: 8, default: 100}
-# Two seeds (every planner on every scene twice): 3,760 runs, about an hour on 2 cores.
+# Seeds of the randomised planners (deterministic ones run once): two, and three on the held-out suites (the
+# headline): RUNS runs, about an hour on 2 cores (two runs at once, one a core).
 seeds: [0, 1]
+suite_seeds: {heldout-gaps: [0, 1, 2], heldout-bays: [0, 1, 2], heldout-parallel: [0, 1, 2],
+              heldout-clutter: [0, 1, 2], heldout-axle: [0, 1, 2], heldout-slots: [0, 1, 2]}
 budgets: [2.0]
 quick:
   planners: [{name: star-plus}, {name: star}, {name: hybrid-astar}, {name: ompl-rrtconnect-rs},

@@ -114,6 +114,9 @@ def _import_svg_parser(sub) -> None:
     pi.add_argument("--vehicle-svg", default=None, help="take length and width from this drawing's bounding box")
     pi.add_argument("--turning-radius", type=positive_float, default=4.0, metavar="M",
                     help="turning radius with --vehicle-svg, in metres (default 4.0)")
+    pi.add_argument("--rear-overhang", type=nonnegative_float, default=None, metavar="M",
+                    help="poses of the rear axle: metres from the body's rear face to the tracking point, in "
+                         "[0, length] (default: the body's centre, the paper's model)")
     pi.add_argument("--start", type=pose_spec, default=None, metavar="X,Y,DEG",
                     help="start pose in the scene's frame (default: near the lower-left corner, where the star "
                          "planners can start: more than z from every obstacle, more than d from the walls)")

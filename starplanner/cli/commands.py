@@ -295,6 +295,8 @@ def _import_svg(args, name: str, note: str) -> tuple[dict, str]:
     from starplanner.svgimport import scene_from_svg, vehicle_from_svg
 
     vehicle = vehicle_from_svg(args.vehicle_svg, args.turning_radius) if args.vehicle_svg else args.vehicle
+    if args.rear_overhang is not None:
+        vehicle = replace(vehicle, rear_overhang=args.rear_overhang)  # checked: in [0, length]
     scene = scene_from_svg(args.svg, vehicle, start=args.start, goal=args.goal, benchmr=args.benchmr,
                            convex_hull=args.convex_hull, margin=args.margin, name=name, note=note)
     return scene.to_dict(), scene.note[len(note):].strip()

@@ -71,6 +71,9 @@ def add_compare_parser(sub) -> argparse.ArgumentParser:
     again.add_argument("--overwrite", action="store_true",
                        help="start again: what an earlier study wrote there is replaced (its results table kept as "
                             "results-previous.parquet); nothing else in DIR is touched")
+    again.add_argument("--report-from", type=str, default=None, metavar="FILE",
+                       help="no runs: recompute the report (tables, plots) from a study's runs.csv.gz or "
+                            "results.parquet, into --out (default the file's folder); --config gives its groups")
     pc.add_argument("--no-progress", action="store_true", help="no progress line on stderr")
     pc.set_defaults(func=cmd_compare)
     return pc
@@ -198,6 +201,12 @@ def cmd_compare(args) -> int:
     from starplanner.scene import SceneError
     from starplanner.study import StudyError, expand, prepare_out, report_study, run_study
 
+    if args.report_from:
+        from types import SimpleNamespace
+
+        first = args.planners[0] if args.planners else None  # the reference, as in a study of --planners
+        bare = SimpleNamespace(reference=first, planners=[], groups={}, best_known=None)
+        return _report_from(args, build_config(args) if args.config else bare)
     cfg = build_config(args)
     executor = _executor(args)
     try:
@@ -234,4 +243,24 @@ def cmd_compare(args) -> int:
     print(f"wrote {out / 'results.parquet'} and {len(files)} tables, plots and planner_arena.db: every planner "
           f"and suite in {out / 'summary.md'}" + (f"; {reference} against every other, paired, in "
                                                   f"{out / 'headline.md'}" if len(cfg.planners) > 1 else ""))
+    return 0
+
+
+def _report_from(args, cfg) -> int:
+    """`--report-from FILE`: the report of a finished study recomputed from its runs table, no run started;
+    `cfg` (from --config, else one group and the first of --planners the reference) gives its groups."""
+    from starplanner.study import StudyError, prepare_out, report_study
+    from starplanner.study.store import read_runs, read_scenes
+
+    src = Path(args.report_from)
+    out = Path(args.out) if args.out else src.parent
+    try:
+        prepare_out(out, [], resume=True, overwrite=False, check_only=True)
+        df = read_runs(src)
+    except StudyError as exc:
+        raise UsageError(str(exc)) from None
+    out.mkdir(parents=True, exist_ok=True)
+    summ, files, reference = report_study(df, [], cfg, out, scenes=read_scenes(src.parent))
+    print(f"{len(df)} runs of {', '.join(sorted(set(df['study'].dropna())))} from {src}: {len(files)} files "
+          f"in {out} ({reference} against every other in {out / 'headline.md'})")
     return 0

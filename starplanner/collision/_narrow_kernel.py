@@ -206,14 +206,13 @@ def polygon_hit(px, py, m, any_hit, wf, wi):
 
 @njit(**_OPTS)
 def outside(px, py, m, wf):
-    """Whether a corner lies beyond a side of the bounds by more than the contact tolerance (or is not finite):
-    the reference's `_outside_bounds`, the same comparisons."""
-    tol = wf[CTOL]
+    """Whether a corner (of the footprint shrunk by the contact tolerance) lies beyond a side of the bounds (or is
+    not finite): the reference's `_outside_bounds`, the same comparisons."""
     for k in range(m):
         x, y = px[k], py[k]
         if not (math.isfinite(x) and math.isfinite(y)):
             return True
-        if x < wf[XMIN] - tol or x > wf[XMAX] + tol or y < wf[YMIN] - tol or y > wf[YMAX] + tol:
+        if x < wf[XMIN] or x > wf[XMAX] or y < wf[YMIN] or y > wf[YMAX]:
             return True
     return False
 

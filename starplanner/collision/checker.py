@@ -60,10 +60,11 @@ class ReferenceChecker(SweepChecks, BroadPhase):
     # -- poses ----------------------------------------------------------------------------------------
 
     def _outside_bounds(self, corners: np.ndarray) -> np.ndarray:
+        """Whether a corner lies beyond a side of the bounds. The corners are those of the footprint already shrunk
+        by the contact tolerance: the one margin at bounds as at obstacles (a body touching a wall is inside)."""
         xmin, ymin, xmax, ymax = self.world.bounds
-        tol = self.contact_tolerance
         x, y = corners[..., 0], corners[..., 1]
-        return ((x < xmin - tol) | (x > xmax + tol) | (y < ymin - tol) | (y > ymax + tol)).any(axis=-1)
+        return ((x < xmin) | (x > xmax) | (y < ymin) | (y > ymax)).any(axis=-1)
 
     def _hits(self, geoms: np.ndarray) -> np.ndarray:
         """Index of the first obstacle each geometry overlaps, or -1."""

@@ -5,7 +5,7 @@ the scene's file form, so a changed scene never inherits an old number) to the s
 results tables it was refreshed from (the default study, long runs of the anytime planners), the least
 length + R * cusps seen (the cost star-plus ranks by), and which run gave each. Only solved runs count, and a
 solved run's path has passed the shared validator. `refresh` keeps an entry's old value where the new tables
-have nothing shorter, so the file only ever improves.
+have nothing shorter, so the file only ever improves, and drops every entry whose scene no longer exists.
 """
 
 from __future__ import annotations
@@ -54,14 +54,19 @@ def load(path: Path) -> dict[str, dict]:
     return json.loads(path.read_text())["scenes"]
 
 
-def refresh(path: Path, tables: list[pd.DataFrame], radius: dict[str, float], note: str) -> dict[str, dict]:
-    """Merge the tables' best runs into the file at `path` (an entry only ever gets shorter) and write it."""
+def refresh(path: Path, tables: list[pd.DataFrame], radius: dict[str, float], note: str,
+            live: set[str] | None = None) -> dict[str, dict]:
+    """Merge the tables' best runs into the file at `path` (an entry only ever gets shorter) and write it. With
+    `live` (the hashes of every scene that still exists), every other entry is removed, old or new: a scene that
+    changed is a new scene, and its old number must not linger."""
     best = load(path)
     for sha, new in candidates(tables, radius).items():
         cur = best.setdefault(sha, {})
         for key in ("length", "cost"):
             if key in new and (key not in cur or new[key]["value"] < cur[key]["value"] - 1e-9):
                 cur[key] = new[key]
+    if live is not None:
+        best = {sha: e for sha, e in best.items() if sha in live}
     doc = {"note": note, "scenes": dict(sorted(best.items(), key=lambda kv: (kv[1]["length"]["suite"],
                                                                              kv[1]["length"]["scene"])))}
     Path(path).write_text(json.dumps(doc, indent=1) + "\n")

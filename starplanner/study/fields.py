@@ -75,6 +75,8 @@ def study_field_problem(d: dict) -> str | None:
         return "groups: expected a mapping of group title to a non-empty list of suite names"
     if "best_known" in d and d["best_known"] is not None and not isinstance(d["best_known"], str):
         return "best_known: expected the path of a best-known lengths file"
+    if "independent" in d and d["independent"] is not None and not isinstance(d["independent"], str):
+        return "independent: expected the path of a runs table (runs.csv.gz)"
     sb = d.get("suite_budgets") or {}
     if not isinstance(sb, dict):
         return "suite_budgets: expected a mapping"

@@ -14,9 +14,10 @@ from starplanner.scene import scene_from_dict
 from starplanner.study.anytime import CHECKPOINTS, quality_table
 from starplanner.study.arena import export_planner_arena
 from starplanner.study.best import best_costs, best_lengths, candidates
-from starplanner.study.headline import best_table, reference_table, solved_table
+from starplanner.study.headline import best_table, bound_gap, concurrency, reference_table, solved_table
 from starplanner.study.paired import BOOTSTRAP, paired_table
 from starplanner.study.plots import plot_boxes, plot_convergence, plot_overlays
+from starplanner.study.store import write_runs
 from starplanner.tables import markdown_table, write_table
 
 
@@ -130,22 +131,31 @@ def _quality(df: pd.DataFrame, groups: dict[str, list[str]], reference: str, bes
 
 def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict[str, list[str]] | None = None,
            reference: str | None = None, best: dict[str, dict] | None = None, apart: tuple[str, ...] = ("direct",),
-           max_scenes: int = 60, boot: int = BOOTSTRAP) -> tuple[pd.DataFrame, list]:
+           max_scenes: int = 60, boot: int = BOOTSTRAP,
+           independent: dict[str, float] | None = None) -> tuple[pd.DataFrame, list]:
     """Every table and plot of a study's results into `out`. Returns (summary, files).
 
+    - `runs.csv.gz`: the compact per-run table every other file can be recomputed from (`store.write_runs`);
+      where `df` is such a table (it has `lower_bound_m`), its bounds are used and nothing needs the scenes but
+      the overlays, which, like `planner_arena.db`, need the paths a runs table does not keep;
     - `summary.{md,csv,tex}` and `summary_<suite>.md`: per suite and planner, unpaired descriptive figures;
     - `paired.csv`: every pair of planners, paired on the headline suites (all but `apart`; `paired.py`);
     - `headline.md`: per group of suites (`groups`, default the headline suites): the share solved, the
       `reference` planner (default the first label) against every other, paired, and the ratios to best-known
-      lengths (`best`: a best-known file's entries, merged with this table's own best runs);
+      lengths (`best`: a best-known file's entries, merged with this table's own best runs) and, with
+      `independent` (scene hash -> length), to an independent reference's; the certified gap to the lower bounds;
     - `quality.md`: time to quality at 0.1, 0.3, 1 and 3 s where runs recorded their convergence (`anytime.py`);
     - path overlays, box plots, convergence plots and `planner_arena.db`.
     `scenes`: scene hash -> scene file form."""
     df = df if "label" in df else df.assign(label=df["planner"])
-    bounds, radius = scene_facts(scenes)
-    df = add_lower_bounds(df, bounds)
+    if {"lower_bound_m", "turning_radius_m"} <= set(df.columns):  # a runs table (`store.write_runs`) holds them
+        df = df.assign(length_ratio=df["length_m"] / df["lower_bound_m"])
+    else:
+        bounds, radius_of = scene_facts(scenes)
+        df = add_lower_bounds(df, bounds).assign(turning_radius_m=df["scene_sha"].map(radius_of).astype("float64"))
+    radius = dict(zip(df["scene_sha"], df["turning_radius_m"], strict=True))
     summ = summary(df)
-    files = write_tables(summ, out)
+    files = [write_runs(df, out), *write_tables(summ, out)]
     headline_df = df[~df["suite"].isin(apart)]
     files += write_table(paired_table(headline_df, boot=boot), out, "paired", floatfmt=".4g")
     groups = groups or {"headline suites": sorted(headline_df["suite"].unique())}
@@ -162,25 +172,32 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict
             continue
         lines += [f"## {group}: {', '.join(suites)}", "",
                   "Share of runs solved (every suite weighs the same), planning time pooled over all runs:", "",
-                  markdown_table(solved_table(g), ".3g"), f"{reference} against every other planner, paired on "
+                  markdown_table(solved_table(g), ".3g"), concurrency(g), "",
+                  f"{reference} against every other planner, paired on "
                   "the scenes both solve (ratio: its length over the other's; < 1 is shorter):", "",
                   markdown_table(reference_table(g, reference, boot), ".3g"),
-                  "Lengths over the best-known lengths, scenes each planner solves:", "",
-                  markdown_table(best_table(g, best_lengths(entries), best_costs(entries), radius), ".3g")]
+                  "Lengths over the best-known lengths (of every run, this study's and the files'), scenes each "
+                  "planner solves" + (", and over the independent reference's (runs sharing no code with "
+                                      "star-plus; `indep_`)" if independent is not None else "") + ":", "",
+                  markdown_table(best_table(g, best_lengths(entries), best_costs(entries), radius, independent),
+                                 ".3g"), bound_gap(g, best_lengths(entries)), ""]
     (out / "headline.md").write_text("\n".join(lines))
     files.append(out / "headline.md")
     files += _quality(df, groups, reference, best_lengths(entries), radius, out, boot)
-    files += plot_overlays(df, scenes, out, max_scenes)
+    if "path" in df.columns:  # a runs table has no paths: no overlays, no Planner Arena database
+        files += plot_overlays(df, scenes, out, max_scenes)
     files += plot_boxes(df, out)
     files += plot_convergence(df, out)
-    files.append(export_planner_arena(df, out / "planner_arena.db"))
+    if "path" in df.columns:
+        files.append(export_planner_arena(df, out / "planner_arena.db"))
     return summ, files
 
 
-def report_study(df: pd.DataFrame, specs, cfg, out: Path, *, max_scenes: int = 60,
-                 boot: int = BOOTSTRAP) -> tuple[pd.DataFrame, list, str]:
+def report_study(df: pd.DataFrame, specs, cfg, out: Path, *, max_scenes: int = 60, boot: int = BOOTSTRAP,
+                 scenes: dict[str, dict] | None = None) -> tuple[pd.DataFrame, list, str]:
     """`report` as a study config asks for it: its groups, reference (default the first planner), best-known file
-    and the suites registered as reported apart; the study's manifest updated with what was written.
+    and the suites registered as reported apart; the study's manifest updated with what was written. `scenes`
+    (hash -> file form) adds to the scenes of `specs` and of `out` (a report recomputed from a runs table).
 
     Returns
     -------
@@ -191,13 +208,22 @@ def report_study(df: pd.DataFrame, specs, cfg, out: Path, *, max_scenes: int = 6
     from starplanner.study.store import read_scenes, write_manifest
     from starplanner.suites import suite_info, suite_names
 
-    scenes = {**read_scenes(out), **{scene_sha(s.scene_dict): s.scene_dict for s in specs}}
+    scenes = {**(scenes or {}), **read_scenes(out), **{scene_sha(s.scene_dict): s.scene_dict for s in specs}}
     known = set(suite_names())
     apart = tuple(s for s in sorted(set(df["suite"])) if s in known and not suite_info(s).headline)
-    reference = cfg.reference or planner_label(cfg.planners[0])
+    reference = cfg.reference or (planner_label(cfg.planners[0]) if cfg.planners else None)
+    if reference not in set(df["label"]):  # a runs table reported without a reference: its first run's
+        reference = str(df.sort_values("run_id")["label"].iloc[0])
     groups = {k: [s for s in v if s in set(df["suite"])] for k, v in cfg.groups.items()} or None
     best = load(Path(cfg.best_known)) if cfg.best_known else None
+    independent = None
+    if getattr(cfg, "independent", None):
+        from starplanner.study.headline import independent_lengths
+        from starplanner.study.store import read_runs
+
+        independent = independent_lengths(read_runs(Path(cfg.independent)))
     summ, files = report(df, scenes, out, groups={k: v for k, v in (groups or {}).items() if v} or None,
-                         reference=reference, best=best, apart=apart, max_scenes=max_scenes, boot=boot)
+                         reference=reference, best=best, apart=apart, max_scenes=max_scenes, boot=boot,
+                         independent=independent)
     write_manifest(out, files)
     return summ, files, reference

@@ -9,7 +9,8 @@ files or globs, relative to the config file; a file's suite is its folder's name
 substring -> seconds), `suite_seeds` (per suite, the randomised planners' seeds in place of `seeds`), `plugins`
 (modules or files that register planners or suites), `reference` (the label the report compares every other
 planner with), `groups` (headline group title -> its suites; default one group of every headline suite) and
-`best_known` (a best-known lengths file, relative to the config). Every field is checked
+`best_known` (a best-known lengths file, relative to the config) and `independent` (a runs table, `runs.csv.gz`, of
+planners that share no code with star-plus: the headline's second, independent reference). Every field is checked
 before anything runs (`fields.study_field_problem`, then every planner's declared parameters). `expand` turns a
 config into its runs once; a `RunSpec` is what crosses to a worker (pickled, or as JSON to a subprocess).
 """
@@ -127,10 +128,12 @@ class StudyConfig:
     reference: str | None = None  # the label the report compares every other with (default: the first planner)
     groups: dict[str, list[str]] = field(default_factory=dict)  # headline group title -> suites (default: one)
     best_known: str | None = None  # a best-known lengths file (`study.best`), resolved
+    independent: str | None = None  # a runs table of planners sharing no code with star-plus, resolved
 
 
 KEYS = {"name", "description", "planners", "suites", "scenes", "scenes_per_suite", "seeds", "budgets",
-        "suite_budgets", "suite_seeds", "plugins", "reference", "groups", "best_known", "quick"}
+        "suite_budgets", "suite_seeds", "plugins", "reference", "groups", "best_known", "independent",
+        "quick"}
 
 
 def scene_files(patterns: list[str], base: Path | None = None) -> list[str]:
@@ -200,6 +203,12 @@ def study_config(d: dict, source: str = "study", base: Path | None = None) -> St
         best = str(Path(best) if base is None or Path(best).is_absolute() else (base / best).resolve())
         if not Path(best).is_file():
             raise ValueError(f"{source}: best_known: no such file {best}")
+    independent = d.get("independent")
+    if independent is not None:
+        independent = str(Path(independent) if base is None or Path(independent).is_absolute()
+                          else (base / independent).resolve())
+        if not Path(independent).is_file():
+            raise ValueError(f"{source}: independent: no such file {independent}")
     per = d.get("scenes_per_suite", 3)
     per = {str(k): int(v) for k, v in per.items()} if isinstance(per, dict) else int(per)
     return StudyConfig(d.get("name", Path(source).stem), planners, suites, per,
@@ -208,7 +217,7 @@ def study_config(d: dict, source: str = "study", base: Path | None = None) -> St
                         for k, v in (d.get("suite_budgets") or {}).items()},
                        {str(k): [int(x) for x in v] for k, v in (d.get("suite_seeds") or {}).items()},
                        list(d.get("plugins") or []), scenes, ref,
-                       {str(k): list(v) for k, v in (d.get("groups") or {}).items()}, best)
+                       {str(k): list(v) for k, v in (d.get("groups") or {}).items()}, best, independent)
 
 
 def load_study_config(path: Path, quick: bool = False) -> StudyConfig:

@@ -10,6 +10,10 @@ run starts, so no user's `summary.md` is ever replaced. A study never deletes re
   other files the manifest lists are removed (nothing it does not list);
 - neither: `StudyError`, asking for one of the two. Nothing is touched.
 
+`runs.csv.gz` (`write_runs`) is the compact per-run table a repository keeps: every run's spec and outcome with its
+scene's lower bound and turning radius, no paths, written byte-identically from the same runs; the report is
+recomputed from it alone (`starplanner compare --report-from FILE`).
+
 Scene names become file names (overlays) only through `file_slug`, which keeps them inside the folder.
 `scenes.json.gz` holds every scene the study ran (file form, by hash), so overlays and animations of any study can be
 drawn from its folder alone.
@@ -30,6 +34,7 @@ from starplanner.study.spec import COLUMNS, DTYPES, OUTCOME_DTYPES, SPEC_DTYPES,
 
 MANIFEST = ".study.json"  # hidden: a glob over the folder for scene files (`*.json`) never picks it up
 SCENES = "scenes.json.gz"  # (not *.json: a scene-file glob over the folder must not match it)
+RUNS = "runs.csv.gz"  # the compact per-run table git keeps (`write_runs`): every column but the paths
 _OWN = {"results.parquet", "results-previous.parquet", "results-stale.parquet", MANIFEST, SCENES}
 MAX_SLUG = 80  # characters of a scene or suite name kept in a file name (the hash tells longer ones apart)
 
@@ -168,3 +173,47 @@ def write_atomic(df: pd.DataFrame, path: Path) -> None:
     os.replace(tmp, path)
 
 
+
+
+RUN_COLUMNS_EXTRA = {"lower_bound_m": "float64", "turning_radius_m": "float64"}
+
+
+def write_runs(df: pd.DataFrame, out: Path) -> Path:
+    """`out/runs.csv.gz`: every run of `df` (sorted by run id) with every results column but `path`, and the
+    columns the report derives from each scene (`lower_bound_m`, `turning_radius_m`); floats in full precision
+    (they read back exactly), gzip without a time stamp, so the same runs give the same bytes. A few hundred
+    bytes a run: what git keeps of a study, and all its tables need (`read_runs`)."""
+    cols = [c for c in [*COLUMNS, *RUN_COLUMNS_EXTRA] if c in df.columns and c != "path"]
+    text = df[cols].sort_values("run_id", kind="stable").to_csv(index=False, lineterminator="\n")
+    path = out / RUNS
+    tmp = path.with_suffix(".tmp")
+    tmp.write_bytes(gzip.compress(text.encode(), mtime=0))
+    os.replace(tmp, path)
+    return path
+
+
+def read_runs(path: Path) -> pd.DataFrame:
+    """A study's runs from `runs.csv.gz` (`write_runs`) or `results.parquet`, typed as the results table;
+    StudyError (one line, naming the file) when it is neither."""
+    if path.suffix == ".parquet":
+        return read_results(path)
+    try:
+        df = pd.read_csv(path, dtype=str, keep_default_na=False, na_values=[""])
+    except Exception as exc:  # a missing, truncated or foreign file
+        msg = " ".join(str(exc).split())[:200]
+        raise StudyError(f"{path}: unreadable runs table ({type(exc).__name__}: {msg})") from None
+    missing = [c for c in ("run_id", "label", "suite", "scene", "scene_sha", "status", "length_m") if c not in df]
+    if missing:
+        raise StudyError(f"{path}: not a study's runs table (no column {', '.join(missing)})")
+    types = {**DTYPES, **RUN_COLUMNS_EXTRA}
+    for c in df.columns:
+        kind = types.get(c, "string")
+        if kind in ("bool", "boolean"):
+            df[c] = df[c].map({"True": True, "False": False}).astype("boolean" if kind == "boolean" else bool)
+        elif kind in ("int64", "Int64"):
+            df[c] = pd.to_numeric(df[c]).astype(kind)
+        elif kind == "float64":
+            df[c] = pd.to_numeric(df[c]).astype(kind)
+        else:
+            df[c] = df[c].astype(kind)
+    return df
