@@ -176,8 +176,9 @@ def test_time_limit_is_honoured():
     assert r.status in ("timeout", "solved")  # the direct check may finish first; never a late search
     assert r.planning_time <= 1e-4 + LATE, r.planning_time
     assert get_planner("star-plus").deterministic and get_planner("star-plus").default_time_limit == 10.0
-    # mid-search: on this rack slot star-plus searches for seconds (and finds nothing), so 0.5 s must cut it
-    slot = next(sc for sc in suite("hard-racks") if sc.name == "racks-small-x1.05-1")
+    # mid-search: in this slot (the car's goal 2% of its width from the curb) star-plus searches for seconds
+    # before anything is found, so 0.5 s must cut it
+    slot = next(sc for sc in suite("hard-slots") if sc.name == "slot-car-x1.05-gap2pc-centre")
     r = get_planner("star-plus").plan(slot, time_limit=0.5)
     assert r.status == "timeout" and "time limit" in r.reason
     assert 0.5 <= r.planning_time <= 0.5 + LATE, r.planning_time

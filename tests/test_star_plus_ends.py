@@ -15,6 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import starplanner.plus.direct as direct_phase
+import starplanner.plus.endphase as endphase
 from starplanner import get_planner
 from starplanner.metrics import evaluate
 from starplanner.scene import Pose, Scene, SceneError, Vehicle
@@ -64,6 +65,18 @@ def test_a_goal_two_centimetres_from_the_curb_needs_the_end_planner():
     assert r.solved, r.reason
     assert "ends" in r.stats["phases"] and r.source.endswith("+ends")
     assert evaluate(r.path, s).valid
+
+
+def test_where_nothing_else_gave_a_path_the_search_runs_before_the_exits():
+    # the tightest hard parallel slot (1.05 x the one-S bound): no guide reaches either end; the short search to
+    # the goal finds the manoeuvre in tens of expansions, before the exits' thousands, and no later phase beats it
+    s = next(x for x in suite("hard-parallel", 100) if x.name == "parallel-small-x1.05")
+    r = get_planner("star-plus").plan(s, time_limit=30)
+    assert r.solved and r.source == "search" and evaluate(r.path, s).valid
+    phases = r.stats["phases"]
+    assert phases.index("search") < phases.index("ends") and phases.count("search") == 1
+    assert r.stats["search"]["why_stopped"] == "found"
+    assert r.stats["search"]["expansions"] < 5000 // endphase.FIRST_SHARE < r.stats["ends"]["expansions"]
 
 
 def test_a_touching_start_is_searched_from_where_no_guide_begins():

@@ -14,20 +14,29 @@ from starplanner.planner import Termination
 from starplanner.plus.ends import EndBudget, Exit, end_exits, end_search
 
 EXIT_GUIDES = 2  # exits at an end the guides are planned from, where none reaches that end itself
+FIRST_SHARE = 25  # the share of its expansions the search to the goal gets first, where nothing else gave a path
 
 
 def end_phase(run, stop: Termination) -> None:
-    """star-plus's phase at the ends (module docstring): where the start or the goal is tight and the guides gave
-    no path of fewer than two cusps, the exits at the tight ends as extra DAG nodes of every guide; where no guide
-    reaches an end (it lies inside an offset polygon: a touching start), guides planned from that end's best exits;
-    where nothing else gave a path, the best detours, or every path came from those exits, the search to the goal
-    (with its full budget where no guide reached an end: there it finds shorter paths than the exits' guides).
+    """star-plus's phase at the ends (module docstring): where an end is tight and nothing else gave a path, a
+    short search to the goal first (cheap where it finds: a parallel slot; a path is then known before the
+    exits' seconds); where the start or the goal is tight and the guides gave no path of fewer than two cusps,
+    the exits at the tight ends as extra DAG nodes of every guide; where no guide reaches an end (it lies inside
+    an offset polygon: a touching start), guides planned from that end's best exits; where the short search found
+    nothing and nothing else gave a path, the best detours, or every path came from those exits, the search to
+    the goal (with its full budget where no guide reached an end: there it finds shorter paths than the exits'
+    guides).
     Scenes that need it: bays, slots, dead ends and touching starts (`tests/test_star_plus_ends.py`)."""
     from starplanner.plus import guides as gd
 
     s, scene = run.settings, run.scene
     tight = run.tight()
-    shortened = [c for c in run.cands if c.source not in ("star", "direct")]
+    if s.search_expansions and any(tight) and not run.cands and not stop():
+        # nothing else gave a path: a short search first, cheap where it finds (a parallel slot in tens of
+        # expansions, where the exits take seconds); the exits still look for better, the full search follows below
+        _search(run, max(1, s.search_expansions // FIRST_SHARE), stop)
+    searched = any(c.source == "search" for c in run.cands)
+    shortened = [c for c in run.cands if c.source not in ("star", "direct", "search")]  # (the guides' own)
     best = min(shortened, key=lambda c: c.cost) if shortened else None
     if s.end_expansions and any(tight) and not stop() and (best is None or best.path.cusps >= 2):
         run.phase("ends")
@@ -42,19 +51,24 @@ def end_phase(run, stop: Termination) -> None:
         if not any(c.source.endswith("+ends") for c in run.cands):
             _guides_from_exits(run, heads[0], tails[0], stop)
     unreached = bool(run.cands) and all(c.source.endswith("+exits") for c in run.cands)
-    if s.search_expansions and not stop() and (run.detours() or unreached):
-        run.phase("search")
-        n = s.search_expansions if not run.cands or unreached else max(1, s.search_expansions // 25)
-        guide, st = end_search(scene, scene.checker, run.steer, run.cusp_m, n, stop)
-        run.stats["search"] = vars(st)
-        if guide is None:
-            run.reasons.append(f"the end planner's search to the goal: {st.why_stopped}")
-            return
-        from starplanner.plus.shortcut import shortcut
+    if s.search_expansions and not searched and not stop() and (run.detours() or unreached):
+        _search(run, s.search_expansions if not run.cands or unreached else max(1, s.search_expansions // 25), stop)
 
-        short, _ = shortcut(guide, scene.start, scene.goal, scene.checker, run.steer, run.options(),
-                            guide_free=True, stop=stop)
-        run.add(short if short is not None else guide, "search")
+
+def _search(run, expansions: int, stop: Termination) -> None:
+    """The end planner's search to the goal with `expansions`, its path shortened, as the candidate "search"."""
+    from starplanner.plus.shortcut import shortcut
+
+    scene = run.scene
+    run.phase("search")
+    guide, st = end_search(scene, scene.checker, run.steer, run.cusp_m, expansions, stop)
+    run.stats["search"] = vars(st)
+    if guide is None:
+        run.reasons.append(f"the end planner's search to the goal: {st.why_stopped}")
+        return
+    short, _ = shortcut(guide, scene.start, scene.goal, scene.checker, run.steer, run.options(), guide_free=True,
+                        stop=stop)
+    run.add(short if short is not None else guide, "search")
 
 
 def exits_extra(heads: list[Exit], tails: list[Exit]):
