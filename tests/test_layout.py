@@ -8,8 +8,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = {"starplanner": ROOT / "starplanner", "starplanner_baselines": ROOT / "baselines" / "starplanner_baselines"}
 # the tests of the repository's experiments (figures, tables, perf, the docs and their generated blocks)
-EXPERIMENT_TESTS = {"test_experiments.py", "test_fidelity.py", "test_perf.py", "test_plot_animate.py",
-                    "test_suites.py", "test_cli_messages.py", "test_cli_outputs.py", "test_docs.py"}
+EXPERIMENT_TESTS = {"test_experiments.py", "test_committed_studies.py", "test_fidelity.py", "test_perf.py",
+                    "test_plot_animate.py", "test_suites.py", "test_cli_messages.py", "test_cli_outputs.py",
+                    "test_docs.py"}
 MAX_LINES = 400
 
 
