@@ -21,7 +21,7 @@ from typing import Any
 GROUP = "starplanner.planners"
 _REGISTRY: dict[str, tuple[Callable[..., Any], str]] = {}
 _POST: dict[str, Callable[[type], type]] = {}  # post-processor name -> (planner class -> the class followed by it)
-_LOADED = False
+_LOADED_GROUPS: set[str] = set()  # entry-point groups imported (planners', suites')
 
 
 def _origin(f: Any) -> tuple:
@@ -66,17 +66,22 @@ def register_post(name: str, wrap: Callable[[type], type]) -> None:
     _POST[name] = wrap
 
 
-def _load() -> None:
-    """Import every module of the `starplanner.planners` entry points once (the built-ins and plugins)."""
-    global _LOADED
-    if _LOADED:
+def load_entry_points(group: str, kind: str) -> None:
+    """Import every module of the entry point `group` once a process (the built-ins and plugins); a module whose
+    import fails for a missing dependency is a warning naming it as a `kind` plugin, so it hides no other."""
+    if group in _LOADED_GROUPS:
         return
-    _LOADED = True
-    for ep in importlib.metadata.entry_points(group=GROUP):
+    _LOADED_GROUPS.add(group)
+    for ep in importlib.metadata.entry_points(group=group):
         try:
             ep.load()
-        except ImportError as exc:  # an optional dependency missing must not hide the other planners
-            warnings.warn(f"planner plugin {ep.name!r} not loaded: {exc}", stacklevel=3)
+        except ImportError as exc:
+            warnings.warn(f"{kind} plugin {ep.name!r} not loaded: {exc}", stacklevel=4)
+
+
+def _load() -> None:
+    """Import every module of the `starplanner.planners` entry points once (the built-ins and plugins)."""
+    load_entry_points(GROUP, "planner")
 
 
 class _NotFound(ValueError):

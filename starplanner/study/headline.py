@@ -86,11 +86,17 @@ def independent_lengths(runs: pd.DataFrame) -> dict[str, float]:
     return {str(k): float(v) for k, v in solved.groupby("scene_sha")["length_m"].min().items()}
 
 
+def _bounds(df: pd.DataFrame) -> pd.Series:
+    """Each scene's lower bound (`lower_bound_m`) by scene hash; empty where the table has none."""
+    if "lower_bound_m" not in df:
+        return pd.Series(dtype=float)
+    return df.drop_duplicates("scene_sha").set_index("scene_sha")["lower_bound_m"].astype(float)
+
+
 def bound_gap(df: pd.DataFrame, best_length: dict[str, float]) -> str:
     """One sentence: the certified gap, best-known length over the scene's lower bound (`lower_bound_m`), over the
     scenes of `df` that have both."""
-    per = df.drop_duplicates("scene_sha").set_index("scene_sha")["lower_bound_m"]
-    gap = np.array([best_length[k] / b for k, b in per.items() if k in best_length and b > 0])
+    gap = np.array([best_length[k] / b for k, b in _bounds(df).items() if k in best_length and b > 0])
     if not len(gap):
         return "No scene has both a best-known length and a lower bound."
     return (f"Certified gap, best-known length over the lower bound (`starplanner.lower_bound`), on {len(gap)} "
@@ -110,8 +116,7 @@ def best_table(df: pd.DataFrame, best_length: dict[str, float], best_cost: dict[
     `bound_ratio_median` its lengths over the scenes' lower bounds; with `independent` (scene hash -> the shortest
     length of planners sharing no code with star-plus), `indep_scenes` and `indep_ratio_median`, its lengths
     over those on the scenes the reference solved."""
-    bound = (df.drop_duplicates("scene_sha").set_index("scene_sha")["lower_bound_m"].astype(float)
-             if "lower_bound_m" in df else pd.Series(dtype=float))
+    bound = _bounds(df)
     d = df[(df["status"] == SOLVED) & df["scene_sha"].isin(best_length)]
     d = d.assign(cost=d["length_m"] + d["scene_sha"].map(radius).astype(float) * d["cusps"].astype(float))
     rows = []

@@ -165,6 +165,7 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict
         for key in ("length", "cost"):
             if key in e and (key not in entries.get(sha, {}) or e[key]["value"] < entries[sha][key]["value"]):
                 entries.setdefault(sha, {})[key] = e[key]
+    lengths = best_lengths(entries)
     lines = []
     for group, suites in groups.items():
         g = df[df["suite"].isin(suites)]
@@ -179,11 +180,11 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict
                   "Lengths over the best-known lengths (of every run, this study's and the files'), scenes each "
                   "planner solves" + (", and over the independent reference's (runs sharing no code with "
                                       "star-plus; `indep_`)" if independent is not None else "") + ":", "",
-                  markdown_table(best_table(g, best_lengths(entries), best_costs(entries), radius, independent),
-                                 ".3g"), bound_gap(g, best_lengths(entries)), ""]
+                  markdown_table(best_table(g, lengths, best_costs(entries), radius, independent), ".3g"),
+                  bound_gap(g, lengths), ""]
     (out / "headline.md").write_text("\n".join(lines))
     files.append(out / "headline.md")
-    files += _quality(df, groups, reference, best_lengths(entries), radius, out, boot)
+    files += _quality(df, groups, reference, lengths, radius, out, boot)
     if "path" in df.columns:  # a runs table has no paths: no overlays, no Planner Arena database
         files += plot_overlays(df, scenes, out, max_scenes)
     files += plot_boxes(df, out)

@@ -19,8 +19,6 @@ True
 from __future__ import annotations
 
 import difflib
-import importlib.metadata
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -42,7 +40,6 @@ class SuiteInfo:
 
 
 _SUITES: dict[str, SuiteInfo] = {}
-_LOADED = False
 
 
 def register_suite(name: str, build: Callable[[int | None], list] | None = None, *, headline: bool = True,
@@ -88,15 +85,9 @@ def _first_sentence(doc: str) -> str:
 
 def _load() -> None:
     """Import every module of the `starplanner.suites` entry points once (the built-ins and plugins)."""
-    global _LOADED
-    if _LOADED:
-        return
-    _LOADED = True
-    for ep in importlib.metadata.entry_points(group=GROUP):
-        try:
-            ep.load()
-        except ImportError as exc:  # a plugin's missing dependency must not hide the other suites
-            warnings.warn(f"suite plugin {ep.name!r} not loaded: {exc}", stacklevel=3)
+    from starplanner.registry import load_entry_points
+
+    load_entry_points(GROUP, "suite")
 
 
 def suite_names() -> tuple[str, ...]:
