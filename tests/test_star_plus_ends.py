@@ -76,7 +76,7 @@ def test_where_nothing_else_gave_a_path_the_search_runs_before_the_exits():
     phases = r.stats["phases"]
     assert phases.index("search") < phases.index("ends") and phases.count("search") == 1
     assert r.stats["search"]["why_stopped"] == "found"
-    assert r.stats["search"]["expansions"] < 5000 // endphase.FIRST_SHARE < r.stats["ends"]["expansions"]
+    assert r.stats["search"]["expansions"] < 5000 // endphase.SHORT_SHARE < r.stats["ends"]["expansions"]
 
 
 def test_a_touching_start_is_searched_from_where_no_guide_begins():

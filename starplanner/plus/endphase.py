@@ -14,7 +14,7 @@ from starplanner.planner import Termination
 from starplanner.plus.ends import EndBudget, Exit, end_exits, end_search
 
 EXIT_GUIDES = 2  # exits at an end the guides are planned from, where none reaches that end itself
-FIRST_SHARE = 25  # the share of its expansions the search to the goal gets first, where nothing else gave a path
+SHORT_SHARE = 25  # a short search to the goal gets this share of its expansions (first, and for detours)
 
 
 def end_phase(run, stop: Termination) -> None:
@@ -34,7 +34,7 @@ def end_phase(run, stop: Termination) -> None:
     if s.search_expansions and any(tight) and not run.cands and not stop():
         # nothing else gave a path: a short search first, cheap where it finds (a parallel slot in tens of
         # expansions, where the exits take seconds); the exits still look for better, the full search follows below
-        _search(run, max(1, s.search_expansions // FIRST_SHARE), stop)
+        _search(run, max(1, s.search_expansions // SHORT_SHARE), stop)
     searched = any(c.source == "search" for c in run.cands)
     shortened = [c for c in run.cands if c.source not in ("star", "direct", "search")]  # (the guides' own)
     best = min(shortened, key=lambda c: c.cost) if shortened else None
@@ -52,7 +52,8 @@ def end_phase(run, stop: Termination) -> None:
             _guides_from_exits(run, heads[0], tails[0], stop)
     unreached = bool(run.cands) and all(c.source.endswith("+exits") for c in run.cands)
     if s.search_expansions and not searched and not stop() and (run.detours() or unreached):
-        _search(run, s.search_expansions if not run.cands or unreached else max(1, s.search_expansions // 25), stop)
+        short = max(1, s.search_expansions // SHORT_SHARE)
+        _search(run, s.search_expansions if not run.cands or unreached else short, stop)
 
 
 def _search(run, expansions: int, stop: Termination) -> None:
