@@ -200,6 +200,14 @@ def test_batch_apis_give_the_single_answers():
     assert c.primitives_free(prims).tolist() == [c.path_free(p) for p in one]
     ref = CollisionChecker(scene.world, exact="shapely")
     assert ref.primitives_free(prims[:50]).tolist() == c.primitives_free(prims[:50]).tolist()
+    hits = c.primitive_first_hits(prims)  # where each primitive alone first collides, no Path built
+    want = [c.first_collision(p) for p in one]
+    assert hits.tolist() == [math.inf if h is None else h.s for h in want]
+    assert 0 < np.isinf(hits).sum() < len(hits)  # the motions both collide and miss
+    sweep = c.sweep_tolerance
+    back = ref.primitive_first_hits(prims[:50])  # the reference's answers: the same within the sweep's tolerance
+    assert np.array_equal(np.isinf(back), np.isinf(hits[:50]))
+    assert np.allclose(back[np.isfinite(back)], hits[:50][np.isfinite(back)], rtol=0, atol=4 * sweep)
     poses = _poses(scene.world, 300, np.random.default_rng(14))
     assert [c.pose_valid_xyt(*p) for p in poses] == c.poses_valid(poses).tolist()
 

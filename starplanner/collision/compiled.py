@@ -8,7 +8,8 @@ has no prepared form (`STARPLANNER_NO_JIT=1`, `exact="shapely"`, or a world the 
 says why) every method is the shapely reference's (`ReferenceChecker`).
 
 Batch APIs for planners that check many things at once (one dispatch each): `poses_valid` (N poses),
-`paths_free` / `first_collisions` (many paths), `primitives_free` (an (n, 6) array of single primitives).
+`paths_free` / `first_collisions` (many paths), `primitives_free` and `primitive_first_hits` (an (n, 6) array of
+single primitives).
 """
 
 from __future__ import annotations
@@ -309,3 +310,45 @@ class CompiledChecks:
         w = self.core
         starts = np.arange(len(prims) + 1, dtype=np.int64)
         return _pk.sweeps(prims, starts, MAX_SWEEP_HULLS, True, w.wf, w.wi)[0] == _pk.FREE_PATH
+
+    def primitive_first_hits(self, prims: np.ndarray) -> np.ndarray:
+        """Where each primitive, swept alone, first collides: `first_collision(Path([primitive])).s`, inf where it
+        is free; rows (n, 6) as `primitives_free`'s, one compiled call for all and no Path built (the end
+        planner's strokes, which need only how far each may be driven).
+
+        Parameters
+        ----------
+        prims : numpy.ndarray
+            (n, 6) rows of x0, y0, theta0, length, curvature, direction.
+
+        Returns
+        -------
+        numpy.ndarray
+            (n,) float64: the arc length of the first collision, or inf.
+
+        Examples
+        --------
+        >>> import shapely
+        >>> from starplanner.world import World
+        >>> from starplanner.scene import Vehicle
+        >>> c = World((0, 0, 10, 10), (shapely.box(4, 0, 5, 10),), Vehicle(1.0, 0.6, 1.0)).checker
+        >>> c.primitive_first_hits(np.array([[2, 5, 0, 6, 0, 1], [2, 5, 0, 1, 0, -1]])).round(2).tolist()
+        [1.5, inf]
+        """
+        prims = np.ascontiguousarray(np.asarray(prims, dtype=float).reshape(-1, 6))
+        if self.core is None:
+            from starplanner.path import Primitive
+
+            hits = [self.first_collision(Path([Primitive(Pose(*r[:3]), r[3], r[4], int(r[5]))])) for r in prims]
+            return np.array([np.inf if h is None else h.s for h in hits], dtype=float)
+        w = self.core
+        starts = np.arange(len(prims) + 1, dtype=np.int64)
+        status, out = _pk.sweeps(prims, starts, MAX_SWEEP_HULLS, False, w.wf, w.wi)
+        s = np.where(status == _pk.FREE_PATH, np.inf, out[:, 0])
+        for i in np.flatnonzero(status == _pk.TOO_LARGE):  # a sweep the kernel refuses: the reference decides
+            from starplanner.path import Primitive
+
+            r = prims[i]
+            h = self.first_collision(Path([Primitive(Pose(*r[:3]), r[3], r[4], int(r[5]))]))
+            s[i] = np.inf if h is None else h.s
+        return s

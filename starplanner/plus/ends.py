@@ -125,26 +125,25 @@ def strokes(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats
 
 
 def _driven(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats: EndStats):
-    """(the strokes, the directions in which one was cut short) for `motions` from `pose`."""
+    """(the strokes, the directions in which one was cut short) for `motions` from `pose`: two compiled calls on
+    arrays of primitives (how far each may go, then whether each shortened stroke is free), and Primitives built
+    only for the strokes kept."""
     v = checker.vehicle
     min_stroke = MIN_STROKE_FRACTION * min(v.length, v.width)
     backoff = 4.0 * checker.sweep_tolerance
-    full = [Primitive(pose, stroke, k, d) for d, k in motions]
-    stats.sweeps += len(full)
-    hits = checker.first_collisions([Path([p]) for p in full])
-    out, cut, dirs = [], [], set()
-    for p, hit in zip(full, hits, strict=True):
-        if hit is None:
-            out.append(p)
-            continue
-        dirs.add(p.direction)
-        if hit.s - backoff >= min_stroke:
-            cut.append(Primitive(pose, hit.s - backoff, p.curvature, p.direction))
-    if cut:
+    rows = np.array([(pose.x, pose.y, pose.theta, stroke, k, d) for d, k in motions], dtype=float).reshape(-1, 6)
+    stats.sweeps += len(rows)
+    hit = checker.primitive_first_hits(rows)
+    free = np.isinf(hit)
+    dirs = {int(d) for d in rows[~free, 5]}
+    cut = rows[~free & (hit - backoff >= min_stroke)]
+    cut[:, 3] = hit[~free & (hit - backoff >= min_stroke)] - backoff
+    kept = [rows[i] for i in np.flatnonzero(free)]
+    if len(cut):
         stats.sweeps += len(cut)
-        ok = checker.paths_free([Path([p]) for p in cut])
         # (the hit is where a hull first touches: the stroke short of it is free unless it grazes all along)
-        out += [p for p, good in zip(cut, ok, strict=True) if good]
+        kept += [r for r, good in zip(cut, checker.primitives_free(cut), strict=True) if good]
+    out = [Primitive(pose, float(r[3]), float(r[4]), int(r[5])) for r in kept]
     return out, dirs
 
 
