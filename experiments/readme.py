@@ -2,7 +2,8 @@
 the numbers the docs quote are the ones in paper_figures/ (run after `compare`, `anytime`, `benchmr_parking` and
 `perf`). `docs/results.md` gets the paired headline of each group of suites (`<!-- headline-heldout -->`, `-hard`,
 `-older`, from compare/headline.md), time to quality (`<!-- quality-heldout -->`, `-hard`, from
-anytime/quality.md) and the Bench-MR queries (`<!-- benchmr -->`, from benchmr_parking_queries.md);
+anytime/quality.md), the baselines' tuning (`<!-- tuning -->`, the table of tune/tuning.md) and the Bench-MR
+queries (`<!-- benchmr -->`, from benchmr_parking_queries.md);
 `docs/performance.md` gets the perf bullets (`<!-- perf -->`, from perf/perf_summary.json). `TARGETS` says which
 page holds which block; a page missing its marker is an error naming both."""
 
@@ -19,7 +20,7 @@ RESULTS = "docs/results.md"
 PERF = "docs/performance.md"
 #: Every generated block: its tag (`<!-- tag -->` ... `<!-- /tag -->`) -> the page (relative to ROOT) that holds it.
 TARGETS = {"headline-heldout": RESULTS, "headline-hard": RESULTS, "headline-older": RESULTS,
-           "quality-heldout": RESULTS, "quality-hard": RESULTS, "benchmr": RESULTS, "perf": PERF}
+           "quality-heldout": RESULTS, "quality-hard": RESULTS, "tuning": RESULTS, "benchmr": RESULTS, "perf": PERF}
 
 
 def _fill(text: str, tag: str, body: str, page: str = "the page") -> str:
@@ -119,6 +120,9 @@ def main() -> int:
                     fill(name, body)
                 else:
                     print(f"note: {f.name}'s {group} section has no <!-- {name} --> block in any docs page")
+    tuning = FIG / "tune" / "tuning.md"  # `python -m experiments.run tune`: its table, without the page's title
+    if tuning.exists():
+        fill("tuning", "\n".join(line for line in tuning.read_text().splitlines() if line.startswith("|")))
     bm = FIG / "benchmr_parking_queries.md"  # every derived query (`python -m experiments.run benchmr_parking`)
     if bm.exists():
         fill("benchmr", bm.read_text())

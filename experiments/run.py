@@ -51,7 +51,8 @@ STUDIES = {"compare": "Comparative study: every planner on the scene suites (tab
            "anytime": "Time to quality: star-plus's anytime mode against OMPL's anytime planners (quality.md)",
            "best-known": "Long anytime runs and the best-known length of every hard/held-out scene (best_known.json)",
            "report": "A finished study's tables recomputed from its committed runs.csv.gz (--from FILE), no run",
-           "reference": "The optimum reference not our own: long runs of OMPL and a fine Hybrid A* (no star-plus code)"}
+           "reference": "The optimum reference not our own: long runs of OMPL and a fine Hybrid A* (no star-plus code)",
+           "tune": "The baselines' parameters chosen on the tuning suites by one rule (tuning.md, tuned.json)"}
 
 
 def available() -> dict[str, Path]:
@@ -195,6 +196,8 @@ studies (each has its own options; `python -m experiments.run NAME --help` descr
                        {STUDIES['report']} (default config compare.yaml)
   reference [any option of `starplanner compare`]
                        {STUDIES['reference']}
+  tune [--no-run] [any option of `starplanner compare`]
+                       {STUDIES['tune']}
 
 a study of your own scene files: `starplanner compare SCENE... --planners A,B` (see `starplanner compare --help`)
 """
@@ -220,6 +223,9 @@ def main(argv: list[str] | None = None) -> int:
         return cli_main(["compare", *rest])
     if argv and argv[0] == "reference":  # the independent optimum reference, a study with its own config
         return compare_main(argv[1:], CONFIGS / "reference.yaml")
+    if argv and argv[0] == "tune":  # the baselines' tuning: a study with its own config, then the choice
+        from experiments.tune import main as tune_main
+        return tune_main(argv[1:])
     if argv and argv[0] == "perf":
         return perf_main(argv[1:])
     if argv and argv[0] == "suites":

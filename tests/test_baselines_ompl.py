@@ -1,6 +1,7 @@
 """OMPL planners behind the shared interface: valid paths, clear failures, determinism where OMPL gives it."""
 
 import math
+import time
 
 import pytest
 import shapely
@@ -356,3 +357,22 @@ def test_the_tuned_parameters_reach_the_planner_and_a_planner_without_one_refuse
     assert default.solved and biased.solved and default.stats["motions"] != biased.stats["motions"]
     with pytest.raises(ParameterError, match="rewire_factor: OMPL's RRTConnect has no setRewireFactor"):
         get_planner("ompl-rrtconnect-rs", rewire_factor=1.5)
+
+
+def test_range_scale_is_a_factor_of_ompls_own_default_range():
+    from starplanner.planner import Termination
+
+    s = load_scene(EXAMPLE)
+    ranges = {}
+    for planner in ("ompl-rrtconnect-rs", "ompl-rrtstar-rs", "ompl-informedrrtstar-rs"):
+        for scale in (None, 1.0, 2.5):
+            p = get_planner(planner, **({} if scale is None else {"range_scale": scale}))
+            prob = p._problem(s, Termination.until(time.perf_counter() + 5))
+            prob.planner.setup()  # OMPL configures its default range here
+            ranges[planner, scale] = prob.planner.getRange()
+        assert ranges[planner, None] > 0 and ranges[planner, 1.0] == pytest.approx(ranges[planner, None], rel=1e-12)
+        assert ranges[planner, 2.5] == pytest.approx(2.5 * ranges[planner, None], rel=1e-12)
+    with pytest.raises(ParameterError, match="range_scale: give range or range_scale, not both"):
+        get_planner("ompl-rrtstar-rs", range=3.0, range_scale=2.0)
+    with pytest.raises(ParameterError, match="range_scale: OMPL's BITstar has no setRange"):
+        get_planner("ompl-bitstar-rs", range_scale=2.0)

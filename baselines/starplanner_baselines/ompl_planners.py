@@ -63,6 +63,7 @@ from starplanner_baselines.ompl_catalogue import (
 
 MOTION_CHECKS = ("batched", "per-state")
 MAX_STATES_PER_MOTION = 100_000
+DEFAULT_RANGE_FRACTION = 0.2  # OMPL's default range: this fraction of the space's maximum extent (a test asks OMPL)
 
 
 def _quiet():
@@ -118,6 +119,10 @@ class OMPLPlanner(Planner):
                                 "(at least 0.05 s); kept only if valid and not longer"),
         number("range", None, "the planner's range (OMPL's setRange), metres (none: OMPL's default)", low=0.0,
                low_open=True, high=1e6, optional=True),
+        number("range_scale", None, "the planner's range as a factor of OMPL's default range (a fifth of the "
+                                    "space's maximum extent: OMPL's configurePlannerRange), so one value suits "
+                                    "scenes of any size; none: OMPL's default", low=0.0, low_open=True, high=100.0,
+               optional=True),
         number("goal_bias", None, "probability of sampling the goal (setGoalBias, where the planner has one; none: "
                                   "OMPL's default)", low=0.0, high=1.0, optional=True),
         number("rewire_factor", None, "scale of the rewiring radius or neighbour count (setRewireFactor, where the "
@@ -140,6 +145,9 @@ class OMPLPlanner(Planner):
         for name, setter in TUNABLE.items():
             if getattr(self, name) is not None and not hasattr(cls, setter):
                 raise ParameterError(f"{name}: OMPL's {PLANNERS[self.algorithm][0]} has no {setter}")
+        if self.range_scale is not None and (self.range is not None or not hasattr(cls, "setRange")):
+            raise ParameterError("range_scale: give range or range_scale, not both" if self.range is not None
+                                 else f"range_scale: OMPL's {PLANNERS[self.algorithm][0]} has no setRange")
 
     @property
     def optimal(self) -> bool:
@@ -228,6 +236,8 @@ class OMPLPlanner(Planner):
         for name, setter in TUNABLE.items():
             if getattr(self, name) is not None and hasattr(prob.planner, setter):
                 getattr(prob.planner, setter)(getattr(self, name))
+        if self.range_scale is not None:  # OMPL's default range (configurePlannerRange), scaled
+            prob.planner.setRange(self.range_scale * DEFAULT_RANGE_FRACTION * si.getMaximumExtent())
         if self.space == "dubins" and not symmetric and hasattr(prob.planner, "setDelayCC"):
             # RRT* without delayed collision checks reuses a neighbour's verdict for the motion the other way
             # round when it rewires: wrong on the forward-only space (OMPL's default is delayed: kept so)
