@@ -22,6 +22,33 @@ planners:
   - {name: ompl-rrtstar-dubins}
   - {name: ompl-bitstar-dubins, suites: [hard-forward]}
   - {name: reeds-shepp, suites: [direct]}
+# The baselines tuned on the tuning suites (`python -m experiments.run tune`: paper_figures/tune/tuning.md, the
+# parameters of tuned.json; a test checks these rows carry them), beside their default rows, on the held-out and
+# hard suites
+  - {name: ompl-bitstar-rs, params: {rewire_factor: 2.0}, label: ompl-bitstar-rs-tuned,
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
+              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
+              hard-slots, narrow]}
+  - {name: ompl-bitstar-rs, params: {rewire_factor: 2.0, simplify: true}, label: ompl-bitstar-rs-tuned+simplify,
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
+              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
+              hard-slots, narrow]}
+  - {name: ompl-informedrrtstar-rs, params: {goal_bias: 0.2}, label: ompl-informedrrtstar-rs-tuned,
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
+              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
+              hard-slots, narrow]}
+  - {name: ompl-rrtstar-rs, params: {goal_bias: 0.2}, label: ompl-rrtstar-rs-tuned,
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
+              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
+              hard-slots, narrow]}
+  - {name: ompl-rrtconnect-rs, params: {range_scale: 0.25, simplify: true}, label: ompl-rrtconnect-rs-tuned+simplify,
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
+              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
+              hard-slots, narrow]}
+  - {name: hybrid-astar, params: {resolution_scale: 0.5}, label: hybrid-astar-tuned,
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
+              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
+              hard-slots, narrow]}
 # The headline tables' groups (held-out first: the headline figures come from scenes no constant was tuned on) and
 # the best-known lengths the ratios read (starplanner/suites/best_known.json, `python -m experiments.run best-known`).
 groups:
