@@ -70,26 +70,23 @@ def test_configurations_with_missing_runs_are_refused_not_scored_on_fewer():
         tune.scores(_runs(rows[:2]), c)  # no runs at all
 
 
-def test_the_default_studys_tuned_rows_carry_what_the_committed_tuning_runs_choose():
+@pytest.mark.parametrize("study", ["compare", "anytime"])
+def test_the_studies_tuned_rows_carry_what_the_committed_tuning_runs_choose(study):
     folder = ROOT / "paper_figures" / "tune"
     table = tune.scores(read_runs(folder / "runs.csv.gz"), tune.configurations())
     choice = tune.chosen(table)
     assert json.loads((folder / "tuned.json").read_text()) == choice
     assert set(choice) == {c["name"] for c in tune.configurations()}  # every tuned planner has a choice
-    compare = read_mapping(ROOT / "experiments" / "configs" / "compare.yaml")
-    rows = {e.get("label") or e["name"]: e for e in compare["planners"]}
-    for label in rows:
-        if "-tuned" in label:  # every tuned row is a tuned planner's, whose default lost
-            assert label.split("-tuned")[0] in choice and choice[label.split("-tuned")[0]], label
-    for planner, params in choice.items():
-        tuned = [e for label, e in rows.items() if label.startswith(f"{planner}-tuned")]
-        if not params:
-            assert not tuned, f"{planner}: the default won, so there is no tuned row"
-            continue
-        assert tuned, f"{planner}: no -tuned row in compare.yaml"
-        for e in tuned:
-            extra = {k: v for k, v in (e.get("params") or {}).items() if k != "simplify"}
-            assert e["name"] == planner and extra == params, e
+    config = read_mapping(ROOT / "experiments" / "configs" / f"{study}.yaml")
+    rows = {e.get("label") or e["name"]: e for e in config["planners"]}
+    tuned = {label: e for label, e in rows.items() if "-tuned" in label}
+    assert tuned, f"{study}.yaml has no -tuned row"
+    for label, e in tuned.items():  # each carries its planner's choice (OMPL's simplifier may come on top)
+        planner = label.split("-tuned")[0]
+        assert e["name"] == planner and choice.get(planner), label
+        assert {k: v for k, v in (e.get("params") or {}).items() if k != "simplify"} == choice[planner], label
+    if study == "compare":  # the default study has a tuned row of every planner whose default lost
+        assert {label.split("-tuned")[0] for label in tuned} == {p for p, v in choice.items() if v}
 
 
 def test_the_rules_docstring_example_gives_what_it_says():

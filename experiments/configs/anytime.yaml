@@ -6,20 +6,23 @@ description: "Time to quality: star-plus's anytime mode against OMPL's anytime p
 planners:
   - {name: star-plus, params: {anytime: true}, label: star-plus-anytime}
   - {name: star-plus}
-  - {name: ompl-bitstar-rs}
-  - {name: ompl-informedrrtstar-rs}
-  - {name: ompl-rrtstar-rs}
+# OMPL's anytime planners as tuned on the tuning suites (paper_figures/tune/tuning.md; the default study has both)
+  - {name: ompl-bitstar-rs, params: {rewire_factor: 2.0}, label: ompl-bitstar-rs-tuned}
+  - {name: ompl-informedrrtstar-rs, params: {goal_bias: 0.2}, label: ompl-informedrrtstar-rs-tuned}
+  - {name: ompl-rrtstar-rs, params: {goal_bias: 0.2}, label: ompl-rrtstar-rs-tuned}
   - {name: hybrid-astar+shortcut}
 # The headline tables' groups (held-out first: the headline figures come from scenes no constant was tuned on) and
 # the best-known lengths the ratios read (starplanner/suites/best_known.json, `python -m experiments.run best-known`).
 groups:
-  "held-out suites (no constant tuned on them)": [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter]
-  "hard suites": [hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks,
-                  hard-clutter, narrow]
+  "held-out suites (no constant tuned on them)": [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter,
+                                                  heldout-axle, heldout-slots]
+  "hard suites": [hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-racks, hard-clutter,
+                  hard-axle, hard-slots, narrow]
 best_known: ../../starplanner/suites/best_known.json
 reference: star-plus-anytime
-suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter,
-         hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-racks, hard-clutter, narrow]
+suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots,
+         hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-racks, hard-clutter, hard-axle,
+         hard-slots, narrow]
 scenes_per_suite: {default: 6}
 seeds: [0, 1]
 budgets: [3.0]
