@@ -60,6 +60,29 @@ def test_deterministic_planners_run_once_per_scene_and_budget():
     assert count == {"star": 1, "star-reverse": 1, "ompl-rrtconnect-rs": 3}
 
 
+def test_a_planner_entrys_own_seeds_replace_the_studys_for_it_alone():
+    cfg = dataclasses.replace(_cfg(["star"], seeds=(0, 1, 2)), planners=[
+        {"name": "ompl-rrtconnect-rs", "seeds": [0], "label": "one"}, {"name": "ompl-rrtconnect-rs", "label": "all"},
+        {"name": "star", "seeds": [5, 6]}])
+    seeds = {}
+    for s in expand(cfg):
+        seeds.setdefault(s.label, []).append(s.seed)
+    assert seeds == {"one": [0], "all": [0, 1, 2], "star": [5]}  # a deterministic planner runs once, as ever
+
+
+@pytest.mark.parametrize("value", [[], ["a"], [-1], 3])
+def test_a_bad_entry_seed_list_names_the_entry(tmp_path, value):
+    import yaml
+
+    from starplanner.study import load_study_config
+
+    p = tmp_path / "c.yaml"
+    p.write_text(yaml.safe_dump({"name": "t", "planners": [{"name": "star", "seeds": value}], "suites": ["paper"],
+                                 "seeds": [0], "budgets": [1.0]}))
+    with pytest.raises(ValueError, match=r"planners\[0\]\.seeds: expected a non-empty list of integers"):
+        load_study_config(p)
+
+
 def test_results_table_reads_back_unchanged(tmp_path):
     df = _run(_cfg(["star", "reeds-shepp"]), tmp_path, workers=1)
     back = pd.read_parquet(tmp_path / "results.parquet")

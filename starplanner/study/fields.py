@@ -25,6 +25,9 @@ def _budget_problem(v: Any, where: str) -> str | None:
     return None
 
 
+ENTRY_KEYS = {"name", "params", "label", "suites", "seeds"}  # a planner entry's keys
+
+
 def study_field_problem(d: dict) -> str | None:
     """What is wrong with a study config's fields, or None (keys and names are checked by the loader)."""
     for key in ("planners", "suites", "scenes", "seeds", "budgets", "plugins"):
@@ -39,12 +42,15 @@ def study_field_problem(d: dict) -> str | None:
             return f"planners[{i}]: expected a planner name or a mapping with a string 'name'"
         if not isinstance(p.get("params", {}), dict):
             return f"planners[{i}].params: expected a mapping"
-        if set(p) - {"name", "params", "label", "suites"}:
-            return f"planners[{i}]: unknown key(s) {', '.join(sorted(set(p) - {'name', 'params', 'label', 'suites'}))}"
+        if set(p) - ENTRY_KEYS:
+            return f"planners[{i}]: unknown key(s) {', '.join(sorted(set(p) - ENTRY_KEYS))}"
         if "label" in p and not (isinstance(p["label"], str) and p["label"]):
             return f"planners[{i}].label: expected a non-empty string"
         if "suites" in p and not (isinstance(p["suites"], list) and all(isinstance(x, str) for x in p["suites"])):
             return f"planners[{i}].suites: expected a list of suite names"
+        if "seeds" in p and not (isinstance(p["seeds"], list) and p["seeds"]
+                                 and all(_is_int(x) and 0 <= x < 2**32 for x in p["seeds"])):
+            return f"planners[{i}].seeds: expected a non-empty list of integers in [0, 2^32)"
     for i, s in enumerate(d.get("suites") or []):
         if not isinstance(s, str):
             return f"suites[{i}]: expected a suite name, got {type(s).__name__}"

@@ -2,7 +2,8 @@
 table's columns.
 
 A config is a plain mapping (YAML or JSON; `experiments/configs/compare.yaml` is the built-in study): `planners`
-(names, or `{name, params, label, suites}`: `label` names the entry in the tables, `suites` restricts it to some),
+(names, or `{name, params, label, suites, seeds}`: `label` names the entry in the tables, `suites` restricts it to
+some, `seeds` replaces the study's seeds for it),
 the scenes as registered `suites` (`starplanner.suites`: the built-in ones and any plugin's) and/or `scenes` (scene
 files or globs, relative to the config file; a file's suite is its folder's name), `seeds`, `budgets` (seconds),
 `scenes_per_suite` (a count, or per suite with a `default`; 3 without), `suite_budgets` (per suite, planner-name
@@ -264,7 +265,7 @@ def expand(cfg: StudyConfig) -> list[RunSpec]:
         for p in cfg.planners:
             if p.get("suites") and suite_name not in p["suites"]:
                 continue  # an entry restricted to some suites (a Dubins planner for the forward-only scenes)
-            suite_seeds = cfg.suite_seeds.get(suite_name, cfg.seeds)
+            suite_seeds = p.get("seeds") or cfg.suite_seeds.get(suite_name, cfg.seeds)  # the entry's own first
             seeds = suite_seeds[:1] if is_deterministic(p["name"]) else suite_seeds
             for budget in cfg.budgets:
                 b = next((v for k, v in overrides.items() if k in p["name"]), budget)
