@@ -91,3 +91,11 @@ def test_the_studies_tuned_rows_carry_what_the_committed_tuning_runs_choose(stud
 
 def test_the_rules_docstring_example_gives_what_it_says():
     assert doctest.testmod(tune, verbose=False).failed == 0
+
+
+def test_the_committed_tuning_table_is_recomputed_from_the_committed_runs_byte_for_byte(tmp_path):
+    folder = ROOT / "paper_figures" / "tune"
+    runs, configs = read_runs(folder / "runs.csv.gz"), tune.configurations()
+    tune.write(tune.scores(runs, configs), tmp_path, runs, configs)
+    for name in ("tuning.md", "tuned.json"):
+        assert (tmp_path / name).read_bytes() == (folder / name).read_bytes(), name
