@@ -51,7 +51,27 @@ _FALLBACK = ["#6699CC", "#EE99AA", "#EECC66", "#994455", "#997700", "#004488", "
 
 
 def planner_color(name: str) -> str:
-    """The colour of planner `name` in every figure (a fixed, colour-blind-safe mapping)."""
+    """The colour of planner `name` in every figure (a fixed, colour-blind-safe mapping); a study's tuned variant
+    (`ompl-rrtstar-rs-tuned`, `ompl-bitstar-rs-tuned+simplify`) is its planner's colour, darkened by a third.
+
+    Parameters
+    ----------
+    name : str
+        A planner's name or a study's label.
+
+    Returns
+    -------
+    str
+        "#rrggbb".
+
+    Examples
+    --------
+    >>> planner_color("ompl-rrtstar-rs"), planner_color("ompl-rrtstar-rs-tuned")
+    ('#D55E00', '#8e3f00')
+    """
+    if "-tuned" in name and name not in _PLANNER_COLORS:
+        base = planner_color(name.replace("-tuned", "", 1))
+        return "#" + "".join(f"{round(int(base[i:i + 2], 16) * 2 / 3):02x}" for i in (1, 3, 5))
     return _PLANNER_COLORS.get(name) or _FALLBACK[zlib.crc32(name.encode()) % len(_FALLBACK)]
 
 

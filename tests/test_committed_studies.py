@@ -13,7 +13,7 @@ TABLES = ("headline.md", "paired.csv", "paired.md", "summary.csv", "summary.md",
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("study", ["compare", "reference"])
+@pytest.mark.parametrize("study", ["compare", "reference", "anytime"])
 def test_every_committed_table_is_recomputed_from_the_committed_runs(study, tmp_path, capsys):
     folder = ROOT / "paper_figures" / study
     alone = tmp_path / "committed"
