@@ -71,7 +71,7 @@ suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-
 # 15 s / 45 s limits): here they would take half the study's time for four scenes.
 scenes_per_suite: {random-sparse: 3, random-medium: 3, random-dense: 3, nonconvex: 3, direct: 8, default: 100}
 # Seeds of the randomised planners (deterministic ones run once): two, and three on the held-out suites (the
-# headline): 5,242 runs, about 80 minutes on 2 cores (two runs at once, one a core).
+# headline): 7,222 runs with the tuned rows, about 80 minutes on 2 cores (two runs at once, one a core).
 seeds: [0, 1]
 suite_seeds: {heldout-gaps: [0, 1, 2], heldout-bays: [0, 1, 2], heldout-parallel: [0, 1, 2],
               heldout-clutter: [0, 1, 2], heldout-axle: [0, 1, 2], heldout-slots: [0, 1, 2]}
