@@ -51,21 +51,9 @@ _FALLBACK = ["#6699CC", "#EE99AA", "#EECC66", "#994455", "#997700", "#004488", "
 
 
 def planner_color(name: str) -> str:
-    """The colour of planner `name` in every figure (a fixed, colour-blind-safe mapping); a study's tuned variant
-    (`ompl-rrtstar-rs-tuned`, `ompl-bitstar-rs-tuned+simplify`) is its planner's colour, darkened by a third.
+    """The colour of planner `name` (a name or a study's label) in every figure, "#rrggbb": a fixed, colour-blind-safe
+    mapping; a tuned variant (`ompl-rrtstar-rs-tuned`) is its planner's colour darkened by a third.
 
-    Parameters
-    ----------
-    name : str
-        A planner's name or a study's label.
-
-    Returns
-    -------
-    str
-        "#rrggbb".
-
-    Examples
-    --------
     >>> planner_color("ompl-rrtstar-rs"), planner_color("ompl-rrtstar-rs-tuned")
     ('#D55E00', '#8e3f00')
     """

@@ -10,7 +10,7 @@ PACKAGES = {"starplanner": ROOT / "starplanner", "starplanner_baselines": ROOT /
 # the tests of the repository's experiments (figures, tables, perf, the docs and their generated blocks)
 EXPERIMENT_TESTS = {"test_experiments.py", "test_committed_studies.py", "test_fidelity.py", "test_perf.py",
                     "test_plot_animate.py", "test_suites.py", "test_cli_messages.py", "test_cli_outputs.py",
-                    "test_docs.py"}
+                    "test_docs.py", "test_tune.py"}
 MAX_LINES = 400
 
 

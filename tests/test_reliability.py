@@ -396,16 +396,28 @@ def test_time_limit_is_respected_within_ten_percent(name, limit):
     assert r.planning_time <= 1.1 * limit + 0.05  # the last term: validating the path after the budget
 
 
+_BIG = """
+import resource, sys
+from starplanner import get_planner, validate
+from starplanner.scene import Pose, Scene, Vehicle
+from starplanner.suites.generators import random_polygon_map
+b, polys, s, g = random_polygon_map(10_000, 3)
+assert sum(len(p.exterior.coords) - 1 for p in polys) >= 9_000
+scene = Scene.build("big", b, tuple(polys), Vehicle(*map(float, sys.argv[1:4])), Pose(*s, 0.0), Pose(*g, 0.0))
+r = get_planner("star").plan(scene, time_limit=60)
+print(r.solved, r.path is not None and validate(r.path, scene)[0], resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
 @pytest.mark.slow
 def test_ten_thousand_vertex_scene_plans_within_memory():
-    import resource
+    # in a process of its own: a test worker's peak resident memory holds every test it ran before
+    import subprocess
+    import sys
 
-    from starplanner.suites.generators import random_polygon_map
-
-    b, polys, s, g = random_polygon_map(10_000, 3)
-    assert sum(len(p.exterior.coords) - 1 for p in polys) >= 9_000
-    scene = Scene.build("big", b, tuple(polys), SMALL, Pose(*s, 0.0), Pose(*g, 0.0))
-    r = get_planner("star").plan(scene, time_limit=60)
-    _check(r, scene)
-    assert r.solved
-    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss < 1024 * 1024  # KiB: under 1 GiB resident
+    v = (SMALL.length, SMALL.width, SMALL.turning_radius)
+    out = subprocess.run([sys.executable, "-c", _BIG, *map(repr, v)], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    solved, valid, rss = out.stdout.split()
+    assert solved == "True" and valid == "True"  # solved, with a path the shared validator accepts
+    assert int(rss) < 1024 * 1024  # KiB: under 1 GiB resident

@@ -119,9 +119,8 @@ class OMPLPlanner(Planner):
                                 "(at least 0.05 s); kept only if valid and not longer"),
         number("range", None, "the planner's range (OMPL's setRange), metres (none: OMPL's default)", low=0.0,
                low_open=True, high=1e6, optional=True),
-        number("range_scale", None, "the planner's range as a factor of OMPL's default range (a fifth of the "
-                                    "space's maximum extent: OMPL's configurePlannerRange), so one value suits "
-                                    "scenes of any size; none: OMPL's default", low=0.0, low_open=True, high=100.0,
+        number("range_scale", None, "the range as a factor of OMPL's default (a fifth of the space's maximum extent), "
+               "so one value suits scenes of any size; none: OMPL's default", low=0.0, low_open=True, high=100.0,
                optional=True),
         number("goal_bias", None, "probability of sampling the goal (setGoalBias, where the planner has one; none: "
                                   "OMPL's default)", low=0.0, high=1.0, optional=True),
