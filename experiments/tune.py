@@ -162,7 +162,7 @@ def main(argv: list[str]) -> int:
     argv = [a for a in argv if a != "--no-run"]
     out = _out(argv)
     if not no_run:
-        rc = compare_main(argv if out != OUT else [*argv, "--out", str(OUT)], CONFIG)
+        rc = compare_main(argv, CONFIG)  # its --out defaults to paper_figures/tune (OUT), the config's name
         if rc:
             return rc
     src = out / RUNS

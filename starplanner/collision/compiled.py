@@ -20,7 +20,7 @@ from starplanner import _jit
 from starplanner.collision.prepared import PreparedWorld
 from starplanner.collision.sweep import MAX_SWEEP_HULLS, Collision
 from starplanner.geometry import Pose
-from starplanner.path import Path
+from starplanner.path import Path, Primitive
 
 _nk = _jit.load("starplanner.collision._narrow_kernel")
 _pk = _jit.load("starplanner.collision._path_kernel")
@@ -49,6 +49,24 @@ def primitives_array(path: Path) -> np.ndarray:
     """
     return np.array([(p.start.x, p.start.y, p.start.theta, p.length, p.curvature, p.direction)
                      for p in path.primitives], dtype=float).reshape(-1, 6)
+
+
+def _rows(prims) -> np.ndarray:
+    """Single primitives as the compiled sweep takes them: a contiguous (n, 6) float64 array."""
+    return np.ascontiguousarray(np.asarray(prims, dtype=float).reshape(-1, 6))
+
+
+def row_path(row) -> Path:
+    """One row of `primitives_array` (x0, y0, theta0, length, curvature, direction) as a path of that primitive.
+
+    >>> row_path([1, 2, 0, 3, 0, -1]).primitives[0].direction
+    -1
+    """
+    return Path([Primitive(Pose(*row[:3]), row[3], row[4], int(row[5]))])
+
+
+def _hit_s(hit: Collision | None) -> float:
+    return np.inf if hit is None else hit.s
 
 
 def what_of(code: int) -> str:
@@ -301,15 +319,10 @@ class CompiledChecks:
         >>> s.checker.primitives_free(np.array([[5, 5, 0, 2, 0, 1], [5, 5, 0, 9, 0, 1]])).tolist()
         [True, False]
         """
-        prims = np.ascontiguousarray(np.asarray(prims, dtype=float).reshape(-1, 6))
+        prims = _rows(prims)
         if self.core is None:
-            from starplanner.path import Primitive
-
-            return np.array([self.path_free(Path([Primitive(Pose(*r[:3]), r[3], r[4], int(r[5]))])) for r in prims],
-                            dtype=bool)
-        w = self.core
-        starts = np.arange(len(prims) + 1, dtype=np.int64)
-        return _pk.sweeps(prims, starts, MAX_SWEEP_HULLS, True, w.wf, w.wi)[0] == _pk.FREE_PATH
+            return np.array([self.path_free(row_path(r)) for r in prims], dtype=bool)
+        return self._sweep_rows(prims, True)[0] == _pk.FREE_PATH
 
     def primitive_first_hits(self, prims: np.ndarray) -> np.ndarray:
         """Where each primitive, swept alone, first collides: `first_collision(Path([primitive])).s`, inf where it
@@ -335,20 +348,16 @@ class CompiledChecks:
         >>> c.primitive_first_hits(np.array([[2, 5, 0, 6, 0, 1], [2, 5, 0, 1, 0, -1]])).round(2).tolist()
         [1.5, inf]
         """
-        prims = np.ascontiguousarray(np.asarray(prims, dtype=float).reshape(-1, 6))
+        prims = _rows(prims)
         if self.core is None:
-            from starplanner.path import Primitive
-
-            hits = [self.first_collision(Path([Primitive(Pose(*r[:3]), r[3], r[4], int(r[5]))])) for r in prims]
-            return np.array([np.inf if h is None else h.s for h in hits], dtype=float)
-        w = self.core
-        starts = np.arange(len(prims) + 1, dtype=np.int64)
-        status, out = _pk.sweeps(prims, starts, MAX_SWEEP_HULLS, False, w.wf, w.wi)
+            return np.array([_hit_s(self.first_collision(row_path(r))) for r in prims], dtype=float)
+        status, out = self._sweep_rows(prims, False)
         s = np.where(status == _pk.FREE_PATH, np.inf, out[:, 0])
         for i in np.flatnonzero(status == _pk.TOO_LARGE):  # a sweep the kernel refuses: the reference decides
-            from starplanner.path import Primitive
-
-            r = prims[i]
-            h = self.first_collision(Path([Primitive(Pose(*r[:3]), r[3], r[4], int(r[5]))]))
-            s[i] = np.inf if h is None else h.s
+            s[i] = _hit_s(self.first_collision(row_path(prims[i])))
         return s
+
+    def _sweep_rows(self, prims: np.ndarray, any_hit: bool):
+        """The compiled sweep of each row of `prims` as a path of its own: (status, out) per row."""
+        starts = np.arange(len(prims) + 1, dtype=np.int64)
+        return _pk.sweeps(prims, starts, MAX_SWEEP_HULLS, any_hit, self.core.wf, self.core.wi)

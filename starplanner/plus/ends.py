@@ -136,8 +136,9 @@ def _driven(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats
     hit = checker.primitive_first_hits(rows)
     free = np.isinf(hit)
     dirs = {int(d) for d in rows[~free, 5]}
-    cut = rows[~free & (hit - backoff >= min_stroke)]
-    cut[:, 3] = hit[~free & (hit - backoff >= min_stroke)] - backoff
+    short = ~free & (hit - backoff >= min_stroke)  # cut short, with enough left to drive
+    cut = rows[short]
+    cut[:, 3] = hit[short] - backoff
     kept = [rows[i] for i in np.flatnonzero(free)]
     if len(cut):
         stats.sweeps += len(cut)

@@ -25,6 +25,11 @@ def _budget_problem(v: Any, where: str) -> str | None:
     return None
 
 
+def _is_seed(x) -> bool:
+    """An integer OMPL's and numpy's generators take: in [0, 2^32)."""
+    return _is_int(x) and 0 <= x < 2**32
+
+
 ENTRY_KEYS = {"name", "params", "label", "suites", "seeds"}  # a planner entry's keys
 
 
@@ -49,7 +54,7 @@ def study_field_problem(d: dict) -> str | None:
         if "suites" in p and not (isinstance(p["suites"], list) and all(isinstance(x, str) for x in p["suites"])):
             return f"planners[{i}].suites: expected a list of suite names"
         if "seeds" in p and not (isinstance(p["seeds"], list) and p["seeds"]
-                                 and all(_is_int(x) and 0 <= x < 2**32 for x in p["seeds"])):
+                                 and all(map(_is_seed, p["seeds"]))):
             return f"planners[{i}].seeds: expected a non-empty list of integers in [0, 2^32)"
     for i, s in enumerate(d.get("suites") or []):
         if not isinstance(s, str):
@@ -58,7 +63,7 @@ def study_field_problem(d: dict) -> str | None:
         if not isinstance(s, str):
             return f"scenes[{i}]: expected a scene file or glob, got {type(s).__name__}"
     for i, s in enumerate(d.get("seeds") or []):
-        if not _is_int(s) or not 0 <= s < 2**32:
+        if not _is_seed(s):
             return f"seeds[{i}]: expected an integer in [0, 2^32), got {s!r}"
     for i, b in enumerate(d.get("budgets") or []):
         if problem := _budget_problem(b, f"budgets[{i}]"):
@@ -73,7 +78,7 @@ def study_field_problem(d: dict) -> str | None:
     if not isinstance(ss, dict):
         return "suite_seeds: expected a mapping of suite name to a list of seeds"
     for suite, seeds in ss.items():
-        if not isinstance(seeds, list) or not seeds or not all(_is_int(x) and 0 <= x < 2**32 for x in seeds):
+        if not isinstance(seeds, list) or not seeds or not all(map(_is_seed, seeds)):
             return f"suite_seeds.{suite}: expected a non-empty list of integers in [0, 2^32)"
     groups = d.get("groups") or {}
     if not isinstance(groups, dict) or not all(isinstance(k, str) and isinstance(v, list) and v and
