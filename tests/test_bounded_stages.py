@@ -112,7 +112,7 @@ def test_the_lazy_astar_heap_is_capped(monkeypatch):
 
 
 _WAVY = """
-import json, math, resource, time
+import json, math, time
 import numpy as np, shapely
 from starplanner import get_planner
 from starplanner.scene import Pose, Scene, Vehicle
@@ -123,13 +123,15 @@ s = Scene.build("wavy", (0, 0, 100, 100), (poly,), Vehicle(1.0, 0.6, 1.0), Pose(
                 Pose(80, 50, -math.pi / 2))
 res = get_planner("star").plan(s, time_limit=10)
 print(json.dumps({"t": res.planning_time, "reason": res.reason,
-                  "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024}))
+                  "rss": int(next(l.split()[1] for l in open("/proc/self/status") if l.startswith("VmHWM:"))) * 1024}))
 """
 
 
 @pytest.mark.slow
 def test_yens_corner_graph_is_built_under_the_deadline():
-    """Was: 14.7 s at a 10 s limit and 1.9 GB (5,000 bendable corners: 12 million pairs in one call)."""
+    """Was: 14.7 s at a 10 s limit and 1.9 GB (5,000 bendable corners: 12 million pairs in one call).
+
+    The peak is the child's VmHWM: getrusage's ru_maxrss carries the forking test worker's peak across exec."""
     out = subprocess.run([sys.executable, "-c", _WAVY], capture_output=True, text=True, timeout=120, cwd=ROOT)
     got = json.loads(out.stdout.strip().splitlines()[-1])
     assert got["t"] <= 10 * 1.05 + 0.5 and got["rss"] < 1 << 30, got

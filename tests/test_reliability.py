@@ -3,6 +3,7 @@
 import functools
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -397,7 +398,7 @@ def test_time_limit_is_respected_within_ten_percent(name, limit):
 
 
 _BIG = """
-import resource, sys
+import sys
 from starplanner import get_planner, validate
 from starplanner.scene import Pose, Scene, Vehicle
 from starplanner.suites.generators import random_polygon_map
@@ -405,13 +406,17 @@ b, polys, s, g = random_polygon_map(10_000, 3)
 assert sum(len(p.exterior.coords) - 1 for p in polys) >= 9_000
 scene = Scene.build("big", b, tuple(polys), Vehicle(*map(float, sys.argv[1:4])), Pose(*s, 0.0), Pose(*g, 0.0))
 r = get_planner("star").plan(scene, time_limit=60)
-print(r.solved, r.path is not None and validate(r.path, scene)[0], resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+hwm = [l.split()[1] for l in open("/proc/self/status") if l.startswith("VmHWM:")][0]
+print(r.solved, r.path is not None and validate(r.path, scene)[0], hwm)
 """
 
 
 @pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads the peak from Linux's /proc")
 def test_ten_thousand_vertex_scene_plans_within_memory():
-    # in a process of its own: a test worker's peak resident memory holds every test it ran before
+    # in a process of its own: a test worker's peak resident memory holds every test it ran before. The peak is
+    # the process's own VmHWM, not getrusage's ru_maxrss: Linux carries ru_maxrss across exec, so a child forked
+    # from a 1 GiB test worker reported the worker's peak as its own
     import subprocess
     import sys
 

@@ -47,7 +47,8 @@ for label, scene in scenes.items():
     out[label] = {"status": str(r.status), "reason": r.reason, "planning_time": r.planning_time,
                   "wall": time.perf_counter() - t0}
 kib = 1024
-out["maxrss"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * kib
+# this process's own peak (VmHWM): ru_maxrss would carry the forking test worker's peak across exec
+out["maxrss"] = int(next(l.split()[1] for l in open("/proc/self/status") if l.startswith("VmHWM:"))) * kib
 out["children_maxrss"] = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * kib
 print(json.dumps(out))
 """
