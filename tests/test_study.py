@@ -46,12 +46,18 @@ def test_resume_skips_done_runs_and_keeps_results(tmp_path):
     pd.testing.assert_frame_equal(again[DETERMINISTIC_COLS], first[DETERMINISTIC_COLS])
 
 
-def test_resume_sets_aside_runs_the_config_no_longer_asks_for(tmp_path):
-    _run(_cfg(["star", "reeds-shepp"]), tmp_path, workers=1)
-    again = _run(_cfg(["star"]), tmp_path, workers=1, resume=True)
-    assert set(again["planner"]) == {"star"}  # the table matches the config ...
+def test_resume_sets_aside_runs_the_config_no_longer_asks_for(tmp_path, capsys):
+    first = _run(_cfg(["star", "reeds-shepp", "star-reverse"]), tmp_path, workers=1)
+    n = len(first) // 3  # each planner's runs
+    again = _run(_cfg(["star", "star-reverse"]), tmp_path, workers=1, resume=True)
+    assert set(again["planner"]) == {"star", "star-reverse"}  # the table matches the config ...
     aside = pd.read_parquet(tmp_path / "results-stale.parquet")
     assert set(aside["planner"]) == {"reeds-shepp"}  # ... and nothing is lost
+    capsys.readouterr()
+    _run(_cfg(["star"]), tmp_path, workers=1, resume=True)  # a second step aside adds to the first
+    assert f"{n} results of runs no longer in the config moved" in capsys.readouterr().err  # this step's, alone
+    aside = pd.read_parquet(tmp_path / "results-stale.parquet")
+    assert sorted(aside["planner"].value_counts().to_dict().items()) == [("reeds-shepp", n), ("star-reverse", n)]
 
 
 def test_deterministic_planners_run_once_per_scene_and_budget():

@@ -68,10 +68,12 @@ def run_study(specs: list[RunSpec], out: Path, *, study: str, workers: int | Non
         stale = old[~old["run_id"].isin(wanted)]
         if len(stale):  # runs the config no longer asks for: kept aside, so the table matches the config
             aside = out / "results-stale.parquet"
+            moved = len(stale)
             if aside.exists():
                 stale = pd.concat([pd.read_parquet(aside), stale], ignore_index=True)
             write_atomic(stale, aside)
-            print(f"{len(stale)} results of runs no longer in the config moved to {aside}", file=sys.stderr)
+            print(f"{moved} results of runs no longer in the config moved to {aside} ({len(stale)} there now)",
+                  file=sys.stderr)
             old = old[old["run_id"].isin(wanted)]
         rows = old.to_dict("records")
         have = set(old["run_id"])
