@@ -23,32 +23,20 @@ planners:
   - {name: ompl-bitstar-dubins, suites: [hard-forward]}
   - {name: reeds-shepp, suites: [direct]}
 # The baselines tuned on the tuning suites (`python -m experiments.run tune`: paper_figures/tune/tuning.md, the
-# parameters of tuned.json; a test checks these rows carry them), beside their default rows, on the held-out and
-# hard suites
+# parameters of tuned.json; a test checks these rows carry them), beside their default rows, on the held-out suites
+# alone: they were tuned on three scenes of each hard suite, so the hard group is partly their tuning data
   - {name: ompl-bitstar-rs, params: {rewire_factor: 2.0}, label: ompl-bitstar-rs-tuned,
-     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
-              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
-              hard-slots, narrow]}
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots]}
   - {name: ompl-bitstar-rs, params: {rewire_factor: 2.0, simplify: true}, label: ompl-bitstar-rs-tuned+simplify,
-     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
-              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
-              hard-slots, narrow]}
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots]}
   - {name: ompl-informedrrtstar-rs, params: {goal_bias: 0.2}, label: ompl-informedrrtstar-rs-tuned,
-     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
-              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
-              hard-slots, narrow]}
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots]}
   - {name: ompl-rrtstar-rs, params: {goal_bias: 0.2}, label: ompl-rrtstar-rs-tuned,
-     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
-              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
-              hard-slots, narrow]}
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots]}
   - {name: ompl-rrtconnect-rs, params: {range_scale: 0.25, simplify: true}, label: ompl-rrtconnect-rs-tuned+simplify,
-     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
-              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
-              hard-slots, narrow]}
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots]}
   - {name: hybrid-astar, params: {resolution_scale: 0.5}, label: hybrid-astar-tuned,
-     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots, hard-gaps,
-              hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward, hard-racks, hard-clutter, hard-axle,
-              hard-slots, narrow]}
+     suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots]}
 # The headline tables' groups (held-out first: the headline figures come from scenes no constant was tuned on) and
 # the best-known lengths the ratios read (starplanner/suites/best_known.json, `python -m experiments.run best-known`).
 groups:
@@ -71,7 +59,7 @@ suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-
 # 15 s / 45 s limits): here they would take half the study's time for four scenes.
 scenes_per_suite: {random-sparse: 3, random-medium: 3, random-dense: 3, nonconvex: 3, direct: 8, default: 100}
 # Seeds of the randomised planners (deterministic ones run once): two, and three on the held-out suites (the
-# headline): 7,222 runs with the tuned rows, about 80 minutes on 2 cores (two runs at once, one a core).
+# headline): 5,946 runs with the tuned rows, about an hour on 2 cores (two runs at once, one a core).
 seeds: [0, 1]
 suite_seeds: {heldout-gaps: [0, 1, 2], heldout-bays: [0, 1, 2], heldout-parallel: [0, 1, 2],
               heldout-clutter: [0, 1, 2], heldout-axle: [0, 1, 2], heldout-slots: [0, 1, 2]}
