@@ -49,7 +49,7 @@ STUDIES = {"compare": "Comparative study: every planner on the scene suites (tab
            "plus": "Beyond the paper: star-plus against star, star-reverse and Hybrid A* (figure, table per suite)",
            "suites": "Every scene suite and its scenes, direct path free or not ([--csv] [--export DIR])",
            "anytime": "Time to quality: star-plus's anytime mode against OMPL's anytime planners (quality.md)",
-           "best-known": "Long anytime runs and the best-known length of every hard/held-out scene (best_known.json)",
+           "best-known": "The best-known length of every scene, rebuilt from the committed runs (best_known.json)",
            "report": "A finished study's tables recomputed from its committed runs.csv.gz (--from FILE), no run",
            "reference": "The optimum reference not our own: long runs of OMPL and a fine Hybrid A* (no star-plus code)",
            "tune": "The baselines' parameters chosen on the tuning suites by one rule (tuning.md, tuned.json)"}
@@ -190,7 +190,7 @@ studies (each has its own options; `python -m experiments.run NAME --help` descr
                        {STUDIES['perf']}
   suites [--csv] [--export DIR]
                        {STUDIES['suites'].split(' ([')[0]}
-  best-known [--workers N] [--no-run] [--results FILE]... [--out DIR]
+  best-known [--out FILE]
                        {STUDIES['best-known']}
   report --from FILE [--config FILE] [--out DIR]
                        {STUDIES['report']} (default config compare.yaml)

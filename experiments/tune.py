@@ -130,6 +130,10 @@ def write(table: pd.DataFrame, out: Path, runs: pd.DataFrame | None = None, conf
             f"{FAILED:g}), averaged over each suite's scenes, then over suites; lower is better, and the lowest of "
             "each planner is chosen (`experiments/tune.py`). The chosen parameters are the `-tuned` rows of "
             "`experiments/configs/compare.yaml`.", "", markdown_table(shown), ""]
+    if runs is not None:
+        from starplanner.study.headline import concurrency
+
+        text.insert(-1, concurrency(runs) + "\n")
     md, js = out / "tuning.md", out / "tuned.json"
     if runs is not None and configs is not None:
         base = chosen(table)

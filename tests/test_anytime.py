@@ -51,3 +51,5 @@ def test_quality_table_shares_ratios_and_the_paired_reference():
     assert at.loc[("once", 0.3), "any_ratio"] == pytest.approx(12.0 / 11.0)  # paired at 0.3 s: once is shorter
     assert at.loc[("once", 3.0), "any_ratio"] == pytest.approx(10.0 / 11.0)
     assert at.loc[("any", 3.0), "within_3%"] == 100.0 and at.loc[("once", 3.0), "within_3%"] == 0.0
+    assert (at.loc[("once", 0.1), "runs_solved"], at.loc[("once", 0.3), "runs_solved"]) == (0, 1)  # counts too
+    assert at.loc[("once", 3.0), "runs"] == 1 and at.loc[("once", 3.0), "note"].startswith("n < 5")

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from starplanner.study.best import refresh
+from starplanner.study.best import rebuild, write
 from starplanner.study.paired import compare, paired_table, scene_values, weighted_median
 
 
@@ -48,6 +48,7 @@ def test_pairs_use_only_scenes_both_solve_and_seeds_are_medians():
     xy = t[(t["planner_a"] == "x") & (t["planner_b"] == "y")].iloc[0]
     assert xy["scenes"] == 1 and xy["ties"] == 1 and xy["median_ratio"] == pytest.approx(11.0 / 11.0)
     assert len(t) == 2  # both orders
+    assert xy["note"] == "n < 5: interval unreliable"  # one common scene: its interval is flagged
 
 
 @settings(max_examples=20)
@@ -62,23 +63,25 @@ def test_the_bootstrap_interval_holds_the_median(ratios, seed):
     assert r["wins"] + r["ties"] + r["losses"] == len(ratios)
 
 
-def test_best_known_only_ever_gets_shorter(tmp_path):
-    f = tmp_path / "best.json"
+def test_best_known_is_the_shortest_solved_run_of_the_tables_alone(tmp_path):
     first = _runs([("x", "a", "s0", 0, "solved", 10.0, 1.0), ("y", "a", "s0", 0, "solved", 12.0, 1.0)])
-    refresh(f, [first], {"a/s0": 1.0}, "note")
     worse = _runs([("z", "a", "s0", 3, "solved", 11.0, 1.0)])
-    best = refresh(f, [worse], {"a/s0": 1.0}, "note")
+    best = rebuild([first, worse], {"a/s0": 1.0}, live={"a/s0"})
     assert best["a/s0"]["length"]["value"] == 10.0 and best["a/s0"]["length"]["label"] == "x"
     better = _runs([("z", "a", "s0", 3, "solved", 9.5, 1.0), ("z", "a", "s1", 3, "failed", None, 1.0)])
-    best = refresh(f, [better], {"a/s0": 1.0}, "note")
+    best = rebuild([first, worse, better], {"a/s0": 1.0}, live={"a/s0", "a/s1"})
     assert best["a/s0"]["length"] == {"value": 9.5, "suite": "a", "scene": "s0", "label": "z", "seed": 3,
                                       "budget": 1.0, "study": "t"}
-    assert "a/s1" not in best and json.loads(f.read_text())["note"] == "note"
-    # a scene that no longer exists (its hash not live) loses its entry, however short
+    assert "a/s1" not in best  # a failed run sets nothing
+    # the tables alone: without the run that set it, an entry is the next best, never an older file's number
+    assert rebuild([first, worse], {"a/s0": 1.0}, live={"a/s0"})["a/s0"]["length"]["value"] == 10.0
+    # a scene that no longer exists (its hash not live) has no entry, however short
     other = _runs([("z", "b", "s9", 0, "solved", 1.0, 1.0)])
-    assert set(refresh(f, [other], {}, "note")) == {"a/s0", "b/s9"}
-    assert set(refresh(f, [], {}, "note", live={"b/s9"})) == {"b/s9"}
-    assert set(json.loads(f.read_text())["scenes"]) == {"b/s9"}
+    assert set(rebuild([first, other], {}, live={"b/s9"})) == {"b/s9"}
+    f = tmp_path / "best.json"
+    write(f, rebuild([other, first], {}, live={"a/s0", "b/s9"}), "note")
+    doc = json.loads(f.read_text())
+    assert doc["note"] == "note" and list(doc["scenes"]) == ["a/s0", "b/s9"]  # sorted by suite and scene
 
 
 def test_the_committed_best_known_file_holds_live_scenes_only():
@@ -88,7 +91,7 @@ def test_the_committed_best_known_file_holds_live_scenes_only():
 
     live = {scene_sha(s.to_dict()) for name in suite_names() for s in suite(name)}
     stale = set(load(Path(__file__).resolve().parents[1] / "starplanner" / "suites" / "best_known.json")) - live
-    assert not stale, f"{len(stale)} entries without a live scene: run `python -m experiments.run best-known --no-run`"
+    assert not stale, f"{len(stale)} entries without a live scene: run `python -m experiments.run best-known`"
 
 
 def test_the_solved_table_times_every_run_failures_included():
@@ -134,3 +137,15 @@ def test_best_table_reads_the_lower_bound_and_the_independent_reference_beside_b
     assert t.at["a", "bound_ratio_median"] == pytest.approx(1.15)  # 12/10 and 22/20: 1.2 and 1.1, the midpoint
     assert t.at["a", "indep_scenes"] == 1 and t.at["a", "indep_ratio_median"] == pytest.approx(12.0 / 11.0)
     assert "median 1.1, max 1.1" in bound_gap(df, best)  # 11/10 and 22/20
+
+
+def test_the_timing_sentence_names_the_runs_at_once_and_the_runs_that_lost_their_core():
+    from starplanner.study.headline import concurrency
+
+    df = pd.DataFrame({"workers": 2, "cores": 2, "cpu_model": "X", "planning_time_s": [1.0, 1.0, 1.0, 1.0, 0.01],
+                       "wall_time_s": [1.0, 1.0, 1.0, 1.0, 0.01], "cpu_time_s": [1.0, 0.99, 0.97, 0.5, 0.001]})
+    s = concurrency(df)
+    assert s.startswith("Timings (wall clock, `planning_time_s`): 2 runs at once on 2 cores (X)")
+    # over the four runs longer than 0.1 s: the median of 1, 0.99, 0.97 and 0.5, and one of the four below 0.8
+    assert "CPU time / wall clock median 0.98, below 0.8 (a run that lost a fifth of its core) in 25%." in s
+    assert concurrency(df.drop(columns="workers")) == "Timings: the runs do not record how many ran at once."

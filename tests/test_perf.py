@@ -18,6 +18,7 @@ def test_perf_quick_writes_every_table(tmp_path):
     summary = PerfSummary.from_json(out / "perf_summary.json")
     assert list(summary.to_json_dict()) == list(written)  # read back whole: no key lost or added
     assert summary.machine["cpus"] >= 1 and summary.checker_vectorised_poses_per_s > 0
+    assert summary.machine["load_average_1min_at_start"] >= 0 <= summary.machine["load_average_1min_at_end"]
     assert 0 < summary.ompl_checker_share_median <= 1
     assert summary.ompl_checker_share_median == summary.ompl_checker_share_median_batched
     assert 0 < summary.ompl_checker_share_median_per_state <= 1

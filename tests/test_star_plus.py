@@ -295,3 +295,26 @@ def test_a_cusp_that_saves_less_than_it_costs_gives_way_to_the_forward_connectio
     assert Path(w).end.distance(b) < 1e-6 and Path(w).end.heading_error(b) < 1e-6
     # at no cost per cusp the shortest word stays
     assert _forward_instead(Steer(1.0, reverse=False), a, b, rs, _cost(rs, 0, 0.0), 0.0, 0, 0.0)[0] is rs
+
+
+@pytest.mark.parametrize("scene_name", ["paper", "narrow"])
+def test_a_planner_plus_shortcut_is_its_path_through_star_plus_own_shortener(scene_name):
+    """`X+shortcut` (`plus/post.py`): X's own path, then the same shortener star-plus runs on its guides (gates and
+    refinement included), kept where it costs less (length + R per cusp). On fig. 9 it is shorter; on the 3 m
+    narrow passage it drops Hybrid A*'s cusp for a longer, cheaper path."""
+    from starplanner.planner import Termination
+    from starplanner.plus.post import shorten
+
+    s = suite(scene_name, 1)[0]
+    raw = get_planner("hybrid-astar").plan(s, time_limit=10)
+    post = get_planner("hybrid-astar+shortcut").plan(s, time_limit=10)
+    assert raw.solved and post.solved and post.stats["shortened"]
+    assert post.stats["raw_length"] == raw.path.length and post.stats["raw_cusps"] == raw.path.cusps
+    R = s.vehicle.turning_radius
+    assert post.path.length + R * post.path.cusps < raw.path.length + R * raw.path.cusps - 1e-6
+    again, improved = shorten(raw.path, s, Termination(None))  # the same code, called directly
+    assert improved and again.primitives == post.path.primitives
+    if scene_name == "paper":
+        assert post.path.length < raw.path.length - 1e-3
+    else:
+        assert raw.path.cusps == 1 and post.path.cusps == 0 and post.path.length > raw.path.length

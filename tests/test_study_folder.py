@@ -2,6 +2,7 @@
 files never written over."""
 
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -171,3 +172,20 @@ def test_convergence_plot_shows_every_solved_planner_one_sample_as_a_marker(tmp_
     (_, texts), = figs
     assert any(t.startswith("star, ") and "one answer" not in t for t in texts)  # a line
     assert any(t.startswith("reeds-shepp, ") and t.endswith("(one answer)") for t in texts)  # a marker
+
+
+def test_a_summary_shows_a_planner_that_cannot_attempt_a_suite_as_n_a_with_no_share():
+    from starplanner.study.report import summary
+
+    def run(planner, suite, status, length=None):
+        return {"suite": suite, "label": planner, "status": status, "validator_rejected": False,
+                "planning_time_s": 0.1, "length_m": length, "length_ratio": length, "cusps": 0,
+                "max_curvature_per_m": 1.0, "min_clearance_m": 0.1}
+
+    df = pd.DataFrame([run("rs", "fwd", "n/a"), run("rs", "fwd", "n/a"), run("rs", "open", "solved", 2.0),
+                       run("rs", "open", "failed"), run("dubins", "fwd", "solved", 3.0), run("dubins", "fwd", "n/a")])
+    s = summary(df).set_index(["suite", "planner"])
+    assert s.loc[("fwd", "rs"), "runs"] == 0 and s.loc[("fwd", "rs"), "runs_n/a"] == 2  # listed, not dropped
+    assert math.isnan(s.loc[("fwd", "rs"), "success_%"])  # no share: nothing was attempted
+    assert s.loc[("fwd", "dubins"), "success_%"] == 100.0 and s.loc[("fwd", "dubins"), "runs_n/a"] == 1
+    assert s.loc[("open", "rs"), "success_%"] == 50.0

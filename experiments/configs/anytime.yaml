@@ -6,7 +6,8 @@ description: "Time to quality: star-plus's anytime mode against OMPL's anytime p
 planners:
   - {name: star-plus, params: {anytime: true}, label: star-plus-anytime}
   - {name: star-plus}
-# OMPL's anytime planners as tuned on the tuning suites (paper_figures/tune/tuning.md; the default study has both)
+# OMPL's anytime planners as tuned on the tuning suites (paper_figures/tune/tuning.md; the default study has both).
+# Three scenes of each hard suite were their tuning scenes: the held-out group is the one no tuning saw.
   - {name: ompl-bitstar-rs, params: {rewire_factor: 2.0}, label: ompl-bitstar-rs-tuned}
   - {name: ompl-informedrrtstar-rs, params: {goal_bias: 0.2}, label: ompl-informedrrtstar-rs-tuned}
   - {name: ompl-rrtstar-rs, params: {goal_bias: 0.2}, label: ompl-rrtstar-rs-tuned}
@@ -19,6 +20,8 @@ groups:
   "hard suites": [hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-racks, hard-clutter,
                   hard-axle, hard-slots, narrow]
 best_known: ../../starplanner/suites/best_known.json
+# the independent reference (`python -m experiments.run reference`): runs sharing no code with star-plus
+independent: ../../paper_figures/reference/runs.csv.gz
 reference: star-plus-anytime
 suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots,
          hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-racks, hard-clutter, hard-axle,

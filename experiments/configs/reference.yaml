@@ -5,7 +5,8 @@ description: "The independent optimum reference: long runs of planners other tha
 # a fine Hybrid A*. Scope, built up over sessions of this 2-core machine, two runs at once (each run records
 # its CPU time beside the wall clock): on every held-out scene (the headline) BIT* and Informed RRT* + simplify
 # at 60 s and two seeds; on every hard and narrow scene the same two at 30 s and one seed (on the Dubins space
-# for the forward-only scenes, hard-forward); the fine Hybrid A* at 60 s on every held-out, hard and narrow scene.
+# for the forward-only scenes, hard-forward); the fine Hybrid A* at 60 s on every scene of the default study's
+# three groups (held-out, hard and narrow, older).
 planners:
   - {name: ompl-bitstar-rs, params: {simplify: true}, label: ompl-bitstar-rs+simplify,
      suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots,
@@ -22,8 +23,9 @@ planners:
      label: hybrid-astar-fine}
 suites: [heldout-gaps, heldout-bays, heldout-parallel, heldout-clutter, heldout-axle, heldout-slots,
          hard-gaps, hard-diagonal, hard-bays, hard-parallel, hard-deadends, hard-forward,
-         hard-racks, hard-clutter, hard-axle, hard-slots, narrow]
-scenes_per_suite: 100
+         hard-racks, hard-clutter, hard-axle, hard-slots, narrow,
+         paper, random-sparse, random-medium, random-dense, nonconvex, parking, bugtrap, warehouse, reverse, tight]
+scenes_per_suite: {random-sparse: 3, random-medium: 3, random-dense: 3, nonconvex: 3, default: 100}  # as compare.yaml
 seeds: [0, 1]  # the held-out scenes; the hard and narrow ones one seed (suite_seeds)
 suite_seeds:
   hard-gaps: [0]
@@ -57,3 +59,14 @@ suite_budgets:
   hard-axle: {bitstar: 30.0, informed: 30.0, hybrid: 60.0}
   hard-slots: {bitstar: 30.0, informed: 30.0, hybrid: 60.0}
   narrow: {bitstar: 30.0, informed: 30.0, hybrid: 60.0}
+  # the older suites: the fine Hybrid A* alone, at 60 s (its `budgets` 30 s elsewhere)
+  paper: {hybrid: 60.0}
+  random-sparse: {hybrid: 60.0}
+  random-medium: {hybrid: 60.0}
+  random-dense: {hybrid: 60.0}
+  nonconvex: {hybrid: 60.0}
+  parking: {hybrid: 60.0}
+  bugtrap: {hybrid: 60.0}
+  warehouse: {hybrid: 60.0}
+  reverse: {hybrid: 60.0}
+  tight: {hybrid: 60.0}

@@ -2,13 +2,14 @@ name: tune
 description: "Tuning the baselines' main parameters on the tuning suites (hard, never held-out), the study's 2 s budget"
 # `python -m experiments.run tune` runs this (resumable; per-run file paper_figures/tune/runs.csv.gz, committed)
 # and chooses each planner's configuration by one rule (`experiments/tune.py`): the lowest mean, over the tuning
-# suites (every suite weighing the same) and their scenes, of the median over seeds of length / best-known length,
-# a failure counting as 2. The chosen parameters are the `-tuned` rows of compare.yaml (a test checks they match).
+# suites (every suite weighing the same) and their scenes, of the median over seeds of length / the shortest
+# length any tuning run found on that scene, a failure counting as 2. The chosen parameters are the `-tuned` rows of compare.yaml (a test checks they match).
 # The design, the same for every planner: OMPL's default (or ours for Hybrid A*) and each main parameter moved a
 # step from it (either way where there is room: OMPL's rewire factor 1.1 sits next to its floor 1.0, so RRT*'s only
 # goes up; Hybrid A*'s heading bins change nothing at its step, so its heuristic weight and reverse penalty, set on
-# the older suites, take those slots), at most six configurations a planner (star-plus's constants were set by hand on the same suites
-# with no more tries than that per constant, docs/fidelity.md). Raw planners: OMPL's simplifier and star-plus's
+# the older suites, take those slots), at most six configurations a planner (star-plus's constants were set by
+# hand on the same suites and the older ones over several rounds, with no record of how many tries each had: a
+# larger search than this, as docs/results.md says). Raw planners: OMPL's simplifier and star-plus's
 # shortener are post-processing added on top of whatever configuration is chosen. `range_scale` is a factor of
 # OMPL's default range (a fifth of the space's extent), so one value suits scenes of any size.
 planners:

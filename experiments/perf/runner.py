@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -106,6 +107,7 @@ def run_perf(out: Path, quick: bool = False, sizes: tuple[int, ...] | None = Non
     """
     require_peer()
     out.mkdir(parents=True, exist_ok=True)
+    load_before = os.getloadavg()[0]  # what else was running: the perf study measures one thing at a time
     sizes = sizes or ((50, 100, 200, 400) if quick else (50, 100, 200, 400, 1000, 2000, 5000, 10000))
     anytime_scenes = ("three-polygons",) if quick else ANYTIME_SCENES
     say("shortest-path stage, build plus one query")
@@ -137,8 +139,11 @@ def run_perf(out: Path, quick: bool = False, sizes: tuple[int, ...] | None = Non
     say("time to the star planner's length")
     tq = time_to_quality(scenes=anytime_scenes, budget=1.0 if quick else 10.0, seeds=(0,) if quick else (0, 1))
     files += write_tables(tq, out, "time_to_quality")
+    load = {"load_average_1min_at_start": round(load_before, 2),
+            "load_average_1min_at_end": round(os.getloadavg()[0], 2)}
     summary = PerfSummary.from_tables(
-        machine=machine(), shortest_path=sp, many_queries=mq, star_runs=st, star_per_scene=per_scene,
+        machine={**machine(), **load}, shortest_path=sp, many_queries=mq, star_runs=st,
+        star_per_scene=per_scene,
         star_exponent=time_exponent(rt), checker=ct, ompl_share=share, rrtstar_iterations=it, anytime=al,
         time_to_quality=tq)
     files.append(summary.write(out / "perf_summary.json"))

@@ -51,10 +51,11 @@ def cut_at(df: pd.DataFrame, t: float) -> pd.DataFrame:
 
 def quality_table(df: pd.DataFrame, best_length: dict[str, float], radius: dict[str, float],
                   reference: str | None = None, checkpoints=CHECKPOINTS, boot: int = BOOTSTRAP) -> pd.DataFrame:
-    """Per label and checkpoint t: the suite-weighted share of runs solved by t, the suite-weighted median of the
+    """Per label and checkpoint t: the suite-weighted share of runs solved by t (with the unweighted count of the
+    runs it could attempt beside it), the suite-weighted median of the
     length over the best-known one at t (scenes it solves by then) and the share within 3% of it, and, against
     `reference` (when given), the paired median length ratio at t with its 95% interval (< 1: the reference is
-    shorter) on the scenes both solve by t."""
+    shorter) on the scenes both solve by t, flagged where fewer than `paired.FEW` (`note`)."""
     rows = []
     for t in checkpoints:
         cut = cut_at(df, t)
@@ -62,12 +63,13 @@ def quality_table(df: pd.DataFrame, best_length: dict[str, float], radius: dict[
         best = best_table(cut, best_length, {}, radius).set_index("planner")
         ref = reference_table(cut, reference, boot).set_index("planner_b") if reference else None
         for label in sorted(cut["label"].unique()):
-            row = {"planner": label, "t_s": t, "solved_%": float(solved.at[label, "solved_%"])}
+            row = {"planner": label, "t_s": t, "solved_%": float(solved.at[label, "solved_%"]),
+                   "runs_solved": int(solved.at[label, "runs_solved"]), "runs": int(solved.at[label, "runs"])}
             row["ratio_to_best_median"] = float(best.at[label, "ratio_median"]) if label in best.index else math.nan
             row["within_3%"] = float(best.at[label, "within_3%"]) if label in best.index else math.nan
             if ref is not None and label in ref.index:
                 row.update({f"{reference}_ratio": float(ref.at[label, "median_ratio"]),
                             "ci_low": float(ref.at[label, "ci_low"]), "ci_high": float(ref.at[label, "ci_high"]),
-                            "scenes_paired": int(ref.at[label, "scenes"])})
+                            "scenes_paired": int(ref.at[label, "scenes"]), "note": str(ref.at[label, "note"])})
             rows.append(row)
     return pd.DataFrame(rows).sort_values(["planner", "t_s"], kind="stable").reset_index(drop=True)

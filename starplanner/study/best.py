@@ -1,11 +1,12 @@
 """Best-known lengths: per scene, the shortest valid path any planner has found, kept with how it was found.
 
 A file of them (`starplanner/suites/best_known.json` for the built-in suites) maps a scene's hash (`scene_sha`:
-the scene's file form, so a changed scene never inherits an old number) to the shortest length seen in any of the
-results tables it was refreshed from (the default study, long runs of the anytime planners), the least
-length + R * cusps seen (the cost star-plus ranks by), and which run gave each. Only solved runs count, and a
-solved run's path has passed the shared validator. `refresh` keeps an entry's old value where the new tables
-have nothing shorter, so the file only ever improves, and drops every entry whose scene no longer exists.
+the scene's file form, so a changed scene never inherits an old number) to the shortest length seen in the runs
+tables it is built from (the committed per-run tables of the repository's studies), the least length + R * cusps
+seen (the cost star-plus ranks by), and which run gave each. Only solved runs count, and a solved run's path has
+passed the shared validator. `rebuild` computes the entries from the tables alone, never from an older file, so
+every entry can be recomputed from the runs it names; `write` writes them, sorted, so the same runs give the same
+bytes.
 """
 
 from __future__ import annotations
@@ -54,23 +55,28 @@ def load(path: Path) -> dict[str, dict]:
     return json.loads(path.read_text())["scenes"]
 
 
-def refresh(path: Path, tables: list[pd.DataFrame], radius: dict[str, float], note: str,
-            live: set[str] | None = None) -> dict[str, dict]:
-    """Merge the tables' best runs into the file at `path` (an entry only ever gets shorter) and write it. With
-    `live` (the hashes of every scene that still exists), every other entry is removed, old or new: a scene that
-    changed is a new scene, and its old number must not linger."""
-    best = load(path)
-    for sha, new in candidates(tables, radius).items():
-        cur = best.setdefault(sha, {})
-        for key in ("length", "cost"):
-            if key in new and (key not in cur or new[key]["value"] < cur[key]["value"] - 1e-9):
-                cur[key] = new[key]
-    if live is not None:
-        best = {sha: e for sha, e in best.items() if sha in live}
-    doc = {"note": note, "scenes": dict(sorted(best.items(), key=lambda kv: (kv[1]["length"]["suite"],
-                                                                             kv[1]["length"]["scene"])))}
+def rebuild(tables: list[pd.DataFrame], radius: dict[str, float], live: set[str]) -> dict[str, dict]:
+    """The entries of `tables` (`candidates`) for the scenes whose hash is in `live` (every scene that still
+    exists: a scene that changed is a new scene, and an old number of it must not linger).
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> runs = pd.DataFrame({"scene_sha": ["a", "a", "b"], "suite": "s", "scene": ["x", "x", "y"],
+    ...                      "label": ["p", "q", "p"], "seed": 0, "budget_s": 2.0, "study": "t",
+    ...                      "status": "solved", "length_m": [10.0, 9.0, 5.0], "cusps": [0, 1, 0]})
+    >>> e = rebuild([runs], {"a": 1.0, "b": 1.0}, live={"a"})
+    >>> list(e), e["a"]["length"]["label"], e["a"]["cost"]["label"]  # q is shorter; p costs less (one cusp: +R)
+    (['a'], 'q', 'p')
+    """
+    return {sha: e for sha, e in candidates(tables, radius).items() if sha in live}
+
+
+def write(path: Path, entries: dict[str, dict], note: str) -> None:
+    """Write `entries` to the best-known file at `path`, sorted by suite and scene, with `note` on top."""
+    doc = {"note": note, "scenes": dict(sorted(entries.items(), key=lambda kv: (kv[1]["length"]["suite"],
+                                                                                kv[1]["length"]["scene"])))}
     Path(path).write_text(json.dumps(doc, indent=1) + "\n")
-    return best
 
 
 def best_lengths(entries: dict[str, dict]) -> dict[str, float]:

@@ -16,9 +16,7 @@ import numpy as np
 import pandas as pd
 
 from starplanner.planner import NOT_APPLICABLE, SOLVED
-from starplanner.study.paired import BOOTSTRAP, COLUMNS, TIE, compare, scene_values, weighted_median
-
-FEW = 5  # common scenes below which a paired interval is flagged
+from starplanner.study.paired import BOOTSTRAP, COLUMNS, TIE, compare, flag_few, scene_values, weighted_median
 
 
 def seed_pairs_won(df: pd.DataFrame, a: str, b: str) -> float:
@@ -68,15 +66,13 @@ def solved_table(df: pd.DataFrame) -> pd.DataFrame:
 
 def reference_table(df: pd.DataFrame, reference: str, boot: int = BOOTSTRAP) -> pd.DataFrame:
     """`reference` against every other label, paired (`paired.compare`), the most commonly solved first, with the
-    spread across seeds beside the median (`seed_pairs_won`); `note`
-    flags a comparison on fewer than `FEW` common scenes (its bootstrap interval is then little more than the
-    scenes themselves)."""
+    spread across seeds beside the median (`seed_pairs_won`); `note` (`paired.flag_few`) flags a comparison on
+    fewer than `FEW` common scenes."""
     values = scene_values(df)
     others = [x for x in sorted(values["label"].unique()) if x != reference]
     rows = [{**compare(values, reference, b, boot), "seed_pairs_won_%": seed_pairs_won(df, reference, b)}
             for b in others]
-    out = pd.DataFrame(rows, columns=[*COLUMNS, "seed_pairs_won_%"])
-    out["note"] = np.where(out["scenes"] < FEW, f"n < {FEW}: interval unreliable", "")
+    out = flag_few(pd.DataFrame(rows, columns=[*COLUMNS, "seed_pairs_won_%"]))
     return out.sort_values(["scenes", "planner_b"], ascending=[False, True], kind="stable").reset_index(drop=True)
 
 
@@ -156,7 +152,8 @@ def concurrency(df: pd.DataFrame) -> str:
     if "cpu_time_s" in df and df["cpu_time_s"].notna().any():
         t = df[df["planning_time_s"] > 0.1]
         if len(t):
-            ratio = (f"; over runs longer than 0.1 s, CPU time / wall clock median "
-                     f"{float((t['cpu_time_s'] / t['wall_time_s']).median()):.2f}")
+            r = t["cpu_time_s"] / t["wall_time_s"]
+            ratio = (f"; over runs longer than 0.1 s, CPU time / wall clock median {float(r.median()):.2f}, "
+                     f"below 0.8 (a run that lost a fifth of its core) in {100.0 * float((r < 0.8).mean()):.0f}%")
     return (f"Timings (wall clock, `planning_time_s`): {' or '.join(map(str, w))} runs at once on "
             f"{' or '.join(map(str, c)) or '?'} cores" + (f" ({'; '.join(cpu)})" if cpu else "") + ratio + ".")

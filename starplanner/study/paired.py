@@ -21,6 +21,7 @@ from starplanner.planner import NOT_APPLICABLE, SOLVED
 
 TIE = 0.005
 BOOTSTRAP = 2000
+FEW = 5  # common scenes below which a paired interval is flagged (`flag_few`)
 SEED = 20261218
 COLUMNS = ["planner_a", "planner_b", "scenes", "suites", "wins", "ties", "losses", "median_ratio", "ci_low",
            "ci_high", "time_median_ratio", "time_ci_low", "time_ci_high"]
@@ -100,4 +101,10 @@ def paired_table(df: pd.DataFrame, labels: list[str] | None = None, suites: list
     values = scene_values(df if suites is None else df[df["suite"].isin(suites)])
     labels = labels or sorted(values["label"].unique())
     rows = [compare(values, a, b, boot) for a, b in permutations(labels, 2)]
-    return pd.DataFrame(rows, columns=COLUMNS)
+    return flag_few(pd.DataFrame(rows, columns=COLUMNS))
+
+
+def flag_few(table: pd.DataFrame) -> pd.DataFrame:
+    """`table` with a `note` column flagging each comparison on fewer than `FEW` common scenes (`scenes`): its
+    bootstrap interval is then little more than the scenes themselves."""
+    return table.assign(note=np.where(table["scenes"] < FEW, f"n < {FEW}: interval unreliable", ""))

@@ -33,7 +33,8 @@ def summary(df: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for (suite, planner), every in df.groupby(["suite", "label"], sort=True):
         g = every[every["status"] != NOT_APPLICABLE]  # runs the planner could attempt: the shares' denominator
-        if not len(g):
+        if not len(g):  # a planner that cannot attempt this suite's scenes: shown as such, no share
+            rows.append({"suite": suite, "planner": planner, "runs": 0, "runs_n/a": len(every)})
             continue
         solved = g[g["status"] == SOLVED]
         claimed = len(solved) + int(g["validator_rejected"].sum())  # what planners reported as solved
