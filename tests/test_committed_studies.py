@@ -27,6 +27,8 @@ def test_every_committed_table_is_recomputed_from_the_committed_runs(study, tmp_
         tables.append("quality.md")
     differ = [t for t in tables if (out / t).read_bytes() != (folder / t).read_bytes()]
     assert not differ, f"{study}: {differ} differ from the committed files"
+    timed = [t for t in tables if t.endswith(".md")]  # every table of times (and time ratios) says how many
+    assert all("runs at once on 2 cores" in (out / t).read_text() for t in timed), timed  # runs shared the cores
     assert (folder / "runs.csv.gz").stat().st_size < 10 * 2**20  # compact: well under 10 MB
 
 

@@ -83,13 +83,21 @@ def latex_table(df: pd.DataFrame, caption: str, label: str = "tab:summary") -> s
             f"\\end{{tabular}}\n\\end{{table}}\n")
 
 
-def write_tables(summ: pd.DataFrame, out: Path) -> list[Path]:
+def write_tables(summ: pd.DataFrame, out: Path, runs: pd.DataFrame | None = None) -> list[Path]:
+    """`summary.{csv,md,tex}` and `summary_<suite>.md` of `summ` (`summary`); with `runs`, each markdown table is
+    followed by how many runs shared the cores while its times were taken (`headline.concurrency`)."""
+    def timing(suite: str | None = None) -> str:
+        if runs is None:
+            return ""
+        return "\n" + concurrency(runs if suite is None else runs[runs["suite"] == suite]) + "\n"
+
     files = write_table(summ, out, "summary", floatfmt=".4g")
+    (out / "summary.md").write_text((out / "summary.md").read_text() + timing())
     (out / "summary.tex").write_text(latex_table(summ, "Planner comparison by scene suite"))
     files.append(out / "summary.tex")
     for suite, g in summ.groupby("suite"):
         p = out / f"summary_{suite}.md"
-        p.write_text(markdown_table(g.drop(columns="suite"), ".4g"))
+        p.write_text(markdown_table(g.drop(columns="suite"), ".4g") + timing(suite))
         files.append(p)
     return files
 
@@ -125,7 +133,7 @@ def _quality(df: pd.DataFrame, groups: dict[str, list[str]], reference: str, bes
         g = df[df["suite"].isin(suites)]
         if len(g):
             lines += [f"## {group}", "", markdown_table(quality_table(g, best, radius, reference, checkpoints, boot),
-                                                        ".3g")]
+                                                        ".3g"), concurrency(g), ""]
     (out / "quality.md").write_text("\n".join(lines))
     return [out / "quality.md"]
 
@@ -156,9 +164,10 @@ def report(df: pd.DataFrame, scenes: dict[str, dict], out: Path, *, groups: dict
         df = add_lower_bounds(df, bounds).assign(turning_radius_m=df["scene_sha"].map(radius_of).astype("float64"))
     radius = dict(zip(df["scene_sha"], df["turning_radius_m"], strict=True))
     summ = summary(df)
-    files = [write_runs(df, out), *write_tables(summ, out)]
+    files = [write_runs(df, out), *write_tables(summ, out, df)]
     headline_df = df[~df["suite"].isin(apart)]
-    files += write_table(paired_table(headline_df, boot=boot), out, "paired", floatfmt=".4g")
+    files += write_table(paired_table(headline_df, boot=boot), out, "paired", notes=[concurrency(headline_df)],
+                         floatfmt=".4g")
     groups = groups or {"headline suites": sorted(headline_df["suite"].unique())}
     reference = reference or str(df["label"].iloc[0])
     entries = candidates([df], radius)
