@@ -51,11 +51,11 @@ def cut_at(df: pd.DataFrame, t: float) -> pd.DataFrame:
 
 def quality_table(df: pd.DataFrame, best_length: dict[str, float], radius: dict[str, float],
                   reference: str | None = None, checkpoints=CHECKPOINTS, boot: int = BOOTSTRAP) -> pd.DataFrame:
-    """Per label and checkpoint t: the suite-weighted share of runs solved by t (with the unweighted count of the
-    runs it could attempt beside it), the suite-weighted median of the
-    length over the best-known one at t (scenes it solves by then) and the share within 3% of it, and, against
-    `reference` (when given), the paired median length ratio at t with its 95% interval (< 1: the reference is
-    shorter) on the scenes both solve by t, flagged where fewer than `paired.FEW` (`note`)."""
+    """Per label and checkpoint t: the suite-weighted share of runs solved by t (beside it the unweighted counts,
+    solved and attempted), the suite-weighted median of the length over the best-known one at t (scenes it solves
+    by then) and the share within 3% of it, and, against `reference` (when given), the paired median length ratio
+    at t with its 95% interval (< 1: the reference is shorter) on the scenes both solve by t, flagged where fewer
+    than `paired.FEW` (`note`)."""
     rows = []
     for t in checkpoints:
         cut = cut_at(df, t)
