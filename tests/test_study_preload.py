@@ -1,0 +1,44 @@
+"""The study's forkserver preload (`starplanner.study.preload`) leaves no import inside a timed plan.
+
+Every study run is a child forked from a server that imported the preload; whatever a planner imports on its
+first `plan` is charged to that run's planning time. star-plus imports its phases inside `plan_plus`, and the
+`+shortcut` post-processor imports them on first use: before the preload walked the planning packages, that cost
+star-plus 30-50 ms a run. Checked in a fresh interpreter (this one has imported everything already)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+# the planners and post-processors the committed studies run (experiments/configs), on a scene where each
+# plans past its first phase (a bay: star-plus reaches its end phase), with a short budget
+SCRIPT = r"""
+import json, sys
+import starplanner.study.preload
+from starplanner.registry import get_planner
+from starplanner.suites import suite
+scene = suite("hard-bays")[2]
+out = {}
+for name, params in json.loads(sys.argv[1]):
+    planner = get_planner(name, **params)
+    before = set(sys.modules)
+    planner.plan(scene, time_limit=0.3, seed=0)
+    out[name + json.dumps(params)] = sorted(m for m in set(sys.modules) - before
+                                            if m.split(".")[0] in ("starplanner", "starplanner_baselines", "ompl"))
+print(json.dumps(out))
+"""
+
+PLANNERS = [("star-plus", {}), ("star-plus", {"anytime": True}), ("star", {}), ("star-paper", {}),
+            ("star-reverse", {}), ("hybrid-astar", {}), ("hybrid-astar+shortcut", {}), ("laumond", {}),
+            ("ompl-rrtconnect-rs", {"simplify": True}), ("ompl-rrtconnect-rs+shortcut", {}),
+            ("ompl-rrtstar-rs", {})]
+
+
+@pytest.mark.slow
+def test_no_plan_imports_a_module_after_the_preload():
+    done = subprocess.run([sys.executable, "-c", SCRIPT, json.dumps(PLANNERS)], capture_output=True, text=True,
+                          timeout=300, check=True)
+    imported = json.loads(done.stdout.strip().splitlines()[-1])
+    assert len(imported) == len(PLANNERS)
+    assert {k: v for k, v in imported.items() if v} == {}
