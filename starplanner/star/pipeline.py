@@ -25,6 +25,7 @@ Where the paper is silent and something must still be sound:
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field, replace
 
@@ -266,6 +267,15 @@ def _in_place(ctx: Setup, art: StarArtefacts) -> StarResult:
     return StarResult(man.path, art)
 
 
+def _centred_bound(pre: Primitive | None, start: Pose, post: Primitive | None, goal: Pose) -> float:
+    """A lower bound on the length of any PC planned from centring moves `pre` and `post`: the moves themselves
+    and the straight line between the points they reach (every path between two points is at least that long).
+    A combination whose bound is not below the best PC so far cannot replace it (the loop keeps a strictly
+    shorter one only), so it is not planned: the same answer, without its PA search, fillets and joins."""
+    moves = (pre.length if pre is not None else 0.0) + (post.length if post is not None else 0.0)
+    return moves + math.hypot(goal.x - start.x, goal.y - start.y)
+
+
 def _moved(scene: Scene, start: Pose, goal: Pose) -> Scene:
     """The same scene (the same world, not rebuilt) with the maneuver points moved; the caller checked the
     moved poses and the moves to them with the world's checker."""
@@ -338,6 +348,8 @@ def plan_pipeline(scene: Scene, settings: StarSettings = StarSettings(), *, stop
     for (s_pre, s_pose), (g_post, g_pose) in CENTRING_RULES[settings.centring_rule](scene, ctx.checker, env):
         if stop():
             break
+        if best is not None and _centred_bound(s_pre, s_pose, g_post, g_pose) >= best[0].path.length:
+            continue  # its PC cannot be shorter than the best so far: nothing to plan
         sub = _plan_from(ctx, _query(ctx, s_pose, g_pose, s_pre, g_post))
         if sub.path is not None and (best is None or sub.path.length < best[0].path.length):
             best = (sub, s_pre, g_post)

@@ -268,7 +268,7 @@ def lazy_visibility_astar(free, corners, start, goal, max_pops: int | None = Non
             continue
         if u >= 0:
             checks += 1
-            seen = tester.free(nodes[u], nodes[v])[0] if tester is not None else \
+            seen = tester.free_one(nodes[u], nodes[v]) if tester is not None else \
                 visible_pairs(free, nodes[u][None], nodes[v][None])[0]
             if not seen:
                 continue

@@ -249,6 +249,9 @@ def paper_graph(env: OffsetEnvironment, start_xy, goal_xy, stop=None) -> tuple[V
     return VisibilityGraph(nodes, np.stack([i, j], axis=1), w, reduced=False), owner
 
 
+MAX_REMEMBERED = 1_000_000  # segment verdicts a SegmentTester keeps (about 200 bytes each)
+
+
 class SegmentTester:
     """Exact segment-in-free-region test for large maps.
 
@@ -268,6 +271,19 @@ class SegmentTester:
         shapely.prepare(workspace)
         for o in self.obstacles:
             shapely.prepare(o)
+        self._seen: dict[tuple[float, float, float, float], bool] = {}
+
+    def free_one(self, a, b) -> bool:
+        """`free` for one segment, remembered: the lazy A* of every PA search on these corners (the centring
+        moves' dozens, the guides' levels) asks about the same corner-to-corner segments again and again. Keyed
+        by the exact coordinates, so a remembered verdict is the one `free` gives."""
+        key = (float(a[0]), float(a[1]), float(b[0]), float(b[1]))
+        seen = self._seen.get(key)
+        if seen is None:
+            if len(self._seen) >= MAX_REMEMBERED:
+                self._seen.clear()
+            seen = self._seen[key] = bool(self.free(np.asarray(a, float), np.asarray(b, float))[0])
+        return seen
 
     def free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         a, b = np.atleast_2d(a), np.atleast_2d(b)
