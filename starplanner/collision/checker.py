@@ -52,6 +52,16 @@ class ReferenceChecker(SweepChecks, BroadPhase):
             shapely.prepare(o)
         self.grid_allowed = bool(grid)
 
+    @property
+    def obstacle_distance(self):
+        """Threshold distance queries to this world's obstacles (`distance.ObstacleDistance`), prepared on first
+        use and kept."""
+        if getattr(self, "_obstacle_distance", None) is None:
+            from starplanner.collision.distance import ObstacleDistance
+
+            self._obstacle_distance = ObstacleDistance(self.obstacles)
+        return self._obstacle_distance
+
     @classmethod
     def of(cls, world) -> CollisionChecker:
         """The checker of a `World` (or of a `Scene`'s world), built once and shared."""

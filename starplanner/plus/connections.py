@@ -73,11 +73,10 @@ class ChordTest:
     def __init__(self, checker: CollisionChecker, xy: np.ndarray):
         v = checker.vehicle
         self.r = v.inner_radius
-        obs = list(checker.world.obstacles)
-        self.union = shapely.union_all(obs) if obs else None
+        self.distance = checker.obstacle_distance
+        self.union = self.distance.union
         self.ends = np.full(len(xy), self.r)
         if self.union is not None:
-            shapely.prepare(self.union)
             self.ends = np.minimum(self.r, shapely.distance(shapely.points(xy), self.union))
 
     def clear(self, idx: np.ndarray, xy: np.ndarray, j: int, keep_last: bool) -> np.ndarray:
@@ -85,8 +84,7 @@ class ChordTest:
         if self.union is None:
             return keep
         starts = xy[idx]
-        segs = shapely.linestrings(np.stack([starts, np.broadcast_to(xy[j], starts.shape)], axis=1))
         need = np.minimum(self.ends[idx], self.ends[j]) * (1.0 - 1e-9)
-        keep = shapely.distance(segs, self.union) >= need
+        keep = ~self.distance.segments_near(starts, np.broadcast_to(xy[j], starts.shape), need)
         keep[-1] |= keep_last
         return keep
