@@ -56,3 +56,25 @@ def test_the_compiled_threshold_distance_is_shapelys_outside_rounding():
         checked += int(clear.sum())
         near += int(got.sum())
     assert checked > 10_000 and 0.2 * checked < near < 0.8 * checked
+
+
+def test_compiled_footprint_clearances_are_the_references():
+    """`CollisionChecker.clearances` (compiled) against `ReferenceChecker.clearances` (shapely) on study scenes
+    (a rear-axle car among them) and random worlds: within rounding, 0 exactly where the reference says 0."""
+    from starplanner.collision import ReferenceChecker
+    from starplanner.suites import suite
+
+    rng = np.random.default_rng(11)
+    scenes = [suite(name)[0] for name in ("hard-clutter", "hard-slots", "hard-axle", "heldout-bays", "narrow")]
+    checked = zero = 0
+    for scene in scenes:
+        fast, ref = scene.checker, ReferenceChecker(scene.world)
+        x0, y0, x1, y1 = scene.bounds
+        poses = np.column_stack([rng.uniform(x0, x1, 3000), rng.uniform(y0, y1, 3000),
+                                 rng.uniform(-math.pi, math.pi, 3000)])
+        got, want = fast.clearances(poses), ref.clearances(poses)
+        assert np.allclose(got, want, rtol=0, atol=1e-9)
+        assert np.array_equal(got == 0, want == 0)
+        checked += len(poses)
+        zero += int((want == 0).sum())
+    assert checked == 15_000 and 0.05 * checked < zero < 0.9 * checked

@@ -95,10 +95,65 @@ def polylines_near(points, starts, limits, edges, owner):
     return out
 
 
+@njit(**_OPTS)
+def footprint_clearances(poses, front, rear, hw, edges, owner, bounds):
+    """`ReferenceChecker.clearances`: per pose (x, y, theta), the distance from the footprint (`footprint_corners`'
+    rectangle) to the nearest obstacle or side of `bounds` (xmin, ymin, xmax, ymax), 0 where it touches or overlaps
+    one. The obstacle distance is the least segment distance between the rectangle's sides and the obstacles'
+    edges (culled by their boxes against the best so far), 0 where the rectangle's first corner lies inside an
+    obstacle or an obstacle's vertex inside the rectangle (one holds the other)."""
+    n = poses.shape[0]
+    out = np.empty(n)
+    lx = np.array([front, -rear, -rear, front])
+    ly = np.array([hw, hw, -hw, -hw])
+    cx, cy = np.empty(4), np.empty(4)
+    n_edges = edges.shape[0]
+    for i in range(n):
+        c, s = math.cos(poses[i, 2]), math.sin(poses[i, 2])
+        for k in range(4):
+            cx[k] = poses[i, 0] + lx[k] * c - ly[k] * s
+            cy[k] = poses[i, 1] + lx[k] * s + ly[k] * c
+        xmin, xmax = min(cx[0], cx[1], cx[2], cx[3]), max(cx[0], cx[1], cx[2], cx[3])
+        ymin, ymax = min(cy[0], cy[1], cy[2], cy[3]), max(cy[0], cy[1], cy[2], cy[3])
+        best = min(xmin - bounds[0], bounds[2] - xmax, ymin - bounds[1], bounds[3] - ymax)
+        if best > 0.0:
+            for e in range(n_edges):
+                x1, y1, x2, y2 = edges[e, 0], edges[e, 1], edges[e, 2], edges[e, 3]
+                if min(x1, x2) - xmax >= best or xmin - max(x1, x2) >= best or min(y1, y2) - ymax >= best or \
+                        ymin - max(y1, y2) >= best:
+                    continue
+                for k in range(4):
+                    k1 = (k + 1) % 4
+                    d = segment_distance(cx[k], cy[k], cx[k1], cy[k1], x1, y1, x2, y2)
+                    if d < best:
+                        best = d
+                if best <= 0.0:
+                    break
+        if best > 0.0 and n_edges > 0:
+            if _inside(cx[0], cy[0], edges, owner, 0, n_edges):
+                best = 0.0
+            else:
+                for e in range(n_edges):  # an obstacle inside the rectangle: its vertices are
+                    px, py = edges[e, 0], edges[e, 1]
+                    inner = True
+                    for k in range(4):
+                        k1 = (k + 1) % 4
+                        if _orient(cx[k], cy[k], cx[k1], cy[k1], px, py) < 0.0:
+                            inner = False
+                            break
+                    if inner:
+                        best = 0.0
+                        break
+        out[i] = max(best, 0.0)
+    return out
+
+
 def _warm() -> None:
     edges = np.array([[0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 1.0, 1.0], [1.0, 1.0, 0.0, 1.0], [0.0, 1.0, 0.0, 0.0]])
     polylines_near(np.array([[2.0, 0.5], [3.0, 0.5]]), np.array([0, 2], dtype=np.int64), np.array([0.5]), edges,
                    np.zeros(4, dtype=np.int64))
+    footprint_clearances(np.array([[3.0, 0.5, 0.2]]), 0.5, 0.5, 0.3, edges, np.zeros(4, dtype=np.int64),
+                         np.array([-5.0, -5.0, 5.0, 5.0]))
 
 
 _warm()

@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from starplanner import _jit
+from starplanner.collision.footprint import body_box
 from starplanner.collision.prepared import PreparedWorld
 from starplanner.collision.sweep import MAX_SWEEP_HULLS, Collision
 from starplanner.geometry import Pose
@@ -24,6 +25,7 @@ from starplanner.path import Path, Primitive
 
 _nk = _jit.load("starplanner.collision._narrow_kernel")
 _pk = _jit.load("starplanner.collision._path_kernel")
+_dk = _jit.load("starplanner.collision._distance_kernel")
 FREE, BOUNDS = -1, -2
 
 
@@ -196,6 +198,28 @@ class CompiledChecks:
         if code == BOUNDS:
             return "footprint leaves the bounds"
         return None if code == FREE else f"footprint collides with obstacle {code}"
+
+    # -- clearance ------------------------------------------------------------------------------------
+
+    def clearances(self, poses: np.ndarray) -> np.ndarray:
+        """Distance from each footprint to the nearest obstacle or bounds side (0 when touching/overlapping), in
+        one compiled call (`_distance_kernel.footprint_clearances`; the reference's shapely distances where the
+        compiled core is not there).
+
+        >>> import shapely
+        >>> from starplanner.world import World
+        >>> from starplanner.scene import Vehicle
+        >>> c = World((0, 0, 10, 10), (shapely.box(4, 0, 5, 10),), Vehicle(1.0, 0.6, 1.0)).checker
+        >>> c.clearances(np.array([[2.0, 5.0, 0.0], [4.5, 5.0, 0.0]])).round(9).tolist()
+        [1.5, 0.0]
+        """
+        if self.core is None or _dk is None:
+            return super().clearances(poses)
+        poses = np.ascontiguousarray(np.atleast_2d(np.asarray(poses, dtype=float))[:, :3])
+        od = self.obstacle_distance
+        front, rear, hw = body_box(self.vehicle)
+        return _dk.footprint_clearances(poses, front, rear, hw, od.edges, od.owner,
+                                        np.asarray(self.world.bounds, dtype=float))
 
     # -- paths ----------------------------------------------------------------------------------------
 
