@@ -169,6 +169,33 @@ def test_the_compiled_reeds_shepp_curve_is_motion_path_bit_for_bit():
         assert np.array_equal(out[:n], primitives_array(motion_path(a, b, R))), (a, b, R)
 
 
+def test_compiled_primitive_ends_and_words_are_pythons_bit_for_bit():
+    """The end planner's stroke ends (`primitive_ends`) are `Primitive.end`'s numbers, and the shortening DAG's
+    batch of words (`rs_words`) is `Steer.path`'s rows with `Path.length`, `cusps_of` and the first direction."""
+    from starplanner.path import Primitive, cusps_of, first_direction
+    from starplanner.steering import Steer
+    from starplanner.steering import _word_kernel as wk
+
+    rng = np.random.default_rng(8)
+    n = 20_000
+    rows = np.column_stack([rng.uniform(-50, 50, n), rng.uniform(-50, 50, n), rng.uniform(-math.pi, math.pi, n),
+                            rng.uniform(0, 3, n), rng.choice([0.0, 1.0, -1.0, 0.25, -0.0625, 1 / 3.7], n),
+                            rng.choice([1.0, -1.0], n)])
+    ends = wk.primitive_ends(rows)
+    for r, e in zip(rows, ends, strict=True):
+        p = Primitive(Pose(float(r[0]), float(r[1]), float(r[2])), float(r[3]), float(r[4]), int(r[5])).end
+        assert (p.x, p.y, p.theta) == tuple(e)
+    steer, b = Steer(1.3), Pose(0.4, -0.2, 2.0)
+    starts = np.column_stack([rng.uniform(-5, 5, 500), rng.uniform(-5, 5, 500), rng.uniform(-math.pi, math.pi, 500)])
+    starts[0] = (b.x, b.y, b.theta)  # a == b: the one zero-length primitive
+    out, counts, summary = np.empty((500, 5, 6)), np.empty(500, dtype=np.int64), np.empty((500, 4))
+    assert wk.rs_words(starts, np.array([b.x, b.y, b.theta]), 1.3, out, counts, summary) == -1
+    for a, w, c, sm in zip(starts, out, counts, summary, strict=True):
+        path = steer.path(Pose(*a), b)
+        assert np.array_equal(w[:c], primitives_array(path))
+        assert (sm[0], sm[1], sm[2]) == (path.length, cusps_of(path.primitives), first_direction(path.primitives))
+
+
 def test_the_compiled_dubins_curve_is_motion_path_bit_for_bit():
     from starplanner.steering import _dubins_kernel as dk
 

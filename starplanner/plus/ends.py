@@ -49,12 +49,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from starplanner import _jit
 from starplanner.collision import CollisionChecker
 from starplanner.geometry import Pose, wrap_angle
 from starplanner.grid import Grid, GridTooLarge, clearance_field, free_cells, grid_distances
 from starplanner.path import Path, Primitive
 from starplanner.planner import NEVER, Termination
 
+_wk = _jit.load("starplanner.steering._word_kernel")
 EXIT_SCALES = (1.0, 0.25, 0.0625, 0.015625)  # the exits' arcs: at R, 4 R, 16 R and 64 R
 SEARCH_SCALES = (1.0,)  # the search's: at R (a lattice's)
 MIN_STROKE_FRACTION = 0.05  # of the smaller side: shorter strokes are not driven
@@ -109,9 +111,11 @@ def motion_set(vehicle, to_root: bool, scales=EXIT_SCALES) -> list[tuple[int, fl
     return [(d, c) for d in dirs for c in curvatures]
 
 
-def strokes(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats: EndStats) -> list[Primitive]:
-    """Each motion from `pose` driven as far as the shared sweep lets it, up to `stroke` (module docstring); those
-    with less than `MIN_STROKE_FRACTION` of the smaller side free are left out. The gentle arcs (curvature below
+def strokes(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats: EndStats
+            ) -> list[tuple[Primitive, Pose]]:
+    """Each motion from `pose` driven as far as the shared sweep lets it, up to `stroke` (module docstring), with
+    its end pose (`Primitive.end`'s numbers, compiled: `steering._word_kernel.primitive_ends`); those with less
+    than `MIN_STROKE_FRACTION` of the smaller side free are left out. The gentle arcs (curvature below
     1/R) are driven only in a direction where a stroke at 1/R or a straight one was cut short: in the open they
     add nothing the sharper strokes do not reach. A few compiled calls for all."""
     v = checker.vehicle
@@ -144,7 +148,15 @@ def _driven(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats
         stats.sweeps += len(cut)
         # (the hit is where a hull first touches: the stroke short of it is free unless it grazes all along)
         kept += [r for r, good in zip(cut, checker.primitives_free(cut), strict=True) if good]
-    out = [Primitive(pose, float(r[3]), float(r[4]), int(r[5])) for r in kept]
+    if not kept:
+        return [], dirs
+    kept = np.array(kept).reshape(-1, 6)
+    ends = _wk.primitive_ends(kept) if _wk is not None else None
+    out = []
+    for k, r in enumerate(kept):
+        prim = Primitive(pose, float(r[3]), float(r[4]), int(r[5]))
+        out.append((prim, prim.end if ends is None else
+                    Pose(float(ends[k, 0]), float(ends[k, 1]), float(ends[k, 2]))))
     return out, dirs
 
 
@@ -181,8 +193,7 @@ def _best_first(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost:
         if ends:
             continue
         fresh = []
-        for prim in strokes(checker, pose, motions, stroke, stats):
-            end = prim.end
+        for prim, end in strokes(checker, pose, motions, stroke, stats):
             drive = -prim.direction if to_root else prim.direction
             ng = g + prim.length + (cusp_cost if d0 and drive != d0 else 0.0)
             ck = key(end)

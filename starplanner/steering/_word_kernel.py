@@ -149,9 +149,20 @@ def rs_words(starts, b, radius, rows, counts, summary):
     return -1
 
 
+@njit(**_OPTS)
+def primitive_ends(rows):
+    """`Primitive.end` of each row (x0, y0, theta0, length, curvature, direction): (n, 3), heading wrapped."""
+    out = np.empty((rows.shape[0], 3))
+    for k in range(rows.shape[0]):
+        out[k, 0], out[k, 1], out[k, 2] = _line_or_arc_end(rows[k, 0], rows[k, 1], rows[k, 2], rows[k, 3],
+                                                           rows[k, 4], rows[k, 5])
+    return out
+
+
 def _warm() -> None:
     rows, counts, summary = np.empty((1, 5, 6)), np.empty(1, dtype=np.int64), np.empty((1, 4))
     rs_words(np.array([[0.0, 0.0, 0.0]]), np.array([2.0, 1.0, 0.5]), 1.0, rows, counts, summary)
+    primitive_ends(rows[0, :counts[0]])
 
 
 _warm()
