@@ -78,3 +78,30 @@ def test_compiled_footprint_clearances_are_the_references():
         checked += len(poses)
         zero += int((want == 0).sum())
     assert checked == 15_000 and 0.05 * checked < zero < 0.9 * checked
+
+
+def test_the_visibility_screen_only_blocks_what_shapely_blocks():
+    """`SegmentTester.free_one` answers "blocked" without shapely where the compiled screen finds a sure proper
+    crossing of an obstacle edge (`segment_crosses`): on corner-to-corner and random segments of study scenes'
+    free regions every such verdict is shapely's, and the screen decides most blocked corner segments."""
+    from starplanner.collision import _distance_kernel as dk
+    from starplanner.star.candidates import CornerSource
+    from starplanner.star.offset import offset_environment
+    from starplanner.suites import suite
+
+    rng = np.random.default_rng(4)
+    screened = blocked = 0
+    for name in ("hard-clutter", "hard-gaps", "hard-bays", "heldout-clutter", "paper"):
+        scene = suite(name)[0]
+        src = CornerSource(offset_environment(scene, 2.0), True)
+        tester, xy = src.tester, src.corners.xy
+        x0, y0, x1, y1 = scene.bounds
+        pts = np.vstack([xy, np.column_stack([rng.uniform(x0, x1, 40), rng.uniform(y0, y1, 40)])])
+        i, j = rng.integers(0, len(pts), (2, 1500))
+        for a, b in zip(pts[i], pts[j], strict=True):
+            free = bool(tester.free(a, b)[0])
+            if dk.segment_crosses(a[0], a[1], b[0], b[1], tester._edges, tester._tau):
+                assert not free, (name, a, b)
+                screened += 1
+            blocked += not free
+    assert blocked > 1000 and screened > 0.7 * blocked

@@ -1,5 +1,7 @@
-"""Threshold distances from polylines to the obstacles, compiled with numba: the twin of
-`shapely.distance(lines, union_of_obstacles) < limit` (`distance.ObstacleDistance`, which falls back to it).
+"""Distances and crossings of polylines and footprints with the obstacles' edges, compiled with numba: the twin
+of `shapely.distance(lines, union_of_obstacles) < limit` (`distance.ObstacleDistance`, which falls back to it),
+of `ReferenceChecker.clearances` (`footprint_clearances`) and a sure-crossing screen for the visibility test
+(`segment_crosses`, `star.visibility.SegmentTester`).
 
 A polyline is nearer than `limit` to the obstacles when one of its segments comes within `limit` of an obstacle
 edge (segment-segment distance: 0 where they properly cross, else the least of the four end-to-segment distances)
@@ -16,7 +18,7 @@ import math
 import numpy as np
 from numba import njit
 
-from starplanner.collision._geom_kernel import point_segment_distance
+from starplanner.collision._geom_kernel import crossing, point_segment_distance
 
 _OPTS = {"cache": True, "error_model": "python"}
 
@@ -148,10 +150,22 @@ def footprint_clearances(poses, front, rear, hw, edges, owner, bounds):
     return out
 
 
+@njit(**_OPTS)
+def segment_crosses(ax, ay, bx, by, edges, tau):
+    """Whether the segment ab properly crosses an edge (E, 4): the two cross at a point inside both, every
+    orientation at least about `tau` from zero (`_geom_kernel.crossing`), so rounding cannot have made it up.
+    At a point inside an edge of a valid polygon one side is the polygon's interior, so such a crossing enters it."""
+    for e in range(edges.shape[0]):
+        if crossing(ax, ay, bx, by, edges[e, 0], edges[e, 1], edges[e, 2], edges[e, 3], tau) == 1:
+            return True
+    return False
+
+
 def _warm() -> None:
     edges = np.array([[0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 1.0, 1.0], [1.0, 1.0, 0.0, 1.0], [0.0, 1.0, 0.0, 0.0]])
     polylines_near(np.array([[2.0, 0.5], [3.0, 0.5]]), np.array([0, 2], dtype=np.int64), np.array([0.5]), edges,
                    np.zeros(4, dtype=np.int64))
+    segment_crosses(-1.0, 0.5, 2.0, 0.5, edges, 1e-12)
     footprint_clearances(np.array([[3.0, 0.5, 0.2]]), 0.5, 0.5, 0.3, edges, np.zeros(4, dtype=np.int64),
                          np.array([-5.0, -5.0, 5.0, 5.0]))
 

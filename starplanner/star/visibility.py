@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from starplanner import _jit
 from starplanner.star.offset import OffsetEnvironment
 
 
@@ -249,6 +250,22 @@ def paper_graph(env: OffsetEnvironment, start_xy, goal_xy, stop=None) -> tuple[V
     return VisibilityGraph(nodes, np.stack([i, j], axis=1), w, reduced=False), owner
 
 
+_dk = _jit.load("starplanner.collision._distance_kernel")
+
+
+def _obstacle_edges(obstacles, workspace) -> tuple[np.ndarray, float]:
+    """The obstacle pieces' edges (E, 4) for the compiled crossing screen, and its orientation tolerance: 64 eps
+    times the largest coordinate, far above the rounding of any orientation of points of the workspace."""
+    from starplanner.collision.prepared import _edges
+
+    inf = float("inf")
+    edges, _, _ = _edges(list(obstacles), (-inf, -inf, inf, inf))
+    edges = np.ascontiguousarray(edges, dtype=float).reshape(-1, 4)
+    size = max(float(np.abs(edges).max()) if len(edges) else 0.0, *map(abs, workspace.bounds)) if \
+        not workspace.is_empty else 1.0
+    return edges, 64.0 * np.finfo(float).eps * max(size, 1.0)
+
+
 MAX_REMEMBERED = 1_000_000  # segment verdicts a SegmentTester keeps (about 200 bytes each)
 
 
@@ -272,6 +289,7 @@ class SegmentTester:
         for o in self.obstacles:
             shapely.prepare(o)
         self._seen: dict[tuple[float, float, float, float], bool] = {}
+        self._edges, self._tau = _obstacle_edges(self.obstacles, workspace) if _dk is not None else (None, 0.0)
 
     def free_one(self, a, b) -> bool:
         """`free` for one segment, remembered: the lazy A* of every PA search on these corners (the centring
@@ -282,7 +300,11 @@ class SegmentTester:
         if seen is None:
             if len(self._seen) >= MAX_REMEMBERED:
                 self._seen.clear()
-            seen = self._seen[key] = bool(self.free(np.asarray(a, float), np.asarray(b, float))[0])
+            if self._edges is not None and _dk.segment_crosses(*key, self._edges, self._tau):
+                seen = False  # it enters an obstacle's interior for sure: shapely would say the same
+            else:
+                seen = bool(self.free(np.asarray(a, float), np.asarray(b, float))[0])
+            self._seen[key] = seen
         return seen
 
     def free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
