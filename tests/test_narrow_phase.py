@@ -221,6 +221,9 @@ def test_batch_apis_give_the_single_answers():
     c = CollisionChecker(scene.world)
     paths = [motion_path(a, b, 1.0) for a, b in motions(scene, 200, seed=6)]
     assert c.paths_free(paths).tolist() == [c.path_free(p) for p in paths]
+    assert c.rows_free([primitives_array(p) for p in paths]).tolist() == c.paths_free(paths).tolist()
+    assert CollisionChecker(scene.world, exact="shapely").rows_free([primitives_array(p) for p in paths[:40]]
+                                                                    ).tolist() == c.paths_free(paths[:40]).tolist()
     assert c.first_collisions(paths) == [c.first_collision(p) for p in paths]
     prims = np.concatenate([primitives_array(p) for p in paths])
     one = [Path([Primitive(Pose(*r[:3]), r[3], r[4], int(r[5]))]) for r in prims]

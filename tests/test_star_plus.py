@@ -284,17 +284,17 @@ def test_a_start_facing_away_is_driven_back_along_the_guide():
 def test_a_cusp_that_saves_less_than_it_costs_gives_way_to_the_forward_connection():
     # b lies just behind a: the shortest Reeds-Shepp word backs up (cusps); at 10 R a cusp, the forward-only
     # (Dubins) loop is the cheaper connection, and it is the one kept, exact at b
-    from starplanner.plus.shortcut import _cost, _forward_instead
+    from starplanner.plus.connections import forward_instead, word_cost
 
     a, b = Pose(0, 0, 0), Pose(-0.5, 0.3, 0.2)
     rs = list(Steer(1.0).path(a, b).primitives)
     assert Path(rs).cusps >= 1
-    c_rs = _cost(rs, 0, 10.0)
-    w, c = _forward_instead(Steer(1.0, reverse=False), a, b, rs, c_rs, 0.0, 0, 10.0)
+    c_rs = word_cost(rs, 0, 10.0)
+    w, c = forward_instead(Steer(1.0, reverse=False), a, b, rs, c_rs, 0.0, 0, 10.0)
     assert Path(w).cusps == 0 and c < c_rs and c == pytest.approx(dubins.distance(a, b, 1.0), abs=1e-9)
     assert Path(w).end.distance(b) < 1e-6 and Path(w).end.heading_error(b) < 1e-6
     # at no cost per cusp the shortest word stays
-    assert _forward_instead(Steer(1.0, reverse=False), a, b, rs, _cost(rs, 0, 0.0), 0.0, 0, 0.0)[0] is rs
+    assert forward_instead(Steer(1.0, reverse=False), a, b, rs, word_cost(rs, 0, 0.0), 0.0, 0, 0.0)[0] is rs
 
 
 @pytest.mark.parametrize("scene_name", ["paper", "narrow"])

@@ -294,16 +294,7 @@ class CompiledChecks:
 
     def rows_free(self, words) -> np.ndarray:
         """`paths_free` of paths given as their `primitives_array` rows (a word built by a compiled kernel is swept
-        without becoming Primitives first).
-
-        >>> from starplanner.path import line
-        >>> from starplanner.world import World
-        >>> from starplanner.scene import Vehicle
-        >>> import shapely
-        >>> c = World((0, 0, 10, 10), (shapely.box(4, 0, 5, 10),), Vehicle(1.0, 0.6, 1.0)).checker
-        >>> c.rows_free([np.array([[1.0, 5.0, 0.0, 2.0, 0.0, 1.0]]), np.array([[1.0, 5.0, 0.0, 6.0, 0.0, 1.0]])])
-        array([ True, False])
-        """
+        without becoming Primitives first); `tests/test_narrow_phase.py` holds the two to each other."""
         words = [_rows(w) for w in words]
         if self.core is None or any(len(w) == 0 for w in words):
             return np.array([self.path_free(Path([row_path(r).primitives[0] for r in w])) for w in words],

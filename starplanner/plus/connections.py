@@ -1,5 +1,7 @@
 """How the shortening DAG (`shortcut.py`) picks the connections worth building into a node: ranked by a lower bound,
-then by the exact Reeds-Shepp length, with a guess of their cusps, screened by a chord test."""
+then by the exact Reeds-Shepp length, with a guess of their cusps, screened by a chord test; and how it builds them
+(`python_words`, or `compiled_words`: a batch of Reeds-Shepp words in one compiled call, bit for bit the same), each
+with its cost (`word_cost`) and the forward-only connection in its place where that is cheaper."""
 
 from __future__ import annotations
 
@@ -8,9 +10,13 @@ import math
 import numpy as np
 import shapely
 
+from starplanner import _jit
 from starplanner.collision import CollisionChecker
+from starplanner.path import Primitive, cusps_of, first_direction
 from starplanner.scene import Pose
 from starplanner.steering import Steer
+
+_wk = _jit.load("starplanner.steering._word_kernel")
 
 
 def cusps_guess(a: Pose, b: Pose, arriving: int) -> int:
@@ -88,3 +94,73 @@ class ChordTest:
         keep = ~self.distance.segments_near(starts, np.broadcast_to(xy[j], starts.shape), need)
         keep[-1] |= keep_last
         return keep
+
+
+def word_cost(prims: list[Primitive], arriving: int, cusp_cost: float) -> float:
+    """A connection's length plus `cusp_cost` per cusp, one more where it leaves in the other direction than
+    the vehicle arrived (`arriving`, 0: none)."""
+    length = sum(p.length for p in prims)
+    d0 = first_direction(prims)
+    cusps = cusps_of(prims) + (1 if arriving and d0 and d0 != arriving else 0)
+    return length + cusp_cost * cusps
+
+
+def compiled_words_available() -> bool:
+    return _wk is not None
+
+
+def python_words(dp, chunk: list[int], j: int):
+    """(cost, i, primitives) of the word from each node i of `chunk` to node j of the shortening DAG's pass `dp`
+    (`shortcut._Pass`: its nodes, labels, steering), the forward-only connection in its place where that is
+    cheaper (module docstring)."""
+    opts, nodes, cost, arrive = dp.opts, dp.nodes, dp.cost, dp.arrive
+    out = []
+    for i in chunk:
+        w = list(dp.steer.path(nodes[i].pose, nodes[j].pose).primitives)
+        c = cost[i] + word_cost(w, arrive[i], opts.cusp_cost)
+        if dp.forward is not None and c > cost[i] + word_cost(w, 0, 0.0) + dp.gain:
+            w, c = forward_instead(dp.forward, nodes[i].pose, nodes[j].pose, w, c, cost[i], arrive[i],
+                                    opts.cusp_cost)
+        out.append((c, i, w))
+    return out
+
+
+def compiled_words(dp, chunk: list[int], j: int):
+    """`python_words` for a car that reverses, the Reeds-Shepp words built in one compiled call
+    (`steering._word_kernel.rs_words`, bit for bit `Steer.path`'s): a word is its rows until it is taken,
+    the few whose cusps a forward-only connection may save excepted."""
+    opts, nodes, cost, arrive = dp.opts, dp.nodes, dp.cost, dp.arrive
+    b = nodes[j].pose
+    starts = np.array([[nodes[i].pose.x, nodes[i].pose.y, nodes[i].pose.theta] for i in chunk])
+    rows, counts = np.empty((len(chunk), 5, 6)), np.empty(len(chunk), dtype=np.int64)
+    summary = np.empty((len(chunk), 4))
+    if _wk.rs_words(starts, np.array([b.x, b.y, b.theta]), dp.steer.radius, rows, counts, summary) >= 0:
+        return python_words(dp, chunk, j)  # a word that does not arrive: the Python steering says why
+    dp.steer.words_built += len(chunk)
+    out = []
+    for k, i in enumerate(chunk):
+        length, cusps, d0 = float(summary[k, 0]), int(summary[k, 1]), int(summary[k, 2])
+        ci, a = cost[i], arrive[i]
+        c = ci + (length + opts.cusp_cost * (cusps + (1 if a and d0 and d0 != a else 0)))  # `word_cost`'s sum
+        w = rows[k, :counts[k]]
+        if dp.forward is not None and c > ci + length + dp.gain:
+            w, c = forward_instead(dp.forward, nodes[i].pose, b, word_primitives(w), c, ci, a, opts.cusp_cost)
+        out.append((c, i, w))
+    return out
+
+
+def word_primitives(w) -> list[Primitive]:
+    """A word's primitives from its rows (x0, y0, theta0, length, curvature, direction), or as they are."""
+    if not isinstance(w, np.ndarray):
+        return w
+    return [Primitive(Pose(float(r[0]), float(r[1]), float(r[2])), float(r[3]), float(r[4]), int(r[5])) for r in w]
+
+
+def forward_instead(forward: Steer, a: Pose, b: Pose, w, c: float, base: float, arriving: int, cusp_cost: float):
+    """The forward-only connection a -> b in place of the word w (cost c) where it costs less, cusps counted."""
+    lf = forward.length(a, b)
+    if base + lf + (cusp_cost if arriving == -1 else 0.0) >= c:
+        return w, c
+    wf = list(forward.path(a, b).primitives)
+    cf = base + word_cost(wf, arriving, cusp_cost)
+    return (wf, cf) if cf < c else (w, c)

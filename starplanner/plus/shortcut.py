@@ -32,16 +32,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from starplanner import _jit
 from starplanner.collision import CollisionChecker
 from starplanner.collision.compiled import primitives_array
-from starplanner.path import Path, Primitive, cusps_of, first_direction, last_direction
+from starplanner.path import Path, Primitive, last_direction
 from starplanner.planner import NEVER, Termination
-from starplanner.plus.connections import ChordTest, cusps_guess, ranked_connections
+from starplanner.plus.connections import (
+    ChordTest,
+    compiled_words,
+    compiled_words_available,
+    cusps_guess,
+    python_words,
+    ranked_connections,
+    word_cost,
+    word_primitives,
+)
 from starplanner.scene import Pose, wrap_angle
 from starplanner.steering import Steer
 
-_wk = _jit.load("starplanner.steering._word_kernel")
 FLIP_SPACING = 1.5  # node spacing along the guide, in `step`s, where the nodes have reversed twins
 
 
@@ -118,13 +125,6 @@ def sample_guide(guide: Path, step: float, max_nodes: int) -> list[GuideNode]:
             out.append(node)
         s0 += p.length
     return out
-
-
-def _cost(prims: list[Primitive], arriving: int, cusp_cost: float) -> float:
-    length = sum(p.length for p in prims)
-    d0 = first_direction(prims)
-    cusps = cusps_of(prims) + (1 if arriving and d0 and d0 != arriving else 0)
-    return length + cusp_cost * cusps
 
 
 def guide_pieces(guide: Path, nodes: list[GuideNode]) -> list[list[Primitive]]:
@@ -300,7 +300,7 @@ class _Pass:
         opts, cost, arrive, stats = self.opts, self.cost, self.arrive, self.stats
         over = self.stop()
         stats.out_of_budget |= over
-        options = sorted(((cost[i] + _cost(prims, arrive[i], opts.cusp_cost), i, prims, known)
+        options = sorted(((cost[i] + word_cost(prims, arrive[i], opts.cusp_cost), i, prims, known)
                           for i, prims, known in fixed if math.isfinite(cost[i])), key=lambda t: (t[0], t[1]))
         bound = options[0][0] if options else math.inf
         if not over and self._word(j, bound, math.isfinite(bound) or j == len(self.nodes) - 1):
@@ -320,11 +320,11 @@ class _Pass:
         ranked = ranked_connections(j, nodes, self.xy, cost, self.steer, bound, m_words, stats, self.gain,
                                     self.chords, lambda i, pj=nodes[j].pose: opts.cusp_cost * cusps_guess(
                                         nodes[i].pose, pj, arrive[i]))
-        words_of = self._compiled_words if self.steer.reverse and _wk is not None else self._python_words
+        words_of = compiled_words if self.steer.reverse and compiled_words_available() else python_words
         for k in range(0, len(ranked), batch):  # cheapest first, a batch of words at a time
             chunk = [i for _exact, i in ranked[k:k + batch]]
             stats.words += len(chunk)
-            words = [(c, i, w) for c, i, w in words_of(chunk, j) if c < bound - self.gain]
+            words = [(c, i, w) for c, i, w in words_of(self, chunk, j) if c < bound - self.gain]
             if not words:
                 continue
             words.sort(key=lambda t: (t[0], t[1]))
@@ -333,63 +333,9 @@ class _Pass:
                                            for _, _, w in words])  # one compiled call for the batch
             for (c, i, w), ok in zip(words, free, strict=True):
                 if ok:
-                    _take(j, i, _prims(w), c, cost, arrive, self.back)
+                    _take(j, i, word_primitives(w), c, cost, arrive, self.back)
                     return True
         return False
-
-    def _python_words(self, chunk: list[int], j: int):
-        """(cost, i, primitives) of the word from each node i of `chunk` to node j, the forward-only connection
-        in its place where that is cheaper (module docstring)."""
-        opts, nodes, cost, arrive = self.opts, self.nodes, self.cost, self.arrive
-        out = []
-        for i in chunk:
-            w = list(self.steer.path(nodes[i].pose, nodes[j].pose).primitives)
-            c = cost[i] + _cost(w, arrive[i], opts.cusp_cost)
-            if self.forward is not None and c > cost[i] + _cost(w, 0, 0.0) + self.gain:
-                w, c = _forward_instead(self.forward, nodes[i].pose, nodes[j].pose, w, c, cost[i], arrive[i],
-                                        opts.cusp_cost)
-            out.append((c, i, w))
-        return out
-
-    def _compiled_words(self, chunk: list[int], j: int):
-        """`_python_words` for a car that reverses, the Reeds-Shepp words built in one compiled call
-        (`steering._word_kernel.rs_words`, bit for bit `Steer.path`'s): a word is its rows until it is taken,
-        the few whose cusps a forward-only connection may save excepted."""
-        opts, nodes, cost, arrive = self.opts, self.nodes, self.cost, self.arrive
-        b = nodes[j].pose
-        starts = np.array([[nodes[i].pose.x, nodes[i].pose.y, nodes[i].pose.theta] for i in chunk])
-        rows, counts = np.empty((len(chunk), 5, 6)), np.empty(len(chunk), dtype=np.int64)
-        summary = np.empty((len(chunk), 4))
-        if _wk.rs_words(starts, np.array([b.x, b.y, b.theta]), self.steer.radius, rows, counts, summary) >= 0:
-            return self._python_words(chunk, j)  # a word that does not arrive: the Python steering says why
-        self.steer.words_built += len(chunk)
-        out = []
-        for k, i in enumerate(chunk):
-            length, cusps, d0 = float(summary[k, 0]), int(summary[k, 1]), int(summary[k, 2])
-            ci, a = cost[i], arrive[i]
-            c = ci + (length + opts.cusp_cost * (cusps + (1 if a and d0 and d0 != a else 0)))  # `_cost`'s sum
-            w = rows[k, :counts[k]]
-            if self.forward is not None and c > ci + length + self.gain:
-                w, c = _forward_instead(self.forward, nodes[i].pose, b, _prims(w), c, ci, a, opts.cusp_cost)
-            out.append((c, i, w))
-        return out
-
-
-def _prims(w) -> list[Primitive]:
-    """A word's primitives from its rows (x0, y0, theta0, length, curvature, direction), or as they are."""
-    if not isinstance(w, np.ndarray):
-        return w
-    return [Primitive(Pose(float(r[0]), float(r[1]), float(r[2])), float(r[3]), float(r[4]), int(r[5])) for r in w]
-
-
-def _forward_instead(forward: Steer, a: Pose, b: Pose, w, c: float, base: float, arriving: int, cusp_cost: float):
-    """The forward-only connection a -> b in place of the word w (cost c) where it costs less, cusps counted."""
-    lf = forward.length(a, b)
-    if base + lf + (cusp_cost if arriving == -1 else 0.0) >= c:
-        return w, c
-    wf = list(forward.path(a, b).primitives)
-    cf = base + _cost(wf, arriving, cusp_cost)
-    return (wf, cf) if cf < c else (w, c)
 
 
 def _faces_away(nodes: list[GuideNode]) -> bool:

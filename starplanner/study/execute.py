@@ -156,6 +156,7 @@ def _via_subprocess(spec: RunSpec, limit: float):
 
 if __name__ == "__main__":  # one isolated run: spec as JSON on stdin, ("ok"|"error", payload) on stdout
     headless()
+    import starplanner.study.preload  # noqa: F401  (what a forkserver child inherits: no import inside the timed plan)
     _spec = RunSpec.from_json(sys.stdin.read())
     try:
         _out = ("ok", execute(_spec))
