@@ -1,0 +1,63 @@
+"""Two shortcuts in star's pipeline that must not change its answer: the centring lower bound
+(`pipeline._centred_bound`: a combination of centring moves that cannot beat the best PC is not planned) and the
+visibility tester's memory and crossing screen (`visibility.SegmentTester.free_one`)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from starplanner.registry import get_planner
+from starplanner.star import pipeline
+from starplanner.suites import suite
+
+# scenes where star's first attempt fails and several centring combinations give a PC
+CENTRED = [("random-dense", "dense-1"), ("random-medium", "medium-3"), ("tight", "bay-0.84")]
+
+
+def _scene(suite_name, name):
+    return next(s for s in suite(suite_name) if s.name == name)
+
+
+@pytest.mark.parametrize("suite_name,name", CENTRED)
+def test_the_centring_bound_skips_only_combinations_that_cannot_win(monkeypatch, suite_name, name):
+    scene, star = _scene(suite_name, name), get_planner("star")
+    planned = []
+    plan_from = pipeline._plan_from
+
+    def recording(ctx, q):
+        att = plan_from(ctx, q)
+        planned.append((q, att.path))
+        return att
+
+    monkeypatch.setattr(pipeline, "_plan_from", recording)
+    with_bound = star.plan(scene, time_limit=60)
+    n_with = len(planned)
+    bound = pipeline._centred_bound
+    monkeypatch.setattr(pipeline, "_centred_bound", lambda *a: -math.inf)
+    planned.clear()
+    without = star.plan(scene, time_limit=60)
+    # a lower bound of every PC planned from the moves (the moves plus the straight line between their ends)
+    for q, path in planned[1:]:
+        if path is not None:
+            assert path.length >= bound(q.pre, q.scene.start, q.post, q.scene.goal) - 1e-12
+    assert with_bound.solved and without.solved
+    assert with_bound.path == without.path  # the same PC, primitive for primitive
+    assert n_with < len(planned)  # and fewer combinations planned
+
+
+def test_the_visibility_tester_remembers_its_verdicts():
+    from starplanner.star.candidates import CornerSource
+    from starplanner.star.offset import offset_environment
+
+    scene = suite("hard-clutter")[0]
+    tester = CornerSource(offset_environment(scene, 2.0), True).tester
+    xy = CornerSource(offset_environment(scene, 2.0), True).corners.xy
+    rng = np.random.default_rng(9)
+    i, j = rng.integers(0, len(xy), (2, 400))
+    first = [tester.free_one(xy[a], xy[b]) for a, b in zip(i, j, strict=True)]
+    assert first == [bool(tester.free(xy[a], xy[b])[0]) for a, b in zip(i, j, strict=True)]
+    assert len(tester._seen) == len({(a, b) for a, b in zip(i, j, strict=True)})
+    calls = []
+    tester.free = lambda a, b: calls.append(1)  # asked again: answered from memory, shapely not called
+    assert [tester.free_one(xy[a], xy[b]) for a, b in zip(i, j, strict=True)] == first and not calls
