@@ -136,3 +136,43 @@ def test_every_hard_slot_is_solved(name):
     r = get_planner("star-plus").plan(s, time_limit=30)
     assert r.solved, r.reason
     assert evaluate(r.path, s).valid
+
+
+def test_the_compiled_strokes_are_the_python_ones_in_order(monkeypatch):
+    """`strokes` in one compiled call (`plus._strokes_kernel`) gives the Python path's strokes (two compiled sweeps
+    a group, numpy between), in the same order, with `Primitive.end`'s end poses and the same sweep count: in
+    slots, parallel slots, racks and bays, at poses near the curb where strokes are cut short. The sweep compiled
+    inside another kernel may round a determinant differently (numba optimises the caller and the callee
+    together), so a first hit may land one refinement sub-hull apart: lengths agree to within the backoff of 4
+    sweep tolerances, and all but a few poses' strokes agree to the bit."""
+    from starplanner.plus import strokes as st_mod
+    from starplanner.plus.ends import EndStats, lattice_spacing
+
+    rng = np.random.default_rng(21)
+    checked = exact = cut = 0
+    for name in ("hard-slots", "hard-parallel", "hard-racks", "hard-bays"):
+        for scene in suite(name)[:2]:
+            c, v = scene.checker, scene.vehicle
+            motions = st_mod.motion_set(v, False)
+            stroke = lattice_spacing(v)[1]
+            for end in (scene.start, scene.goal):
+                for _ in range(25):
+                    p = Pose(end.x + float(rng.normal(0, 0.05)), end.y + float(rng.normal(0, 0.05)),
+                             end.theta + float(rng.normal(0, 0.1)))
+                    if not c.pose_valid(p):
+                        continue
+                    fast_stats, slow_stats = EndStats(), EndStats()
+                    fast = st_mod.strokes(c, p, motions, stroke, fast_stats)
+                    with monkeypatch.context() as m:
+                        m.setattr(st_mod, "_sk", None)
+                        slow = st_mod.strokes(c, p, motions, stroke, slow_stats)
+                    assert [(a.curvature, a.direction) for a, _ in fast] == \
+                        [(b.curvature, b.direction) for b, _ in slow] and fast_stats.sweeps == slow_stats.sweeps
+                    assert all(abs(a.length - b.length) <= 4 * c.sweep_tolerance
+                               for (a, _), (b, _) in zip(fast, slow, strict=True))
+                    assert all(e == prim.end for prim, e in fast)
+                    checked += 1
+                    exact += fast == slow
+                    cut += sum(prim.length < stroke for prim, _ in fast)
+    assert checked > 150 and cut > 150  # near the curb most strokes are cut short
+    assert exact >= 0.97 * checked

@@ -8,8 +8,8 @@ Strokes. From a pose the search drives each motion of `motion_set`: arcs of curv
 gentler arcs 4, 16 and 64 times wider (next to a curb every arc at R dips a curb-side corner of a centred body by
 hypot(L/2, R + W/2) - R - W/2 toward it, 9.3 cm for the 1 x 0.6 m car: close to a curb only the gentle arcs
 move), and a straight piece, forward and in reverse where the car can reverse. Each is driven as far as the shared
-sweep lets it, up to one stroke (`lattice_spacing`): `first_collisions` gives, for all of a pose's motions in one
-compiled call, where the body first touches, and the stroke stops a few sweep tolerances short of it. So a shuffle
+sweep lets it, up to one stroke (`lattice_spacing`; `strokes.py`): one compiled call gives, for all of a pose's
+motions, where the body first touches, and the stroke stops a few sweep tolerances short of it. So a shuffle
 between a curb and two blocks goes as far as the slot allows at every stroke, and the first strokes from the root,
 straight forward and back, are the poses along the end's free axis.
 
@@ -49,17 +49,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from starplanner import _jit
 from starplanner.collision import CollisionChecker
 from starplanner.geometry import Pose, wrap_angle
 from starplanner.grid import Grid, GridTooLarge, clearance_field, free_cells, grid_distances
 from starplanner.path import Path, Primitive
 from starplanner.planner import NEVER, Termination
+from starplanner.plus.strokes import MIN_STROKE_FRACTION, SEARCH_SCALES, motion_set, strokes
 
-_wk = _jit.load("starplanner.steering._word_kernel")
-EXIT_SCALES = (1.0, 0.25, 0.0625, 0.015625)  # the exits' arcs: at R, 4 R, 16 R and 64 R
-SEARCH_SCALES = (1.0,)  # the search's: at R (a lattice's)
-MIN_STROKE_FRACTION = 0.05  # of the smaller side: shorter strokes are not driven
 SEARCH_WEIGHT = 2.0
 EXIT_WEIGHT = 4.0  # greedy: an exit found fast (the DAG then joins it to the guide by the cheapest words)
 ANALYTIC_EVERY = 8
@@ -99,65 +95,6 @@ def lattice_spacing(vehicle) -> tuple[float, float]:
     cell diagonals (what a Hybrid A*-style lattice drives per expansion)."""
     res = min(0.5 * vehicle.turning_radius, 0.5 * min(vehicle.length, vehicle.width))
     return res, 1.5 * res * math.sqrt(2.0)
-
-
-def motion_set(vehicle, to_root: bool, scales=EXIT_SCALES) -> list[tuple[int, float]]:
-    """(direction, curvature) of every stroke from a pose: a straight and arcs at each of `scales` times 1/R left
-    and right, forward and (where the car can reverse) in reverse; a goal search of a car that cannot reverse
-    drives only backwards (traced back: forwards)."""
-    k = vehicle.max_curvature
-    curvatures = [0.0] + [s * c * k for c in scales for s in (1.0, -1.0)]
-    dirs = (1, -1) if vehicle.can_reverse else ((-1,) if to_root else (1,))
-    return [(d, c) for d in dirs for c in curvatures]
-
-
-def strokes(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats: EndStats
-            ) -> list[tuple[Primitive, Pose]]:
-    """Each motion from `pose` driven as far as the shared sweep lets it, up to `stroke` (module docstring), with
-    its end pose (`Primitive.end`'s numbers, compiled: `steering._word_kernel.primitive_ends`); those with less
-    than `MIN_STROKE_FRACTION` of the smaller side free are left out. The gentle arcs (curvature below
-    1/R) are driven only in a direction where a stroke at 1/R or a straight one was cut short: in the open they
-    add nothing the sharper strokes do not reach. A few compiled calls for all."""
-    v = checker.vehicle
-    kmax = v.max_curvature
-    sharp = [(d, k) for d, k in motions if k == 0.0 or abs(k) >= kmax]
-    out, cut_dirs = _driven(checker, pose, sharp, stroke, stats)
-    gentle = [(d, k) for d, k in motions if 0.0 < abs(k) < kmax and d in cut_dirs]
-    if gentle:
-        out += _driven(checker, pose, gentle, stroke, stats)[0]
-    return out
-
-
-def _driven(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats: EndStats):
-    """(the strokes, the directions in which one was cut short) for `motions` from `pose`: two compiled calls on
-    arrays of primitives (how far each may go, then whether each shortened stroke is free), and Primitives built
-    only for the strokes kept."""
-    v = checker.vehicle
-    min_stroke = MIN_STROKE_FRACTION * min(v.length, v.width)
-    backoff = 4.0 * checker.sweep_tolerance
-    rows = np.array([(pose.x, pose.y, pose.theta, stroke, k, d) for d, k in motions], dtype=float).reshape(-1, 6)
-    stats.sweeps += len(rows)
-    hit = checker.primitive_first_hits(rows)
-    free = np.isinf(hit)
-    dirs = {int(d) for d in rows[~free, 5]}
-    short = ~free & (hit - backoff >= min_stroke)  # cut short, with enough left to drive
-    cut = rows[short]
-    cut[:, 3] = hit[short] - backoff
-    kept = [rows[i] for i in np.flatnonzero(free)]
-    if len(cut):
-        stats.sweeps += len(cut)
-        # (the hit is where a hull first touches: the stroke short of it is free unless it grazes all along)
-        kept += [r for r, good in zip(cut, checker.primitives_free(cut), strict=True) if good]
-    if not kept:
-        return [], dirs
-    kept = np.array(kept).reshape(-1, 6)
-    ends = _wk.primitive_ends(kept) if _wk is not None else None
-    out = []
-    for k, r in enumerate(kept):
-        prim = Primitive(pose, float(r[3]), float(r[4]), int(r[5]))
-        out.append((prim, prim.end if ends is None else
-                    Pose(float(ends[k, 0]), float(ends[k, 1]), float(ends[k, 2]))))
-    return out, dirs
 
 
 def _best_first(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: float, motions, stroke: float,
