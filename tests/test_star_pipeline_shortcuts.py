@@ -61,3 +61,21 @@ def test_the_visibility_tester_remembers_its_verdicts():
     calls = []
     tester.free = lambda a, b: calls.append(1)  # asked again: answered from memory, shapely not called
     assert [tester.free_one(xy[a], xy[b]) for a, b in zip(i, j, strict=True)] == first and not calls
+
+
+def test_the_disk_clearance_memory_forgets_without_losing_a_verdict(monkeypatch):
+    """Past its cap the disk clearance's memory is cleared before a call looks anything up, so a call that mixes
+    remembered and new primitives still gets every verdict (it once raised KeyError there)."""
+    from starplanner.path import Primitive
+    from starplanner.scene import Pose
+    from starplanner.star import clearance
+
+    scene = suite("hard-clutter")[0]
+    dc = clearance.DiskClearance(scene, 0.5)
+    monkeypatch.setattr(clearance, "MAX_REMEMBERED", 2)
+    p1, p2, p3, p4 = (Primitive(Pose(x, 2.0, 0.0), 1.0) for x in (2.0, 3.0, 4.0, 5.0))
+    fresh = clearance.DiskClearance(scene, 0.5)
+    for call in ([p1], [p2], [p1, p3], [p1, p4], [p3, p2, p1]):
+        assert dc.first_violation(call) == fresh.first_violation(call)
+        fresh._seen.clear()
+        assert len(dc._seen) <= 3

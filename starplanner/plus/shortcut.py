@@ -12,7 +12,7 @@ incoming edge.
 That best edge is found lazily, cheapest first: candidates are ranked by the Euclidean lower bound, then by
 the exact Reeds-Shepp length (OMPL, microseconds; of equal values only the latest node's), then, `batch` at a time,
 by the exact cost of the built word (this project's words, cusps included); each batch is swept at once by the
-shared checker (one compiled call, `CollisionChecker.paths_free`) and the cheapest free word is taken. `max_words`
+shared checker (one compiled call, `CollisionChecker.rows_free`) and the cheapest free word is taken. `max_words`
 words per node (one batch where the guide's own piece cannot reach the node) bound the work (then the guide's own
 piece is taken, if free): with n nodes at most n * max_words words and sweeps and n^2 / 2 OMPL distances.
 

@@ -72,10 +72,10 @@ class DiskClearance:
         idx = [i for i, p in enumerate(prims) if p.length > 0]
         if not idx:
             return None
+        if len(self._seen) + len(idx) > MAX_REMEMBERED:
+            self._seen.clear()  # (before this call's lookups: every verdict it needs is then computed below)
         todo = list(dict.fromkeys(prims[i] for i in idx if prims[i] not in self._seen))
         if todo:
-            if len(self._seen) > MAX_REMEMBERED:
-                self._seen.clear()
             pts, starts = self._points(todo)
             x0, y0, x1, y1 = self.box
             t = self.tol

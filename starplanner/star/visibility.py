@@ -266,7 +266,7 @@ def _obstacle_edges(obstacles, workspace) -> tuple[np.ndarray, float]:
     return edges, 64.0 * np.finfo(float).eps * max(size, 1.0)
 
 
-MAX_REMEMBERED = 1_000_000  # segment verdicts a SegmentTester keeps (about 200 bytes each)
+MAX_REMEMBERED = 200_000  # segment verdicts a SegmentTester keeps (about 220 bytes each: 44 MB at most)
 
 
 class SegmentTester:
