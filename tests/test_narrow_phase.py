@@ -188,7 +188,7 @@ def test_compiled_primitive_ends_and_words_are_pythons_bit_for_bit():
     steer, b = Steer(1.3), Pose(0.4, -0.2, 2.0)
     starts = np.column_stack([rng.uniform(-5, 5, 500), rng.uniform(-5, 5, 500), rng.uniform(-math.pi, math.pi, 500)])
     starts[0] = (b.x, b.y, b.theta)  # a == b: the one zero-length primitive
-    out, counts, summary = np.empty((500, 5, 6)), np.empty(500, dtype=np.int64), np.empty((500, 4))
+    out, counts, summary = np.empty((500, 5, 6)), np.empty(500, dtype=np.int64), np.empty((500, 3))
     assert wk.rs_words(starts, np.array([b.x, b.y, b.theta]), 1.3, out, counts, summary) == -1
     for a, w, c, sm in zip(starts, out, counts, summary, strict=True):
         path = steer.path(Pose(*a), b)

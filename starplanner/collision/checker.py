@@ -51,12 +51,13 @@ class ReferenceChecker(SweepChecks, BroadPhase):
         for o in self.obstacles:
             shapely.prepare(o)
         self.grid_allowed = bool(grid)
+        self._obstacle_distance = None
 
     @property
     def obstacle_distance(self):
         """Threshold distance queries to this world's obstacles (`distance.ObstacleDistance`), prepared on first
         use and kept."""
-        if getattr(self, "_obstacle_distance", None) is None:
+        if self._obstacle_distance is None:
             from starplanner.collision.distance import ObstacleDistance
 
             self._obstacle_distance = ObstacleDistance(self.obstacles)

@@ -258,9 +258,12 @@ class CompiledChecks:
         return None if status == _pk.TOO_LARGE else status == _pk.FREE_PATH
 
     def _batch(self, paths, any_hit: bool):
-        prims = [primitives_array(p) for p in paths]
-        starts = np.concatenate([[0], np.cumsum([len(p) for p in prims])]).astype(np.int64)
-        allp = np.concatenate(prims) if prims else np.zeros((0, 6))
+        return self._batch_rows([primitives_array(p) for p in paths], any_hit)
+
+    def _batch_rows(self, words, any_hit: bool):
+        """The compiled sweep of each path given as its rows: (status, out) per path, one call for all."""
+        starts = np.concatenate([[0], np.cumsum([len(w) for w in words])]).astype(np.int64)
+        allp = np.concatenate(words) if words else np.zeros((0, 6))
         w = self.core
         return _pk.sweeps(allp, starts, MAX_SWEEP_HULLS, any_hit, w.wf, w.wi)
 
@@ -299,10 +302,7 @@ class CompiledChecks:
         if self.core is None or any(len(w) == 0 for w in words):
             return np.array([self.path_free(Path([row_path(r).primitives[0] for r in w])) for w in words],
                             dtype=bool)
-        starts = np.concatenate([[0], np.cumsum([len(w) for w in words])]).astype(np.int64)
-        allp = np.concatenate(words) if words else np.zeros((0, 6))
-        w = self.core
-        return _pk.sweeps(allp, starts, MAX_SWEEP_HULLS, True, w.wf, w.wi)[0] == _pk.FREE_PATH
+        return self._batch_rows(words, True)[0] == _pk.FREE_PATH
 
     def first_collisions(self, paths) -> list[Collision | None]:
         """`first_collision` of many paths in one compiled call (the same answers).

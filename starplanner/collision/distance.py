@@ -8,12 +8,24 @@ is switched off; the tests hold the two to each other outside a band of rounding
 
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
 import shapely
 
 from starplanner import _jit
 
 _dk = _jit.load("starplanner.collision._distance_kernel")
+
+
+def obstacle_edges(obstacles) -> tuple[np.ndarray, np.ndarray]:
+    """Every ring's edges (E, 4) of the obstacles, obstacle by obstacle, and their obstacles' indices (E,): the
+    arrays the compiled distance and crossing kernels take (`prepared._edges` without clipping)."""
+    from starplanner.collision.prepared import _edges
+
+    inf = float("inf")
+    edges, owner, _ = _edges(list(obstacles), (-inf, -inf, inf, inf))
+    return np.ascontiguousarray(edges, dtype=float).reshape(-1, 4), np.ascontiguousarray(owner, dtype=np.int64)
 
 
 class ObstacleDistance:
@@ -34,22 +46,24 @@ class ObstacleDistance:
     """
 
     def __init__(self, obstacles):
-        from starplanner.collision.prepared import _edges
-
         self.obstacles = list(obstacles)
-        self.union = shapely.union_all(self.obstacles) if self.obstacles else None
-        if self.union is not None:
-            shapely.prepare(self.union)
-        inf = float("inf")
-        edges, owner, _ = _edges(self.obstacles, (-inf, -inf, inf, inf))
-        self.edges = np.ascontiguousarray(edges, dtype=float).reshape(-1, 4)
-        self.owner = np.ascontiguousarray(owner, dtype=np.int64)
+        self.edges, self.owner = obstacle_edges(self.obstacles)
+
+    @cached_property
+    def union(self):
+        """The obstacles' union, prepared (None without obstacles): built on first use, by the shapely path and
+        the callers that need true distances; the compiled queries read only the edges."""
+        if not self.obstacles:
+            return None
+        union = shapely.union_all(self.obstacles)
+        shapely.prepare(union)
+        return union
 
     def near(self, polylines, limits) -> np.ndarray:
         """Whether each polyline ((n, 2) points, n >= 1) comes nearer than its limit to an obstacle (its distance
         to their union below the limit: 0 inside one)."""
         limits = np.asarray(limits, dtype=float)
-        if self.union is None or len(polylines) == 0:
+        if not self.obstacles or len(polylines) == 0:
             return np.zeros(len(polylines), dtype=bool)
         if _dk is None:
             lines = [shapely.LineString(p) if len(p) > 1 else shapely.Point(p[0]) for p in polylines]
@@ -60,7 +74,7 @@ class ObstacleDistance:
 
     def near_packed(self, points: np.ndarray, starts: np.ndarray, limits) -> np.ndarray:
         """`near` for polylines packed in one array: polyline m is points[starts[m]:starts[m + 1]]."""
-        if _dk is None or self.union is None:
+        if _dk is None or not self.obstacles:
             return self.near([points[a:b] for a, b in zip(starts[:-1], starts[1:], strict=True)], limits)
         return _dk.polylines_near(np.ascontiguousarray(points, dtype=float), np.asarray(starts, dtype=np.int64),
                                   np.ascontiguousarray(limits, dtype=float), self.edges, self.owner)
@@ -73,7 +87,7 @@ class ObstacleDistance:
         [True]
         """
         a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-        if _dk is None or self.union is None:
+        if _dk is None or not self.obstacles:
             return self.near(list(np.stack([a, b], axis=1)), limits)
         points = np.ascontiguousarray(np.stack([a, b], axis=1).reshape(-1, 2))
         starts = np.arange(0, 2 * len(a) + 1, 2, dtype=np.int64)

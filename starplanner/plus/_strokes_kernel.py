@@ -23,8 +23,8 @@ _OPTS = {"cache": True, "error_model": "python"}
 
 
 @njit(**_OPTS)
-def _drive(x, y, th, stroke, motions, pick, min_stroke, backoff, max_hulls, wf, wi, out, ends, n, counts):
-    """Sweep the motions with pick[i] set; append the kept rows to out/ends from row n. Returns (n, the
+def _drive(x, y, th, stroke, motions, pick, min_stroke, backoff, max_hulls, wf, wi, out, n, counts):
+    """Sweep the motions with pick[i] set; append the kept rows to out from row n. Returns (n, the
     directions cut short as a bit mask: 1 forward, 2 reverse), or (-1, 0) on a refused sweep."""
     m = motions.shape[0]
     row = np.empty((1, 6))
@@ -66,14 +66,14 @@ def strokes(x, y, th, stroke, motions, kmax, min_stroke, backoff, max_hulls, wf,
     sharp = np.zeros(m, dtype=np.bool_)
     for i in range(m):
         sharp[i] = motions[i, 1] == 0.0 or abs(motions[i, 1]) >= kmax
-    n, cut = _drive(x, y, th, stroke, motions, sharp, min_stroke, backoff, max_hulls, wf, wi, out, ends, 0, counts)
+    n, cut = _drive(x, y, th, stroke, motions, sharp, min_stroke, backoff, max_hulls, wf, wi, out, 0, counts)
     if n < 0:
         return -1
     gentle = np.zeros(m, dtype=np.bool_)
     for i in range(m):
         k = abs(motions[i, 1])
         gentle[i] = 0.0 < k < kmax and (cut & (1 if motions[i, 0] > 0 else 2)) != 0
-    n, _ = _drive(x, y, th, stroke, motions, gentle, min_stroke, backoff, max_hulls, wf, wi, out, ends, n, counts)
+    n, _ = _drive(x, y, th, stroke, motions, gentle, min_stroke, backoff, max_hulls, wf, wi, out, n, counts)
     if n < 0:
         return -1
     for k in range(n):

@@ -21,7 +21,6 @@ class DiskClearance:
     def __init__(self, scene: Scene, d: float):
         self.d = d
         self.distance = scene.checker.obstacle_distance
-        self.union = self.distance.union
         xmin, ymin, xmax, ymax = scene.bounds
         self.box = (xmin + d, ymin + d, xmax - d, ymax - d)
         # contact tolerance: a tiny fraction of the vehicle, never of the scene (a 1e-9 x extent tolerance
@@ -82,7 +81,7 @@ class DiskClearance:
             out = (pts[:, 0] < x0 - t) | (pts[:, 0] > x1 + t) | (pts[:, 1] < y0 - t) | (pts[:, 1] > y1 + t)
             box_bad = np.logical_or.reduceat(out, starts[:-1])
             near = np.zeros(len(todo), dtype=bool)
-            if self.union is not None:
+            if self.distance.obstacles:
                 margin = self.d - self.tol - self.sag
                 near = self.distance.near_packed(pts, starts, np.full(len(todo), margin))
             for p, b, c in zip(todo, box_bad.tolist(), near.tolist(), strict=True):

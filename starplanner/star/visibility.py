@@ -256,11 +256,9 @@ _dk = _jit.load("starplanner.collision._distance_kernel")
 def _obstacle_edges(obstacles, workspace) -> tuple[np.ndarray, float]:
     """The obstacle pieces' edges (E, 4) for the compiled crossing screen, and its orientation tolerance: 64 eps
     times the largest coordinate, far above the rounding of any orientation of points of the workspace."""
-    from starplanner.collision.prepared import _edges
+    from starplanner.collision.distance import obstacle_edges
 
-    inf = float("inf")
-    edges, _, _ = _edges(list(obstacles), (-inf, -inf, inf, inf))
-    edges = np.ascontiguousarray(edges, dtype=float).reshape(-1, 4)
+    edges = obstacle_edges(obstacles)[0]
     size = max(float(np.abs(edges).max()) if len(edges) else 0.0, *map(abs, workspace.bounds)) if \
         not workspace.is_empty else 1.0
     return edges, 64.0 * np.finfo(float).eps * max(size, 1.0)

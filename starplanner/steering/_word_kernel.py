@@ -127,8 +127,8 @@ def rs_primitives(a, b, radius, out):
 @njit(**_OPTS)
 def rs_words(starts, b, radius, rows, counts, summary):
     """`rs_primitives` from each of `starts` (m, 3) to `b`: rows[k, :counts[k]] are word k's primitives, and
-    summary[k] = (length, cusps, first direction, last direction) as `Path.length`, `path.cusps_of`,
-    `first_direction` and `last_direction` give them (the length summed in driving order, as Python's `sum`).
+    summary[k] = (length, cusps, first direction) as `Path.length`, `path.cusps_of` and `first_direction` give
+    them (the length summed in driving order, as Python's `sum`).
     Returns the index of a start no word arrives from, or -1."""
     for k in range(starts.shape[0]):
         n = rs_primitives(starts[k], b, radius, rows[k])
@@ -145,7 +145,7 @@ def rs_words(starts, b, radius, rows, counts, summary):
                 elif d != last:
                     cusps += 1
                 last = d
-        summary[k, 0], summary[k, 1], summary[k, 2], summary[k, 3] = length, cusps, first, last
+        summary[k, 0], summary[k, 1], summary[k, 2] = length, cusps, first
     return -1
 
 
@@ -160,7 +160,7 @@ def primitive_ends(rows):
 
 
 def _warm() -> None:
-    rows, counts, summary = np.empty((1, 5, 6)), np.empty(1, dtype=np.int64), np.empty((1, 4))
+    rows, counts, summary = np.empty((1, 5, 6)), np.empty(1, dtype=np.int64), np.empty((1, 3))
     rs_words(np.array([[0.0, 0.0, 0.0]]), np.array([2.0, 1.0, 0.5]), 1.0, rows, counts, summary)
     primitive_ends(rows[0, :counts[0]])
 
