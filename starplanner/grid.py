@@ -3,8 +3,9 @@
 What the grid-based planners share (Hybrid A*'s holonomic-with-obstacles heuristic, star-plus's end planner):
 a square grid over the scene's bounds whose size is bounded (`Grid.over` coarsens it to about HEURISTIC_CELLS
 cells, at most MAX_COARSENING times the asked resolution, and refuses larger scenes with `GridTooLarge`), the
-free cells (`free_cells`) and 8-connected shortest distances from the goal (`grid_distances`, a vectorised
-Bellman-Ford fixpoint: Dijkstra's distances, one numpy sweep at a time).
+free cells (`free_cells`) and 8-connected shortest distances from the goal (`grid_distances`: Dijkstra's
+algorithm compiled in `_grid_kernel`, or, where numba is switched off, a vectorised Bellman-Ford fixpoint, one numpy
+sweep at a time; the two give the same array bit for bit).
 """
 
 from __future__ import annotations
@@ -15,11 +16,14 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from starplanner import _jit
 from starplanner.bounded import HEAVY_WORK, TIMED_OUT, OutOfMemory, call_within, polygon_work
 from starplanner.scene import Scene
 
 HEURISTIC_CELLS = 160_000  # the 2-D heuristic grid is coarsened to about this many cells (about 1.3 MB an array)
 MAX_COARSENING = 8  # ... but its cells at most this many times the search's cells: beyond, the scene is refused
+
+_gk = _jit.load("starplanner._grid_kernel")
 
 
 class GridTooLarge(ValueError):
@@ -115,8 +119,16 @@ def grid_distances(free: np.ndarray, goal: tuple[int, int] | None, resolution: f
     """8-connected shortest distances (metres) from the goal cell (or from every cell of the mask `sources`) over
     free cells; inf where unreachable.
 
-    Dijkstra's distances computed as the fixpoint of Bellman-Ford relaxation, each sweep vectorised over the
-    whole grid (the number of sweeps is at most the longest shortest path in cells). None once `stop()` is true."""
+    Dijkstra's algorithm, compiled (`_grid_kernel`; at most a few milliseconds on the largest grid `Grid.over`
+    makes), or where numba is off the fixpoint of Bellman-Ford relaxation, each sweep vectorised over the whole
+    grid (the number of sweeps is at most the longest shortest path in cells): the same array bit for bit (the
+    kernel's docstring says why). None once `stop()` is true.
+
+    >>> free = np.ones((3, 2), bool)
+    >>> free[1, 0] = False
+    >>> grid_distances(free, (0, 0), 1.0).round(3).tolist()
+    [[0.0, 1.0], [inf, 1.414], [2.828, 2.414]]
+    """
     nx, ny = free.shape
     dist = np.full((nx + 2, ny + 2), np.inf)  # padded: the border is never free
     ok = np.zeros((nx + 2, ny + 2), bool)
@@ -128,6 +140,19 @@ def grid_distances(free: np.ndarray, goal: tuple[int, int] | None, resolution: f
         ok[1:-1, 1:-1] |= sources
         dist[1:-1, 1:-1][sources] = 0.0
     moves = [(di, dj, resolution * math.hypot(di, dj)) for di in (-1, 0, 1) for dj in (-1, 0, 1) if di or dj]
+    if _gk is not None:
+        if stop is not None and stop():
+            return None
+        inner = np.ascontiguousarray(dist[1:-1, 1:-1])
+        _gk.dijkstra(np.ascontiguousarray(ok[1:-1, 1:-1]), inner, np.array([m[0] for m in moves], np.int64),
+                     np.array([m[1] for m in moves], np.int64), np.array([m[2] for m in moves]))
+        return inner
+    return _relaxed(dist, ok, moves, stop)
+
+
+def _relaxed(dist: np.ndarray, ok: np.ndarray, moves, stop) -> np.ndarray | None:
+    """The Bellman-Ford fixpoint over the padded arrays, one vectorised sweep at a time (the plain path)."""
+    nx, ny = dist.shape[0] - 2, dist.shape[1] - 2
     inner = dist[1:-1, 1:-1]
     while True:
         if stop is not None and stop():

@@ -90,6 +90,60 @@ def test_hybrid_astar_heuristic_is_grid_dijkstra():
     assert np.isfinite(d[free]).all()
 
 
+def test_compiled_grid_distances_are_the_relaxation_fixpoint_bit_for_bit(monkeypatch):
+    # Dijkstra's (compiled) and the vectorised Bellman-Ford fixpoint (the plain path) give the same floats: both
+    # are the least float path sum (the kernel's docstring); one goal or many sources, odd resolutions, walls
+    import numpy as np
+
+    import starplanner.grid as grid
+
+    assert grid._gk is not None
+    rng = np.random.default_rng(5)
+    cases = []
+    for t in range(120):
+        nx, ny = (int(v) for v in rng.integers(1, 60, 2))
+        free = rng.random((nx, ny)) > rng.uniform(0.0, 0.6)
+        res = float(rng.choice([1.0, 0.1, 1 / 3, 0.05123]))
+        if t % 2:
+            cases.append((free, (int(rng.integers(nx)), int(rng.integers(ny))), res, None))
+        else:
+            cases.append((free, None, res, rng.random((nx, ny)) < 0.02))
+    compiled = [grid.grid_distances(f, g, r, sources=src) for f, g, r, src in cases]
+    monkeypatch.setattr(grid, "_gk", None)
+    relaxed = [grid.grid_distances(f, g, r, sources=src) for f, g, r, src in cases]
+    assert all(np.array_equal(a, b) for a, b in zip(compiled, relaxed, strict=True))
+    assert sum(np.isinf(a).any() and np.isfinite(a).sum() > 1 for a in compiled) > 50  # walls, and routes round them
+
+
+def test_hybrid_astar_node_costs_are_their_parents_plus_the_motion(monkeypatch):
+    # every node's cost is its parent's plus `_cost` of its motion after the parent's motion (the search reads
+    # these from a table made once): checked over the whole tree of a search that turns, reverses and switches
+    from starplanner_baselines.hybrid_astar import HybridAStar
+
+    trees = []
+
+    def keep(nodes, motions, idx):
+        trees.append((list(nodes), motions))
+        return chain(nodes, motions, idx)
+
+    chain = HybridAStar._chain
+    monkeypatch.setattr(HybridAStar, "_chain", staticmethod(keep))
+    s = Scene.build("bay", (0, 0, 12, 8), (shapely.box(4, 0, 5.2, 3), shapely.box(6.8, 0, 8, 3)),
+                    Vehicle(1.0, 0.6, 1.0), Pose(2, 6, 0), Pose(6, 1.2, math.pi / 2))
+    h = get_planner("hybrid-astar")
+    r = h.plan(s, time_limit=10)
+    assert r.solved and trees
+    nodes, motions = trees[-1]
+    R, switch = 1.0, 2.0
+    seen = set()
+    for node in nodes[1:]:
+        parent, m = nodes[node[4]], motions[node[5]]
+        before = (motions[parent[5]].direction, motions[parent[5]].curvature) if parent[5] >= 0 else (0, 0.0)
+        assert node[3] == parent[3] + h._cost(m, *before, R, switch)
+        seen.add((before[0] != 0 and m.direction != before[0], m.curvature != before[1]))
+    assert {(True, True), (False, True), (False, False)} <= seen  # switches and steering changes were costed
+
+
 def test_hybrid_astar_refuses_grids_above_its_memory_cap():
     # the largest extent and the smallest car a World accepts (5e8 m and 1e-12 m are refused at load)
     big = Scene.build("huge", (0, 0, 1.6e7, 1.6e7), (shapely.box(10, 0, 10.5, 9.75),), Vehicle(1.0, 0.6, 1.0),

@@ -3,7 +3,8 @@
 A* over (x, y, heading) cells whose nodes keep continuous states. Each expansion applies motion primitives: arcs at
 the minimum radius R (left, right) and a straight piece, forward and (for a car that can reverse) reverse, each
 `step` long (or a half or a quarter of it where the full length collides); every successor of a node is swept
-exactly by the shared checker in one compiled call (`CollisionChecker.primitives_free`). Costs are length, times
+exactly by the shared checker in one compiled call (`CollisionChecker.first_free`: the longest free length of each
+motion, a shorter one swept only where the longer collides). Costs are length, times
 `reverse_penalty` in reverse, plus `switch_penalty` at every change of direction, `steer_penalty` per metre of
 turning and `steer_change_penalty` when the steering changes. The heuristic, weighted by `heuristic_weight` (1.5: a
 weighted A*, as Hybrid A* implementations use; at 1 the penalties make the search flood), is the maximum of the
@@ -35,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from starplanner import _jit
 from starplanner.collision import CollisionChecker
 from starplanner.grid import Grid, GridTooLarge, holonomic_heuristic
 from starplanner.params import integer, number
@@ -44,9 +46,11 @@ from starplanner.registry import register
 from starplanner.scene import Pose, Scene, wrap_angle
 from starplanner.steering import reeds_shepp, shortest_path
 
+_wk = _jit.load("starplanner.steering._word_kernel")
+
 #: a motion at most this many quarters of the body's smaller side long (the sweep's work grows with it)
 MAX_MOTION_SAMPLES = 2000
-#: nodes the search may hold (about 500 bytes each with their primitive, heap entry and cell key): 1 GB
+#: nodes the search may hold (about 500 bytes each with their heap entry, cell key and cost): 1 GB
 MAX_NODES = 2_000_000
 
 
@@ -58,18 +62,6 @@ class Motion:
     curvature: float
     length: float
     end: tuple[float, float, float]  # its end pose, from (0, 0, 0)
-
-
-@dataclass
-class Node:
-    x: float
-    y: float
-    theta: float
-    g: float
-    parent: int
-    primitive: Primitive | None
-    direction: int
-    curvature: float
 
 
 @dataclass
@@ -87,17 +79,25 @@ class _Search:
     rs_dist: object
     weight: float
 
+    def __post_init__(self):
+        # every motion's row with the pose left blank (filled per expansion), for the one compiled sweep call
+        self.rows = np.array([(0.0, 0.0, 0.0, m.length, m.curvature, m.direction) for m in self.motions])
+        g, goal = self.grid, self.scene.goal
+        self._cells = (g.x0, g.y0, g.resolution, g.nx - 1, g.ny - 1, self.h2d.tolist())  # python floats: same values
+        self._goal = (goal.x, goal.y, goal.theta)
+
     def h(self, x: float, y: float, th: float) -> float:
         """max(obstacle-free Reeds-Shepp distance, 2-D grid distance), weighted (Dolgov et al.)."""
-        g = self.grid
-        i = min(g.nx - 1, max(0, int((x - g.x0) / g.resolution)))
-        j = min(g.ny - 1, max(0, int((y - g.y0) / g.resolution)))
-        goal = self.scene.goal
-        return self.weight * max(self.rs_dist((x, y, th), (goal.x, goal.y, goal.theta)), self.h2d[i, j])
+        x0, y0, res, ni, nj, h2d = self._cells
+        i = min(ni, max(0, int((x - x0) / res)))
+        j = min(nj, max(0, int((y - y0) / res)))
+        return self.weight * max(self.rs_dist((x, y, th), self._goal), h2d[i][j])
 
     def key(self, x: float, y: float, th: float) -> tuple[int, int, int]:
-        b = int(round(wrap_angle(th) / (2 * math.pi) * self.heading_bins)) % self.heading_bins
-        return (int(math.floor((x - self.grid.x0) / self.res)), int(math.floor((y - self.grid.y0) / self.res)), b)
+        """The (x, y, heading) cell of a pose."""
+        g, bins = self.grid, self.heading_bins
+        b = int(round(wrap_angle(th) / (2 * math.pi) * bins)) % bins
+        return (int(math.floor((x - g.x0) / self.res)), int(math.floor((y - g.y0) / self.res)), b)
 
 
 @register("hybrid-astar")
@@ -200,36 +200,46 @@ class HybridAStar(Planner):
         return out
 
     @staticmethod
-    def _successors(s: _Search, x: float, y: float, th: float):
-        """The longest free length of each motion from (x, y, th): (motion, end pose). Every motion swept
-        exactly, all in one compiled call."""
+    def _successors(s: _Search, x: float, y: float, th: float) -> list[tuple[int, float, float, float]]:
+        """The longest free length of each motion from (x, y, th): (index into `s.motions`, end pose). Every
+        motion swept exactly, in one compiled call that sweeps a shorter length only where the longer collides."""
         c, s_ = math.cos(th), math.sin(th)
-        rows = np.array([(x, y, th, m.length, m.curvature, m.direction) for m in s.motions])
-        ok = s.checker.primitives_free(rows)
-        taken = set()
-        for m, free in zip(s.motions, ok, strict=True):
-            if free and (m.direction, m.curvature) not in taken:
-                taken.add((m.direction, m.curvature))
-                ex, ey, et = m.end
-                yield m, (x + c * ex - s_ * ey, y + s_ * ex + c * ey, th + et)
+        rows = s.rows.copy()
+        rows[:, 0], rows[:, 1], rows[:, 2] = x, y, th
+        out = []
+        for i in s.checker.first_free(rows, 3).tolist():  # each (direction, curvature) in three lengths
+            if i >= 0:
+                ex, ey, et = s.motions[i].end
+                out.append((i, x + c * ex - s_ * ey, y + s_ * ex + c * ey, th + et))
+        return out
 
-    def _cost(self, m: Motion, node: Node, R: float, switch: float) -> float:
-        """Length, times `reverse_penalty` in reverse, plus the steering, switching and steering-change penalties."""
+    def _cost(self, m: Motion, direction: int, curvature: float, R: float, switch: float) -> float:
+        """Length, times `reverse_penalty` in reverse, plus the steering, switching and steering-change penalties
+        (`direction`, `curvature`: those of the motion that reached the node, direction 0 at the start)."""
         cost = m.length * (self.reverse_penalty if m.direction < 0 else 1.0)
         cost += self.steer_penalty * m.length * abs(m.curvature) * R
-        if node.direction and m.direction != node.direction:
+        if direction and m.direction != direction:
             cost += switch
-        if node.direction and m.curvature != node.curvature:
-            cost += self.steer_change_penalty * abs(m.curvature - node.curvature) * R
+        if direction and m.curvature != curvature:
+            cost += self.steer_change_penalty * abs(m.curvature - curvature) * R
         return cost
 
     def _search(self, s: _Search, stop: Termination) -> PlanResult:
-        """A* over (x, y, heading) cells whose nodes keep continuous poses, with the analytic expansion."""
+        """A* over (x, y, heading) cells whose nodes keep continuous poses, with the analytic expansion.
+
+        A node is a tuple (x, y, theta, g, parent, motion index (-1 at the start), cell key, heuristic): the key
+        and the heuristic are computed once, when the node is made; its primitive only for the path returned
+        (`_chain`)."""
         scene, R = s.scene, s.scene.vehicle.turning_radius
-        st = scene.start
-        nodes = [Node(st.x, st.y, st.theta, 0.0, -1, None, 0, 0.0)]
-        best_g = {s.key(st.x, st.y, st.theta): 0.0}
-        heap = [(s.h(st.x, st.y, st.theta), 0, 0)]
+        st, motions = scene.start, s.motions
+        # each motion's cost after each motion (the last row: after none, at the start), the same sums as _cost's
+        cost_after = [[self._cost(m, p.direction, p.curvature, R, s.switch) for m in motions] for p in motions]
+        cost_after.append([self._cost(m, 0, 0.0, R, s.switch) for m in motions])
+        key, h_of, successors, heappush, inf = s.key, s.h, self._successors, heapq.heappush, math.inf
+        key0, h0 = key(st.x, st.y, st.theta), h_of(st.x, st.y, st.theta)
+        nodes = [(st.x, st.y, st.theta, 0.0, -1, -1, key0, h0)]
+        best_g = {key0: 0.0}
+        heap = [(h0, 0, 0)]
         counter, expansions, analytic_tries = 1, 0, 0
         since_analytic = math.inf  # the start itself is tried first
         closed = set()
@@ -244,31 +254,31 @@ class HybridAStar(Planner):
             if len(nodes) > MAX_NODES:
                 reason = f"the search holds {len(nodes):,} nodes, past its memory cap of {MAX_NODES:,} (about 1 GB)"
                 break
-            _, _, idx = heapq.heappop(heap)
-            n = nodes[idx]
-            kk = s.key(n.x, n.y, n.theta)
+            idx = heapq.heappop(heap)[2]
+            x, y, th, g, _, mi, kk, h = nodes[idx]
             if kk in closed:
                 continue
             closed.add(kk)
             expansions += 1
             since_analytic += 1
-            if since_analytic >= self._analytic_interval(s.h(n.x, n.y, n.theta), R):
+            if since_analytic >= self._analytic_interval(h, R):
                 since_analytic = 0
                 analytic_tries += 1
-                tail = self._analytic(Pose(n.x, n.y, n.theta), scene.goal, R, scene.vehicle.can_reverse, s.checker)
+                tail = self._analytic(Pose(x, y, th), scene.goal, R, scene.vehicle.can_reverse, s.checker)
                 if tail is not None:
-                    path = Path(self._chain(nodes, idx) + list(tail.primitives))
+                    path = Path(self._chain(nodes, motions, idx) + list(tail.primitives))
                     return solved(path, stats={"expansions": expansions, "nodes": len(nodes),
                                                "analytic_tries": analytic_tries})
-            for m, (nx_, ny_, nth) in self._successors(s, n.x, n.y, n.theta):
-                ng = n.g + self._cost(m, n, R, s.switch)
-                nk = s.key(nx_, ny_, nth)
-                if nk in closed or ng >= best_g.get(nk, math.inf):
+            costs = cost_after[mi]
+            for i, nx_, ny_, nth in successors(s, x, y, th):
+                ng = g + costs[i]
+                nk = key(nx_, ny_, nth)
+                if nk in closed or ng >= best_g.get(nk, inf):
                     continue
                 best_g[nk] = ng
-                prim = Primitive(Pose(n.x, n.y, n.theta), m.length, m.curvature, m.direction)
-                nodes.append(Node(float(nx_), float(ny_), float(nth), ng, idx, prim, m.direction, m.curvature))
-                heapq.heappush(heap, (ng + s.h(nx_, ny_, nth), counter, len(nodes) - 1))
+                nh = h_of(nx_, ny_, nth)
+                nodes.append((nx_, ny_, nth, ng, idx, i, nk, nh))
+                heappush(heap, (ng + nh, counter, len(nodes) - 1))
                 counter += 1
         return failed(reason, stats={"expansions": expansions})
 
@@ -281,15 +291,29 @@ class HybridAStar(Planner):
         return max(1, int(h / (2 * R)))
 
     @staticmethod
-    def _chain(nodes: list[Node], idx: int) -> list[Primitive]:
+    def _chain(nodes: list[tuple], motions: list[Motion], idx: int) -> list[Primitive]:
+        """The primitives from the start to node `idx`, each from its parent's pose."""
         prims = []
         while idx > 0:
-            prims.append(nodes[idx].primitive)
-            idx = nodes[idx].parent
+            parent, m = nodes[idx][4], motions[nodes[idx][5]]
+            px, py, pth = nodes[parent][:3]
+            prims.append(Primitive(Pose(px, py, pth), m.length, m.curvature, m.direction))
+            idx = parent
         return prims[::-1]
 
     @staticmethod
     def _analytic(pose: Pose, goal: Pose, R: float, can_reverse: bool, checker: CollisionChecker) -> Path | None:
-        """The exact Reeds-Shepp (Dubins, forward only) path to the goal, if the shared sweep finds it free."""
+        """The exact Reeds-Shepp (Dubins, forward only) path to the goal, if the shared sweep finds it free. A
+        Reeds-Shepp word is built as rows by the compiled steering kernel (bit for bit `shortest_path`'s) and
+        swept as rows; its primitives are made only when it is free."""
+        if can_reverse and _wk is not None:
+            rows, counts, summary = np.empty((1, 5, 6)), np.empty(1, dtype=np.int64), np.empty((1, 3))
+            if _wk.rs_words(np.array([[pose.x, pose.y, pose.theta]]), np.array([goal.x, goal.y, goal.theta]), R,
+                            rows, counts, summary) < 0:
+                w = rows[0, :counts[0]]
+                if not checker.rows_free([w])[0]:
+                    return None
+                return Path([Primitive(Pose(float(r[0]), float(r[1]), float(r[2])), float(r[3]), float(r[4]),
+                                       int(r[5])) for r in w])
         tail = shortest_path(pose, goal, R, can_reverse)
         return tail if checker.first_collision(tail) is None else None

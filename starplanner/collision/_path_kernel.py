@@ -247,6 +247,20 @@ def sweeps(prims, starts, max_hulls, any_hit, wf, wi):
     return status, out
 
 
+@njit(**_OPTS)
+def first_free(prims, group, max_hulls, wf, wi):
+    """For each run of `group` consecutive rows, the index of its first row whose `sweep` (a path of that row
+    alone) is free, or -1: the rows after it are not swept (Hybrid A*'s motions, longest first)."""
+    m = prims.shape[0] // group
+    out = np.full(m, -1, dtype=np.int64)
+    for g in range(m):
+        for i in range(g * group, (g + 1) * group):
+            if sweep(prims[i:i + 1], max_hulls, True, wf, wi)[0] == FREE_PATH:
+                out[g] = i
+                break
+    return out
+
+
 def _warm() -> None:
     from starplanner.collision._narrow_kernel import empty_world
 
@@ -254,6 +268,7 @@ def _warm() -> None:
     prims = np.array([[5.0, 5.0, 0.0, 1.0, 1.0, 1.0], [5.5, 5.5, 1.0, 2.0, 0.0, -1.0]])
     sweep(prims, 1000, True, wf, wi)
     sweeps(prims, np.array([0, 1, 2]), 1000, False, wf, wi)
+    first_free(prims, 2, 1000, wf, wi)
 
 
 _warm()

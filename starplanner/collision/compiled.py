@@ -14,6 +14,8 @@ single primitives).
 
 from __future__ import annotations
 
+from itertools import accumulate
+
 import numpy as np
 
 from starplanner import _jit
@@ -262,8 +264,8 @@ class CompiledChecks:
 
     def _batch_rows(self, words, any_hit: bool):
         """The compiled sweep of each path given as its rows: (status, out) per path, one call for all."""
-        starts = np.concatenate([[0], np.cumsum([len(w) for w in words])]).astype(np.int64)
-        allp = np.concatenate(words) if words else np.zeros((0, 6))
+        starts = np.array([0, *accumulate(len(w) for w in words)], dtype=np.int64)
+        allp = words[0] if len(words) == 1 else np.concatenate(words) if words else np.zeros((0, 6))
         w = self.core
         return _pk.sweeps(allp, starts, MAX_SWEEP_HULLS, any_hit, w.wf, w.wi)
 
@@ -359,6 +361,37 @@ class CompiledChecks:
         if self.core is None:
             return np.array([self.path_free(row_path(r)) for r in prims], dtype=bool)
         return self._sweep_rows(prims, True)[0] == _pk.FREE_PATH
+
+    def first_free(self, prims: np.ndarray, group: int) -> np.ndarray:
+        """For each run of `group` consecutive rows, the index of its first free row (`primitives_free`'s
+        verdict), or -1; the rows after it are not swept. One compiled call (Hybrid A*'s motions, each in
+        lengths longest first: the longest free one, without sweeping the shorter ones where it is free).
+
+        Parameters
+        ----------
+        prims : numpy.ndarray
+            (n, 6) rows of x0, y0, theta0, length, curvature, direction; n a multiple of `group`.
+        group : int
+
+        Returns
+        -------
+        numpy.ndarray
+            (n // group,) int64.
+
+        Examples
+        --------
+        >>> from starplanner.scene import Scene, Vehicle
+        >>> s = Scene.build("x", (0, 0, 10, 10), (), Vehicle(1.0, 0.6, 1.0), Pose(1, 5, 0), Pose(8, 5, 0))
+        >>> s.checker.first_free(np.array([[5, 5, 0, 9, 0, 1], [5, 5, 0, 2, 0, 1], [5, 5, 0, 1, 0, 1]]), 3).tolist()
+        [1]
+        """
+        prims = _rows(prims)
+        if len(prims) % group:
+            raise ValueError(f"{len(prims)} rows do not make groups of {group}")
+        if self.core is None:
+            free = self.primitives_free(prims).reshape(-1, group)
+            return np.where(free.any(axis=1), free.argmax(axis=1) + np.arange(len(free)) * group, -1)
+        return _pk.first_free(prims, group, MAX_SWEEP_HULLS, self.core.wf, self.core.wi)
 
     def primitive_first_hits(self, prims: np.ndarray) -> np.ndarray:
         """Where each primitive, swept alone, first collides: `first_collision(Path([primitive])).s`, inf where it
