@@ -80,3 +80,14 @@ def dijkstra(ok, dist, dis, djs, costs):
             if nd < dist[a, b]:
                 dist[a, b] = nd
                 n = _push(keys, ids, n, nd, a * ny + b)
+
+
+def _warm() -> None:
+    # compiled (or loaded from the cache) at import, so that no planning time pays for it
+    ok = np.ones((2, 2), np.bool_)
+    dist = np.full((2, 2), np.inf)
+    dist[0, 0] = 0.0
+    dijkstra(ok, dist, np.array([0, 1], np.int64), np.array([1, 0], np.int64), np.array([1.0, 1.0]))
+
+
+_warm()

@@ -1,4 +1,5 @@
-"""The study's forkserver preload (`starplanner.study.preload`) leaves no import inside a timed plan.
+"""The study's forkserver preload (`starplanner.study.preload`) leaves no import and no compilation inside a
+timed plan.
 
 Every study run is a child forked from a server that imported the preload; whatever a planner imports on its
 first `plan` is charged to that run's planning time. star-plus imports its phases inside `plan_plus`, and the
@@ -11,21 +12,32 @@ import sys
 
 import pytest
 
-# the planners and post-processors the committed studies run (experiments/configs), on a scene where each
-# plans past its first phase (a bay: star-plus reaches its end phase), with a short budget
+# the planners and post-processors the committed studies run (experiments/configs), on scenes where each
+# plans past its first phase (a bay and a slot: star-plus reaches its end phase; a forward-only car: the Dubins
+# kernels), with a short budget
 SCRIPT = r"""
 import json, sys
+from numba.core.registry import CPUDispatcher
 import starplanner.study.preload
 from starplanner.registry import get_planner
 from starplanner.suites import suite
-scene = suite("hard-bays")[2]
+OURS = ("starplanner", "starplanner_baselines")
+
+def kernels():
+    # every compiled kernel our modules hold, and how many signatures it has compiled or loaded so far
+    return {f"{m}.{k}": len(v.signatures) for m, mod in list(sys.modules.items()) if m.split(".")[0] in OURS
+            for k, v in list(vars(mod).items()) if isinstance(v, CPUDispatcher)}
+
+scenes = (suite("hard-bays")[2], suite("hard-forward")[0], suite("hard-slots")[0])
 out = {}
 for name, params in json.loads(sys.argv[1]):
     planner = get_planner(name, **params)
-    before = set(sys.modules)
-    planner.plan(scene, time_limit=0.3, seed=0)
-    out[name + json.dumps(params)] = sorted(m for m in set(sys.modules) - before
-                                            if m.split(".")[0] in ("starplanner", "starplanner_baselines", "ompl"))
+    before, compiled = set(sys.modules), kernels()
+    for scene in scenes:
+        planner.plan(scene, time_limit=0.3, seed=0)
+    out[name + json.dumps(params)] = sorted(
+        [m for m in set(sys.modules) - before if m.split(".")[0] in OURS + ("ompl",)]
+        + [k for k, n in kernels().items() if n > compiled.get(k, 0)])
 print(json.dumps(out))
 """
 
@@ -36,7 +48,7 @@ PLANNERS = [("star-plus", {}), ("star-plus", {"anytime": True}), ("star", {}), (
 
 
 @pytest.mark.slow
-def test_no_plan_imports_a_module_after_the_preload():
+def test_no_plan_imports_a_module_or_compiles_a_kernel_after_the_preload():
     done = subprocess.run([sys.executable, "-c", SCRIPT, json.dumps(PLANNERS)], capture_output=True, text=True,
                           timeout=300, check=True)
     imported = json.loads(done.stdout.strip().splitlines()[-1])
