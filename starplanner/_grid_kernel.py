@@ -57,7 +57,7 @@ def dijkstra(ok, dist, dis, djs, costs):
     """Fill `dist` (nx, ny; 0 at the sources, inf elsewhere on entry) with the least path sums over the cells
     where `ok` is true, moving by (dis[k], djs[k]) at cost costs[k]; cells not ok stay inf."""
     nx, ny = ok.shape
-    cap = 8 * nx * ny + nx * ny + 1  # every cell pushed once as a source and at most once per neighbour
+    cap = (dis.shape[0] + 1) * nx * ny + 1  # every cell pushed once as a source and at most once per neighbour
     keys = np.empty(cap)
     ids = np.empty(cap, np.int64)
     n = 0

@@ -143,10 +143,10 @@ def grid_distances(free: np.ndarray, goal: tuple[int, int] | None, resolution: f
     if _gk is not None:
         if stop is not None and stop():
             return None
-        inner = np.ascontiguousarray(dist[1:-1, 1:-1])
-        _gk.dijkstra(np.ascontiguousarray(ok[1:-1, 1:-1]), inner, np.array([m[0] for m in moves], np.int64),
-                     np.array([m[1] for m in moves], np.int64), np.array([m[2] for m in moves]))
-        return inner
+        # over the padded arrays, as the relaxation: a goal cell in the padding (one just off the grid) is a source
+        _gk.dijkstra(ok, dist, np.array([m[0] for m in moves], np.int64), np.array([m[1] for m in moves], np.int64),
+                     np.array([m[2] for m in moves]))
+        return dist[1:-1, 1:-1].copy()
     return _relaxed(dist, ok, moves, stop)
 
 

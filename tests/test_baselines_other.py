@@ -97,7 +97,8 @@ def test_compiled_grid_distances_are_the_relaxation_fixpoint_bit_for_bit(monkeyp
 
     import starplanner.grid as grid
 
-    assert grid._gk is not None
+    if grid._gk is None:
+        pytest.skip("numba switched off (STARPLANNER_NO_JIT=1): one path only")
     rng = np.random.default_rng(5)
     cases = []
     for t in range(120):
@@ -108,11 +109,14 @@ def test_compiled_grid_distances_are_the_relaxation_fixpoint_bit_for_bit(monkeyp
             cases.append((free, (int(rng.integers(nx)), int(rng.integers(ny))), res, None))
         else:
             cases.append((free, None, res, rng.random((nx, ny)) < 0.02))
+    free = rng.random((30, 20)) > 0.2
+    cases += [(free, (-1, 7), 1.0, None), (free, (30, 0), 0.5, None)]  # a goal just off the grid: a padding cell
     compiled = [grid.grid_distances(f, g, r, sources=src) for f, g, r, src in cases]
     monkeypatch.setattr(grid, "_gk", None)
     relaxed = [grid.grid_distances(f, g, r, sources=src) for f, g, r, src in cases]
     assert all(np.array_equal(a, b) for a, b in zip(compiled, relaxed, strict=True))
     assert sum(np.isinf(a).any() and np.isfinite(a).sum() > 1 for a in compiled) > 50  # walls, and routes round them
+    assert compiled[-2][0, 7] == 1.0 and compiled[-1][29, 0] == 0.5  # a step from the off-grid goal
 
 
 def test_hybrid_astar_node_costs_are_their_parents_plus_the_motion(monkeypatch):
@@ -142,6 +146,29 @@ def test_hybrid_astar_node_costs_are_their_parents_plus_the_motion(monkeypatch):
         assert node[3] == parent[3] + h._cost(m, *before, R, switch)
         seen.add((before[0] != 0 and m.direction != before[0], m.curvature != before[1]))
     assert {(True, True), (False, True), (False, False)} <= seen  # switches and steering changes were costed
+
+
+def test_hybrid_astar_analytic_expansion_from_rows_is_the_python_one_at_unwrapped_headings(monkeypatch):
+    # Hybrid A* never wraps a node's heading (th + the motion's turn), so the compiled word kernel sees |theta| > pi:
+    # the path it accepts is the Python steering's, primitive for primitive, and it rejects the same ones
+    import numpy as np
+
+    import starplanner_baselines.hybrid_astar as ha
+
+    if ha._wk is None:
+        pytest.skip("numba switched off (STARPLANNER_NO_JIT=1): one path only")
+    s = empty_scene(start=(3, 3, 0), goal=(14, 9, 2.0), obstacles=[shapely.box(8, 0, 9, 7)])
+    rng = np.random.default_rng(8)
+    poses = [Pose(float(rng.uniform(1, 19)), float(rng.uniform(1, 19)), float(rng.uniform(-12, 12)))
+             for _ in range(300)]
+    poses = [p for p in poses if s.checker.pose_valid(p)]
+    compiled = [ha.HybridAStar._analytic(p, s.goal, 1.0, True, s.checker) for p in poses]
+    monkeypatch.setattr(ha, "_wk", None)
+    python = [ha.HybridAStar._analytic(p, s.goal, 1.0, True, s.checker) for p in poses]
+    assert [a is None for a in compiled] == [b is None for b in python]
+    assert [a.primitives for a in compiled if a] == [b.primitives for b in python if b]
+    assert sum(a is not None for a in compiled) > 20 and sum(a is None for a in compiled) > 20
+    assert sum(abs(p.theta) > math.pi for p in poses) > 100
 
 
 def test_hybrid_astar_refuses_grids_above_its_memory_cap():

@@ -236,8 +236,9 @@ def test_batch_apis_give_the_single_answers():
     want = [3 * g + int(row.argmax()) if row.any() else -1 for g, row in enumerate(free)]
     assert c.first_free(triples, 3).tolist() == want and ref.first_free(triples[:48], 3).tolist() == want[:16]
     assert -1 in want and len(set(w % 3 for w in want if w >= 0)) == 3  # groups with no, a first, a later free row
-    with pytest.raises(ValueError, match="groups of 3"):
-        c.first_free(triples[:4], 3)
+    for rows, group in ((triples[:4], 3), (triples[:3], 0), (triples[:3], -3), (triples[:3], 1.5)):
+        with pytest.raises(ValueError, match="groups of"):
+            c.first_free(rows, group)
     hits = c.primitive_first_hits(prims)  # where each primitive alone first collides, no Path built
     want = [c.first_collision(p) for p in one]
     assert hits.tolist() == [math.inf if h is None else h.s for h in want]

@@ -265,7 +265,7 @@ class CompiledChecks:
     def _batch_rows(self, words, any_hit: bool):
         """The compiled sweep of each path given as its rows: (status, out) per path, one call for all."""
         starts = np.array([0, *accumulate(len(w) for w in words)], dtype=np.int64)
-        allp = words[0] if len(words) == 1 else np.concatenate(words) if words else np.zeros((0, 6))
+        allp = np.concatenate(words) if words else np.zeros((0, 6))  # a fresh writeable array: one compiled type
         w = self.core
         return _pk.sweeps(allp, starts, MAX_SWEEP_HULLS, any_hit, w.wf, w.wi)
 
@@ -386,8 +386,8 @@ class CompiledChecks:
         [1]
         """
         prims = _rows(prims)
-        if len(prims) % group:
-            raise ValueError(f"{len(prims)} rows do not make groups of {group}")
+        if not isinstance(group, int | np.integer) or group < 1 or len(prims) % group:
+            raise ValueError(f"{len(prims)} rows do not make groups of {group!r} (a positive integer)")
         if self.core is None:
             free = self.primitives_free(prims).reshape(-1, group)
             return np.where(free.any(axis=1), free.argmax(axis=1) + np.arange(len(free)) * group, -1)
