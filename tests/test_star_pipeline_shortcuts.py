@@ -1,5 +1,6 @@
-"""Two shortcuts in star's pipeline that must not change its answer: the centring lower bound
-(`pipeline._centred_bound`: a combination of centring moves that cannot beat the best PC is not planned) and the
+"""Shortcuts in star's pipeline that must not change its answer: the centring lower bound
+(`pipeline._centred_bound`: a combination of centring moves that cannot beat the best PC, or a caller's cutoff, is
+not planned) and the
 visibility tester's memory and crossing screen (`visibility.SegmentTester.free_one`)."""
 
 import math
@@ -44,6 +45,35 @@ def test_the_centring_bound_skips_only_combinations_that_cannot_win(monkeypatch,
     assert with_bound.solved and without.solved
     assert with_bound.path == without.path  # the same PC, primitive for primitive
     assert n_with < len(planned)  # and fewer combinations planned
+
+
+@pytest.mark.parametrize("suite_name,name", CENTRED)
+def test_a_cutoff_plans_fewer_combinations_and_loses_only_pcs_no_shorter_than_it(monkeypatch, suite_name, name):
+    # star-plus's safety phase holds a path already: star's centring combinations that cannot give a PC shorter
+    # than its cost are not planned; the answer is star's own where star's is shorter, else no shorter than it
+    from starplanner.star.pipeline import StarSettings
+
+    scene = _scene(suite_name, name)
+    planned = []
+    plan_from = pipeline._plan_from
+
+    def counting(ctx, q):
+        planned.append(q)
+        return plan_from(ctx, q)
+
+    monkeypatch.setattr(pipeline, "_plan_from", counting)
+    full = pipeline.plan_pipeline(scene, StarSettings())
+    n_full = len(planned)
+    length = full.path.length
+    for cutoff, same in ((length * 1.5, True), (length + 1e-9, True), (length, False), (0.9 * length, False)):
+        planned.clear()
+        cut = pipeline.plan_pipeline(scene, StarSettings(), cutoff=cutoff)
+        assert len(planned) <= n_full
+        if same:  # star's own PC is shorter than the cutoff: found as without it
+            assert cut.path == full.path
+        else:  # star's PC reaches the cutoff: nothing shorter than the cutoff was lost
+            assert cut.path is None or cut.path.length >= cutoff
+    assert len(planned) < n_full  # the tightest cutoff plans fewer combinations
 
 
 def test_the_visibility_tester_remembers_its_verdicts():

@@ -14,6 +14,8 @@ never weaker than `star` on length + R x cusps.
 
 from __future__ import annotations
 
+import math
+
 from starplanner.path import Path, flipped, flipped_pose
 from starplanner.planner import PlanResult, Termination, solved
 from starplanner.plus.run import PlusRun
@@ -64,7 +66,9 @@ def star_answer(run: PlusRun, stop: Termination) -> None:
     run.phase("star")
     if run.star is None:
         g_scene, corners, _ = run.corners.get("pc", (run.scene, None, None))
-        guides.level_pc(run, guides.GuideLevel("pc", None), g_scene, corners, stop)
+        best = run.best
+        guides.level_pc(run, guides.GuideLevel("pc", None), g_scene, corners, stop,
+                        cutoff=best.cost if best is not None else math.inf)
     res = run.star
     if res is None or res.path is None or any(c.source == "star+shortcut" for c in run.cands):
         return

@@ -194,13 +194,15 @@ def plan_guides(run, lvls: list[GuideLevel], stop: Termination, skip: bool = Tru
     return out
 
 
-def level_pc(run, level: GuideLevel, g_scene: Scene, corners: CornerSource | None, stop: Termination) -> Path | None:
+def level_pc(run, level: GuideLevel, g_scene: Scene, corners: CornerSource | None, stop: Termination,
+             cutoff: float = math.inf) -> Path | None:
     """The pipeline's PC for one level (its stages 1-2 and PA reused). At the paper's level it is `star`'s own
-    answer (its settings, its centring moves): a candidate as it is, so star-plus is never weaker than `star`."""
+    answer (its settings, its centring moves): a candidate as it is, so star-plus is never weaker than `star`.
+    `cutoff` is the pipeline's: centring combinations that cannot give a PC shorter than it are not planned."""
     t_phase = time.perf_counter()
     paper = level.d is None
     settings = STAR if paper else replace(STAR, k_paths=run.settings.k_paths, centring=False)
-    res = plan_pipeline(g_scene, settings, stop=stop, corners=corners, legs=PAPER_LEGS)
+    res = plan_pipeline(g_scene, settings, stop=stop, corners=corners, legs=PAPER_LEGS, cutoff=cutoff)
     run.stats[f"time_pipeline_{level.label}"] = time.perf_counter() - t_phase
     if paper:
         run.artefacts["star"] = res.artefacts

@@ -288,7 +288,8 @@ def _query(ctx: Setup, start: Pose, goal: Pose, pre: Primitive | None, post: Pri
 
 
 def plan_pipeline(scene: Scene, settings: StarSettings = StarSettings(), *, stop: Termination = NEVER,
-                  corners: CornerSource | None = None, legs: LegPolicy = PAPER_LEGS) -> StarResult:
+                  corners: CornerSource | None = None, legs: LegPolicy = PAPER_LEGS,
+                  cutoff: float = math.inf) -> StarResult:
     """Section 3 end to end: offset (eqs. 1-5) -> PA (appendix I) -> PS (fillets) -> headings (eqs. 6-9) -> PC.
 
     Parameters
@@ -304,6 +305,10 @@ def plan_pipeline(scene: Scene, settings: StarSettings = StarSettings(), *, stop
         (`CornerSource(offset_environment(scene, mitre_limit), reduced)`): reused, with the PA it found.
     legs : LegPolicy
         The ways of driving PS (`assemble.PAPER_LEGS`, the paper's: forward only).
+    cutoff : float
+        A PC at least this long is not wanted (a caller that holds a path this long already, star-plus's safety
+        phase): a centring combination whose bound (`_centred_bound`) reaches it is not planned. The default
+        plans every combination the best PC so far does not rule out, as `star` does.
 
     Returns
     -------
@@ -348,8 +353,9 @@ def plan_pipeline(scene: Scene, settings: StarSettings = StarSettings(), *, stop
     for (s_pre, s_pose), (g_post, g_pose) in CENTRING_RULES[settings.centring_rule](scene, ctx.checker, env):
         if stop():
             break
-        if best is not None and _centred_bound(s_pre, s_pose, g_post, g_pose) >= best[0].path.length:
-            continue  # its PC cannot be shorter than the best so far: nothing to plan
+        if _centred_bound(s_pre, s_pose, g_post, g_pose) >= (cutoff if best is None else
+                                                             min(cutoff, best[0].path.length)):
+            continue  # its PC cannot be shorter than the best so far (or the cutoff): nothing to plan
         sub = _plan_from(ctx, _query(ctx, s_pose, g_pose, s_pre, g_post))
         if sub.path is not None and (best is None or sub.path.length < best[0].path.length):
             best = (sub, s_pre, g_post)
