@@ -14,7 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from starplanner.collision import CollisionChecker, body_box, body_reach, footprint_corners
-from starplanner.collision.compiled import primitives_array
+from starplanner.collision.rows import primitives_array
 from starplanner.motion import MotionCheck
 from starplanner.scene import Pose, Vehicle
 from starplanner.steering import motion_path

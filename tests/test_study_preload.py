@@ -28,7 +28,15 @@ def kernels():
     return {f"{m}.{k}": len(v.signatures) for m, mod in list(sys.modules.items()) if m.split(".")[0] in OURS
             for k, v in list(vars(mod).items()) if isinstance(v, CPUDispatcher)}
 
-scenes = (suite("hard-bays")[2], suite("hard-forward")[0], suite("hard-slots")[0])
+import shapely
+from starplanner.scene import Pose, Scene, Vehicle
+# integers where a scene file may hold them (poses, the turning radius): a kernel given an int compiles anew
+ints = Scene.build("ints", (0, 0, 20, 20), (shapely.box(9, 3, 11, 17),), Vehicle(1, 0.6, 1), Pose(3, 10, 0),
+                   Pose(17, 10, 0))
+bay_ints = Scene.build("bay-ints", (0, 0, 12, 8), (shapely.box(4, 0, 5.2, 3), shapely.box(6.8, 0, 8, 3)),
+                       Vehicle(1, 0.6, 1), Pose(6, 1, 2), Pose(2, 6, 0))
+bay = suite("hard-bays")[2]
+scenes = (bay, suite("hard-forward")[0], suite("hard-slots")[0], ints, bay_ints)
 out = {}
 for name, params in json.loads(sys.argv[1]):
     planner = get_planner(name, **params)

@@ -308,8 +308,9 @@ class HybridAStar(Planner):
         swept as rows; its primitives are made only when it is free."""
         if can_reverse and _wk is not None:
             rows, counts, summary = np.empty((1, 5, 6)), np.empty(1, dtype=np.int64), np.empty((1, 3))
-            if _wk.rs_words(np.array([[pose.x, pose.y, pose.theta]]), np.array([goal.x, goal.y, goal.theta]), R,
-                            rows, counts, summary) < 0:
+            start = np.array([[pose.x, pose.y, pose.theta]], dtype=float)  # a scene's integer pose: still float
+            if _wk.rs_words(start, np.array([goal.x, goal.y, goal.theta], dtype=float), float(R), rows, counts,
+                            summary) < 0:
                 w = rows[0, :counts[0]]
                 if not checker.rows_free([w])[0]:
                     return None

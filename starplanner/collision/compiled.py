@@ -8,8 +8,8 @@ has no prepared form (`STARPLANNER_NO_JIT=1`, `exact="shapely"`, or a world the 
 says why) every method is the shapely reference's (`ReferenceChecker`).
 
 Batch APIs for planners that check many things at once (one dispatch each): `poses_valid` (N poses),
-`paths_free` / `first_collisions` (many paths), `primitives_free` and `primitive_first_hits` (an (n, 6) array of
-single primitives).
+`paths_free` / `first_collisions` (many paths), `rows_free` (paths as rows), `primitives_free`, `first_free` and
+`primitive_first_hits` (an (n, 6) array of single primitives, `rows.py`'s form).
 """
 
 from __future__ import annotations
@@ -21,52 +21,16 @@ import numpy as np
 from starplanner import _jit
 from starplanner.collision.footprint import body_box
 from starplanner.collision.prepared import PreparedWorld
+from starplanner.collision.rows import as_rows as _rows
+from starplanner.collision.rows import primitives_array, row_path
 from starplanner.collision.sweep import MAX_SWEEP_HULLS, Collision
 from starplanner.geometry import Pose
-from starplanner.path import Path, Primitive
+from starplanner.path import Path
 
 _nk = _jit.load("starplanner.collision._narrow_kernel")
 _pk = _jit.load("starplanner.collision._path_kernel")
 _dk = _jit.load("starplanner.collision._distance_kernel")
 FREE, BOUNDS = -1, -2
-
-
-def primitives_array(path: Path) -> np.ndarray:
-    """The path's primitives as the (n, 6) rows the compiled sweep takes: x0, y0, theta0, length, curvature,
-    direction.
-
-    Parameters
-    ----------
-    path : Path
-        Exact primitives.
-
-    Returns
-    -------
-    numpy.ndarray
-        (n, 6) float64.
-
-    Examples
-    --------
-    >>> from starplanner.path import line
-    >>> primitives_array(Path([line(Pose(1, 2, 0), 3.0)])).tolist()
-    [[1.0, 2.0, 0.0, 3.0, 0.0, 1.0]]
-    """
-    return np.array([(p.start.x, p.start.y, p.start.theta, p.length, p.curvature, p.direction)
-                     for p in path.primitives], dtype=float).reshape(-1, 6)
-
-
-def _rows(prims) -> np.ndarray:
-    """Single primitives as the compiled sweep takes them: a contiguous (n, 6) float64 array."""
-    return np.ascontiguousarray(np.asarray(prims, dtype=float).reshape(-1, 6))
-
-
-def row_path(row) -> Path:
-    """One row of `primitives_array` (x0, y0, theta0, length, curvature, direction) as a path of that primitive.
-
-    >>> row_path([1, 2, 0, 3, 0, -1]).primitives[0].direction
-    -1
-    """
-    return Path([Primitive(Pose(*row[:3]), row[3], row[4], int(row[5]))])
 
 
 def _hit_s(hit: Collision | None) -> float:

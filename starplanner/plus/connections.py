@@ -131,10 +131,12 @@ def compiled_words(dp, chunk: list[int], j: int):
     the few whose cusps a forward-only connection may save excepted."""
     opts, nodes, cost, arrive = dp.opts, dp.nodes, dp.cost, dp.arrive
     b = nodes[j].pose
-    starts = np.array([[nodes[i].pose.x, nodes[i].pose.y, nodes[i].pose.theta] for i in chunk])
+    # float arrays whatever the poses hold (a scene's integer start would be a second compiled signature)
+    starts = np.array([[nodes[i].pose.x, nodes[i].pose.y, nodes[i].pose.theta] for i in chunk], dtype=float)
     rows, counts = np.empty((len(chunk), 5, 6)), np.empty(len(chunk), dtype=np.int64)
     summary = np.empty((len(chunk), 3))
-    if _wk.rs_words(starts, np.array([b.x, b.y, b.theta]), dp.steer.radius, rows, counts, summary) >= 0:
+    if _wk.rs_words(starts, np.array([b.x, b.y, b.theta], dtype=float), float(dp.steer.radius), rows, counts,
+                    summary) >= 0:
         return python_words(dp, chunk, j)  # a word that does not arrive: the Python steering says why
     dp.steer.words_built += len(chunk)
     out = []

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from starplanner.collision import CollisionChecker
-from starplanner.collision.compiled import primitives_array
+from starplanner.collision.rows import primitives_array
 from starplanner.path import Path, Primitive, last_direction
 from starplanner.planner import NEVER, Termination
 from starplanner.plus.connections import (

@@ -63,8 +63,9 @@ def _compiled_strokes(checker: CollisionChecker, pose: Pose, motions, stroke: fl
     out, ends, counts = np.empty((2 * len(m), 6)), np.empty((2 * len(m), 3)), np.zeros(1, dtype=np.int64)
     w = checker.core
     min_stroke = MIN_STROKE_FRACTION * min(v.length, v.width)
-    n = _sk.strokes(pose.x, pose.y, pose.theta, stroke, m, v.max_curvature, min_stroke, 4.0 * checker.sweep_tolerance,
-                    MAX_SWEEP_HULLS, w.wf, w.wi, out, ends, counts)
+    # floats whatever the pose holds: a scene's integer start would compile a second signature inside a plan
+    n = _sk.strokes(float(pose.x), float(pose.y), float(pose.theta), float(stroke), m, float(v.max_curvature),
+                    float(min_stroke), 4.0 * checker.sweep_tolerance, MAX_SWEEP_HULLS, w.wf, w.wi, out, ends, counts)
     if n < 0:
         return None
     stats.sweeps += int(counts[0])
