@@ -154,8 +154,9 @@ def test_hybrid_astar_analytic_expansion_from_rows_is_the_python_one_at_unwrappe
     import numpy as np
 
     import starplanner_baselines.hybrid_astar as ha
+    from starplanner.steering import steer
 
-    if ha._wk is None:
+    if steer._wk is None:
         pytest.skip("numba switched off (STARPLANNER_NO_JIT=1): one path only")
     s = empty_scene(start=(3, 3, 0), goal=(14, 9, 2.0), obstacles=[shapely.box(8, 0, 9, 7)])
     rng = np.random.default_rng(8)
@@ -163,7 +164,7 @@ def test_hybrid_astar_analytic_expansion_from_rows_is_the_python_one_at_unwrappe
              for _ in range(300)]
     poses = [p for p in poses if s.checker.pose_valid(p)]
     compiled = [ha.HybridAStar._analytic(p, s.goal, 1.0, True, s.checker) for p in poses]
-    monkeypatch.setattr(ha, "_wk", None)
+    monkeypatch.setattr(steer, "_wk", None)
     python = [ha.HybridAStar._analytic(p, s.goal, 1.0, True, s.checker) for p in poses]
     assert [a is None for a in compiled] == [b is None for b in python]
     assert [a.primitives for a in compiled if a] == [b.primitives for b in python if b]

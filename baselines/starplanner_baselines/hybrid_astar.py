@@ -36,8 +36,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from starplanner import _jit
 from starplanner.collision import CollisionChecker
+from starplanner.collision.rows import row_primitives
 from starplanner.grid import Grid, GridTooLarge, holonomic_heuristic
 from starplanner.params import integer, number
 from starplanner.path import Path, Primitive
@@ -45,8 +45,7 @@ from starplanner.planner import Planner, PlanResult, Termination, failed, solved
 from starplanner.registry import register
 from starplanner.scene import Pose, Scene, wrap_angle
 from starplanner.steering import reeds_shepp, shortest_path
-
-_wk = _jit.load("starplanner.steering._word_kernel")
+from starplanner.steering.steer import rs_word_rows
 
 #: a motion at most this many quarters of the body's smaller side long (the sweep's work grows with it)
 MAX_MOTION_SAMPLES = 2000
@@ -306,15 +305,8 @@ class HybridAStar(Planner):
         """The exact Reeds-Shepp (Dubins, forward only) path to the goal, if the shared sweep finds it free. A
         Reeds-Shepp word is built as rows by the compiled steering kernel (bit for bit `shortest_path`'s) and
         swept as rows; its primitives are made only when it is free."""
-        if can_reverse and _wk is not None:
-            rows, counts, summary = np.empty((1, 5, 6)), np.empty(1, dtype=np.int64), np.empty((1, 3))
-            start = np.array([[pose.x, pose.y, pose.theta]], dtype=float)  # a scene's integer pose: still float
-            if _wk.rs_words(start, np.array([goal.x, goal.y, goal.theta], dtype=float), float(R), rows, counts,
-                            summary) < 0:
-                w = rows[0, :counts[0]]
-                if not checker.rows_free([w])[0]:
-                    return None
-                return Path([Primitive(Pose(float(r[0]), float(r[1]), float(r[2])), float(r[3]), float(r[4]),
-                                       int(r[5])) for r in w])
+        if can_reverse and (built := rs_word_rows([pose], goal, R)) is not None:
+            w = built[0][0, :built[1][0]]
+            return Path(row_primitives(w)) if checker.rows_free([w])[0] else None
         tail = shortest_path(pose, goal, R, can_reverse)
         return tail if checker.first_collision(tail) is None else None

@@ -38,10 +38,19 @@ def as_rows(prims) -> np.ndarray:
     return np.ascontiguousarray(np.asarray(prims, dtype=float).reshape(-1, 6))
 
 
+def row_primitives(rows) -> list[Primitive]:
+    """Rows of `primitives_array` (x0, y0, theta0, length, curvature, direction) as primitives, in Python floats.
+
+    >>> [p.length for p in row_primitives([[1, 2, 0, 3, 0, -1], [1, -1, 0, 2, 1, 1]])]
+    [3.0, 2.0]
+    """
+    return [Primitive(Pose(float(r[0]), float(r[1]), float(r[2])), float(r[3]), float(r[4]), int(r[5])) for r in rows]
+
+
 def row_path(row) -> Path:
-    """One row of `primitives_array` (x0, y0, theta0, length, curvature, direction) as a path of that primitive.
+    """One row of `primitives_array` as a path of that primitive.
 
     >>> row_path([1, 2, 0, 3, 0, -1]).primitives[0].direction
     -1
     """
-    return Path([Primitive(Pose(*row[:3]), row[3], row[4], int(row[5]))])
+    return Path(row_primitives([row]))

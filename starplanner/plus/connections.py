@@ -12,11 +12,11 @@ import shapely
 
 from starplanner import _jit
 from starplanner.collision import CollisionChecker
+from starplanner.collision.rows import row_primitives
 from starplanner.path import Primitive, cusps_of, first_direction
 from starplanner.scene import Pose
 from starplanner.steering import Steer
-
-_wk = _jit.load("starplanner.steering._word_kernel")
+from starplanner.steering.steer import rs_word_rows
 
 
 def cusps_guess(a: Pose, b: Pose, arriving: int) -> int:
@@ -106,7 +106,7 @@ def word_cost(prims: list[Primitive], arriving: int, cusp_cost: float) -> float:
 
 
 def compiled_words_available() -> bool:
-    return _wk is not None
+    return _jit.enabled()
 
 
 def python_words(dp, chunk: list[int], j: int):
@@ -131,13 +131,10 @@ def compiled_words(dp, chunk: list[int], j: int):
     the few whose cusps a forward-only connection may save excepted."""
     opts, nodes, cost, arrive = dp.opts, dp.nodes, dp.cost, dp.arrive
     b = nodes[j].pose
-    # float arrays whatever the poses hold (a scene's integer start would be a second compiled signature)
-    starts = np.array([[nodes[i].pose.x, nodes[i].pose.y, nodes[i].pose.theta] for i in chunk], dtype=float)
-    rows, counts = np.empty((len(chunk), 5, 6)), np.empty(len(chunk), dtype=np.int64)
-    summary = np.empty((len(chunk), 3))
-    if _wk.rs_words(starts, np.array([b.x, b.y, b.theta], dtype=float), float(dp.steer.radius), rows, counts,
-                    summary) >= 0:
+    built = rs_word_rows([nodes[i].pose for i in chunk], b, dp.steer.radius)
+    if built is None:
         return python_words(dp, chunk, j)  # a word that does not arrive: the Python steering says why
+    rows, counts, summary = built
     dp.steer.words_built += len(chunk)
     out = []
     for k, i in enumerate(chunk):
@@ -152,10 +149,8 @@ def compiled_words(dp, chunk: list[int], j: int):
 
 
 def word_primitives(w) -> list[Primitive]:
-    """A word's primitives from its rows (x0, y0, theta0, length, curvature, direction), or as they are."""
-    if not isinstance(w, np.ndarray):
-        return w
-    return [Primitive(Pose(float(r[0]), float(r[1]), float(r[2])), float(r[3]), float(r[4]), int(r[5])) for r in w]
+    """A word's primitives from its rows (`collision.rows`' form), or as they are."""
+    return row_primitives(w) if isinstance(w, np.ndarray) else w
 
 
 def forward_instead(forward: Steer, a: Pose, b: Pose, w, c: float, base: float, arriving: int, cusp_cost: float):

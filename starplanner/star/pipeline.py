@@ -350,15 +350,16 @@ def plan_pipeline(scene: Scene, settings: StarSettings = StarSettings(), *, stop
     # The paper's last resort: a straight move along the current heading to where there is more room.
     t = time.perf_counter()
     best: tuple[Attempt, Primitive | None, Primitive | None] | None = None
+    limit = cutoff  # a PC is wanted only if shorter than this: the cutoff, then also the best so far
     for (s_pre, s_pose), (g_post, g_pose) in CENTRING_RULES[settings.centring_rule](scene, ctx.checker, env):
         if stop():
             break
-        if _centred_bound(s_pre, s_pose, g_post, g_pose) >= (cutoff if best is None else
-                                                             min(cutoff, best[0].path.length)):
+        if _centred_bound(s_pre, s_pose, g_post, g_pose) >= limit:
             continue  # its PC cannot be shorter than the best so far (or the cutoff): nothing to plan
         sub = _plan_from(ctx, _query(ctx, s_pose, g_pose, s_pre, g_post))
         if sub.path is not None and (best is None or sub.path.length < best[0].path.length):
             best = (sub, s_pre, g_post)
+            limit = min(limit, sub.path.length)
     art.timings["centring"] = time.perf_counter() - t
     if best is None:
         return StarResult(None, art, first.failure)

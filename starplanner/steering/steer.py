@@ -12,11 +12,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
+from starplanner import _jit
 from starplanner.geometry import Pose
 from starplanner.path import Path, Primitive
 from starplanner.steering import dubins, reeds_shepp
 
 SPACES = ("rs", "dubins")
+
+_wk = _jit.load("starplanner.steering._word_kernel")
 
 
 def shortest_path(a: Pose, b: Pose, radius: float, reverse: bool = True) -> Path:
@@ -47,6 +52,41 @@ def shortest_path(a: Pose, b: Pose, radius: float, reverse: bool = True) -> Path
         return Path([Primitive(a, 0.0)])
     word = (reeds_shepp if reverse else dubins).shortest_word(a, b, radius)
     return word.to_path(a, radius)
+
+
+def rs_word_rows(starts, goal: Pose, radius: float):
+    """`shortest_path(a, goal, radius)` (Reeds-Shepp) from each pose a of `starts` as rows, all built in one
+    compiled call (`_word_kernel.rs_words`, bit for bit the same primitives), none made a Primitive.
+
+    Parameters
+    ----------
+    starts : sequence of Pose
+    goal : Pose
+    radius : float
+
+    Returns
+    -------
+    tuple or None
+        (rows (m, 5, 6), counts (m,), summary (m, 3)): word k is rows[k, :counts[k]] (`collision.rows`' form) and
+        summary[k] its length, cusps and first direction. None where numba is off or a word does not arrive (the
+        Python steering then says why). The poses are read as floats whatever they hold: an integer pose (a scene
+        file's) would be a second compiled signature, compiled inside a plan.
+
+    Examples
+    --------
+    >>> rows, counts, summary = rs_word_rows([Pose(0, 0, 0)], Pose(4, 0, 0), 1.0)
+    >>> counts.tolist(), summary.tolist()
+    ([1], [[4.0, 0.0, 1.0]])
+    """
+    if _wk is None:
+        return None
+    m = len(starts)
+    rows, counts, summary = np.empty((m, 5, 6)), np.empty(m, dtype=np.int64), np.empty((m, 3))
+    a = np.array([[p.x, p.y, p.theta] for p in starts], dtype=float).reshape(m, 3)
+    if _wk.rs_words(a, np.array([goal.x, goal.y, goal.theta], dtype=float), float(radius), rows, counts,
+                    summary) >= 0:
+        return None
+    return rows, counts, summary
 
 
 def motion_path(a: Pose, b: Pose, radius: float, space: str = "rs", symmetric: bool = False) -> Path:
