@@ -103,23 +103,15 @@ def _shift(bx, by):
 
 
 @njit(**_OPTS)
-def _expand(prim, level, lo, hi, grow, any_hit, wf, wi, st, codes, bx, by, hx, hy):
-    """Level `level` of the refinement: [lo, hi] in 16 (numpy.linspace's numbers), each sub-hull grown by
-    min(grow, its sagitta); their codes into codes[level]. st[level] = (lo, hi, growth, next sub-hull, what)."""
+def _split(prim, level, lo, hi, grow, wf, st, ts):
+    """Level `level` of the refinement: [lo, hi] in 16 (numpy.linspace's numbers) into ts[level], each sub-hull
+    grown by min(grow, its sagitta); st[level] = (lo, hi, growth, next sub-hull)."""
     step = (hi - lo) / 16
-    t = np.empty(17)
     for i in range(17):
-        t[i] = (i / 16 * (hi - lo) if step == 0 else i * step) + lo
-    t[16] = hi
+        ts[level, i] = (i / 16 * (hi - lo) if step == 0 else i * step) + lo
+    ts[level, 16] = hi
     sub = sagitta((hi - lo) / 16.0, abs(prim[4]), wf[REACH]) if prim[4] != 0.0 else 0.0
-    g = min(grow, sub)
-    _corners_at(prim, t[0], g - wf[CTOL], wf, bx, by, 4)
-    for i in range(16):
-        _shift(bx, by)
-        _corners_at(prim, t[i + 1], g - wf[CTOL], wf, bx, by, 4)
-        codes[level, i] = _hull_code(any_hit, wf, wi, bx, by, hx, hy)
-    st[level, 0], st[level, 1], st[level, 2], st[level, 3] = lo, hi, g, 0.0
-    return t
+    st[level, 0], st[level, 1], st[level, 2], st[level, 3] = lo, hi, min(grow, sub), 0.0
 
 
 @njit(**_OPTS)
@@ -131,33 +123,47 @@ def _leaf(lo, hi, tol, depth):
 @njit(**_OPTS)
 def confirm(prim, lo, hi, grow, what, any_hit, wf, wi, bx, by, hx, hy):
     """`SweepChecks._confirm`: (True, where, what) for the first sub-hull shorter than the tolerance that hits,
-    depth first, or (False, 0, FREE) when every sub-hull is free."""
+    depth first, or (False, 0, FREE) when every sub-hull is free. A level's sub-hulls are tested in order only
+    until one hits (the reference tests all 16 at once, then descends into the first that hits): the same first
+    hit, without the sub-hulls after it, which a first-hit sweep at a contact mostly hits too."""
     tol = wf[SWEEP_TOL]
     if _leaf(lo, hi, tol, 0):
         return True, lo, what
     st = np.empty((DEPTH + 1, 4))
     ts = np.empty((DEPTH + 1, 17))
-    codes = np.empty((DEPTH + 1, 16), dtype=np.int64)
     whats = np.empty(DEPTH + 1, dtype=np.int64)
-    ts[0] = _expand(prim, 0, lo, hi, grow, any_hit, wf, wi, st, codes, bx, by, hx, hy)
+    _split(prim, 0, lo, hi, grow, wf, st, ts)
     whats[0] = what
     level = 0
+    fresh = False  # whether (bx, by)[4:8] holds the footprint at ts[level, st[level, 3]]
     while level >= 0:
         j = int(st[level, 3])
-        while j < 16 and codes[level, j] == FREE:
+        g = st[level, 2] - wf[CTOL]
+        code = FREE
+        while j < 16:
+            if not fresh:
+                _corners_at(prim, ts[level, j], g, wf, bx, by, 4)
+            _shift(bx, by)
+            _corners_at(prim, ts[level, j + 1], g, wf, bx, by, 4)
+            fresh = True
+            code = _hull_code(any_hit, wf, wi, bx, by, hx, hy)
+            if code != FREE:
+                break
             j += 1
         if j == 16:
             level -= 1
+            fresh = False
             continue
         st[level, 3] = j + 1
         a, b = ts[level, j], ts[level, j + 1]
         if a == st[level, 0] and b == st[level, 1]:
             return True, st[level, 0], whats[level]  # float64 splits no further
         if _leaf(a, b, tol, level + 1):
-            return True, a, codes[level, j]
-        ts[level + 1] = _expand(prim, level + 1, a, b, st[level, 2], any_hit, wf, wi, st, codes, bx, by, hx, hy)
-        whats[level + 1] = codes[level, j]
+            return True, a, code
+        _split(prim, level + 1, a, b, st[level, 2], wf, st, ts)
+        whats[level + 1] = code
         level += 1
+        fresh = False
     return False, 0.0, FREE
 
 
