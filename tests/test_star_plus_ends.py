@@ -176,3 +176,35 @@ def test_the_compiled_strokes_are_the_python_ones_in_order(monkeypatch):
                     cut += sum(prim.length < stroke for prim, _ in fast)
     assert checked > 150 and cut > 150  # near the curb most strokes are cut short
     assert exact >= 0.97 * checked
+
+
+def test_the_compiled_exit_search_finds_the_python_one_s_exits(monkeypatch):
+    """The exit search's compiled scores (`strokes.ExitExpander`: cells packed in one integer, the heuristic's lookup
+    and the clearances in one call a pose) give the Python expander's exits (tuple cells, `to_open`, the
+    checker's clearances), pose for pose and cost for cost, at the tight goals and starts of slots, parallel
+    slots and bays; and the packed cells tell apart what the tuple cells tell apart."""
+    from starplanner.plus import ends
+    from starplanner.plus import strokes as st_mod
+
+    checked = 0
+    for name in ("hard-slots", "hard-parallel", "hard-bays"):
+        for scene in suite(name)[:3]:
+            c = scene.checker
+            for root, to_root in ((scene.goal, True), (scene.start, False)):
+                budget = ends.EndBudget(expansions=400)
+                fast, fs = ends.end_exits(c, root, to_root, scene.vehicle.turning_radius, budget)
+                with monkeypatch.context() as m:
+                    m.setattr(ends, "_sk", None)
+                    slow, ss = ends.end_exits(c, root, to_root, scene.vehicle.turning_radius, budget)
+                assert (fs.expansions, fs.sweeps) == (ss.expansions, ss.sweeps)
+                assert [(e.pose, e.cost, e.path) for e in fast] == [(e.pose, e.cost, e.path) for e in slow]
+                checked += fs.expansions > 1
+    assert checked >= 9
+    rng, q = np.random.default_rng(5), 0.09
+    poses = [(float(x), float(y), float(t)) for x, y, t in zip(rng.normal(0, 3, 400), rng.normal(0, 3, 400),
+                                                                rng.uniform(-7, 7, 400), strict=True)]
+    poses += [(x, 0.3, t) for x in (-q, -1e-12, 0.0, q - 1e-12, q) for t in (-math.pi, -0.0087, 0.0, 0.0088, 3.1415)]
+    key = ends._cells(q, 360)
+    pairs = {(key(Pose(*p)), st_mod.pack_cell(*p, q, 360)) for p in poses}
+    assert len({k for k, _ in pairs}) == len({k for _, k in pairs}) == len(pairs)  # one-to-one
+    assert all(st_mod._sk.pack_cell(*p, q, 360) == st_mod.pack_cell(*p, q, 360) for p in poses)

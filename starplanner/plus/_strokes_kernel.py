@@ -7,6 +7,11 @@ least `kmax`) come first, the gentle ones only in a direction where a sharp one 
 order `strokes._driven` gives them (the free ones, then the shortened ones, sharp before gentle), each with its end
 pose (`_word_kernel._line_or_arc_end`, `Primitive.end`'s numbers). A sweep the kernel refuses (too many hulls)
 makes the call return -1: the caller asks the Python path, where the reference decides.
+
+`exit_scores` gives the exit search (`ends.end_exits`) what it needs of each stroke's end pose in one more call:
+its cell (`ends.pack_cell`'s number), its heuristic (`ends._open_distances`' lookup, weighted) and its footprint's
+clearance (`_distance_kernel.footprint_clearances`, what `CollisionChecker.clearances` returns): the same numbers
+as the Python functions, one dispatch for all of a pose's strokes.
 """
 
 from __future__ import annotations
@@ -16,10 +21,12 @@ import math
 import numpy as np
 from numba import njit
 
+from starplanner.collision._distance_kernel import footprint_clearances
 from starplanner.collision._path_kernel import FREE_PATH, TOO_LARGE, sweep
 from starplanner.steering._word_kernel import _line_or_arc_end
 
 _OPTS = {"cache": True, "error_model": "python"}
+CELL_OFFSET, CELL_SPAN = 2**21, 2**22  # `pack_cell`: cells within 2**21 of the origin pack without collisions
 
 
 @njit(**_OPTS)
@@ -82,6 +89,28 @@ def strokes(x, y, th, stroke, motions, kmax, min_stroke, backoff, max_hulls, wf,
     return n
 
 
+@njit(**_OPTS)
+def pack_cell(x, y, th, q, bins):
+    """`ends.pack_cell`: the cell (floor(x / q), floor(y / q), the heading in `bins`) as one integer."""
+    b = int(round(((th + math.pi) % (2.0 * math.pi) - math.pi) / (2.0 * math.pi) * bins)) % bins
+    return ((math.floor(x / q) + CELL_OFFSET) * CELL_SPAN + (math.floor(y / q) + CELL_OFFSET)) * bins + b
+
+
+@njit(**_OPTS)
+def exit_scores(ends, n, q, bins, weight, grid, dist, body, edges, owner, bounds, keys, hs):
+    """For ends[:n]: keys[i] (`pack_cell`), hs[i] = weight * the grid distance at the end's cell (0 where not
+    finite; grid = x0, y0, resolution, nx, ny: `grid.Grid.cell`), and the footprints' clearances (returned;
+    body = front, rear, half width)."""
+    x0, y0, res, nx, ny = grid[0], grid[1], grid[2], int(grid[3]), int(grid[4])
+    for i in range(n):
+        keys[i] = pack_cell(ends[i, 0], ends[i, 1], ends[i, 2], q, bins)
+        cx = min(nx - 1, max(0, int((ends[i, 0] - x0) / res)))
+        cy = min(ny - 1, max(0, int((ends[i, 1] - y0) / res)))
+        d = dist[cx, cy]
+        hs[i] = weight * (d if math.isfinite(d) else 0.0)
+    return footprint_clearances(ends[:n], body[0], body[1], body[2], edges, owner, bounds)
+
+
 def _warm() -> None:
     from starplanner.collision._narrow_kernel import empty_world
 
@@ -89,6 +118,10 @@ def _warm() -> None:
     motions = np.array([[1.0, 0.0], [1.0, 1.0], [-1.0, 0.25]])
     strokes(0.0, 0.0, 0.0, 0.5, motions, 1.0, 0.03, 0.004, 500_000, wf, wi, np.empty((6, 6)), np.empty((6, 3)),
             np.zeros(1, dtype=np.int64))
+    edges = np.array([[0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 1.0, 1.0], [1.0, 1.0, 0.0, 1.0], [0.0, 1.0, 0.0, 0.0]])
+    exit_scores(np.array([[3.0, 0.5, 0.2]]), 1, 0.03, 360, 4.0, np.array([0.0, 0.0, 0.1, 4.0, 4.0]), np.zeros((4, 4)),
+                np.array([0.5, 0.5, 0.3]), edges, np.zeros(4, dtype=np.int64), np.array([-5.0, -5.0, 5.0, 5.0]),
+                np.empty(1, dtype=np.int64), np.empty(1))
 
 
 _warm()

@@ -11,7 +11,9 @@ move), and a straight piece, forward and in reverse where the car can reverse. E
 sweep lets it, up to one stroke (`lattice_spacing`; `strokes.py`): one compiled call gives, for all of a pose's
 motions, where the body first touches, and the stroke stops a few sweep tolerances short of it. So a shuffle
 between a curb and two blocks goes as far as the slot allows at every stroke, and the first strokes from the root,
-straight forward and back, are the poses along the end's free axis.
+straight forward and back, are the poses along the end's free axis. The exit search takes a pose's strokes with
+their ends' cells, heuristic and clearances in two compiled calls (`strokes.ExitExpander`), the numbers of the
+Python path (`strokes.Expander`, which the search to the goal and numba-off runs use).
 
 Two goals (`end_exits`, `end_search`):
 - *exits*: a pose is an exit once its footprint clears every obstacle and side by `open_clearance` body widths, or
@@ -49,16 +51,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from starplanner import _jit
 from starplanner.collision import CollisionChecker
 from starplanner.geometry import Pose, wrap_angle
 from starplanner.grid import Grid, GridTooLarge, clearance_field, free_cells, grid_distances
 from starplanner.path import Path, Primitive
 from starplanner.planner import NEVER, Termination
-from starplanner.plus.strokes import MIN_STROKE_FRACTION, SEARCH_SCALES, motion_set, strokes
+from starplanner.plus.strokes import MIN_STROKE_FRACTION, SEARCH_SCALES, ExitExpander, Expander, motion_set
 
 SEARCH_WEIGHT = 2.0
 EXIT_WEIGHT = 4.0  # greedy: an exit found fast (the DAG then joins it to the guide by the cheapest words)
 ANALYTIC_EVERY = 8
+HEADING_BINS = 360  # the exit search's heading cells: a degree
+_sk = _jit.load("starplanner.plus._strokes_kernel")
 
 
 @dataclass(frozen=True)
@@ -97,18 +102,19 @@ def lattice_spacing(vehicle) -> tuple[float, float]:
     return res, 1.5 * res * math.sqrt(2.0)
 
 
-def _best_first(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: float, motions, stroke: float,
-                key: Callable, h: Callable, terminal: Callable, expansions: int, stop: Termination
-                ) -> tuple[list, EndStats]:
-    """The search engine both goals share: best first on g + h over `key` cells. `h(poses)` gives (estimates,
-    aux) for a list of poses at once (one compiled or vectorised call per expansion); `terminal(idx, nodes)` says
-    whether a popped node ends its branch and whether the search is done (True, True). Returns the nodes (pose,
-    cost, parent, stroke from the parent, direction driven in real time, aux) and the counts."""
+def _best_first(root: Pose, to_root: bool, cusp_cost: float, expand, terminal: Callable, expansions: int,
+                stop: Termination) -> tuple[list, EndStats]:
+    """The search engine both goals share: best first on g + h over cells. `expand` is a `strokes.Expander` (or
+    `strokes.ExitExpander`): `expand.root(pose)` gives the root's (cell, h, aux), `expand(pose, stats)` a pose's strokes
+    as (candidates, score): candidates (cell, end x, y, theta, length, curvature, direction), `score(indices)`
+    (estimates, aux) for the ones kept; `terminal(idx, nodes)` says whether a popped node ends its branch and
+    whether the search is done (True, True). Returns the nodes (pose, cost, parent, stroke from the parent as
+    (length, curvature, direction), direction driven in real time, aux, cell) and the counts."""
     stats = EndStats()
-    h0, aux0 = h([root])
-    nodes: list[tuple] = [(root, 0.0, -1, None, 0, aux0[0])]
-    heap = [(h0[0], 0.0, 0)]
-    best, closed = {key(root): 0.0}, set()
+    k0, h0, aux0 = expand.root(root)
+    nodes: list[tuple] = [(root, 0.0, -1, None, 0, aux0, k0)]
+    heap = [(h0, 0.0, 0)]
+    best, closed = {k0: 0.0}, set()
     while heap:
         if stop():
             stats.why_stopped = "time limit"
@@ -117,8 +123,7 @@ def _best_first(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost:
             stats.why_stopped = "expansions"
             return nodes, stats
         _, g, idx = heapq.heappop(heap)
-        pose, d0 = nodes[idx][0], nodes[idx][4]
-        k = key(pose)
+        pose, d0, k = nodes[idx][0], nodes[idx][4], nodes[idx][6]
         if k in closed:
             continue
         closed.add(k)
@@ -129,19 +134,21 @@ def _best_first(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost:
             return nodes, stats
         if ends:
             continue
+        cands, score = expand(pose, stats)
         fresh = []
-        for prim, end in strokes(checker, pose, motions, stroke, stats):
-            drive = -prim.direction if to_root else prim.direction
-            ng = g + prim.length + (cusp_cost if d0 and drive != d0 else 0.0)
-            ck = key(end)
+        for i, c in enumerate(cands):
+            drive = -c[6] if to_root else c[6]
+            ng = g + c[4] + (cusp_cost if d0 and drive != d0 else 0.0)
+            ck = c[0]
             if ck in closed or ng >= best.get(ck, math.inf):
                 continue
             best[ck] = ng
-            fresh.append((end, ng, prim, drive))
+            fresh.append((i, ng, drive))
         if fresh:
-            hs, aux = h([f[0] for f in fresh])
-            for (end, ng, prim, drive), hv, a in zip(fresh, hs, aux, strict=True):
-                nodes.append((end, ng, idx, prim, drive, a))
+            hs, aux = score([f[0] for f in fresh])
+            for (i, ng, drive), hv, a in zip(fresh, hs, aux, strict=True):
+                ck, x, y, th, length, curvature, direction = cands[i]
+                nodes.append((Pose(x, y, th), ng, idx, (length, curvature, direction), drive, a, ck))
                 heapq.heappush(heap, (ng + hv, ng, len(nodes) - 1))
     stats.why_stopped = "exhausted"
     return nodes, stats
@@ -195,7 +202,7 @@ def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: f
     budget = budget or EndBudget()
     open_clear, window = budget.open_clearance * v.width, budget.window * R
 
-    to_open = _open_distances(checker, root, open_clear, window)
+    to_open, opened = _open_distances(checker, root, open_clear, window)
 
     def h(poses):
         clear = checker.clearances(np.array([[p.x, p.y, p.theta] for p in poses]))
@@ -215,9 +222,13 @@ def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: f
             return True, len(apart) >= budget.keep
         return False, False
 
-    key = _cells(MIN_STROKE_FRACTION * min(v.length, v.width), 360)
-    nodes, stats = _best_first(checker, root, to_root, cusp_cost, motion_set(v, to_root), lattice_spacing(v)[1],
-                               key, h, terminal, budget.expansions, stop)
+    q, motions, stroke = MIN_STROKE_FRACTION * min(v.length, v.width), motion_set(v, to_root), lattice_spacing(v)[1]
+    if _sk is not None and checker.core is not None and \
+            max(abs(root.x), abs(root.y)) + window + 2 * stroke < 0.5 * _sk.CELL_OFFSET * q:
+        expand = ExitExpander(checker, motions, stroke, (q, HEADING_BINS), h, EXIT_WEIGHT, opened)
+    else:  # (numba off, or a scene so far from its origin that the packed cells could collide)
+        expand = Expander(checker, motions, stroke, _cells(q, HEADING_BINS), h)
+    nodes, stats = _best_first(root, to_root, cusp_cost, expand, terminal, budget.expansions, stop)
     kept = _spread(nodes, found, R, budget.keep)
     stats.found = len(kept)
     return [Exit(nodes[i][0], _path(nodes, i, to_root), nodes[i][1]) for i in kept], stats
@@ -255,9 +266,9 @@ def end_search(scene, checker: CollisionChecker, steer, cusp_cost: float, expans
                 return True, True
         return False, False
 
-    key = _cells(res, 72, (scene.bounds[0], scene.bounds[1]))
-    _, stats = _best_first(checker, scene.start, False, cusp_cost, motion_set(v, False, SEARCH_SCALES), stroke,
-                           key, h, terminal, expansions, stop)
+    expand = Expander(checker, motion_set(v, False, SEARCH_SCALES), stroke,
+                       _cells(res, 72, (scene.bounds[0], scene.bounds[1])), h)
+    _, stats = _best_first(scene.start, False, cusp_cost, expand, terminal, expansions, stop)
     if not tail:
         return None, stats
     prims = [p for p in tail[0].primitives if p.length > 0]
@@ -266,7 +277,8 @@ def end_search(scene, checker: CollisionChecker, steer, cusp_cost: float, expans
 
 def _open_distances(checker: CollisionChecker, root: Pose, open_clear: float, window: float):
     """The exits' heuristic (module docstring): a lookup at(x, y) of grid distances over the window about `root`
-    to the nearest cell where every pose is open, or to the window's edge (0 where none is reachable)."""
+    to the nearest cell where every pose is open, or to the window's edge (0 where none is reachable); and
+    (the grid, its distances), for the compiled lookup."""
     v, world = checker.vehicle, checker.world
     res = 0.5 * lattice_spacing(v)[0]
     xmin, ymin, xmax, ymax = world.bounds
@@ -285,7 +297,7 @@ def _open_distances(checker: CollisionChecker, root: Pose, open_clear: float, wi
         d = float(dist[grid.cell(x, y)])
         return d if math.isfinite(d) else 0.0
 
-    return at
+    return at, (grid, dist)
 
 
 def _distance_grid(scene, res: float, clearance: float, stop: Termination):
@@ -311,8 +323,10 @@ def _path(nodes, i: int, to_root: bool) -> tuple[Primitive, ...]:
     time (a goal search: each stroke reversed, in the opposite order)."""
     prims = []
     while i > 0:
-        prims.append(nodes[i][3])
-        i = nodes[i][2]
+        parent = nodes[i][2]
+        length, curvature, direction = nodes[i][3]
+        prims.append(Primitive(nodes[parent][0], length, curvature, direction))
+        i = parent
     prims.reverse()
     if not to_root:
         return tuple(prims)

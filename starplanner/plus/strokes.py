@@ -10,11 +10,15 @@ hit may land one refinement sub-hull apart where the kernel's compiled sweep rou
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
+
 import numpy as np
 
 from starplanner import _jit
 from starplanner.collision import MAX_SWEEP_HULLS, CollisionChecker
-from starplanner.geometry import Pose
+from starplanner.collision.footprint import body_box
+from starplanner.geometry import Pose, wrap_angle
 from starplanner.path import Primitive
 
 _wk = _jit.load("starplanner.steering._word_kernel")
@@ -58,19 +62,29 @@ def strokes(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats
 def _compiled_strokes(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats):
     """`strokes` in one compiled call (`plus._strokes_kernel`, the same strokes in the same order), or None
     where the kernel refuses a sweep (the Python path then asks the reference)."""
+    got = stroke_rows(checker, pose, np.array(motions, dtype=float).reshape(-1, 2), stroke, stats)
+    if got is None:
+        return None
+    n, out, ends = got
+    return [(Primitive(pose, float(r[3]), float(r[4]), int(r[5])), Pose(float(e[0]), float(e[1]), float(e[2])))
+            for r, e in zip(out[:n], ends[:n], strict=True)]
+
+
+def stroke_rows(checker: CollisionChecker, pose: Pose, motions: np.ndarray, stroke: float, stats):
+    """The compiled call behind `strokes`: (n, rows, end poses), the kept strokes in rows[:n] (x0, y0, theta0,
+    length, curvature, direction) and their end poses in ends[:n]; `motions` an (m, 2) float array. None where
+    the kernel refuses a sweep."""
     v = checker.vehicle
-    m = np.array(motions, dtype=float).reshape(-1, 2)
-    out, ends, counts = np.empty((2 * len(m), 6)), np.empty((2 * len(m), 3)), np.zeros(1, dtype=np.int64)
+    out, ends, counts = np.empty((2 * len(motions), 6)), np.empty((2 * len(motions), 3)), np.zeros(1, dtype=np.int64)
     w = checker.core
     min_stroke = MIN_STROKE_FRACTION * min(v.length, v.width)
     # floats whatever the pose holds: a scene's integer start would compile a second signature inside a plan
-    n = _sk.strokes(float(pose.x), float(pose.y), float(pose.theta), float(stroke), m, float(v.max_curvature),
+    n = _sk.strokes(float(pose.x), float(pose.y), float(pose.theta), float(stroke), motions, float(v.max_curvature),
                     float(min_stroke), 4.0 * checker.sweep_tolerance, MAX_SWEEP_HULLS, w.wf, w.wi, out, ends, counts)
     if n < 0:
         return None
     stats.sweeps += int(counts[0])
-    return [(Primitive(pose, float(r[3]), float(r[4]), int(r[5])), Pose(float(e[0]), float(e[1]), float(e[2])))
-            for r, e in zip(out[:n], ends[:n], strict=True)]
+    return n, out, ends
 
 
 def _driven(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats):
@@ -103,3 +117,63 @@ def _driven(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats
         out.append((prim, prim.end if ends is None else
                     Pose(float(ends[k, 0]), float(ends[k, 1]), float(ends[k, 2]))))
     return out, dirs
+
+
+class Expander:
+    """A pose's strokes for the end planner's search (`ends._best_first`) through `strokes`, with cells by
+    `key(pose)` and the heuristic and aux by `h(poses)` (for the kept strokes only)."""
+
+    def __init__(self, checker: CollisionChecker, motions, stroke: float, key: Callable, h: Callable):
+        self.checker, self.motions, self.stroke, self.key, self.h = checker, motions, stroke, key, h
+
+    def root(self, pose: Pose):
+        hs, aux = self.h([pose])
+        return self.key(pose), hs[0], aux[0]
+
+    def __call__(self, pose: Pose, stats):
+        got = strokes(self.checker, pose, self.motions, self.stroke, stats)
+        cands = [(self.key(end), end.x, end.y, end.theta, prim.length, prim.curvature, prim.direction)
+                 for prim, end in got]
+        return cands, lambda idx: self.h([got[i][1] for i in idx])
+
+
+class ExitExpander(Expander):
+    """The exit search's strokes in two compiled calls a pose (`stroke_rows`, then
+    `_strokes_kernel.exit_scores` for every end's cell, heuristic and clearance): the numbers of `Expander` with
+    `pack_cell` cells (`cells`: their size and heading bins) and the exits' heuristic (`weight` times the grid
+    distances of `opened`: the grid and its array), without a Python object a stroke. A pose whose sweep the kernel
+    refuses goes through `Expander` (the reference decides)."""
+
+    def __init__(self, checker: CollisionChecker, motions, stroke: float, cells: tuple[float, int], h: Callable,
+                 weight: float, opened):
+        q, bins = cells
+        super().__init__(checker, motions, stroke, lambda p: pack_cell(p.x, p.y, p.theta, q, bins), h)
+        self.array, self.q, self.bins, self.weight = np.array(motions, dtype=float).reshape(-1, 2), q, bins, weight
+        grid, dist = opened
+        self.grid = np.array([grid.x0, grid.y0, grid.resolution, grid.nx, grid.ny], dtype=float)
+        self.dist = np.ascontiguousarray(dist, dtype=float)
+        od = checker.obstacle_distance
+        self.edges, self.owner = od.edges, od.owner
+        self.body = np.array(body_box(checker.vehicle), dtype=float)
+        self.bounds = np.asarray(checker.world.bounds, dtype=float)
+
+    def __call__(self, pose: Pose, stats):
+        got = stroke_rows(self.checker, pose, self.array, self.stroke, stats)
+        if got is None:
+            return super().__call__(pose, stats)
+        n, rows, ends = got
+        keys, hs = np.empty(n, dtype=np.int64), np.empty(n)
+        clear = _sk.exit_scores(ends, n, self.q, self.bins, self.weight, self.grid, self.dist, self.body,
+                                self.edges, self.owner, self.bounds, keys, hs).tolist()
+        hs = hs.tolist()
+        cands = [(k, e[0], e[1], e[2], r[3], r[4], int(r[5]))
+                 for k, e, r in zip(keys.tolist(), ends[:n].tolist(), rows[:n].tolist(), strict=True)]
+        return cands, lambda idx: ([hs[i] for i in idx], [clear[i] for i in idx])
+
+
+def pack_cell(x: float, y: float, th: float, q: float, bins: int) -> int:
+    """The exit search's cell of a pose, (floor(x / q), floor(y / q), the heading in `bins`), as one integer
+    (`_strokes_kernel.pack_cell`'s): distinct cells give distinct integers within 2**21 cells of the origin."""
+    b = int(round(wrap_angle(th) / (2 * math.pi) * bins)) % bins
+    off, span = _sk.CELL_OFFSET, _sk.CELL_SPAN
+    return ((math.floor(x / q) + off) * span + (math.floor(y / q) + off)) * bins + b
