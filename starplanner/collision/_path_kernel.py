@@ -104,8 +104,8 @@ def _shift(bx, by):
 
 @njit(**_OPTS)
 def _split(prim, level, lo, hi, grow, wf, st, ts):
-    """Level `level` of the refinement: [lo, hi] in 16 (numpy.linspace's numbers) into ts[level], each sub-hull
-    grown by min(grow, its sagitta); st[level] = (lo, hi, growth, next sub-hull)."""
+    """Level `level` of the refinement: [lo, hi] in 16 (numpy.linspace's numbers) into ts[level], and
+    st[level] = (lo, hi, the sub-hulls' growth min(grow, a sub-hull's sagitta), the next sub-hull to test)."""
     step = (hi - lo) / 16
     for i in range(17):
         ts[level, i] = (i / 16 * (hi - lo) if step == 0 else i * step) + lo
@@ -135,7 +135,7 @@ def confirm(prim, lo, hi, grow, what, any_hit, wf, wi, bx, by, hx, hy):
     _split(prim, 0, lo, hi, grow, wf, st, ts)
     whats[0] = what
     level = 0
-    fresh = False  # whether (bx, by)[4:8] holds the footprint at ts[level, st[level, 3]]
+    fresh = False  # whether (bx, by)[4:8] holds the footprint at ts[level, j], the sub-hull about to be tested
     while level >= 0:
         j = int(st[level, 3])
         g = st[level, 2] - wf[CTOL]

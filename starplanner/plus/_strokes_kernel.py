@@ -9,7 +9,7 @@ pose (`_word_kernel._line_or_arc_end`, `Primitive.end`'s numbers). A sweep the k
 makes the call return -1: the caller asks the Python path, where the reference decides.
 
 `exit_scores` gives the exit search (`ends.end_exits`) what it needs of each stroke's end pose in one more call:
-its cell (`ends.pack_cell`'s number), its heuristic (`ends._open_distances`' lookup, weighted) and its footprint's
+its cell (`strokes.pack_cell`'s number), its heuristic (`ends._open_distances`' lookup, weighted) and its footprint's
 clearance (`_distance_kernel.footprint_clearances`, what `CollisionChecker.clearances` returns): the same numbers
 as the Python functions, one dispatch for all of a pose's strokes.
 """
@@ -91,7 +91,7 @@ def strokes(x, y, th, stroke, motions, kmax, min_stroke, backoff, max_hulls, wf,
 
 @njit(**_OPTS)
 def pack_cell(x, y, th, q, bins):
-    """`ends.pack_cell`: the cell (floor(x / q), floor(y / q), the heading in `bins`) as one integer."""
+    """`strokes.pack_cell`: the cell (floor(x / q), floor(y / q), the heading in `bins`) as one integer."""
     b = int(round(((th + math.pi) % (2.0 * math.pi) - math.pi) / (2.0 * math.pi) * bins)) % bins
     return ((math.floor(x / q) + CELL_OFFSET) * CELL_SPAN + (math.floor(y / q) + CELL_OFFSET)) * bins + b
 

@@ -173,7 +173,8 @@ class ExitExpander(Expander):
 
 def pack_cell(x: float, y: float, th: float, q: float, bins: int) -> int:
     """The exit search's cell of a pose, (floor(x / q), floor(y / q), the heading in `bins`), as one integer
-    (`_strokes_kernel.pack_cell`'s): distinct cells give distinct integers within 2**21 cells of the origin."""
+    (`_strokes_kernel.pack_cell`'s): distinct cells give distinct integers within 2**21 cells of the origin. Used
+    with the compiled exit search only (its constants are the kernel's; numba off, the search keeps tuple cells)."""
     b = int(round(wrap_angle(th) / (2 * math.pi) * bins)) % bins
     off, span = _sk.CELL_OFFSET, _sk.CELL_SPAN
     return ((math.floor(x / q) + off) * span + (math.floor(y / q) + off)) * bins + b
