@@ -208,3 +208,33 @@ def test_the_compiled_exit_search_finds_the_python_one_s_exits(monkeypatch):
     pairs = {(key(Pose(*p)), st_mod.pack_cell(*p, q, 360)) for p in poses}
     assert len({k for k, _ in pairs}) == len({k for _, k in pairs}) == len(pairs)  # one-to-one
     assert all(st_mod._sk.pack_cell(*p, q, 360) == st_mod.pack_cell(*p, q, 360) for p in poses)
+
+
+def test_poses_whose_sweep_the_kernel_refuses_take_the_python_strokes_with_the_same_cells(monkeypatch):
+    """Where the strokes kernel refuses a pose's sweep (too many hulls), the compiled exit search drives that pose
+    through the Python strokes and still keys it by packed cells: with a third of the poses refused (chosen by
+    the pose, so both searches refuse the same ones) its exits are the Python expander's, and the refused poses
+    are not handed to the kernel twice."""
+    from starplanner.plus import ends
+    from starplanner.plus import strokes as st_mod
+
+    real, calls = st_mod.stroke_rows, []
+
+    def refusing(checker, pose, motions, stroke, stats):
+        calls.append(pose)
+        return None if hash((pose.x, pose.y, pose.theta)) % 3 == 0 else real(checker, pose, motions, stroke, stats)
+
+    monkeypatch.setattr(st_mod, "stroke_rows", refusing)
+    refused = 0
+    for scene in (suite("hard-slots")[0], suite("hard-bays")[0]):
+        c, budget = scene.checker, ends.EndBudget(expansions=300)
+        calls.clear()
+        fast, fs = ends.end_exits(c, scene.goal, True, scene.vehicle.turning_radius, budget)
+        assert len(calls) == len(set(calls)) <= fs.expansions  # one kernel try for each pose expanded
+        refused += sum(hash((p.x, p.y, p.theta)) % 3 == 0 for p in calls)
+        with monkeypatch.context() as m:
+            m.setattr(ends, "_sk", None)
+            slow, ss = ends.end_exits(c, scene.goal, True, scene.vehicle.turning_radius, budget)
+        assert (fs.expansions, fs.sweeps) == (ss.expansions, ss.sweeps)
+        assert [(e.pose, e.cost, e.path) for e in fast] == [(e.pose, e.cost, e.path) for e in slow]
+    assert refused > 50

@@ -45,12 +45,18 @@ def strokes(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats
     than `MIN_STROKE_FRACTION` of the smaller side free are left out. The gentle arcs (curvature below
     1/R) are driven only in a direction where a stroke at 1/R or a straight one was cut short: in the open they
     add nothing the sharper strokes do not reach. A few compiled calls for all."""
-    v = checker.vehicle
-    kmax = v.max_curvature
     if _sk is not None and checker.core is not None:
         fast = _compiled_strokes(checker, pose, motions, stroke, stats)
         if fast is not None:
             return fast
+    return python_strokes(checker, pose, motions, stroke, stats)
+
+
+def python_strokes(checker: CollisionChecker, pose: Pose, motions, stroke: float, stats
+                   ) -> list[tuple[Primitive, Pose]]:
+    """`strokes` without its one compiled call: two compiled calls a group (or the reference's sweeps) and numpy
+    between them, where numba is off or the kernel refuses a sweep."""
+    kmax = checker.vehicle.max_curvature
     sharp = [(d, k) for d, k in motions if k == 0.0 or abs(k) >= kmax]
     out, cut_dirs = _driven(checker, pose, sharp, stroke, stats)
     gentle = [(d, k) for d, k in motions if 0.0 < abs(k) < kmax and d in cut_dirs]
@@ -130,8 +136,8 @@ class Expander:
         hs, aux = self.h([pose])
         return self.key(pose), hs[0], aux[0]
 
-    def __call__(self, pose: Pose, stats):
-        got = strokes(self.checker, pose, self.motions, self.stroke, stats)
+    def __call__(self, pose: Pose, stats, drive=strokes):
+        got = drive(self.checker, pose, self.motions, self.stroke, stats)
         cands = [(self.key(end), end.x, end.y, end.theta, prim.length, prim.curvature, prim.direction)
                  for prim, end in got]
         return cands, lambda idx: self.h([got[i][1] for i in idx])
@@ -159,8 +165,8 @@ class ExitExpander(Expander):
 
     def __call__(self, pose: Pose, stats):
         got = stroke_rows(self.checker, pose, self.array, self.stroke, stats)
-        if got is None:
-            return super().__call__(pose, stats)
+        if got is None:  # a sweep the kernel refuses: the Python path, where the reference decides
+            return super().__call__(pose, stats, python_strokes)
         n, rows, ends = got
         keys, hs = np.empty(n, dtype=np.int64), np.empty(n)
         clear = _sk.exit_scores(ends, n, self.q, self.bins, self.weight, self.grid, self.dist, self.body,
