@@ -204,7 +204,7 @@ def test_the_compiled_exit_search_finds_the_python_one_s_exits(monkeypatch):
     poses = [(float(x), float(y), float(t)) for x, y, t in zip(rng.normal(0, 3, 400), rng.normal(0, 3, 400),
                                                                 rng.uniform(-7, 7, 400), strict=True)]
     poses += [(x, 0.3, t) for x in (-q, -1e-12, 0.0, q - 1e-12, q) for t in (-math.pi, -0.0087, 0.0, 0.0088, 3.1415)]
-    key = ends._cells(q, 360)
+    key = st_mod.cells(q, 360)
     pairs = {(key(Pose(*p)), st_mod.pack_cell(*p, q, 360)) for p in poses}
     assert len({k for k, _ in pairs}) == len({k for _, k in pairs}) == len(pairs)  # one-to-one
     assert all(st_mod._sk.pack_cell(*p, q, 360) == st_mod.pack_cell(*p, q, 360) for p in poses)

@@ -182,10 +182,14 @@ class CompiledChecks:
         if self.core is None or _dk is None:
             return super().clearances(poses)
         poses = np.ascontiguousarray(np.atleast_2d(np.asarray(poses, dtype=float))[:, :3])
+        (front, rear, hw), edges, owner, bounds = self.clearance_arrays()
+        return _dk.footprint_clearances(poses, front, rear, hw, edges, owner, bounds)
+
+    def clearance_arrays(self):
+        """What `_distance_kernel.footprint_clearances` takes beside the poses (`body_box`, the obstacles' edges
+        and owners, the bounds); also for a kernel that calls it in its own loop (`_strokes_kernel.exit_scores`)."""
         od = self.obstacle_distance
-        front, rear, hw = body_box(self.vehicle)
-        return _dk.footprint_clearances(poses, front, rear, hw, od.edges, od.owner,
-                                        np.asarray(self.world.bounds, dtype=float))
+        return body_box(self.vehicle), od.edges, od.owner, np.asarray(self.world.bounds, dtype=float)
 
     # -- paths ----------------------------------------------------------------------------------------
 

@@ -53,11 +53,11 @@ import numpy as np
 
 from starplanner import _jit
 from starplanner.collision import CollisionChecker
-from starplanner.geometry import Pose, wrap_angle
+from starplanner.geometry import Pose
 from starplanner.grid import Grid, GridTooLarge, clearance_field, free_cells, grid_distances
 from starplanner.path import Path, Primitive
 from starplanner.planner import NEVER, Termination
-from starplanner.plus.strokes import MIN_STROKE_FRACTION, SEARCH_SCALES, ExitExpander, Expander, motion_set
+from starplanner.plus.strokes import MIN_STROKE_FRACTION, SEARCH_SCALES, ExitExpander, Expander, cells, motion_set
 
 SEARCH_WEIGHT = 2.0
 EXIT_WEIGHT = 4.0  # greedy: an exit found fast (the DAG then joins it to the guide by the cheapest words)
@@ -154,14 +154,6 @@ def _best_first(root: Pose, to_root: bool, cusp_cost: float, expand, terminal: C
     return nodes, stats
 
 
-def _cells(q: float, bins: int, origin=(0.0, 0.0)):
-    def key(p: Pose):
-        return (math.floor((p.x - origin[0]) / q), math.floor((p.y - origin[1]) / q),
-                int(round(wrap_angle(p.theta) / (2 * math.pi) * bins)) % bins)
-
-    return key
-
-
 def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: float, budget: EndBudget | None = None,
               stop: Termination = NEVER) -> tuple[list[Exit], EndStats]:
     """Poses out of the tight spot around `root`, cheapest first, each with its free path (module docstring).
@@ -227,7 +219,7 @@ def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: f
             max(abs(root.x), abs(root.y)) + window + 2 * stroke < 0.5 * _sk.CELL_OFFSET * q:
         expand = ExitExpander(checker, motions, stroke, (q, HEADING_BINS), h, EXIT_WEIGHT, opened)
     else:  # (numba off, or a scene so far from its origin that the packed cells could collide)
-        expand = Expander(checker, motions, stroke, _cells(q, HEADING_BINS), h)
+        expand = Expander(checker, motions, stroke, cells(q, HEADING_BINS), h)
     nodes, stats = _best_first(root, to_root, cusp_cost, expand, terminal, budget.expansions, stop)
     kept = _spread(nodes, found, R, budget.keep)
     stats.found = len(kept)
@@ -267,7 +259,7 @@ def end_search(scene, checker: CollisionChecker, steer, cusp_cost: float, expans
         return False, False
 
     expand = Expander(checker, motion_set(v, False, SEARCH_SCALES), stroke,
-                       _cells(res, 72, (scene.bounds[0], scene.bounds[1])), h)
+                       cells(res, 72, (scene.bounds[0], scene.bounds[1])), h)
     _, stats = _best_first(scene.start, False, cusp_cost, expand, terminal, expansions, stop)
     if not tail:
         return None, stats

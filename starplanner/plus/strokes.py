@@ -17,7 +17,6 @@ import numpy as np
 
 from starplanner import _jit
 from starplanner.collision import MAX_SWEEP_HULLS, CollisionChecker
-from starplanner.collision.footprint import body_box
 from starplanner.geometry import Pose, wrap_angle
 from starplanner.path import Primitive
 
@@ -158,10 +157,8 @@ class ExitExpander(Expander):
         grid, dist = opened
         self.grid = np.array([grid.x0, grid.y0, grid.resolution, grid.nx, grid.ny], dtype=float)
         self.dist = np.ascontiguousarray(dist, dtype=float)
-        od = checker.obstacle_distance
-        self.edges, self.owner = od.edges, od.owner
-        self.body = np.array(body_box(checker.vehicle), dtype=float)
-        self.bounds = np.asarray(checker.world.bounds, dtype=float)
+        body, self.edges, self.owner, self.bounds = checker.clearance_arrays()
+        self.body = np.array(body, dtype=float)
 
     def __call__(self, pose: Pose, stats):
         got = stroke_rows(self.checker, pose, self.array, self.stroke, stats)
@@ -177,10 +174,25 @@ class ExitExpander(Expander):
         return cands, lambda idx: ([hs[i] for i in idx], [clear[i] for i in idx])
 
 
+def cells(q: float, bins: int, origin=(0.0, 0.0)) -> Callable[[Pose], tuple[int, int, int]]:
+    """The end planner's cells: a pose's (floor((x - x0) / q), floor((y - y0) / q), its heading in `bins`), for
+    cells of side `q` from `origin` (x0, y0)."""
+
+    def key(p: Pose) -> tuple[int, int, int]:
+        return cell(p.x - origin[0], p.y - origin[1], p.theta, q, bins)
+
+    return key
+
+
+def cell(x: float, y: float, th: float, q: float, bins: int) -> tuple[int, int, int]:
+    """(floor(x / q), floor(y / q), the heading th in `bins`, a bin centred on each multiple of 2 pi / bins)."""
+    return math.floor(x / q), math.floor(y / q), int(round(wrap_angle(th) / (2 * math.pi) * bins)) % bins
+
+
 def pack_cell(x: float, y: float, th: float, q: float, bins: int) -> int:
-    """The exit search's cell of a pose, (floor(x / q), floor(y / q), the heading in `bins`), as one integer
-    (`_strokes_kernel.pack_cell`'s): distinct cells give distinct integers within 2**21 cells of the origin. Used
-    with the compiled exit search only (its constants are the kernel's; numba off, the search keeps tuple cells)."""
-    b = int(round(wrap_angle(th) / (2 * math.pi) * bins)) % bins
+    """The exit search's cell of a pose (`cell`) as one integer (`_strokes_kernel.pack_cell`'s): distinct cells
+    give distinct integers within 2**21 cells of the origin. Used with the compiled exit search only (its constants
+    are the kernel's; numba off, the search keeps tuple cells)."""
+    i, j, b = cell(x, y, th, q, bins)
     off, span = _sk.CELL_OFFSET, _sk.CELL_SPAN
-    return ((math.floor(x / q) + off) * span + (math.floor(y / q) + off)) * bins + b
+    return ((i + off) * span + (j + off)) * bins + b
