@@ -154,3 +154,109 @@ def test_subprocess_isolation_used_by_daemonic_workers():
     hang = dataclasses.replace(spec, planner="fault-hang", budget=0.2)
     msg, code, hung = _via_subprocess(hang, 2)
     assert msg is None and hung
+
+
+def test_a_killed_studys_journal_is_kept_and_a_cut_last_line_run_again(tmp_path, monkeypatch):
+    """A study records each run as a line of its journal; the next study in the folder writes the journal into
+    the table before anything else: a run whose line the kill cut short is run again, the others are not."""
+    import json
+
+    from starplanner.study import store
+
+    cfg = _cfg(["reeds-shepp"], suites=("paper", "narrow"), per=2, budgets=(1.0,))
+    first = _run(cfg, tmp_path, workers=1)
+    assert len(first) == 4 and not (tmp_path / store.JOURNAL).exists()  # settled at the end
+    rows = first.to_dict("records")
+    # the state a kill leaves: the table of the study before, two runs journalled, the third's line cut short
+    write_atomic(first.iloc[:1].reset_index(drop=True), tmp_path / "results.parquet")
+    lines = [json.dumps(_journal_row(r)) for r in rows[1:]]
+    (tmp_path / store.JOURNAL).write_text(lines[0] + "\n" + lines[1] + "\n" + lines[2][:len(lines[2]) // 2])
+    with pytest.raises(store.StudyError, match="already holds results"):  # neither --resume nor --overwrite
+        _run(cfg, tmp_path, workers=1)
+    kept = pd.read_parquet(tmp_path / "results.parquet")  # the refusal settled the journal first: nothing lost
+    assert sorted(kept["run_id"]) == sorted(r["run_id"] for r in rows[:3])
+    assert not (tmp_path / store.JOURNAL).exists()
+    ran = []
+    from starplanner.study import runner
+
+    real = runner.run_isolated
+    monkeypatch.setattr(runner, "run_isolated", lambda spec, grace: ran.append(spec) or real(spec, grace))
+    again = _run(cfg, tmp_path, workers=1, resume=True)
+    assert [s.run_id for s in ran] == [rows[3]["run_id"]]  # the cut one only
+    pd.testing.assert_frame_equal(again[DETERMINISTIC_COLS], first[DETERMINISTIC_COLS])
+
+
+def _journal_row(row: dict) -> dict:
+    """A results-table row as the journal holds it (JSON's values: None for a missing one)."""
+    return {k: (None if v is pd.NA or (isinstance(v, float) and v != v) else v.item() if hasattr(v, "item") else v)
+            for k, v in row.items()}
+
+
+def test_a_journal_line_that_is_not_a_row_is_a_one_line_error_naming_it(tmp_path):
+    from starplanner.study import store
+
+    _run(_cfg(["reeds-shepp"]), tmp_path, workers=1)
+    (tmp_path / store.JOURNAL).write_text("not json\n{}\n")
+    with pytest.raises(store.StudyError, match=r"results.journal.jsonl: line 1 is not a results row") as exc:
+        _run(_cfg(["reeds-shepp"]), tmp_path, workers=1, resume=True)
+    assert "\n" not in str(exc.value)
+
+
+def test_recording_a_run_does_not_rewrite_the_table(tmp_path, monkeypatch):
+    """The study's own process must not take the cores from the runs it times: a run is one journal line, the
+    table is written once, at the end."""
+    from starplanner.study import runner
+
+    writes = []
+    real = runner.write_atomic
+    monkeypatch.setattr(runner, "write_atomic", lambda df, path: writes.append(path.name) or real(df, path))
+    df = _run(_cfg(["reeds-shepp", "star"], suites=("paper", "narrow"), per=2), tmp_path, workers=2)
+    assert len(df) == 8 and writes == ["results.parquet"]
+
+
+def test_a_study_killed_through_the_console_script_resumes_without_running_its_recorded_runs_again(tmp_path):
+    """SIGKILL to `starplanner compare` while a run hangs (the study's process and every child): the recorded
+    runs survive in the journal and `--resume` runs only the one never recorded."""
+    import json
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import yaml
+
+    from starplanner.study import store
+
+    out = tmp_path / "out"
+
+    def config(planners):
+        f = tmp_path / f"c{len(planners)}.yaml"
+        f.write_text(yaml.safe_dump({"name": "t", "planners": planners, "suites": ["paper", "narrow"],
+                                     "scenes_per_suite": 2, "seeds": [0], "budgets": [1.0], "plugins": [FAULTS]}))
+        return str(f)
+
+    script = Path(sys.executable).parent / "starplanner"
+    cli = [str(script)] if script.exists() else [sys.executable, "-m", "starplanner"]
+    # scene by scene, one run at a time: Reeds-Shepp on fig9, three-polygons, narrow-3m, then the hang there
+    hang = config(["reeds-shepp", {"name": "fault-hang", "suites": ["narrow"]}])
+    proc = subprocess.Popen([*cli, "compare", "--config", hang, "--out", str(out), "--workers", "1",
+                             "--no-progress"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    journal = out / store.JOURNAL
+    try:
+        deadline = time.monotonic() + 120
+        while not (journal.exists() and journal.read_text().count("\n") >= 3):
+            assert proc.poll() is None and time.monotonic() < deadline, "the study ended or stalled before the hang"
+            time.sleep(0.1)
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    recorded = {r["run_id"]: r["wall_time_s"] for r in map(json.loads, journal.read_text().splitlines())}
+    assert len(recorded) == 3 and not (out / "results.parquet").exists()
+    done = subprocess.run([*cli, "compare", "--config", config(["reeds-shepp"]), "--out", str(out), "--workers",
+                           "1", "--resume", "--no-progress"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    df = pd.read_parquet(out / "results.parquet").set_index("run_id")
+    assert len(df) == 4 and set(df["planner"]) == {"reeds-shepp"} and not journal.exists()
+    assert {k: df.loc[k, "wall_time_s"] for k in recorded} == recorded  # the recorded runs were not run again

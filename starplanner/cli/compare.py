@@ -3,8 +3,9 @@
 Every planner on every scene (scene files and globs, whose suite is their folder's name; registered suites by
 name, `--suite`; or a config, `--config`, which `python -m experiments.run compare` passes for the built-in study),
 randomised planners once per seed, each run in an isolated child process killed from outside when it overruns, on
-this machine or a Dask cluster. `results.parquet` is written after every run (`--resume` continues an interrupted
-study), then the report: `summary.md`, `paired.csv`, `headline.md`, plots and `planner_arena.db`.
+this machine or a Dask cluster. Each finished run is a line of `results.journal.jsonl` at once, `results.parquet` is
+written when the study ends (`--resume` continues an interrupted study from both), then the report: `summary.md`,
+`paired.csv`, `headline.md`, plots and `planner_arena.db`.
 
 Everything is checked before any run starts (planners and their parameters, suites and scene files, the output
 folder, an existing results table, the Dask scheduler); a problem is one line, exit 2, and nothing is written.
@@ -35,8 +36,9 @@ def add_compare_parser(sub) -> argparse.ArgumentParser:
         "compare", help="run planners on scenes: a comparative study (tables, paired statistics, plots)",
         description="Every planner on every scene (files, registered suites or a study config), each run isolated "
                     "in a child process killed from outside when it overruns (a crash or a hang is that run's "
-                    "failure), on this machine or a Dask cluster. Writes results.parquet after every run (--resume "
-                    "continues), then summary.md, paired.csv, headline.md (the first planner against every other, "
+                    "failure), on this machine or a Dask cluster. Records every run at once in results.journal.jsonl "
+                    "and writes results.parquet at the end (--resume continues an interrupted study), then "
+                    "summary.md, paired.csv, headline.md (the first planner against every other, "
                     "paired), plots and planner_arena.db.")
     pc.add_argument("scenes", nargs="*", metavar="SCENE",
                     help="scene files or quoted globs ('scenes/**/*.json'); a file's suite is its folder's name")

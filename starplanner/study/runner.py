@@ -1,11 +1,13 @@
 """Running a study: every run of its config not yet in the results table, in isolation, on this machine or a
-Dask cluster; results written atomically after every run, so an interrupted study loses nothing and
-`resume=True` skips what is already there.
+Dask cluster; every finished run recorded at once (a synced line of the journal), so an interrupted study loses
+nothing and `resume=True` skips what is already there.
 
 Executors: `local` (a pool of `workers` slots on this machine) and `dask` (tasks on a Dask cluster: a scheduler
 address, or a LocalCluster started here). Workers build their own planners and OMPL objects from the run's
 `RunSpec` (plain data), so nothing unpicklable crosses the wire; what they run is
-`starplanner.study.execute.run_isolated`, in the installed package.
+`starplanner.study.execute.run_isolated`, in the installed package. Each finished run is one line of the folder's
+journal (`store.Journal`); the table is written from it once, at the end (`store.settle` does it for a study that
+was killed), so recording a run costs this process a tenth of a millisecond, not a rewrite of the table.
 """
 
 from __future__ import annotations
@@ -21,7 +23,16 @@ import pandas as pd
 from starplanner.planner import SOLVED
 from starplanner.study.execute import run_isolated
 from starplanner.study.spec import RunSpec
-from starplanner.study.store import keep_results, prepare_out, read_results, result_row, to_frame, write_atomic
+from starplanner.study.store import (
+    Journal,
+    keep_results,
+    prepare_out,
+    read_results,
+    result_row,
+    settle,
+    to_frame,
+    write_atomic,
+)
 
 
 class Progress:
@@ -58,6 +69,7 @@ def run_study(specs: list[RunSpec], out: Path, *, study: str, workers: int | Non
               grace: float = 10.0, overwrite: bool = False) -> pd.DataFrame:
     """Run every spec (a study's runs, `spec.expand`) not yet in `out/results.parquet`, the rows named `study`;
     returns the full results table."""
+    settle(out)  # a killed study's journal into its table first: then kept, resumed, refused or moved aside
     prepare_out(out, specs, resume=resume, overwrite=overwrite)  # refuses a user's folder; manifest, scenes.json
     results_path = out / "results.parquet"
     rows: list[dict] = []
@@ -81,11 +93,27 @@ def run_study(specs: list[RunSpec], out: Path, *, study: str, workers: int | Non
     bar = Progress([sp.budget for sp in specs], progress)
     workers = workers or os.cpu_count() or 1
 
+    journal = Journal(out)
+
     def record(spec: RunSpec, out_: dict) -> None:
-        rows.append(result_row(spec, out_, study))
-        write_atomic(to_frame(rows), results_path)
+        row = result_row(spec, out_, study)
+        journal.append(row)
+        rows.append(row)
         bar.update(out_.get("status") == SOLVED, spec.budget)
 
+    try:
+        _run_all(specs, record, workers, executor, scheduler, grace)
+    finally:
+        journal.close()
+    df = to_frame(rows) if rows else to_frame([])
+    df = df.sort_values(["suite", "scene", "planner", "budget_s", "seed"], kind="stable").reset_index(drop=True)
+    write_atomic(df, results_path)
+    journal.path.unlink()
+    return df
+
+
+def _run_all(specs: list[RunSpec], record, workers: int, executor: str, scheduler: str | None, grace: float) -> None:
+    """Every spec, isolated, on the executor; `record` called in this thread as each run finishes."""
     if executor == "local":
         from concurrent.futures import ThreadPoolExecutor, as_completed
 
@@ -120,9 +148,5 @@ def run_study(specs: list[RunSpec], out: Path, *, study: str, workers: int | Non
                 cluster.close()
     else:
         raise ValueError("executor must be 'local' or 'dask'")
-    df = to_frame(rows) if rows else to_frame([])
-    df = df.sort_values(["suite", "scene", "planner", "budget_s", "seed"], kind="stable").reset_index(drop=True)
-    write_atomic(df, results_path)
-    return df
 
 

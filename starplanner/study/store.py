@@ -1,5 +1,13 @@
 """A study's folder: its results table, the scenes it ran, its manifest, and the rules that keep a user's files safe.
 
+While a study runs, each finished run is one line appended to `results.journal.jsonl` (`Journal`: flushed and
+synced, about a tenth of a millisecond a run); the table `results.parquet` is written once, when the study ends,
+from the table it started with and the journal (`settle`). Rewriting the whole table after every run, as this
+module once did, cost the study's own process about 0.1 s of CPU a run at 6,000 rows: on a machine whose cores
+the runs fill, that time was taken from the runs being timed. A study that was killed leaves its journal; the next
+study in the folder settles it into the table first, so `--resume` skips those runs and nothing is lost (a last
+line cut short by the kill is the run that did not finish, and is run again).
+
 A study writes only into a folder that is new, empty or a study's own (`prepare_out`): one holding its manifest
 `.study.json` (the files the study wrote) or a results table. A folder holding anything else is refused before any
 run starts, so no user's `summary.md` is ever replaced. A study never deletes results:
@@ -35,7 +43,8 @@ from starplanner.study.spec import COLUMNS, DTYPES, OUTCOME_DTYPES, SPEC_DTYPES,
 MANIFEST = ".study.json"  # hidden: a glob over the folder for scene files (`*.json`) never picks it up
 SCENES = "scenes.json.gz"  # (not *.json: a scene-file glob over the folder must not match it)
 RUNS = "runs.csv.gz"  # the compact per-run table git keeps (`write_runs`): every column but the paths
-_OWN = {"results.parquet", "results-previous.parquet", "results-stale.parquet", MANIFEST, SCENES}
+JOURNAL = "results.journal.jsonl"  # a running study's finished runs, one JSON line each (`Journal`, `settle`)
+_OWN = {"results.parquet", "results-previous.parquet", "results-stale.parquet", MANIFEST, SCENES, JOURNAL}
 MAX_SLUG = 80  # characters of a scene or suite name kept in a file name (the hash tells longer ones apart)
 
 
@@ -171,6 +180,68 @@ def write_atomic(df: pd.DataFrame, path: Path) -> None:
     tmp = path.with_suffix(path.suffix + ".tmp")
     df.to_parquet(tmp, index=False)
     os.replace(tmp, path)
+
+
+def _plain(value):
+    """A numpy scalar as the Python value JSON writes (the rows' other values are JSON's own)."""
+    if hasattr(value, "item"):
+        return value.item()
+    raise TypeError(f"a results row holds a {type(value).__name__}, which the journal cannot write")
+
+
+class Journal:
+    """The finished runs of a study that is running: one JSON line a run (a `result_row`), appended to
+    `folder/results.journal.jsonl`, flushed and synced before the next run is recorded, so a study killed at
+    any moment keeps every run it recorded. `settle` turns the journal into the results table."""
+
+    def __init__(self, folder: Path):
+        self.path = folder / JOURNAL
+        self._file = open(self.path, "a", encoding="utf-8")  # noqa: SIM115 (closed by `close`)
+
+    def append(self, row: dict) -> None:
+        self._file.write(json.dumps(row, default=_plain) + "\n")
+        self._file.flush()
+        os.fsync(self._file.fileno())
+
+    def close(self) -> None:
+        self._file.close()
+
+
+def read_journal(path: Path) -> list[dict]:
+    """The rows of a journal (`Journal`). A last line cut short (the study was killed while writing it) is left
+    out: that run is not recorded and is run again. Any other line that is not a row is a StudyError naming the
+    file and the line."""
+    lines = path.read_text(encoding="utf-8").split("\n")  # a whole file ends with a newline: lines[-1] == ""
+    rows = []
+    for k, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except ValueError:
+            if k == len(lines):  # no newline after it: the write the kill cut short
+                break
+            row = None
+        if not isinstance(row, dict) or "run_id" not in row:
+            raise StudyError(f"{path}: line {k} is not a results row; move the file away to start again")
+        rows.append(row)
+    return rows
+
+
+def settle(folder: Path) -> int:
+    """Write the journal a study left in `folder` (`Journal`) into its results table, then remove the journal;
+    how many runs it held (0, and nothing touched, where there is no journal or the folder is not a study's). A
+    run in both (a study killed between writing the table and removing the journal) is kept once, as the journal
+    has it."""
+    path, results = folder / JOURNAL, folder / "results.parquet"
+    if not path.exists() or (_manifest(folder) is None and not results.exists()):  # not a study's folder: untouched
+        return 0
+    new = read_journal(path)
+    old = read_results(results).to_dict("records") if results.exists() else []
+    ids = {r["run_id"] for r in new}
+    write_atomic(to_frame([r for r in old if r["run_id"] not in ids] + new), results)
+    path.unlink()
+    return len(new)
 
 
 
