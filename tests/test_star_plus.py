@@ -318,3 +318,37 @@ def test_a_planner_plus_shortcut_is_its_path_through_star_plus_own_shortener(sce
         assert post.path.length < raw.path.length - 1e-3
     else:
         assert raw.path.cusps == 1 and post.path.cusps == 0 and post.path.length > raw.path.length
+
+
+@pytest.mark.parametrize("scene_name", ["bay-small-0.8m-reverse", "gap-diag45-small-1m", "clutter-small-1",
+                                        "parallel-car-x1.5", "deadend-car-2.5m-goal-inside"])
+def test_the_compiled_ranking_of_a_nodes_predecessors_is_the_python_one(scene_name, monkeypatch):
+    """Every ranking star-plus's DAG passes ask for on a hard scene, compiled (`_rank_kernel.ranked`) and in
+    Python with OMPL's distance (`ranked_connections`): the same predecessors in the same order, the same number
+    of exact lengths, costs equal to rounding."""
+    from starplanner.plus import connections, shortcut
+    from starplanner.plus.shortcut import ShortcutStats
+
+    if not connections.compiled_ranking_available(Steer(1.0)):
+        pytest.skip("numba is off")
+    scene = next(s for n in ("hard-bays", "hard-diagonal", "hard-clutter", "hard-parallel", "hard-deadends")
+                 for s in suite(n) if s.name == scene_name)
+    seen = []
+    real = connections.compiled_ranking
+
+    def both(dp, j, bound, m):
+        before = dp.stats.distances
+        got = real(dp, j, bound, m)
+        stats = ShortcutStats()
+        want = connections.ranked_connections(
+            j, dp.nodes, dp.xy, dp.cost, dp.steer, bound, m, stats, dp.gain, dp.chords,
+            lambda i: dp.opts.cusp_cost * connections.cusps_guess(dp.nodes[i].pose, dp.nodes[j].pose, dp.arrive[i]))
+        seen.append((got, want, dp.stats.distances - before, stats.distances))
+        return got
+
+    monkeypatch.setattr(shortcut, "compiled_ranking", both)
+    assert get_planner("star-plus").plan(scene, time_limit=30).solved
+    assert len(seen) > 20 and sum(len(w) for _, w, _, _ in seen) > 40
+    for got, want, n_got, n_want in seen:
+        assert [i for _, i in got] == [i for _, i in want] and n_got == n_want
+        assert all(abs(a - b) <= 1e-9 * max(1.0, b) for (a, _), (b, _) in zip(got, want, strict=True))

@@ -18,6 +18,8 @@ from starplanner.scene import Pose
 from starplanner.steering import Steer
 from starplanner.steering.steer import rs_word_rows
 
+_rank = _jit.load("starplanner.plus._rank_kernel")
+
 
 def cusps_guess(a: Pose, b: Pose, arriving: int) -> int:
     """A guess, never a verdict, of the cusps a connection a -> b costs: it leaves a in the direction b lies
@@ -70,6 +72,18 @@ def ranked_connections(j, nodes, xy, cost, steer: Steer, bound: float, m: int, s
     return best
 
 
+def compiled_ranking(dp, j: int, bound: float, m: int) -> list[tuple[float, int]]:
+    """`ranked_connections` into node j of the DAG pass `dp` (`shortcut._Pass`) for a car that reverses, in one
+    compiled call (`_rank_kernel.ranked`: the same steps, the module says what differs in how)."""
+    out = np.empty((m + 1, 2))
+    d = dp.chords.distance
+    count, distances = _rank.ranked(j, dp.poses, dp.xy, dp.cost, dp.arrive, float(bound), m, dp.gain,
+                                    float(dp.steer.radius), float(dp.opts.cusp_cost), dp.chords.ends,
+                                    dp.chords.union is not None, d.edges, d.owner, out)
+    dp.stats.distances += distances
+    return [(float(out[k, 0]), int(out[k, 1])) for k in range(count)]
+
+
 class ChordTest:
     """A ranking heuristic, never a verdict: a connection whose chord (tracking point, start to end) passes
     within the body's inner radius of an obstacle or the bounds almost always collides, so it is not even
@@ -107,6 +121,11 @@ def word_cost(prims: list[Primitive], arriving: int, cusp_cost: float) -> float:
 
 def compiled_words_available() -> bool:
     return _jit.enabled()
+
+
+def compiled_ranking_available(steer: Steer) -> bool:
+    """Whether `compiled_ranking` serves this steering: Reeds-Shepp (a car that reverses), numba on."""
+    return steer.reverse and _rank is not None
 
 
 def python_words(dp, chunk: list[int], j: int):

@@ -38,6 +38,8 @@ from starplanner.path import Path, Primitive, last_direction
 from starplanner.planner import NEVER, Termination
 from starplanner.plus.connections import (
     ChordTest,
+    compiled_ranking,
+    compiled_ranking_available,
     compiled_words,
     compiled_words_available,
     cusps_guess,
@@ -259,7 +261,7 @@ def shortcut(guide: Path, start: Pose, goal: Pose, checker: CollisionChecker, st
     stats.nodes = n
     xy = np.array([[nd.pose.x, nd.pose.y] for nd in nodes])
     cost = np.full(n, np.inf)
-    arrive = [0] * n
+    arrive = np.zeros(n, dtype=np.int64)  # the direction each node is reached in (0: not yet, or standing)
     back: list[tuple[int, list[Primitive]] | None] = [None] * n
     cost[0] = 0.0
     dp = _Pass(checker, steer, opts, stats, nodes, xy, cost, arrive, back, stop)
@@ -281,7 +283,7 @@ class _Pass:
     nodes: list[GuideNode]
     xy: np.ndarray
     cost: np.ndarray
-    arrive: list[int]
+    arrive: np.ndarray
     back: list
     stop: Termination
 
@@ -289,6 +291,8 @@ class _Pass:
         v = self.checker.vehicle
         self.gain = 1e-4 * v.turning_radius  # smaller gains are not worth a word and a sweep
         self.chords = ChordTest(self.checker, self.xy)
+        self.poses = np.array([[nd.pose.x, nd.pose.y, nd.pose.theta] for nd in self.nodes], dtype=float)
+        self.compiled = compiled_ranking_available(self.steer)
         # the shortest word may buy length with cusps that cost more than they save: the forward-only (Dubins)
         # connection is then the cheaper one (what PC's end maneuvers give a start facing the wrong way)
         self.forward = Steer(self.steer.radius, reverse=False) if self.steer.reverse and self.opts.cusp_cost > 0 \
@@ -317,9 +321,12 @@ class _Pass:
         opts, nodes, cost, arrive, stats = self.opts, self.nodes, self.cost, self.arrive, self.stats
         batch = opts.batch
         m_words = opts.max_words if full else batch
-        ranked = ranked_connections(j, nodes, self.xy, cost, self.steer, bound, m_words, stats, self.gain,
-                                    self.chords, lambda i, pj=nodes[j].pose: opts.cusp_cost * cusps_guess(
-                                        nodes[i].pose, pj, arrive[i]))
+        if self.compiled:
+            ranked = compiled_ranking(self, j, bound, m_words)
+        else:
+            ranked = ranked_connections(j, nodes, self.xy, cost, self.steer, bound, m_words, stats, self.gain,
+                                        self.chords, lambda i, pj=nodes[j].pose: opts.cusp_cost * cusps_guess(
+                                            nodes[i].pose, pj, arrive[i]))
         words_of = compiled_words if self.steer.reverse and compiled_words_available() else python_words
         for k in range(0, len(ranked), batch):  # cheapest first, a batch of words at a time
             chunk = [i for _exact, i in ranked[k:k + batch]]
