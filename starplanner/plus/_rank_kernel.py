@@ -6,10 +6,10 @@ less the gain, the chord screen (`connections.ChordTest`: the chord nearer than 
 bound the exact Reeds-Shepp length plus the guessed cusp cost (`connections.cusps_guess`), the m best kept with
 the twin rule. Two things differ from the Python loop, neither in what it returns: the chord of a predecessor is
 tested only when the loop reaches it (the loop stops at the first lower bound past the limit, and the limit moves
-only when a predecessor is taken, so a chord the loop never reaches is never needed), and the exact length is the
-shortest of `_rs_kernel`'s candidate words (OMPL's distance, which the Python loop calls, is the same minimum
-computed by other formulas: the two agree to rounding, which can reorder two predecessors whose costs tie to
-about 1e-15 m). The tests hold the two rankings to each other.
+only when a predecessor is taken, so a chord the loop never reaches is never needed), and the exact length is
+`_word_kernel.rs_length`, the shortest of the compiled candidate words (OMPL's distance, which the Python loop calls,
+is the same minimum computed by other formulas: the two agree to rounding, which can reorder two predecessors whose
+costs tie to about 1e-15 m). The tests hold the two rankings to each other.
 """
 
 from __future__ import annotations
@@ -20,28 +20,9 @@ import numpy as np
 from numba import njit
 
 from starplanner.collision import _distance_kernel as _dk
-from starplanner.steering import _rs_kernel as _rk
 from starplanner.steering import _word_kernel as _wk
 
 _OPTS = {"cache": True, "error_model": "python"}
-
-
-@njit(**_OPTS)
-def rs_length(a, b, radius):
-    """The shortest Reeds-Shepp length from pose a to pose b (x, y, theta): the least of the candidate words'
-    total lengths (`_rs_kernel._enumerate`), in metres."""
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    c, s = math.cos(a[2]), math.sin(a[2])
-    lengths, count, found, _best = _rk._enumerate((c * dx + s * dy) / radius, (-s * dx + c * dy) / radius,
-                                                  _wk.wrap(b[2] - a[2]), _wk.TABLE)
-    least = math.inf
-    for i in range(lengths.shape[0]):
-        if found[i]:
-            t = 0.0
-            for k in range(count[i]):
-                t += abs(lengths[i, k])
-            least = min(least, t)
-    return least * radius
 
 
 @njit(**_OPTS)
@@ -96,7 +77,7 @@ def ranked(j, poses, xy, cost, arrive, bound, m, gain, radius, cusp_cost, ends, 
             if _chord_near(xy, i, j, need, edges, owner):
                 continue
         distances += 1
-        e = cost[i] + rs_length(poses[i], poses[j], radius) + cusp_cost * cusps_guess(poses[i], poses[j], arrive[i])
+        e = cost[i] + _wk.rs_length(poses[i], poses[j], radius) + cusp_cost * cusps_guess(poses[i], poses[j], arrive[i])
         if e < limit:
             twin = -1
             for k in range(count):

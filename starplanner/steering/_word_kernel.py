@@ -59,6 +59,35 @@ def _arrives(a, b, kinds, lengths, count, radius):
 
 
 @njit(**_OPTS)
+def _total(lengths, count):
+    """A candidate's length in radii: its segments' absolute lengths summed in order (`Word.length`'s sum)."""
+    t = 0.0
+    for j in range(count):
+        t += abs(lengths[j])
+    return t
+
+
+@njit(**_OPTS)
+def candidates(a, b, radius):
+    """`_rs_kernel._enumerate` for the poses a, b (x, y, theta): b in a's frame, in radii."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return _rk._enumerate((c * dx + s * dy) / radius, (-s * dx + c * dy) / radius, wrap(b[2] - a[2]), TABLE)
+
+
+@njit(**_OPTS)
+def rs_length(a, b, radius):
+    """The shortest Reeds-Shepp length from a to b in metres: the least candidate's (OMPL's distance, computed by
+    other formulas, agrees to rounding). No word is built or verified: a length to rank by."""
+    lengths, count, found, _best = candidates(a, b, radius)
+    least = math.inf
+    for i in range(lengths.shape[0]):
+        if found[i]:
+            least = min(least, _total(lengths[i], count[i]))
+    return least * radius
+
+
+@njit(**_OPTS)
 def _choose(a, b, radius, lengths, count, found, best):
     """The slot `shortest_word` returns, or NO_WORD."""
     if best >= 0 and _arrives(a, b, TYPES[best], lengths[best], count[best], radius):
@@ -67,10 +96,7 @@ def _choose(a, b, radius, lengths, count, found, best):
     total = np.full(n, np.inf)
     for i in range(n):
         if found[i]:
-            t = 0.0
-            for j in range(count[i]):
-                t += abs(lengths[i, j])
-            total[i] = t
+            total[i] = _total(lengths[i], count[i])
     order = np.argsort(total, kind="mergesort")  # stable: ties keep the slots' order
     for i in order:
         if not found[i]:
@@ -98,10 +124,7 @@ def rs_primitives(a, b, radius, out):
     if math.hypot(a[0] - b[0], a[1] - b[1]) == 0 and abs(wrap(a[2] - b[2])) == 0:
         out[0, 0], out[0, 1], out[0, 2], out[0, 3], out[0, 4], out[0, 5] = a[0], a[1], a[2], 0.0, 0.0, 1.0
         return 1
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    c, s = math.cos(a[2]), math.sin(a[2])
-    lengths, count, found, best = _rk._enumerate((c * dx + s * dy) / radius, (-s * dx + c * dy) / radius,
-                                                 wrap(b[2] - a[2]), TABLE)
+    lengths, count, found, best = candidates(a, b, radius)
     i = _choose(a, b, radius, lengths, count, found, best)
     if i == NO_WORD:
         return NO_WORD

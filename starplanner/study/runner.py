@@ -7,7 +7,7 @@ address, or a LocalCluster started here). Workers build their own planners and O
 `RunSpec` (plain data), so nothing unpicklable crosses the wire; what they run is
 `starplanner.study.execute.run_isolated`, in the installed package. Each finished run is one line of the folder's
 journal (`store.Journal`); the table is written from it once, at the end (`store.settle` does it for a study that
-was killed), so recording a run costs this process a tenth of a millisecond, not a rewrite of the table.
+was killed), so recording a run costs this process about 0.13 ms of CPU, not a rewrite of the table.
 """
 
 from __future__ import annotations

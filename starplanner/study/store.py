@@ -1,12 +1,12 @@
 """A study's folder: its results table, the scenes it ran, its manifest, and the rules that keep a user's files safe.
 
 While a study runs, each finished run is one line appended to `results.journal.jsonl` (`Journal`: flushed and
-synced, about a tenth of a millisecond a run); the table `results.parquet` is written once, when the study ends,
-from the table it started with and the journal (`settle`). Rewriting the whole table after every run, as this
-module once did, cost the study's own process about 0.1 s of CPU a run at 6,000 rows: on a machine whose cores
-the runs fill, that time was taken from the runs being timed. A study that was killed leaves its journal; the next
-study in the folder settles it into the table first, so `--resume` skips those runs and nothing is lost (a last
-line cut short by the kill is the run that did not finish, and is run again).
+synced, about 0.13 ms of CPU and 0.3 ms of wall clock a run, measured); the table `results.parquet` is written
+once, when the study ends, from the table it started with and the journal (`settle`). Rewriting the whole table
+after every run, as this module once did, cost the study's own process about 0.1 s of CPU a run at 6,000 rows: on
+a machine whose cores the runs fill, that time was taken from the runs being timed. A study that was killed leaves
+its journal; the next study in the folder settles it into the table first, so `--resume` skips those runs and
+nothing is lost (a last line cut short by the kill is the run that did not finish, and is run again).
 
 A study writes only into a folder that is new, empty or a study's own (`prepare_out`): one holding its manifest
 `.study.json` (the files the study wrote) or a results table. A folder holding anything else is refused before any
