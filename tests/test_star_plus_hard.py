@@ -100,6 +100,20 @@ def test_a_rack_slot_the_close_guides_miss_is_found_with_more_room():
     assert r.solved, r.reason
 
 
+def test_the_exit_search_stops_once_no_new_exit_comes_with_the_whole_budget_s_exits():
+    # a rack slot's goal: the way out is one corridor, so the exits crowd (none apart from the earlier ones) and
+    # the eight spread exits never come; patience ends the search well inside its budget, with the same exits
+    from starplanner.plus.ends import EndBudget, end_exits
+
+    s = _scene("hard-racks", "racks-small-x1.05-0")
+    R = s.vehicle.turning_radius
+    patient, st = end_exits(s.checker, s.goal, True, R, EndBudget(patience=1000))
+    whole, st_whole = end_exits(s.checker, s.goal, True, R, EndBudget(patience=10**6))
+    assert st_whole.why_stopped == "expansions" and st_whole.expansions == 3000
+    assert st.why_stopped == "patience" and st.expansions < 0.75 * st_whole.expansions
+    assert [(e.pose, e.cost) for e in patient] == [(e.pose, e.cost) for e in whole]
+
+
 @pytest.mark.parametrize("suite_name,name", [("hard-bays", "bay-small-0.8m-reverse"),
                                              ("hard-diagonal", "gap-diag45-small-0.8m")])
 def test_anytime_rounds_are_deterministic_and_never_worse(suite_name, name):

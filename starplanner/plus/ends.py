@@ -69,12 +69,17 @@ _sk = _jit.load("starplanner.plus._strokes_kernel")
 @dataclass(frozen=True)
 class EndBudget:
     """How far one search for exits may go: `expansions`, the `window` (in R about the root), an exit's clearance
-    (`open_clearance`, in body widths) and how many exits to return (`keep`)."""
+    (`open_clearance`, in body widths), how many exits to return (`keep`), and `patience`: once it has an exit,
+    the search stops after this many expansions without a new one (apart from the earlier ones). Exits crowd
+    where the way out is one corridor (a rack's slot, a parallel slot's far side): there the `keep` spread exits
+    never come and, without patience, the search ran its whole budget and found no more (1000 was set on the `hard-*`
+    suites and the older suites: every path there the same as with the whole budget, 750 changed one)."""
 
     expansions: int = 3000
     window: float = 3.0
     open_clearance: float = 0.5
     keep: int = 8
+    patience: int = 1000
 
 
 @dataclass(frozen=True)
@@ -202,8 +207,12 @@ def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: f
 
     found: list[int] = []
     apart: list[Pose] = []  # exits, in the order found, none within R / 4 and 30 degrees of an earlier one
+    popped = [0, 0]  # expansions so far, and at the last exit apart from the earlier ones
 
     def terminal(idx, nodes):
+        popped[0] += 1
+        if apart and popped[0] - popped[1] > budget.patience:
+            return True, True
         if idx == 0:
             return False, False
         pose, clear = nodes[idx][0], nodes[idx][5]
@@ -211,6 +220,7 @@ def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: f
             found.append(idx)
             if _apart(pose, apart, R):
                 apart.append(pose)
+                popped[1] = popped[0]
             return True, len(apart) >= budget.keep
         return False, False
 
@@ -221,6 +231,8 @@ def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: f
     else:  # (numba off, or a scene so far from its origin that the packed cells could collide)
         expand = Expander(checker, motions, stroke, cells(q, HEADING_BINS), h)
     nodes, stats = _best_first(root, to_root, cusp_cost, expand, terminal, budget.expansions, stop)
+    if stats.why_stopped == "found" and len(apart) < budget.keep:
+        stats.why_stopped = "patience"
     kept = _spread(nodes, found, R, budget.keep)
     stats.found = len(kept)
     return [Exit(nodes[i][0], _path(nodes, i, to_root), nodes[i][1]) for i in kept], stats

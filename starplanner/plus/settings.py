@@ -51,6 +51,9 @@ class PlusSettings:
     # the end planner (`ends.py`)
     end_expansions: int = setting(integer("end_expansions", 3000, "expansions of the end planner at a tight end (0: "
                                                                  "none)", low=0, high=1_000_000))
+    end_patience: int = setting(integer("end_patience", 1000, "expansions of the end planner's exit search "
+                                                             "without a new exit, after which it stops",
+                                        low=1, high=1_000_000))
     end_window: float = setting(number("end_window", 3.0, "the end planner's window about a tight end, in turning "
                                                            "radii", low=0.0, low_open=True, high=1000.0))
     open_clearance: float = setting(number("open_clearance", 0.5, "footprint clearance, in body widths, at which an "
