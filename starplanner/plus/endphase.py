@@ -24,8 +24,8 @@ def end_phase(run, stop: Termination) -> None:
     the exits at the tight ends as extra DAG nodes of every guide; where no guide reaches an end (it lies inside
     an offset polygon: a touching start), guides planned from that end's best exits; where the short search found
     nothing and nothing else gave a path, the best detours, or every path came from those exits, the search to
-    the goal (with its full budget where no guide reached an end: there it finds shorter paths than the exits'
-    guides).
+    the goal (with its full budget where nothing else gave a path, or where every path came from the exits and
+    the goal is open: there it finds shorter paths than the exits' guides).
     Scenes that need it: bays, slots, dead ends and touching starts (`tests/test_star_plus_ends.py`)."""
     from starplanner.plus import guides as gd
 
@@ -53,7 +53,11 @@ def end_phase(run, stop: Termination) -> None:
     unreached = bool(run.cands) and all(c.source.endswith("+exits") for c in run.cands)
     if s.search_expansions and not searched and not stop() and (run.detours() or unreached):
         short = max(1, s.search_expansions // SHORT_SHARE)
-        _search(run, s.search_expansions if not run.cands or unreached else short, stop)
+        # the whole budget where nothing else gave a path, or where no guide reached the start and the goal is
+        # open (a touching start: there the search finds shorter paths than the exits' guides); it reaches the
+        # goal by exact words, seldom free into a tight goal (a 2% slot: 5,000 expansions for none)
+        full = not run.cands or (unreached and not tight[1])
+        _search(run, s.search_expansions if full else short, stop)
 
 
 def _search(run, expansions: int, stop: Termination) -> None:
