@@ -92,14 +92,16 @@ def test_a_touching_start_is_searched_from_where_no_guide_begins():
     assert exits and _cost(r, s) < min(exits) < _cost(star, s)
 
 
-def test_a_tight_goal_only_the_exits_reach_gets_the_short_search_only():
+def test_a_tight_goal_only_the_exits_reach_gets_one_short_search_only():
     # the goal 2% of the width from the curb, inside every offset polygon: only guides planned to its exits reach
     # it, and the search to the goal, which reaches it by exact words, seldom finds one free into the slot (its
-    # whole budget of 5,000 expansions found none here); the short search is all it gets
+    # whole budget of 5,000 expansions found none here); the short search is all it gets, and once: it ran
+    # before the exits and found none, and the same search finds none again
     s = _slot("slot-axlecar-x1.25-gap2pc-rear")
     r = get_planner("star-plus").plan(s, time_limit=20)
     assert r.solved and r.source.endswith("+exits"), r.reason
-    assert "search" in r.stats["phases"] and r.stats["search"]["expansions"] <= 5000 // endphase.SHORT_SHARE
+    assert r.stats["phases"].count("search") == 1
+    assert r.stats["search"]["expansions"] <= 5000 // endphase.SHORT_SHARE
 
 
 def test_star_s_own_answer_is_a_candidate_so_star_plus_is_never_weaker(monkeypatch):

@@ -25,16 +25,19 @@ def end_phase(run, stop: Termination) -> None:
     an offset polygon: a touching start), guides planned from that end's best exits; where the short search found
     nothing and nothing else gave a path, the best detours, or every path came from those exits, the search to
     the goal (with its full budget where nothing else gave a path, or where every path came from the exits and
-    the goal is open: there it finds shorter paths than the exits' guides).
+    the goal is open: there it finds shorter paths than the exits' guides; never the short search a second time).
     Scenes that need it: bays, slots, dead ends and touching starts (`tests/test_star_plus_ends.py`)."""
     from starplanner.plus import guides as gd
 
     s, scene = run.settings, run.scene
     tight = run.tight()
+    short = max(1, s.search_expansions // SHORT_SHARE)
+    failed = 0  # the budget of a search to the goal that ran out finding none (the same search would again)
     if s.search_expansions and any(tight) and not run.cands and not stop():
         # nothing else gave a path: a short search first, cheap where it finds (a parallel slot in tens of
         # expansions, where the exits take seconds); the exits still look for better, the full search follows below
-        _search(run, max(1, s.search_expansions // SHORT_SHARE), stop)
+        _search(run, short, stop)
+        failed = 0 if stop() else short
     searched = any(c.source == "search" for c in run.cands)
     shortened = [c for c in run.cands if c.source not in ("star", "direct", "search")]  # (the guides' own)
     best = min(shortened, key=lambda c: c.cost) if shortened else None
@@ -52,12 +55,12 @@ def end_phase(run, stop: Termination) -> None:
             _guides_from_exits(run, heads[0], tails[0], stop)
     unreached = bool(run.cands) and all(c.source.endswith("+exits") for c in run.cands)
     if s.search_expansions and not searched and not stop() and (run.detours() or unreached):
-        short = max(1, s.search_expansions // SHORT_SHARE)
         # the whole budget where nothing else gave a path, or where no guide reached the start and the goal is
         # open (a touching start: there the search finds shorter paths than the exits' guides); it reaches the
         # goal by exact words, seldom free into a tight goal (a 2% slot: 5,000 expansions for none)
-        full = not run.cands or (unreached and not tight[1])
-        _search(run, s.search_expansions if full else short, stop)
+        expansions = s.search_expansions if not run.cands or (unreached and not tight[1]) else short
+        if expansions > failed:
+            _search(run, expansions, stop)
 
 
 def _search(run, expansions: int, stop: Termination) -> None:
