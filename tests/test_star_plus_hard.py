@@ -114,6 +114,19 @@ def test_the_exit_search_stops_once_no_new_exit_comes_with_the_whole_budget_s_ex
     assert [(e.pose, e.cost) for e in patient] == [(e.pose, e.cost) for e in whole]
 
 
+def test_anytime_side_nodes_move_the_path_sideways_to_a_cheaper_one():
+    # the car through a 2.3 m gap: its path follows the guide's offset through the gap, and a DAG over the path's
+    # own poses can only cut across it; nodes beside it (0.05 R and 0.2 R either side) let the same three rounds
+    # take a cheaper line (2.9% here)
+    s = _scene("hard-axle", "gap-axlecar-2.3m")
+    R = s.vehicle.turning_radius
+    along = get_planner("star-plus", anytime=True, rounds=3, sideways=False).plan(s, time_limit=30)
+    beside = get_planner("star-plus", anytime=True, rounds=3).plan(s, time_limit=30)
+    assert along.solved and beside.solved, (along.reason, beside.reason)
+    cost = [r.path.length + R * r.path.cusps for r in (along, beside)]
+    assert cost[1] < 0.99 * cost[0], cost
+
+
 @pytest.mark.parametrize("suite_name,name", [("hard-bays", "bay-small-0.8m-reverse"),
                                              ("hard-diagonal", "gap-diag45-small-0.8m")])
 def test_anytime_rounds_are_deterministic_and_never_worse(suite_name, name):

@@ -74,6 +74,8 @@ class PlusSettings:
                                                              "time)", low=1, high=20))
     anytime: bool = setting(flag("anytime", False, "spend the rest of the time limit (or `rounds`) improving the "
                                                    "answer"))
+    sideways: bool = setting(flag("sideways", True, "anytime: refinement rounds also with nodes beside the path "
+                                                    "(0.05 R and 0.2 R to either side)"))
     rounds: int | None = setting(integer("rounds", None, "anytime: improvement rounds at most (none: until the "
                                                          "time limit)", low=1, high=1000, optional=True))
 
