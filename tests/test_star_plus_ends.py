@@ -104,6 +104,22 @@ def test_a_tight_goal_only_the_exits_reach_gets_one_short_search_only():
     assert r.stats["search"]["expansions"] <= 5000 // endphase.SHORT_SHARE
 
 
+def test_a_touching_start_with_a_goal_outside_the_offsets_gets_the_whole_search():
+    # the goal faces a box, its nose 0.2 m off it: tight (within half a width of the box), yet outside the offset
+    # polygons, so a guide may end there; only the exits' guides leave the touching start, and the search to the
+    # goal, with its whole budget as for an open goal, finds a cheaper path than they do (3.4% here; a 25th of
+    # the budget finds none)
+    s = touching_start(17)
+    x0, y0, _, y1 = s.obstacles[-1].bounds
+    s = Scene.build("touching-17-facing", s.bounds, tuple(s.obstacles), s.vehicle, s.start,
+                    Pose(x0 - 0.2 - s.vehicle.length / 2, (y0 + y1) / 2, 0.0))
+    r = get_planner("star-plus").plan(s, time_limit=20)
+    assert r.solved and r.source == "search", (r.reason, r.source)
+    assert r.stats["search"]["expansions"] > 5000 // endphase.SHORT_SHARE
+    exits = [cost for source, cost in r.artefacts["star-plus"]["candidates"] if source.endswith("+exits")]
+    assert exits and _cost(r, s) < 0.98 * min(exits)
+
+
 def test_star_s_own_answer_is_a_candidate_so_star_plus_is_never_weaker(monkeypatch):
     # on this touching start every phase of star-plus's own finds a costlier path than the paper's planner; star's
     # PC taken as a candidate makes star-plus exactly as good (the same path), and without it star-plus is weaker

@@ -25,14 +25,15 @@ def end_phase(run, stop: Termination) -> None:
     an offset polygon: a touching start), guides planned from that end's best exits; where the short search found
     nothing and nothing else gave a path, the best detours, or every path came from those exits, the search to
     the goal (with its full budget where nothing else gave a path, or where every path came from the exits and
-    the goal is open: there it finds shorter paths than the exits' guides; never the short search a second time).
+    the guides could end at the goal: there it finds shorter paths than the exits' guides; never the short search a
+    second time).
     Scenes that need it: bays, slots, dead ends and touching starts (`tests/test_star_plus_ends.py`)."""
     from starplanner.plus import guides as gd
 
     s, scene = run.settings, run.scene
     tight = run.tight()
     short = max(1, s.search_expansions // SHORT_SHARE)
-    failed = 0  # the budget of a search to the goal that ran out finding none (the same search would again)
+    failed = 0  # the budget of a search to the goal already run to its end (the same search gives the same)
     if s.search_expansions and any(tight) and not run.cands and not stop():
         # nothing else gave a path: a short search first, cheap where it finds (a parallel slot in tens of
         # expansions, where the exits take seconds); the exits still look for better, the full search follows below
@@ -55,12 +56,23 @@ def end_phase(run, stop: Termination) -> None:
             _guides_from_exits(run, heads[0], tails[0], stop)
     unreached = bool(run.cands) and all(c.source.endswith("+exits") for c in run.cands)
     if s.search_expansions and not searched and not stop() and (run.detours() or unreached):
-        # the whole budget where nothing else gave a path, or where no guide reached the start and the goal is
-        # open (a touching start: there the search finds shorter paths than the exits' guides); it reaches the
-        # goal by exact words, seldom free into a tight goal (a 2% slot: 5,000 expansions for none)
-        expansions = s.search_expansions if not run.cands or (unreached and not tight[1]) else short
+        # the whole budget where nothing else gave a path, or where the guides could not begin at the start but
+        # could end at the goal (a touching start: there the search finds shorter paths than the exits'
+        # guides); it reaches the goal by exact words, seldom free into a goal inside the offset polygons (a 2%
+        # slot: 5,000 expansions for none)
+        whole = not run.cands or (unreached and not _inside_offsets(run, scene.goal))
+        expansions = s.search_expansions if whole else short
         if expansions > failed:
             _search(run, expansions, stop)
+
+
+def _inside_offsets(run, pose) -> bool:
+    """Whether `pose` lies inside an offset polygon (or closer than d to a wall) at every guide level planned: no
+    guide can begin or end there (`guides.no_pa`), only the exits' guides reach it."""
+    from starplanner.star.orientation import d_min_at
+
+    envs = [corners.env for _, corners, _ in run.corners.values() if corners is not None]
+    return all(d_min_at((pose.x, pose.y), env) <= 0 for env in envs)
 
 
 def _search(run, expansions: int, stop: Termination) -> None:

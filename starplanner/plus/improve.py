@@ -95,8 +95,9 @@ def anytime(run: PlusRun, stop: Termination) -> Option:
 
 def side_nodes(path: Path, step: float, max_nodes: int, checker: CollisionChecker, radius: float) -> Extra:
     """Poses beside `path` as extra DAG nodes of a refinement pass (`Extra.gates`: placed by arc length, no edge
-    of their own): every `SIDE_SPACING` node spacings `step` along it (at most `max_nodes` places), each inner
-    pose moved `SIDE_OFFSETS` turning radii to either side along its normal, its heading kept, where its
+    of their own): at the inner places `sample_guide` gives for `SIDE_SPACING` node spacings `step` and
+    `max_nodes` (that spacing, or the path's length / (max_nodes - 1) on a long path, and every primitive's ends),
+    each pose moved `SIDE_OFFSETS` turning radii to either side along its normal, its heading kept, where its
     footprint is free.
 
     What they are for: a DAG over a path's own poses can only cut across the path, never move it sideways, so a
