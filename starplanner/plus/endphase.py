@@ -44,7 +44,7 @@ def end_phase(run, stop: Termination) -> None:
     best = min(shortened, key=lambda c: c.cost) if shortened else None
     if s.end_expansions and any(tight) and not stop() and (best is None or best.path.cusps >= 2):
         run.phase("ends")
-        budget = EndBudget(s.end_expansions, s.end_window, s.open_clearance, patience=s.end_patience)
+        budget = EndBudget.of(s)
         heads = end_exits(scene.checker, scene.start, False, run.cusp_m, budget, stop) if tight[0] else ([], None)
         tails = end_exits(scene.checker, scene.goal, True, run.cusp_m, budget, stop) if tight[1] else ([], None)
         run.stats["ends"] = {"heads": len(heads[0]), "tails": len(tails[0]),

@@ -81,6 +81,12 @@ class EndBudget:
     keep: int = 8
     patience: int = 1000
 
+    @classmethod
+    def of(cls, settings) -> EndBudget:
+        """The budget star-plus's settings (`PlusSettings`) give one exit search."""
+        return cls(settings.end_expansions, settings.end_window, settings.open_clearance,
+                   patience=settings.end_patience)
+
 
 @dataclass(frozen=True)
 class Exit:

@@ -81,8 +81,7 @@ def anytime(run: PlusRun, stop: Termination) -> Option:
             guides.plan_guides(run, run.skipped, stop, skip=False)
             guides.shorten_guides(run, run.guides, stop)
             if s.end_expansions:
-                budget = ends.EndBudget(s.end_expansions, s.end_window, s.open_clearance,
-                                   patience=s.end_patience)
+                budget = ends.EndBudget.of(s)
                 heads, _ = ends.end_exits(run.scene.checker, run.scene.start, False, run.cusp_m, budget, stop)
                 tails, _ = ends.end_exits(run.scene.checker, run.scene.goal, True, run.cusp_m, budget, stop)
                 guides.shorten_guides(run, run.guides, stop, endphase.exits_extra(heads, tails), "+ends")
