@@ -217,18 +217,14 @@ def end_exits(checker: CollisionChecker, root: Pose, to_root: bool, cusp_cost: f
 
     def terminal(idx, nodes):
         popped[0] += 1
-        if apart and popped[0] - popped[1] > budget.patience:
-            return True, True
-        if idx == 0:
-            return False, False
         pose, clear = nodes[idx][0], nodes[idx][5]
-        if pose.distance(root) > window or clear >= open_clear:
+        if idx > 0 and (pose.distance(root) > window or clear >= open_clear):
             found.append(idx)
             if _apart(pose, apart, R):
                 apart.append(pose)
                 popped[1] = popped[0]
-            return True, len(apart) >= budget.keep
-        return False, False
+            return True, len(apart) >= budget.keep or popped[0] - popped[1] >= budget.patience
+        return False, bool(apart) and popped[0] - popped[1] >= budget.patience
 
     q, motions, stroke = MIN_STROKE_FRACTION * min(v.length, v.width), motion_set(v, to_root), lattice_spacing(v)[1]
     if _sk is not None and checker.core is not None and \
