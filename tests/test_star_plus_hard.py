@@ -127,6 +127,22 @@ def test_anytime_side_nodes_move_the_path_sideways_to_a_cheaper_one():
     assert cost[1] < 0.99 * cost[0], cost
 
 
+def test_anytime_side_nodes_nearer_the_path_each_round_give_a_cheaper_path(monkeypatch):
+    # a 2% slot's rear goal: by the fourth round the path lies near its best line, and side nodes as far out as in
+    # the second round (0.05 R and 0.2 R) only cross it; 0.7 times nearer each round, the same four rounds reach
+    # a path at least 1% cheaper (2.7% here)
+    from starplanner.plus import improve
+
+    s = _scene("hard-slots", "slot-small-x1.25-gap2pc-rear")
+    R = s.vehicle.turning_radius
+    nearer = get_planner("star-plus", anytime=True, rounds=4).plan(s, time_limit=30)
+    monkeypatch.setattr(improve, "SIDE_SHRINK", 1.0)
+    kept = get_planner("star-plus", anytime=True, rounds=4).plan(s, time_limit=30)
+    assert nearer.solved and kept.solved, (nearer.reason, kept.reason)
+    cost = [r.path.length + R * r.path.cusps for r in (kept, nearer)]
+    assert cost[1] < 0.99 * cost[0], cost
+
+
 @pytest.mark.parametrize("suite_name,name", [("hard-bays", "bay-small-0.8m-reverse"),
                                              ("hard-diagonal", "gap-diag45-small-0.8m")])
 def test_anytime_rounds_are_deterministic_and_never_worse(suite_name, name):

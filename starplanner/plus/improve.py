@@ -7,9 +7,10 @@ replaced by the exact connection).
 
 `anytime`: the rest of the time limit (or `rounds` rounds) spent improving the answer: the skipped levels and the
 end planner at both ends first, then refinement passes with ever denser nodes and more words a node, and nodes
-beside the path (`side_nodes`, where `sideways`); never a worse answer; every improvement recorded as (seconds,
-length) in `PlanResult.convergence` (`tests/test_star_plus_hard.py`: deterministic rounds, never worse; side nodes
-give a cheaper path in the same rounds).
+beside the path (`side_nodes`, where `sideways`, nearer the path each round); never a worse answer; every
+improvement recorded as (seconds, length) in `PlanResult.convergence` (`tests/test_star_plus_hard.py`:
+deterministic rounds, never worse; side nodes, and their offsets shrinking, give a cheaper path in the same
+rounds).
 """
 
 from __future__ import annotations
@@ -28,12 +29,13 @@ from starplanner.scene import Pose
 
 SIDE_OFFSETS = (0.05, 0.2)  # side nodes: how far beside the path, in R, to either side
 SIDE_SPACING = 0.5  # side nodes: their spacing along the path, in the pass's node spacings
+SIDE_SHRINK = 0.7  # side nodes: their offsets a round times those of the round before (`anytime`)
 
 
 def refine_once(run: PlusRun, best: Option, passes: int, step: float, stop: Termination, words: int | None = None,
-                sideways: bool = False) -> Option:
-    """`passes` DAG passes over `best` (its pieces known free), nodes elsewhere each time, with `side_nodes` where
-    `sideways`; the best after them."""
+                side: tuple[float, ...] = ()) -> Option:
+    """`passes` DAG passes over `best` (its pieces known free), nodes elsewhere each time, with `side_nodes` at
+    offsets `side` (in R; none where empty); the best after them."""
     R, s = run.R, run.scene
     rough = best.source.startswith("search") or "small-R" in best.source
     for k in range(passes):
@@ -41,7 +43,7 @@ def refine_once(run: PlusRun, best: Option, passes: int, step: float, stop: Term
             break
         o = replace(run.options(step * R * 0.7 ** k * (0.5 if rough else 1.0)),
                     max_words=words or run.settings.max_words)
-        extra = side_nodes(best.path, o.step, o.max_nodes, s.checker, R) if sideways else NO_EXTRA
+        extra = side_nodes(best.path, o.step, o.max_nodes, s.checker, R, side) if side else NO_EXTRA
         again, st = shortcut(best.path, s.start, s.goal, s.checker, run.steer, o, guide_free=True, extra=extra,
                              stop=stop)
         run.stats.setdefault("refinements", []).append(vars(st))
@@ -70,7 +72,11 @@ def refine(run: PlusRun, stop: Termination) -> Option | None:
 
 def anytime(run: PlusRun, stop: Termination) -> Option:
     """Rounds until the time limit (or `rounds`): the skipped levels and exits at both ends, then refinement passes
-    with denser nodes and more words a node. Never a worse answer."""
+    with denser nodes (0.7 times the spacing a round), more words a node and, where `sideways`, side nodes nearer
+    the path (`SIDE_SHRINK` times the offsets a round: a path the earlier rounds moved near its best line gains
+    from finer moves; set on the `hard-*` suites at 2 s, two runs at once on 2 cores: within 1% of best-known on
+    length + R x cusps 90.5% (twice) with the offsets kept, 93.1% with 0.7, 91.4% with 0.5; six rounds: 87.9%
+    kept, 92.2% with 0.7). Never a worse answer."""
     from starplanner.plus import endphase, ends, guides
 
     s = run.settings
@@ -86,17 +92,18 @@ def anytime(run: PlusRun, stop: Termination) -> Option:
                 tails, _ = ends.end_exits(run.scene.checker, run.scene.goal, True, run.cusp_m, budget, stop)
                 guides.shorten_guides(run, run.guides, stop, endphase.exits_extra(heads, tails), "+ends")
         else:
-            refine_once(run, run.best, 1, s.refine_step * 0.7 ** (k - 1), stop, words=s.max_words + 12 * k,
-                        sideways=s.sideways)
+            side = tuple(d * SIDE_SHRINK ** (k - 2) for d in SIDE_OFFSETS) if s.sideways else ()
+            refine_once(run, run.best, 1, s.refine_step * 0.7 ** (k - 1), stop, words=s.max_words + 12 * k, side=side)
     run.stats["anytime_rounds"] = k
     return run.best
 
 
-def side_nodes(path: Path, step: float, max_nodes: int, checker: CollisionChecker, radius: float) -> Extra:
+def side_nodes(path: Path, step: float, max_nodes: int, checker: CollisionChecker, radius: float,
+               offsets: tuple[float, ...] = SIDE_OFFSETS) -> Extra:
     """Poses beside `path` as extra DAG nodes of a refinement pass (`Extra.gates`: placed by arc length, no edge
     of their own): at the inner places `sample_guide` gives for `SIDE_SPACING` node spacings `step` and
     `max_nodes` (that spacing, or the path's length / (max_nodes - 1) on a long path, and every primitive's ends),
-    each pose moved `SIDE_OFFSETS` turning radii to either side along its normal, its heading kept, where its
+    each pose moved `offsets` turning radii to either side along its normal, its heading kept, where its
     footprint is free.
 
     What they are for: a DAG over a path's own poses can only cut across the path, never move it sideways, so a
@@ -123,7 +130,7 @@ def side_nodes(path: Path, step: float, max_nodes: int, checker: CollisionChecke
     for nd in places:
         p = nd.pose
         nx, ny = -math.sin(p.theta), math.cos(p.theta)
-        for d in SIDE_OFFSETS:
+        for d in offsets:
             for side in (1.0, -1.0):
                 q = Pose(p.x + side * d * radius * nx, p.y + side * d * radius * ny, p.theta)
                 cands.append(GuideNode(nd.s, q))

@@ -75,7 +75,8 @@ class PlusSettings:
     anytime: bool = setting(flag("anytime", False, "spend the rest of the time limit (or `rounds`) improving the "
                                                    "answer"))
     sideways: bool = setting(flag("sideways", True, "anytime: refinement rounds also with nodes beside the path "
-                                                    "(0.05 R and 0.2 R to either side)"))
+                                                    "(0.05 R and 0.2 R to either side in the "
+                                                    "second round, 0.7 times nearer each round after)"))
     rounds: int | None = setting(integer("rounds", None, "anytime: improvement rounds at most (none: until the "
                                                          "time limit)", low=1, high=1000, optional=True))
 
