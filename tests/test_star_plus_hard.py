@@ -116,8 +116,8 @@ def test_the_exit_search_stops_once_no_new_exit_comes_with_the_whole_budget_s_ex
 
 def test_anytime_side_nodes_move_the_path_sideways_to_a_cheaper_one():
     # the car through a 2.3 m gap: its path follows the guide's offset through the gap, and a DAG over the path's
-    # own poses can only cut across it; nodes beside it (0.05 R and 0.2 R either side) let the same three rounds
-    # take a cheaper line (2.9% here)
+    # own poses can only cut across it; nodes beside it (0.05 R and 0.2 R either side, 0.7 times that in the third
+    # round) let the same three rounds take a cheaper line (2.9% here)
     s = _scene("hard-axle", "gap-axlecar-2.3m")
     R = s.vehicle.turning_radius
     along = get_planner("star-plus", anytime=True, rounds=3, sideways=False).plan(s, time_limit=30)

@@ -109,8 +109,9 @@ def side_nodes(path: Path, step: float, max_nodes: int, checker: CollisionChecke
     What they are for: a DAG over a path's own poses can only cut across the path, never move it sideways, so a
     path that follows its guide round a corner at the guide's offset stays there; a chain through side nodes
     takes the corner closer (or wider, where that is shorter with the headings it must have). Set on the `hard-*`
-    suites (anytime, 2 s, alone on 2 cores): within 1% of best-known on length + R x cusps on 82% of them without,
-    91% and 94% with (two runs: how many rounds fit in 2 s varies with the machine).
+    suites (anytime, 2 s, alone on 2 cores, against the best-known of that sitting): within 1% of best-known on
+    length + R x cusps on 82% of them without, 91% and 94% with (two runs: how many rounds fit in 2 s varies with
+    the machine).
 
     Examples
     --------
