@@ -68,11 +68,10 @@ def end_phase(run, stop: Termination) -> None:
 
 def _inside_offsets(run, pose) -> bool:
     """Whether `pose` lies inside an offset polygon (or closer than d to a wall) at every guide level planned: no
-    guide can begin or end there (`guides.no_pa`), only the exits' guides reach it."""
-    from starplanner.star.orientation import d_min_at
+    guide can begin or end there (`guides.no_guide_at`), only the exits' guides reach it."""
+    from starplanner.plus.guides import no_guide_at
 
-    envs = [corners.env for _, corners, _ in run.corners.values() if corners is not None]
-    return all(d_min_at((pose.x, pose.y), env) <= 0 for env in envs)
+    return all(no_guide_at(pose, corners) for _, corners, _ in run.corners.values() if corners is not None)
 
 
 def _search(run, expansions: int, stop: Termination) -> None:

@@ -105,12 +105,18 @@ def route_length(scene: Scene, mitre_limit: float | None = STAR.mitre_limit) -> 
     return route(scene, mitre_limit)[1]
 
 
+def no_guide_at(p: Pose, corners: CornerSource) -> bool:
+    """Whether no guide of this level can begin or end at `p`: its point inside an offset polygon, or closer than
+    d to a workspace wall (`d_min_at` <= 0)."""
+    return d_min_at((p.x, p.y), corners.env) <= 0
+
+
 def no_pa(scene: Scene, corners: CornerSource | None) -> str:
     """Why stages 1-3 give no PA (the pipeline's reasons, without running the rest of it)."""
     if corners is None:
         return "the offset polygons leave no free space"
     for label, p in (("start", scene.start), ("goal", scene.goal)):
-        if d_min_at((p.x, p.y), corners.env) <= 0:
+        if no_guide_at(p, corners):
             wall = min(p.x - scene.bounds[0], scene.bounds[2] - p.x, p.y - scene.bounds[1], scene.bounds[3] - p.y)
             return (f"the {label} lies {wall:.3g} m from the workspace wall, closer than d = {corners.env.d:.3g} m "
                     f"(the vehicle's circumradius, which the star planners keep from the walls)"
